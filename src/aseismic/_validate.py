@@ -1,0 +1,70 @@
+"""Checks at the package boundary. Each raises InputError naming the field."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from aseismic.errors import InputError
+
+
+def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) -> np.ndarray:
+    """``value`` as a float array: finite, of ``ndim`` dimensions, with at least ``min_size`` elements."""
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"must be numeric ({exc})", field=field) from None
+    if ndim is not None and array.ndim != ndim:
+        raise InputError(f"must have {ndim} dimension(s), got shape {array.shape}", field=field)
+    if array.size < min_size:
+        raise InputError(f"must have at least {min_size} value(s), got {array.size}", field=field)
+    if not np.all(np.isfinite(array)):
+        bad = int(np.flatnonzero(~np.isfinite(array.ravel()))[0])
+        raise InputError(f"must be finite; element {bad} is {array.ravel()[bad]}", field=field)
+    return array
+
+
+def finite_number(value, field: str) -> float:
+    """``value`` as a finite float."""
+    if isinstance(value, bool):
+        raise InputError(f"must be a number, got {value!r}", field=field)
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"must be a number, got {value!r}", field=field) from None
+    if not math.isfinite(number):
+        raise InputError(f"must be finite, got {number}", field=field)
+    return number
+
+
+def positive(value, field: str) -> float:
+    """``value`` as a finite float > 0."""
+    number = finite_number(value, field)
+    if number <= 0:
+        raise InputError(f"must be > 0, got {number:g}", field=field)
+    return number
+
+
+def non_negative(value, field: str) -> float:
+    """``value`` as a finite float >= 0."""
+    number = finite_number(value, field)
+    if number < 0:
+        raise InputError(f"must be >= 0, got {number:g}", field=field)
+    return number
+
+
+def one_of(value, choices, field: str) -> str:
+    """``value`` if it is one of ``choices``."""
+    if value not in choices:
+        raise InputError(f"unknown value {value!r}; choose from {sorted(choices)}", field=field)
+    return value
+
+
+def integer_in(value, low: int, high: int, field: str) -> int:
+    """``value`` as an int with low <= value <= high."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"must be an integer, got {value!r}", field=field)
+    if not low <= int(value) <= high:
+        raise InputError(f"must be between {low} and {high}, got {value}", field=field)
+    return int(value)
