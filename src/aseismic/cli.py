@@ -1,0 +1,112 @@
+"""The ``aseismic`` command. Errors of the package become one line on stderr and exit code 2."""
+
+from __future__ import annotations
+
+import json
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.console import Console
+from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+from aseismic.errors import AseismicError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Seismic structural control with acceleration feedback (Dyke 1996, reproduced).")
+stderr = Console(stderr=True)
+DEFAULT_OUT = Path("aseismic-out")
+
+
+@contextmanager
+def _progress(total: int):
+    """A progress display on stderr; yields a callback taking the name of the step starting."""
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=stderr,
+                  transient=True, disable=not stderr.is_terminal) as progress:
+        task = progress.add_task("starting", total=total)
+
+        def advance(name: str) -> None:
+            progress.update(task, description=f"running {name}", advance=1)
+
+        yield advance
+
+
+@app.command()
+def simulate(config: Path = typer.Argument(..., help="TOML file; schema in the README"),
+             out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
+    """Run the strategies a config describes; writes summary.json and figures."""
+    from aseismic.report import write_result
+    from aseismic.workflows import simulate as workflow
+
+    setup, strategies, directory = workflow.load(config)
+    with _progress(len(strategies)) as progress:
+        result = workflow.run(setup, strategies, progress)
+    paths = write_result(result, out or directory)
+    typer.echo(json.dumps(result.data["cases"], indent=2))
+    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+
+
+@app.command()
+def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"),
+              list_targets: bool = typer.Option(False, "--list", help="list what can be reproduced"),
+              json_path: Optional[Path] = typer.Option(None, "--json", help="write the table as JSON here"),
+              record: Optional[Path] = typer.Option(None, help="rerun on this full-scale record file"),
+              dt: Optional[float] = typer.Option(None, help="sample interval of --record (s)"),
+              units: Optional[str] = typer.Option(None, help="units of --record: g, m/s2, cm/s2"),
+              record_format: Optional[str] = typer.Option(None, "--format", help="text or at2 (default: by extension)"),
+              out: Path = typer.Option(DEFAULT_OUT, help="figures and tables go to OUT/TARGET/")):
+    """Reproduce a table of the seed beside the seed's values, with figures."""
+    from aseismic.excitation import load_record
+    from aseismic.report import to_markdown, write_result
+    from aseismic.studies.registry import REPRODUCIBLE, reproducible
+
+    if list_targets or target is None:
+        for name, entry in REPRODUCIBLE.items():
+            typer.echo(f"{name}\t{entry.description}")
+        return
+    entry = reproducible(target)
+    options = entry.options(record=load_record(record, format=record_format, dt=dt, units=units)) if record \
+        else entry.options()
+    with _progress(5) as progress:
+        result = entry.run(options, progress)
+    for table in result.tables:
+        typer.echo(to_markdown(table))
+    write_result(result, out / target, data_name="summary.json")
+    if json_path:
+        tables = [table.to_json() for table in result.tables]
+        json_path.write_text(json.dumps(tables[0] if len(tables) == 1 else tables, indent=2))
+    stderr.print(f"figures and tables in {out / target}")
+
+
+@app.command()
+def bench(runs: int = typer.Option(20, help="timed runs per case"),
+          case: Optional[list[str]] = typer.Option(None, help="only these cases")):
+    """Time whole closed-loop runs after compilation; prints one JSON line per case."""
+    from aseismic import bench as benchmarks
+
+    for line in benchmarks.run(runs, case):
+        typer.echo(json.dumps(line))
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point: runs the app, turning package errors into one line and exit code 2."""
+    try:
+        app(args=argv, standalone_mode=False)
+    except AseismicError as exc:
+        print(f"aseismic: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    except typer.Abort:
+        sys.exit(130)
+    except Exception as exc:  # click usage errors arrive here with standalone_mode off
+        import click
+
+        if isinstance(exc, click.exceptions.ClickException):
+            exc.show()
+            sys.exit(exc.exit_code)
+        raise
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,36 @@
+"""MR damper models of the seed's chapter 7: parameter sets, presets, prescribed-motion runs, plots.
+
+The compiled kernels are in ``_kernels`` (used also by the closed-loop simulator).
+"""
+
+from aseismic.devices.models import (
+    MODEL_CLASSES,
+    BinghamParameters,
+    BoucWenParameters,
+    DamperModel,
+    GamotaFiliskoParameters,
+    GeneralizedParameters,
+    ModifiedBoucWenParameters,
+)
+from aseismic.devices.plots import hysteresis_figure
+from aseismic.devices.prescribed import Motion, PrescribedResult, simulate_prescribed, sinusoid, stable_step
+from aseismic.devices.presets import PRESET_SOURCES, PRESETS, preset
+
+__all__ = [
+    "MODEL_CLASSES",
+    "BinghamParameters",
+    "BoucWenParameters",
+    "DamperModel",
+    "GamotaFiliskoParameters",
+    "GeneralizedParameters",
+    "ModifiedBoucWenParameters",
+    "Motion",
+    "PRESETS",
+    "PRESET_SOURCES",
+    "PrescribedResult",
+    "hysteresis_figure",
+    "preset",
+    "simulate_prescribed",
+    "sinusoid",
+    "stable_step",
+]

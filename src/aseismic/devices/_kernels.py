@@ -1,0 +1,223 @@
+"""Compiled kernels of the MR damper models (numba).
+
+One interface serves the prescribed-motion runner, identification and the closed-loop simulator:
+
+- ``n_states(kind)``: number of internal states of model ``kind``;
+- ``derivatives(kind, p, q, x, v, command, dq)``: writes dq/dt of the internal states ``q``;
+- ``force(kind, p, q, x, v, command)``: the damper force (N), positive when it resists a positive
+  piston velocity; the structure feels minus this force;
+- ``advance(kind, p, q, x0, v0, x1, v1, command, h, work)``: one classical RK4 step of length ``h``
+  with the piston displacement and velocity varying linearly from (x0, v0) to (x1, v1).
+
+``p`` is the model's parameter vector in SI (layout: ``*Parameters.to_array`` in ``models.py``),
+``command`` the voltage to the current driver (V; only the generalized model uses it), and ``work``
+a scratch array of at least ``5 * n_states(kind)`` floats, so the hot loop allocates nothing.
+The kernels are inlined into their callers: in the simulator's hot loop a non-inlined call with
+array arguments costs more in reference counting than the model's arithmetic.
+"""
+
+import numpy as np
+from numba import njit
+
+BINGHAM = 0
+GAMOTA_FILISKO = 1
+BOUC_WEN = 2
+MODIFIED_BOUC_WEN = 3
+GENERALIZED = 4
+
+_N_STATES = np.array([0, 2, 1, 2, 3], dtype=np.int64)
+
+
+@njit(cache=True)
+def n_states(kind):
+    return _N_STATES[kind]
+
+
+@njit(cache=True, inline="always")
+def _abs_pow(z, n):
+    """|z|**n with the common n == 2 case done without pow."""
+    if n == 2.0:
+        return z * z
+    return abs(z) ** n
+
+
+@njit(cache=True, inline="always")
+def _bouc_wen_rate(z, velocity, gamma, beta, a, n):
+    """Evolutionary variable rate of eqs. 7.6 / 7.8."""
+    z_n1 = _abs_pow(z, n - 1.0)
+    return -gamma * abs(velocity) * z * z_n1 - beta * velocity * z_n1 * abs(z) + a * velocity
+
+
+@njit(cache=True, inline="always")
+def _sign(value):
+    if value > 0.0:
+        return 1.0
+    if value < 0.0:
+        return -1.0
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def _modified_bouc_wen_ydot(alpha, c0, c1, k0, y, z, x, v):
+    """Eq. 7.9: internal displacement rate of the modified Bouc-Wen model."""
+    return (alpha * z + c0 * v + k0 * (x - y)) / (c0 + c1)
+
+
+@njit(cache=True, inline="always")
+def _generalized_coefficients(p, u):
+    """Eq. 7.17: alpha, c0, c1 at filtered voltage u."""
+    c0 = p[0] + p[1] * u
+    c1 = p[3] + p[4] * u
+    alpha = p[7] + p[8] * u
+    return alpha, c0, c1
+
+
+@njit(cache=True, inline="always")
+def derivatives(kind, p, q, x, v, command, dq):
+    if kind == GAMOTA_FILISKO:
+        # p = f_f, c0, c1, k1, k2, f0 ; q = x1, x2 ; the piston is x3 = x (eqs. 7.3-7.4)
+        f_f, c0, c1, k1, k2 = p[0], p[1], p[2], p[3], p[4]
+        spring = k2 * (x - q[1])
+        if abs(spring) > f_f:
+            dq[0] = (spring - f_f * _sign(spring)) / c0
+        else:
+            dq[0] = 0.0
+        dq[1] = dq[0] + (spring - k1 * (q[1] - q[0])) / c1
+    elif kind == BOUC_WEN:
+        # p = c0, k0, x0, alpha, gamma, beta, A, n ; q = z (eq. 7.6)
+        dq[0] = _bouc_wen_rate(q[0], v, p[4], p[5], p[6], p[7])
+    elif kind == MODIFIED_BOUC_WEN:
+        # p = c0, k0, c1, k1, x0, alpha, gamma, beta, A, n ; q = y, z (eqs. 7.8-7.9)
+        ydot = _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
+        dq[0] = ydot
+        dq[1] = _bouc_wen_rate(q[1], v - ydot, p[6], p[7], p[8], p[9])
+    elif kind == GENERALIZED:
+        # p = c0a, c0b, k0, c1a, c1b, k1, x0, alpha_a, alpha_b, gamma, beta, A, n, eta
+        # q = y, z, u (eqs. 7.9, 7.8 with 7.17, and the filter 7.18)
+        alpha, c0, c1 = _generalized_coefficients(p, q[2])
+        ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
+        dq[0] = ydot
+        dq[1] = _bouc_wen_rate(q[1], v - ydot, p[9], p[10], p[11], p[12])
+        dq[2] = -p[13] * (q[2] - command)
+
+
+@njit(cache=True, inline="always")
+def force(kind, p, q, x, v, command):
+    if kind == BINGHAM:
+        # p = f_f, c0, f0 (eq. 7.2)
+        return p[0] * _sign(v) + p[1] * v + p[2]
+    if kind == GAMOTA_FILISKO:
+        return p[4] * (x - q[1]) + p[5]
+    if kind == BOUC_WEN:
+        # eq. 7.5
+        return p[0] * v + p[1] * (x - p[2]) + p[3] * q[0]
+    if kind == MODIFIED_BOUC_WEN:
+        # eq. 7.11
+        ydot = _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
+        return p[2] * ydot + p[3] * (x - p[4])
+    # GENERALIZED, eq. 7.11 with 7.17
+    alpha, c0, c1 = _generalized_coefficients(p, q[2])
+    ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
+    return c1 * ydot + p[5] * (x - p[6])
+
+
+@njit(cache=True, inline="always")
+def rate_bound(kind, p, relative_velocity, command):
+    """Bound on the spectral radius of d(q')/dq (1/s) when the Bouc-Wen element slides at
+    ``|relative_velocity|`` (m/s) under ``command`` (V); the derivation is in ``prescribed.py``.
+
+    RK4 is stable for h·rho <= 2.785; callers take sub-steps with h·rho <= 1.
+    """
+    if kind == BINGHAM:
+        return 0.0
+    if kind == GAMOTA_FILISKO:
+        return p[4] / p[1] + (2.0 * p[3] + p[4]) / p[2]
+    if kind == BOUC_WEN:
+        gamma, beta, a, n = p[4], p[5], p[6], p[7]
+        return n * (gamma + abs(beta)) * abs(relative_velocity) * (a / (gamma + beta)) ** ((n - 1.0) / n)
+    if kind == MODIFIED_BOUC_WEN:
+        alpha, k0, c, gamma, beta, a, n, filter_rate = p[5], p[1], p[0] + p[2], p[6], p[7], p[8], p[9], 0.0
+    else:
+        alpha = p[7] + p[8] * max(command, 0.0)
+        k0, c, gamma, beta, a, n, filter_rate = p[2], p[0] + p[3], p[9], p[10], p[11], p[12], p[13]
+    z_max = (a / (gamma + beta)) ** (1.0 / n)
+    slope = n * (gamma + abs(beta)) * z_max ** (n - 1.0)
+    g_max = a + abs(gamma - beta) * z_max**n
+    row_z = slope * abs(relative_velocity) + g_max * (alpha + k0) / c
+    return max(row_z, (alpha + k0) / c, filter_rate)
+
+
+@njit(cache=True, inline="always")
+def sliding_velocity(kind, p, q, x, v, command):
+    """Velocity across the Bouc-Wen element: v for the simple model, v − ẏ for the modified ones."""
+    if kind == MODIFIED_BOUC_WEN:
+        return v - _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
+    if kind == GENERALIZED:
+        alpha, c0, c1 = _generalized_coefficients(p, q[2])
+        return v - _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
+    return v
+
+
+@njit(cache=True, inline="always")
+def advance(kind, p, q, x0, v0, x1, v1, command, h, work):
+    m = _N_STATES[kind]
+    if m == 0:
+        return
+    k1 = work[0:m]
+    k2 = work[m : 2 * m]
+    k3 = work[2 * m : 3 * m]
+    k4 = work[3 * m : 4 * m]
+    trial = work[4 * m : 5 * m]
+    x_mid = 0.5 * (x0 + x1)
+    v_mid = 0.5 * (v0 + v1)
+    derivatives(kind, p, q, x0, v0, command, k1)
+    for i in range(m):
+        trial[i] = q[i] + 0.5 * h * k1[i]
+    derivatives(kind, p, trial, x_mid, v_mid, command, k2)
+    for i in range(m):
+        trial[i] = q[i] + 0.5 * h * k2[i]
+    derivatives(kind, p, trial, x_mid, v_mid, command, k3)
+    for i in range(m):
+        trial[i] = q[i] + h * k3[i]
+    derivatives(kind, p, trial, x1, v1, command, k4)
+    for i in range(m):
+        q[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+
+
+@njit(cache=True)
+def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states):
+    """Integrate ``q`` along a prescribed piston history; fill ``forces`` and ``states``.
+
+    Between samples ``i`` and ``i + 1`` the displacement, velocity and command are taken as
+    linear in time; the interval is cut into ``ceil(dt / h_max)`` equal RK4 sub-steps (``advance``),
+    each with the command at its midpoint. ``q`` is the state at ``time[0]`` and is updated in
+    place; ``states`` has shape (len(time), n_states(kind)).
+    """
+    m = _N_STATES[kind]
+    work = np.zeros(5 * max(m, 1))
+    forces[0] = force(kind, p, q, x[0], v[0], command[0])
+    for k in range(m):
+        states[0, k] = q[k]
+    for i in range(time.shape[0] - 1):
+        dt = time[i + 1] - time[i]
+        n_sub = max(1, int(np.ceil(dt / h_max - 1e-9)))
+        h = dt / n_sub
+        for j in range(n_sub):
+            a = j / n_sub
+            b = (j + 1) / n_sub
+            c = command[i] + (command[i + 1] - command[i]) * (j + 0.5) / n_sub
+            advance(
+                kind,
+                p,
+                q,
+                x[i] + (x[i + 1] - x[i]) * a,
+                v[i] + (v[i + 1] - v[i]) * a,
+                x[i] + (x[i + 1] - x[i]) * b,
+                v[i] + (v[i + 1] - v[i]) * b,
+                c,
+                h,
+                work,
+            )
+        forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
+        for k in range(m):
+            states[i + 1, k] = q[k]

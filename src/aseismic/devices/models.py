@@ -1,0 +1,330 @@
+"""Parameter sets of the MR damper models of the seed's chapter 7 (eqs. 7.2-7.11, 7.17-7.18).
+
+Each model is a frozen dataclass in SI units (m, m/s, N, N·s/m, N/m, 1/m^n, V). Its fields are in
+the order of the kernel's parameter vector (``to_array``), so ``_kernels.py`` and these classes
+describe one layout. Values are checked when the object is made; a bad one raises
+:class:`aseismic.errors.InputError` naming the field.
+
+Sign and unit conventions: ``x`` is the piston displacement, the force is positive when it resists a
+positive piston velocity. Bouc-Wen ``z`` has the unit of a length, so ``alpha`` is a stiffness (N/m)
+and ``gamma``, ``beta`` are in 1/m^n (1/m² for the seed's n = 2). Generalized-model coefficients
+``*_b`` are per volt of the filtered command ``u`` (eq. 7.17).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import ClassVar, Union
+
+import numpy as np
+
+from aseismic import _validate
+from aseismic.devices import _kernels
+from aseismic.errors import InputError
+
+__all__ = [
+    "BinghamParameters",
+    "GamotaFiliskoParameters",
+    "BoucWenParameters",
+    "ModifiedBoucWenParameters",
+    "GeneralizedParameters",
+    "DamperModel",
+    "MODEL_CLASSES",
+]
+
+
+def _at_least_one(value, field: str) -> float:
+    """The Bouc-Wen exponent: finite and >= 1 (|z|^(n-1) must stay bounded at z = 0)."""
+    number = _validate.finite_number(value, field)
+    if number < 1.0:
+        raise InputError(f"must be >= 1, got {number:g}", field=field)
+    return number
+
+
+def _check_hysteresis(gamma: float, beta: float) -> None:
+    """Physics of eq. 7.6/7.8: gamma >= 0 makes the z-loop dissipative (unloading is steeper
+    than loading), gamma + beta > 0 bounds z by z_max = (A / (gamma + beta))^(1/n)."""
+    if gamma + beta <= 0.0:
+        raise InputError(
+            f"gamma + beta must be > 0 for a bounded hysteretic variable, got {gamma + beta:g}",
+            field="beta",
+        )
+
+
+class _Parameters:
+    """Behaviour shared by the parameter dataclasses (validation, vectors, dictionaries)."""
+
+    kind: ClassVar[int]
+    _rules: ClassVar[dict]
+
+    def __post_init__(self) -> None:
+        for item in dataclasses.fields(self):
+            checked = self._rules[item.name](getattr(self, item.name), item.name)
+            object.__setattr__(self, item.name, float(checked))
+        self._check()
+
+    def _check(self) -> None:
+        """Checks that involve several fields; the single-field rules are in ``_rules``."""
+
+    @property
+    def n_states(self) -> int:
+        """Number of internal states the kernel integrates for this model."""
+        return int(_kernels._N_STATES[self.kind])
+
+    def to_array(self) -> np.ndarray:
+        """The parameter vector in the kernel's layout (float64, SI)."""
+        return np.array([getattr(self, f.name) for f in dataclasses.fields(self)], dtype=np.float64)
+
+    def to_dict(self) -> dict[str, float]:
+        """The parameters in SI, keyed by field name."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+
+    @classmethod
+    def from_dict(cls, data):
+        """Build from a mapping of field name to SI value; unknown or missing keys are errors."""
+        if not isinstance(data, Mapping):
+            raise InputError(f"must be a dict of parameters, got {type(data).__name__}", field=cls.__name__)
+        names = [f.name for f in dataclasses.fields(cls)]
+        for key in data:
+            if key not in names:
+                raise InputError(f"unknown parameter of {cls.__name__}; expected {names}", field=str(key))
+        for name in names:
+            if name not in data:
+                raise InputError(f"missing parameter of {cls.__name__}", field=name)
+        return cls(**data)
+
+    def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
+        """The internal state of the damper at rest (zeros by default).
+
+        The default is the rest state with the piston at ``x = 0``. Models whose internal states are
+        positions (Gamota-Filisko ``x1, x2``; modified/generalized ``y``) are at rest with them at the
+        piston position, so pass ``displacement`` to start at rest elsewhere. The accumulator's
+        preload (``f0``, ``k0 (x - x0)`` or ``k1 (x - x0)``) is a parameter, not a state, so it needs
+        no state offset.
+        """
+        _validate.finite_number(displacement, "displacement")
+        _validate.finite_number(voltage, "voltage")
+        return np.zeros(self.n_states, dtype=np.float64)
+
+
+@dataclasses.dataclass(frozen=True)
+class BinghamParameters(_Parameters):
+    """Bingham model, eq. 7.2: ``f = f_f sgn(v) + c0 v + f0``.
+
+    f_f: friction (yield) force, N (>= 0); c0: viscous damping, N·s/m (>= 0); f0: accumulator offset, N.
+    """
+
+    f_f: float
+    c0: float
+    f0: float
+
+    kind: ClassVar[int] = _kernels.BINGHAM
+    _rules: ClassVar[dict] = {
+        "f_f": _validate.non_negative,
+        "c0": _validate.non_negative,
+        "f0": _validate.finite_number,
+    }
+
+
+@dataclasses.dataclass(frozen=True)
+class GamotaFiliskoParameters(_Parameters):
+    """Gamota-Filisko viscoelastic-plastic model, eqs. 7.3-7.4.
+
+    A Bingham element (f_f, c0) from the frame to node x1, the standard solid (k1 parallel c1) from
+    x1 to x2, and the spring k2 from x2 to the piston: ``f = k2 (x - x2) + f0``. States: x1, x2 (m).
+    c0, c1 > 0 (N·s/m; the kernel divides by them), k1 >= 0, k2 > 0 (N/m), f_f >= 0, f0 (N).
+    """
+
+    f_f: float
+    c0: float
+    c1: float
+    k1: float
+    k2: float
+    f0: float
+
+    kind: ClassVar[int] = _kernels.GAMOTA_FILISKO
+    _rules: ClassVar[dict] = {
+        "f_f": _validate.non_negative,
+        "c0": _validate.positive,
+        "c1": _validate.positive,
+        "k1": _validate.non_negative,
+        "k2": _validate.positive,
+        "f0": _validate.finite_number,
+    }
+
+    def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
+        """At rest every spring is relaxed: x1 = x2 = piston displacement (zeros by default)."""
+        super().initial_state(displacement, voltage)
+        return np.full(2, float(displacement))
+
+
+@dataclasses.dataclass(frozen=True)
+class BoucWenParameters(_Parameters):
+    """Bouc-Wen model, eqs. 7.5-7.6: ``f = c0 v + k0 (x - x0) + alpha z``. State: z (m).
+
+    c0 (N·s/m), k0 (N/m), alpha (N/m) >= 0; x0 (m); gamma >= 0 and gamma + beta > 0 (1/m^n);
+    A > 0; n >= 1.
+    """
+
+    c0: float
+    k0: float
+    x0: float
+    alpha: float
+    gamma: float
+    beta: float
+    A: float
+    n: float
+
+    kind: ClassVar[int] = _kernels.BOUC_WEN
+    _rules: ClassVar[dict] = {
+        "c0": _validate.non_negative,
+        "k0": _validate.non_negative,
+        "x0": _validate.finite_number,
+        "alpha": _validate.non_negative,
+        "gamma": _validate.non_negative,
+        "beta": _validate.finite_number,
+        "A": _validate.positive,
+        "n": _at_least_one,
+    }
+
+    def _check(self) -> None:
+        _check_hysteresis(self.gamma, self.beta)
+
+    @property
+    def z_max(self) -> float:
+        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
+        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
+
+
+@dataclasses.dataclass(frozen=True)
+class ModifiedBoucWenParameters(_Parameters):
+    """Modified ("proposed") Bouc-Wen model, eqs. 7.7-7.11: ``f = c1 y' + k1 (x - x0)``.
+
+    States: y (m), z (m). c0, k0, k1, alpha >= 0; c1 > 0 (N·s/m; the roll-off dashpot through which
+    the force passes); x0 (m) the accumulator spring's initial deflection; gamma >= 0,
+    gamma + beta > 0; A > 0; n >= 1.
+    """
+
+    c0: float
+    k0: float
+    c1: float
+    k1: float
+    x0: float
+    alpha: float
+    gamma: float
+    beta: float
+    A: float
+    n: float
+
+    kind: ClassVar[int] = _kernels.MODIFIED_BOUC_WEN
+    _rules: ClassVar[dict] = {
+        "c0": _validate.non_negative,
+        "k0": _validate.non_negative,
+        "c1": _validate.positive,
+        "k1": _validate.non_negative,
+        "x0": _validate.finite_number,
+        "alpha": _validate.non_negative,
+        "gamma": _validate.non_negative,
+        "beta": _validate.finite_number,
+        "A": _validate.positive,
+        "n": _at_least_one,
+    }
+
+    def _check(self) -> None:
+        _check_hysteresis(self.gamma, self.beta)
+
+    @property
+    def z_max(self) -> float:
+        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
+        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
+
+    def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
+        """At rest y equals the piston displacement (k0 relaxed) and z = 0 (zeros by default)."""
+        super().initial_state(displacement, voltage)
+        return np.array([float(displacement), 0.0])
+
+
+@dataclasses.dataclass(frozen=True)
+class GeneralizedParameters(_Parameters):
+    """Generalized model, eqs. 7.9-7.11 with 7.17 (alpha, c0, c1 linear in u) and 7.18.
+
+    States: y (m), z (m), u (V, the first-order filtered command, rate eta in 1/s). Coefficients
+    ``*_a`` are at 0 V and ``*_b`` per volt; all damping, stiffness and alpha coefficients >= 0,
+    c1a > 0; x0 (m); gamma >= 0, gamma + beta > 0 (1/m^n); A > 0; n >= 1; eta > 0.
+    """
+
+    c0a: float
+    c0b: float
+    k0: float
+    c1a: float
+    c1b: float
+    k1: float
+    x0: float
+    alpha_a: float
+    alpha_b: float
+    gamma: float
+    beta: float
+    A: float
+    n: float
+    eta: float
+
+    kind: ClassVar[int] = _kernels.GENERALIZED
+    _rules: ClassVar[dict] = {
+        "c0a": _validate.non_negative,
+        "c0b": _validate.non_negative,
+        "k0": _validate.non_negative,
+        "c1a": _validate.positive,
+        "c1b": _validate.non_negative,
+        "k1": _validate.non_negative,
+        "x0": _validate.finite_number,
+        "alpha_a": _validate.non_negative,
+        "alpha_b": _validate.non_negative,
+        "gamma": _validate.non_negative,
+        "beta": _validate.finite_number,
+        "A": _validate.positive,
+        "n": _at_least_one,
+        "eta": _validate.positive,
+    }
+
+    def _check(self) -> None:
+        _check_hysteresis(self.gamma, self.beta)
+
+    @property
+    def z_max(self) -> float:
+        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
+        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
+
+    def at_voltage(self, voltage: float) -> tuple[float, float, float]:
+        """(alpha, c0, c1) of eq. 7.17 at filtered command ``voltage`` (V, >= 0)."""
+        u = _validate.non_negative(voltage, "voltage")
+        return self.alpha_a + self.alpha_b * u, self.c0a + self.c0b * u, self.c1a + self.c1b * u
+
+    def with_offset_removed(self) -> "GeneralizedParameters":
+        """A copy with x0 = 0: the accumulator's mean force removed (as the seed's chapter 8 does)."""
+        return dataclasses.replace(self, x0=0.0)
+
+    def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
+        """At rest: y = piston displacement, z = 0, and u = the command held so far (clipped at 0,
+        the current driver makes no negative current). Zeros by default: a de-energized damper."""
+        super().initial_state(displacement, voltage)
+        return np.array([float(displacement), 0.0, max(float(voltage), 0.0)])
+
+
+DamperModel = Union[
+    BinghamParameters,
+    GamotaFiliskoParameters,
+    BoucWenParameters,
+    ModifiedBoucWenParameters,
+    GeneralizedParameters,
+]
+"""Any of the MR damper parameter sets."""
+
+MODEL_CLASSES: tuple[type, ...] = (
+    BinghamParameters,
+    GamotaFiliskoParameters,
+    BoucWenParameters,
+    ModifiedBoucWenParameters,
+    GeneralizedParameters,
+)
+"""The parameter classes, indexed by their kernel id (``kind``)."""

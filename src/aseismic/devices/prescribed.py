@@ -1,0 +1,221 @@
+"""MR damper force under a prescribed piston motion (the seed's load-frame tests, section 7.2).
+
+Between samples the displacement, velocity and command are taken as linear in time, and the
+kernel's RK4 step (``_kernels.advance``) is applied on equal sub-steps of each sample interval.
+
+Sub-step selection (:func:`stable_step`): the internal dynamics are a first-order system
+``q' = g(q, x, v, u)``; RK4 is stable for eigenvalues of ``dg/dq`` with ``|h lambda| <= 2.785`` on
+the negative real axis. We bound the spectral radius ``rho`` of ``dg/dq`` over the motion (Gershgorin
+rows, with the velocity and command ranges of the record) and take ``h = 1 / rho``: a factor of 2.8
+inside the stability limit, where RK4 also follows the fast decaying modes accurately
+(``R(-1) = 0.375`` against ``exp(-1) = 0.368``). The sub-step is never longer than the sample interval.
+
+- Bouc-Wen (eq. 7.6): ``|dz'/dz| <= n (gamma + |beta|) |v| z_max^(n-1)`` with
+  ``z_max = (A / (gamma + beta))^(1/n)``: the hysteretic loop stiffens with velocity, so fast records
+  need short steps (Table 7.2 at 0.6 m/s: rho ~ 6e4 1/s, h ~ 16 us).
+- Modified / generalized (eqs. 7.8-7.9, 7.17-7.18): in (y, z) the rows give
+  ``(alpha + k0) / (c0 + c1)`` and ``n (gamma + |beta|) w_max z_max^(n-1) + g_max (alpha + k0) / (c0 + c1)``
+  with ``w = v - y'`` the relative velocity, bounded by ``|v| + (alpha z_max + k0 ptp(x)) / (c0 + c1)``,
+  and ``g_max = A + |gamma - beta| z_max^n``; alpha and c at the largest command. The filter (7.18)
+  adds ``eta``; it is driven by the command only, so the Jacobian is block-triangular.
+- Gamota-Filisko (eqs. 7.3-7.4): the states (x1, x2) obey a linear spring-dashpot network without
+  mass, switching between a stuck (x1' = 0) and a yielded Bingham element. Its Jacobian,
+  ``[[0, -k2/c0], [k1/c1, -(k2/c0 + (k1 + k2)/c1)]]`` yielded, ``[[0, 0], [k1/c1, -(k1 + k2)/c1]]``
+  stuck, has real negative eigenvalues (a massless passive network), bounded by
+  ``rho = k2/c0 + (2 k1 + k2)/c1``. The switch is written as ``x1' = (|s| - f_f)_+ sgn(s) / c0``
+  with ``s = k2 (x - x2)``, which is continuous in the state (Lipschitz), so no event location is
+  needed: RK4 with ``h = 1/rho`` is stable, and because the network is massless its fast modes are
+  relaxation to the quasi-static balance, which RK4 at ``h rho <= 1`` damps correctly. The seed's
+  printed parameters give rho ~ 2.0e3 1/s (h ~ 0.5 ms); with c0 = 50 N·s/cm, rho ~ 4.2e4 1/s
+  (h ~ 24 us). The seed reports needing ~1e-6 s; with the continuous switch and this bound, far
+  longer steps are stable, and the tests check convergence (halving h changes the force < 0.1 %)
+  and agreement with a scipy reference solution.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from aseismic import _validate
+from aseismic.devices import _kernels
+from aseismic.devices.models import (
+    MODEL_CLASSES,
+    BoucWenParameters,
+    DamperModel,
+    GeneralizedParameters,
+    ModifiedBoucWenParameters,
+)
+from aseismic.errors import InputError, SimulationError
+
+__all__ = ["Motion", "PrescribedResult", "simulate_prescribed", "sinusoid", "stable_step"]
+
+STEP_SAFETY = 1.0
+"""h * rho for the automatic sub-step; RK4's real stability limit is 2.785."""
+
+
+class Motion(NamedTuple):
+    """A prescribed piston motion: time (s), displacement (m), velocity (m/s)."""
+
+    time: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class PrescribedResult:
+    """Response of a damper model to a prescribed motion (SI).
+
+    ``voltage`` is the command the model saw (clipped at 0); ``states`` has one row per sample
+    (columns as in the model's kernel, none for Bingham); ``step`` is the RK4 sub-step bound used.
+    """
+
+    model: DamperModel
+    time: np.ndarray
+    displacement: np.ndarray
+    velocity: np.ndarray
+    voltage: np.ndarray
+    force: np.ndarray
+    states: np.ndarray
+    step: float
+
+
+def sinusoid(frequency: float, amplitude: float, duration: float, sample_rate: float) -> Motion:
+    """``x = amplitude sin(2 pi f t)`` sampled at ``sample_rate`` over ``[0, duration]``, with its
+    exact velocity. The seed's Fig. 7.3 test is ``sinusoid(2.5, 0.015, ...)`` (2.5 Hz, 1.5 cm)."""
+    f = _validate.positive(frequency, "frequency")
+    a = _validate.non_negative(amplitude, "amplitude")
+    d = _validate.positive(duration, "duration")
+    fs = _validate.positive(sample_rate, "sample_rate")
+    n = int(round(d * fs))
+    if n < 1:
+        raise InputError(f"duration {d:g} s holds no sample interval at {fs:g} Hz", field="duration")
+    time = np.arange(n + 1) / fs
+    omega = 2.0 * math.pi * f
+    return Motion(time, a * np.sin(omega * time), a * omega * np.cos(omega * time))
+
+
+def stable_step(
+    model: DamperModel, max_velocity: float, displacement_range: float = 0.0, max_voltage: float = 0.0
+) -> float:
+    """Automatic RK4 sub-step (s) for ``model`` over motions with ``|v| <= max_velocity`` (m/s),
+    peak-to-peak displacement ``displacement_range`` (m) and command ``<= max_voltage`` (V).
+
+    ``STEP_SAFETY / rho`` with ``rho`` the bound on the state Jacobian's spectral radius described
+    in the module docstring; ``inf`` for the stateless Bingham model.
+    """
+    _model_vector(model)
+    v = _validate.non_negative(max_velocity, "max_velocity")
+    d = _validate.non_negative(displacement_range, "displacement_range")
+    u = _validate.non_negative(max_voltage, "max_voltage")
+    rho = _rate_bound(model, v, d, u)
+    return math.inf if rho <= 0.0 else STEP_SAFETY / rho
+
+
+def _rate_bound(model: DamperModel, v: float, d: float, u: float) -> float:
+    """Bound on the spectral radius of d(q')/dq (1/s) over a record; see the module docstring."""
+    relative_velocity = v
+    if isinstance(model, (ModifiedBoucWenParameters, GeneralizedParameters)):
+        if isinstance(model, ModifiedBoucWenParameters):
+            alpha, c = model.alpha, model.c0 + model.c1
+        else:
+            alpha, c = model.alpha_a + model.alpha_b * u, model.c0a + model.c1a  # smallest c0 + c1
+        relative_velocity = v + (alpha * model.z_max + model.k0 * d) / c
+    return float(_kernels.rate_bound(model.kind, model.to_array(), relative_velocity, u))
+
+
+def simulate_prescribed(
+    model: DamperModel,
+    time,
+    displacement,
+    voltage=0.0,
+    velocity=None,
+    step: float | None = None,
+    initial_state=None,
+) -> PrescribedResult:
+    """Force of ``model`` driven by a prescribed piston ``displacement`` (m) at ``time`` (s).
+
+    ``voltage``: command to the current driver (V), a number or one value per sample; values below
+    0 are clipped to 0 (the driver makes no negative current). Only the generalized model uses it.
+    ``velocity``: m/s per sample; by central differences of the displacement when not given.
+    ``step``: upper bound of the RK4 sub-step (s); by :func:`stable_step` when not given.
+    ``initial_state``: the kernel state at ``time[0]``; by default the damper at rest at the first
+    displacement with the first command held (``model.initial_state(x[0], voltage[0])``).
+    Pass a :class:`Motion` by name (``m.time, m.displacement, velocity=m.velocity``): unpacked
+    positionally its velocity would land in ``voltage``.
+    """
+    kind, params = _model_vector(model)
+    t = _time_vector(time)
+    x = _sample_vector(displacement, "displacement", t.size)
+    v = np.gradient(x, t) if velocity is None else _sample_vector(velocity, "velocity", t.size)
+    u = np.maximum(_command_vector(voltage, t.size), 0.0)
+    q = _initial_state(model, initial_state, x[0], u[0])
+    if step is None:
+        u_max = float(np.max(u))
+        if isinstance(model, GeneralizedParameters):
+            u_max = max(u_max, float(q[2]))
+        h = stable_step(model, float(np.max(np.abs(v))), float(np.ptp(x)), u_max)
+    else:
+        h = _validate.positive(step, "step")
+    h = min(h, float(np.max(np.diff(t))))
+    forces = np.empty(t.size)
+    states = np.empty((t.size, model.n_states))
+    _kernels.run_prescribed(kind, params, q, t, x, v, u, h, forces, states)
+    _check_converged(model, forces, states, h)
+    return PrescribedResult(model, t, x, v, u, forces, states, h)
+
+
+def _model_vector(model) -> tuple[int, np.ndarray]:
+    if not isinstance(model, MODEL_CLASSES):
+        raise InputError(f"must be a damper parameter set, got {type(model).__name__}", field="model")
+    return int(model.kind), np.ascontiguousarray(model.to_array(), dtype=np.float64)
+
+
+def _time_vector(time) -> np.ndarray:
+    t = np.ascontiguousarray(_validate.finite_array(time, "time", ndim=1, min_size=2))
+    steps = np.diff(t)
+    if np.any(steps <= 0.0):
+        bad = int(np.flatnonzero(steps <= 0.0)[0])
+        raise InputError(f"must increase strictly; time[{bad + 1}] = {t[bad + 1]:g} <= time[{bad}]", field="time")
+    return t
+
+
+def _sample_vector(values, field: str, n: int) -> np.ndarray:
+    array = np.ascontiguousarray(_validate.finite_array(values, field, ndim=1))
+    if array.size != n:
+        raise InputError(f"must have one value per time sample ({n}), got {array.size}", field=field)
+    return array
+
+
+def _command_vector(voltage, n: int) -> np.ndarray:
+    if np.ndim(voltage) == 0:
+        return np.full(n, _validate.finite_number(voltage, "voltage"))
+    return _sample_vector(voltage, "voltage", n)
+
+
+def _initial_state(model, state, x0: float, u0: float) -> np.ndarray:
+    if state is None:
+        return np.ascontiguousarray(model.initial_state(x0, u0), dtype=np.float64)
+    q = np.array(_validate.finite_array(state, "initial_state", ndim=1, min_size=0), dtype=np.float64)
+    if q.size != model.n_states:
+        raise InputError(f"must have {model.n_states} values for this model, got {q.size}", field="initial_state")
+    return q
+
+
+_Z_COLUMN = {BoucWenParameters: 0, ModifiedBoucWenParameters: 1, GeneralizedParameters: 1}
+
+
+def _check_converged(model, forces, states, h: float) -> None:
+    """Raise SimulationError when the run diverged: a non-finite force, or a Bouc-Wen z beyond
+    its bound max(|z(0)|, z_max) by more than 5 % (the exact solution never leaves it)."""
+    message = f"the integration diverged with sub-step {h:g} s; give a smaller step"
+    if not np.all(np.isfinite(forces)):
+        raise SimulationError(message, field="step")
+    column = _Z_COLUMN.get(type(model))
+    if column is not None and states.shape[0]:
+        bound = max(abs(float(states[0, column])), model.z_max)
+        if np.max(np.abs(states[:, column])) > 1.05 * bound:
+            raise SimulationError(message, field="step")

@@ -1,0 +1,20 @@
+"""Compiled command laws: the voltage sent to a semi-active device at a controller sample."""
+
+from numba import njit
+
+CONSTANT = 0
+CLIPPED_OPTIMAL = 1
+
+
+@njit(cache=True)
+def command(kind, parameter, demand, force):
+    """Voltage for law ``kind``.
+
+    CONSTANT: ``parameter`` is the voltage. CLIPPED_OPTIMAL (eq. 8.4): ``parameter`` is V_max and
+    v = V_max · H((f_c − f) f), with H(0) = 0, so a damper at rest stays off until it carries force.
+    """
+    if kind == CLIPPED_OPTIMAL:
+        if (demand - force) * force > 0.0:
+            return parameter
+        return 0.0
+    return parameter

@@ -1,0 +1,6 @@
+"""The closed-loop simulator."""
+
+from aseismic.simulate.engine import DEFAULT_STEP, Attachment, Controller, simulate
+from aseismic.simulate.response import Response
+
+__all__ = ["DEFAULT_STEP", "Attachment", "Controller", "Response", "simulate"]

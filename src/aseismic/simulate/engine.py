@@ -1,0 +1,219 @@
+"""The closed-loop engine: a linear plant with named signals, nonlinear devices attached by signal
+name, a controller at its own rate, command laws between controller and devices, noisy sensors.
+
+>>> from aseismic.structures import three_story_mr_benchmark
+>>> from aseismic.excitation import el_centro
+>>> plant = three_story_mr_benchmark().state_space()
+>>> response = simulate(plant, el_centro().time_compressed(5))
+>>> round(response.peaks(["x3"])["x3"] * 100, 3)  # cm
+0.92
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import control as ct
+import numpy as np
+
+from aseismic._validate import non_negative, positive
+from aseismic.errors import InputError, SimulationError
+from aseismic.excitation import GroundMotion
+from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
+from aseismic.simulate import _kernels
+from aseismic.simulate.discretize import first_order_hold
+from aseismic.simulate.response import Response
+
+if TYPE_CHECKING:
+    from aseismic.devices.models import DamperModel
+
+DEFAULT_STEP = 2e-4  # s; five steps per 1 kHz controller sample, converged (tests/simulate)
+DEFAULT_OUTPUT_RATE = 1000.0
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """A nonlinear device attached to a plant by signal names.
+
+    The device sees the plant outputs ``displacement`` and ``velocity``, pushes the plant input
+    ``force_input`` with its force, and takes its voltage from ``law``.
+    """
+
+    model: DamperModel
+    force_input: str
+    displacement: str
+    velocity: str
+    law: CommandLaw = field(default_factory=lambda: ConstantVoltage(0.0))
+
+    @property
+    def command_channel(self) -> str:
+        return f"{self.force_input}_command"
+
+
+@dataclass(frozen=True)
+class Controller:
+    """A linear controller. Its inputs name plant outputs or device force inputs (measured forces);
+    its outputs are demands (e.g. ``fc``) used by command laws or driving plant inputs directly.
+
+    A continuous system is sampled at ``sample_rate`` (Hz) with zero-order hold, or run at every
+    integration step when ``sample_rate`` is None. A discrete system runs at its own dt.
+    """
+
+    system: ct.StateSpace
+    sample_rate: float | None = 1000.0
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """Which plant rows and columns the kernel uses, in its input order."""
+
+    input_names: list[str]
+    input_columns: list[int]
+    n_devices: int
+
+
+def _index(name: str, names: list[str], field_name: str) -> int:
+    if name not in names:
+        raise InputError(f"unknown signal {name!r}; available: {names}", field=field_name)
+    return names.index(name)
+
+
+def _layout(plant, excitation_input, devices, direct) -> _Layout:
+    inputs = list(plant.input_labels)
+    names = [excitation_input] + [d.force_input for d in devices] + list(direct)
+    for position, name in enumerate(names):
+        if names.index(name) != position:
+            raise InputError(f"plant input {name!r} is driven twice", field="devices")
+    columns = [_index(name, inputs, "plant inputs") for name in names]
+    return _Layout(names, columns, len(devices))
+
+
+def _rows(plant, names, layout, field_name):
+    outputs = list(plant.output_labels)
+    c_rows, d_rows = [], []
+    for name in names:
+        if name in outputs:
+            i = outputs.index(name)
+            c_rows.append(np.asarray(plant.C)[i])
+            d_rows.append(np.asarray(plant.D)[i, layout.input_columns])
+        elif name in layout.input_names:  # a measured plant input, e.g. the device force
+            c_rows.append(np.zeros(plant.nstates))
+            d_rows.append(np.eye(len(layout.input_names))[layout.input_names.index(name)])
+        else:
+            raise InputError(f"unknown signal {name!r}; plant outputs are {outputs}", field=field_name)
+    shape = (len(names), plant.nstates), (len(names), len(layout.input_names))
+    return np.array(c_rows, dtype=float).reshape(shape[0]), np.array(d_rows, dtype=float).reshape(shape[1])
+
+
+def _steps_per_period(period: float, step: float, field_name: str) -> int:
+    """How many integration steps make up ``period``; the period must be a whole multiple."""
+    count = max(1, int(round(period / step)))
+    if period < step * (1 - 1e-9):
+        return 1
+    if abs(count * step - period) > 1e-9 * period:
+        raise InputError(f"period {period:g} s is not a whole multiple of the step {step:g} s", field=field_name)
+    return count
+
+
+def _discrete_controller(controller: Controller | None, step: float):
+    """(Ad, Bd, Cc, Dc, sub-steps per sample, input names, output names) of the controller."""
+    if controller is None:
+        empty = np.zeros((0, 0))
+        return empty, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), 1, [], []
+    system = controller.system
+    if not isinstance(system, ct.StateSpace):
+        raise InputError("must be a control.StateSpace", field="controller.system")
+    if system.isdtime(strict=True):
+        period = system.dt
+    elif controller.sample_rate is None:
+        period = step
+    else:
+        period = 1.0 / positive(controller.sample_rate, "sample_rate")
+    n_sub = _steps_per_period(period, step, "sample_rate")
+    discrete = system if system.isdtime(strict=True) else ct.c2d(system, period, method="zoh")
+    matrices = [np.ascontiguousarray(m, dtype=float) for m in (discrete.A, discrete.B, discrete.C, discrete.D)]
+    return (*matrices, n_sub, list(system.input_labels), list(system.output_labels))
+
+
+def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, seed: int) -> np.ndarray:
+    unknown = sorted(set(noise) - set(measured))
+    if unknown:
+        raise InputError(f"noise on unmeasured signal(s) {unknown}; measured: {measured}", field="sensor_noise")
+    rms = np.array([non_negative(noise.get(name, 0.0), f"sensor_noise.{name}") for name in measured])
+    return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms
+
+
+def _device_arrays(devices: list[Attachment], demands: list[str], measured: list[str]):
+    kinds = np.array([d.model.kind for d in devices], dtype=np.int64)
+    vectors = [d.model.to_array() for d in devices]
+    params = np.zeros((len(devices), max([len(v) for v in vectors], default=1)))
+    for row, vector in zip(params, vectors):
+        row[: len(vector)] = vector
+    q0 = np.zeros((len(devices), max([d.model.n_states for d in devices], default=1)))
+    for row, device in zip(q0, devices):
+        row[: device.model.n_states] = device.model.initial_state()
+    law_kinds = np.array([d.law.kind for d in devices], dtype=np.int64)
+    law_parameters = np.array([d.law.parameter for d in devices], dtype=float)
+    law_demands = np.array([_index(d.law.demand, demands, "law.demand") if d.law.demand else -1
+                            for d in devices], dtype=np.int64)
+    force_channels = np.array([measured.index(d.force_input) if d.force_input in measured else -1
+                               for d in devices], dtype=np.int64)
+    return kinds, params, q0, law_kinds, law_parameters, law_demands, force_channels
+
+
+def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = "xg_dd",
+             devices: list[Attachment] = (), controller: Controller | None = None,
+             direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
+             seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
+             duration: float | None = None) -> Response:
+    """Simulate the closed loop under ``excitation``.
+
+    ``direct`` maps plant inputs to controller outputs that drive them without a device (an ideal
+    actuator). ``sensor_noise`` gives the rms of white noise added to each measured signal at the
+    controller's samples, drawn with ``seed``. ``step`` is the integration sub-step (s); histories
+    are recorded at ``output_rate`` (Hz; a whole number of steps, at most one per step).
+    Returns every plant output, each device's force and command, and the controller's demands.
+    """
+    if not isinstance(plant, ct.StateSpace) or plant.isdtime(strict=True):
+        raise InputError("must be a continuous-time control.StateSpace", field="plant")
+    if not isinstance(excitation, GroundMotion):
+        raise InputError("must be a GroundMotion", field="excitation")
+    devices, direct = list(devices), dict(direct or {})
+    step = positive(step, "step")
+    duration = excitation.duration if duration is None else positive(duration, "duration")
+    layout = _layout(plant, excitation_input, devices, direct)
+    ad, bd, cc, dc, n_sub, measured, demands = _discrete_controller(controller, step)
+    direct_demands = np.array([_index(name, demands, "direct") for name in direct.values()], dtype=np.int64)
+
+    n_steps = int(np.floor(duration / step + 1e-9))
+    record_every = _steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate")
+    a = np.asarray(plant.A, dtype=float)
+    b = np.asarray(plant.B, dtype=float)[:, layout.input_columns]
+    phi, gamma0, gamma1 = first_order_hold(a, b, step)
+    attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
+    meas_c, meas_d = _rows(plant, measured, layout, "controller inputs")
+    noise = _sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed)
+
+    states, inputs, commands, demand_values = _kernels.run_closed_loop(
+        phi, gamma0, gamma1, excitation.at(np.arange(n_steps + 1) * step), np.zeros(plant.nstates), attach_c, attach_d,
+        meas_c, meas_d, noise, ad, bd, cc, dc, *_device_arrays(devices, demands, measured),
+        direct_demands, n_sub, record_every, step)
+    if not np.all(np.isfinite(states)):
+        raise SimulationError("the response diverged; try a smaller step", field="step")
+    time = np.arange(states.shape[0]) * (record_every * step)
+    return _response(plant, layout, devices, demands, time, states, inputs, commands, demand_values,
+                     dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub))
+
+
+def _response(plant, layout, devices, demands, time, states, inputs, commands, demand_values, provenance):
+    outputs = _kernels.outputs(states, inputs, np.ascontiguousarray(plant.C, dtype=float),
+                               np.ascontiguousarray(np.asarray(plant.D, dtype=float)[:, layout.input_columns]))
+    channels = {name: outputs[:, i] for i, name in enumerate(plant.output_labels)}
+    for k, name in enumerate(layout.input_names[1:], start=1):
+        channels[name] = inputs[:, k]
+    for k, device in enumerate(devices):
+        channels[device.command_channel] = commands[:, k]
+    for k, name in enumerate(demands):
+        channels[name] = demand_values[:, k]
+    return Response(time, channels, provenance)

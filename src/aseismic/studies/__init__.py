@@ -1,0 +1,1 @@
+"""Studies: one module per seed result, each a ``run(options) -> StudyResult``."""

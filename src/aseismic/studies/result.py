@@ -1,0 +1,70 @@
+"""What a study returns: tables, figure specifications, raw data and provenance.
+
+Plain data only: ``report`` renders it (Markdown, CSV, JSON, PNG), the CLI prints it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Row:
+    label: str
+    values: list[float | None]
+    seed: list[float | None]
+    section: str | None = None
+
+
+@dataclass(frozen=True)
+class Table:
+    """A reproduced table: ``name`` is the seed's number (e.g. "8.1"), ``columns`` its column heads,
+    each row's ``values`` computed and ``seed`` the seed's printed values, for comparison."""
+
+    name: str
+    title: str
+    columns: list[str]
+    rows: list[Row] = field(default_factory=list)
+
+    def to_json(self) -> dict:
+        """The ``reproduce --json`` layout."""
+        return {
+            "table": self.name,
+            "columns": list(self.columns),
+            "rows": [{"section": r.section, "label": r.label, "values": list(r.values), "seed": list(r.seed)}
+                     for r in self.rows],
+        }
+
+
+@dataclass(frozen=True)
+class Curve:
+    label: str
+    time: np.ndarray
+    values: np.ndarray
+    style: str = "-"
+
+
+@dataclass(frozen=True)
+class Panel:
+    ylabel: str
+    curves: list[Curve]
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """Time-history panels sharing a time axis; ``window`` limits the time axis."""
+
+    title: str
+    panels: list[Panel]
+    window: tuple[float, float] | None = None
+
+
+@dataclass
+class StudyResult:
+    name: str
+    tables: list[Table] = field(default_factory=list)
+    figures: dict[str, FigureSpec] = field(default_factory=dict)
+    data: dict = field(default_factory=dict)  # JSON-ready numbers (e.g. summaries)
+    provenance: dict = field(default_factory=dict)

@@ -1,0 +1,1 @@
+"""Workflows driven by configuration files."""

@@ -1,0 +1,44 @@
+"""The Table 7.2 model against measured data of the prototype damper (random motion and voltage).
+
+Uses ``<repo>/../shared/data/mr-damper/ranran_50.csv`` when present (see its README), else skips.
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aseismic.devices import preset, simulate_prescribed
+from aseismic.identify import error_norms
+from aseismic.units import CM
+
+DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mr-damper" / "ranran_50.csv"
+
+
+@pytest.fixture(scope="module")
+def record():
+    if not DATA.is_file():
+        pytest.skip(f"measured MR damper data not found at {DATA}")
+    table = np.genfromtxt(DATA, delimiter=",", names=True)  # header has a trailing comma
+    sample_rate = float(table["fs"][0])
+    # the t column is rounded to 0.1 ms; the samples are uniform at fs
+    time = np.arange(table.size) / sample_rate
+    return dict(
+        time=time,
+        displacement=table["D"] * CM,
+        velocity=table["V"] * CM,
+        voltage=np.maximum(table["Y"], 0.0),  # the current driver makes no negative current
+        force=table["F"],
+    )
+
+
+def test_table_7_2_predicts_measured_force(record):
+    """E_t ~ 0.237 over the full 24.6 s record (0.229 if the model's mean force is matched to the
+    measured mean); the accumulator offset k1 (x - x0) of Table 7.2 is kept as it is."""
+    result = simulate_prescribed(
+        preset("table-7.2"), record["time"], record["displacement"], record["voltage"], velocity=record["velocity"]
+    )
+    norms = error_norms(record["time"], record["force"], result.force, record["displacement"], record["velocity"])
+    assert 0.15 < norms.E_t < 0.3, norms
+    assert norms.E_x < norms.E_t
+    assert result.step < 3e-5  # 0.6 m/s needs tens of microseconds (data README)
