@@ -1,9 +1,7 @@
 """The Table 7.2 model against measured data of the prototype damper (random motion and voltage).
 
-Uses ``<repo>/../shared/data/mr-damper/ranran_50.csv`` when present (see its README), else skips.
+Uses ``shared/data/mr-damper/ranran_50.csv`` when present (see its README), else skips.
 """
-
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,15 +9,11 @@ import pytest
 from aseismic.devices import preset, simulate_prescribed
 from aseismic.identify import error_norms
 from aseismic.units import CM
-
-DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "mr-damper" / "ranran_50.csv"
-
+from conftest import shared_file
 
 @pytest.fixture(scope="module")
 def record():
-    if not DATA.is_file():
-        pytest.skip(f"measured MR damper data not found at {DATA}")
-    table = np.genfromtxt(DATA, delimiter=",", names=True)  # header has a trailing comma
+    table = np.genfromtxt(shared_file("mr-damper", "ranran_50.csv"), delimiter=",", names=True)  # header has a trailing comma
     sample_rate = float(table["fs"][0])
     # the t column is rounded to 0.1 ms; the samples are uniform at fs
     time = np.arange(table.size) / sample_rate

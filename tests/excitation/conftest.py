@@ -1,26 +1,7 @@
 """Fixtures of the excitation tests: the shared data folder and an AT2 file writer."""
 
-import os
-from pathlib import Path
-
 import numpy as np
 import pytest
-
-
-def shared_data_dir() -> Path:
-    """``$ASEISMIC_SHARED/data`` if set, else ``<repo>/../shared/data``: shared/ beside the repo."""
-    if os.environ.get("ASEISMIC_SHARED"):
-        return Path(os.environ["ASEISMIC_SHARED"]) / "data"
-    repo = Path(__file__).resolve().parents[2]
-    return (repo / ".." / "shared" / "data").resolve()
-
-
-@pytest.fixture
-def peknold_path() -> Path:
-    path = shared_data_dir() / "elcentro_peknold.dat"
-    if not path.is_file():
-        pytest.skip(f"shared data not found: {path}")
-    return path
 
 
 def at2_text(values, dt=0.01, npts=None, per_line=5, dt_text=None) -> str:

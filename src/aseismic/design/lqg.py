@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
+from scipy.linalg import solve_continuous_are
 
 from aseismic._validate import positive
 from aseismic.errors import DesignError, InputError
@@ -34,6 +35,8 @@ class LQGDesign:
     noise_ratio: float
     regulator_poles: np.ndarray  # eigenvalues of A − BK
     estimator_poles: np.ndarray  # eigenvalues of A − LC
+    regulator_riccati: np.ndarray  # P of eq. 8.11
+    estimator_riccati: np.ndarray  # S of eq. 8.13
 
 
 def _signal_indices(names, available, field: str) -> list[int]:
@@ -45,11 +48,21 @@ def _signal_indices(names, available, field: str) -> list[int]:
     return [list(available).index(name) for name in names]
 
 
-def _solve(function, *args, what: str):
+def _riccati(a, b, q, r, what: str) -> np.ndarray:
+    """Stabilizing solution of A'X + XA − XBR⁻¹B'X + Q = 0.
+
+    scipy's solver balances the Hamiltonian; python-control's ``lqr`` (slycot) leaves relative
+    residuals up to 1e-3 on this package's plants (stiffnesses of 1e6 next to masses of 1e2).
+    """
     try:
-        return function(*args)
-    except Exception as exc:  # slycot and scipy raise several types for one failure
-        raise DesignError(f"{what} Riccati equation has no stabilizing solution ({exc})", field=what) from None
+        solution = solve_continuous_are(a, b, q, r)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise DesignError(f"the {what} Riccati equation has no stabilizing solution ({exc}); "
+                          f"is the plant {'stabilizable' if what == 'regulator' else 'detectable'}?",
+                          field=what) from None
+    if not np.all(np.isfinite(solution)):
+        raise DesignError(f"the {what} Riccati solution is not finite", field=what)
+    return solution
 
 
 def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control_input: str,
@@ -80,10 +93,16 @@ def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control_inp
     d = np.asarray(plant.D)[measured][:, [control]]
     c_w = np.asarray(plant.C)[weighted]
 
-    state_gain, _, regulator_poles = _solve(ct.lqr, a, b, c_w.T @ q @ c_w, np.array([[r]]), what="regulator")
-    estimator_gain, _, estimator_poles = _solve(ct.lqe, a, e, c, np.array([[noise_ratio]]), np.eye(len(measured)),
-                                   what="estimator")
+    p = _riccati(a, b, c_w.T @ q @ c_w, np.array([[r]]), "regulator")
+    state_gain = b.T @ p / r  # eq. 8.10
+    s = _riccati(a.T, c.T, noise_ratio * e @ e.T, np.eye(len(measured)), "estimator")
+    estimator_gain = (c @ s).T  # eq. 8.12
+    regulator_poles = np.linalg.eigvals(a - b @ state_gain)
+    estimator_poles = np.linalg.eigvals(a - estimator_gain @ c)
+    if np.any(regulator_poles.real >= 0) or np.any(estimator_poles.real >= 0):
+        raise DesignError("the Riccati solution does not stabilize the plant", field="plant")
     controller = ct.ss(a - estimator_gain @ c, np.hstack([estimator_gain, b - estimator_gain @ d]), -state_gain, np.zeros((1, len(measured) + 1)),
                        inputs=[outputs[i] for i in measured] + [inputs[control]],
                        outputs=[DESIRED_FORCE], name="lqg")
-    return LQGDesign(controller, state_gain, estimator_gain, dict(weights), r, noise_ratio, regulator_poles, estimator_poles)
+    return LQGDesign(controller, state_gain, estimator_gain, dict(weights), r, noise_ratio, regulator_poles, estimator_poles,
+                     p, s)

@@ -162,19 +162,39 @@ def _device_arrays(devices: list[Attachment], demands: list[str], measured: list
     return kinds, params, q0, law_kinds, law_parameters, law_demands, force_channels
 
 
-def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = "xg_dd",
+@dataclass(frozen=True)
+class LoopAssembly:
+    """A closed loop laid out for an integrator: matrices in the kernel's input order
+    ``[excitation, device forces..., direct inputs...]``, device and law arrays, sampled excitation."""
+
+    plant: ct.StateSpace
+    layout: _Layout
+    devices: list
+    measured: list[str]
+    demands: list[str]
+    a: np.ndarray
+    b: np.ndarray
+    attach_c: np.ndarray
+    attach_d: np.ndarray
+    meas_c: np.ndarray
+    meas_d: np.ndarray
+    noise: np.ndarray
+    controller: tuple  # Ad, Bd, Cc, Dc
+    device_arrays: tuple  # kinds, params, q0, law kinds, law parameters, law demands, force channels
+    direct_demands: np.ndarray
+    excitation: np.ndarray  # at every step
+    n_sub: int
+    record_every: int
+    step: float
+    provenance: dict
+
+
+def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = "xg_dd",
              devices: list[Attachment] = (), controller: Controller | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
-             duration: float | None = None) -> Response:
-    """Simulate the closed loop under ``excitation``.
-
-    ``direct`` maps plant inputs to controller outputs that drive them without a device (an ideal
-    actuator). ``sensor_noise`` gives the rms of white noise added to each measured signal at the
-    controller's samples, drawn with ``seed``. ``step`` is the integration sub-step (s); histories
-    are recorded at ``output_rate`` (Hz; a whole number of steps, at most one per step).
-    Returns every plant output, each device's force and command, and the controller's demands.
-    """
+             duration: float | None = None) -> LoopAssembly:
+    """Check a closed loop's description and lay it out; arguments as :func:`simulate`."""
     if not isinstance(plant, ct.StateSpace) or plant.isdtime(strict=True):
         raise InputError("must be a continuous-time control.StateSpace", field="plant")
     if not isinstance(excitation, GroundMotion):
@@ -184,36 +204,59 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     duration = excitation.duration if duration is None else positive(duration, "duration")
     layout = _layout(plant, excitation_input, devices, direct)
     ad, bd, cc, dc, n_sub, measured, demands = _discrete_controller(controller, step)
-    direct_demands = np.array([_index(name, demands, "direct") for name in direct.values()], dtype=np.int64)
-
     n_steps = int(np.floor(duration / step + 1e-9))
-    record_every = _steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate")
-    a = np.asarray(plant.A, dtype=float)
-    b = np.asarray(plant.B, dtype=float)[:, layout.input_columns]
-    phi, gamma0, gamma1 = first_order_hold(a, b, step)
     attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
+    if np.any(attach_d[:, 1:]):
+        raise InputError("a device's displacement or velocity may not depend directly on plant inputs",
+                         field="devices")
     meas_c, meas_d = _rows(plant, measured, layout, "controller inputs")
-    noise = _sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed)
+    return LoopAssembly(
+        plant=plant, layout=layout, devices=devices, measured=measured, demands=demands,
+        a=np.asarray(plant.A, dtype=float), b=np.ascontiguousarray(np.asarray(plant.B, dtype=float)[:, layout.input_columns]),
+        attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
+        noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
+        controller=(ad, bd, cc, dc), device_arrays=_device_arrays(devices, demands, measured),
+        direct_demands=np.array([_index(name, demands, "direct") for name in direct.values()], dtype=np.int64),
+        excitation=excitation.at(np.arange(n_steps + 1) * step), n_sub=n_sub,
+        record_every=_steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate"),
+        step=step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
+    )
 
+
+def simulate(plant: ct.StateSpace, excitation: GroundMotion, **options) -> Response:
+    """Simulate the closed loop of ``plant`` under ``excitation``.
+
+    Options: ``excitation_input`` (plant input the record drives, default ``xg_dd``), ``devices``
+    (list of :class:`Attachment`), ``controller`` (:class:`Controller`), ``direct`` (plant input →
+    controller output that drives it without a device: an ideal actuator), ``sensor_noise`` (rms of
+    white noise added to each measured signal at the controller's samples, drawn with ``seed``),
+    ``step`` (integration step, s), ``output_rate`` (Hz at which histories are recorded: a whole
+    number of steps), ``duration`` (s, default the record's).
+
+    Returns every plant output, each device's force and command, and the controller's demands.
+    """
+    loop = assemble(plant, excitation, **options)
+    phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
     states, inputs, commands, demand_values = _kernels.run_closed_loop(
-        phi, gamma0, gamma1, excitation.at(np.arange(n_steps + 1) * step), np.zeros(plant.nstates), attach_c, attach_d,
-        meas_c, meas_d, noise, ad, bd, cc, dc, *_device_arrays(devices, demands, measured),
-        direct_demands, n_sub, record_every, step)
+        phi, gamma0, gamma1, loop.excitation, np.zeros(plant.nstates), loop.attach_c, loop.attach_d,
+        loop.meas_c, loop.meas_d, loop.noise, *loop.controller, *loop.device_arrays, loop.direct_demands,
+        loop.n_sub, loop.record_every, loop.step)
     if not np.all(np.isfinite(states)):
         raise SimulationError("the response diverged; try a smaller step", field="step")
-    time = np.arange(states.shape[0]) * (record_every * step)
-    return _response(plant, layout, devices, demands, time, states, inputs, commands, demand_values,
-                     dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub))
+    return response(loop, states, inputs, commands, demand_values)
 
 
-def _response(plant, layout, devices, demands, time, states, inputs, commands, demand_values, provenance):
+def response(loop: LoopAssembly, states, inputs, commands, demand_values) -> Response:
+    """Named channels from recorded plant states and inputs, device commands, controller demands."""
+    plant = loop.plant
     outputs = _kernels.outputs(states, inputs, np.ascontiguousarray(plant.C, dtype=float),
-                               np.ascontiguousarray(np.asarray(plant.D, dtype=float)[:, layout.input_columns]))
+                               np.ascontiguousarray(np.asarray(plant.D, dtype=float)[:, loop.layout.input_columns]))
     channels = {name: outputs[:, i] for i, name in enumerate(plant.output_labels)}
-    for k, name in enumerate(layout.input_names[1:], start=1):
+    for k, name in enumerate(loop.layout.input_names[1:], start=1):
         channels[name] = inputs[:, k]
-    for k, device in enumerate(devices):
+    for k, device in enumerate(loop.devices):
         channels[device.command_channel] = commands[:, k]
-    for k, name in enumerate(demands):
+    for k, name in enumerate(loop.demands):
         channels[name] = demand_values[:, k]
-    return Response(time, channels, provenance)
+    time = np.arange(states.shape[0]) * (loop.record_every * loop.step)
+    return Response(time, channels, loop.provenance)

@@ -1,0 +1,109 @@
+"""The slow, obvious path through the same closed loop: ``scipy.integrate.solve_ivp`` between
+controller samples. Tests compare the compiled engine with it.
+
+Same semantics as :func:`aseismic.simulate.simulate`: the excitation linear between samples, the
+controller sampled with zero-order hold, commands held between samples. Only the integration
+differs: an adaptive, error-controlled solver on the whole state (plant and device states)
+instead of exact plant propagation with predictor–corrector coupling.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from aseismic.devices import _kernels as device_kernels
+from aseismic.errors import SimulationError
+from aseismic.excitation import GroundMotion
+from aseismic.semiactive import _kernels as law_kernels
+from aseismic.simulate.engine import LoopAssembly, assemble, response
+from aseismic.simulate.response import Response
+
+
+class _Plant:
+    """Right-hand side of the continuous closed loop with commands and direct inputs held."""
+
+    def __init__(self, loop: LoopAssembly, excitation: GroundMotion):
+        self.loop, self.excitation = loop, excitation
+        self.kinds, self.params = loop.device_arrays[0], loop.device_arrays[1]
+        self.sizes = [int(device_kernels.n_states(k)) for k in self.kinds]
+        self.ns = loop.a.shape[0]
+        self.inputs = np.zeros(loop.b.shape[1])
+        self.commands = np.zeros(len(self.kinds))
+
+    def split(self, z):
+        s, rest, states = z[: self.ns], z[self.ns :], []
+        for size in self.sizes:
+            states.append(rest[:size])
+            rest = rest[size:]
+        return s, states
+
+    def inputs_at(self, t, z) -> np.ndarray:
+        s, states = self.split(z)
+        u = self.inputs.copy()
+        u[0] = self.excitation.at(t)
+        motion = self.loop.attach_c @ s + self.loop.attach_d @ u
+        for d, (kind, p, q) in enumerate(zip(self.kinds, self.params, states)):
+            u[1 + d] = device_kernels.force(kind, p, q, motion[2 * d], motion[2 * d + 1], self.commands[d])
+        return u
+
+    def __call__(self, t, z):
+        s, states = self.split(z)
+        u = self.inputs_at(t, z)
+        motion = self.loop.attach_c @ s + self.loop.attach_d @ u
+        rates = [self.loop.a @ s + self.loop.b @ u]
+        for d, (kind, p, q) in enumerate(zip(self.kinds, self.params, states)):
+            dq = np.zeros(len(q))
+            device_kernels.derivatives(kind, p, np.ascontiguousarray(q), motion[2 * d], motion[2 * d + 1],
+                                       self.commands[d], dq)
+            rates.append(dq)
+        return np.concatenate(rates)
+
+
+def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, atol: float = 1e-12,
+                       method: str = "LSODA", **options) -> Response:
+    """Simulate like :func:`aseismic.simulate.simulate` with ``solve_ivp`` (slow; for checks)."""
+    loop = assemble(plant, excitation, **options)
+    rhs = _Plant(loop, excitation)
+    ad, bd, cc, dc = loop.controller
+    kinds, params, q0, law_kinds, law_parameters, law_demands, force_channels = loop.device_arrays
+    z = np.concatenate([np.zeros(rhs.ns)] + [q0[d, :size] for d, size in enumerate(rhs.sizes)])
+    xc = np.zeros(ad.shape[0])
+    n_steps = loop.excitation.shape[0] - 1
+    record_steps = np.arange(0, n_steps + 1, loop.record_every)
+    rows = {"states": [], "inputs": [], "commands": [], "demands": []}
+    for start in range(0, max(n_steps, 1), loop.n_sub):
+        t0 = start * loop.step
+        u = rhs.inputs_at(t0, z)
+        y = loop.meas_c @ z[: rhs.ns] + loop.meas_d @ u + loop.noise[start // loop.n_sub]
+        demands = cc @ xc + dc @ y
+        xc = ad @ xc + bd @ y
+        for d in range(len(kinds)):
+            measured = y[force_channels[d]] if force_channels[d] >= 0 else u[1 + d]
+            demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
+            rhs.commands[d] = law_kernels.command(law_kinds[d], law_parameters[d], demand, measured)
+        for k, index in enumerate(loop.direct_demands):
+            rhs.inputs[1 + len(kinds) + k] = demands[index]
+        stop = min(start + loop.n_sub, n_steps)
+        inside = record_steps[(record_steps >= start) & (record_steps < stop + (stop == n_steps))]
+        z = _integrate(rhs, z, t0, stop * loop.step, inside * loop.step, rows, demands, rtol, atol, method)
+    stacked = {key: np.array(value) for key, value in rows.items()}
+    return response(loop, stacked["states"], stacked["inputs"], stacked["commands"], stacked["demands"])
+
+
+def _integrate(rhs, z, t0, t1, record_times, rows, demands, rtol, atol, method):
+    """Integrate from t0 to t1, appending the records at ``record_times``; returns the state at t1."""
+    if t1 <= t0:
+        samples = [z] * len(record_times)
+    else:
+        solution = solve_ivp(rhs, (t0, t1), z, method=method, rtol=rtol, atol=atol, dense_output=True)
+        if not solution.success:
+            raise SimulationError(f"solve_ivp failed at t = {t0:g} s: {solution.message}", field="reference")
+        samples = [solution.sol(t) for t in record_times]
+        z = solution.y[:, -1]
+    for t, sample in zip(record_times, samples):
+        rows["states"].append(sample[: rhs.ns])
+        rows["inputs"].append(rhs.inputs_at(t, sample))
+        rows["commands"].append(rhs.commands.copy())
+        rows["demands"].append(demands.copy())
+    return z
