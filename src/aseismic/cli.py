@@ -37,14 +37,14 @@ def _progress(total: int):
 def simulate(config: Path = typer.Argument(..., help="TOML file; schema in the README"),
              out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
     """Run the strategies a config describes; writes summary.json and figures."""
-    from aseismic.report import write_result
+    from aseismic.report import summary_markdown, write_result
     from aseismic.workflows import simulate as workflow
 
     setup, strategies, directory = workflow.load(config)
     with _progress(len(strategies)) as progress:
         result = workflow.run(setup, strategies, progress)
     paths = write_result(result, out or directory)
-    typer.echo(json.dumps(result.data["cases"], indent=2))
+    typer.echo(summary_markdown(result.data["cases"]))
     stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
 
 

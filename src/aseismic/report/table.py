@@ -53,3 +53,14 @@ def _cell(value, seed, digits) -> str:
     text = f"{value:.{digits}g}"
     difference = percent_difference(value, seed)
     return text if difference is None else f"{text} ({seed:g}, {difference:+.0f}%)"
+
+
+def summary_markdown(cases: dict) -> str:
+    """Peaks by strategy (``summary.json``'s ``cases``) as a Markdown table, SI units."""
+    strategies = list(cases)
+    channels = list(dict.fromkeys(c for case in cases.values() for c in case["peaks"]))
+    lines = ["| peak (SI) | " + " | ".join(strategies) + " |", "|" + "---|" * (len(strategies) + 1)]
+    for channel in channels:
+        cells = [f"{cases[s]['peaks'][channel]:.4g}" if channel in cases[s]["peaks"] else "–" for s in strategies]
+        lines.append(f"| {channel} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -46,7 +46,7 @@ class ShearBuilding:
 
     >>> b = ShearBuilding(mass=[98.3] * 3, damping=[[175, -50, 0], [-50, 100, -50], [0, -50, 50]],
     ...                   stiffness=1e5 * np.array([[12, -6.84, 0], [-6.84, 13.7, -6.84], [0, -6.84, 6.84]]))
-    >>> [round(f, 2) for f in b.natural_frequencies_hz()]
+    >>> [round(float(f), 2) for f in b.natural_frequencies_hz()]
     [5.46, 15.81, 23.64]
     """
 

@@ -66,6 +66,15 @@ class SemiActiveSetup:
         integer_in(self.floor, 1, self.building.n, "floor")
         positive(self.v_max, "v_max")
         positive(self.sample_rate, "sample_rate")
+        positive(self.r, "r")
+        positive(self.noise_ratio, "noise_ratio")
+        outputs = self.building.state_space().output_labels
+        for name in self.measured():
+            one_of(name, outputs, "measurements")
+        for field_name, weights in (("weights", self.regulated()), ("ideal_active_weights", self.ideal_active_regulated())):
+            for name, value in weights.items():
+                one_of(name, outputs, field_name)
+                positive(value, f"{field_name}.{name}")
 
     @property
     def top(self) -> int:

@@ -8,6 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 
 
+from aseismic._validate import one_of, positive
 from aseismic.devices import MODEL_CLASSES, preset
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
@@ -49,8 +50,8 @@ def _excitation(section: Section, base: Path):
         path = Path(record) if Path(record).is_absolute() else base / record
         motion = load_record(path, format=section.typed("format", str), dt=section.get("dt"),
                              units=section.typed("units", str))
-    time_scale = section.get("time_scale", 1.0)
-    amplitude = section.get("amplitude", 1.0)
+    time_scale = positive(section.get("time_scale", 1.0), section.field("time_scale"))
+    amplitude = positive(section.get("amplitude", 1.0), section.field("amplitude"))
     section.done()
     return motion.scaled(amplitude).time_compressed(time_scale)
 
@@ -95,6 +96,8 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     device.done()
     control = root.section("control")
     strategies = control.typed("strategies", list, list(STRATEGIES))
+    for name in strategies:
+        one_of(name, STRATEGIES, control.field("strategies"))
     settings = {key: control.get(key) for key in ("measurements", "weights", "r", "noise_ratio", "sample_rate",
                                                    "ideal_active_weights")}
     control.done()
@@ -105,8 +108,12 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     given = {key: value for key, value in settings.items() if value is not None}
     if "measurements" in given:
         given["measurements"] = tuple(given["measurements"])
-    setup = SemiActiveSetup(building=building, excitation=excitation, damper=damper, floor=floor,
-                            v_max=v_max, **given)
+    try:
+        setup = SemiActiveSetup(building=building, excitation=excitation, damper=damper, floor=floor,
+                                v_max=v_max, **given)
+    except InputError as exc:
+        section = "device" if exc.field in ("floor", "v_max") else "control"
+        raise InputError(str(exc).split(": ", 1)[-1], field=f"{section}.{exc.field}") from None
     return setup, strategies, directory
 
 

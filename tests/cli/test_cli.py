@@ -1,0 +1,81 @@
+"""The installed ``aseismic`` command: outputs, and one-line errors with exit code 2."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+COMMAND = Path(sys.executable).with_name("aseismic")
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "mr-benchmark.toml"
+
+
+def run(*arguments, cwd=None):
+    return subprocess.run([str(COMMAND), *map(str, arguments)], capture_output=True, text=True, cwd=cwd, timeout=300)
+
+
+def assert_one_line_error(result, *words):
+    assert result.returncode == 2, result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert "Traceback" not in result.stderr
+    for word in words:
+        assert word in lines[0]
+
+
+def test_reproduce_list():
+    result = run("reproduce", "--list")
+    assert result.returncode == 0
+    assert "table-8.1" in result.stdout
+
+
+def test_reproduce_table_8_1_writes_json_and_figures(tmp_path):
+    result = run("reproduce", "table-8.1", "--json", tmp_path / "t.json", "--out", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    assert "Clipped-Optimal" in result.stdout and "(0.538," in result.stdout
+    table = json.loads((tmp_path / "t.json").read_text())
+    assert table["table"] == "8.1" and table["rows"][0]["label"] == "x1 (cm)"
+    for name in ("figure-8.5.png", "figure-8.6.png", "table-8.1.csv", "summary.json"):
+        assert (tmp_path / "out" / "table-8.1" / name).is_file(), name
+
+
+def test_simulate_example(tmp_path):
+    config = tmp_path / "run.toml"
+    config.write_text(EXAMPLE.read_text().replace('["none", "passive-off", "passive-on", "clipped-optimal", '
+                                                  '"ideal-active"]', '["none", "clipped-optimal"]'))
+    result = run("simulate", config, "--out", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["cases"]["clipped-optimal"]["peaks"]["x3"] < summary["cases"]["none"]["peaks"]["x3"]
+
+
+def test_bench_prints_json_lines():
+    result = run("bench", "--runs", "2", "--case", "table-8.1/uncontrolled")
+    assert result.returncode == 0, result.stderr
+    (line,) = [json.loads(text) for text in result.stdout.splitlines()]
+    assert line["case"] == "table-8.1/uncontrolled" and line["runs"] == 2 and line["median_ms"] > 0
+
+
+@pytest.mark.parametrize("content, words", [
+    ("0.1 nan 0.2\n", ["record", "finite"]),
+    ("# only a comment\n", ["record"]),
+])
+def test_bad_records_are_one_line_errors(tmp_path, content, words):
+    record = tmp_path / "record.txt"
+    record.write_text(content)
+    assert_one_line_error(run("reproduce", "table-8.1", "--record", record, "--dt", "0.02", "--units", "g"), *words)
+
+
+def test_bad_dt_and_unknown_target(tmp_path):
+    record = tmp_path / "record.txt"
+    record.write_text("0.1 0.2 0.3\n")
+    assert_one_line_error(run("reproduce", "table-8.1", "--record", record, "--dt", "0", "--units", "g"), "dt")
+    assert_one_line_error(run("reproduce", "table-9.9"), "target")
+
+
+def test_malformed_config_is_a_one_line_error(tmp_path):
+    config = tmp_path / "bad.toml"
+    config.write_text(EXAMPLE.read_text().replace("floor = 1 ", "floor = 7 "))
+    assert_one_line_error(run("simulate", config), "device.floor")
+    assert_one_line_error(run("simulate", tmp_path / "missing.toml"), "config")
