@@ -73,10 +73,13 @@ def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"
         result = entry.run(options, progress)
     for table in result.tables:
         typer.echo(to_markdown(table))
+    if not result.tables:
+        typer.echo(json.dumps(result.data, indent=2))
     write_result(result, out / target, data_name="summary.json")
     if json_path:
         tables = [table.to_json() for table in result.tables]
-        json_path.write_text(json.dumps(tables[0] if len(tables) == 1 else tables, indent=2))
+        content = tables[0] if len(tables) == 1 else tables or {"figure": target, "data": result.data}
+        json_path.write_text(json.dumps(content, indent=2))
     stderr.print(f"figures and tables in {out / target}")
 
 

@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
+from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulate import DEFAULT_STEP, Controller, simulate
+from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, simulate
 from aseismic.simulate.reference import simulate_reference
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 from aseismic.studies import table_8_1
@@ -120,3 +121,44 @@ def test_short_record_runs():
     record = GroundMotion("pulse", 0.001, [0.0, 1.0, 0.0])
     response = simulate(three_story_mr_benchmark().state_space(), record)
     assert response.time[-1] == pytest.approx(0.002)
+
+
+@pytest.mark.parametrize("name", ["bingham-1.5v", "gamota-filisko-1.5v", "bouc-wen-1.5v", "modified-bouc-wen-1.5v",
+                                  "table-7.2", "table-9.1"])
+def test_every_damper_model_runs_in_the_loop(name):
+    """Each preset as a passive damper under the first floor: bounded, dissipative, and it reduces x3."""
+    building = three_story_mr_benchmark()
+    plant = building.state_space({"f": 1})
+    record = el_centro().time_compressed(5)
+    damper = Attachment(preset(name), "f", "d1", "d1_dot", ConstantVoltage(1.5))
+    response = simulate(plant, record, devices=[damper], duration=3.0)
+    bare = simulate(building.state_space(), record, duration=3.0)
+    assert np.all(np.isfinite(response["f"]))
+    assert response.peaks(["x3"])["x3"] < bare.peaks(["x3"])["x3"]
+    power = (response["f"] - response["f"].mean()) * response["d1_dot"]
+    assert np.sum(power) > 0
+
+
+def test_two_devices_match_the_reference():
+    building = three_story_mr_benchmark()
+    plant = building.state_space({"f1": 1, "f2": 2})
+    record = el_centro().time_compressed(5)
+    model = preset("table-7.2").with_offset_removed()
+    devices = [Attachment(model, "f1", "d1", "d1_dot", ConstantVoltage(2.25)),
+               Attachment(model, "f2", "d2", "d2_dot", ConstantVoltage(0.5))]
+    fast = simulate(plant, record, devices=devices, duration=0.6)
+    slow = simulate_reference(plant, record, devices=devices, duration=0.6)
+    for channel in ("x3", "a3", "f1", "f2", "f2_command"):
+        assert fast.peaks([channel])[channel] == pytest.approx(slow.peaks([channel])[channel], rel=5e-4), channel
+
+
+def test_attachments_are_checked():
+    with pytest.raises(InputError) as error:
+        Attachment("table-7.2", "f", "d1", "d1_dot")
+    assert error.value.field == "model"
+    with pytest.raises(InputError) as error:
+        Attachment(preset("table-7.2"), "f", "d1", "d1_dot", law=2.25)
+    assert error.value.field == "law"
+    with pytest.raises(InputError) as error:
+        simulate(three_story_mr_benchmark().state_space({"f": 1}), el_centro(), devices=["damper"])
+    assert error.value.field == "devices"

@@ -1,4 +1,4 @@
-"""MR damper models of the seed's chapter 7: parameter sets, presets, prescribed-motion runs, plots.
+"""MR damper models of the seed's chapter 7: parameter sets, presets, prescribed-motion runs.
 
 The compiled kernels are in ``_kernels`` (used also by the closed-loop simulator).
 """
@@ -12,7 +12,6 @@ from aseismic.devices.models import (
     GeneralizedParameters,
     ModifiedBoucWenParameters,
 )
-from aseismic.devices.plots import hysteresis_figure
 from aseismic.devices.prescribed import Motion, PrescribedResult, simulate_prescribed, sinusoid, stable_step
 from aseismic.devices.presets import PRESET_SOURCES, PRESETS, preset
 
@@ -28,7 +27,6 @@ __all__ = [
     "PRESETS",
     "PRESET_SOURCES",
     "PrescribedResult",
-    "hysteresis_figure",
     "preset",
     "simulate_prescribed",
     "sinusoid",

@@ -14,15 +14,18 @@ from aseismic.studies.result import FigureSpec  # noqa: E402
 
 def draw(spec: FigureSpec):
     """The matplotlib Figure of a study's figure specification."""
-    figure, axes = plt.subplots(len(spec.panels), 1, figsize=(8, 2.6 * len(spec.panels)), sharex=True,
+    figure, axes = plt.subplots(len(spec.panels), 1, figsize=(8, 2.6 * len(spec.panels)), sharex=spec.share_x,
                                 squeeze=False)
     for axis, panel in zip(axes[:, 0], spec.panels):
         for curve in panel.curves:
-            axis.plot(curve.time, curve.values, curve.style, label=curve.label, linewidth=0.9)
+            axis.plot(curve.x, curve.y, curve.style, label=curve.label, linewidth=0.9)
         axis.set_ylabel(panel.ylabel)
+        if panel.title:
+            axis.set_title(panel.title, loc="left", fontsize="medium")
+        if not spec.share_x or axis is axes[-1, 0]:
+            axis.set_xlabel(panel.xlabel)
         axis.grid(True, alpha=0.3)
         axis.legend(loc="upper right", fontsize=8)
-    axes[-1, 0].set_xlabel("time (s)")
     if spec.window:
         axes[-1, 0].set_xlim(*spec.window)
     figure.suptitle(spec.title)

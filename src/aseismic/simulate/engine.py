@@ -20,7 +20,7 @@ import numpy as np
 from aseismic._validate import non_negative, positive
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
-from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
+from aseismic.semiactive.laws import ClippedOptimal, CommandLaw, ConstantVoltage
 from aseismic.simulate import _kernels
 from aseismic.simulate.discretize import first_order_hold
 from aseismic.simulate.response import Response
@@ -45,6 +45,14 @@ class Attachment:
     displacement: str
     velocity: str
     law: CommandLaw = field(default_factory=lambda: ConstantVoltage(0.0))
+
+    def __post_init__(self):
+        if not all(hasattr(self.model, name) for name in ("kind", "to_array", "n_states", "initial_state")):
+            raise InputError(f"must be a damper parameter set (aseismic.devices), got {type(self.model).__name__}",
+                             field="model")
+        if not isinstance(self.law, (ConstantVoltage, ClippedOptimal)):
+            raise InputError(f"must be a command law (aseismic.semiactive), got {type(self.law).__name__}",
+                             field="law")
 
     @property
     def command_channel(self) -> str:
@@ -200,6 +208,11 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     if not isinstance(excitation, GroundMotion):
         raise InputError("must be a GroundMotion", field="excitation")
     devices, direct = list(devices), dict(direct or {})
+    for device in devices:
+        if not isinstance(device, Attachment):
+            raise InputError(f"must be a list of Attachment, got {type(device).__name__}", field="devices")
+    if controller is not None and not isinstance(controller, Controller):
+        raise InputError(f"must be a Controller, got {type(controller).__name__}", field="controller")
     step = positive(step, "step")
     duration = excitation.duration if duration is None else positive(duration, "duration")
     layout = _layout(plant, excitation_input, devices, direct)

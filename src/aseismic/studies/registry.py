@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from aseismic.errors import InputError
-from aseismic.studies import table_8_1
+from aseismic.studies import figure_7_3, table_8_1
 
 
 @dataclass(frozen=True)
@@ -18,6 +18,8 @@ class Reproducible:
 
 
 REPRODUCIBLE = {
+    "figure-7.3": Reproducible("figure-7.3", "MR damper loops at 0/0.75/1.5/2.25 V, generalized model of Table 7.2 "
+                               "(seed ch. 7)", figure_7_3.run, figure_7_3.Options),
     "table-8.1": Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active "
                               "(seed ch. 8)", table_8_1.run, table_8_1.Options),
 }

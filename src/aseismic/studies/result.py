@@ -41,8 +41,8 @@ class Table:
 @dataclass(frozen=True)
 class Curve:
     label: str
-    time: np.ndarray
-    values: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
     style: str = "-"
 
 
@@ -50,15 +50,18 @@ class Curve:
 class Panel:
     ylabel: str
     curves: list[Curve]
+    xlabel: str = "time (s)"
+    title: str | None = None
 
 
 @dataclass(frozen=True)
 class FigureSpec:
-    """Time-history panels sharing a time axis; ``window`` limits the time axis."""
+    """Panels stacked vertically; with ``share_x`` they share one x axis, limited to ``window``."""
 
     title: str
     panels: list[Panel]
     window: tuple[float, float] | None = None
+    share_x: bool = True
 
 
 @dataclass
