@@ -62,9 +62,9 @@ def test_design_is_stable_and_named(design):
 
 def test_estimator_uses_the_measured_force(plant, design):
     """B̂ = [L, B − LD] (eq. 8.9): the force column removes the force's feedthrough to the accelerations."""
-    l = design.estimator_gain
+    gain = design.estimator_gain
     d = plant.D[_rows(plant, MEASURED)][:, [1]]
-    np.testing.assert_allclose(design.controller.B[:, [-1]], plant.B[:, [1]] - l @ d)
+    np.testing.assert_allclose(design.controller.B[:, [-1]], plant.B[:, [1]] - gain @ d)
 
 
 @pytest.mark.parametrize("change, field", [

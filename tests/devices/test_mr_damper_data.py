@@ -13,7 +13,8 @@ from conftest import shared_file
 
 @pytest.fixture(scope="module")
 def record():
-    table = np.genfromtxt(shared_file("mr-damper", "ranran_50.csv"), delimiter=",", names=True)  # header has a trailing comma
+    # the header has a trailing comma
+    table = np.genfromtxt(shared_file("mr-damper", "ranran_50.csv"), delimiter=",", names=True)
     sample_rate = float(table["fs"][0])
     # the t column is rounded to 0.1 ms; the samples are uniform at fs
     time = np.arange(table.size) / sample_rate

@@ -101,8 +101,9 @@ def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control_inp
     estimator_poles = np.linalg.eigvals(a - estimator_gain @ c)
     if np.any(regulator_poles.real >= 0) or np.any(estimator_poles.real >= 0):
         raise DesignError("the Riccati solution does not stabilize the plant", field="plant")
-    controller = ct.ss(a - estimator_gain @ c, np.hstack([estimator_gain, b - estimator_gain @ d]), -state_gain, np.zeros((1, len(measured) + 1)),
+    b_hat = np.hstack([estimator_gain, b - estimator_gain @ d])  # eq. 8.9
+    controller = ct.ss(a - estimator_gain @ c, b_hat, -state_gain, np.zeros((1, len(measured) + 1)),
                        inputs=[outputs[i] for i in measured] + [inputs[control]],
                        outputs=[DESIRED_FORCE], name="lqg")
-    return LQGDesign(controller, state_gain, estimator_gain, dict(weights), r, noise_ratio, regulator_poles, estimator_poles,
-                     p, s)
+    return LQGDesign(controller, state_gain, estimator_gain, dict(weights), r, noise_ratio,
+                     regulator_poles, estimator_poles, p, s)

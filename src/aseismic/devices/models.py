@@ -108,6 +108,26 @@ class _Parameters:
         return np.zeros(self.n_states, dtype=np.float64)
 
 
+_HYSTERESIS_RULES = {
+    "gamma": _validate.non_negative,
+    "beta": _validate.finite_number,
+    "A": _validate.positive,
+    "n": _at_least_one,
+}
+
+
+class _BoucWenFamily(_Parameters):
+    """Models with the Bouc-Wen hysteretic variable z (fields gamma, beta, A, n)."""
+
+    def _check(self) -> None:
+        _check_hysteresis(self.gamma, self.beta)
+
+    @property
+    def z_max(self) -> float:
+        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
+        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
+
+
 @dataclasses.dataclass(frozen=True)
 class BinghamParameters(_Parameters):
     """Bingham model, eq. 7.2: ``f = f_f sgn(v) + c0 v + f0``.
@@ -160,7 +180,7 @@ class GamotaFiliskoParameters(_Parameters):
 
 
 @dataclasses.dataclass(frozen=True)
-class BoucWenParameters(_Parameters):
+class BoucWenParameters(_BoucWenFamily):
     """Bouc-Wen model, eqs. 7.5-7.6: ``f = c0 v + k0 (x - x0) + alpha z``. State: z (m).
 
     c0 (N·s/m), k0 (N/m), alpha (N/m) >= 0; x0 (m); gamma >= 0 and gamma + beta > 0 (1/m^n);
@@ -182,23 +202,13 @@ class BoucWenParameters(_Parameters):
         "k0": _validate.non_negative,
         "x0": _validate.finite_number,
         "alpha": _validate.non_negative,
-        "gamma": _validate.non_negative,
-        "beta": _validate.finite_number,
-        "A": _validate.positive,
-        "n": _at_least_one,
+        **_HYSTERESIS_RULES,
     }
 
-    def _check(self) -> None:
-        _check_hysteresis(self.gamma, self.beta)
-
-    @property
-    def z_max(self) -> float:
-        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
-        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
 
 
 @dataclasses.dataclass(frozen=True)
-class ModifiedBoucWenParameters(_Parameters):
+class ModifiedBoucWenParameters(_BoucWenFamily):
     """Modified ("proposed") Bouc-Wen model, eqs. 7.7-7.11: ``f = c1 y' + k1 (x - x0)``.
 
     States: y (m), z (m). c0, k0, k1, alpha >= 0; c1 > 0 (N·s/m; the roll-off dashpot through which
@@ -225,19 +235,9 @@ class ModifiedBoucWenParameters(_Parameters):
         "k1": _validate.non_negative,
         "x0": _validate.finite_number,
         "alpha": _validate.non_negative,
-        "gamma": _validate.non_negative,
-        "beta": _validate.finite_number,
-        "A": _validate.positive,
-        "n": _at_least_one,
+        **_HYSTERESIS_RULES,
     }
 
-    def _check(self) -> None:
-        _check_hysteresis(self.gamma, self.beta)
-
-    @property
-    def z_max(self) -> float:
-        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
-        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
 
     def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
         """At rest y equals the piston displacement (k0 relaxed) and z = 0 (zeros by default)."""
@@ -246,7 +246,7 @@ class ModifiedBoucWenParameters(_Parameters):
 
 
 @dataclasses.dataclass(frozen=True)
-class GeneralizedParameters(_Parameters):
+class GeneralizedParameters(_BoucWenFamily):
     """Generalized model, eqs. 7.9-7.11 with 7.17 (alpha, c0, c1 linear in u) and 7.18.
 
     States: y (m), z (m), u (V, the first-order filtered command, rate eta in 1/s). Coefficients
@@ -280,20 +280,10 @@ class GeneralizedParameters(_Parameters):
         "x0": _validate.finite_number,
         "alpha_a": _validate.non_negative,
         "alpha_b": _validate.non_negative,
-        "gamma": _validate.non_negative,
-        "beta": _validate.finite_number,
-        "A": _validate.positive,
-        "n": _at_least_one,
+        **_HYSTERESIS_RULES,
         "eta": _validate.positive,
     }
 
-    def _check(self) -> None:
-        _check_hysteresis(self.gamma, self.beta)
-
-    @property
-    def z_max(self) -> float:
-        """Bound of the hysteretic variable, (A / (gamma + beta))^(1/n), m."""
-        return (self.A / (self.gamma + self.beta)) ** (1.0 / self.n)
 
     def at_voltage(self, voltage: float) -> tuple[float, float, float]:
         """(alpha, c0, c1) of eq. 7.17 at filtered command ``voltage`` (V, >= 0)."""

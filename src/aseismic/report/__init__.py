@@ -4,4 +4,5 @@ from aseismic.report.figures import draw, save_figures
 from aseismic.report.output import write_result
 from aseismic.report.table import percent_difference, summary_markdown, to_csv, to_json_text, to_markdown
 
-__all__ = ["draw", "percent_difference", "save_figures", "summary_markdown", "to_csv", "to_json_text", "to_markdown", "write_result"]
+__all__ = ["draw", "percent_difference", "save_figures", "summary_markdown", "to_csv", "to_json_text", "to_markdown",
+           "write_result"]

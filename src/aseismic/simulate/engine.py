@@ -225,7 +225,8 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     meas_c, meas_d = _rows(plant, measured, layout, "controller inputs")
     return LoopAssembly(
         plant=plant, layout=layout, devices=devices, measured=measured, demands=demands,
-        a=np.asarray(plant.A, dtype=float), b=np.ascontiguousarray(np.asarray(plant.B, dtype=float)[:, layout.input_columns]),
+        a=np.asarray(plant.A, dtype=float),
+        b=np.ascontiguousarray(np.asarray(plant.B, dtype=float)[:, layout.input_columns]),
         attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
         noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
         controller=(ad, bd, cc, dc), device_arrays=_device_arrays(devices, demands, measured),

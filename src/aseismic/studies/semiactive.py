@@ -71,7 +71,8 @@ class SemiActiveSetup:
         outputs = self.building.state_space().output_labels
         for name in self.measured():
             one_of(name, outputs, "measurements")
-        for field_name, weights in (("weights", self.regulated()), ("ideal_active_weights", self.ideal_active_regulated())):
+        weight_sets = {"weights": self.regulated(), "ideal_active_weights": self.ideal_active_regulated()}
+        for field_name, weights in weight_sets.items():
             for name, value in weights.items():
                 one_of(name, outputs, field_name)
                 positive(value, f"{field_name}.{name}")
