@@ -140,7 +140,7 @@ def _read_at2(path: Path, dt, units):
 
 def _at2_header(lines, path: Path):
     """(index of the NPTS/DT line, NPTS, DT, units the header names, "g" when it names none)."""
-    for line in lines[:10]:
+    for index, line in enumerate(lines[:10]):  # noqa: B007 (index is used after the loop)
         npts, dt = _NPTS.search(line), _DT.search(line)
         if npts and dt:
             break
