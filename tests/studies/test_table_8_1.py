@@ -89,3 +89,17 @@ def test_peknold_record_uncontrolled_within_4_percent(peknold_path):
     response = run_strategies(setup, ["none"])["none"].response
     for channel in ("x1", "x2", "x3"):
         assert response.peaks([channel])[channel] / CM == pytest.approx(seed("none", channel), rel=0.04), channel
+
+
+def test_el_centro_spacing_of_0_01_s_is_what_reproduces_the_uncontrolled_row():
+    """quakeio's file says dt = 0.02 s; read that way the uncontrolled x3 would be ~80% above the seed."""
+    from aseismic.excitation import GroundMotion, el_centro
+
+    corrected = el_centro()
+    as_labelled = GroundMotion("el-centro-as-labelled", 0.02, corrected.acceleration)
+    x3 = {}
+    for name, record in (("0.01", corrected), ("0.02", as_labelled)):
+        setup = table_8_1.setup(table_8_1.Options(record=record))
+        x3[name] = run_strategies(setup, ["none"])["none"].response.peaks(["x3"])["x3"] / CM
+    assert x3["0.01"] == pytest.approx(seed("none", "x3"), rel=0.06)
+    assert x3["0.02"] > 1.5 * seed("none", "x3")

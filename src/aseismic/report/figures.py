@@ -20,6 +20,8 @@ def draw(spec: FigureSpec):
         for curve in panel.curves:
             axis.plot(curve.x, curve.y, curve.style, label=curve.label, linewidth=0.9)
         axis.set_ylabel(panel.ylabel)
+        axis.set_xscale(panel.xscale)
+        axis.set_yscale(panel.yscale)
         if panel.title:
             axis.set_title(panel.title, loc="left", fontsize="medium")
         if not spec.share_x or axis is axes[-1, 0]:

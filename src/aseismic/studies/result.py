@@ -52,6 +52,8 @@ class Panel:
     curves: list[Curve]
     xlabel: str = "time (s)"
     title: str | None = None
+    xscale: str = "linear"  # or "log", as matplotlib's set_xscale
+    yscale: str = "linear"
 
 
 @dataclass(frozen=True)
