@@ -48,6 +48,50 @@ def simulate(config: Path = typer.Argument(..., help="TOML file; schema in the R
     stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
 
 
+@contextmanager
+def _fit_progress():
+    """A progress display on stderr for damper fits; yields a callback (model, runs, cost)."""
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=stderr,
+                  transient=True, disable=not stderr.is_terminal) as progress:
+        task = progress.add_task("starting", total=None)
+
+        def update(model: str, runs: int, cost: float) -> None:
+            progress.update(task, description=f"fitting {model}: {runs} model runs, sum of E_t² {cost:.4g}")
+
+        yield update
+
+
+@app.command()
+def identify(config: Path = typer.Argument(..., help="TOML file; schema in docs/identification.md"),
+             out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
+    """Identify a reduced state-space model from shake-table tests; writes model.h5/.mat, fit.json, Bode plots."""
+    from aseismic.workflows import identify as workflow
+
+    setup = workflow.load(config)
+    with _progress(2) as progress:
+        found, result = workflow.run(setup, progress)
+    paths = workflow.write(found, result, out or setup.directory)
+    typer.echo("| mode | frequency (Hz) | damping ratio |\n| --- | --- | --- |")
+    for k, mode in enumerate(result.data["modes"], 1):
+        typer.echo(f"| {k} | {mode['frequency_hz']:.4g} | {mode['damping_ratio']:.4g} |")
+    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+
+
+@app.command("identify-device")
+def identify_device(config: Path = typer.Argument(..., help="TOML file; schema in docs/identification.md"),
+                    out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
+    """Fit MR damper models to prescribed-motion tests; writes parameters-*.json, norms.json, force overlays."""
+    from aseismic.report import to_markdown
+    from aseismic.workflows import identify_device as workflow
+
+    setup = workflow.load(config)
+    with _fit_progress() as progress:
+        fits, result = workflow.run(setup, progress)
+    paths = workflow.write(fits, result, out or setup.directory)
+    typer.echo(to_markdown(result.tables[0]))
+    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+
+
 @app.command()
 def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"),
               list_targets: bool = typer.Option(False, "--list", help="list what can be reproduced"),

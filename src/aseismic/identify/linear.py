@@ -1,0 +1,138 @@
+"""The frequency-domain identification of the seed's section 2.2.1, end to end.
+
+Measured transfer functions, one :class:`~aseismic.measure.transfer.FrequencyResponse` per excited
+input, are fitted column by column with common poles (:mod:`aseismic.identify.rational`), with the
+CSI zeros on the force output of each command column when asked (:mod:`aseismic.identify.csi`),
+realized in controller canonical form, stacked, and reduced by weighted balanced truncation
+(:mod:`aseismic.identify.realize`). :func:`response_errors` compares a model with measured (or
+true) transfer functions wherever the coherence is high.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.identify.csi import structure_poles
+from aseismic.identify.rational import ColumnFit, fit_column
+from aseismic.identify.realize import (
+    balanced_reduction,
+    controller_canonical,
+    frequency_response,
+    modal_properties,
+    stack,
+)
+from aseismic.measure.transfer import FrequencyResponse
+
+__all__ = ["CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
+
+
+@dataclasses.dataclass(frozen=True)
+class CsiOption:
+    """Fix the zeros of command -> ``force`` at the structure's poles, for each input in
+    ``inputs``; the structure has ``poles`` poles (default: the command column's poles minus one,
+    the single actuator state of eq. 3.7)."""
+
+    force: str
+    inputs: tuple[str, ...]
+    poles: int | None = None
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LinearIdentification:
+    """What :func:`identify_linear` found: the measured responses and fits by input, the stacked
+    (full) and reduced models, and the structure poles used for CSI (rad/s; empty without it)."""
+
+    measured: dict[str, FrequencyResponse]
+    fits: dict[str, ColumnFit]
+    full: ct.StateSpace
+    reduced: ct.StateSpace
+    structure_poles: np.ndarray
+    band: tuple[float, float]
+
+    def modes(self) -> list[dict]:
+        """Natural frequency (Hz) and damping ratio of each mode of the reduced model."""
+        frequencies, damping = modal_properties(self.reduced)
+        return [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)]
+
+
+def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict | None = None,
+                    band=None, csi: CsiOption | None = None) -> LinearIdentification:
+    """Identify one MIMO model from ``measured`` responses (a list, or a dict by input).
+
+    ``poles``: input → number of poles of its column; ``zeros``: input → numerator degree (an int,
+    or a dict output → int; default poles - 1), or one int for all; ``order``: states of the reduced model;
+    ``weights``: input → reduction weight; ``band``: (f_lo, f_hi) Hz of the fit; ``csi``: see
+    :class:`CsiOption`.
+    """
+    responses = _by_input(measured)
+    outputs = next(iter(responses.values())).outputs
+    for name, response in responses.items():
+        if response.outputs != outputs:
+            raise InputError(f"outputs {list(response.outputs)} differ from {list(outputs)}", field=f"tests.{name}")
+    zeros = zeros if isinstance(zeros, dict) else dict.fromkeys(responses, zeros)
+    _check_inputs(poles, responses, "poles")
+    _check_inputs(zeros, responses, "zeros")
+    fits, fixed = {}, np.zeros(0, complex)
+    for name, response in responses.items():
+        fixed_zeros = None
+        if csi is not None and name in csi.inputs:
+            count = csi.poles if csi.poles is not None else poles[name] - 1
+            fixed = structure_poles(response, csi.force, count, band)
+            fixed_zeros = {csi.force: fixed}
+        try:
+            fits[name] = fit_column(response, poles[name], zeros.get(name), band, fixed_zeros)
+        except InputError as exc:
+            raise InputError(str(exc).split(": ", 1)[-1], field=f"{exc.field}.{name}") from None
+    full = stack([controller_canonical(fit) for fit in fits.values()])
+    if order > full.nstates:
+        raise InputError(f"must not exceed the stacked order {full.nstates}, got {order}", field="order")
+    reduced = balanced_reduction(full, order, weights)
+    first = next(iter(fits.values()))
+    return LinearIdentification(responses, fits, full, reduced, fixed, first.band)
+
+
+def _by_input(measured) -> dict[str, FrequencyResponse]:
+    items = list(measured.values()) if isinstance(measured, dict) else list(measured)
+    if not items or not all(isinstance(item, FrequencyResponse) for item in items):
+        raise InputError("must be FrequencyResponse objects, one per excited input", field="measured")
+    responses = {item.input: item for item in items}
+    if len(responses) != len(items):
+        raise InputError("two tests excite the same input", field="measured")
+    return responses
+
+
+def _check_inputs(table: dict, responses: dict, field: str) -> None:
+    unknown = sorted(set(table) - set(responses))
+    if unknown:
+        raise InputError(f"names inputs {unknown} that no test excites ({sorted(responses)})", field=field)
+    if field == "poles":
+        missing = sorted(set(responses) - set(table))
+        if missing:
+            raise InputError(f"gives no number of poles for input(s) {missing}", field=field)
+
+
+def response_errors(model: ct.StateSpace, reference: FrequencyResponse, band=None, threshold: float = 0.9,
+                    truth: ct.StateSpace | None = None) -> dict[str, dict]:
+    """Per output: the largest magnitude (dB) and phase (degrees) differences between ``model`` and
+    the measured ``reference`` (or the ``truth`` model's responses, on the same lines) over
+    ``band``, on the lines whose measured coherence exceeds ``threshold``, and how many lines."""
+    limit = _validate.finite_number(threshold, "threshold")
+    data = reference.select(band=band) if band is not None else reference
+    outputs = list(data.outputs)
+    predicted = frequency_response(model[outputs, :], data.input, data.frequency)
+    target = data.response if truth is None else frequency_response(truth[outputs, :], data.input, data.frequency)
+    errors = {}
+    for i, output in enumerate(outputs):
+        lines = data.coherence[i] > limit
+        ratio = predicted[i, lines] / target[i, lines]
+        errors[output] = {
+            "max_magnitude_db": float(np.max(np.abs(20 * np.log10(np.abs(ratio))), initial=0.0)),
+            "max_phase_deg": float(np.max(np.abs(np.angle(ratio, deg=True)), initial=0.0)),
+            "lines": int(lines.sum()),
+        }
+    return errors

@@ -1,0 +1,214 @@
+"""Rational fits of measured transfer functions (the seed's section 2.2.1).
+
+Each transfer function of one input's column is modelled as ``N_i(s) / D(s)``: polynomials in the
+Laplace variable with a chosen number of zeros (the degree of N_i) and poles (the degree of the
+monic D), fitted by least squares on the jw axis. All outputs of the column share D (the seed's
+"common denominator", adjusted there by hand). The fit is the Sanathanan-Koerner iteration: the
+nonlinear error ``w_i (H_i - N_i / D)`` is replaced by the linear ``w_i (H_i D - N_i) / |D_prev|``
+with D_prev from the previous pass, the numerator coefficients are eliminated per output by QR,
+and the common D is solved for; unstable roots are reflected into the left half plane. A last pass
+solves the numerators for the final poles, which is then the exact weighted least squares.
+
+Weights: ``w = 1 / |H|`` makes the residual the error of ln H (1 dB = 0.115, 10 deg = 0.175), and
+the coherence weighting multiplies it by ``sqrt(gamma^2 / (1 - gamma^2))``, the inverse of the
+relative standard deviation of an H1 estimate (Bendat and Piersol), so badly measured lines count
+little. ``fixed_zeros`` makes a numerator ``Z(s) N_i(s)`` with the roots of Z given: the CSI
+option (:mod:`aseismic.identify.csi`). Powers are of ``s / w0`` with ``w0`` the top of the band,
+which keeps the least-squares problems well scaled.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import IdentificationError, InputError
+from aseismic.measure.transfer import FrequencyResponse
+
+__all__ = ["ColumnFit", "fit_column"]
+
+MAX_COHERENCE = 0.9999
+"""Coherence is capped here in the weights, so that a perfect line does not take all the weight."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ColumnFit:
+    """Fitted transfer functions of one ``input``'s column: ``N_i(s~) / D(s~)`` with ``s~ = s / scale``.
+
+    ``denominator``: monic coefficients of D, highest power first (``numpy.poly`` order);
+    ``numerators[i]``: coefficients of N_i, highest first, of degree at most that of D.
+    """
+
+    input: str
+    outputs: tuple[str, ...]
+    denominator: np.ndarray
+    numerators: tuple[np.ndarray, ...]
+    scale: float
+    band: tuple[float, float]
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Poles (rad/s), sorted by magnitude."""
+        roots = np.roots(self.denominator) * self.scale
+        return roots[np.argsort(np.abs(roots))]
+
+    def zeros(self, output: str) -> np.ndarray:
+        """Zeros (rad/s) of the transfer function to ``output``."""
+        return np.roots(np.trim_zeros(self.numerators[self.outputs.index(output)], "f")) * self.scale
+
+    def response(self, frequency) -> np.ndarray:
+        """Complex response (outputs x frequencies) at ``frequency`` (Hz)."""
+        s = 2j * np.pi * np.asarray(frequency, float) / self.scale
+        d = np.polyval(self.denominator, s)
+        return np.vstack([np.polyval(n, s) / d for n in self.numerators])
+
+
+def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, fixed_zeros=None,
+               coherence_weighting: bool = True, iterations: int = 40, tolerance: float = 1e-9) -> ColumnFit:
+    """Fit every output of ``measured`` with ``poles`` common poles.
+
+    ``zeros``: the numerator degree, one int for all outputs or a dict output → int (default
+    ``poles - 1``: strictly proper); ``band``: (f_lo, f_hi) Hz of the lines used (default: all but
+    0 Hz); ``fixed_zeros``: dict output → zeros (rad/s) that the numerator must contain (counted in
+    ``zeros``); ``coherence_weighting``: weight each line by its coherence (see the module).
+    """
+    if not isinstance(measured, FrequencyResponse):
+        raise InputError(f"must be a FrequencyResponse, got {type(measured).__name__}", field="measured")
+    n = _validate.integer_in(poles, 1, 200, "poles")
+    degrees = _numerator_degrees(measured.outputs, zeros, n)
+    fixed = _fixed_roots(measured.outputs, fixed_zeros or {}, degrees)
+    lo, hi = _band(band, measured.frequency)
+    data = measured.select(band=(lo, hi))
+    data = data.select(band=(max(lo, np.nextafter(0.0, 1.0)), hi))
+    points = data.frequency.size
+    unknowns = n + max(degrees[o] - fixed[o].size + 1 for o in data.outputs)
+    if 2 * points < unknowns:
+        raise InputError(f"{n} poles need at least {(unknowns + 1) // 2} frequency points in the band "
+                         f"({lo:g}-{hi:g} Hz); it has {points}", field="poles")
+    if np.any(data.response == 0):
+        raise IdentificationError("the measured response is zero at some line of the band", field="band")
+    scale = 2.0 * np.pi * data.frequency[-1]
+    s = 2j * np.pi * data.frequency / scale
+    weights = _weights(data, coherence_weighting)
+    factors = {o: _polynomial(fixed[o] / scale) for o in data.outputs}
+    free = {o: degrees[o] - fixed[o].size for o in data.outputs}
+    denominator = _iterate(s, data.response, weights, n, [(factors[o], free[o]) for o in data.outputs],
+                           iterations, tolerance)
+    numerators = tuple(_numerator(s, h, w, denominator, factors[o], free[o])
+                       for o, h, w in zip(data.outputs, data.response, weights))
+    return ColumnFit(measured.input, data.outputs, denominator, numerators, scale, (lo, hi))
+
+
+def _numerator_degrees(outputs, zeros, poles: int) -> dict[str, int]:
+    if zeros is None:
+        zeros = poles - 1
+    if isinstance(zeros, dict):
+        unknown = sorted(set(zeros) - set(outputs))
+        if unknown:
+            raise InputError(f"names outputs {unknown} that are not measured ({list(outputs)})", field="zeros")
+        degrees = {o: zeros.get(o, poles - 1) for o in outputs}
+    else:
+        degrees = dict.fromkeys(outputs, zeros)
+    for output, degree in degrees.items():
+        _validate.integer_in(degree, 0, poles, f"zeros.{output}")
+    return degrees
+
+
+def _fixed_roots(outputs, fixed_zeros: dict, degrees: dict) -> dict[str, np.ndarray]:
+    """Per output: the zeros (rad/s) its numerator must contain."""
+    unknown = sorted(set(fixed_zeros) - set(outputs))
+    if unknown:
+        raise InputError(f"names outputs {unknown} that are not measured", field="fixed_zeros")
+    roots = {}
+    for output in outputs:
+        values = np.asarray(fixed_zeros.get(output, []), complex).reshape(-1)
+        if not np.all(np.isfinite(values)):
+            raise InputError("must be finite", field=f"fixed_zeros.{output}")
+        if values.size > degrees[output]:
+            raise InputError(f"{values.size} fixed zeros exceed the {degrees[output]} zeros of {output!r}",
+                             field="zeros")
+        roots[output] = values
+    return roots
+
+
+def _band(band, frequency) -> tuple[float, float]:
+    if band is None:
+        return float(frequency[1] if frequency.size > 1 else frequency[0]), float(frequency[-1])
+    try:
+        lo, hi = (_validate.non_negative(v, "band") for v in band)
+    except (TypeError, ValueError):
+        raise InputError(f"must be a pair (f_lo, f_hi) in Hz, got {band!r}", field="band") from None
+    if not lo < hi:
+        raise InputError(f"must have f_lo < f_hi, got ({lo:g}, {hi:g})", field="band")
+    return lo, hi
+
+
+def _weights(data: FrequencyResponse, coherence_weighting: bool) -> np.ndarray:
+    weights = 1.0 / np.abs(data.response)
+    if coherence_weighting:
+        gamma2 = np.minimum(data.coherence, MAX_COHERENCE)
+        weights = weights * np.sqrt(gamma2 / (1.0 - gamma2))
+    if not np.all(np.isfinite(weights)) or not np.any(weights > 0):
+        raise IdentificationError("the weights vanish over the band (coherence zero everywhere?)", field="band")
+    return weights
+
+
+def _real(matrix: np.ndarray) -> np.ndarray:
+    """Stack real and imaginary parts: a complex least-squares problem as a real one."""
+    return np.concatenate([matrix.real, matrix.imag], axis=0)
+
+
+def _polynomial(roots: np.ndarray) -> np.ndarray:
+    """Real monic polynomial with ``roots`` (conjugate pairs), highest power first."""
+    return np.real(np.poly(roots)) if roots.size else np.ones(1)
+
+
+def _iterate(s, responses, weights, n, numerator_forms, iterations, tolerance) -> np.ndarray:
+    """The common monic denominator (coefficients in s~) by Sanathanan-Koerner passes.
+
+    ``numerator_forms``: per output, (fixed factor Z, number of free zeros)."""
+    powers = np.vander(s, n + 1, increasing=True)  # s~^0 .. s~^n
+    previous = np.ones(s.size)
+    denominator = np.ones(n + 1)
+    for _ in range(iterations):
+        rows, rhs = [], []
+        for (factor, free), h, w in zip(numerator_forms, responses, weights):
+            scaled = w / np.abs(previous)
+            basis = _real((scaled * np.polyval(factor, s))[:, None] * powers[:, : free + 1])
+            q, _ = np.linalg.qr(basis)
+            design = _real(-(scaled * h)[:, None] * powers[:, :n])
+            target = _real(scaled * h * powers[:, n])
+            rows.append(design - q @ (q.T @ design))
+            rhs.append(target - q @ (q.T @ target))
+        system = np.vstack(rows)
+        norms = np.linalg.norm(system, axis=0)
+        norms[norms == 0] = 1.0
+        solution = np.linalg.lstsq(system / norms, np.concatenate(rhs), rcond=None)[0] / norms
+        candidate = _stable(np.concatenate([[1.0], solution[::-1]]))
+        change = np.max(np.abs(candidate - denominator)) / max(1.0, np.max(np.abs(candidate)))
+        denominator = candidate
+        previous = np.polyval(denominator, s)
+        if change < tolerance:
+            break
+    return denominator
+
+
+def _stable(denominator: np.ndarray) -> np.ndarray:
+    """The monic polynomial with the roots of ``denominator`` reflected into the left half plane."""
+    roots = np.roots(denominator)
+    if roots.size == 0:
+        return np.ones(1)
+    roots = -np.abs(roots.real) + 1j * roots.imag
+    roots[np.abs(roots.real) < 1e-12] -= 1e-9  # a pole on the axis has no finite balanced realization
+    return np.real(np.poly(roots))
+
+
+def _numerator(s, h, w, denominator, factor, free) -> np.ndarray:
+    """Weighted least-squares numerator ``Z(s~) P(s~)`` of one output for the fixed denominator,
+    highest power first, padded to the denominator's length."""
+    basis = (w * np.polyval(factor, s) / np.polyval(denominator, s))[:, None] * np.vander(s, free + 1, increasing=True)
+    coefficients = np.linalg.lstsq(_real(basis), _real(w * h), rcond=None)[0]
+    full = np.polymul(factor, coefficients[::-1])
+    return np.concatenate([np.zeros(len(denominator) - len(full)), full])

@@ -1,0 +1,136 @@
+"""State-space models from rational fits (the seed's eqs. 2.11-2.15).
+
+- :func:`controller_canonical`: one input's column ``N_i / D`` as a single-input system in
+  controller canonical form (eqs. 2.11-2.12). The companion form is built in the scaled variable
+  ``s~ = s / w0`` of the fit and mapped back by ``A = w0 A~``, ``B = w0 B~``, which keeps its
+  entries of order one.
+- :func:`stack`: the columns side by side with their states stacked (eqs. 2.13-2.14). The result
+  is not minimal: every column carries its own copy of the building's modes.
+- :func:`balanced_reduction`: a balanced realization truncated to ``order`` states (Moore 1981,
+  square-root method of SLICOT AB09AD through python-control), with per-input weights: the B
+  column of each input is multiplied by its weight before balancing and divided after, so a
+  heavier input's transfer functions survive the truncation more closely. The weights act on
+  columns first normalized to a unit Hankel norm: inputs in different units (a ground
+  acceleration in m/s², a command in m) then count alike at weight 1, where the raw units would
+  let the larger column decide alone what is kept.
+- :func:`modal_properties`: natural frequencies and damping ratios of a model's poles.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import IdentificationError, InputError
+from aseismic.identify.rational import ColumnFit
+
+__all__ = ["balanced_reduction", "controller_canonical", "frequency_response", "modal_properties", "stack"]
+
+
+def controller_canonical(fit: ColumnFit) -> ct.StateSpace:
+    """The column ``fit`` as a named single-input ``StateSpace`` in controller canonical form."""
+    denominator = np.asarray(fit.denominator, float)
+    n = denominator.size - 1
+    a = np.zeros((n, n))
+    a[:-1, 1:] = np.eye(n - 1)
+    a[-1, :] = -denominator[:0:-1]  # -a_0 .. -a_{n-1}
+    b = np.zeros((n, 1))
+    b[-1, 0] = 1.0
+    c = np.zeros((len(fit.outputs), n))
+    d = np.zeros((len(fit.outputs), 1))
+    for row, numerator in enumerate(fit.numerators):
+        quotient, remainder = np.polydiv(numerator, denominator)
+        d[row, 0] = quotient[-1] if quotient.size else 0.0
+        remainder = np.concatenate([np.zeros(n - remainder.size), remainder])[-n:]
+        c[row] = remainder[::-1]
+    states = [f"{fit.input}.q{k + 1}" for k in range(n)]
+    return ct.ss(fit.scale * a, fit.scale * b, c, d, inputs=[fit.input], outputs=list(fit.outputs), states=states)
+
+
+def stack(columns) -> ct.StateSpace:
+    """Stack single-input column models with the same outputs into one MIMO model (eqs. 2.13-2.14)."""
+    columns = list(columns)
+    if not columns:
+        raise InputError("needs at least one column", field="columns")
+    outputs = list(columns[0].output_labels)
+    inputs = []
+    for column in columns:
+        if list(column.output_labels) != outputs:
+            raise InputError(f"outputs {list(column.output_labels)} differ from {outputs}", field="columns")
+        inputs += list(column.input_labels)
+    if len(set(inputs)) != len(inputs):
+        raise InputError(f"inputs repeat: {inputs}", field="columns")
+    a = _block_diagonal([np.asarray(c.A, float) for c in columns])
+    b = _block_diagonal([np.asarray(c.B, float) for c in columns])
+    c = np.hstack([np.asarray(col.C, float) for col in columns])
+    d = np.hstack([np.asarray(col.D, float) for col in columns])
+    states = [label for column in columns for label in column.state_labels]
+    return ct.ss(a, b, c, d, inputs=inputs, outputs=outputs, states=states)
+
+
+def _block_diagonal(blocks) -> np.ndarray:
+    rows = sum(m.shape[0] for m in blocks)
+    cols = sum(m.shape[1] for m in blocks)
+    out = np.zeros((rows, cols))
+    r = c = 0
+    for m in blocks:
+        out[r : r + m.shape[0], c : c + m.shape[1]] = m
+        r, c = r + m.shape[0], c + m.shape[1]
+    return out
+
+
+def balanced_reduction(system: ct.StateSpace, order: int, weights: dict | None = None) -> ct.StateSpace:
+    """Balanced truncation of the stable ``system`` to ``order`` states, with ``weights`` (input name
+    → weight > 0, default 1) on the columns normalized to unit Hankel norm. Returns a named
+    ``StateSpace`` (states ``q1..``)."""
+    n = system.nstates
+    k = _validate.integer_in(order, 1, 10**6, "order")
+    if k > n:
+        raise InputError(f"must not exceed the stacked order {n}, got {k}", field="order")
+    inputs = list(system.input_labels)
+    scale = np.ones(len(inputs))
+    for name, value in (weights or {}).items():
+        if name not in inputs:
+            raise InputError(f"{name!r} is not an input ({inputs})", field="weights")
+        scale[inputs.index(name)] = _validate.positive(value, f"weights.{name}")
+    if np.max(np.linalg.eigvals(np.asarray(system.A, float)).real) >= 0:
+        raise IdentificationError("the stacked model is not stable; balanced reduction needs a stable model",
+                                  field="poles")
+    scale = scale / _hankel_norms(system)
+    weighted = ct.ss(system.A, np.asarray(system.B) * scale, system.C, system.D)
+    reduced = ct.balred(weighted, k, method="truncate")
+    return ct.ss(reduced.A, np.asarray(reduced.B) / scale, reduced.C, reduced.D, inputs=inputs,
+                 outputs=list(system.output_labels), states=[f"q{i + 1}" for i in range(reduced.nstates)])
+
+
+def _hankel_norms(system: ct.StateSpace) -> np.ndarray:
+    """The Hankel norm (largest Hankel singular value) of each input's column."""
+    norms = []
+    for j in range(system.ninputs):
+        column = ct.ss(system.A, np.asarray(system.B)[:, [j]], system.C, np.asarray(system.D)[:, [j]])
+        norm = float(np.max(ct.hsvd(column)))
+        norms.append(norm if norm > 0 else 1.0)
+    return np.array(norms)
+
+
+def frequency_response(system: ct.StateSpace, input: str, frequency) -> np.ndarray:
+    """Complex responses (outputs x frequencies) of ``system`` from ``input`` at ``frequency`` (Hz)."""
+    if input not in system.input_labels:
+        raise InputError(f"{input!r} is not an input ({list(system.input_labels)})", field="input")
+    j = list(system.input_labels).index(input)
+    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    s = 2j * np.pi * np.asarray(frequency, float)
+    eye = np.eye(a.shape[0])
+    resolvent = np.linalg.solve(s[:, None, None] * eye - a, np.broadcast_to(b[:, [j]], (s.size, a.shape[0], 1)))
+    return (c @ resolvent[..., 0].T) + d[:, [j]]
+
+
+def modal_properties(system_or_poles) -> tuple[np.ndarray, np.ndarray]:
+    """(natural frequencies in Hz, damping ratios) of the complex pole pairs, by frequency."""
+    poles = np.linalg.eigvals(np.asarray(system_or_poles.A, float)) if hasattr(system_or_poles, "A") \
+        else np.asarray(system_or_poles, complex)
+    pairs = poles[poles.imag > 1e-9 * np.maximum(np.abs(poles), 1.0)]
+    order = np.argsort(np.abs(pairs))
+    pairs = pairs[order]
+    return np.abs(pairs) / (2 * np.pi), -pairs.real / np.abs(pairs)

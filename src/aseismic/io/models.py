@@ -1,0 +1,66 @@
+"""Identified linear models on disk.
+
+HDF5 (``.h5``): datasets ``/model/A``, ``/model/B``, ``/model/C``, ``/model/D`` and, on the group
+``/model``, the attributes ``inputs`` and ``outputs`` (arrays of signal names). MATLAB (``.mat``):
+variables ``A``, ``B``, ``C``, ``D``, ``inputs`` and ``outputs`` (cell arrays of names), so
+``load model.mat; sys = ss(A, B, C, D, 'InputName', inputs, 'OutputName', outputs)`` works.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import control as ct
+import h5py
+import numpy as np
+import scipy.io
+
+from aseismic.errors import InputError
+
+__all__ = ["read_model", "write_model"]
+
+
+def write_model(path, system: ct.StateSpace) -> Path:
+    """Write the named ``StateSpace`` to ``path`` (.h5/.hdf5 or .mat)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    matrices = {key: np.asarray(getattr(system, key), dtype=float) for key in "ABCD"}
+    inputs, outputs = list(system.input_labels), list(system.output_labels)
+    suffix = path.suffix.lower()
+    if suffix in (".h5", ".hdf5"):
+        with h5py.File(path, "w") as file:
+            group = file.create_group("model")
+            for key, matrix in matrices.items():
+                group.create_dataset(key, data=matrix)
+            group.attrs["inputs"] = inputs
+            group.attrs["outputs"] = outputs
+    elif suffix == ".mat":
+        cells = {key: np.array(names, dtype=object) for key, names in (("inputs", inputs), ("outputs", outputs))}
+        scipy.io.savemat(path, {**matrices, **cells})
+    else:
+        raise InputError(f"unknown format {suffix!r}; use .h5 or .mat", field="model")
+    return path
+
+
+def read_model(path) -> ct.StateSpace:
+    """The named ``StateSpace`` stored in ``path`` by :func:`write_model`."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"no such file: {path}", field="model")
+    if path.suffix.lower() == ".mat":
+        content = scipy.io.loadmat(path, squeeze_me=False)
+        matrices = [np.atleast_2d(content[key]).astype(float) for key in "ABCD"]
+        names = [[str(np.ravel(item)[0]) for item in np.ravel(content[key])] for key in ("inputs", "outputs")]
+    else:
+        with h5py.File(path, "r") as file:
+            group = file["model"]
+            matrices = [np.atleast_2d(group[key][()]) for key in "ABCD"]
+            names = [[_text(name) for name in group.attrs[key]] for key in ("inputs", "outputs")]
+    a, b, c, d = matrices
+    b = b.reshape(a.shape[0], len(names[0]))
+    c = c.reshape(len(names[1]), a.shape[0])
+    return ct.ss(a, b, c, d.reshape(len(names[1]), len(names[0])), inputs=names[0], outputs=names[1])
+
+
+def _text(value) -> str:
+    return value.decode() if isinstance(value, bytes) else str(value)

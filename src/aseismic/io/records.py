@@ -1,0 +1,170 @@
+"""Measured test records and their files.
+
+A test is one experiment: a set of equally sampled channels (one 1-D array each, SI), the sample
+rate ``fs`` (Hz) and the name of the input that was ``excited``. Files hold several tests:
+
+- HDF5 (``.h5``, ``.hdf5``): one group per test, ``/tests/<name>``, with attributes ``fs`` and
+  ``excited`` and one 1-D dataset per channel;
+- MATLAB (``.mat``): a struct ``tests`` with one field per test, each a struct with fields ``fs``,
+  ``excited`` and one vector per channel;
+- CSV of the prototype MR damper tests (``.csv``, see :mod:`aseismic.io.damper_csv`): one test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import h5py
+import numpy as np
+import scipy.io
+
+from aseismic import _validate
+from aseismic.errors import InputError
+
+__all__ = ["TestRecord", "read_tests", "write_tests"]
+
+HDF5_SUFFIXES = (".h5", ".hdf5")
+RESERVED = ("fs", "excited")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class TestRecord:
+    """One test: ``channels`` (name → 1-D float array of equal length), ``fs`` (Hz), and the name
+    of the ``excited`` input channel (empty when the test has no single excited input)."""
+
+    __test__ = False  # not a pytest test class
+
+    name: str
+    fs: float
+    excited: str
+    channels: dict[str, np.ndarray]
+
+    def __post_init__(self):
+        field = f"tests.{self.name}"
+        object.__setattr__(self, "fs", _validate.positive(self.fs, f"{field}.fs"))
+        if not self.channels:
+            raise InputError("has no channels", field=field)
+        channels = {}
+        for key, values in self.channels.items():
+            if key in RESERVED:
+                raise InputError(f"{key!r} is an attribute, not a channel name", field=f"{field}.{key}")
+            channels[key] = _validate.finite_array(values, f"{field}.{key}", ndim=1, min_size=2)
+        lengths = {key: values.size for key, values in channels.items()}
+        if len(set(lengths.values())) > 1:
+            raise InputError(f"channels have unequal lengths {lengths}", field=field)
+        if self.excited and self.excited not in channels:
+            raise InputError(f"excited channel {self.excited!r} is missing; channels are {sorted(channels)}",
+                             field=f"{field}.excited")
+        object.__setattr__(self, "channels", channels)
+
+    def __len__(self) -> int:
+        return next(iter(self.channels.values())).size
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self.channels:
+            raise InputError(f"no channel {name!r}; have {sorted(self.channels)}", field=f"tests.{self.name}")
+        return self.channels[name]
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times from 0 (s)."""
+        return np.arange(len(self)) / self.fs
+
+
+def read_tests(path) -> dict[str, TestRecord]:
+    """The tests in ``path`` (HDF5, .mat or the damper CSV layout), by name."""
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"no such file: {path}", field="data")
+    suffix = path.suffix.lower()
+    if suffix in HDF5_SUFFIXES:
+        return _read_hdf5(path)
+    if suffix == ".mat":
+        return _read_mat(path)
+    if suffix == ".csv":
+        from aseismic.io.damper_csv import read_damper_csv
+
+        record = read_damper_csv(path)
+        return {record.name: record}
+    raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5, .mat or .csv", field="data")
+
+
+def write_tests(path, tests) -> Path:
+    """Write ``tests`` (TestRecords, or a name → TestRecord mapping) to ``path`` (.h5 or .mat)."""
+    path = Path(path)
+    records = list(tests.values()) if isinstance(tests, dict) else list(tests)
+    suffix = path.suffix.lower()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if suffix in HDF5_SUFFIXES:
+        with h5py.File(path, "w") as file:
+            for record in records:
+                group = file.create_group(f"tests/{record.name}")
+                group.attrs["fs"] = record.fs
+                group.attrs["excited"] = record.excited
+                for key, values in record.channels.items():
+                    group.create_dataset(key, data=values)
+    elif suffix == ".mat":
+        content = {r.name: {"fs": r.fs, "excited": r.excited, **r.channels} for r in records}
+        scipy.io.savemat(path, {"tests": content}, do_compression=True)
+    else:
+        raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5 or .mat", field="data")
+    return path
+
+
+def _read_hdf5(path: Path) -> dict[str, TestRecord]:
+    try:
+        file = h5py.File(path, "r")
+    except OSError as exc:
+        raise InputError(f"{path} is not an HDF5 file ({exc})", field="data") from None
+    with file:
+        if "tests" not in file or not isinstance(file["tests"], h5py.Group):
+            raise InputError(f"{path} has no group /tests", field="data")
+        tests = {}
+        for name, group in file["tests"].items():
+            field = f"tests.{name}"
+            for key in RESERVED:
+                if key not in group.attrs:
+                    raise InputError(f"attribute {key!r} is missing", field=field)
+            channels = {key: np.asarray(item[()]) for key, item in group.items() if isinstance(item, h5py.Dataset)}
+            tests[name] = TestRecord(name, _scalar(group.attrs["fs"], f"{field}.fs"), _text(group.attrs["excited"]),
+                                     channels)
+    return _non_empty(tests, path)
+
+
+def _read_mat(path: Path) -> dict[str, TestRecord]:
+    try:
+        content = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
+    except (ValueError, OSError) as exc:
+        raise InputError(f"{path} is not a MATLAB file ({exc})", field="data") from None
+    if "tests" not in content:
+        raise InputError(f"{path} has no variable 'tests'", field="data")
+    root = content["tests"]
+    tests = {}
+    for name in getattr(root, "_fieldnames", []):
+        test = getattr(root, name)
+        fields = getattr(test, "_fieldnames", [])
+        for key in RESERVED:
+            if key not in fields:
+                raise InputError(f"field {key!r} is missing", field=f"tests.{name}")
+        channels = {key: np.atleast_1d(np.asarray(getattr(test, key))) for key in fields if key not in RESERVED}
+        tests[name] = TestRecord(name, _scalar(test.fs, f"tests.{name}.fs"), _text(test.excited), channels)
+    return _non_empty(tests, path)
+
+
+def _scalar(value, field: str) -> float:
+    return _validate.finite_number(np.asarray(value).reshape(-1)[0] if np.size(value) == 1 else value, field)
+
+
+def _text(value) -> str:
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        return "" if value.size == 0 else str(value.reshape(-1)[0])
+    return str(value)
+
+
+def _non_empty(tests: dict, path: Path) -> dict[str, TestRecord]:
+    if not tests:
+        raise InputError(f"{path} holds no tests", field="data")
+    return tests

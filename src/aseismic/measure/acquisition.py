@@ -1,0 +1,119 @@
+"""Data-acquisition effects of the seed's section 2.1.1 and its acquisition chain (2.1.3).
+
+An analog signal is represented by samples at a fine rate ``analog_fs``; :func:`acquire` passes
+every channel through the same anti-aliasing low-pass (an elliptic filter like the seed's Syminex
+XFM82: 0.001 dB pass-band ripple, 90 dB stop band), samples it at ``fs`` and quantizes it to
+``bits`` over each channel's range. Channels are held simultaneously (sample-and-hold, the seed's
+choice) unless ``skew`` > 0: a multiplexed converter reads channel k ``k * skew`` seconds after
+channel 0, which puts a phase bias of ``360 f skew`` degrees per channel step into every measured
+transfer function (:func:`multiplex_phase_bias`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import scipy.signal
+
+from aseismic import _validate
+from aseismic.errors import InputError
+
+__all__ = ["AntiAliasFilter", "acquire", "dynamic_range_db", "multiplex_phase_bias", "quantize"]
+
+
+def quantize(signal, full_scale: float, bits: int | None = None, levels: int | None = None) -> np.ndarray:
+    """``signal`` rounded to one of ``levels`` (or ``2**bits``) equally spaced values spanning
+    ``[-full_scale, full_scale]`` (a mid-rise converter: each value stands for the centre of its
+    step ``2 full_scale / levels``); values outside the range are clipped to the end levels.
+
+    >>> quantize([0.0, 0.26, 0.99, 2.0], 1.0, levels=10).round(3).tolist()
+    [0.1, 0.3, 0.9, 0.9]
+    """
+    x = _validate.finite_array(signal, "signal")
+    scale = _validate.positive(full_scale, "full_scale")
+    if (bits is None) == (levels is None):
+        raise InputError("give exactly one of bits and levels", field="bits")
+    count = 2 ** _validate.integer_in(bits, 1, 32, "bits") if bits is not None else \
+        _validate.integer_in(levels, 2, 2**32, "levels")
+    step = 2.0 * scale / count
+    index = np.clip(np.floor((x + scale) / step), 0, count - 1)
+    return -scale + (index + 0.5) * step
+
+
+def dynamic_range_db(bits: int) -> float:
+    """20 log10(2**bits): 48, 72 and 96 dB for 8, 12 and 16 bits (seed section 2.1.1)."""
+    return 20.0 * math.log10(2.0 ** _validate.integer_in(bits, 1, 64, "bits"))
+
+
+def multiplex_phase_bias(frequency, delay: float) -> np.ndarray:
+    """Phase (degrees) added to a transfer function whose output is converted ``delay`` seconds
+    after its input: the output seen is y(t + delay), so the bias is a lead of 360 f delay."""
+    f = _validate.finite_array(frequency, "frequency", min_size=1)
+    return 360.0 * f * _validate.finite_number(delay, "delay")
+
+
+@dataclasses.dataclass(frozen=True)
+class AntiAliasFilter:
+    """An elliptic low-pass with corner ``cutoff`` (Hz): ``order`` poles, ``ripple_db`` pass-band
+    ripple and ``attenuation_db`` stop-band attenuation. The defaults follow the XFM82 (0.001 dB,
+    90 dB); order 10 falls by about 90 dB within the first octave above the cutoff."""
+
+    cutoff: float
+    order: int = 10
+    ripple_db: float = 0.001
+    attenuation_db: float = 90.0
+
+    def __post_init__(self):
+        _validate.positive(self.cutoff, "cutoff")
+        _validate.integer_in(self.order, 1, 20, "order")
+        _validate.positive(self.ripple_db, "ripple_db")
+        if _validate.positive(self.attenuation_db, "attenuation_db") <= self.ripple_db:
+            raise InputError("must exceed ripple_db", field="attenuation_db")
+
+    def sos(self, analog_fs: float) -> np.ndarray:
+        """Second-order sections of the filter at the fine rate that stands for the analog signal
+        (bilinear transform, pre-warped at the cutoff)."""
+        fs = _validate.positive(analog_fs, "analog_fs")
+        if self.cutoff >= fs / 2:
+            raise InputError(f"must be below half the analog rate ({fs / 2:g} Hz)", field="cutoff")
+        return scipy.signal.ellip(self.order, self.ripple_db, self.attenuation_db, self.cutoff, fs=fs, output="sos")
+
+    def response(self, frequency, analog_fs: float) -> np.ndarray:
+        """Complex frequency response at ``frequency`` (Hz)."""
+        _, h = scipy.signal.sosfreqz(self.sos(analog_fs), worN=np.asarray(frequency, float), fs=analog_fs)
+        return h
+
+
+def acquire(channels: dict, analog_fs: float, fs: float, antialias: AntiAliasFilter | None = None,
+            bits: int | None = 16, full_scale: dict | None = None, skew: float = 0.0) -> dict[str, np.ndarray]:
+    """Sample the fine-rate ``channels`` (name → array at ``analog_fs``) at ``fs``.
+
+    ``analog_fs`` must be an integer multiple of ``fs``. Each channel passes through ``antialias``
+    (the same filter on every channel: phase matched), is read ``k * skew`` seconds after the
+    sampling instant (k the channel's position; 0: simultaneous sample-and-hold), and is quantized
+    to ``bits`` over ``full_scale[name]`` (default: 1.1 times the channel's peak, as an input
+    amplifier set to fill the converter's range). ``bits=None`` skips quantization.
+    """
+    fine = _validate.positive(analog_fs, "analog_fs")
+    rate = _validate.positive(fs, "fs")
+    ratio = fine / rate
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        raise InputError(f"must be an integer multiple of fs = {rate:g} Hz, got {fine:g} Hz", field="analog_fs")
+    ratio = int(round(ratio))
+    delay = _validate.non_negative(skew, "skew")
+    sos = antialias.sos(fine) if antialias is not None else None
+    sampled = {}
+    for position, (name, values) in enumerate(channels.items()):
+        signal = _validate.finite_array(values, f"channels.{name}", ndim=1, min_size=ratio)
+        if sos is not None:
+            signal = scipy.signal.sosfilt(sos, signal)
+        fine_time = np.arange(signal.size) / fine
+        instants = fine_time[::ratio] + position * delay
+        held = np.interp(instants, fine_time, signal) if delay else signal[::ratio]
+        if bits is not None:
+            scale = (full_scale or {}).get(name) or 1.1 * float(np.max(np.abs(signal))) or 1.0
+            held = quantize(held, scale, bits=bits)
+        sampled[name] = held
+    return sampled

@@ -1,0 +1,132 @@
+"""A virtual shake-table test: measured-looking records from a known linear model.
+
+:func:`shake_table_test` excites one input of a named ``StateSpace`` with band-limited white noise
+(the other inputs held at zero, as the seed's tests do), computes the exact steady-state response,
+adds sensor noise to every channel and passes the channels through the acquisition chain of
+:mod:`aseismic.measure.acquisition`. The response is periodic: the noise record is a finite
+Fourier series (see :func:`aseismic.excitation.band_limited_white_noise`), and the response of a
+stable system to it is the same series with each line multiplied by G(j w)
+(:func:`periodic_response`), which an ODE solver reproduces after its start-up transient dies out.
+
+:func:`csi_bracing_plant` is the known model used by the identification examples and tests: a
+shear building with a servo-hydraulic actuator under one floor, with control-structure
+interaction (the seed's eqs. 3.23-3.27).
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.io.records import TestRecord
+from aseismic.measure.acquisition import AntiAliasFilter, acquire
+from aseismic.structures import ShearBuilding
+
+__all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test"]
+
+_CHUNK = 16384
+
+
+def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float = 1.0e5,
+                      time_constant: float = 0.01, damping: float = 1.5e3) -> ct.StateSpace:
+    """``building`` with a hydraulic actuator between floor ``floor - 1`` and ``floor``.
+
+    The actuator (eq. 3.25 with the displacement loop closed) obeys
+    ``tau f' = stiffness (u - d) - damping d' - f``: ``u`` is the command (m, the displacement the
+    servo loop asks for), ``d`` the interstory drift across the actuator, ``tau = V/(2 beta k_c)``,
+    ``stiffness = A k_q gamma / k_c`` and ``damping = A^2 / k_c`` (the velocity feedback through
+    the oil column that makes the poles of the structure zeros of u -> f, chapter 3). ``f`` pushes
+    floor ``floor`` in the positive direction (eq. 3.23).
+
+    Inputs ``xg_dd`` (m/s²) and ``u`` (m); outputs those of ``building.state_space`` (``x_i, v_i,
+    d_i, d_i_dot, a_i``) and ``f`` (N); states ``x_i, v_i, f``.
+    """
+    tau = _validate.positive(time_constant, "time_constant")
+    k_a = _validate.positive(stiffness, "stiffness")
+    c_a = _validate.non_negative(damping, "damping")
+    structure = building.state_space({"f": floor})  # its f pushes floor `floor` by -f
+    a_s, b_s, c_s, d_s = (np.asarray(m, float) for m in (structure.A, structure.B, structure.C, structure.D))
+    n = a_s.shape[0]
+    labels = list(structure.output_labels)
+    drift, drift_rate = c_s[labels.index(f"d{floor}")], c_s[labels.index(f"d{floor}_dot")]
+    a = np.zeros((n + 1, n + 1))
+    a[:n, :n] = a_s
+    a[:n, n] = -b_s[:, 1]
+    a[n, :n] = -(k_a * drift + c_a * drift_rate) / tau
+    a[n, n] = -1.0 / tau
+    b = np.zeros((n + 1, 2))
+    b[:n, 0] = b_s[:, 0]
+    b[n, 1] = k_a / tau
+    c = np.zeros((len(labels) + 1, n + 1))
+    c[:-1, :n] = c_s
+    c[:-1, n] = -d_s[:, 1]
+    c[-1, n] = 1.0
+    d = np.zeros((len(labels) + 1, 2))
+    d[:-1, 0] = d_s[:, 0]
+    return ct.ss(a, b, c, d, inputs=["xg_dd", "u"], outputs=[*labels, "f"],
+                 states=[*structure.state_labels, "f"], name=f"{building.name}+actuator")
+
+
+def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
+    """Steady-state periodic response of the single-input ``system`` to the periodic ``signal``
+    sampled at ``fs``: ``irfft(G(j w_k) rfft(signal))``, one row per output."""
+    if system.ninputs != 1:
+        raise InputError(f"must have one input, has {system.ninputs}", field="system")
+    rate = _validate.positive(fs, "fs")
+    u = _validate.finite_array(signal, "signal", ndim=1, min_size=2)
+    spectrum = np.fft.rfft(u)
+    omega = 2.0 * np.pi * np.fft.rfftfreq(u.size, 1.0 / rate)
+    lines = np.flatnonzero(spectrum != 0)
+    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
+        raise InputError("must be asymptotically stable for a steady-state response", field="system")
+    out = np.zeros((c.shape[0], spectrum.size), complex)
+    eye = np.eye(a.shape[0])
+    for start in range(0, lines.size, _CHUNK):
+        chunk = lines[start:start + _CHUNK]
+        resolvent = np.linalg.solve(1j * omega[chunk, None, None] * eye - a, np.broadcast_to(b, (chunk.size, *b.shape)))
+        gain = c @ resolvent[..., 0].T + d
+        out[:, chunk] = gain * spectrum[chunk]
+    return np.fft.irfft(out, u.size, axis=1)
+
+
+def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: float, fs: float, rms: float,
+                     band: tuple[float, float], seed: int, noise: float = 0.01, bits: int | None = 16,
+                     oversample: int = 4, antialias: AntiAliasFilter | None = None, skew: float = 0.0,
+                     name: str | None = None) -> TestRecord:
+    """One test of ``plant``: ``excited`` driven by band-limited white noise of ``rms`` over
+    ``band`` (Hz), the other inputs at zero, for ``duration`` s; the input and ``outputs`` are
+    recorded at ``fs`` with sensor noise of ``noise`` times each channel's rms (white up to the
+    anti-aliasing cutoff), the anti-aliasing filter (default: the XFM82-like elliptic at 0.4 fs),
+    ``bits`` quantization and channel ``skew`` (see :func:`~aseismic.measure.acquisition.acquire`).
+    The analog signals are computed at ``oversample * fs``. ``seed`` sets every random draw.
+    """
+    if excited not in plant.input_labels:
+        raise InputError(f"is not an input of the plant ({list(plant.input_labels)})", field="excited")
+    names = list(outputs)
+    for output in names:
+        if output not in plant.output_labels:
+            raise InputError(f"{output!r} is not an output of the plant ({list(plant.output_labels)})",
+                             field="outputs")
+    factor = _validate.integer_in(oversample, 1, 64, "oversample")
+    rate = _validate.positive(fs, "fs")
+    level = _validate.non_negative(noise, "noise")
+    filt = antialias or AntiAliasFilter(0.4 * rate)
+    fine = factor * rate
+    seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 2)
+    drive = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
+    drive = drive[: drive.size - drive.size % factor]  # whole samples at fs
+    column = plant[names, excited]
+    analog = {excited: drive, **dict(zip(names, periodic_response(column, drive, fine)))}
+    noise_band = (0.0, min(filt.cutoff, 0.5 * fine))
+    for k, (channel, values) in enumerate(analog.items()):
+        size = float(np.sqrt(np.mean(values**2)))
+        if level > 0 and size > 0:
+            sensor = band_limited_white_noise((values.size - 1) / fine, 1.0 / fine, level * size, noise_band,
+                                              seed=int(seeds[k + 1])).acceleration
+            analog[channel] = values + sensor[: values.size]
+    sampled = acquire(analog, fine, rate, filt, bits=bits, skew=skew)
+    return TestRecord(name or f"{excited}-test", rate, excited, sampled)

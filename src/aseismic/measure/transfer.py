@@ -1,0 +1,123 @@
+"""Experimental transfer functions: the H1 estimate of the seed's eqs. 2.1-2.9.
+
+The record is cut into M segments of N samples (optionally overlapping), each is multiplied by a
+Hanning window (eq. 2.1) and transformed; the auto- and cross-spectral densities are averaged over
+the segments (eqs. 2.7-2.8) and ``H = S_uy / S_uu`` (eq. 2.9), with the ordinary coherence
+``|S_uy|^2 / (S_uu S_yy)``. The spectral densities are scipy.signal's ``csd`` and ``welch`` (one
+call for all output channels). One input is excited per test, as the seed does.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.signal
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.io.records import TestRecord
+
+__all__ = ["FrequencyResponse", "estimate_transfer", "segment_length"]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """Transfer functions from one ``input`` to several ``outputs`` at ``frequency`` (Hz):
+    ``response[i]`` (complex, SI units of output i per unit input) and ``coherence[i]`` in [0, 1]."""
+
+    input: str
+    outputs: tuple[str, ...]
+    frequency: np.ndarray
+    response: np.ndarray
+    coherence: np.ndarray
+    averages: int = 1
+
+    def __post_init__(self):
+        f = _validate.finite_array(self.frequency, "frequency", ndim=1)
+        shape = (len(self.outputs), f.size)
+        for key in ("response", "coherence"):
+            value = np.asarray(getattr(self, key))
+            if value.shape != shape:
+                raise InputError(f"must have shape {shape} (outputs x frequencies), got {value.shape}", field=key)
+            object.__setattr__(self, key, value)
+        object.__setattr__(self, "outputs", tuple(self.outputs))
+        object.__setattr__(self, "frequency", f)
+
+    def index(self, output: str) -> int:
+        if output not in self.outputs:
+            raise InputError(f"no output {output!r}; have {list(self.outputs)}", field="outputs")
+        return self.outputs.index(output)
+
+    def __getitem__(self, output: str) -> np.ndarray:
+        return self.response[self.index(output)]
+
+    def select(self, outputs=None, band=None) -> "FrequencyResponse":
+        """The same estimate restricted to ``outputs`` and to frequencies within ``band`` (Hz)."""
+        rows = [self.index(name) for name in (outputs or self.outputs)]
+        keep = np.ones(self.frequency.size, bool)
+        if band is not None:
+            keep = (self.frequency >= band[0]) & (self.frequency <= band[1])
+        return FrequencyResponse(self.input, tuple(self.outputs[r] for r in rows), self.frequency[keep],
+                                 self.response[np.ix_(rows, keep)], self.coherence[np.ix_(rows, keep)],
+                                 self.averages)
+
+
+def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
+    """Samples per segment so that ``averages`` segments overlapping by the fraction ``overlap``
+    cover ``samples``: N = floor(samples / (1 + (M - 1)(1 - overlap)))."""
+    m = _validate.integer_in(averages, 1, 10**6, "averages")
+    r = _overlap(overlap)
+    return int(samples // (1.0 + (m - 1) * (1.0 - r)))
+
+
+def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = None, segment: int | None = None,
+                      overlap: float = 0.0) -> FrequencyResponse:
+    """H1 estimates from ``record.excited`` to each of ``outputs`` (default: every other channel).
+
+    Give ``averages`` (M; the segment length follows from the record length) or ``segment`` (N
+    samples per segment; M follows). ``overlap`` is the fraction shared by consecutive segments.
+    """
+    if not isinstance(record, TestRecord):
+        raise InputError(f"must be a TestRecord, got {type(record).__name__}", field="record")
+    if not record.excited:
+        raise InputError("names no excited input", field=f"tests.{record.name}.excited")
+    names = tuple(outputs) if outputs is not None else tuple(k for k in record.channels if k != record.excited)
+    for name in names:
+        record[name]
+    r = _overlap(overlap)
+    n = len(record)
+    if (averages is None) == (segment is None):
+        raise InputError("give exactly one of averages and segment", field="averages")
+    if segment is None:
+        m = _validate.integer_in(averages, 1, 10**6, "averages")
+        length = segment_length(n, m, r)
+    else:
+        length = _validate.integer_in(segment, 8, 2**31, "segment")
+    if length < 8 or length > n:
+        raise InputError(f"test {record.name!r} has fewer samples than one averaging segment: {n} samples "
+                         f"for segments of {max(length, 8)}{f' ({averages} averages)' if segment is None else ''}",
+                         field="averages" if segment is None else "segment")
+    step = length - int(round(r * length))
+    count = 1 + (n - length) // step
+    u = record[record.excited]
+    y = np.vstack([record[name] for name in names])
+    options = dict(fs=record.fs, window="hann", nperseg=length, noverlap=length - step, detrend=False)
+    frequency, s_uu = scipy.signal.welch(u, **options)
+    _, s_uy = scipy.signal.csd(u, y, **options)
+    _, s_yy = scipy.signal.welch(y, **options)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = s_uy / s_uu
+        coherence = np.abs(s_uy) ** 2 / (s_uu * s_yy)
+    valid = (s_uu > 0) & np.all(s_yy > 0, axis=0)
+    if not np.any(valid[1:]):
+        raise InputError("has no power at any frequency", field=f"tests.{record.name}.{record.excited}")
+    h, coherence = np.where(valid, h, 0.0), np.where(valid, np.clip(coherence, 0.0, 1.0), 0.0)
+    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count))
+
+
+def _overlap(overlap) -> float:
+    value = _validate.non_negative(overlap, "overlap")
+    if value >= 1.0:
+        raise InputError(f"must be below 1, got {value:g}", field="overlap")
+    return value

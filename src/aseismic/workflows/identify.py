@@ -1,0 +1,223 @@
+"""``aseismic identify CONFIG.toml``: a control-design model from shake-table tests.
+
+The config names the data file (HDF5 or .mat, one test per excited input), the inputs and outputs,
+the fit, the reduction, the CSI option and the output directory; ``docs/identification.md`` has the
+schema and ``examples/identify/`` an example. The run writes ``model.h5`` and ``model.mat`` (the
+reduced model), ``fit.json`` (modes, column fits, error figures) and one Bode figure per transfer
+function (measured, full and reduced).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from aseismic import __version__
+from aseismic._validate import integer_in, non_negative
+from aseismic.errors import InputError
+from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
+from aseismic.identify.realize import frequency_response, modal_properties
+from aseismic.io.models import write_model
+from aseismic.io.records import read_tests
+from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
+from aseismic.structures import GROUND_INPUT
+from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.workflows.config import Section, read_toml
+
+__all__ = ["IdentifySetup", "load", "run", "write"]
+
+DEFAULT_OUTPUT = "aseismic-out/identify"
+COHERENCE_THRESHOLD = 0.9
+
+
+@dataclasses.dataclass(frozen=True)
+class IdentifySetup:
+    """Everything a config file says, resolved: paths absolute, defaults filled in."""
+
+    data: Path
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    band: tuple[float, float] | None
+    poles: dict
+    zeros: dict
+    averages: int
+    overlap: float
+    order: int
+    weights: dict
+    csi: CsiOption | None
+    directory: Path
+
+
+def load(path) -> IdentifySetup:
+    """The setup a config file describes (errors name the offending key)."""
+    path = Path(path)
+    root = Section(read_toml(path), "")
+    data = root.typed("data", str, required=True)
+    inputs = tuple(_names(root, "inputs"))
+    outputs = tuple(_names(root, "outputs"))
+    fit = root.section("fit")
+    band = fit.typed("band", list)
+    if band is not None and len(band) != 2:
+        raise InputError(f"must be [f_lo, f_hi] in Hz, got {band!r}", field="fit.band")
+    poles = _per_input(fit, "poles", inputs, required=True)
+    zeros = _per_input(fit, "zeros", inputs, required=False)
+    averages = integer_in(fit.get("averages", required=True), 1, 10**6, "fit.averages")
+    overlap = non_negative(fit.get("overlap", 0.0), "fit.overlap")
+    fit.done()
+    reduction = root.section("reduction")
+    order = integer_in(reduction.get("order", required=True), 1, 10**6, "reduction.order")
+    weights = _per_input(reduction, "weights", inputs, required=False)
+    reduction.done()
+    csi = _csi(root.section("csi", required=False), inputs, outputs)
+    output = root.section("output", required=False)
+    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    output.done()
+    root.done()
+    data_path = Path(data) if Path(data).is_absolute() else path.parent / data
+    return IdentifySetup(data_path, inputs, outputs, tuple(band) if band else None, poles, zeros, averages,
+                         overlap, order, weights, csi, directory)
+
+
+def _names(section: Section, key: str) -> list[str]:
+    names = section.typed(key, list, required=True)
+    if not names or not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
+        raise InputError(f"must be a list of distinct channel names, got {names!r}", field=section.field(key))
+    return names
+
+
+def _per_input(section: Section, key: str, inputs, required: bool) -> dict:
+    value = section.get(key, required=required)
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        value = dict.fromkeys(inputs, value)
+    unknown = sorted(set(value) - set(inputs))
+    if unknown:
+        raise InputError(f"names {unknown}, which are not among the inputs {list(inputs)}", field=section.field(key))
+    if required and set(value) != set(inputs):
+        raise InputError(f"needs a value for every input {list(inputs)}", field=section.field(key))
+    return value
+
+
+def _csi(section: Section, inputs, outputs) -> CsiOption | None:
+    force = section.typed("force", str)
+    if force is None:
+        section.done()
+        return None
+    if force not in outputs:
+        raise InputError(f"{force!r} is not among the outputs {list(outputs)}", field="csi.force")
+    commands = section.typed("inputs", list, [name for name in inputs if name != GROUND_INPUT])
+    for name in commands:
+        if name not in inputs:
+            raise InputError(f"{name!r} is not among the inputs {list(inputs)}", field="csi.inputs")
+    poles = section.get("poles")
+    section.done()
+    return CsiOption(force, tuple(commands), None if poles is None else integer_in(poles, 1, 200, "csi.poles"))
+
+
+def measure(setup: IdentifySetup) -> dict[str, FrequencyResponse]:
+    """The H1 estimates, one per input, from the test that excites it."""
+    tests = read_tests(setup.data)
+    by_input = {}
+    for record in tests.values():
+        if record.excited in setup.inputs:
+            if record.excited in by_input:
+                raise InputError(f"tests {by_input[record.excited].name!r} and {record.name!r} both excite "
+                                 f"{record.excited!r}", field="data")
+            by_input[record.excited] = record
+    responses = {}
+    for name in setup.inputs:
+        if name not in by_input:
+            raise InputError(f"no test excites input {name!r} (tests excite "
+                             f"{sorted({r.excited for r in tests.values()})})", field="inputs")
+        record = by_input[name]
+        missing = [o for o in setup.outputs if o not in record.channels]
+        if missing:
+            raise InputError(f"test {record.name!r} lacks output channel(s) {missing}", field="outputs")
+        responses[name] = estimate_transfer(record, setup.outputs, averages=setup.averages, overlap=setup.overlap)
+    return responses
+
+
+def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, StudyResult]:
+    """Estimate, fit, stack and reduce; the result's data is the ``fit.json`` content."""
+    if progress:
+        progress("transfer functions")
+    responses = measure(setup)
+    if progress:
+        progress("rational fits and reduction")
+    try:
+        found = identify_linear(responses, setup.poles, setup.order, setup.zeros, setup.weights, setup.band,
+                                setup.csi)
+    except InputError as exc:
+        raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field)) from None
+    return found, StudyResult(name="identify", data=summary(setup, found), figures=bode_figures(found),
+                              provenance={"package": "aseismic", "version": __version__, "data": str(setup.data)})
+
+
+def _config_field(field: str | None) -> str:
+    head = (field or "").split(".")[0]
+    return {"poles": "fit.", "zeros": "fit.", "band": "fit.", "order": "reduction.", "weights": "reduction.",
+            "csi": ""}.get(head, "") + (field or "")
+
+
+def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
+    """The ``fit.json`` content."""
+    band = found.band
+    errors = {kind: {name: response_errors(model, response, band, COHERENCE_THRESHOLD)
+                     for name, response in found.measured.items()}
+              for kind, model in (("full", found.full), ("reduced", found.reduced))}
+    columns = {}
+    for name, fit in found.fits.items():
+        frequencies, damping = modal_properties(fit.poles)
+        columns[name] = {"poles": len(fit.denominator) - 1, "modes": _modes(frequencies, damping),
+                         "real_poles_rad_s": [float(p.real) for p in fit.poles if abs(p.imag) < 1e-9 * abs(p)]}
+    data = {
+        "units": "SI; frequencies in Hz",
+        "inputs": list(setup.inputs), "outputs": list(setup.outputs), "band_hz": list(band),
+        "averages": {name: r.averages for name, r in found.measured.items()},
+        "full_order": found.full.nstates, "reduced_order": found.reduced.nstates,
+        "modes": found.modes(), "columns": columns,
+        "coherence_threshold": COHERENCE_THRESHOLD, "errors": errors,
+    }
+    if found.structure_poles.size:
+        data["csi"] = {"force": setup.csi.force, "inputs": list(setup.csi.inputs),
+                       "structure_modes": _modes(*modal_properties(found.structure_poles))}
+    return data
+
+
+def _modes(frequencies, damping) -> list[dict]:
+    return [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)]
+
+
+def bode_figures(found: LinearIdentification) -> dict[str, FigureSpec]:
+    """One figure per transfer function: magnitude (dB) and phase (deg), measured, full, reduced."""
+    figures = {}
+    for name, measured in found.measured.items():
+        data = measured.select(band=(found.band[0], found.band[1]))
+        f = data.frequency
+        full = frequency_response(found.full, name, f)
+        reduced = frequency_response(found.reduced, name, f)
+        for i, output in enumerate(data.outputs):
+            row = list(found.full.output_labels).index(output)
+            curves = [(f"measured (H1, {measured.averages} averages)", data.response[i], "."),
+                      (f"full ({found.full.nstates} states)", full[row], "-"),
+                      (f"reduced ({found.reduced.nstates} states)", reduced[row], "--")]
+            magnitude = [Curve(label, f, 20 * np.log10(np.abs(h)), style) for label, h, style in curves]
+            phase = [Curve(label, f, np.degrees(np.unwrap(np.angle(h))), style) for label, h, style in curves]
+            figures[f"bode-{name}-{output}"] = FigureSpec(
+                f"{name} -> {output}",
+                [Panel("magnitude (dB)", magnitude, "frequency (Hz)", xscale="log"),
+                 Panel("phase (deg)", phase, "frequency (Hz)", xscale="log")])
+    return figures
+
+
+def write(found: LinearIdentification, result: StudyResult, directory) -> list[Path]:
+    """Write model.h5, model.mat, fit.json, provenance.json and the Bode figures."""
+    from aseismic.report import write_result
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    models = [write_model(directory / "model.h5", found.reduced), write_model(directory / "model.mat", found.reduced)]
+    return models + write_result(result, directory, data_name="fit.json")

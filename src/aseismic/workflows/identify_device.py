@@ -1,0 +1,202 @@
+"""``aseismic identify-device CONFIG.toml``: MR damper parameters from prescribed-motion tests.
+
+The tests are in the HDF5/.mat layout of :mod:`aseismic.io.records` with channels ``x`` (m),
+``v`` (V), ``f`` (N) and optionally ``xdot`` (m/s), or in the CSV layout of the prototype damper
+tests. Each model named in ``models`` is fitted to the ``fit`` tests (or to the first ``split`` of
+each) and judged on the ``validate`` tests (or the rest of each). The run writes
+``parameters-<model>.json`` (a table that ``[device.parameters]`` of ``aseismic simulate``
+accepts), ``norms.json`` (error norms, fit times), ``table-error-norms.*`` (as Table 7.1) and
+force-time, force-displacement and force-velocity overlays per validation test (Figs. 7.13-7.17).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from aseismic import __version__
+from aseismic._validate import finite_number, integer_in
+from aseismic.devices import preset
+from aseismic.errors import InputError
+from aseismic.identify.damper import DamperFit, DamperTest, damper_norms, fit_damper, predict
+from aseismic.io.records import read_tests
+from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.units import CM
+from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.simulate import MODEL_TYPES
+
+__all__ = ["DeviceSetup", "load", "run", "write"]
+
+DEFAULT_OUTPUT = "aseismic-out/identify-device"
+DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "bingham")
+
+
+@dataclasses.dataclass(frozen=True)
+class DeviceSetup:
+    """A resolved config: the fitting and validation tests, the models and their fit settings."""
+
+    fit_tests: tuple[DamperTest, ...]
+    validation_tests: tuple[DamperTest, ...]
+    models: tuple[str, ...]
+    starts: dict
+    bounds: dict
+    fixed: dict
+    max_evaluations: int
+    directory: Path
+
+
+def load(path) -> DeviceSetup:
+    path = Path(path)
+    root = Section(read_toml(path), "")
+    data = root.typed("data", str, required=True)
+    data_path = Path(data) if Path(data).is_absolute() else path.parent / data
+    models = tuple(root.typed("models", list, list(DEFAULT_MODELS)))
+    for name in models:
+        if name not in MODEL_TYPES:
+            raise InputError(f"unknown model {name!r}; choose from {sorted(MODEL_TYPES)}", field="models")
+    tests = {name: DamperTest.from_record(record) for name, record in read_tests(data_path).items()}
+    fit_names = _test_names(root, "fit_tests", tests, list(tests))
+    validation_names = _test_names(root, "validation_tests", tests, [])
+    fit = root.section("fit", required=False)
+    split = fit.get("split")
+    fit_tests = [tests[name] for name in fit_names]
+    validation = [tests[name] for name in validation_names]
+    if split is not None:
+        fraction = finite_number(split, "fit.split")
+        if not 0.0 < fraction < 1.0:
+            raise InputError(f"must be between 0 and 1, got {fraction:g}", field="fit.split")
+        validation += [t.part(fraction, 1.0, f"{t.name}[{fraction:g}:1]") for t in fit_tests]
+        fit_tests = [t.part(0.0, fraction, f"{t.name}[0:{fraction:g}]") for t in fit_tests]
+    starts = _per_model(fit.section("start", required=False), models, _start)
+    bounds = _per_model(fit.section("bounds", required=False), models, lambda v, f: _table(v, f))
+    fixed = _per_model(fit.section("fixed", required=False), models, lambda v, f: _strings(v, f))
+    evaluations = integer_in(fit.get("max_evaluations", 60), 1, 10**5, "fit.max_evaluations")
+    fit.done()
+    output = root.section("output", required=False)
+    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    output.done()
+    root.done()
+    return DeviceSetup(tuple(fit_tests), tuple(validation), models, starts, bounds, fixed, evaluations, directory)
+
+
+def _test_names(root: Section, key: str, tests: dict, default: list) -> list[str]:
+    names = root.typed(key, list, default)
+    for name in names:
+        if name not in tests:
+            raise InputError(f"no test {name!r} in the data (tests: {sorted(tests)})", field=key)
+    return names
+
+
+def _per_model(section: Section, models, convert) -> dict:
+    values = {}
+    for key in list(section.table):
+        if key not in MODEL_TYPES:
+            raise InputError(f"unknown model {key!r}", field=section.field(key))
+        values[key] = convert(section.get(key), section.field(key))
+    section.done()
+    return values
+
+
+def _start(value, field: str):
+    if isinstance(value, str):
+        return preset(value)
+    raise InputError(f"must be a preset name, got {value!r}", field=field)
+
+
+def _table(value, field: str) -> dict:
+    if not isinstance(value, dict):
+        raise InputError("must be a table of name = [low, high]", field=field)
+    return value
+
+
+def _strings(value, field: str) -> list[str]:
+    if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+        raise InputError(f"must be a list of parameter names, got {value!r}", field=field)
+    return value
+
+
+def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyResult]:
+    """Fit every model; ``progress(model, evaluation, cost)`` reports the fits."""
+    fits = {}
+    for name in setup.models:
+        def report(evaluation, cost, model=name):
+            if progress:
+                progress(model, evaluation, cost)
+
+        try:
+            fits[name] = fit_damper(setup.fit_tests, MODEL_TYPES[name], setup.starts.get(name),
+                                    setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report)
+        except InputError as exc:
+            raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field, name)) from None
+    validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
+                  for name, fit in fits.items()}
+    data = {
+        "units": "SI",
+        "fit_tests": [t.name for t in setup.fit_tests],
+        "validation_tests": [t.name for t in setup.validation_tests],
+        "models": {name: {"parameters": fit.model.to_dict(), "start": fit.start.to_dict(),
+                          "fit": {k: n._asdict() for k, n in fit.norms.items()},
+                          "validation": {k: n._asdict() for k, n in validation[name].items()},
+                          "cost": fit.cost, "evaluations": fit.evaluations, "seconds": fit.seconds,
+                          "converged": fit.converged, "message": fit.message}
+                   for name, fit in fits.items()},
+    }
+    table = _norms_table(fits, validation)
+    figures = {f"force-{t.name}": overlay(t, {name: fit.model for name, fit in fits.items()})
+               for t in (setup.validation_tests or setup.fit_tests)}
+    return fits, StudyResult(name="identify-device", tables=[table], figures=figures, data=data,
+                             provenance={"package": "aseismic", "version": __version__})
+
+
+def _config_field(field: str | None, model: str) -> str | None:
+    """A fit_damper field (``bounds.eta``) as the config key (``fit.bounds.generalized.eta``)."""
+    head, _, rest = (field or "").partition(".")
+    if head in ("bounds", "fixed", "start"):
+        return ".".join(part for part in ("fit", head, model, rest) if part)
+    return field
+
+
+def _norms_table(fits, validation) -> Table:
+    source = "validation" if any(validation[name] for name in fits) else "fit"
+    rows = []
+    for name, fit in fits.items():
+        norms = list((validation[name] if source == "validation" else fit.norms).values())
+        rows.append(Row(name, [float(np.mean([getattr(n, k) for n in norms])) for k in ("E_t", "E_x", "E_xdot")],
+                        [None, None, None]))
+    return Table("error-norms", f"Error norms (eq. 7.12, mean over the {source} tests)", ["E_t", "E_x", "E_xdot"],
+                 rows)
+
+
+def overlay(test: DamperTest, models: dict) -> FigureSpec:
+    """Measured and predicted force against time, displacement and velocity (Figs. 7.13-7.17)."""
+    predictions = {name: predict(model, test) for name, model in models.items()}
+
+    def curves(x):
+        return [Curve("measured", x, test.force, "k-")] + [Curve(name, x, f, "-") for name, f in predictions.items()]
+
+    return FigureSpec(f"{test.name}: measured and predicted force", [
+        Panel("force (N)", curves(test.time), "time (s)", "a) force vs. time"),
+        Panel("force (N)", curves(test.displacement / CM), "displacement (cm)", "b) force vs. displacement"),
+        Panel("force (N)", curves(test.velocity / CM), "velocity (cm/s)", "c) force vs. velocity"),
+    ], share_x=False)
+
+
+def parameters_table(fit: DamperFit, name: str) -> dict:
+    """The fitted parameters as ``[device.parameters]`` of ``aseismic simulate`` takes them."""
+    return {"model": name, **fit.model.to_dict()}
+
+
+def write(fits: dict, result: StudyResult, directory) -> list[Path]:
+    from aseismic.report import write_result
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, fit in fits.items():
+        path = directory / f"parameters-{name}.json"
+        path.write_text(json.dumps(parameters_table(fit, name), indent=2))
+        paths.append(path)
+    return paths + write_result(result, directory, data_name="norms.json")

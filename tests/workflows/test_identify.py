@@ -1,0 +1,84 @@
+"""``aseismic identify`` as a workflow: the example's schema, outputs, and errors naming keys."""
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+from aseismic.errors import InputError
+from aseismic.io import read_model, write_tests
+from aseismic.measure import csi_bracing_plant, shake_table_test
+from aseismic.structures import three_story_mr_benchmark
+from aseismic.workflows import identify as workflow
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "identify" / "identify.toml"
+OUTPUTS = ["x1", "a1", "a2", "a3", "f"]
+
+
+@pytest.fixture(scope="module")
+def data(tmp_path_factory):
+    """Shorter tests than the example's 600 s (the statistics allow it for these checks)."""
+    plant = csi_bracing_plant(three_story_mr_benchmark())
+    tests = [shake_table_test(plant, "xg_dd", OUTPUTS, 200.0, 256.0, 1.0, (0.0, 50.0), seed=1, name="ground"),
+             shake_table_test(plant, "u", OUTPUTS, 200.0, 256.0, 1e-3, (0.0, 50.0), seed=2, name="command")]
+    directory = tmp_path_factory.mktemp("identify")
+    write_tests(directory / "tests.h5", tests)
+    write_tests(directory / "tests.mat", tests)
+    return directory
+
+
+def config(data, old="", new="", name="tests.h5"):
+    text = EXAMPLE.read_text().replace('"../../aseismic-out/example-identify/tests.h5"', f'"{data / name}"')
+    text = text.replace("averages = 36", "averages = 12")
+    assert old in text
+    path = data / "run.toml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+@pytest.mark.parametrize("name", ["tests.h5", "tests.mat"])
+def test_example_config_writes_the_documented_outputs(data, tmp_path, name):
+    setup = workflow.load(config(data, name=name))
+    found, result = workflow.run(setup)
+    paths = workflow.write(found, result, tmp_path)
+    assert {p.name for p in paths} >= {"model.h5", "model.mat", "fit.json", "bode-u-f.png", "bode-xg_dd-a3.png"}
+    with h5py.File(tmp_path / "model.h5") as file:
+        assert file["/model/A"].shape == (7, 7) and file["/model/B"].shape == (7, 2)
+        assert list(file["/model"].attrs["inputs"]) == ["xg_dd", "u"]
+        assert list(file["/model"].attrs["outputs"]) == OUTPUTS
+    for path in ("model.h5", "model.mat"):
+        np.testing.assert_allclose(read_model(tmp_path / path).A, found.reduced.A)
+    fit = json.loads((tmp_path / "fit.json").read_text())
+    assert fit["reduced_order"] == 7 and fit["full_order"] == 14
+    true = [5.7699, 16.378, 23.866]
+    assert [m["frequency_hz"] for m in fit["modes"]] == pytest.approx(true, rel=0.005)
+    assert fit["errors"]["reduced"]["u"]["f"]["lines"] > 100
+    assert len(fit["csi"]["structure_modes"]) == 3
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ("order = 7", "order = 15", "reduction.order"),
+    ("poles = { xg_dd = 7, u = 7 }", "poles = { xg_dd = 7, u = 900 }", "fit.poles.u"),
+    ("poles = { xg_dd = 7, u = 7 }", "poles = { xg_dd = 7 }", "fit.poles"),
+    ('inputs = ["xg_dd", "u"]', 'inputs = ["xg_dd", "u2"]', "fit.poles"),
+    ('force = "f"', 'force = "f9"', "csi.force"),
+    ("averages = 12", "averages = 60000", "averages"),
+    ("band = [0.5, 40.0]", "band = [0.5]", "fit.band"),
+    ("[output]", "colour = 1\n[output]", "csi"),
+])
+def test_malformed_configs_name_the_key(data, old, new, field):
+    with pytest.raises(InputError) as error:
+        workflow.run(workflow.load(config(data, old, new)))
+    assert error.value.field == field
+
+
+def test_a_missing_excited_test_is_named(data, tmp_path):
+    with h5py.File(data / "tests.h5") as source, h5py.File(tmp_path / "one.h5", "w") as target:
+        source.copy("tests/ground", target, "tests/ground")
+    path = config(data).read_text().replace(str(data / "tests.h5"), str(tmp_path / "one.h5"))
+    (tmp_path / "run.toml").write_text(path)
+    with pytest.raises(InputError) as error:
+        workflow.run(workflow.load(tmp_path / "run.toml"))
+    assert error.value.field == "inputs" and "no test excites input 'u'" in str(error.value)
