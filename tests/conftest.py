@@ -24,3 +24,9 @@ def shared_file(*parts: str) -> Path:
 @pytest.fixture
 def peknold_path() -> Path:
     return shared_file("elcentro_peknold.dat")
+
+
+@pytest.fixture(scope="session")
+def ranran_csv() -> Path:
+    """The measured test of the seed's prototype MR damper."""
+    return shared_file("mr-damper", "ranran_50.csv")
