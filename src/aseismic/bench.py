@@ -1,4 +1,5 @@
-"""Timing cases for ``aseismic bench``: each times a whole simulation after compilation."""
+"""Timing cases for ``aseismic bench``: each times a whole simulation after compilation, or one
+H2/LQG design with the Lyapunov rms of its closed loop."""
 
 from __future__ import annotations
 
@@ -10,7 +11,9 @@ from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import Controller
-from aseismic.studies import table_8_1
+from aseismic.design._blas import single_threaded_blas
+from aseismic.studies import chapter_3, table_8_1
+from aseismic.studies.chapter_3_examples import bracing
 from aseismic.studies.semiactive import StrategyRunner
 
 
@@ -26,8 +29,25 @@ def _table_8_1_cases() -> dict[str, Callable[[], object]]:
     }
 
 
+def _lqg_lyapunov_cases() -> dict[str, Callable[[], object]]:
+    """Controller 1A of Table 3.2: the H2/LQG design on the 7-state active-bracing Model 1 (two
+    Riccati equations) and the rms responses of the 14-state closed loop (one Lyapunov equation),
+    with OpenBLAS's default threads and with one thread (what the authority tuning uses)."""
+    designer = chapter_3.Designer(bracing(), chapter_3.Options())
+    channels = designer.example.channels
+
+    def design_and_rms():
+        return designer.responses(designer.closed_loop(1, "A", 1e-5), channels)
+
+    def single_threaded():
+        with single_threaded_blas():
+            return design_and_rms()
+
+    return {"chapter-3/lqg+lyapunov-14": design_and_rms, "chapter-3/lqg+lyapunov-14/one-blas-thread": single_threaded}
+
+
 def cases() -> dict[str, Callable[[], object]]:
-    return _table_8_1_cases()
+    return {**_table_8_1_cases(), **_lqg_lyapunov_cases()}
 
 
 def run(runs: int = 20, selected: list[str] | None = None):

@@ -12,7 +12,7 @@ import typer
 from rich.console import Console
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-from aseismic.errors import AseismicError
+from aseismic.errors import AseismicError, InputError
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Seismic structural control with acceleration feedback (Dyke 1996, reproduced).")
@@ -111,6 +111,8 @@ def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"
             typer.echo(f"{name}\t{entry.description}")
         return
     entry = reproducible(target)
+    if record and not entry.takes_record:
+        raise InputError(f"{target} is not driven by a ground-motion record", field="record")
     options = entry.options(record=load_record(record, format=record_format, dt=dt, units=units)) if record \
         else entry.options()
     with _progress(5) as progress:

@@ -2,8 +2,7 @@
 
 import pytest
 
-from aseismic.errors import InputError
-from aseismic.excitation import el_centro
+from aseismic.cli import main
 from aseismic.report import draw
 from aseismic.studies import figure_2_1, figure_2_2, figure_2_3
 
@@ -29,8 +28,13 @@ def test_figure_2_3_leakage_drops_with_the_hanning_window():
     assert leaked["raw (rectangular)"] > 0.005
 
 
-@pytest.mark.parametrize("study", [figure_2_1, figure_2_2, figure_2_3])
-def test_figures_take_no_record(study):
-    with pytest.raises(InputError) as error:
-        study.run(study.Options(record=el_centro()))
-    assert error.value.field == "record"
+@pytest.mark.parametrize("target", ["figure-2.1", "figure-2.2", "figure-2.3"])
+def test_figures_are_reproducible_and_take_no_record(target, tmp_path, capsys):
+    main(["reproduce", target, "--out", str(tmp_path)])
+    assert (tmp_path / target / f"{target}.png").is_file()
+    record = tmp_path / "record.txt"
+    record.write_text("0.1 0.2\n")
+    with pytest.raises(SystemExit) as exit_:
+        main(["reproduce", target, "--record", str(record), "--dt", "0.01", "--units", "g"])
+    assert exit_.value.code == 2
+    assert "record" in capsys.readouterr().err

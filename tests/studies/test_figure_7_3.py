@@ -3,7 +3,6 @@
 import pytest
 
 from aseismic.errors import InputError
-from aseismic.excitation import el_centro
 from aseismic.report import draw, save_figures
 from aseismic.studies import figure_7_3
 
@@ -31,7 +30,7 @@ def test_figure_has_the_three_panels(result, tmp_path):
     assert path.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_takes_no_record():
+def test_options_are_checked():
     with pytest.raises(InputError) as error:
-        figure_7_3.run(figure_7_3.Options(record=el_centro()))
-    assert error.value.field == "record"
+        figure_7_3.run(figure_7_3.Options(parameters="table-7.9"))
+    assert error.value.field == "preset"

@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aseismic.errors import InputError
-from aseismic.excitation import GroundMotion
 from aseismic.measure import dynamic_range_db, quantize
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
@@ -20,19 +18,16 @@ from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 @dataclass(frozen=True)
 class Options:
     """A sinusoid of ``frequency`` (Hz), unit amplitude, over ``duration`` s, quantized to ``levels``
-    over ±``full_scale``. ``record`` is for the ``reproduce`` interface and must be None."""
+    over ±``full_scale``."""
 
     frequency: float = 1.0
     duration: float = 2.0
     levels: int = 10
     full_scale: float = 1.0
     samples: int = 2000
-    record: GroundMotion | None = None
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
-    if options.record is not None:
-        raise InputError("figure-2.1 takes no ground motion", field="record")
     time = np.linspace(0.0, options.duration, options.samples)
     signal = np.sin(2 * math.pi * options.frequency * time)
     quantized = quantize(signal, options.full_scale, levels=options.levels)

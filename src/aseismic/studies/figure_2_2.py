@@ -12,8 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aseismic.errors import InputError
-from aseismic.excitation import GroundMotion
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 
@@ -25,12 +23,9 @@ class Options:
     high: float = 9.0
     sample_rate: float = 10.0
     duration: float = 2.0
-    record: GroundMotion | None = None
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
-    if options.record is not None:
-        raise InputError("figure-2.2 takes no ground motion", field="record")
     fine = np.linspace(0.0, options.duration, 2000)
     samples = np.arange(int(round(options.duration * options.sample_rate))) / options.sample_rate
     waves = {f: (np.cos(2 * math.pi * f * fine), np.cos(2 * math.pi * f * samples))

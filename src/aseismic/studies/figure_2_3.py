@@ -13,8 +13,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from aseismic.errors import InputError
-from aseismic.excitation import GroundMotion
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 
@@ -25,12 +23,9 @@ class Options:
     frequency: float = 2.0
     sample_rate: float = 32.0
     samples: int = 50
-    record: GroundMotion | None = None
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
-    if options.record is not None:
-        raise InputError("figure-2.3 takes no ground motion", field="record")
     n = options.samples
     time = np.arange(n) / options.sample_rate
     signal = np.sin(2 * math.pi * options.frequency * time)

@@ -11,8 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.devices import preset, simulate_prescribed, sinusoid
-from aseismic.errors import InputError
-from aseismic.excitation import GroundMotion
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.units import CM
 
@@ -21,20 +19,16 @@ VOLTAGES = (0.0, 0.75, 1.5, 2.25)
 
 @dataclass(frozen=True)
 class Options:
-    """``parameters``: a damper preset name; the motion is the seed's 2.5 Hz, 1.5 cm sinusoid.
-    ``record`` is accepted for the ``reproduce`` interface and must be None (the test has none)."""
+    """``parameters``: a damper preset name; the motion is the seed's 2.5 Hz, 1.5 cm sinusoid."""
 
     parameters: str = "table-7.2"
     frequency: float = 2.5
     amplitude: float = 1.5 * CM
     cycles: float = 3.0
     sample_rate: float = 2000.0
-    record: GroundMotion | None = None
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
-    if options.record is not None:
-        raise InputError("figure-7.3 is a prescribed-motion test and takes no ground motion", field="record")
     model = preset(options.parameters)
     motion = sinusoid(options.frequency, options.amplitude, options.cycles / options.frequency, options.sample_rate)
     last_cycle = motion.time >= (options.cycles - 1) / options.frequency

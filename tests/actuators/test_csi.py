@@ -1,0 +1,192 @@
+"""Configurations and Models 1/2/3 against the equations of motion (eqs. 3.23–3.52) and the CSI claims
+of section 3.1: the structure's poles are zeros of G_fu and cancel in G_xu."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from aseismic.actuators import (COMMAND, FORCE, Mechanism, Tendon, active_bracing, dc_force_gain, model_1, model_2,
+                                model_3, seed_actuator, seed_mass_driver, seed_tendon)
+from aseismic.errors import InputError
+from aseismic.structures import GROUND_INPUT, three_story_mr_benchmark
+
+
+@pytest.fixture(scope="module")
+def actuator():
+    return seed_actuator()
+
+
+def _mechanisms():
+    return {"bracing": active_bracing(three_story_mr_benchmark()), "tendon": seed_tendon().mechanism(),
+            "mass-driver": seed_mass_driver().mechanism()}
+
+
+def _assert_same_roots(computed, expected, rtol):
+    assert len(computed) == len(expected)
+    for root in expected:
+        assert np.min(np.abs(np.asarray(computed) - root)) <= rtol * abs(root), root
+
+
+def _actuator_terms(actuator):
+    tau, force_gain, gamma = actuator.time_constant, actuator.force_gain, actuator.gain
+    return force_gain * gamma / tau, force_gain * gamma * actuator.position_feedback / tau, \
+        actuator.velocity_damping / tau, 1 / tau
+
+
+def test_tendon_model_1_is_eq_3_36_with_its_signs_restored(actuator):
+    """z1 = [a ȧ x ẋ f]: eq. 3.36 printed every spring and damper term with a lost minus sign."""
+    t = seed_tendon()
+    m0, m, c, k, k0, c0, cos = t.frame_mass, t.mass, t.damping, t.stiffness, t.tendon_stiffness, t.tendon_damping, \
+        np.cos(t.angle)
+    command, position, velocity, leak = _actuator_terms(actuator)
+    expected = np.array([
+        [0, 1, 0, 0, 0],
+        [-k0 / m0, -c0 / m0, -k0 * cos / m0, -c0 * cos / m0, 1 / m0],
+        [0, 0, 0, 1, 0],
+        [-k0 * cos / m, -c0 * cos / m, -(k0 * cos**2 + k) / m, -(c0 * cos**2 + c) / m, 0],
+        [-position, -velocity, 0, 0, -leak]])
+    system = model_1(t.mechanism(), actuator)
+    order = [system.state_labels.index(s) for s in ("xp", "vp", "x1", "v1", "f")]
+    np.testing.assert_allclose(np.asarray(system.A)[np.ix_(order, order)], expected, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(np.asarray(system.B)[order], [[0, 0], [-1, 0], [0, 0], [-1, 0], [0, command]],
+                               rtol=1e-12)
+
+
+def test_mass_driver_model_1_is_eq_3_46_with_its_signs_restored(actuator):
+    """z1 = [x1 x2 ẋ1 ẋ2 f]; eq. 3.45's stroke feedback is A²(ẋ2 − ẋ1), a velocity."""
+    d = seed_mass_driver()
+    big, small, k1, k2, c1, c2 = d.mass, d.driver_mass, d.stiffness, d.driver_stiffness, d.damping, d.driver_damping
+    command, position, velocity, leak = _actuator_terms(actuator)
+    expected = np.array([
+        [0, 0, 1, 0, 0], [0, 0, 0, 1, 0],
+        [-(k1 + k2) / big, k2 / big, -(c1 + c2) / big, c2 / big, -1 / big],
+        [k2 / small, -k2 / small, c2 / small, -c2 / small, 1 / small],
+        [position, -position, velocity, -velocity, -leak]])
+    system = model_1(d.mechanism(), actuator)
+    np.testing.assert_allclose(system.A, expected, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(np.asarray(system.B)[:, 1], [0, 0, 0, 0, command], rtol=1e-12)
+
+
+def test_mass_driver_model_2_is_eq_3_49_and_3_50(actuator):
+    """d1 = Aγk_q/k_c and d2 = A²/k_c (per unit stroke at unity feedback) enter as extra stiffness and damping."""
+    d = seed_mass_driver()
+    big, small, k1, k2, c1 = d.mass, d.driver_mass, d.stiffness, d.driver_stiffness, d.damping
+    d1 = actuator.gain * actuator.force_gain * actuator.position_feedback
+    d2 = actuator.velocity_damping
+    system = model_2(d.mechanism(), actuator)
+    expected = np.array([[0, 0, 1, 0], [0, 0, 0, 1],
+                         [-(k1 + k2 + d1) / big, (k2 + d1) / big, -(c1 + d2) / big, d2 / big],
+                         [(k2 + d1) / small, -(k2 + d1) / small, d2 / small, -d2 / small]])
+    np.testing.assert_allclose(system.A, expected, rtol=1e-12)
+    u_gain = actuator.gain * actuator.force_gain
+    rows = [system.output_labels.index(name) for name in ("a1", "a2", "f")]
+    np.testing.assert_allclose(np.asarray(system.D)[rows, 1], [-u_gain / big, u_gain / small, u_gain], rtol=1e-12)
+
+
+def test_bracing_model_1_pushes_floor_1_and_feeds_back_its_motion(actuator):
+    """Eq. 3.26 with eq. 3.25's leakage and natural velocity feedback, which the printed matrix dropped."""
+    building = three_story_mr_benchmark()
+    system = model_1(active_bracing(building), actuator)
+    command, position, velocity, leak = _actuator_terms(actuator)
+    np.testing.assert_allclose(np.asarray(system.A)[-1], [-position, 0, 0, -velocity, 0, 0, -leak], rtol=1e-12)
+    np.testing.assert_allclose(np.asarray(system.A)[3:6, -1], np.linalg.solve(building.mass, [1, 0, 0]), rtol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["bracing", "tendon", "mass-driver"])
+def test_structure_poles_are_zeros_of_g_fu_and_cancel_in_g_xu(actuator, name):
+    """Section 3.1: with the interaction path, the poles of the structure (the mechanism with the
+    actuator removed) are zeros of G_fu, and G_xu = G_xf G_fu has none of them left."""
+    mechanism = _mechanisms()[name]
+    structure_poles = np.linalg.eigvals(np.asarray(mechanism.state_space().A))
+    system = model_1(mechanism, actuator)
+    fu_zeros = system[FORCE, COMMAND].zeros()
+    for pole in structure_poles:
+        assert np.min(np.abs(fu_zeros - pole)) < 1e-6 * abs(pole)
+    xu_zeros = system[mechanism.stroke, COMMAND].zeros()
+    xf_zeros = mechanism.state_space()[mechanism.stroke, FORCE].zeros()
+    _assert_same_roots(xu_zeros, xf_zeros, rtol=1e-6)
+    for pole in structure_poles:
+        assert np.min(np.abs(xu_zeros - pole)) > 1e-3 * abs(pole)
+
+
+def test_an_undamped_structure_takes_no_force_at_its_natural_frequencies(actuator):
+    """Section 3.4: "the actuator cannot apply a force at the natural frequencies of an undamped structure"."""
+    driver = replace(seed_mass_driver(), damping=0.0, driver_damping=0.0)
+    mechanism = driver.mechanism()
+    omega = 2 * np.pi * mechanism.natural_frequencies_hz()
+    g_fu = model_1(mechanism, actuator)[FORCE, COMMAND]
+    at_resonance = np.abs(g_fu.frequency_response(omega).complex)
+    beside = np.abs(g_fu.frequency_response(1.05 * omega).complex)
+    assert np.all(at_resonance < 1e-6 * beside)
+
+
+def test_eq_3_17_with_position_velocity_and_force_feedback(actuator):
+    """G_fu = γk_qG_h / (1 + sAG_hG_xf + δγk_qG_h + (α + ηs)γk_qG_hG_xf), G_xf of the mechanism."""
+    looped = replace(actuator, position_feedback=20.0, velocity_feedback=0.4, force_feedback=3e-6)
+    mechanism = seed_tendon().mechanism()
+    s = 2j * np.pi * np.array([0.3, 2.0, 4.4, 15.0, 60.0])
+    g_xf = mechanism.state_space()["xp", FORCE].frequency_response(s.imag).complex
+    kq_gh = looped.force_gain / (looped.time_constant * s + 1)
+    a_gh = looped.velocity_damping / (looped.time_constant * s + 1)  # A·G_h = (A²/k_c)/(τs + 1)
+    gamma, alpha, eta, delta = looped.gain, looped.position_feedback, looped.velocity_feedback, looped.force_feedback
+    expected = gamma * kq_gh / (1 + s * a_gh * g_xf + delta * gamma * kq_gh + (alpha + eta * s) * gamma * kq_gh * g_xf)
+    computed = model_1(mechanism, looped)[FORCE, COMMAND].frequency_response(s.imag).complex
+    np.testing.assert_allclose(computed, expected, rtol=1e-6)  # state entries up to 1e9: 1e-7 is rounding
+
+
+def test_tendon_actuator_pole_pair_near_90_hz_and_zeros_at_the_grounded_structure(actuator):
+    """Fig. 3.11: a complex pole pair at about 90 Hz from the position loop; the poles of the
+    structure with the tendons grounded are zeros of G_au."""
+    tendon = seed_tendon()
+    system = model_1(tendon.mechanism(), actuator)
+    poles = np.linalg.eigvals(np.asarray(system.A))
+    fastest = poles[np.argmax(np.abs(poles))]
+    assert abs(fastest.imag) > 0 and 85 < abs(fastest) / (2 * np.pi) < 95
+    grounded = np.linalg.eigvals(np.asarray(tendon.grounded().state_space().A))
+    zeros = system["xp", COMMAND].zeros()
+    for pole in grounded:
+        assert np.min(np.abs(zeros - pole)) < 1e-6 * abs(pole)
+
+
+def test_tendon_force_and_actuator_force_are_out_of_phase_above_the_frame_mode(actuator):
+    """Fig. 3.12: in phase at low frequency, 180° apart above about 23 Hz (the frame on its tendons)."""
+    system = model_1(seed_tendon().mechanism(), actuator)
+    omega = 2 * np.pi * np.array([0.5, 30.0, 60.0])
+    ratio = system["f0", COMMAND].frequency_response(omega).complex / system[FORCE, COMMAND].frequency_response(
+        omega).complex
+    assert abs(np.degrees(np.angle(ratio[0]))) < 1.0
+    np.testing.assert_allclose(np.abs(np.degrees(np.angle(ratio[1:]))), 180.0, atol=1.0)
+    frame = np.sqrt(seed_tendon().tendon_stiffness / seed_tendon().frame_mass) / (2 * np.pi)
+    assert 22.0 < frame < 24.0
+
+
+def test_model_3_is_a_constant_gain_equal_to_model_1s_static_gain(actuator):
+    """K0 = DC G_fu; for the tendon it is the position loop's stiffness in series with the tendon's
+    effective stiffness k0 k/(k + k0 cos²θ)."""
+    tendon = seed_tendon()
+    k0, k, cos2 = tendon.tendon_stiffness, tendon.stiffness, np.cos(tendon.angle) ** 2
+    effective = k0 * k / (k + k0 * cos2)
+    loop = actuator.gain * actuator.force_gain
+    expected = loop * effective / (effective + loop * actuator.position_feedback)
+    system = model_3(tendon.mechanism(), actuator)
+    assert dc_force_gain(system) == pytest.approx(expected, rel=1e-9)
+    assert float(system.D[system.output_labels.index(FORCE), 1]) == pytest.approx(expected, rel=1e-9)
+    assert system.input_labels == [GROUND_INPUT, COMMAND]
+
+
+def test_mechanism_and_configuration_errors_are_named(actuator):
+    with pytest.raises(InputError) as error:
+        model_1("not a mechanism", actuator)
+    assert error.value.field == "mechanism"
+    with pytest.raises(InputError) as error:
+        Mechanism("m", ("x1",), [[1.0]], [[0.0]], [[1.0]], force=[1.0, 0.0], stroke="x1", stroke_rate="v1")
+    assert error.value.field == "force"
+    with pytest.raises(InputError) as error:
+        Mechanism("m", ("x1",), [[1.0]], [[0.0]], [[1.0]], force=[1.0], stroke="xq", stroke_rate="v1")
+    assert error.value.field == "stroke"
+    with pytest.raises(InputError) as error:
+        replace(seed_tendon(), angle=2.0)
+    assert error.value.field == "angle"
+    with pytest.raises(InputError):
+        Tendon(1.0, 0.0, 1.0, 0.5, 1.0, 0.0, frame_mass=0.0)
