@@ -2,7 +2,8 @@
 equations of motion (the printed matrices of eqs. 3.26, 3.36 and 3.46 lost signs and terms).
 
 * Active bracing (eq. 3.23): the actuator, on a rigid brace from the ground, pushes floor 1; its
-  stroke is x1.
+  stroke is x1. Under a higher floor i the brace stands on floor i − 1 and the stroke is the drift
+  ``di = xi − x(i−1)``.
 * Active tendon (eqs. 3.33–3.34): the actuator moves a frame of mass m0 that pulls the first floor
   through tendons at angle θ; the tendon stretch is ``xp + x1 cos θ``; the stroke is ``xp``.
 * Active mass driver (eqs. 3.43–3.44): the actuator pushes the moving mass against the floor it
@@ -21,14 +22,21 @@ from aseismic.errors import InputError
 from aseismic.structures import ShearBuilding
 
 
-def active_bracing(building: ShearBuilding) -> Mechanism:
-    """A shear building with the actuator braced to the ground under floor 1 (eq. 3.23)."""
+def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
+    """A shear building with the actuator braced under ``floor``: to the ground under floor 1
+    (eq. 3.23), else to floor ``floor − 1``, which it pushes back; a higher floor's stroke is the
+    extra output ``d<floor>`` (the drift), its rate ``d<floor>_dot``."""
     if not isinstance(building, ShearBuilding):
         raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
     coordinates = tuple(f"x{i}" for i in range(1, building.n + 1))
-    force = np.eye(building.n)[0]
+    force = -building.device_location(floor)  # +1 on the floor, −1 on the one below: also the drift
+    if floor == 1:
+        stroke, rate, outputs = "x1", "v1", {}
+    else:
+        stroke, rate = f"d{floor}", f"d{floor}_dot"
+        outputs = {stroke: (force, np.zeros(building.n)), rate: (np.zeros(building.n), force)}
     return Mechanism(f"{building.name}-active-bracing", coordinates, building.mass, building.damping,
-                     building.stiffness, force, stroke="x1", stroke_rate="v1")
+                     building.stiffness, force, stroke=stroke, stroke_rate=rate, outputs=outputs)
 
 
 def building_alone(building: ShearBuilding) -> Mechanism:

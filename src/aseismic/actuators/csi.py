@@ -7,7 +7,8 @@
 * **Model 3** — ``G_fu`` taken constant, ``f = K0 u`` with K0 the DC gain of Model 1's ``G_fu``
   (eqs. 3.31–3.32, 3.41–3.42, 3.51–3.52).
 
-Every model is a named ``StateSpace`` with inputs ``xg_dd`` (m/s²) and ``u`` (command, V), and the
+Every model is a named ``StateSpace`` with inputs ``xg_dd`` (m/s²) and ``u`` (command: V, or m for a
+:class:`~aseismic.actuators.hydraulic.ClosedLoopActuator`), and the
 mechanism's outputs plus the actuator force ``f`` (N). In Models 2 and 3 the command reaches the
 force, and so the accelerations, directly: their ``D`` is not zero.
 """
@@ -17,13 +18,14 @@ from __future__ import annotations
 import control as ct
 import numpy as np
 
-from aseismic.actuators.hydraulic import ForceLaw, HydraulicActuator
+from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
 from aseismic.actuators.mechanism import FORCE, Mechanism
 from aseismic.errors import InputError
 from aseismic.structures import GROUND_INPUT
 
 COMMAND = "u"
 MODELS = (1, 2, 3)
+Actuator = HydraulicActuator | ClosedLoopActuator
 
 
 def _parts(mechanism: Mechanism):
@@ -46,7 +48,7 @@ def _named(system: ct.StateSpace, a, b, c, d, model: int, states) -> ct.StateSpa
                  states=states, name=f"{system.name}-model-{model}")
 
 
-def model_1(mechanism: Mechanism, actuator: HydraulicActuator) -> ct.StateSpace:
+def model_1(mechanism: Mechanism, actuator: Actuator) -> ct.StateSpace:
     """Full actuator dynamics and CSI; states: the mechanism's, then the force ``f``."""
     system, a, b_g, b_f, c, d_g, d_f, stroke, rate = _parts(mechanism)
     law = _check(actuator).force_rate()
@@ -58,7 +60,7 @@ def model_1(mechanism: Mechanism, actuator: HydraulicActuator) -> ct.StateSpace:
     return _named(system, a1, b1, c1, d1, 1, system.state_labels + [FORCE])
 
 
-def model_2(mechanism: Mechanism, actuator: HydraulicActuator) -> ct.StateSpace:
+def model_2(mechanism: Mechanism, actuator: Actuator) -> ct.StateSpace:
     """Incompressible fluid: ``f = d_u u + d_x x + d_v ẋ`` (eq. 3.28) substituted into the mechanism."""
     system, a, b_g, b_f, c, d_g, d_f, stroke, rate = _parts(mechanism)
     law = _check(actuator).incompressible_force()
@@ -70,7 +72,7 @@ def model_2(mechanism: Mechanism, actuator: HydraulicActuator) -> ct.StateSpace:
     return _named(system, a2, b2, c2, d2, 2, system.state_labels)
 
 
-def model_3(mechanism: Mechanism, actuator: HydraulicActuator, force_gain: float | None = None) -> ct.StateSpace:
+def model_3(mechanism: Mechanism, actuator: Actuator, force_gain: float | None = None) -> ct.StateSpace:
     """Constant ``G_fu``: ``f = K0 u``, K0 = ``force_gain`` or else Model 1's DC gain from u to f."""
     system, a, b_g, b_f, c, d_g, d_f, _, _ = _parts(mechanism)
     k0 = dc_force_gain(model_1(mechanism, actuator)) if force_gain is None else float(force_gain)
@@ -80,7 +82,7 @@ def model_3(mechanism: Mechanism, actuator: HydraulicActuator, force_gain: float
     return _named(system, a, b3, c3, d3, 3, system.state_labels)
 
 
-def csi_models(mechanism: Mechanism, actuator: HydraulicActuator) -> dict[int, ct.StateSpace]:
+def csi_models(mechanism: Mechanism, actuator: Actuator) -> dict[int, ct.StateSpace]:
     """Models 1, 2 and 3 of one configuration, by number."""
     return {1: model_1(mechanism, actuator), 2: model_2(mechanism, actuator), 3: model_3(mechanism, actuator)}
 
@@ -90,7 +92,8 @@ def dc_force_gain(model: ct.StateSpace) -> float:
     return float(np.real(model[FORCE, COMMAND].dcgain()))
 
 
-def _check(actuator) -> HydraulicActuator:
-    if not isinstance(actuator, HydraulicActuator):
-        raise InputError(f"must be a HydraulicActuator, got {type(actuator).__name__}", field="actuator")
+def _check(actuator) -> Actuator:
+    if not isinstance(actuator, Actuator):
+        raise InputError(f"must be a HydraulicActuator or ClosedLoopActuator, got {type(actuator).__name__}",
+                         field="actuator")
     return actuator

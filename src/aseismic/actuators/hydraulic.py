@@ -9,6 +9,9 @@ piston and so changes the force. The servo loop forms the valve input from the c
 the actuator's own displacement, velocity and force, ``c = γ (u − α x − η ẋ − δ f)`` (position,
 velocity and force feedback of eqs. 3.17–3.20; unity-gain position control is α = the
 displacement sensor's gain, η = δ = 0). SI units: m, N, s; commands and valve inputs in volts.
+
+A :class:`ClosedLoopActuator` is the same position-controlled actuator known only by the three
+constants of its closed-loop law (eq. 3.25 divided by 2βk_c/V), its command a displacement in m.
 """
 
 from __future__ import annotations
@@ -103,3 +106,31 @@ class HydraulicActuator:
         its ``force`` coefficient is 0."""
         rate = self.force_rate()
         return ForceLaw(-rate.command / rate.force, -rate.displacement / rate.force, -rate.velocity / rate.force, 0.0)
+
+
+@dataclass(frozen=True)
+class ClosedLoopActuator:
+    """An actuator under unity position control, by its closed-loop constants (SI units):
+    ``time_constant`` · ḟ = ``stiffness`` · (u − x) − ``damping`` · ẋ − f, the command u in m.
+
+    A :class:`HydraulicActuator` with η = δ = 0 and α = 1 V/m is one with stiffness γ k_q A/k_c,
+    time constant V/(2βk_c) and damping A²/k_c; here the damping may also be 0.
+    """
+
+    stiffness: float
+    time_constant: float
+    damping: float
+
+    def __post_init__(self):
+        positive(self.time_constant, "time_constant")
+        positive(self.stiffness, "stiffness")
+        non_negative(self.damping, "damping")
+
+    def force_rate(self) -> ForceLaw:
+        """ḟ as a linear law in (u, x, ẋ, f)."""
+        tau = self.time_constant
+        return ForceLaw(self.stiffness / tau, -self.stiffness / tau, -self.damping / tau, -1.0 / tau)
+
+    def incompressible_force(self) -> ForceLaw:
+        """f where ḟ = 0 (Model 2); its ``force`` coefficient is 0."""
+        return ForceLaw(self.stiffness, -self.stiffness, -self.damping, 0.0)

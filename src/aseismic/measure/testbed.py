@@ -10,15 +10,18 @@ stable system to it is the same series with each line multiplied by G(j w)
 
 :func:`csi_bracing_plant` is the known model used by the identification examples and tests: a
 shear building with a servo-hydraulic actuator under one floor, with control-structure
-interaction (the seed's eqs. 3.23-3.27).
+interaction (the seed's eqs. 3.23-3.27): Model 1 of :mod:`aseismic.actuators`.
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 import control as ct
 import numpy as np
 
 from aseismic import _validate
+from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_bracing, model_1
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.io.records import TestRecord
@@ -44,30 +47,21 @@ def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float 
     Inputs ``xg_dd`` (m/s²) and ``u`` (m); outputs those of ``building.state_space`` (``x_i, v_i,
     d_i, d_i_dot, a_i``) and ``f`` (N); states ``x_i, v_i, f``.
     """
-    tau = _validate.positive(time_constant, "time_constant")
-    k_a = _validate.positive(stiffness, "stiffness")
-    c_a = _validate.non_negative(damping, "damping")
-    structure = building.state_space({"f": floor})  # its f pushes floor `floor` by -f
-    a_s, b_s, c_s, d_s = (np.asarray(m, float) for m in (structure.A, structure.B, structure.C, structure.D))
-    n = a_s.shape[0]
-    labels = list(structure.output_labels)
-    drift, drift_rate = c_s[labels.index(f"d{floor}")], c_s[labels.index(f"d{floor}_dot")]
-    a = np.zeros((n + 1, n + 1))
-    a[:n, :n] = a_s
-    a[:n, n] = -b_s[:, 1]
-    a[n, :n] = -(k_a * drift + c_a * drift_rate) / tau
-    a[n, n] = -1.0 / tau
-    b = np.zeros((n + 1, 2))
-    b[:n, 0] = b_s[:, 0]
-    b[n, 1] = k_a / tau
-    c = np.zeros((len(labels) + 1, n + 1))
-    c[:-1, :n] = c_s
-    c[:-1, n] = -d_s[:, 1]
-    c[-1, n] = 1.0
-    d = np.zeros((len(labels) + 1, 2))
-    d[:-1, 0] = d_s[:, 0]
-    return ct.ss(a, b, c, d, inputs=["xg_dd", "u"], outputs=[*labels, "f"],
-                 states=[*structure.state_labels, "f"], name=f"{building.name}+actuator")
+    actuator = ClosedLoopActuator(stiffness, time_constant, damping)
+    model = model_1(_with_drifts(active_bracing(building, floor), building), actuator)
+    outputs = [*building.state_space().output_labels, FORCE]
+    plant = model[outputs, :]  # the building's output order
+    return ct.ss(plant.A, plant.B, plant.C, plant.D, inputs=model.input_labels, outputs=outputs,
+                 states=model.state_labels, name=f"{building.name}+actuator")
+
+
+def _with_drifts(mechanism: Mechanism, building: ShearBuilding) -> Mechanism:
+    """``mechanism`` with every interstory drift ``d_i`` and drift rate ``d_i_dot`` as outputs."""
+    zero = np.zeros(building.n)
+    drifts = {i: -building.device_location(i) for i in range(1, building.n + 1)}  # x_i - x_(i-1)
+    outputs = {**{f"d{i}": (row, zero) for i, row in drifts.items()},
+               **{f"d{i}_dot": (zero, row) for i, row in drifts.items()}}
+    return replace(mechanism, outputs=outputs)
 
 
 def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
