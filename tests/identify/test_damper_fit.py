@@ -1,22 +1,20 @@
-"""MR damper identification (issue 4): simulated section 7.4 tests and the measured prototype test."""
+"""MR damper identification (issue 4): the simulated tests of section 7.4 and the fit's machinery.
+
+The ranking of Table 7.1 is in ``test_damper_ranking.py``, the measured prototype test in
+``test_damper_measured.py``.
+"""
 
 import time
 
 import numpy as np
 import pytest
 
-from aseismic.devices import (
-    BinghamParameters,
-    BoucWenParameters,
-    GeneralizedParameters,
-    ModifiedBoucWenParameters,
-    preset,
-    sinusoid,
-)
+from aseismic.devices import BinghamParameters, GeneralizedParameters, ModifiedBoucWenParameters, preset
 from aseismic.errors import InputError
-from aseismic.identify import DamperTest, damper_norms, fit_damper
-from aseismic.io import read_damper_csv
-from aseismic.measure.damper_tests import damper_test, section_7_4_tests
+from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
+from aseismic.identify.damper import _Problem, _bounds, _free, substeps
+from aseismic.identify.error_norms import error_norms
+from aseismic.measure.damper_tests import section_7_4_tests
 
 
 @pytest.fixture(scope="module")
@@ -37,21 +35,6 @@ def test_generalized_fit_predicts_the_held_out_test(simulated):
     assert damper_norms(preset("table-9.1"), simulated["held-out"]).E_t > 10 * held_out.E_t  # the start was far
 
 
-def test_models_rank_as_in_table_7_1_at_constant_voltage():
-    """Table 7.1's setting (2.5 Hz, 1.5 cm sinusoid at 1.5 V): the proposed model's E_t is several
-    times smaller than Bingham's and Bouc-Wen's (seed: 0.035 vs 0.154 and 0.167). Not reproduced:
-    Bingham and simple Bouc-Wen, 8 % apart in the seed, come out in the other order here
-    (E_t 0.100 vs 0.085)."""
-    motion = sinusoid(2.5, 0.015, 1.2, 2000.0)
-    test = DamperTest.from_record(damper_test(preset("table-7.2"), motion, 1.5, 0.02, 5, "sine-1.5V"))
-    e = {cls.__name__: fit_damper([test], cls, max_evaluations=30).norms["sine-1.5V"].E_t
-         for cls in (ModifiedBoucWenParameters, BoucWenParameters, BinghamParameters)}
-    assert e["ModifiedBoucWenParameters"] < 0.03
-    assert 3 * e["ModifiedBoucWenParameters"] < min(e["BoucWenParameters"], e["BinghamParameters"])
-    assert max(e["BoucWenParameters"], e["BinghamParameters"]) < 1.3 * min(e["BoucWenParameters"],
-                                                                            e["BinghamParameters"])
-
-
 def test_voltage_dependence_is_needed_under_a_varying_command(simulated):
     train = [simulated["random-motion-command"]]
     general = fit_damper(train, GeneralizedParameters, start=preset("table-9.1"), max_evaluations=15)
@@ -67,22 +50,48 @@ def test_bounds_that_exclude_the_start_are_an_error(simulated):
     with pytest.raises(InputError) as error:
         fit_damper([simulated["step"]], BinghamParameters, fixed=["A"])
     assert error.value.field == "fixed"
+    with pytest.raises(InputError) as error:
+        fit_damper([simulated["step"]], BinghamParameters, prior=-1.0)
+    assert error.value.field == "prior"
 
 
-@pytest.fixture(scope="module")
-def measured(ranran_csv):
-    return DamperTest.from_record(read_damper_csv(ranran_csv))
+def test_default_bounds_are_physical_where_physics_gives_one():
+    bounds = default_bounds(preset("table-7.2"))
+    for name in ("c0a", "c0b", "k0", "c1b", "k1", "alpha_a", "alpha_b"):  # may vanish
+        assert bounds[name][0] == 0.0, name
+    for name in ("c1a", "gamma", "beta", "eta"):  # divided by, or z_max must stay finite
+        assert bounds[name][0] > 0.0, name
+    assert bounds["x0"][0] < 0.0 < bounds["x0"][1]
 
 
-def test_table_7_2_on_the_measured_test(measured):
-    assert 0.23 <= damper_norms(preset("table-7.2"), measured).E_t <= 0.24
+def test_the_fit_integrates_as_the_prediction_does(simulated):
+    """The fit's sub-steps follow the local velocity (fewer than one step for the whole record)
+    and give the force of the automatic step to within 1e-4 of its spread."""
+    model, test = preset("table-9.1"), simulated["random-motion-command"]
+    problem = _Problem([test], model, _free(model, None), _bounds(model, {}), None)
+    force = problem._runs(problem.initial[None, :], problem._counts(problem.initial))[0]
+    reference = predict(model, test)
+    assert error_norms(test.time, reference, force, test.displacement, test.velocity).E_t < 1e-4
+    counts = substeps(model, test)
+    assert counts.min() >= 1 and counts.mean() < counts.max()
 
 
-def test_fit_on_the_first_60_percent_predicts_the_rest(measured):
-    """Acceptance: E_t <= 0.20 on the last 40 % (measured: 0.181; Table 7.2 gives 0.241 there)."""
-    train, rest = measured.part(0.0, 0.6), measured.part(0.6, 1.0)
-    fit = fit_damper([train], GeneralizedParameters)
-    predicted = damper_norms(fit.model, rest)
-    assert predicted.E_t <= 0.20
-    assert predicted.E_t < damper_norms(preset("table-7.2"), rest).E_t
-    assert np.isfinite(predicted.E_x)
+def test_the_prior_holds_what_the_data_do_not_determine(simulated):
+    """At a constant 2.25 V the data fix c0 = c0a + 2.25 c0b and alpha = alpha_a + 2.25 alpha_b but
+    not how they split between the 0 V and the per-volt parts: without the prior the split drifts
+    from the start, with it the split stays as close to the start as the data allow; both fit the
+    test alike and get c0 and the yield force alpha z_max at 2.25 V right."""
+    test, start, truth = simulated["random-motion"], preset("table-9.1"), preset("table-7.2")
+    plain = fit_damper([test], GeneralizedParameters, start=start, prior=0.0, max_evaluations=15)
+    held = fit_damper([test], GeneralizedParameters, start=start, max_evaluations=15)
+    split = ("c0a", "c0b", "alpha_a", "alpha_b")
+
+    def drift(fit):
+        return sum(abs(np.log(getattr(fit.model, name) / getattr(start, name))) for name in split)
+
+    assert drift(held) < drift(plain)
+    for fit in (plain, held):
+        assert fit.norms[test.name].E_t < 0.025
+        alpha, c0, _ = fit.model.at_voltage(2.25)
+        assert c0 == pytest.approx(truth.at_voltage(2.25)[1], rel=0.05)
+        assert alpha * fit.model.z_max == pytest.approx(truth.at_voltage(2.25)[0] * truth.z_max, rel=0.05)

@@ -69,6 +69,8 @@ def test_outputs_and_parameters_for_simulate(data, tmp_path):
     ('models = ["generalized", "bingham"]', 'models = ["magic"]', "models"),
     ('validation_tests = ["held-out"]', 'validation_tests = ["nine"]', "validation_tests"),
     ("max_evaluations = 8", "max_evaluations = 8\nsplit = 1.5", "fit.split"),
+    ("max_evaluations = 8", "max_evaluations = 8\nprior = -0.1", "fit.prior"),
+    ("max_evaluations = 8", "max_evaluations = 8\nprior = { magic = 0.1 }", "fit.prior.magic"),
 ])
 def test_malformed_configs_name_the_key(data, tmp_path, old, new, field):
     text = CONFIG.format(data=data)

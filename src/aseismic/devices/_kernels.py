@@ -35,7 +35,9 @@ def n_states(kind):
 
 @njit(cache=True, inline="always")
 def _abs_pow(z, n):
-    """|z|**n with the common n == 2 case done without pow."""
+    """|z|**n with the common cases n = 1 and n = 2 (the seed's n = 2 needs both) done without pow."""
+    if n == 1.0:
+        return abs(z)
     if n == 2.0:
         return z * z
     return abs(z) ** n

@@ -1,21 +1,68 @@
-"""Compiled kernel of the damper fit (numba): many parameter sets along one prescribed motion.
+"""Compiled kernels of the damper fit (numba): many parameter sets along several prescribed motions.
 
-``run_batch`` runs ``devices._kernels.run_prescribed`` for each row of ``params`` in parallel
-(``prange``): the columns of a finite-difference Jacobian cost one parallel batch.
+``substeps`` chooses the number of RK4 sub-steps of each sample interval from the motion there:
+the bound ``devices._kernels.rate_bound`` on the state Jacobian's spectral radius at the largest
+sliding velocity the interval can have (``|v| + offset``, see :func:`substeps`), so the sub-step
+follows the local velocity instead of the record's peak (on the measured test the mean |v| is a
+sixth of the peak: about four times fewer sub-steps than one step for the whole record).
+
+``run_batch`` integrates every (parameter row, test) pair in parallel (``prange``); the tests are
+concatenated, test ``k`` holding samples ``bounds[k]:bounds[k + 1]``. All rows use the same
+sub-step counts, so the columns of a finite-difference Jacobian see no change of step, and one
+residual evaluation of several tests uses every core.
 """
 
 import numpy as np
 from numba import njit, prange
 
-from aseismic.devices._kernels import run_prescribed
+from aseismic.devices._kernels import _N_STATES, advance, force, rate_bound
+
+
+@njit(cache=True)
+def substeps(kind, p, time, v, offset, u_max, safety):
+    """Sub-steps of each interval ``[time[i], time[i+1]]``: ``ceil(dt rho / safety)`` (at least 1)
+    with ``rho = rate_bound(kind, p, max(|v[i]|, |v[i+1]|) + offset, u_max)``; ``offset`` bounds
+    the internal rate |y'| of the modified models (0 for the others)."""
+    n = time.shape[0] - 1
+    counts = np.empty(max(n, 0), dtype=np.int64)
+    for i in range(n):
+        w = max(abs(v[i]), abs(v[i + 1])) + offset
+        rho = rate_bound(kind, p, w, u_max)
+        counts[i] = max(1, int(np.ceil((time[i + 1] - time[i]) * rho / safety - 1e-9)))
+    return counts
+
+
+@njit(cache=True)
+def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi):
+    """Samples ``lo:hi`` of the concatenated arrays (interval ``i`` uses ``counts[i]``)."""
+    forces[lo] = force(kind, p, q, x[lo], v[lo], command[lo])
+    for i in range(lo, hi - 1):
+        n_sub = counts[i]
+        h = (time[i + 1] - time[i]) / n_sub
+        dx, dv, dc = x[i + 1] - x[i], v[i + 1] - v[i], command[i + 1] - command[i]
+        for j in range(n_sub):
+            a = j / n_sub
+            b = (j + 1) / n_sub
+            advance(kind, p, q, x[i] + dx * a, v[i] + dv * a, x[i] + dx * b, v[i] + dv * b,
+                    command[i] + dc * (j + 0.5) / n_sub, h, work)
+        forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
+        if not np.isfinite(forces[i + 1]):  # diverged: the rest of this test is meaningless
+            forces[i + 1 : hi] = np.nan
+            return
 
 
 @njit(parallel=True, cache=True)
-def run_batch(kind, params, states, time, x, v, command, steps, forces):
-    """Fill ``forces[j]`` with the force of parameter row ``params[j]`` started from ``states[j]``,
-    with RK4 sub-steps of at most ``steps[j]`` seconds."""
-    m = states.shape[1]
-    for j in prange(params.shape[0]):
-        q = states[j].copy()
-        history = np.empty((time.shape[0], m))
-        run_prescribed(kind, params[j], q, time, x, v, command, steps[j], forces[j], history)
+def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces):
+    """Fill ``forces[j, bounds[k]:bounds[k+1]]`` with the force of parameter row ``params[j]`` on
+    test ``k``, started from ``states[j, k]``, with ``counts[i]`` equal RK4 sub-steps in sample
+    interval ``i`` (the command at each sub-step's midpoint, displacement and velocity linear in
+    between, as ``devices._kernels.run_prescribed``). ``counts[bounds[k+1] - 1]`` (the gap between
+    two tests) is not used."""
+    m = _N_STATES[kind]
+    n_tests = bounds.shape[0] - 1
+    for task in prange(params.shape[0] * n_tests):
+        j = task // n_tests
+        k = task % n_tests
+        q = states[j, k].copy()
+        work = np.zeros(5 * max(m, 1))
+        _run(kind, params[j], q, time, x, v, command, counts, forces[j], work, bounds[k], bounds[k + 1])

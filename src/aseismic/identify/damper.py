@@ -5,15 +5,35 @@ command (clipped at 0 V, as the current driver does) and its force is compared w
 force. The residual of test k is ``(f_model - f_measured) / (sigma_f sqrt(N))``, so the cost is
 the sum over tests of E_t^2 (eq. 7.12). The fit is scipy's bounded trust-region least squares
 (``least_squares``, method "trf") on parameters scaled by their start values; the Jacobian is by
-forward differences, all columns of one test integrated in parallel (``_kernels.run_batch``) with
-the same RK4 sub-step, which is chosen for the current parameters by
-:func:`aseismic.devices.stable_step` (so the step follows convergence, not a hand setting, and the
-differences see no change of step).
+forward differences, every (parameter set, test) pair integrated in parallel
+(``_kernels.run_batch``) with the same RK4 sub-steps, chosen for the current parameters by
+:func:`substeps` (the bound of :func:`aseismic.devices.stable_step` at each sample interval's own
+velocity: the step follows convergence, not a hand setting, and the differences see no change of
+step).
+
+Bounds (:func:`default_bounds`) are physical where physics gives one: damping, stiffness and yield
+coefficients that may vanish have 0 as lower bound; those the equations divide by (c1, c1a, the
+Gamota-Filisko c0, c1, k2, eta) and the hysteresis shape (gamma, beta, kept positive so that
+z_max stays finite) stay within a factor SPREAD below the start; upper bounds are SPREAD times
+the start.
+
+Prior (``prior``, default :data:`PRIOR`): one residual row ``prior * ln(p / p_start)`` per free
+parameter (``prior * (p - p_start) / scale`` for the offsets x0, f0). It is mild: moving a
+parameter by a factor e costs ``prior**2`` = 1e-4 of the cost, about 0.3 % of the cost of the
+measured test's fit, so what the data determine moves freely, and what they do not determine (on
+the measured random test: k0, c1b, beta, k1 x0) stays near the start instead of drifting to a
+bound. ``prior=0`` is plain least squares, as for the comparisons of Table 7.1, whose claims are
+about best fits.
 
 Redundancy: in the Bouc-Wen family, ``(alpha, A, gamma, beta)`` and ``(alpha l, A / l,
 gamma l^(n-1), beta l^(n-1))`` give the same force, so one direction is not identifiable: the
 default holds ``A`` at its start value, which removes that direction without losing any force
 history, and ``n`` at the seed's 2.
+
+Start points (:func:`default_start`): the seed's fits (section 7.3, Table 7.2), except that the
+Gamota-Filisko start takes c0 = 50 N·s/cm (:data:`GAMOTA_FILISKO_C0`) instead of the printed
+5000 N·s/cm, which makes the Bingham element nearly rigid and gives ±57 kN on the 2.5 Hz, 1.5 cm
+test instead of the ±1.8 kN of the other 1.5 V fits (see ``aseismic.devices.presets``).
 """
 
 from __future__ import annotations
@@ -26,14 +46,22 @@ import numpy as np
 import scipy.optimize
 
 from aseismic import _validate
-from aseismic.devices import MODEL_CLASSES, preset, simulate_prescribed, stable_step
-from aseismic.devices.models import DamperModel, GeneralizedParameters
+from aseismic.devices import MODEL_CLASSES, preset, simulate_prescribed
+from aseismic.devices.models import (
+    DamperModel,
+    GamotaFiliskoParameters,
+    GeneralizedParameters,
+    ModifiedBoucWenParameters,
+)
+from aseismic.devices.prescribed import STEP_SAFETY
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify import _kernels
 from aseismic.identify.error_norms import ErrorNorms, error_norms
 from aseismic.io.records import TestRecord
+from aseismic.units import N_S_PER_CM
 
-__all__ = ["DamperFit", "DamperTest", "damper_norms", "default_bounds", "default_start", "fit_damper", "predict"]
+__all__ = ["DamperFit", "DamperTest", "damper_norms", "default_bounds", "default_start", "fit_damper", "predict",
+           "substeps"]
 
 START_PRESETS = {
     "BinghamParameters": "bingham-1.5v",
@@ -42,14 +70,25 @@ START_PRESETS = {
     "ModifiedBoucWenParameters": "modified-bouc-wen-1.5v",
     "GeneralizedParameters": "table-7.2",
 }
-"""The seed's fits, used as start points."""
+"""The seed's fits, used as start points (Gamota-Filisko with :data:`GAMOTA_FILISKO_C0`)."""
+
+GAMOTA_FILISKO_C0 = 50 * N_S_PER_CM
+"""c0 of the Gamota-Filisko start, N·s/m: the Bingham fit's own c0 at the same f_f = 670 N (the
+seed prints 5000 N·s/cm, which gives forces thirty times too large). With it the model gives
+±1.8 kN on the 2.5 Hz, 1.5 cm sinusoid at 1.5 V, like the seed's other 1.5 V fits (E_t 0.03
+against the proposed model's fit)."""
 
 DEFAULT_FIXED = ("n", "A")
 """Held by default: the seed's exponent, and A, which the scaling redundancy makes free to fix."""
 FTOL = 1e-5
 """Stop when an iteration lowers the cost by less than this fraction."""
 SPREAD = 20.0
-"""Default bounds: a factor SPREAD either side of the start value (see :func:`default_bounds`)."""
+"""Default bounds: at most a factor SPREAD from the start value (see :func:`default_bounds`)."""
+PRIOR = 0.01
+"""Default weight of the pull toward the start (see the module docstring)."""
+_MAY_VANISH = {"f_f", "c0", "k0", "k1", "alpha", "c0a", "c0b", "c1b", "alpha_a", "alpha_b"}
+"""Coefficients that are physically >= 0 and may be 0 (lower bound 0), except where a model divides
+by them (the Gamota-Filisko c0)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -108,8 +147,9 @@ class DamperTest:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class DamperFit:
-    """A fitted model, its error norms on each fitting test, the cost (sum of E_t^2), the number of
-    model evaluations, the wall time (s) and whether the optimizer reported convergence."""
+    """A fitted model, its error norms on each fitting test, the cost (sum of E_t^2 over the tests,
+    plus the prior's rows), the number of model runs, the wall time (s) and whether the optimizer
+    reported convergence."""
 
     model: DamperModel
     start: DamperModel
@@ -126,27 +166,52 @@ def predict(model: DamperModel, test: DamperTest) -> np.ndarray:
     return simulate_prescribed(model, test.time, test.displacement, test.command, velocity=test.velocity).force
 
 
+def substeps(model: DamperModel, test: DamperTest) -> np.ndarray:
+    """RK4 sub-steps per sample interval of ``test`` for ``model`` (what the fit integrates with):
+    ``h rho <= STEP_SAFETY`` with the bound ``rho`` of :func:`aseismic.devices.stable_step` taken
+    at each interval's own velocity rather than the record's peak. For the modified models the
+    sliding velocity ``v - y'`` is bounded by ``|v| + (alpha z_max + k0 ptp(x)) / (c0 + c1)``, with
+    alpha at the largest command and the smallest ``c0 + c1``, as ``stable_step`` does."""
+    u_max = float(np.max(test.command))
+    offset = 0.0
+    if isinstance(model, ModifiedBoucWenParameters):
+        offset = (model.alpha * model.z_max + model.k0 * float(np.ptp(test.displacement))) / (model.c0 + model.c1)
+    elif isinstance(model, GeneralizedParameters):
+        alpha = model.alpha_a + model.alpha_b * u_max
+        offset = (alpha * model.z_max + model.k0 * float(np.ptp(test.displacement))) / (model.c0a + model.c1a)
+    return _kernels.substeps(model.kind, np.ascontiguousarray(model.to_array()), test.time, test.velocity,
+                             offset, u_max, STEP_SAFETY)
+
+
 def damper_norms(model: DamperModel, test: DamperTest) -> ErrorNorms:
     """E_t, E_x, E_xdot of ``model`` on ``test``."""
     return error_norms(test.time, test.force, predict(model, test), test.displacement, test.velocity)
 
 
 def default_start(model_type) -> DamperModel:
-    """The seed's parameter set for ``model_type`` (a parameter class or its name)."""
+    """The seed's parameter set for ``model_type`` (a parameter class or its name); for
+    Gamota-Filisko with c0 = :data:`GAMOTA_FILISKO_C0`."""
     name = model_type if isinstance(model_type, str) else getattr(model_type, "__name__", "")
     if name not in START_PRESETS:
         raise InputError(f"unknown damper model {name!r}", field="model")
-    return preset(START_PRESETS[name])
+    start = preset(START_PRESETS[name])
+    if isinstance(start, GamotaFiliskoParameters):
+        start = dataclasses.replace(start, c0=GAMOTA_FILISKO_C0)
+    return start
 
 
 def default_bounds(start: DamperModel) -> dict[str, tuple[float, float]]:
-    """Bounds for each parameter: [start / SPREAD, start * SPREAD] for positive values; for
-    offsets (x0, f0) and values that start at 0, a span of SPREAD times the largest value of the
-    same kind either side. Lower bounds of parameters that must stay positive stay above 0."""
+    """Bounds for each parameter. Positive values: up to ``start * SPREAD``, down to 0 for the
+    coefficients that may vanish physically (damping, stiffness, yield force and their per-volt
+    parts, except the Gamota-Filisko c0 the model divides by), to ``start / SPREAD`` for the others
+    (c1, c1a, Gamota-Filisko c0, c1, k2, gamma, beta, A, n, eta). Offsets (x0, f0) and values that
+    start at 0: a span of SPREAD times the largest value of the same kind either side (from 0 for
+    coefficients)."""
     bounds = {}
     for name, value in start.to_dict().items():
         if value > 0 and name not in ("x0", "f0"):
-            bounds[name] = (value / SPREAD, value * SPREAD)
+            vanish = name in _MAY_VANISH and not (isinstance(start, GamotaFiliskoParameters) and name == "c0")
+            bounds[name] = (0.0 if vanish else value / SPREAD, value * SPREAD)
         else:
             span = SPREAD * max(abs(value), _typical(start, name))
             bounds[name] = (-span if name in ("x0", "f0") else 0.0, span)
@@ -165,14 +230,16 @@ def _typical(start: DamperModel, name: str) -> float:
 
 def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | None = None,
                bounds: dict | None = None, fixed=None, max_evaluations: int = 60,
-               progress: Callable[[int, float], None] | None = None) -> DamperFit:
+               progress: Callable[[int, float], None] | None = None, prior: float = PRIOR) -> DamperFit:
     """Fit ``model_type`` (a parameter class) to ``tests`` (DamperTests) by bounded least squares.
 
     ``start``: the start point (default: the seed's set, :func:`default_start`); ``bounds``: name →
     (low, high), merged over :func:`default_bounds`; ``fixed``: names held at their start value
     (default: ``n`` and ``A`` where the model has them);
     ``max_evaluations``: of the residuals (each Jacobian adds one run per free parameter);
-    ``progress(evaluation, cost)`` is called after each evaluation of the residuals.
+    ``progress(evaluation, cost)`` is called after each evaluation of the residuals (the cost
+    includes the prior's rows);
+    ``prior``: weight of the pull toward the start (module docstring; 0 for plain least squares).
     """
     tests = list(tests)
     if not tests or not all(isinstance(t, DamperTest) for t in tests):
@@ -182,7 +249,8 @@ def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | Non
     start = start if start is not None else default_start(model_type)
     if not isinstance(start, model_type):
         raise InputError(f"must be a {model_type.__name__}, got {type(start).__name__}", field="start")
-    problem = _Problem(tests, start, _free(start, fixed), _bounds(start, bounds or {}), progress)
+    problem = _Problem(tests, start, _free(start, fixed), _bounds(start, bounds or {}), progress,
+                       _validate.non_negative(prior, "prior"))
     began = clock.perf_counter()
     solution = scipy.optimize.least_squares(problem.residuals, problem.initial, jac=problem.jacobian,
                                             bounds=problem.limits, method="trf", x_scale=1.0,
@@ -226,60 +294,83 @@ def _bounds(start: DamperModel, given: dict) -> dict[str, tuple[float, float]]:
 
 
 class _Problem:
-    """Residuals and Jacobian in scaled parameters theta = p / |p_start|."""
+    """Residuals and Jacobian in scaled parameters theta = p / |p_start|.
 
-    def __init__(self, tests, start, free, bounds, progress):
+    The tests are concatenated once (``_kernels.run_batch`` runs every parameter row on every test
+    in parallel). With ``prior > 0`` the residual gains one row per free parameter,
+    ``prior * ln(p / p_start)`` (``prior * (p - p_start) / scale`` for the offsets x0, f0, values
+    that start at 0 and bounds that admit negative values), which pulls toward the start what the
+    data do not determine.
+    """
+
+    def __init__(self, tests, start, free, bounds, progress, prior=0.0):
         self.tests, self.start, self.free, self.progress = tests, start, free, progress
         self.values = start.to_dict()
         self.scale = np.array([abs(self.values[n]) or max(abs(bounds[n][0]), abs(bounds[n][1])) for n in free])
         self.initial = np.array([self.values[n] for n in free]) / self.scale
         self.limits = (np.array([bounds[n][0] for n in free]) / self.scale,
                        np.array([bounds[n][1] for n in free]) / self.scale)
+        self.prior = float(prior)
+        self.logarithmic = np.array([self.values[n] > 0 and n not in ("x0", "f0") and bounds[n][0] >= 0
+                                     for n in free])
+        self.bounds = np.cumsum([0] + [t.time.size for t in tests]).astype(np.int64)
+        join = lambda key: np.ascontiguousarray(np.concatenate([getattr(t, key) for t in tests]))  # noqa: E731
+        self.time, self.x, self.v, self.command, self.force = (join(k) for k in
+                                                               ("time", "displacement", "velocity", "command", "force"))
+        self.sigma = [float(np.std(t.force)) for t in tests]
+        self.weight = np.concatenate([np.full(t.time.size, 1.0 / (s * np.sqrt(t.time.size)))
+                                      for t, s in zip(tests, self.sigma)])
         self.evaluations = 0
-        self._cache: tuple[bytes, np.ndarray, list] | None = None
+        self._cache: tuple[bytes, np.ndarray, np.ndarray] | None = None
 
     def model(self, theta) -> DamperModel:
         values = dict(self.values)
         values.update(zip(self.free, np.asarray(theta) * self.scale))
         return type(self.start)(**values)
 
-    def _runs(self, theta_rows: np.ndarray, steps: list[float]) -> list[np.ndarray]:
-        """Forces of each parameter row on each test: a list (per test) of (rows, samples)."""
-        params = np.array([self.model(theta).to_array() for theta in theta_rows])
+    def _runs(self, theta_rows: np.ndarray, counts: np.ndarray) -> np.ndarray:
+        """Forces of each parameter row on the concatenated tests, (rows, samples)."""
         models = [self.model(theta) for theta in theta_rows]
-        out = []
-        for test, step in zip(self.tests, steps):
-            states = np.array([m.initial_state(test.displacement[0], test.command[0]) for m in models])
-            states = states.reshape(len(models), -1).astype(np.float64)
-            forces = np.empty((len(models), test.time.size))
-            _kernels.run_batch(self.start.kind, params, np.ascontiguousarray(states), test.time, test.displacement,
-                               test.velocity, test.command, np.full(len(models), step), forces)
-            out.append(forces)
+        params = np.array([m.to_array() for m in models])
+        width = max(self.start.n_states, 1)
+        states = np.zeros((len(models), len(self.tests), width))
+        for j, m in enumerate(models):
+            for k, test in enumerate(self.tests):
+                states[j, k, : m.n_states] = m.initial_state(test.displacement[0], test.command[0])
+        forces = np.empty((len(models), self.time.size))
+        _kernels.run_batch(self.start.kind, params, states, self.bounds, self.time, self.x, self.v, self.command,
+                           counts, forces)
         self.evaluations += len(models)
-        return out
+        return forces
 
-    def _steps(self, theta) -> list[float]:
+    def _counts(self, theta) -> np.ndarray:
         model = self.model(theta)
-        steps = []
-        for test in self.tests:
-            u_max = float(np.max(test.command))
-            h = stable_step(model, float(np.max(np.abs(test.velocity))), float(np.ptp(test.displacement)), u_max)
-            steps.append(min(h, float(np.max(np.diff(test.time)))))
-        return steps
+        counts = np.ones(self.time.size, dtype=np.int64)
+        for k, test in enumerate(self.tests):
+            counts[self.bounds[k] : self.bounds[k + 1] - 1] = substeps(model, test)
+        return counts
 
-    def _residual(self, forces_per_test: list[np.ndarray], row: int) -> np.ndarray:
-        parts = []
-        for test, forces in zip(self.tests, forces_per_test):
-            error = forces[row] - test.force
-            if not np.all(np.isfinite(error)):
-                error = np.full(test.force.size, 1e3 * np.std(test.force))
-            parts.append(error / (np.std(test.force) * np.sqrt(test.force.size)))
-        return np.concatenate(parts)
+    def _data_residual(self, forces: np.ndarray) -> np.ndarray:
+        error = forces - self.force
+        for k, s in enumerate(self.sigma):  # a diverged run: a large, constant error on that test
+            part = slice(self.bounds[k], self.bounds[k + 1])
+            if not np.all(np.isfinite(error[part])):
+                error[part] = 1e3 * s
+        return error * self.weight
+
+    def _prior_residual(self, theta) -> np.ndarray:
+        if self.prior <= 0.0:
+            return np.empty(0)
+        theta = np.asarray(theta, float)
+        deviation = np.where(self.logarithmic, np.log(np.where(self.logarithmic, theta, 1.0)),
+                             theta - self.initial)
+        return self.prior * deviation
 
     def residuals(self, theta) -> np.ndarray:
-        steps = self._steps(theta)
-        residual = self._residual(self._runs(np.asarray(theta)[None, :], steps), 0)
-        self._cache = (np.asarray(theta).tobytes(), residual, steps)
+        counts = self._counts(theta)
+        data = self._data_residual(self._runs(np.asarray(theta)[None, :], counts)[0])
+        residual = np.concatenate([data, self._prior_residual(theta)])
+        self._cache = (np.asarray(theta).tobytes(), residual, counts)
         if self.progress is not None:
             self.progress(self.evaluations, float(residual @ residual))
         return residual
@@ -288,13 +379,16 @@ class _Problem:
         theta = np.asarray(theta, float)
         if self._cache is None or self._cache[0] != theta.tobytes():
             self.residuals(theta)
-        _, base, steps = self._cache
+        _, base, counts = self._cache
         delta = 1e-6 * np.maximum(np.abs(theta), 1e-3)
         upper = self.limits[1]
         delta = np.where(theta + delta > upper, -delta, delta)  # stay inside the bounds
-        rows = theta[None, :] + np.diag(delta)
-        forces = self._runs(rows, steps)
-        columns = [(self._residual(forces, k) - base) / delta[k] for k in range(theta.size)]
+        forces = self._runs(theta[None, :] + np.diag(delta), counts)
+        data = base[: self.time.size]
+        columns = np.column_stack([(self._data_residual(forces[k]) - data) / delta[k] for k in range(theta.size)])
         if not np.all(np.isfinite(columns)):
             raise IdentificationError("the model diverged while differencing; tighten the bounds", field="bounds")
-        return np.column_stack(columns)
+        if self.prior > 0.0:
+            prior = np.diag(self.prior * np.where(self.logarithmic, 1.0 / theta, 1.0))
+            columns = np.vstack([columns, prior])
+        return columns

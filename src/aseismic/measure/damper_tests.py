@@ -17,7 +17,7 @@ from aseismic.devices.models import DamperModel
 from aseismic.excitation import band_limited_white_noise
 from aseismic.io.records import TestRecord
 
-__all__ = ["damper_test", "random_command", "random_motion", "section_7_4_tests", "triangle_motion"]
+__all__ = ["damper_test", "random_command", "random_motion", "scaled_motion", "section_7_4_tests", "triangle_motion"]
 
 V_MAX = 2.25
 
@@ -32,6 +32,17 @@ def triangle_motion(amplitude: float, period: float, duration: float, fs: float)
     x = a * (1.0 - 4.0 * np.abs(phase - 0.5))
     v = np.where(phase < 0.5, 4.0 * a / p, -4.0 * a / p)
     return Motion(time, x, v)
+
+
+def scaled_motion(time, displacement, velocity, speed: float = 1.0, amplitude: float = 1.0) -> Motion:
+    """A recorded motion played ``speed`` times faster and ``amplitude`` times larger (a stress test
+    of the integration: the velocity grows by ``speed * amplitude``). Time restarts at 0."""
+    t = _validate.finite_array(time, "time", ndim=1, min_size=2)
+    s = _validate.positive(speed, "speed")
+    a = _validate.positive(amplitude, "amplitude")
+    x = _validate.finite_array(displacement, "displacement", ndim=1)
+    v = _validate.finite_array(velocity, "velocity", ndim=1)
+    return Motion((t - t[0]) / s, a * x, a * s * v)
 
 
 def random_motion(rms: float, band, duration: float, fs: float, seed: int) -> Motion:

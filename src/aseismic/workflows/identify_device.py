@@ -21,7 +21,7 @@ from aseismic import __version__
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
 from aseismic.errors import InputError
-from aseismic.identify.damper import DamperFit, DamperTest, damper_norms, fit_damper, predict
+from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.io.records import read_tests
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
@@ -31,7 +31,7 @@ from aseismic.workflows.simulate import MODEL_TYPES
 __all__ = ["DeviceSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify-device"
-DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "bingham")
+DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "gamota-filisko", "bingham")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +46,7 @@ class DeviceSetup:
     fixed: dict
     max_evaluations: int
     directory: Path
+    priors: dict = dataclasses.field(default_factory=dict)
 
 
 def load(path) -> DeviceSetup:
@@ -74,12 +75,34 @@ def load(path) -> DeviceSetup:
     bounds = _per_model(fit.section("bounds", required=False), models, lambda v, f: _table(v, f))
     fixed = _per_model(fit.section("fixed", required=False), models, lambda v, f: _strings(v, f))
     evaluations = integer_in(fit.get("max_evaluations", 60), 1, 10**5, "fit.max_evaluations")
+    priors = _priors(fit, models)
     fit.done()
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
     root.done()
-    return DeviceSetup(tuple(fit_tests), tuple(validation), models, starts, bounds, fixed, evaluations, directory)
+    return DeviceSetup(tuple(fit_tests), tuple(validation), models, starts, bounds, fixed, evaluations, directory,
+                       priors)
+
+
+def _priors(fit: Section, models) -> dict:
+    """``fit.prior``: one weight for every model, or a table of weights per model (default
+    :data:`aseismic.identify.damper.PRIOR`)."""
+    value = fit.get("prior")
+    if value is None:
+        return {}
+    if isinstance(value, dict):
+        section = fit.section("prior", required=False)
+        return _per_model(section, models, lambda v, f: _prior(v, f))
+    weight = _prior(value, "fit.prior")
+    return {name: weight for name in models}
+
+
+def _prior(value, field: str) -> float:
+    weight = finite_number(value, field)
+    if weight < 0:
+        raise InputError(f"must be >= 0, got {weight:g}", field=field)
+    return weight
 
 
 def _test_names(root: Section, key: str, tests: dict, default: list) -> list[str]:
@@ -128,7 +151,8 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
 
         try:
             fits[name] = fit_damper(setup.fit_tests, MODEL_TYPES[name], setup.starts.get(name),
-                                    setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report)
+                                    setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report,
+                                    prior=setup.priors.get(name, PRIOR))
         except InputError as exc:
             raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field, name)) from None
     validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
@@ -140,6 +164,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
         "models": {name: {"parameters": fit.model.to_dict(), "start": fit.start.to_dict(),
                           "fit": {k: n._asdict() for k, n in fit.norms.items()},
                           "validation": {k: n._asdict() for k, n in validation[name].items()},
+                          "prior": setup.priors.get(name, PRIOR),
                           "cost": fit.cost, "evaluations": fit.evaluations, "seconds": fit.seconds,
                           "converged": fit.converged, "message": fit.message}
                    for name, fit in fits.items()},
