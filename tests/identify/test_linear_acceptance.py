@@ -1,14 +1,15 @@
 """Acceptance of the linear identification (issue 4): simulated tests of a known structure plus
 actuator with CSI, 2 inputs and 5 outputs as in the seed's chapter 4, 600 s of band-limited white
 noise per test, 1 % rms sensor noise, 16-bit quantization. The reduced model (order that of the
-true model, from a stack of twice that) must match the true transfer functions within 1 dB and
-10 degrees over the band wherever the coherence exceeds 0.9, natural frequencies within 0.5 %,
-damping ratios within 20 %."""
+true model, from a stack of twice that; balanced truncation, then refitted to the measurements)
+must match the true transfer functions within 1 dB and 10 degrees over the band wherever the
+coherence exceeds 0.9, natural frequencies within 0.5 %, damping ratios within 20 %."""
 
 import numpy as np
 import pytest
 
 from aseismic.identify import CsiOption, identify_linear, modal_properties, response_errors
+from aseismic.identify.refit import weighted_error
 from aseismic.measure import csi_bracing_plant, estimate_transfer, shake_table_test
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 
@@ -44,20 +45,14 @@ def test_chapter_4_setup_at_the_acceptance_settings():
     outputs = ["x1", "a1", "a2", "a3", "f"]
     found, measured = identify(plant, outputs, 600.0, (0.5, 40.0), plant.nstates)
     assert found.full.nstates == 2 * plant.nstates and found.reduced.nstates == plant.nstates
+    assert found.refit and found.truncated.nstates == plant.nstates
     check(plant, found, measured, (0.5, 40.0))
     # the CSI zeros of u -> f are the structure's poles
     structure = modal_properties(three_story_mr_benchmark().state_space())
     np.testing.assert_allclose(modal_properties(found.fits["u"].zeros("f"))[0], structure[0], rtol=0.002)
 
 
-FOUR_STORY_MISS = pytest.mark.xfail(strict=True, reason=(
-    "not reached: at 600 s the reduced model's xg_dd -> a3 is 1.19 dB off the truth at 27.9 Hz (above "
-    "the last mode, coherence 0.905), while the 18-state stack is within 0.05 dB there: truncating two "
-    "slightly different copies of the modes to 9 states costs absolute accuracy where |H| is small"))
-
-
-@pytest.mark.parametrize("stories, floor, duration", [
-    (2, 2, 300.0), (2, 2, 600.0), (4, 1, 300.0), pytest.param(4, 1, 600.0, marks=FOUR_STORY_MISS)])
+@pytest.mark.parametrize("stories, floor, duration", [(2, 2, 300.0), (2, 2, 600.0), (4, 1, 300.0), (4, 1, 600.0)])
 def test_other_structures_and_orders(stories, floor, duration):
     """Two- and four-story buildings (orders 5 and 9), the actuator under another floor."""
     mass = np.full(stories, 150.0)
@@ -68,3 +63,36 @@ def test_other_structures_and_orders(stories, floor, duration):
     top = 1.4 * building.natural_frequencies_hz()[-1]
     found, measured = identify(plant, outputs, duration, (0.5, top), plant.nstates)
     check(plant, found, measured, (0.5, top))
+
+
+def story_building(masses, stiffnesses, alpha, beta, name):
+    """A shear building from floor masses (kg) and story stiffnesses (N/m), ground up, with Rayleigh
+    damping ``alpha M + beta K``."""
+    n = len(masses)
+    k = np.zeros((n, n))
+    for i, ki in enumerate(stiffnesses):
+        k[i, i] += ki
+        if i > 0:
+            k[i - 1 : i + 1, i - 1 : i + 1] += ki * np.array([[1.0, -1.0], [-1.0, 0.0]])
+    return ShearBuilding(np.diag(masses), alpha * np.diag(masses) + beta * k, k, name=name)
+
+
+@pytest.mark.parametrize("masses, stiffnesses, alpha, beta, floor, actuator, outputs", [
+    # the actuator near a node of mode 2 (10.4 Hz): the command column hardly sees it, and the
+    # balanced truncation alone moves it by 0.5 % and misses by 2.8 dB
+    ([153.0, 157.0, 91.0, 84.0], [6.2e5, 6.4e5, 6.7e5, 3.7e5], 0.35, 4.2e-4, 2, (1.44e5, 0.0103, 1.64e3),
+     ["d2", "a2", "a3", "a4", "f"]),
+    # five stories, 11 states (the truncation alone: 1.2 dB off on ground -> a3)
+    ([120.0, 120.0, 110.0, 100.0, 90.0], [1.5e6, 1.3e6, 1.1e6, 9e5, 7e5], 0.3, 8e-4, 2, (1e5, 0.008, 1.5e3),
+     ["d2", "a1", "a3", "a5", "f"]),
+], ids=["4-story-node", "5-story"])
+def test_structures_of_the_sweep(masses, stiffnesses, alpha, beta, floor, actuator, outputs):
+    """Two of the cases swept when the refit went in (uneven masses and stiffnesses), at 300 s."""
+    building = story_building(masses, stiffnesses, alpha, beta, f"{len(masses)}-story")
+    stiffness, time_constant, damping = actuator
+    plant = csi_bracing_plant(building, floor=floor, stiffness=stiffness, time_constant=time_constant,
+                              damping=damping)
+    band = (0.5, 1.4 * building.natural_frequencies_hz()[-1])
+    found, measured = identify(plant, outputs, 300.0, band, plant.nstates)
+    check(plant, found, measured, band)
+    assert weighted_error(found.reduced, measured, found.band) < weighted_error(found.truncated, measured, found.band)

@@ -1,4 +1,4 @@
-"""Rational fits, realization, stacking and reduction on exact data of known systems."""
+"""Rational fits, realization, stacking, reduction and the refit on exact data of known systems."""
 
 import numpy as np
 import pytest
@@ -12,6 +12,7 @@ from aseismic.identify import (
     modal_properties,
     stack,
 )
+from aseismic.identify.refit import refit, refit_residues, weighted_error
 from aseismic.measure import FrequencyResponse, csi_bracing_plant
 from aseismic.structures import three_story_mr_benchmark
 
@@ -81,3 +82,79 @@ def test_zeros_must_not_exceed_poles(plant):
     with pytest.raises(InputError) as error:
         fit_column(exact(plant, "u", np.linspace(0.2, 40, 300)), 4, zeros={"a1": 5})
     assert error.value.field == "zeros.a1"
+
+
+def perturbed(system, rng, amount=0.05):
+    """``system`` with its B and C scaled entrywise by 1 +- ``amount``."""
+    import control as ct
+
+    b = np.asarray(system.B) * (1 + amount * rng.standard_normal(np.shape(system.B)))
+    c = np.asarray(system.C) * (1 + amount * rng.standard_normal(np.shape(system.C)))
+    return ct.ss(system.A, b, c, system.D, inputs=list(system.input_labels), outputs=list(system.output_labels))
+
+
+def test_refit_with_the_poles_held_lowers_the_error(plant):
+    f = np.linspace(0.2, 40.0, 400)
+    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
+    start = perturbed(plant[OUTPUTS, :], np.random.default_rng(3))
+    refitted = refit_residues(start, measured, iterations=5, tolerance=0.0)
+    np.testing.assert_array_equal(refitted.A, start.A)
+    assert weighted_error(refitted, measured) < 1e-4 * weighted_error(start, measured)
+
+
+def test_refit_moves_the_poles_back_and_gives_a_real_modal_form(plant):
+    import control as ct
+
+    f = np.linspace(0.2, 40.0, 400)
+    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
+    modal, _ = ct.canonical_form(plant[OUTPUTS, :], "modal")
+    a = np.asarray(modal.A)
+    factor, i = np.ones(7), 0
+    shifts = iter([1.01, 0.99, 1.006, 0.994])
+    while i < 7:  # each real pole or 2x2 block of a pair moved by its own factor
+        size = 2 if i + 1 < 7 and abs(a[i, i + 1]) > 1e-9 * np.abs(a).max() else 1
+        factor[i:i + size] = next(shifts)
+        i += size
+    moved = ct.ss(factor[:, None] * a, modal.B, modal.C, modal.D, inputs=["xg_dd", "u"], outputs=OUTPUTS)
+    assert np.max(np.abs(modal_properties(moved)[0] / modal_properties(plant)[0] - 1)) > 0.005
+    found = refit(moved, measured)
+    np.testing.assert_allclose(modal_properties(found)[0], modal_properties(plant)[0], rtol=1e-7)
+    np.testing.assert_allclose(modal_properties(found)[1], modal_properties(plant)[1], rtol=1e-6)
+    for name in ("xg_dd", "u"):
+        np.testing.assert_allclose(frequency_response(found, name, f), exact(plant, name, f).response, rtol=1e-5)
+    blocks = np.asarray(found.A)
+    assert np.all(blocks[np.abs(np.subtract.outer(np.arange(7), np.arange(7))) > 1] == 0)  # 2x2 blocks, 1x1 reals
+    assert list(found.input_labels) == ["xg_dd", "u"] and list(found.output_labels) == OUTPUTS
+
+
+def test_refit_fits_a_free_feedthrough_and_keeps_the_held_ones(plant):
+    import control as ct
+
+    f = np.linspace(0.2, 40.0, 400)
+    truth = plant[OUTPUTS, :]
+    d = np.zeros((5, 2))
+    d[4, 1] = 2.0e4  # a feedthrough u -> f that the model must find
+    target = ct.ss(truth.A, truth.B, truth.C, d, inputs=["xg_dd", "u"], outputs=OUTPUTS)
+    measured = [exact(target, name, f) for name in ("xg_dd", "u")]
+    start = ct.ss(truth.A, truth.B, truth.C, 0.5 * d, inputs=["xg_dd", "u"], outputs=OUTPUTS)
+    found = refit(perturbed(start, np.random.default_rng(5)), measured)
+    np.testing.assert_allclose(np.asarray(found.D), d, atol=1e-6 * d.max())
+    held = refit_residues(start, measured, feedthrough=np.zeros((5, 2), bool), iterations=2)
+    np.testing.assert_array_equal(np.asarray(held.D), 0.5 * d)
+
+
+def test_refit_errors_name_the_argument(plant):
+    f = np.linspace(0.2, 40.0, 100)
+    truth = plant[OUTPUTS, :]
+    with pytest.raises(InputError) as error:
+        refit_residues(truth[["a1", "f"], :], [exact(plant, "u", f)])
+    assert error.value.field == "measured" and "x1" in str(error.value)
+    with pytest.raises(InputError) as error:
+        refit_residues(truth, [exact(plant, "u", f)], feedthrough=np.zeros((2, 2), bool))
+    assert error.value.field == "feedthrough"
+    with pytest.raises(InputError) as error:
+        refit_residues(truth, [exact(plant, "u", f)], weights={"w": 1.0})
+    assert error.value.field == "weights"
+    with pytest.raises(InputError) as error:
+        refit_residues(truth, [exact(plant, "u", f)], band=(50.0, 60.0))
+    assert error.value.field == "band"

@@ -67,6 +67,7 @@ def test_example_config_writes_the_documented_outputs(data, tmp_path, name):
     ("averages = 12", "averages = 60000", "averages"),
     ("band = [0.5, 40.0]", "band = [0.5]", "fit.band"),
     ("[output]", "colour = 1\n[output]", "csi"),
+    ("order = 7", "order = 7\nrefit = 1", "reduction.refit"),
 ])
 def test_malformed_configs_name_the_key(data, old, new, field):
     with pytest.raises(InputError) as error:
@@ -82,3 +83,12 @@ def test_a_missing_excited_test_is_named(data, tmp_path):
     with pytest.raises(InputError) as error:
         workflow.run(workflow.load(tmp_path / "run.toml"))
     assert error.value.field == "inputs" and "no test excites input 'u'" in str(error.value)
+
+
+def test_refit_can_be_turned_off_for_the_plain_truncation(data):
+    refitted, _ = workflow.run(workflow.load(config(data)))
+    plain, _ = workflow.run(workflow.load(config(data, "order = 7", "order = 7\nrefit = false")))
+    assert plain.refit is False and refitted.refit is True
+    np.testing.assert_allclose(plain.reduced.A, plain.truncated.A)
+    assert np.sort_complex(np.linalg.eigvals(plain.reduced.A)) == pytest.approx(
+        np.sort_complex(np.linalg.eigvals(refitted.truncated.A)))

@@ -1,9 +1,10 @@
 """Identification from measured data.
 
 Linear systems (the seed's section 2.2.1): rational fits with common poles and the CSI option
-(``rational``, ``csi``), realization, stacking and balanced reduction (``realize``), the whole
-procedure (``linear``). MR dampers (section 7.4): output-error fits of the damper models to
-prescribed-motion tests (``damper``). Error norms of eqs. 7.12-7.16 (``error_norms``).
+(``rational``, ``csi``), realization, stacking and balanced reduction (``realize``), the refit of
+a reduced model to the measurements (``refit``), the whole procedure (``linear``). MR dampers
+(section 7.4): output-error fits of the damper models to prescribed-motion tests (``damper``).
+Error norms of eqs. 7.12-7.16 (``error_norms``).
 """
 
 from aseismic.identify.csi import force_ratio, structure_poles
@@ -18,6 +19,7 @@ from aseismic.identify.realize import (
     modal_properties,
     stack,
 )
+from aseismic.identify.refit import refit, weighted_error
 
 __all__ = [
     "ColumnFit",
@@ -38,7 +40,9 @@ __all__ = [
     "identify_linear",
     "modal_properties",
     "predict",
+    "refit",
     "response_errors",
     "stack",
     "structure_poles",
+    "weighted_error",
 ]

@@ -4,7 +4,9 @@ Measured transfer functions, one :class:`~aseismic.measure.transfer.FrequencyRes
 input, are fitted column by column with common poles (:mod:`aseismic.identify.rational`), with the
 CSI zeros on the force output of each command column when asked (:mod:`aseismic.identify.csi`),
 realized in controller canonical form, stacked, and reduced by weighted balanced truncation
-(:mod:`aseismic.identify.realize`). :func:`response_errors` compares a model with measured (or
+(:mod:`aseismic.identify.realize`); the reduced model is then refitted to the measurements
+(:mod:`aseismic.identify.refit`: B and C with the poles held, then poles, B and C together),
+unless ``refit=False``. :func:`response_errors` compares a model with measured (or
 true) transfer functions wherever the coherence is high.
 """
 
@@ -26,6 +28,7 @@ from aseismic.identify.realize import (
     modal_properties,
     stack,
 )
+from aseismic.identify.refit import refit as refit_reduced
 from aseismic.measure.transfer import FrequencyResponse
 
 __all__ = ["CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
@@ -45,7 +48,9 @@ class CsiOption:
 @dataclasses.dataclass(frozen=True, eq=False)
 class LinearIdentification:
     """What :func:`identify_linear` found: the measured responses and fits by input, the stacked
-    (full) and reduced models, and the structure poles used for CSI (rad/s; empty without it)."""
+    (full) and reduced models, the structure poles used for CSI (rad/s; empty without it), and the
+    balanced truncation before the refit (``truncated``; the same model as ``reduced`` without
+    the refit)."""
 
     measured: dict[str, FrequencyResponse]
     fits: dict[str, ColumnFit]
@@ -53,6 +58,8 @@ class LinearIdentification:
     reduced: ct.StateSpace
     structure_poles: np.ndarray
     band: tuple[float, float]
+    truncated: ct.StateSpace | None = None
+    refit: bool = False
 
     def modes(self) -> list[dict]:
         """Natural frequency (Hz) and damping ratio of each mode of the reduced model."""
@@ -61,13 +68,16 @@ class LinearIdentification:
 
 
 def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict | None = None,
-                    band=None, csi: CsiOption | None = None) -> LinearIdentification:
+                    band=None, csi: CsiOption | None = None, refit: bool = True) -> LinearIdentification:
     """Identify one MIMO model from ``measured`` responses (a list, or a dict by input).
 
     ``poles``: input → number of poles of its column; ``zeros``: input → numerator degree (an int,
     or a dict output → int; default poles - 1), or one int for all; ``order``: states of the reduced model;
     ``weights``: input → reduction weight; ``band``: (f_lo, f_hi) Hz of the fit; ``csi``: see
-    :class:`CsiOption`.
+    :class:`CsiOption`; ``refit``: fit the truncated model to the measured responses over the band
+    with the rational fits' weights, times ``weights`` per input (default; see
+    :func:`~aseismic.identify.refit.refit`; the result is then in real modal form), or keep the
+    plain balanced truncation.
     """
     responses = _by_input(measured)
     outputs = next(iter(responses.values())).outputs
@@ -91,9 +101,10 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
     full = stack([controller_canonical(fit) for fit in fits.values()])
     if order > full.nstates:
         raise InputError(f"must not exceed the stacked order {full.nstates}, got {order}", field="order")
-    reduced = balanced_reduction(full, order, weights)
+    truncated = balanced_reduction(full, order, weights)
     first = next(iter(fits.values()))
-    return LinearIdentification(responses, fits, full, reduced, fixed, first.band)
+    reduced = refit_reduced(truncated, responses, first.band, weights) if refit else truncated
+    return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, bool(refit))
 
 
 def _by_input(measured) -> dict[str, FrequencyResponse]:

@@ -27,7 +27,7 @@ from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
 from aseismic.measure.transfer import FrequencyResponse
 
-__all__ = ["ColumnFit", "fit_column"]
+__all__ = ["ColumnFit", "fit_column", "fit_lines", "line_weights"]
 
 MAX_COHERENCE = 0.9999
 """Coherence is capped here in the weights, so that a perfect line does not take all the weight."""
@@ -79,9 +79,7 @@ def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, f
     n = _validate.integer_in(poles, 1, 200, "poles")
     degrees = _numerator_degrees(measured.outputs, zeros, n)
     fixed = _fixed_roots(measured.outputs, fixed_zeros or {}, degrees)
-    lo, hi = _band(band, measured.frequency)
-    data = measured.select(band=(lo, hi))
-    data = data.select(band=(max(lo, np.nextafter(0.0, 1.0)), hi))
+    data, (lo, hi) = fit_lines(measured, band)
     points = data.frequency.size
     unknowns = n + max(degrees[o] - fixed[o].size + 1 for o in data.outputs)
     if 2 * points < unknowns:
@@ -91,7 +89,7 @@ def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, f
         raise IdentificationError("the measured response is zero at some line of the band", field="band")
     scale = 2.0 * np.pi * data.frequency[-1]
     s = 2j * np.pi * data.frequency / scale
-    weights = _weights(data, coherence_weighting)
+    weights = line_weights(data, coherence_weighting)
     factors = {o: _polynomial(fixed[o] / scale) for o in data.outputs}
     free = {o: degrees[o] - fixed[o].size for o in data.outputs}
     denominator = _iterate(s, data.response, weights, n, [(factors[o], free[o]) for o in data.outputs],
@@ -145,7 +143,19 @@ def _band(band, frequency) -> tuple[float, float]:
     return lo, hi
 
 
-def _weights(data: FrequencyResponse, coherence_weighting: bool) -> np.ndarray:
+def fit_lines(measured: FrequencyResponse, band=None) -> tuple[FrequencyResponse, tuple[float, float]]:
+    """The lines of ``measured`` a fit uses, those in ``band`` (Hz; default all but 0 Hz) above 0 Hz,
+    and the band as (f_lo, f_hi)."""
+    lo, hi = _band(band, measured.frequency)
+    low = max(lo, np.nextafter(0.0, 1.0))
+    if not np.any((measured.frequency >= low) & (measured.frequency <= hi)):
+        raise InputError(f"has no lines of the {measured.input!r} test in {lo:g}-{hi:g} Hz", field="band")
+    return measured.select(band=(low, hi)), (lo, hi)
+
+
+def line_weights(data: FrequencyResponse, coherence_weighting: bool = True) -> np.ndarray:
+    """Weights (outputs x lines) of the fit's residual ``w (H - model)``: ``1 / |H|`` times
+    ``sqrt(gamma^2 / (1 - gamma^2))`` with coherence weighting (see the module)."""
     weights = 1.0 / np.abs(data.response)
     if coherence_weighting:
         gamma2 = np.minimum(data.coherence, MAX_COHERENCE)

@@ -109,7 +109,7 @@ def _hankel_norms(system: ct.StateSpace) -> np.ndarray:
     norms = []
     for j in range(system.ninputs):
         column = ct.ss(system.A, np.asarray(system.B)[:, [j]], system.C, np.asarray(system.D)[:, [j]])
-        norm = float(np.max(ct.hsvd(column)))
+        norm = float(np.max(np.real(ct.hsvd(column))))  # real by theory; rounding can leave an imaginary part
         norms.append(norm if norm > 0 else 1.0)
     return np.array(norms)
 

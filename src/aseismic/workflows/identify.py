@@ -1,7 +1,8 @@
 """``aseismic identify CONFIG.toml``: a control-design model from shake-table tests.
 
 The config names the data file (HDF5 or .mat, one test per excited input), the inputs and outputs,
-the fit, the reduction, the CSI option and the output directory; ``docs/identification.md`` has the
+the fit, the reduction (with the refit of the reduced model to the measurements, on unless
+``reduction.refit = false``), the CSI option and the output directory; ``docs/identification.md`` has the
 schema and ``examples/identify/`` an example. The run writes ``model.h5`` and ``model.mat`` (the
 reduced model), ``fit.json`` (modes, column fits, error figures) and one Bode figure per transfer
 function (measured, full and reduced).
@@ -48,6 +49,7 @@ class IdentifySetup:
     weights: dict
     csi: CsiOption | None
     directory: Path
+    refit: bool = True
 
 
 def load(path) -> IdentifySetup:
@@ -69,6 +71,7 @@ def load(path) -> IdentifySetup:
     reduction = root.section("reduction")
     order = integer_in(reduction.get("order", required=True), 1, 10**6, "reduction.order")
     weights = _per_input(reduction, "weights", inputs, required=False)
+    refit = reduction.typed("refit", bool, True)
     reduction.done()
     csi = _csi(root.section("csi", required=False), inputs, outputs)
     output = root.section("output", required=False)
@@ -77,7 +80,7 @@ def load(path) -> IdentifySetup:
     root.done()
     data_path = Path(data) if Path(data).is_absolute() else path.parent / data
     return IdentifySetup(data_path, inputs, outputs, tuple(band) if band else None, poles, zeros, averages,
-                         overlap, order, weights, csi, directory)
+                         overlap, order, weights, csi, directory, refit)
 
 
 def _names(section: Section, key: str) -> list[str]:
@@ -149,7 +152,7 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
         progress("rational fits and reduction")
     try:
         found = identify_linear(responses, setup.poles, setup.order, setup.zeros, setup.weights, setup.band,
-                                setup.csi)
+                                setup.csi, refit=setup.refit)
     except InputError as exc:
         raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field)) from None
     return found, StudyResult(name="identify", data=summary(setup, found), figures=bode_figures(found),
@@ -165,9 +168,12 @@ def _config_field(field: str | None) -> str:
 def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
     """The ``fit.json`` content."""
     band = found.band
+    models = [("full", found.full), ("reduced", found.reduced)]
+    if found.refit:
+        models.append(("truncated", found.truncated))
     errors = {kind: {name: response_errors(model, response, band, COHERENCE_THRESHOLD)
                      for name, response in found.measured.items()}
-              for kind, model in (("full", found.full), ("reduced", found.reduced))}
+              for kind, model in models}
     columns = {}
     for name, fit in found.fits.items():
         frequencies, damping = modal_properties(fit.poles)
@@ -177,7 +183,7 @@ def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
         "units": "SI; frequencies in Hz",
         "inputs": list(setup.inputs), "outputs": list(setup.outputs), "band_hz": list(band),
         "averages": {name: r.averages for name, r in found.measured.items()},
-        "full_order": found.full.nstates, "reduced_order": found.reduced.nstates,
+        "full_order": found.full.nstates, "reduced_order": found.reduced.nstates, "refit": found.refit,
         "modes": found.modes(), "columns": columns,
         "coherence_threshold": COHERENCE_THRESHOLD, "errors": errors,
     }

@@ -1,0 +1,348 @@
+"""The reduced model refitted to the measurements, after the balanced truncation.
+
+Balanced truncation of the stack (:func:`~aseismic.identify.realize.balanced_reduction`) keeps
+what the stacked model does best, but the stack carries one copy of every mode per input column,
+and the copies differ slightly: the truncated model's modes are a compromise between them. Its
+transfer functions can then be off the measurements (and the truth) by a dB where ``|H|`` is small
+(above the last mode, between modes), and where one column hardly sees a mode (an actuator near a
+node of it) the compromise moves the mode itself. Both are repaired by fitting the reduced model
+to the measured responses with the weights of the rational fits
+(:func:`~aseismic.identify.rational.line_weights`: the error of ln H scaled by the inverse standard
+deviation of the H1 estimate, on the lines of the band), in two stages:
+
+1. :func:`refit_residues`: the poles held, B and C (and the free entries of D) by alternating
+   least squares. With A fixed the response ``C (sI - A)^-1 B + D`` is linear in C and D for fixed
+   B and linear in B for fixed C; each step solves its linear problem exactly, so the weighted
+   error falls at every step. The first passes take most of the error out; the rest (alternating
+   least squares converges slowly at the end) is left to stage 2.
+2. :func:`refine_modes`: poles, B, C and the free D together, by nonlinear least squares
+   (Levenberg-Marquardt, scipy's ``least_squares``, with the analytic Jacobian) in modal coordinates,
+   ``H(s) = sum_k c_k b_k^T / (s - p_k) + D`` over conjugate pairs and real poles, started from
+   stage 1. The result is kept only if it is stable and lowers the weighted error. The modal form
+   keeps the number of complex pairs and real poles of its start.
+
+:func:`refit` runs both; :func:`weighted_error` is their objective. Stage 2's model comes in real
+modal form: one 2x2 block ``[[sigma, -omega], [omega, sigma]]`` per complex pair and one state per
+real pole, ordered by the poles' magnitude (where stage 2 is not kept, stage 1's model keeps the
+coordinates of its start).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control as ct
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.identify.rational import fit_lines, line_weights
+from aseismic.measure.transfer import FrequencyResponse
+
+__all__ = ["refine_modes", "refit", "refit_residues", "weighted_error"]
+
+MAX_EIGENVECTOR_CONDITION = 1e8
+"""Above this condition number of A's eigenvectors, :func:`refine_modes` keeps its input: the
+modal coordinates would be ill defined (nearly repeated, defective poles)."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _Lines:
+    """The measured lines of one input: its column ``j`` of the model, the model rows of the
+    measured outputs, ``s = jw`` (rad/s), the responses and the residual weights (rows x lines)."""
+
+    column: int
+    rows: list[int]
+    s: np.ndarray
+    response: np.ndarray
+    weights: np.ndarray
+
+
+def _lines(system: ct.StateSpace, measured, band, weights, coherence_weighting: bool) -> list[_Lines]:
+    inputs, outputs = list(system.input_labels), list(system.output_labels)
+    items = list(measured.values()) if isinstance(measured, dict) else list(measured)
+    if not items or not all(isinstance(item, FrequencyResponse) for item in items):
+        raise InputError("must be FrequencyResponse objects, one per excited input", field="measured")
+    scale = dict.fromkeys(inputs, 1.0)
+    for name, value in (weights or {}).items():
+        if name not in inputs:
+            raise InputError(f"{name!r} is not an input ({inputs})", field="weights")
+        scale[name] = _validate.positive(value, f"weights.{name}")
+    lines, seen = [], set()
+    for item in items:
+        if item.input not in inputs:
+            raise InputError(f"{item.input!r} is not an input of the model ({inputs})", field="measured")
+        if item.input in seen:
+            raise InputError(f"two responses excite {item.input!r}", field="measured")
+        seen.add(item.input)
+        unknown = [o for o in item.outputs if o not in outputs]
+        if unknown:
+            raise InputError(f"outputs {unknown} are not outputs of the model ({outputs})", field="measured")
+        data, _ = fit_lines(item, band)
+        lines.append(_Lines(inputs.index(item.input), [outputs.index(o) for o in data.outputs],
+                            2j * np.pi * data.frequency, data.response,
+                            scale[item.input] * line_weights(data, coherence_weighting)))
+    return lines
+
+
+def _feedthrough(system: ct.StateSpace, feedthrough) -> np.ndarray:
+    d = np.asarray(system.D, float)
+    free = (d != 0) if feedthrough is None else np.asarray(feedthrough, bool)
+    if free.shape != d.shape:
+        raise InputError(f"must have shape {d.shape} (outputs x inputs), got {free.shape}", field="feedthrough")
+    return free
+
+
+def _states(a: np.ndarray, b: np.ndarray, line: _Lines) -> np.ndarray:
+    """``(sI - A)^-1 b_j`` on the lines (lines x states)."""
+    n = a.shape[0]
+    shifted = line.s[:, None, None] * np.eye(n) - a
+    return np.linalg.solve(shifted, np.broadcast_to(b[:, [line.column]], (line.s.size, n, 1)))[..., 0]
+
+
+def _error(a, b, c, d, lines: list[_Lines]) -> float:
+    total = 0.0
+    for line in lines:
+        model = c[line.rows] @ _states(a, b, line).T + d[line.rows, line.column][:, None]
+        total += float(np.sum(np.abs(line.weights * (model - line.response)) ** 2))
+    return total
+
+
+def weighted_error(system: ct.StateSpace, measured, band=None, weights: dict | None = None,
+                   coherence_weighting: bool = True) -> float:
+    """The objective of the refit: the sum over the measured lines in ``band`` of
+    ``|w (H_model - H)|^2``, ``w`` the weights of the rational fits times the input's ``weights``."""
+    lines = _lines(system, measured, band, weights, coherence_weighting)
+    return _error(*(np.asarray(m, float) for m in (system.A, system.B, system.C, system.D)), lines)
+
+
+def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
+                   coherence_weighting: bool = True, iterations: int = 20, tolerance: float = 1e-4) -> ct.StateSpace:
+    """``system`` with its poles (A) held and B, C refitted to ``measured`` (stage 1 of the module).
+
+    ``measured``: :class:`~aseismic.measure.transfer.FrequencyResponse` objects (a list, or a dict
+    by input), one per input they excite, on outputs of ``system``; an input not measured keeps its
+    column of B, an output not measured its row of C. ``band``: (f_lo, f_hi) Hz of the lines used
+    (default: all but 0 Hz); ``weights``: input → factor on its residuals (default 1).
+    ``feedthrough``: boolean (outputs x inputs) mask of the D entries refitted with C (default: the
+    nonzero entries of ``system.D``, where a fit was not strictly proper); the others are kept.
+    Alternates the problems for C (with the free D) and for B until the weighted error falls by
+    less than the fraction ``tolerance`` in one pass, or ``iterations`` passes.
+    """
+    a, b, c, d = (np.array(m, float) for m in (system.A, system.B, system.C, system.D))
+    lines = _lines(system, measured, band, weights, coherence_weighting)
+    free = _feedthrough(system, feedthrough)
+    passes = _validate.integer_in(iterations, 1, 10**4, "iterations")
+    tol = _validate.non_negative(tolerance, "tolerance")
+    n = a.shape[0]
+    measured_rows = sorted({row for line in lines for row in line.rows})
+    previous, kept = _error(a, b, c, d, lines), (b.copy(), c.copy(), d.copy())
+    for _ in range(passes):
+        states = [_states(a, b, line) for line in lines]
+        for i in measured_rows:  # C (and the free D) for B held, over every test that measures output i
+            extra = list(np.flatnonzero(free[i]))
+            blocks, targets = [], []
+            for line, x in zip(lines, states):
+                if i not in line.rows:
+                    continue
+                k = line.rows.index(i)
+                feed = np.zeros((line.s.size, len(extra)))
+                target = line.response[k]
+                if line.column in extra:
+                    feed[:, extra.index(line.column)] = 1.0
+                else:
+                    target = target - d[i, line.column]
+                blocks.append(line.weights[k][:, None] * np.hstack([x, feed]))
+                targets.append(line.weights[k] * target)
+            solution = _least_squares(np.vstack(blocks), np.concatenate(targets))
+            c[i], d[i, extra] = solution[:n], solution[n:]
+        for line in lines:  # B for C and D held, over the outputs of the test that excites input j
+            shifted = np.swapaxes(line.s[:, None, None] * np.eye(n) - a, 1, 2)
+            left = np.linalg.solve(shifted, np.broadcast_to(c[line.rows].T, (line.s.size, n, len(line.rows))))
+            blocks = [line.weights[k][:, None] * left[:, :, k] for k in range(len(line.rows))]
+            targets = [line.weights[k] * (line.response[k] - d[i, line.column]) for k, i in enumerate(line.rows)]
+            b[:, line.column] = _least_squares(np.vstack(blocks), np.concatenate(targets))
+        current = _error(a, b, c, d, lines)
+        if current > previous:  # only by rounding: each step is an exact minimization
+            b, c, d = kept
+            break
+        done = previous - current <= tol * previous
+        previous, kept = current, (b.copy(), c.copy(), d.copy())
+        if done:
+            break
+    return ct.ss(a, b, c, d, inputs=list(system.input_labels), outputs=list(system.output_labels),
+                 states=list(system.state_labels))
+
+
+def _least_squares(matrix: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Real least-squares solution of the complex ``matrix x = target``, with scaled columns."""
+    real = np.concatenate([matrix.real, matrix.imag])
+    norms = np.linalg.norm(real, axis=0)
+    norms[norms == 0] = 1.0
+    return np.linalg.lstsq(real / norms, np.concatenate([target.real, target.imag]), rcond=None)[0] / norms
+
+
+@dataclasses.dataclass(frozen=True)
+class _Modal:
+    """``H(s) = sum_k c_k b_k^T / (s - p_k) + conj. + sum_r c_r b_r^T / (s - q_r) + D``: complex
+    pairs ``pair_poles`` (Im > 0) with ``cp`` (outputs x pairs) and ``bp`` (pairs x inputs), real
+    poles ``real_poles`` with ``cr``, ``br``."""
+
+    pair_poles: np.ndarray
+    cp: np.ndarray
+    bp: np.ndarray
+    real_poles: np.ndarray
+    cr: np.ndarray
+    br: np.ndarray
+    d: np.ndarray
+
+    @classmethod
+    def of(cls, system: ct.StateSpace) -> "_Modal | None":
+        a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+        poles, vectors = np.linalg.eig(a)
+        if np.linalg.cond(vectors) > MAX_EIGENVECTOR_CONDITION:
+            return None
+        left, right = np.linalg.solve(vectors, b), c @ vectors
+        pairs, reals = np.flatnonzero(poles.imag > 0), np.flatnonzero(poles.imag == 0)
+        if 2 * pairs.size + reals.size != poles.size:
+            return None
+        return cls(poles[pairs], right[:, pairs], left[pairs], poles[reals].real, right[:, reals].real,
+                   left[reals].real, d)
+
+    def vector(self, free: np.ndarray) -> np.ndarray:
+        return np.concatenate([self.pair_poles.real, self.pair_poles.imag, self.cp.real.ravel(), self.cp.imag.ravel(),
+                               self.bp.real.ravel(), self.bp.imag.ravel(), self.real_poles, self.cr.ravel(),
+                               self.br.ravel(), self.d[free]])
+
+    def layout(self) -> dict[str, slice]:
+        """Where each parameter block sits in :meth:`vector`."""
+        (outputs, inputs), pairs, reals = self.d.shape, self.pair_poles.size, self.real_poles.size
+        sizes = [("p_re", pairs), ("p_im", pairs), ("cp_re", outputs * pairs), ("cp_im", outputs * pairs),
+                 ("bp_re", pairs * inputs), ("bp_im", pairs * inputs), ("real", reals), ("cr", outputs * reals),
+                 ("br", reals * inputs)]
+        out, start = {}, 0
+        for name, size in sizes:
+            out[name] = slice(start, start + size)
+            start += size
+        out["d"] = slice(start, None)
+        return out
+
+    def with_vector(self, x: np.ndarray, free: np.ndarray) -> "_Modal":
+        at = self.layout()
+        (outputs, inputs), pairs, reals = self.d.shape, self.pair_poles.size, self.real_poles.size
+        d = self.d.copy()
+        d[free] = x[at["d"]]
+        return _Modal(x[at["p_re"]] + 1j * x[at["p_im"]],
+                      (x[at["cp_re"]] + 1j * x[at["cp_im"]]).reshape(outputs, pairs),
+                      (x[at["bp_re"]] + 1j * x[at["bp_im"]]).reshape(pairs, inputs),
+                      x[at["real"]].copy(), x[at["cr"]].reshape(outputs, reals), x[at["br"]].reshape(reals, inputs), d)
+
+    def stable(self) -> bool:
+        return bool(np.all(self.pair_poles.real < 0) and np.all(self.real_poles < 0))
+
+    def residuals(self, lines: list[_Lines], free: np.ndarray, jacobian: bool = False) -> np.ndarray:
+        """The weighted residuals ``w (H_model - H)`` (real and imaginary parts), or their Jacobian."""
+        at = self.layout()
+        inputs, pairs, reals = self.d.shape[1], self.pair_poles.size, self.real_poles.size
+        size = at["d"].start + int(free.sum())
+        feed = -np.ones(free.shape, int)
+        feed[free] = np.arange(int(free.sum()))
+        parts = []
+        for line in lines:
+            j, rows = line.column, line.rows
+            g = 1.0 / (line.s[:, None] - self.pair_poles[None, :])  # lines x pairs
+            gc = 1.0 / (line.s[:, None] - self.pair_poles.conj()[None, :])
+            gr = 1.0 / (line.s[:, None] - self.real_poles[None, :])
+            cb = self.cp[rows] * self.bp[:, j]  # rows x pairs
+            cbr = self.cr[rows] * self.br[:, j]
+            if not jacobian:
+                model = cb @ g.T + cb.conj() @ gc.T + cbr @ gr.T + self.d[rows, j][:, None]
+                parts.append((line.weights * (model - line.response)).ravel())
+                continue
+            jac = np.zeros((len(rows), line.s.size, size), complex)
+            jac[..., at["p_re"]] = cb[:, None, :] * g**2 + cb.conj()[:, None, :] * gc**2
+            jac[..., at["p_im"]] = 1j * (cb[:, None, :] * g**2 - cb.conj()[:, None, :] * gc**2)
+            b_term, b_conj = self.bp[:, j] * g, self.bp[:, j].conj() * gc
+            c_term = self.cp[rows][:, None, :] * g[None]
+            c_conj = self.cp[rows].conj()[:, None, :] * gc[None]
+            pair_inputs = np.arange(pairs) * inputs + j
+            jac[..., at["bp_re"].start + pair_inputs] = c_term + c_conj
+            jac[..., at["bp_im"].start + pair_inputs] = 1j * (c_term - c_conj)
+            jac[..., at["real"]] = cbr[:, None, :] * gr**2
+            jac[..., at["br"].start + np.arange(reals) * inputs + j] = self.cr[rows][:, None, :] * gr[None]
+            for k, i in enumerate(rows):
+                row = jac[k]  # lines x parameters: output i's entries of C and D
+                row[:, at["cp_re"].start + i * pairs + np.arange(pairs)] = b_term + b_conj
+                row[:, at["cp_im"].start + i * pairs + np.arange(pairs)] = 1j * (b_term - b_conj)
+                row[:, at["cr"].start + i * reals + np.arange(reals)] = self.br[:, j] * gr
+                if free[i, j]:
+                    row[:, at["d"].start + feed[i, j]] = 1.0
+            parts.append((line.weights[..., None] * jac).reshape(-1, size))
+        stacked = np.concatenate(parts)
+        return np.concatenate([stacked.real, stacked.imag])
+
+    def state_space(self, inputs, outputs) -> ct.StateSpace:
+        """A real modal realization, modes ordered by the poles' magnitude, each mode's ``b`` and
+        ``c`` scaled to equal norms with the largest entry of ``b`` real and positive."""
+        blocks = []
+        for k in range(self.pair_poles.size):
+            b, c = self.bp[k], self.cp[:, k]
+            b, c = _normalized(b, c)
+            sigma, omega = self.pair_poles[k].real, self.pair_poles[k].imag
+            blocks.append((abs(self.pair_poles[k]), np.array([[sigma, -omega], [omega, sigma]]),
+                           np.vstack([b.real, b.imag]), np.column_stack([2 * c.real, -2 * c.imag])))
+        for k in range(self.real_poles.size):
+            b, c = _normalized(self.br[k].astype(complex), self.cr[:, k].astype(complex))
+            blocks.append((abs(self.real_poles[k]), np.array([[self.real_poles[k]]]), b.real[None, :], c.real[:, None]))
+        blocks.sort(key=lambda block: block[0])
+        a = scipy.linalg.block_diag(*(block[1] for block in blocks))
+        b = np.vstack([block[2] for block in blocks])
+        c = np.hstack([block[3] for block in blocks])
+        return ct.ss(a, b, c, self.d, inputs=list(inputs), outputs=list(outputs),
+                     states=[f"q{i + 1}" for i in range(a.shape[0])])
+
+
+def _normalized(b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(b / alpha, c alpha)`` (the same ``c b^T``) with ``|b| = |c|`` and b's largest entry real > 0."""
+    nb, nc = np.linalg.norm(b), np.linalg.norm(c)
+    if nb == 0 or nc == 0:
+        return b, c
+    phase = b[np.argmax(np.abs(b))] / abs(b[np.argmax(np.abs(b))])
+    alpha = np.sqrt(nb / nc) * phase
+    return b / alpha, c * alpha
+
+
+def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
+                 coherence_weighting: bool = True, max_evaluations: int = 100) -> ct.StateSpace:
+    """``system``'s poles, B, C and free D refitted together to ``measured`` (stage 2 of the module),
+    in real modal form; the arguments as in :func:`refit_residues`. ``max_evaluations`` bounds the
+    residual evaluations of the nonlinear least squares. Returns ``system`` itself when its modal
+    coordinates are ill defined (nearly defective A), or when the refinement would make the model
+    unstable or not lower the weighted error, or when there are fewer residuals than parameters."""
+    lines = _lines(system, measured, band, weights, coherence_weighting)
+    free = _feedthrough(system, feedthrough)
+    evaluations = _validate.integer_in(max_evaluations, 1, 10**5, "max_evaluations")
+    start = _Modal.of(system)
+    if start is None:
+        return system
+    x0 = start.vector(free)
+    if 2 * sum(line.response.size for line in lines) < x0.size:
+        return system
+    solution = scipy.optimize.least_squares(
+        lambda x: start.with_vector(x, free).residuals(lines, free), x0,
+        jac=lambda x: start.with_vector(x, free).residuals(lines, free, jacobian=True),
+        method="lm", x_scale="jac", max_nfev=evaluations)
+    found = start.with_vector(solution.x, free)
+    initial = float(np.sum(start.residuals(lines, free) ** 2))
+    if not found.stable() or not 2.0 * solution.cost < initial:
+        return system
+    return found.state_space(system.input_labels, system.output_labels)
+
+
+def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
+          coherence_weighting: bool = True) -> ct.StateSpace:
+    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result."""
+    held = refit_residues(system, measured, band, weights, feedthrough, coherence_weighting)
+    return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)
