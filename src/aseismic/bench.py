@@ -11,7 +11,7 @@ from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import Controller
-from aseismic.design._blas import single_threaded_blas
+from aseismic._blas import single_threaded_blas
 from aseismic.studies import chapter_3, table_8_1
 from aseismic.studies.chapter_3_examples import bracing
 from aseismic.studies.semiactive import StrategyRunner

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 import control as ct
 import numpy as np
 
+from aseismic._blas import single_threaded_blas
 from aseismic._validate import non_negative, positive
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
@@ -249,8 +250,9 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, **options) -> Respo
 
     Returns every plant output, each device's force and command, and the controller's demands.
     """
-    loop = assemble(plant, excitation, **options)
-    phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
+    with single_threaded_blas():  # OpenBLAS workers left spinning would slow the integrator below
+        loop = assemble(plant, excitation, **options)
+        phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
     states, inputs, commands, demand_values = _kernels.run_closed_loop(
         phi, gamma0, gamma1, loop.excitation, np.zeros(plant.nstates), loop.attach_c, loop.attach_d,
         loop.meas_c, loop.meas_d, loop.noise, *loop.controller, *loop.device_arrays, loop.direct_demands,

@@ -31,7 +31,7 @@ from aseismic._validate import integer_in, positive
 from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1, seed_actuator, seed_tendon
 from aseismic.design import AuthorityMatch, H2Problem, close_loop, h2_design, is_stable, match_authority, \
     modal_properties, rms_response
-from aseismic.design._blas import single_threaded_blas
+from aseismic._blas import single_threaded_blas
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.chapter_3_examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.studies.chapter_3_seed import SECTIONS, TABLES, UNCONTROLLED, ZEROED
