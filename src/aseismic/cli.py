@@ -20,6 +20,20 @@ stderr = Console(stderr=True)
 DEFAULT_OUT = Path("aseismic-out")
 
 
+def _show_version(value: bool) -> None:
+    if value:
+        from aseismic import __version__
+
+        typer.echo(f"aseismic {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(version: bool = typer.Option(False, "--version", callback=_show_version, is_eager=True,
+                                          help="print the version and exit")):
+    """Seismic structural control with acceleration feedback (Dyke 1996, reproduced)."""
+
+
 @contextmanager
 def _progress(total: int):
     """A progress display on stderr; yields a callback taking the name of the step starting."""

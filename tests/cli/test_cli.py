@@ -79,3 +79,9 @@ def test_malformed_config_is_a_one_line_error(tmp_path):
     config.write_text(EXAMPLE.read_text().replace("floor = 1 ", "floor = 7 "))
     assert_one_line_error(run("simulate", config), "device.floor")
     assert_one_line_error(run("simulate", tmp_path / "missing.toml"), "config")
+
+
+def test_version():
+    result = run("--version")
+    assert result.returncode == 0
+    assert result.stdout.startswith("aseismic ")
