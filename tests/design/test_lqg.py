@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_continuous_are
 
-from aseismic.design import lqg_controller, weight_for_target
+from aseismic.design import lqg_controller
 from aseismic.errors import DesignError, InputError
 from aseismic.structures import three_story_mr_benchmark
 
@@ -91,10 +91,3 @@ def test_undetectable_plant_is_a_design_error():
         lqg_controller(plant, measurements=["y"], control_input="u", disturbance_input="w", weights={"y": 1.0},
                        r=1.0, noise_ratio=1.0)
     assert error.value.field == "estimator"
-
-
-def test_weight_for_target_inverts_a_decreasing_measure():
-    r = weight_for_target(lambda r: 1.0 / np.sqrt(r), 10.0, 1e-6, 1.0)
-    assert 1.0 / np.sqrt(r) == pytest.approx(10.0, rel=1e-3)
-    with pytest.raises(DesignError):
-        weight_for_target(lambda r: 1.0 / np.sqrt(r), 1e6, 1e-6, 1.0)

@@ -206,7 +206,6 @@ class BoucWenParameters(_BoucWenFamily):
     }
 
 
-
 @dataclasses.dataclass(frozen=True)
 class ModifiedBoucWenParameters(_BoucWenFamily):
     """Modified ("proposed") Bouc-Wen model, eqs. 7.7-7.11: ``f = c1 y' + k1 (x - x0)``.
@@ -237,7 +236,6 @@ class ModifiedBoucWenParameters(_BoucWenFamily):
         "alpha": _validate.non_negative,
         **_HYSTERESIS_RULES,
     }
-
 
     def initial_state(self, displacement: float = 0.0, voltage: float = 0.0) -> np.ndarray:
         """At rest y equals the piston displacement (k0 relaxed) and z = 0 (zeros by default)."""

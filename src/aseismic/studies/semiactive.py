@@ -14,9 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aseismic._validate import integer_in, one_of, positive
-from aseismic.design import DESIRED_FORCE, lqg_controller, weight_for_target
+from aseismic.design import DESIRED_FORCE, lqg_controller, match_authority
 from aseismic.devices.models import DamperModel
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, Response, simulate
@@ -143,13 +143,18 @@ class StrategyRunner:
         return StrategyRun("ideal-active", response, design)
 
     def ideal_active_matching(self, peak_force: float) -> StrategyRun:
-        def peak(r: float) -> float:
+        def peak(r: float) -> float | None:
             try:
                 return self.ideal_active(r).response.peaks([FORCE])[FORCE]
-            except SimulationError:
-                return np.inf
+            except SimulationError:  # the sampled loop went unstable
+                return None
 
-        return self.ideal_active(weight_for_target(peak, peak_force, *IDEAL_ACTIVE_R_RANGE))
+        high, low = IDEAL_ACTIVE_R_RANGE[1], IDEAL_ACTIVE_R_RANGE[0]
+        found = match_authority(peak, peak_force, start=high, stop=low, relative_tolerance=1e-3)
+        if not found.reached:
+            raise DesignError(f"no stable ideal active design reaches the peak force {peak_force:.4g} N",
+                              field="ideal_active_weights")
+        return self.ideal_active(found.weight)
 
 
 def run_strategies(setup: SemiActiveSetup, strategies=STRATEGIES,
