@@ -8,7 +8,7 @@ import json
 import platform
 import sys
 
-from aseismic import bench
+from aseismic.workflows import bench
 
 if __name__ == "__main__":
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 30

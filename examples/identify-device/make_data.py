@@ -11,7 +11,7 @@ from pathlib import Path
 
 from aseismic.devices import preset
 from aseismic.io import write_tests
-from aseismic.measure.damper_tests import section_7_4_tests
+from aseismic.lab.damper_tests import section_7_4_tests
 
 
 def main(directory: Path) -> None:

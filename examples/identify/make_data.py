@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from aseismic.io import write_model, write_tests
-from aseismic.measure import csi_bracing_plant, shake_table_test
+from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.structures import three_story_mr_benchmark
 
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]

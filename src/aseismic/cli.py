@@ -147,7 +147,7 @@ def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"
 def bench(runs: int = typer.Option(20, help="timed runs per case"),
           case: Optional[list[str]] = typer.Option(None, help="only these cases")):
     """Time whole closed-loop runs after compilation; prints one JSON line per case."""
-    from aseismic import bench as benchmarks
+    from aseismic.workflows import bench as benchmarks
 
     for line in benchmarks.run(runs, case):
         typer.echo(json.dumps(line))

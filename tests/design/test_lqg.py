@@ -19,8 +19,8 @@ def plant():
 
 @pytest.fixture(scope="module")
 def design(plant):
-    return lqg_controller(plant, measurements=MEASURED, control_input="f", disturbance_input="xg_dd",
-                          weights={"a3": 1.0}, r=1e-17, noise_ratio=50.0)
+    return lqg_controller(plant, measurements=MEASURED, control="f", disturbance="xg_dd",
+                          weights={"a3": 1.0}, control_weight=1e-17, noise_ratio=50.0)
 
 
 def _rows(plant, names):
@@ -35,8 +35,8 @@ def _relative_residual(terms):
 # solutions both leave a relative residual of a few 1e-7. A milder r shows the formula to 1e-10.
 @pytest.mark.parametrize("r, residual", [(1e-17, 1e-6), (1e-6, 1e-10)])
 def test_regulator_solves_eq_8_10_and_8_11(plant, r, residual):
-    design = lqg_controller(plant, measurements=MEASURED, control_input="f", disturbance_input="xg_dd",
-                            weights={"a3": 1.0}, r=r, noise_ratio=50.0)
+    design = lqg_controller(plant, measurements=MEASURED, control="f", disturbance="xg_dd",
+                            weights={"a3": 1.0}, control_weight=r, noise_ratio=50.0)
     a, b = plant.A, plant.B[:, [1]]
     c3 = plant.C[_rows(plant, ["a3"])]
     p = design.regulator_riccati
@@ -71,14 +71,14 @@ def test_estimator_uses_the_measured_force(plant, design):
     (dict(weights={"a9": 1.0}), "weights"),
     (dict(weights={}), "weights"),
     (dict(weights={"a3": -1.0}), "weights.a3"),
-    (dict(r=0.0), "r"),
+    (dict(control_weight=0.0), "control_weight"),
     (dict(noise_ratio=-1.0), "noise_ratio"),
     (dict(measurements=["a1", "accel"]), "measurements"),
-    (dict(control_input="u"), "control_input"),
+    (dict(control="u"), "control"),
 ])
 def test_bad_design_input_is_named(plant, change, field):
-    arguments = dict(measurements=MEASURED, control_input="f", disturbance_input="xg_dd", weights={"a3": 1.0},
-                     r=1e-17, noise_ratio=50.0) | change
+    arguments = dict(measurements=MEASURED, control="f", disturbance="xg_dd", weights={"a3": 1.0},
+                     control_weight=1e-17, noise_ratio=50.0) | change
     with pytest.raises(InputError) as error:
         lqg_controller(plant, **arguments)
     assert error.value.field == field
@@ -88,6 +88,6 @@ def test_undetectable_plant_is_a_design_error():
     plant = ct.ss(np.diag([1.0, -1.0]), [[1.0, 1.0], [1.0, 1.0]], [[0.0, 1.0]], [[0.0, 0.0]],
                   inputs=["w", "u"], outputs=["y"])
     with pytest.raises(DesignError) as error:
-        lqg_controller(plant, measurements=["y"], control_input="u", disturbance_input="w", weights={"y": 1.0},
-                       r=1.0, noise_ratio=1.0)
+        lqg_controller(plant, measurements=["y"], control="u", disturbance="w", weights={"y": 1.0},
+                       control_weight=1.0, noise_ratio=1.0)
     assert error.value.field == "estimator"

@@ -14,7 +14,7 @@ from aseismic.errors import InputError
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.identify.damper import _Problem, _bounds, _free, substeps
 from aseismic.identify.error_norms import error_norms
-from aseismic.measure.damper_tests import section_7_4_tests
+from aseismic.lab.damper_tests import section_7_4_tests
 
 
 @pytest.fixture(scope="module")

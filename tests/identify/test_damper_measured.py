@@ -12,7 +12,7 @@ import pytest
 from aseismic.devices import GeneralizedParameters, preset, simulate_prescribed
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.io import read_damper_csv
-from aseismic.measure.damper_tests import scaled_motion
+from aseismic.lab.damper_tests import scaled_motion
 
 WINDOWS = [(0.0, 0.2), (0.2, 0.4), (0.4, 0.6), (0.6, 0.8), (0.8, 1.0), (0.0, 1.0)]
 

@@ -35,7 +35,7 @@ from aseismic.devices import (
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.identify.damper import GAMOTA_FILISKO_C0, default_start
 from aseismic.identify.error_norms import error_norms
-from aseismic.measure.damper_tests import damper_test
+from aseismic.lab.damper_tests import damper_test
 
 SEED_TABLE_7_1 = {BinghamParameters: 0.154, GamotaFiliskoParameters: 0.196, BoucWenParameters: 0.167,
                   ModifiedBoucWenParameters: 0.0351}

@@ -10,7 +10,8 @@ import pytest
 
 from aseismic.identify import CsiOption, identify_linear, modal_properties, response_errors
 from aseismic.identify.refit import weighted_error
-from aseismic.measure import csi_bracing_plant, estimate_transfer, shake_table_test
+from aseismic.lab import csi_bracing_plant, shake_table_test
+from aseismic.measure import estimate_transfer
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 
 FS = 256.0

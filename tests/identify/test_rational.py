@@ -13,7 +13,8 @@ from aseismic.identify import (
     stack,
 )
 from aseismic.identify.refit import refit, refit_residues, weighted_error
-from aseismic.measure import FrequencyResponse, csi_bracing_plant
+from aseismic.lab import csi_bracing_plant
+from aseismic.measure import FrequencyResponse
 from aseismic.structures import three_story_mr_benchmark
 
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]

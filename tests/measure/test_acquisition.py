@@ -5,14 +5,14 @@ import numpy as np
 import pytest
 
 from aseismic.errors import InputError
-from aseismic.io import TestRecord
+from aseismic.measured import TestRecord
+from aseismic.lab import periodic_response
 from aseismic.measure import (
     AntiAliasFilter,
     acquire,
     dynamic_range_db,
     estimate_transfer,
     multiplex_phase_bias,
-    periodic_response,
     quantize,
 )
 from aseismic.excitation import band_limited_white_noise

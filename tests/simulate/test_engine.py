@@ -13,7 +13,7 @@ from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, simulate
 from aseismic.simulate.reference import simulate_reference
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 from aseismic.studies import table_8_1
-from aseismic.studies.semiactive import StrategyRunner
+from aseismic.simulate.strategies import StrategyRunner
 
 SUMMARY = ["x1", "x2", "x3", "d1", "d2", "d3", "a1", "a2", "a3", "f"]
 

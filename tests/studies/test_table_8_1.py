@@ -10,7 +10,7 @@ import pytest
 
 from aseismic.excitation import load_record
 from aseismic.studies import table_8_1
-from aseismic.studies.semiactive import STRATEGIES, run_strategies
+from aseismic.simulate.strategies import STRATEGIES, run_strategies
 from aseismic.units import CM
 
 DISPLACEMENTS = [f"{p}{i}" for p in "xd" for i in (1, 2, 3)]

@@ -9,7 +9,7 @@ import pytest
 
 from aseismic.errors import InputError
 from aseismic.io import read_model, write_tests
-from aseismic.measure import csi_bracing_plant, shake_table_test
+from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.structures import three_story_mr_benchmark
 from aseismic.workflows import identify as workflow
 

@@ -8,10 +8,11 @@ systems with inputs ``xg_dd`` and ``u`` (command). The configurations of section
 """
 
 from aseismic.actuators.configurations import MassDriver, Tendon, active_bracing, building_alone
-from aseismic.actuators.csi import COMMAND, MODELS, csi_models, dc_force_gain, model_1, model_2, model_3
+from aseismic.actuators.csi import MODELS, csi_models, dc_force_gain, model_1, model_2, model_3
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
-from aseismic.actuators.mechanism import FORCE, Mechanism
+from aseismic.actuators.mechanism import Mechanism
 from aseismic.actuators.presets import seed_actuator, seed_mass_driver, seed_tendon
+from aseismic.signals import COMMAND, FORCE
 
 __all__ = ["COMMAND", "FORCE", "MODELS", "ClosedLoopActuator", "ForceLaw", "HydraulicActuator", "MassDriver",
            "Mechanism", "Tendon", "active_bracing", "building_alone", "csi_models", "dc_force_gain", "model_1",

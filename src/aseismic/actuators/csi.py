@@ -19,11 +19,11 @@ import control as ct
 import numpy as np
 
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
-from aseismic.actuators.mechanism import FORCE, Mechanism
+from aseismic.actuators.mechanism import Mechanism
 from aseismic.errors import InputError
-from aseismic.structures import GROUND_INPUT
+from aseismic.signals import COMMAND, FORCE
+from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
 
-COMMAND = "u"
 MODELS = (1, 2, 3)
 Actuator = HydraulicActuator | ClosedLoopActuator
 

@@ -17,9 +17,9 @@ import numpy as np
 
 from aseismic._validate import finite_array
 from aseismic.errors import InputError
-from aseismic.structures import GROUND_INPUT
+from aseismic.signals import FORCE
+from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
 
-FORCE = "f"
 
 
 def _derived(coordinate: str, letter: str) -> str:

@@ -16,6 +16,7 @@ from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
 from aseismic._validate import finite_array, positive
 from aseismic.errors import InputError
+from aseismic.signals import indices
 
 
 def _matrices(system):
@@ -26,13 +27,6 @@ def _check_system(system, field_name: str) -> ct.StateSpace:
     if not isinstance(system, ct.StateSpace):
         raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field=field_name)
     return system
-
-
-def _index(names: Sequence[str], available: list[str], field_name: str) -> list[int]:
-    missing = [name for name in names if name not in available]
-    if missing:
-        raise InputError(f"unknown signal(s) {missing}; have {available}", field=field_name)
-    return [available.index(name) for name in names]
 
 
 def close_loop(plant: ct.StateSpace, controller: ct.StateSpace) -> ct.StateSpace:
@@ -46,8 +40,8 @@ def close_loop(plant: ct.StateSpace, controller: ct.StateSpace) -> ct.StateSpace
     """
     plant, controller = _check_system(plant, "plant"), _check_system(controller, "controller")
     inputs, outputs = list(plant.input_labels), list(plant.output_labels)
-    measured = _index(controller.input_labels, outputs, "controller inputs")
-    commanded = _index(controller.output_labels, inputs, "controller outputs")
+    measured = indices(controller.input_labels, outputs, "controller inputs")
+    commanded = indices(controller.output_labels, inputs, "controller outputs")
     external = [i for i in range(len(inputs)) if i not in commanded]
     a, b, c, d = _matrices(plant)
     a_k, b_k, c_k, d_k = _matrices(controller)
@@ -82,7 +76,7 @@ def covariance(system: ct.StateSpace, disturbance: str, spectral_density: float)
     mix stiffnesses of 1e7 with displacements of 1e-4)."""
     system = _check_system(system, "system")
     s0 = positive(spectral_density, "spectral_density")
-    (column,) = _index([disturbance], list(system.input_labels), "disturbance")
+    (column,) = indices([disturbance], list(system.input_labels), "disturbance")
     if not is_stable(system):
         raise InputError(f"is unstable (largest pole real part {max_real_pole(system):.4g}): no stationary rms",
                          field="system")
@@ -99,8 +93,8 @@ def rms_response(system: ct.StateSpace, *, disturbance: str, spectral_density: f
     """rms of ``outputs`` (default all) for white ``disturbance`` of two-sided density ``S0``."""
     system = _check_system(system, "system")
     names = list(system.output_labels) if outputs is None else list(outputs)
-    rows = _index(names, list(system.output_labels), "outputs")
-    (column,) = _index([disturbance], list(system.input_labels), "disturbance")
+    rows = indices(names, list(system.output_labels), "outputs")
+    (column,) = indices([disturbance], list(system.input_labels), "disturbance")
     _, _, c, d = _matrices(system)
     direct = [names[i] for i, row in enumerate(rows) if d[row, column] != 0]
     if direct:
@@ -144,8 +138,8 @@ def loop_gain(plant: ct.StateSpace, controller: ct.StateSpace, frequency_hz) -> 
     frequency_hz = finite_array(frequency_hz, "frequency_hz", ndim=1)
     if np.any(frequency_hz <= 0):
         raise InputError("must be positive", field="frequency_hz")
-    measured = _index(controller.input_labels, list(plant.output_labels), "controller inputs")
-    (command,) = _index(controller.output_labels, list(plant.input_labels), "controller outputs")
+    measured = indices(controller.input_labels, list(plant.output_labels), "controller inputs")
+    (command,) = indices(controller.output_labels, list(plant.input_labels), "controller outputs")
     omega = 2 * np.pi * frequency_hz
     p_yu = np.asarray(plant.frequency_response(omega, squeeze=False).complex)[measured, command, :]
     k = np.asarray(controller.frequency_response(omega, squeeze=False).complex)[0, :, :]

@@ -29,6 +29,7 @@ import numpy as np
 from aseismic._validate import finite_array, non_negative, positive
 from aseismic.design.riccati import stabilizing_solution
 from aseismic.errors import DesignError, InputError
+from aseismic.signals import indices
 
 
 @dataclass(frozen=True)
@@ -130,13 +131,6 @@ def _require_stabilizing(closed: np.ndarray, what: str) -> np.ndarray:
     return poles
 
 
-def _indices(names, available: list[str], field_name: str) -> list[int]:
-    missing = [name for name in names if name not in available]
-    if missing:
-        raise InputError(f"unknown signal(s) {missing}; the plant has {available}", field=field_name)
-    return [available.index(name) for name in names]
-
-
 def _require_definite(matrix: np.ndarray, field_name: str, what: str) -> None:
     smallest = np.linalg.eigvalsh((matrix + matrix.T) / 2).min() if matrix.size else 0.0
     if smallest <= 1e-12 * np.abs(matrix).max() or smallest <= 0:
@@ -213,7 +207,7 @@ def _control_weight(problem: H2Problem, m: int) -> np.ndarray:
 def _noise(problem: H2Problem, measured: list[str]) -> np.ndarray:
     spec = problem.noise
     if isinstance(spec, Mapping):
-        _indices(list(spec), measured, "noise")
+        indices(list(spec), measured, "noise")
         values = [spec.get(name, 1.0) for name in measured]
     else:
         values = [spec] * len(measured)
@@ -226,11 +220,11 @@ def _assemble(problem: H2Problem) -> dict:
         raise InputError("must be a control.StateSpace", field="plant")
     inputs, outputs = list(plant.input_labels), list(plant.output_labels)
     controls = problem.controls()
-    u = _indices(controls, inputs, "control")
-    (d,) = _indices([problem.disturbance], inputs, "disturbance")
+    u = indices(controls, inputs, "control")
+    (d,) = indices([problem.disturbance], inputs, "disturbance")
     if problem.disturbance in controls:
         raise InputError("the disturbance cannot also be a control input", field="disturbance")
-    measured_outputs = _indices(list(problem.measurements), outputs, "measurements")
+    measured_outputs = indices(list(problem.measurements), outputs, "measurements")
     if not measured_outputs:
         raise InputError("needs at least one measurement", field="measurements")
     a, b, c, dd = _matrices(plant)

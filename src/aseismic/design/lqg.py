@@ -21,8 +21,7 @@ import numpy as np
 from aseismic._validate import positive
 from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.errors import InputError
-
-DESIRED_FORCE = "fc"
+from aseismic.signals import DESIRED_FORCE, index, indices
 
 
 @dataclass(frozen=True)
@@ -33,7 +32,7 @@ class LQGDesign:
     state_gain: np.ndarray  # K of eq. 8.10
     estimator_gain: np.ndarray  # L of eq. 8.12
     weights: dict
-    r: float
+    control_weight: float  # r of eq. 8.8
     noise_ratio: float
     regulator_poles: np.ndarray  # eigenvalues of A − BK
     estimator_poles: np.ndarray  # eigenvalues of A − LC
@@ -41,42 +40,38 @@ class LQGDesign:
     estimator_riccati: np.ndarray  # S of eq. 8.13
 
 
-def _state_rows(plant: ct.StateSpace, weights: dict[str, float], control_input: str) -> dict:
+def _state_rows(plant: ct.StateSpace, weights: dict[str, float], control: str) -> dict:
     """Each weighted output as the combination √q (y − D_yu u): its state part only."""
-    outputs, inputs = list(plant.output_labels), list(plant.input_labels)
     if not weights:
         raise InputError("needs at least one weighted output", field="weights")
-    unknown = [name for name in weights if name not in outputs]
-    if unknown:
-        raise InputError(f"unknown signal(s) {unknown}; the plant has {outputs}", field="weights")
-    if control_input not in inputs:
-        raise InputError(f"unknown signal(s) {[control_input]}; the plant has {inputs}", field="control_input")
-    column = inputs.index(control_input)
+    rows = indices(list(weights), plant.output_labels, "weights")
+    column = index(control, plant.input_labels, "control")
     regulated = {}
-    for name, value in weights.items():
+    for (name, value), row in zip(weights.items(), rows):
         scale = math.sqrt(positive(value, f"weights.{name}"))
-        feedthrough = float(np.asarray(plant.D)[outputs.index(name), column])
-        regulated[name] = {name: scale, control_input: -scale * feedthrough}
+        feedthrough = float(np.asarray(plant.D)[row, column])
+        regulated[name] = {name: scale, control: -scale * feedthrough}
     return regulated
 
 
-def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control_input: str,
-                   disturbance_input: str, weights: dict[str, float], r: float,
-                   noise_ratio: float) -> LQGDesign:
+def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: str, disturbance: str,
+                   weights: dict[str, float], control_weight: float, noise_ratio: float) -> LQGDesign:
     """Design the H2/LQG controller of eqs. 8.8–8.13.
 
-    ``weights`` maps plant output names to diagonal entries of Q, ``r`` weights the control force,
-    ``noise_ratio`` is γ = S_ẍgẍg / S_vv.
+    ``control``, ``disturbance`` and ``measurements`` name plant signals as in :class:`H2Problem`;
+    ``weights`` maps plant output names to diagonal entries of Q, ``control_weight`` is r (it
+    weights the control force), ``noise_ratio`` is γ = S_ẍgẍg / S_vv.
     """
     if not isinstance(plant, ct.StateSpace):
         raise InputError("must be a control.StateSpace", field="plant")
     if isinstance(measurements, str):
         measurements = [measurements]
-    problem = H2Problem(plant, control=control_input, disturbance=disturbance_input, measurements=list(measurements),
-                        regulated=_state_rows(plant, weights, control_input), control_weight=positive(r, "r"),
+    problem = H2Problem(plant, control=control, disturbance=disturbance, measurements=list(measurements),
+                        regulated=_state_rows(plant, weights, control),
+                        control_weight=positive(control_weight, "control_weight"),
                         relative_weight=math.sqrt(positive(noise_ratio, "noise_ratio")))
     design = h2_design(problem)
     controller = design.observer(DESIRED_FORCE, name="lqg")
-    return LQGDesign(controller, design.state_gain, design.estimator_gain, dict(weights), r, noise_ratio,
-                     design.regulator_poles, design.estimator_poles, design.regulator_riccati,
+    return LQGDesign(controller, design.state_gain, design.estimator_gain, dict(weights), control_weight,
+                     noise_ratio, design.regulator_poles, design.estimator_poles, design.regulator_riccati,
                      design.estimator_riccati)

@@ -15,8 +15,7 @@ import numpy as np
 
 from aseismic._validate import finite_array, positive
 from aseismic.errors import InputError
-
-GROUND_ACCELERATION = "xg_dd"  # the structures' ground input (aseismic.structures.GROUND_INPUT)
+from aseismic.signals import GROUND_ACCELERATION
 
 
 def kanai_tajimi(omega_g: float, zeta_g: float, *, input_name: str = "w", output_name: str = GROUND_ACCELERATION,

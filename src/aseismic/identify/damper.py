@@ -57,7 +57,7 @@ from aseismic.devices.prescribed import STEP_SAFETY
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify import _kernels
 from aseismic.identify.error_norms import ErrorNorms, error_norms
-from aseismic.io.records import TestRecord
+from aseismic.measured import TestRecord
 from aseismic.units import N_S_PER_CM
 
 __all__ = ["DamperFit", "DamperTest", "damper_norms", "default_bounds", "default_start", "fit_damper", "predict",

@@ -97,7 +97,7 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
         try:
             fits[name] = fit_column(response, poles[name], zeros.get(name), band, fixed_zeros)
         except InputError as exc:
-            raise InputError(str(exc).split(": ", 1)[-1], field=f"{exc.field}.{name}") from None
+            raise exc.with_field(f"{exc.field}.{name}") from None
     full = stack([controller_canonical(fit) for fit in fits.values()])
     if order > full.nstates:
         raise InputError(f"must not exceed the stacked order {full.nstates}, got {order}", field="order")

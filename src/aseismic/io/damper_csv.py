@@ -4,7 +4,7 @@ Comma-separated with a header row (a trailing comma allowed) naming the columns 
 (cm), ``V`` (cm/s, computed from D), ``Y`` (V, the command to the current driver), ``F`` (N) and
 ``fs`` (Hz, in the first data row only); other columns (``A``, the actuator acceleration) are
 ignored. The samples are uniform at ``fs`` (the ``t`` column is rounded), so the record's times are
-``n / fs``. The result is a :class:`~aseismic.io.records.TestRecord` in SI with the channels of a
+``n / fs``. The result is a :class:`~aseismic.measured.TestRecord` in SI with the channels of a
 prescribed-motion test: ``x`` (m), ``xdot`` (m/s), ``v`` (V, as measured: it dips slightly below
 zero, and the damper models see ``max(v, 0)``) and ``f`` (N).
 """
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from aseismic.errors import InputError
-from aseismic.io.records import TestRecord
+from aseismic.measured import TestRecord
 from aseismic.units import CM
 
 __all__ = ["read_damper_csv", "COLUMNS"]

@@ -1,7 +1,6 @@
-"""Measured test records and their files.
+"""Files of measured test records (:class:`~aseismic.measured.TestRecord`).
 
-A test is one experiment: a set of equally sampled channels (one 1-D array each, SI), the sample
-rate ``fs`` (Hz) and the name of the input that was ``excited``. Files hold several tests:
+Files hold several tests:
 
 - HDF5 (``.h5``, ``.hdf5``): one group per test, ``/tests/<name>``, with attributes ``fs`` and
   ``excited`` and one 1-D dataset per channel;
@@ -12,7 +11,6 @@ rate ``fs`` (Hz) and the name of the input that was ``excited``. Files hold seve
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import h5py
@@ -21,55 +19,12 @@ import scipy.io
 
 from aseismic import _validate
 from aseismic.errors import InputError
+from aseismic.io.damper_csv import read_damper_csv
+from aseismic.measured import RESERVED, TestRecord
 
-__all__ = ["TestRecord", "read_tests", "write_tests"]
+__all__ = ["read_tests", "write_tests"]
 
 HDF5_SUFFIXES = (".h5", ".hdf5")
-RESERVED = ("fs", "excited")
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class TestRecord:
-    """One test: ``channels`` (name → 1-D float array of equal length), ``fs`` (Hz), and the name
-    of the ``excited`` input channel (empty when the test has no single excited input)."""
-
-    __test__ = False  # not a pytest test class
-
-    name: str
-    fs: float
-    excited: str
-    channels: dict[str, np.ndarray]
-
-    def __post_init__(self):
-        field = f"tests.{self.name}"
-        object.__setattr__(self, "fs", _validate.positive(self.fs, f"{field}.fs"))
-        if not self.channels:
-            raise InputError("has no channels", field=field)
-        channels = {}
-        for key, values in self.channels.items():
-            if key in RESERVED:
-                raise InputError(f"{key!r} is an attribute, not a channel name", field=f"{field}.{key}")
-            channels[key] = _validate.finite_array(values, f"{field}.{key}", ndim=1, min_size=2)
-        lengths = {key: values.size for key, values in channels.items()}
-        if len(set(lengths.values())) > 1:
-            raise InputError(f"channels have unequal lengths {lengths}", field=field)
-        if self.excited and self.excited not in channels:
-            raise InputError(f"excited channel {self.excited!r} is missing; channels are {sorted(channels)}",
-                             field=f"{field}.excited")
-        object.__setattr__(self, "channels", channels)
-
-    def __len__(self) -> int:
-        return next(iter(self.channels.values())).size
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        if name not in self.channels:
-            raise InputError(f"no channel {name!r}; have {sorted(self.channels)}", field=f"tests.{self.name}")
-        return self.channels[name]
-
-    @property
-    def time(self) -> np.ndarray:
-        """Sample times from 0 (s)."""
-        return np.arange(len(self)) / self.fs
 
 
 def read_tests(path) -> dict[str, TestRecord]:
@@ -83,8 +38,6 @@ def read_tests(path) -> dict[str, TestRecord]:
     if suffix == ".mat":
         return _read_mat(path)
     if suffix == ".csv":
-        from aseismic.io.damper_csv import read_damper_csv
-
         record = read_damper_csv(path)
         return {record.name: record}
     raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5, .mat or .csv", field="data")

@@ -16,7 +16,7 @@ import scipy.signal
 
 from aseismic import _validate
 from aseismic.errors import InputError
-from aseismic.io.records import TestRecord
+from aseismic.measured import TestRecord
 
 __all__ = ["FrequencyResponse", "estimate_transfer", "segment_length"]
 

@@ -21,6 +21,7 @@ from aseismic._blas import single_threaded_blas
 from aseismic._validate import non_negative, positive
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
+from aseismic.signals import index, indices
 from aseismic.semiactive.laws import ClippedOptimal, CommandLaw, ConstantVoltage
 from aseismic.simulate import _kernels
 from aseismic.simulate.discretize import first_order_hold
@@ -82,19 +83,13 @@ class _Layout:
     n_devices: int
 
 
-def _index(name: str, names: list[str], field_name: str) -> int:
-    if name not in names:
-        raise InputError(f"unknown signal {name!r}; available: {names}", field=field_name)
-    return names.index(name)
-
-
 def _layout(plant, excitation_input, devices, direct) -> _Layout:
     inputs = list(plant.input_labels)
     names = [excitation_input] + [d.force_input for d in devices] + list(direct)
     for position, name in enumerate(names):
         if names.index(name) != position:
             raise InputError(f"plant input {name!r} is driven twice", field="devices")
-    columns = [_index(name, inputs, "plant inputs") for name in names]
+    columns = indices(names, inputs, "plant inputs")
     return _Layout(names, columns, len(devices))
 
 
@@ -164,7 +159,7 @@ def _device_arrays(devices: list[Attachment], demands: list[str], measured: list
         row[: device.model.n_states] = device.model.initial_state()
     law_kinds = np.array([d.law.kind for d in devices], dtype=np.int64)
     law_parameters = np.array([d.law.parameter for d in devices], dtype=float)
-    law_demands = np.array([_index(d.law.demand, demands, "law.demand") if d.law.demand else -1
+    law_demands = np.array([index(d.law.demand, demands, "law.demand") if d.law.demand else -1
                             for d in devices], dtype=np.int64)
     force_channels = np.array([measured.index(d.force_input) if d.force_input in measured else -1
                                for d in devices], dtype=np.int64)
@@ -231,7 +226,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
         noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
         controller=(ad, bd, cc, dc), device_arrays=_device_arrays(devices, demands, measured),
-        direct_demands=np.array([_index(name, demands, "direct") for name in direct.values()], dtype=np.int64),
+        direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
         excitation=excitation.at(np.arange(n_steps + 1) * step), n_sub=n_sub,
         record_every=_steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate"),
         step=step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),

@@ -9,8 +9,8 @@ import numpy as np
 
 from aseismic._validate import finite_array, integer_in
 from aseismic.errors import InputError
-
-GROUND_INPUT = "xg_dd"
+from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
+from aseismic.signals import floor_names
 
 
 def _square_matrix(value, field_name: str) -> np.ndarray:
@@ -30,10 +30,6 @@ def _check_definite(matrix: np.ndarray, field_name: str, semi: bool) -> None:
     if (semi and smallest < -tolerance) or (not semi and smallest <= tolerance):
         kind = "positive semi-definite" if semi else "positive definite"
         raise InputError(f"must be {kind}; smallest eigenvalue is {smallest:.4g}", field=field_name)
-
-
-def floor_names(prefix: str, n: int) -> list[str]:
-    return [f"{prefix}{i}" for i in range(1, n + 1)]
 
 
 @dataclass(frozen=True)

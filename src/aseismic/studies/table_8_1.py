@@ -15,7 +15,7 @@ from aseismic.simulate import DEFAULT_STEP
 from aseismic.structures import three_story_mr_benchmark
 from aseismic.studies.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
-from aseismic.studies.semiactive import STRATEGIES, SemiActiveSetup, run_strategies, summarize
+from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.units import CM
 
 COLUMNS = ["Uncontrolled", "Passive-Off", "Passive-On", "Clipped-Optimal", "Ideal Active"]
@@ -70,7 +70,7 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
         data={"units": "SI", "cases": summaries},
         provenance=provenance(study.excitation, time_scale=options.time_scale, step=options.step,
                               damper="table-7.2 with x0 = 0", ideal_active_weights=study.ideal_active_regulated(),
-                              ideal_active_r=runs["ideal-active"].design.r),
+                              ideal_active_r=runs["ideal-active"].design.control_weight),
     )
 
 

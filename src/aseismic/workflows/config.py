@@ -29,7 +29,8 @@ class Section:
         self.table, self.name, self.used = table, name, set()
 
     def field(self, key: str) -> str:
-        return f"{self.name}.{key}"
+        """``key`` as the user wrote it: ``section.key``, or just ``key`` at the top level."""
+        return f"{self.name}.{key}" if self.name else key
 
     def get(self, key: str, default=None, required: bool = False):
         self.used.add(key)
@@ -47,7 +48,7 @@ class Section:
         return value
 
     def section(self, key: str, required: bool = True) -> "Section":
-        return Section(self.get(key, required=required), self.field(key) if self.name else key, required)
+        return Section(self.get(key, required=required), self.field(key), required)
 
     def done(self) -> None:
         unknown = sorted(set(self.table) - self.used)

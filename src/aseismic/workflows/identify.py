@@ -154,7 +154,7 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
         found = identify_linear(responses, setup.poles, setup.order, setup.zeros, setup.weights, setup.band,
                                 setup.csi, refit=setup.refit)
     except InputError as exc:
-        raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field)) from None
+        raise exc.with_field(_config_field(exc.field)) from None
     return found, StudyResult(name="identify", data=summary(setup, found), figures=bode_figures(found),
                               provenance={"package": "aseismic", "version": __version__, "data": str(setup.data)})
 

@@ -154,7 +154,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
                                     setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report,
                                     prior=setup.priors.get(name, PRIOR))
         except InputError as exc:
-            raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field, name)) from None
+            raise exc.with_field(_config_field(exc.field, name)) from None
     validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
                   for name, fit in fits.items()}
     data = {

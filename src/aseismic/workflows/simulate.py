@@ -16,7 +16,7 @@ from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
 from aseismic.studies.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
-from aseismic.studies.semiactive import STRATEGIES, SemiActiveSetup, run_strategies, summarize
+from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.workflows.config import Section, read_toml
 
 MODEL_TYPES = {
@@ -39,7 +39,7 @@ def _building(section: Section) -> ShearBuilding:
     try:
         return ShearBuilding(**matrices)
     except InputError as exc:
-        raise InputError(str(exc).split(": ", 1)[-1], field=section.field(exc.field)) from None
+        raise exc.within(section.name) from None
 
 
 def _excitation(section: Section, base: Path):
@@ -81,7 +81,7 @@ def _explicit_parameters(section: Section):
     try:
         return MODEL_TYPES[model].from_dict(values)
     except InputError as exc:
-        raise InputError(str(exc).split(": ", 1)[-1], field=section.field(exc.field or "")) from None
+        raise exc.within(section.name) from None
 
 
 def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
@@ -113,7 +113,7 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
                                 v_max=v_max, **given)
     except InputError as exc:
         section = "device" if exc.field in ("floor", "v_max") else "control"
-        raise InputError(str(exc).split(": ", 1)[-1], field=f"{section}.{exc.field}") from None
+        raise exc.within(section) from None
     return setup, strategies, directory
 
 

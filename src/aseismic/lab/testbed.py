@@ -24,7 +24,7 @@ from aseismic import _validate
 from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_bracing, model_1
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
-from aseismic.io.records import TestRecord
+from aseismic.measured import TestRecord
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.structures import ShearBuilding
 

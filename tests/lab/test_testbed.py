@@ -7,7 +7,7 @@ import pytest
 
 from aseismic.actuators import ClosedLoopActuator, HydraulicActuator, active_bracing, model_1
 from aseismic.errors import InputError
-from aseismic.measure import csi_bracing_plant
+from aseismic.lab import csi_bracing_plant
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 
 

@@ -3,7 +3,7 @@
 The tests of Table 7.2's fit: 1) a triangular displacement with a step in the command from 0 to
 2.25 V as the piston passes mid-stroke (Fig. 7.12), 2) a random displacement at a constant
 2.25 V (Fig. 7.14), 3) random displacement and random command (Fig. 7.16). A test is a
-:class:`~aseismic.io.records.TestRecord` with channels ``x`` (m), ``xdot`` (m/s), ``v`` (V) and
+:class:`~aseismic.measured.TestRecord` with channels ``x`` (m), ``xdot`` (m/s), ``v`` (V) and
 ``f`` (N): the model's force plus white measurement noise of ``noise`` times its rms.
 """
 
@@ -15,7 +15,7 @@ from aseismic import _validate
 from aseismic.devices import Motion, simulate_prescribed
 from aseismic.devices.models import DamperModel
 from aseismic.excitation import band_limited_white_noise
-from aseismic.io.records import TestRecord
+from aseismic.measured import TestRecord
 
 __all__ = ["damper_test", "random_command", "random_motion", "scaled_motion", "section_7_4_tests", "triangle_motion"]
 

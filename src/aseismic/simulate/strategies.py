@@ -1,4 +1,6 @@
-"""Compare control strategies for a shear building with one MR damper (seed chapter 8).
+"""Control strategies for a shear building with one MR damper, run through the engine (seed ch. 8).
+
+The library behind the chapter 8 comparison, ``aseismic simulate`` and the benchmarks.
 
 Strategies: ``none`` (uncontrolled), ``passive-off`` (0 V), ``passive-on`` (V_max),
 ``clipped-optimal`` (H2/LQG from accelerations with the law of eq. 8.4) and ``ideal-active``
@@ -14,16 +16,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aseismic._validate import integer_in, one_of, positive
-from aseismic.design import DESIRED_FORCE, lqg_controller, match_authority
+from aseismic.design import lqg_controller, match_authority
 from aseismic.devices.models import DamperModel
 from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, Response, simulate
-from aseismic.structures import GROUND_INPUT, ShearBuilding
+from aseismic.signals import DESIRED_FORCE, FORCE, GROUND_ACCELERATION, floor_names
+from aseismic.simulate.engine import DEFAULT_STEP, Attachment, Controller, simulate
+from aseismic.simulate.response import Response
+from aseismic.structures import ShearBuilding
 
 STRATEGIES = ("none", "passive-off", "passive-on", "clipped-optimal", "ideal-active")
-FORCE = "f"
 IDEAL_ACTIVE_R_RANGE = (1e-14, 1e2)
 # The seed weights the ideal active design's top-floor acceleration and displacement without giving
 # the ratio. In units of ω1⁴ (which makes both terms alike in the first mode, ẍ ≈ ω1² x) we tried the
@@ -84,7 +87,7 @@ class SemiActiveSetup:
     def measured(self) -> list[str]:
         if self.measurements is not None:
             return list(self.measurements)
-        return [f"a{i}" for i in range(1, self.top + 1)] + [f"d{self.floor}"]
+        return floor_names("a", self.top) + [f"d{self.floor}"]
 
     def regulated(self) -> dict[str, float]:
         return dict(self.weights) if self.weights is not None else {f"a{self.top}": 1.0}
@@ -114,7 +117,7 @@ class StrategyRunner:
 
     def simulate(self, **kwargs) -> Response:
         s = self.setup
-        return simulate(self.plant, s.excitation, excitation_input=GROUND_INPUT, step=s.step,
+        return simulate(self.plant, s.excitation, excitation_input=GROUND_ACCELERATION, step=s.step,
                         sensor_noise=s.sensor_noise, seed=s.seed, **kwargs)
 
     def damper(self, law) -> Attachment:
@@ -123,8 +126,8 @@ class StrategyRunner:
 
     def design(self, weights: dict[str, float], r: float):
         s = self.setup
-        return lqg_controller(self.plant, measurements=s.measured(), control_input=FORCE,
-                              disturbance_input=GROUND_INPUT, weights=weights, r=r, noise_ratio=s.noise_ratio)
+        return lqg_controller(self.plant, measurements=s.measured(), control=FORCE, disturbance=GROUND_ACCELERATION,
+                              weights=weights, control_weight=r, noise_ratio=s.noise_ratio)
 
     def passive(self, voltage: float) -> StrategyRun:
         name = "passive-on" if voltage > 0 else "passive-off"

@@ -14,7 +14,7 @@ from aseismic.simulate import Controller
 from aseismic._blas import single_threaded_blas
 from aseismic.studies import chapter_3, table_8_1
 from aseismic.studies.chapter_3_examples import bracing
-from aseismic.studies.semiactive import StrategyRunner
+from aseismic.simulate.strategies import StrategyRunner
 
 
 def _table_8_1_cases() -> dict[str, Callable[[], object]]:

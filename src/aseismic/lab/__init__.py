@@ -1,0 +1,32 @@
+"""The virtual laboratory: rigs that are the truth an experiment runs on, and the tests run on them.
+
+A rig is richer than the models identified from it; what it emits is what a real laboratory's
+acquisition system writes (:class:`~aseismic.measured.TestRecord`), so identification and
+everything after it read lab records and real records through the same code.
+
+- :mod:`~aseismic.lab.testbed`: shake-table tests of a known linear plant (exact periodic response,
+  sensor noise, the acquisition chain of :mod:`aseismic.measure`); the CSI bracing plant;
+- :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper (seed section 7.4).
+"""
+
+from aseismic.lab.damper_tests import (
+    damper_test,
+    random_command,
+    random_motion,
+    scaled_motion,
+    section_7_4_tests,
+    triangle_motion,
+)
+from aseismic.lab.testbed import csi_bracing_plant, periodic_response, shake_table_test
+
+__all__ = [
+    "csi_bracing_plant",
+    "damper_test",
+    "periodic_response",
+    "random_command",
+    "random_motion",
+    "scaled_motion",
+    "section_7_4_tests",
+    "shake_table_test",
+    "triangle_motion",
+]
