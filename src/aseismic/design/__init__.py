@@ -4,9 +4,9 @@ tuning, and closed-loop analysis (interconnection by name, Lyapunov rms, loop ga
 from aseismic.design.analysis import (LoopGain, Modes, close_loop, covariance, is_stable, loop_gain, max_real_pole,
                                       modal_properties, rms_response)
 from aseismic.design.authority import AuthorityMatch, match_authority
-from aseismic.design.h2 import H2Design, H2Problem, h2_design
+from aseismic.design.h2 import DesignPlant, H2Design, H2Problem, h2_design
 from aseismic.design.lqg import DESIRED_FORCE, LQGDesign, lqg_controller
 
-__all__ = ["DESIRED_FORCE", "AuthorityMatch", "H2Design", "H2Problem", "LQGDesign", "LoopGain", "Modes",
+__all__ = ["DESIRED_FORCE", "AuthorityMatch", "DesignPlant", "H2Design", "H2Problem", "LQGDesign", "LoopGain", "Modes",
            "close_loop", "covariance", "h2_design", "is_stable", "loop_gain", "lqg_controller", "match_authority",
            "max_real_pole", "modal_properties", "rms_response"]

@@ -65,6 +65,29 @@ class H2Problem:
 
 
 @dataclass(frozen=True)
+class DesignPlant:
+    """The matrices of the design plant P (Fig. 2.7) on its states x_p = [x; x_F; x_W]:
+
+    ``x_p' = a x_p + e w + b u``, ``z = c_z x_p + d_zu u``, ``y = c_y x_p + d_yu u + f_y w + v``,
+    with measurement-noise intensities ``noise`` (diagonal). ``states``, ``noises`` (the white
+    inputs w) and ``regulated`` (the z) name the pieces.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    e: np.ndarray
+    c_z: np.ndarray
+    d_zu: np.ndarray
+    c_y: np.ndarray
+    d_yu: np.ndarray
+    f_y: np.ndarray
+    noise: np.ndarray
+    states: list[str]
+    noises: list[str]
+    regulated: list[str]
+
+
+@dataclass(frozen=True)
 class H2Design:
     """A solved problem: the controller and the pieces behind it.
 
@@ -81,7 +104,7 @@ class H2Design:
     estimator_riccati: np.ndarray
     regulator_poles: np.ndarray
     estimator_poles: np.ndarray
-    matrices: dict = field(repr=False, default_factory=dict)
+    matrices: DesignPlant = field(repr=False)
 
     def observer(self, output: str | None = None, name: str = "lqg-observer") -> ct.StateSpace:
         """The same estimator driven by the *actual* command instead of its own (eq. 8.9): inputs
@@ -89,10 +112,10 @@ class H2Design:
         control only, or the control names)."""
         m = self.matrices
         gain = self.estimator_gain
-        b_hat = np.hstack([gain, m["b"] - gain @ m["d_yu"]])
+        b_hat = np.hstack([gain, m.b - gain @ m.d_yu])
         controls = self.problem.controls()
         outputs = [output] if output else controls
-        return ct.ss(m["a"] - gain @ m["c_y"], b_hat, -self.state_gain, np.zeros((len(outputs), b_hat.shape[1])),
+        return ct.ss(m.a - gain @ m.c_y, b_hat, -self.state_gain, np.zeros((len(outputs), b_hat.shape[1])),
                      inputs=self.problem.measured() + controls, outputs=outputs, name=name)
 
 
@@ -102,21 +125,21 @@ def h2_design(problem: H2Problem) -> H2Design:
     if not isinstance(problem, H2Problem):
         raise InputError(f"must be an H2Problem, got {type(problem).__name__}", field="problem")
     m = _assemble(problem)
-    q, n_cross, r = m["c_z"].T @ m["c_z"], m["c_z"].T @ m["d_zu"], m["d_zu"].T @ m["d_zu"]
+    q, n_cross, r = m.c_z.T @ m.c_z, m.c_z.T @ m.d_zu, m.d_zu.T @ m.d_zu
     _require_definite(r, "control_weight", "the control weighting D_z'D_z (eq. 2.37)")
-    a, b, c_y, d_yu = m["a"], m["b"], m["c_y"], m["d_yu"]
+    a, b, c_y, d_yu = m.a, m.b, m.c_y, m.d_yu
     x = stabilizing_solution(a, b, q, r, n_cross, "regulator")
     state_gain = np.linalg.solve(r, n_cross.T + b.T @ x)  # eq. 2.33
     regulator_poles = _require_stabilizing(a - b @ state_gain, "regulator")
 
-    noise_cross = m["e"] @ m["f_y"].T
-    theta = m["noise"] + m["f_y"] @ m["f_y"].T  # eq. 2.46 with measurement-noise intensities
-    s = stabilizing_solution(a.T, c_y.T, m["e"] @ m["e"].T, theta, noise_cross, "estimator")
+    noise_cross = m.e @ m.f_y.T
+    theta = m.noise + m.f_y @ m.f_y.T  # eq. 2.46 with measurement-noise intensities
+    s = stabilizing_solution(a.T, c_y.T, m.e @ m.e.T, theta, noise_cross, "estimator")
     estimator_gain = np.linalg.solve(theta, c_y @ s + noise_cross.T).T  # eq. 2.41
     estimator_poles = _require_stabilizing(a - estimator_gain @ c_y, "estimator")
     a_c = a - b @ state_gain - estimator_gain @ c_y + estimator_gain @ d_yu @ state_gain
     controller = ct.ss(a_c, estimator_gain, -state_gain, np.zeros((state_gain.shape[0], c_y.shape[0])),
-                       inputs=problem.measured(), outputs=problem.controls(), states=m["states"], name="lqg")
+                       inputs=problem.measured(), outputs=problem.controls(), states=m.states, name="lqg")
     return H2Design(problem, controller, _augmented(problem, m), state_gain, estimator_gain, x, s,
                     regulator_poles, estimator_poles, m)
 
@@ -214,7 +237,7 @@ def _noise(problem: H2Problem, measured: list[str]) -> np.ndarray:
     return np.diag([positive(v, f"noise.{name}") for v, name in zip(values, measured)])
 
 
-def _assemble(problem: H2Problem) -> dict:
+def _assemble(problem: H2Problem) -> DesignPlant:
     plant = problem.plant
     if not isinstance(plant, ct.StateSpace):
         raise InputError("must be a control.StateSpace", field="plant")
@@ -263,9 +286,9 @@ def _assemble(problem: H2Problem) -> dict:
     d_zu = np.vstack([d_w @ d_z0, sqrt_r])
     c_yp = np.hstack([c_y, np.zeros((c_y.shape[0], n_wt))])
     states = (list(plant.state_labels) + [f"F{i}" for i in range(n_f)] + [f"W{i}" for i in range(n_wt)])
-    return {"a": a_p, "b": b_p, "e": e_p, "c_z": c_z, "d_zu": d_zu, "c_y": c_yp, "d_yu": d_yu, "f_y": f_y,
-            "noise": _noise(problem, problem.measured()), "states": states, "noises": noises,
-            "regulated": _regulated_names(problem) + [f"r_{name}" for name in controls]}
+    return DesignPlant(a=a_p, b=b_p, e=e_p, c_z=c_z, d_zu=d_zu, c_y=c_yp, d_yu=d_yu, f_y=f_y,
+                       noise=_noise(problem, problem.measured()), states=states, noises=noises,
+                       regulated=_regulated_names(problem) + [f"r_{name}" for name in controls])
 
 
 def _regulated_names(problem: H2Problem) -> list[str]:
@@ -273,14 +296,14 @@ def _regulated_names(problem: H2Problem) -> list[str]:
     return list(problem.regulated) if weighting is None else [f"W_{name}" for name in weighting.output_labels]
 
 
-def _augmented(problem: H2Problem, m: dict) -> ct.StateSpace:
+def _augmented(problem: H2Problem, m: DesignPlant) -> ct.StateSpace:
     """P as a StateSpace: inputs [w…, v…, u…], outputs [z…, y…] (eqs. 2.29–2.31)."""
-    n_y = m["c_y"].shape[0]
-    noise_half = np.sqrt(m["noise"])
-    b = np.hstack([m["e"], np.zeros((m["a"].shape[0], n_y)), m["b"]])
-    c = np.vstack([m["c_z"], m["c_y"]])
-    d = np.block([[np.zeros((m["c_z"].shape[0], m["e"].shape[1] + n_y)), m["d_zu"]],
-                  [m["f_y"], noise_half, m["d_yu"]]])
+    n_y = m.c_y.shape[0]
+    noise_half = np.sqrt(m.noise)
+    b = np.hstack([m.e, np.zeros((m.a.shape[0], n_y)), m.b])
+    c = np.vstack([m.c_z, m.c_y])
+    d = np.block([[np.zeros((m.c_z.shape[0], m.e.shape[1] + n_y)), m.d_zu],
+                  [m.f_y, noise_half, m.d_yu]])
     measured = problem.measured()
-    return ct.ss(m["a"], b, c, d, inputs=m["noises"] + [f"v_{name}" for name in measured] + problem.controls(),
-                 outputs=m["regulated"] + measured, states=m["states"], name="h2-plant")
+    return ct.ss(m.a, b, c, d, inputs=m.noises + [f"v_{name}" for name in measured] + problem.controls(),
+                 outputs=m.regulated + measured, states=m.states, name="h2-plant")

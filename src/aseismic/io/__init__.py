@@ -1,5 +1,6 @@
-"""Files: measured test records (:class:`aseismic.measured.TestRecord`) (HDF5, MATLAB .mat, the CSV of the prototype damper tests) and
-identified state-space models (HDF5, .mat)."""
+"""Files only: measured test records (:class:`aseismic.measured.TestRecord`; HDF5, MATLAB .mat, the
+CSV of the prototype damper tests) and identified state-space models (HDF5, .mat). Ground-motion
+record files are read by :mod:`aseismic.excitation`, beside the records they make."""
 
 from aseismic.io.damper_csv import read_damper_csv
 from aseismic.io.models import read_model, write_model

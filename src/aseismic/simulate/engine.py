@@ -21,8 +21,8 @@ from aseismic._blas import single_threaded_blas
 from aseismic._validate import non_negative, positive
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
-from aseismic.signals import index, indices
-from aseismic.semiactive.laws import ClippedOptimal, CommandLaw, ConstantVoltage
+from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
+from aseismic.signals import GROUND_ACCELERATION, index, indices
 from aseismic.simulate import _kernels
 from aseismic.simulate.discretize import first_order_hold
 from aseismic.simulate.response import Response
@@ -52,7 +52,7 @@ class Attachment:
         if not all(hasattr(self.model, name) for name in ("kind", "to_array", "n_states", "initial_state")):
             raise InputError(f"must be a damper parameter set (aseismic.devices), got {type(self.model).__name__}",
                              field="model")
-        if not isinstance(self.law, (ConstantVoltage, ClippedOptimal)):
+        if not isinstance(self.law, CommandLaw):
             raise InputError(f"must be a command law (aseismic.semiactive), got {type(self.law).__name__}",
                              field="law")
 
@@ -120,11 +120,29 @@ def _steps_per_period(period: float, step: float, field_name: str) -> int:
     return count
 
 
-def _discrete_controller(controller: Controller | None, step: float):
-    """(Ad, Bd, Cc, Dc, sub-steps per sample, input names, output names) of the controller."""
-    if controller is None:
+@dataclass(frozen=True)
+class DiscreteController:
+    """The controller as the loop runs it: ``x(k+1) = a x(k) + b y(k)``, demands ``c x(k) + d y(k)``,
+    sampled every ``steps_per_sample`` integration steps; ``inputs`` are the measured signals,
+    ``outputs`` the demands."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    steps_per_sample: int
+    inputs: list[str]
+    outputs: list[str]
+
+    @classmethod
+    def none(cls) -> "DiscreteController":
         empty = np.zeros((0, 0))
-        return empty, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), 1, [], []
+        return cls(empty, empty, empty, empty, 1, [], [])
+
+
+def _discrete_controller(controller: Controller | None, step: float) -> DiscreteController:
+    if controller is None:
+        return DiscreteController.none()
     system = controller.system
     if not isinstance(system, ct.StateSpace):
         raise InputError("must be a control.StateSpace", field="controller.system")
@@ -137,7 +155,7 @@ def _discrete_controller(controller: Controller | None, step: float):
     n_sub = _steps_per_period(period, step, "sample_rate")
     discrete = system if system.isdtime(strict=True) else ct.c2d(system, period, method="zoh")
     matrices = [np.ascontiguousarray(m, dtype=float) for m in (discrete.A, discrete.B, discrete.C, discrete.D)]
-    return (*matrices, n_sub, list(system.input_labels), list(system.output_labels))
+    return DiscreteController(*matrices, n_sub, list(system.input_labels), list(system.output_labels))
 
 
 def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, seed: int) -> np.ndarray:
@@ -148,7 +166,23 @@ def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, 
     return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms
 
 
-def _device_arrays(devices: list[Attachment], demands: list[str], measured: list[str]):
+@dataclass(frozen=True)
+class DeviceArrays:
+    """The devices and their laws as the compiled loop takes them, one row or entry per device:
+    model kinds, parameter vectors (padded), initial internal states (padded), law kinds and
+    parameters, the demand each law reads (-1: none) and the measured channel holding each
+    device's force (-1: the force itself, unmeasured)."""
+
+    kinds: np.ndarray
+    parameters: np.ndarray
+    initial_states: np.ndarray
+    law_kinds: np.ndarray
+    law_parameters: np.ndarray
+    law_demands: np.ndarray
+    force_channels: np.ndarray
+
+
+def _device_arrays(devices: list[Attachment], demands: list[str], measured: list[str]) -> DeviceArrays:
     kinds = np.array([d.model.kind for d in devices], dtype=np.int64)
     vectors = [d.model.to_array() for d in devices]
     params = np.zeros((len(devices), max([len(v) for v in vectors], default=1)))
@@ -157,13 +191,14 @@ def _device_arrays(devices: list[Attachment], demands: list[str], measured: list
     q0 = np.zeros((len(devices), max([d.model.n_states for d in devices], default=1)))
     for row, device in zip(q0, devices):
         row[: device.model.n_states] = device.model.initial_state()
-    law_kinds = np.array([d.law.kind for d in devices], dtype=np.int64)
-    law_parameters = np.array([d.law.parameter for d in devices], dtype=float)
-    law_demands = np.array([index(d.law.demand, demands, "law.demand") if d.law.demand else -1
-                            for d in devices], dtype=np.int64)
-    force_channels = np.array([measured.index(d.force_input) if d.force_input in measured else -1
-                               for d in devices], dtype=np.int64)
-    return kinds, params, q0, law_kinds, law_parameters, law_demands, force_channels
+    return DeviceArrays(
+        kinds=kinds, parameters=params, initial_states=q0,
+        law_kinds=np.array([d.law.kind for d in devices], dtype=np.int64),
+        law_parameters=np.array([d.law.parameter for d in devices], dtype=float),
+        law_demands=np.array([index(d.law.demand, demands, "law.demand") if d.law.demand else -1
+                              for d in devices], dtype=np.int64),
+        force_channels=np.array([measured.index(d.force_input) if d.force_input in measured else -1
+                                 for d in devices], dtype=np.int64))
 
 
 @dataclass(frozen=True)
@@ -183,22 +218,21 @@ class LoopAssembly:
     meas_c: np.ndarray
     meas_d: np.ndarray
     noise: np.ndarray
-    controller: tuple  # Ad, Bd, Cc, Dc
-    device_arrays: tuple  # kinds, params, q0, law kinds, law parameters, law demands, force channels
+    controller: DiscreteController
+    device_arrays: DeviceArrays
     direct_demands: np.ndarray
     excitation: np.ndarray  # at every step
-    n_sub: int
     record_every: int
     step: float
     provenance: dict
 
 
-def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = "xg_dd",
+def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
              devices: list[Attachment] = (), controller: Controller | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
              duration: float | None = None) -> LoopAssembly:
-    """Check a closed loop's description and lay it out; arguments as :func:`simulate`."""
+    """Check a closed loop's description and lay it out for an integrator; arguments as :func:`simulate`."""
     if not isinstance(plant, ct.StateSpace) or plant.isdtime(strict=True):
         raise InputError("must be a continuous-time control.StateSpace", field="plant")
     if not isinstance(excitation, GroundMotion):
@@ -212,7 +246,8 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     step = positive(step, "step")
     duration = excitation.duration if duration is None else positive(duration, "duration")
     layout = _layout(plant, excitation_input, devices, direct)
-    ad, bd, cc, dc, n_sub, measured, demands = _discrete_controller(controller, step)
+    discrete = _discrete_controller(controller, step)
+    measured, demands, n_sub = discrete.inputs, discrete.outputs, discrete.steps_per_sample
     n_steps = int(np.floor(duration / step + 1e-9))
     attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
     if np.any(attach_d[:, 1:]):
@@ -225,33 +260,41 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         b=np.ascontiguousarray(np.asarray(plant.B, dtype=float)[:, layout.input_columns]),
         attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
         noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
-        controller=(ad, bd, cc, dc), device_arrays=_device_arrays(devices, demands, measured),
+        controller=discrete, device_arrays=_device_arrays(devices, demands, measured),
         direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
-        excitation=excitation.at(np.arange(n_steps + 1) * step), n_sub=n_sub,
+        excitation=excitation.at(np.arange(n_steps + 1) * step),
         record_every=_steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate"),
         step=step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
     )
 
 
-def simulate(plant: ct.StateSpace, excitation: GroundMotion, **options) -> Response:
+def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
+             devices: list[Attachment] = (), controller: Controller | None = None,
+             direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
+             seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
+             duration: float | None = None) -> Response:
     """Simulate the closed loop of ``plant`` under ``excitation``.
 
-    Options: ``excitation_input`` (plant input the record drives, default ``xg_dd``), ``devices``
-    (list of :class:`Attachment`), ``controller`` (:class:`Controller`), ``direct`` (plant input →
-    controller output that drives it without a device: an ideal actuator), ``sensor_noise`` (rms of
-    white noise added to each measured signal at the controller's samples, drawn with ``seed``),
-    ``step`` (integration step, s), ``output_rate`` (Hz at which histories are recorded: a whole
-    number of steps), ``duration`` (s, default the record's).
+    ``excitation_input``: the plant input the record drives; ``devices``: the attached
+    :class:`Attachment` s; ``controller``: a :class:`Controller`; ``direct``: plant input →
+    controller output that drives it without a device (an ideal actuator); ``sensor_noise``: rms of
+    white noise added to each measured signal at the controller's samples, drawn with ``seed``;
+    ``step``: integration step (s); ``output_rate``: Hz at which histories are recorded (a whole
+    number of steps); ``duration``: s, default the record's.
 
     Returns every plant output, each device's force and command, and the controller's demands.
     """
     with single_threaded_blas():  # OpenBLAS workers left spinning would slow the integrator below
-        loop = assemble(plant, excitation, **options)
+        loop = assemble(plant, excitation, excitation_input=excitation_input, devices=devices,
+                        controller=controller, direct=direct, sensor_noise=sensor_noise, seed=seed, step=step,
+                        output_rate=output_rate, duration=duration)
         phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
+    c, d = loop.controller, loop.device_arrays
     states, inputs, commands, demand_values = _kernels.run_closed_loop(
         phi, gamma0, gamma1, loop.excitation, np.zeros(plant.nstates), loop.attach_c, loop.attach_d,
-        loop.meas_c, loop.meas_d, loop.noise, *loop.controller, *loop.device_arrays, loop.direct_demands,
-        loop.n_sub, loop.record_every, loop.step)
+        loop.meas_c, loop.meas_d, loop.noise, c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states,
+        d.law_kinds, d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
+        c.steps_per_sample, loop.record_every, loop.step)
     if not np.all(np.isfinite(states)):
         raise SimulationError("the response diverged; try a smaller step", field="step")
     return response(loop, states, inputs, commands, demand_values)

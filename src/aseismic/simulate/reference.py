@@ -25,7 +25,7 @@ class _Plant:
 
     def __init__(self, loop: LoopAssembly, excitation: GroundMotion):
         self.loop, self.excitation = loop, excitation
-        self.kinds, self.params = loop.device_arrays[0], loop.device_arrays[1]
+        self.kinds, self.params = loop.device_arrays.kinds, loop.device_arrays.parameters
         self.sizes = [int(device_kernels.n_states(k)) for k in self.kinds]
         self.ns = loop.a.shape[0]
         self.inputs = np.zeros(loop.b.shape[1])
@@ -65,26 +65,27 @@ def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, a
     """Simulate like :func:`aseismic.simulate.simulate` with ``solve_ivp`` (slow; for checks)."""
     loop = assemble(plant, excitation, **options)
     rhs = _Plant(loop, excitation)
-    ad, bd, cc, dc = loop.controller
-    kinds, params, q0, law_kinds, law_parameters, law_demands, force_channels = loop.device_arrays
-    z = np.concatenate([np.zeros(rhs.ns)] + [q0[d, :size] for d, size in enumerate(rhs.sizes)])
-    xc = np.zeros(ad.shape[0])
+    controller, devices = loop.controller, loop.device_arrays
+    n_sub = controller.steps_per_sample
+    z = np.concatenate([np.zeros(rhs.ns)] + [devices.initial_states[d, :size] for d, size in enumerate(rhs.sizes)])
+    xc = np.zeros(controller.a.shape[0])
     n_steps = loop.excitation.shape[0] - 1
     record_steps = np.arange(0, n_steps + 1, loop.record_every)
     rows = {"states": [], "inputs": [], "commands": [], "demands": []}
-    for start in range(0, max(n_steps, 1), loop.n_sub):
+    for start in range(0, max(n_steps, 1), n_sub):
         t0 = start * loop.step
         u = rhs.inputs_at(t0, z)
-        y = loop.meas_c @ z[: rhs.ns] + loop.meas_d @ u + loop.noise[start // loop.n_sub]
-        demands = cc @ xc + dc @ y
-        xc = ad @ xc + bd @ y
-        for d in range(len(kinds)):
-            measured = y[force_channels[d]] if force_channels[d] >= 0 else u[1 + d]
-            demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
-            rhs.commands[d] = law_kernels.command(law_kinds[d], law_parameters[d], demand, measured)
+        y = loop.meas_c @ z[: rhs.ns] + loop.meas_d @ u + loop.noise[start // n_sub]
+        demands = controller.c @ xc + controller.d @ y
+        xc = controller.a @ xc + controller.b @ y
+        for d in range(len(rhs.kinds)):
+            channel, demand_index = devices.force_channels[d], devices.law_demands[d]
+            measured = y[channel] if channel >= 0 else u[1 + d]
+            demand = demands[demand_index] if demand_index >= 0 else 0.0
+            rhs.commands[d] = law_kernels.command(devices.law_kinds[d], devices.law_parameters[d], demand, measured)
         for k, index in enumerate(loop.direct_demands):
-            rhs.inputs[1 + len(kinds) + k] = demands[index]
-        stop = min(start + loop.n_sub, n_steps)
+            rhs.inputs[1 + len(rhs.kinds) + k] = demands[index]
+        stop = min(start + n_sub, n_steps)
         inside = record_steps[(record_steps >= start) & (record_steps < stop + (stop == n_steps))]
         z = _integrate(rhs, z, t0, stop * loop.step, inside * loop.step, rows, demands, rtol, atol, method)
     stacked = {key: np.array(value) for key, value in rows.items()}

@@ -19,15 +19,14 @@ Tables 3.4–3.5; 25 is the compromise, chapter 8 uses 50. Noise alike in SI ins
 from __future__ import annotations
 
 import math
-import platform
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import control as ct
 import numpy as np
 
-import aseismic
 from aseismic._validate import integer_in, positive
+from aseismic.provenance import provenance
 from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1, seed_actuator, seed_tendon
 from aseismic.design import AuthorityMatch, H2Problem, close_loop, h2_design, is_stable, match_authority, \
     modal_properties, rms_response
@@ -211,14 +210,11 @@ def tendon_figures(frequency_hz=None) -> dict[str, FigureSpec]:
 
 
 def _provenance(options: Options, runs: list[ExampleRun]) -> dict:
-    return {
-        "package": "aseismic", "version": aseismic.__version__, "python": platform.python_version(),
-        "numpy": np.__version__, "excitation": "white noise, two-sided spectral density S0 per rad/s",
-        "spectral_density_m2_per_s3": {run.example.name: run.example.spectral_density for run in runs},
-        "noise_ratio": options.noise_ratio, "noise_units": "identically distributed in in, in/s², lb",
-        "steps_per_decade": options.steps_per_decade, "responses_on": "Model 1",
-        "weight_range": WEIGHT_RANGE,
-    }
+    return provenance(
+        excitation="white noise, two-sided spectral density S0 per rad/s",
+        spectral_density_m2_per_s3={run.example.name: run.example.spectral_density for run in runs},
+        noise_ratio=options.noise_ratio, noise_units="identically distributed in in, in/s², lb",
+        steps_per_decade=options.steps_per_decade, responses_on="Model 1", weight_range=WEIGHT_RANGE)
 
 
 def run_tables(names, options: Options = Options(), progress=None, figures: bool = False) -> StudyResult:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.measure import dynamic_range_db, quantize
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 
@@ -44,4 +45,4 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
         "dynamic_range_db": {f"{bits} bits": dynamic_range_db(bits) for bits in (8, 12, 16)},
     }
     return StudyResult(name="figure-2.1", figures={"figure-2.1": figure}, data=data,
-                       provenance={"frequency_hz": options.frequency, "levels": options.levels})
+                       provenance=provenance(frequency_hz=options.frequency, levels=options.levels))

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 
@@ -49,4 +50,4 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
         "max_spectrum_difference": float(np.max(np.abs(spectra[options.low] - spectra[options.high]))),
     }
     return StudyResult(name="figure-2.2", figures={"figure-2.2": figure}, data=data,
-                       provenance={"low_hz": options.low, "high_hz": options.high, "fs_hz": options.sample_rate})
+                       provenance=provenance(low_hz=options.low, high_hz=options.high, fs_hz=options.sample_rate))

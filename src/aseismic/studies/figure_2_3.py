@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 
@@ -41,7 +42,7 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
     ], share_x=False)
     data = {"line_spacing_hz": options.sample_rate / n, "leaked_energy_fraction": leakage}
     return StudyResult(name="figure-2.3", figures={"figure-2.3": figure}, data=data,
-                       provenance={"frequency_hz": options.frequency, "samples": n, "fs_hz": options.sample_rate})
+                       provenance=provenance(frequency_hz=options.frequency, samples=n, fs_hz=options.sample_rate))
 
 
 def _leaked_fraction(spectrum: np.ndarray) -> float:

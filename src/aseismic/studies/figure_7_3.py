@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.devices import preset, simulate_prescribed, sinusoid
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.units import CM
 
@@ -53,5 +54,5 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
                         ], share_x=False)
     return StudyResult(name="figure-7.3", figures={"figure-7.3": figure},
                        data={"units": "N", "peak_force_last_cycle": peaks},
-                       provenance={"parameters": options.parameters, "frequency_hz": options.frequency,
-                                   "amplitude_m": options.amplitude, "step_s": results[VOLTAGES[-1]].step})
+                       provenance=provenance(parameters=options.parameters, frequency_hz=options.frequency,
+                                              amplitude_m=options.amplitude, step_s=results[VOLTAGES[-1]].step))

@@ -13,7 +13,7 @@ from aseismic.devices.presets import preset
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.simulate import DEFAULT_STEP
 from aseismic.structures import three_story_mr_benchmark
-from aseismic.studies.provenance import provenance
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.units import CM

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic import __version__
+from aseismic.provenance import provenance
 from aseismic._validate import integer_in, non_negative
 from aseismic.errors import InputError
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
@@ -156,7 +156,7 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
     except InputError as exc:
         raise exc.with_field(_config_field(exc.field)) from None
     return found, StudyResult(name="identify", data=summary(setup, found), figures=bode_figures(found),
-                              provenance={"package": "aseismic", "version": __version__, "data": str(setup.data)})
+                              provenance=provenance(data=str(setup.data)))
 
 
 def _config_field(field: str | None) -> str:

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic import __version__
+from aseismic.provenance import provenance
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
 from aseismic.errors import InputError
@@ -173,7 +173,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
     figures = {f"force-{t.name}": overlay(t, {name: fit.model for name, fit in fits.items()})
                for t in (setup.validation_tests or setup.fit_tests)}
     return fits, StudyResult(name="identify-device", tables=[table], figures=figures, data=data,
-                             provenance={"package": "aseismic", "version": __version__})
+                             provenance=provenance())
 
 
 def _config_field(field: str | None, model: str) -> str | None:

@@ -14,7 +14,7 @@ from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
-from aseismic.studies.provenance import provenance
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.workflows.config import Section, read_toml
