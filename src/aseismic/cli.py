@@ -116,8 +116,6 @@ def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"
               record_format: Optional[str] = typer.Option(None, "--format", help="text or at2 (default: by extension)"),
               out: Path = typer.Option(DEFAULT_OUT, help="figures and tables go to OUT/TARGET/")):
     """Reproduce a table of the seed beside the seed's values, with figures."""
-    from aseismic.excitation import load_record
-    from aseismic.report import to_markdown, write_result
     from aseismic.studies.registry import REPRODUCIBLE, reproducible
 
     if list_targets or target is None:
@@ -127,6 +125,9 @@ def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"
     entry = reproducible(target)
     if record and not entry.takes_record:
         raise InputError(f"{target} is not driven by a ground-motion record", field="record")
+    from aseismic.excitation import load_record
+    from aseismic.report import to_markdown, write_result
+
     options = entry.options(record=load_record(record, format=record_format, dt=dt, units=units)) if record \
         else entry.options()
     with _progress(5) as progress:

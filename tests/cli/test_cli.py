@@ -30,14 +30,33 @@ def test_reproduce_list():
     assert "table-8.1" in result.stdout
 
 
-def test_reproduce_table_8_1_writes_json_and_figures(tmp_path):
-    result = run("reproduce", "table-8.1", "--json", tmp_path / "t.json", "--out", tmp_path / "out")
+def test_reproduce_writes_json_and_tables(tmp_path):
+    """The plumbing of ``reproduce`` on a cheap target (Table 8.1's own outputs are tested in tests/studies)."""
+    result = run("reproduce", "table-3.2", "--json", tmp_path / "t.json", "--out", tmp_path / "out")
     assert result.returncode == 0, result.stderr
-    assert "Clipped-Optimal" in result.stdout and "(0.538," in result.stdout
+    assert "Table 3.2" in result.stdout and "(0.3478," in result.stdout
     table = json.loads((tmp_path / "t.json").read_text())
-    assert table["table"] == "8.1" and table["rows"][0]["label"] == "x1 (cm)"
-    for name in ("figure-8.5.png", "figure-8.6.png", "table-8.1.csv", "summary.json"):
-        assert (tmp_path / "out" / "table-8.1" / name).is_file(), name
+    assert table["table"] == "3.2" and table["rows"][0]["label"] == "Uncontrolled"
+    for name in ("table-3.2.csv", "table-3.2.md", "table-3.2.json", "summary.json", "provenance.json"):
+        assert (tmp_path / "out" / "table-3.2" / name).is_file(), name
+
+
+def test_reproduce_figure_writes_png_and_data(tmp_path):
+    result = run("reproduce", "figure-2.1", "--json", tmp_path / "f.json", "--out", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    assert json.loads((tmp_path / "f.json").read_text())["figure"] == "figure-2.1"
+    assert (tmp_path / "out" / "figure-2.1" / "figure-2.1.png").stat().st_size > 1000
+
+
+def test_answers_without_loading_the_numerical_stack():
+    """``--help``, ``--list`` and a mistyped target load neither python-control, numba nor matplotlib
+    (they take seconds to import; README's start-up figure is measured, not asserted)."""
+    probe = ("import sys; from aseismic.cli import main\n"
+             "for argv in (['--help'], ['reproduce', '--list'], ['reproduce', 'no-such-target']):\n"
+             "    try:\n        main(argv)\n    except SystemExit:\n        pass\n"
+             "print(sorted({'control', 'numba', 'matplotlib', 'scipy'} & set(sys.modules)))")
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=60)
+    assert result.stdout.strip().splitlines()[-1] == "[]", result.stdout + result.stderr
 
 
 def test_simulate_example(tmp_path):

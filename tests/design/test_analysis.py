@@ -8,7 +8,7 @@ from scipy.integrate import quad
 
 from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver
 from aseismic.design import H2Problem, close_loop, h2_design, is_stable, loop_gain, modal_properties, rms_response
-from aseismic.errors import InputError
+from aseismic.errors import DesignError, InputError
 
 OMEGA, ZETA, S0 = 2 * np.pi * 4.0, 0.02, 3e-4
 
@@ -108,7 +108,7 @@ def test_analysis_errors_are_named():
     assert error.value.field == "spectral_density"
     unstable = ct.ss([[1.0]], [[1.0]], [[1.0]], [[0.0]], inputs=["xg_dd"], outputs=["y"])
     assert not is_stable(unstable)
-    with pytest.raises(InputError) as error:
+    with pytest.raises(DesignError) as error:  # an unstable loop is a design's fault, not the input's
         rms_response(unstable, disturbance="xg_dd", spectral_density=1.0)
     assert error.value.field == "system"
     direct = ct.ss([[-1.0]], [[1.0]], [[1.0]], [[1.0]], inputs=["xg_dd"], outputs=["y"])

@@ -38,7 +38,8 @@ def test_a_force_reached_only_at_the_stability_boundary_is_not_reached():
     match = match_authority(measure, 1e6, start=1.0, stop=1e-12)
     assert not match.reached and match.margin < 1e-3
     resolved = match_authority(measure, 20.0, start=1.0, stop=1e-12)
-    assert resolved.reached and resolved.margin is None or resolved.margin > 1e-3
+    assert resolved.reached and resolved.value == pytest.approx(20.0, rel=1e-3)
+    assert resolved.margin is None or resolved.margin > 1e-3
 
 
 def test_first_crossing_wins_over_a_later_dip():

@@ -15,7 +15,7 @@ import numpy as np
 from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
 from aseismic._validate import finite_array, positive
-from aseismic.errors import InputError
+from aseismic.errors import DesignError, InputError
 from aseismic.signals import indices
 
 
@@ -78,8 +78,8 @@ def covariance(system: ct.StateSpace, disturbance: str, spectral_density: float)
     s0 = positive(spectral_density, "spectral_density")
     (column,) = indices([disturbance], list(system.input_labels), "disturbance")
     if not is_stable(system):
-        raise InputError(f"is unstable (largest pole real part {max_real_pole(system):.4g}): no stationary rms",
-                         field="system")
+        raise DesignError(f"is unstable (largest pole real part {max_real_pole(system):.4g}): no stationary rms",
+                          field="system")
     a, b = _matrices(system)[:2]
     _, (scale, _) = matrix_balance(a, permute=False, separate=True)
     a_b = a * scale[None, :] / scale[:, None]

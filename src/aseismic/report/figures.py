@@ -1,21 +1,19 @@
-"""Figures (matplotlib, Agg backend: nothing opens a window)."""
+"""Figures drawn on :class:`matplotlib.figure.Figure` directly: no pyplot, so the user's backend
+(a notebook's, say) is never switched and nothing opens a window."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from aseismic.studies.result import FigureSpec  # noqa: E402
+from aseismic.studies.result import FigureSpec
 
 
-def draw(spec: FigureSpec):
+def draw(spec: FigureSpec) -> Figure:
     """The matplotlib Figure of a study's figure specification."""
-    figure, axes = plt.subplots(len(spec.panels), 1, figsize=(8, 2.6 * len(spec.panels)), sharex=spec.share_x,
-                                squeeze=False)
+    figure = Figure(figsize=(8, 2.6 * len(spec.panels)))
+    axes = figure.subplots(len(spec.panels), 1, sharex=spec.share_x, squeeze=False)
     for axis, panel in zip(axes[:, 0], spec.panels):
         for curve in panel.curves:
             axis.plot(curve.x, curve.y, curve.style, label=curve.label, linewidth=0.9)
@@ -40,9 +38,7 @@ def save_figures(specs: dict[str, FigureSpec], directory: Path) -> list[Path]:
     directory.mkdir(parents=True, exist_ok=True)
     paths = []
     for name, spec in specs.items():
-        figure = draw(spec)
         path = directory / f"{name}.png"
-        figure.savefig(path, dpi=120)
-        plt.close(figure)
+        draw(spec).savefig(path, dpi=120)
         paths.append(path)
     return paths

@@ -1,21 +1,37 @@
-"""The seed results ``aseismic reproduce`` knows, by name."""
+"""The seed results ``aseismic reproduce`` knows, by name.
+
+Entries name their study module and import it only when run, so listing the targets, ``--help``
+and a mistyped target answer without loading the numerical stack.
+"""
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
-from typing import Callable
 
 from aseismic.errors import InputError
-from aseismic.studies import chapter_3, figure_2_1, figure_2_2, figure_2_3, figure_7_3, table_8_1
 
 
 @dataclass(frozen=True)
 class Reproducible:
     name: str
     description: str
-    run: Callable  # run(options, progress) -> StudyResult
-    options: type  # the study's Options dataclass
+    module: str  # the study's module under aseismic.studies
+    table: str | None = None  # one table of a study that computes several (chapter 3)
     takes_record: bool = False  # whether ``reproduce --record`` applies (Options(record=...))
+
+    def study(self):
+        return importlib.import_module(f"aseismic.studies.{self.module}")
+
+    def options(self, **values):
+        """The study's Options with ``values`` set."""
+        return self.study().Options(**values)
+
+    def run(self, options, progress=None):
+        """The StudyResult of the study (of its one table, for a table entry)."""
+        study = self.study()
+        runner = study.table_runner(self.table) if self.table else study.run
+        return runner(options, progress)
 
 
 _CHAPTER_3_TABLES = {
@@ -27,22 +43,23 @@ _CHAPTER_3_TABLES = {
     "3.7": "Active mass driver, acceleration weighting: rms responses of controllers 1B–3B (seed ch. 3)",
 }
 
-REPRODUCIBLE = {
-    "figure-2.1": Reproducible("figure-2.1", "Quantization of a sinusoid to ten levels; 8/12/16-bit dynamic range "
-                               "(seed ch. 2)", figure_2_1.run, figure_2_1.Options),
-    "figure-2.2": Reproducible("figure-2.2", "Aliasing: 1 Hz and 9 Hz sampled at 10 Hz (seed ch. 2)", figure_2_2.run,
-                               figure_2_2.Options),
-    "figure-2.3": Reproducible("figure-2.3", "Spectral leakage of a 2 Hz sinusoid, raw and Hanning window (seed ch. 2)",
-                               figure_2_3.run, figure_2_3.Options),
-    "figure-7.3": Reproducible("figure-7.3", "MR damper loops at 0/0.75/1.5/2.25 V, generalized model of Table 7.2 "
-                               "(seed ch. 7)", figure_7_3.run, figure_7_3.Options),
-    "table-8.1": Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active "
-                              "(seed ch. 8)", table_8_1.run, table_8_1.Options, takes_record=True),
-    **{f"table-{name}": Reproducible(f"table-{name}", description, chapter_3.table_runner(name), chapter_3.Options)
-       for name, description in _CHAPTER_3_TABLES.items()},
-    "chapter-3": Reproducible("chapter-3", "Control-structure interaction: Tables 3.2-3.7 and Figs. 3.11-3.12 "
-                              "(seed ch. 3)", chapter_3.run, chapter_3.Options),
-}
+_ENTRIES = [
+    Reproducible("figure-2.1", "Quantization of a sinusoid to ten levels; 8/12/16-bit dynamic range (seed ch. 2)",
+                 "figure_2_1"),
+    Reproducible("figure-2.2", "Aliasing: 1 Hz and 9 Hz sampled at 10 Hz (seed ch. 2)", "figure_2_2"),
+    Reproducible("figure-2.3", "Spectral leakage of a 2 Hz sinusoid, raw and Hanning window (seed ch. 2)",
+                 "figure_2_3"),
+    Reproducible("figure-7.3", "MR damper loops at 0/0.75/1.5/2.25 V, generalized model of Table 7.2 (seed ch. 7)",
+                 "figure_7_3"),
+    Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
+                 "table_8_1", takes_record=True),
+    *(Reproducible(f"table-{name}", description, "chapter_3", table=name)
+      for name, description in _CHAPTER_3_TABLES.items()),
+    Reproducible("chapter-3", "Control-structure interaction: Tables 3.2-3.7 and Figs. 3.11-3.12 (seed ch. 3)",
+                 "chapter_3"),
+]
+
+REPRODUCIBLE = {entry.name: entry for entry in _ENTRIES}
 
 
 def reproducible(name: str) -> Reproducible:

@@ -1,0 +1,123 @@
+"""The package's layering (DESIGN.md): a module imports only modules of its own step or below, and
+no imports go round in a circle, between modules or between packages."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+SOURCE = Path(__file__).resolve().parents[1] / "src" / "aseismic"
+
+# From the bottom up; ``aseismic`` itself is the package root (its version).
+LAYERS = [
+    ["aseismic"],
+    ["errors"],
+    ["units", "signals", "measured", "_validate", "_blas", "provenance"],
+    ["io", "excitation", "structures", "devices"],
+    ["actuators", "semiactive"],
+    ["measure"],
+    ["identify", "design"],
+    ["digital"],
+    ["simulate"],
+    ["lab"],
+    ["studies", "report"],
+    ["workflows"],
+    ["cli"],
+]
+STEP = {name: step for step, names in enumerate(LAYERS) for name in names}
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(SOURCE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _imports(path: Path) -> set[str]:
+    """Every aseismic module ``path`` imports, at module level or inside a function."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names if alias.name.split(".")[0] == "aseismic"}
+        elif isinstance(node, ast.ImportFrom) and node.module and node.module.split(".")[0] == "aseismic":
+            found.add(node.module)
+            found |= {f"{node.module}.{alias.name}" for alias in node.names
+                      if (SOURCE.parent / node.module.replace(".", "/") / alias.name).exists()
+                      or (SOURCE.parent / f"{node.module.replace('.', '/')}/{alias.name}.py").exists()}
+    return found
+
+
+GRAPH = {_module_name(path): _imports(path) for path in sorted(SOURCE.rglob("*.py"))}
+
+
+def _unit(module: str) -> str:
+    """The layering unit of a module: its top-level package or module under aseismic."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else parts[0]
+
+
+def test_every_unit_has_a_step():
+    assert {_unit(module) for module in GRAPH} <= set(STEP)
+
+
+@pytest.mark.parametrize("module", sorted(GRAPH))
+def test_imports_go_down(module):
+    upward = sorted(target for target in GRAPH[module] if STEP[_unit(target)] > STEP[_unit(module)])
+    assert not upward, f"{module} imports a higher layer: {upward}"
+
+
+def test_measure_knows_only_signals():
+    forbidden = {"actuators", "devices", "structures", "excitation", "lab"}
+    offending = {module: sorted(t for t in targets if _unit(t) in forbidden)
+                 for module, targets in GRAPH.items() if _unit(module) == "measure"}
+    assert not {m: t for m, t in offending.items() if t}
+
+
+def test_io_only_reads_and_writes():
+    offending = {module: sorted(t for t in targets if _unit(t) == "measure")
+                 for module, targets in GRAPH.items() if _unit(module) == "io"}
+    assert not {m: t for m, t in offending.items() if t}
+
+
+def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
+    """One circle of ``graph`` (as a path that ends where it starts), or None."""
+    state: dict[str, str] = {}
+    stack: list[str] = []
+
+    def visit(node):
+        state[node] = "open"
+        stack.append(node)
+        for target in sorted(graph.get(node, ())):
+            if state.get(target) == "open":
+                return stack[stack.index(target):] + [target]
+            if target not in state and (found := visit(target)):
+                return found
+        state[node] = "done"
+        stack.pop()
+        return None
+
+    for node in sorted(graph):
+        if node not in state and (found := visit(node)):
+            return found
+    return None
+
+
+def _without_packages(graph):
+    """Module → module edges, a package's ``__init__`` standing for what it re-exports only."""
+    modules = set(graph)
+    return {m: {t for t in targets if t in modules and t != m and not m.startswith(t + ".")}
+            for m, targets in graph.items()}
+
+
+def test_no_circle_between_modules():
+    graph = _without_packages(GRAPH)
+    # A package's __init__ imports its own modules; a module importing its package's __init__ is the
+    # same circle seen from inside, so edges into one's own package are left out above.
+    assert _cycle(graph) is None
+
+
+def test_no_circle_between_packages():
+    units: dict[str, set[str]] = {}
+    for module, targets in GRAPH.items():
+        units.setdefault(_unit(module), set()).update(_unit(t) for t in targets if _unit(t) != _unit(module))
+    units.pop("aseismic", None)
+    assert _cycle({u: {t for t in ts if t != "aseismic"} for u, ts in units.items()}) is None
