@@ -12,7 +12,7 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / "aseismic"
 LAYERS = [
     ["aseismic"],
     ["errors"],
-    ["units", "signals", "measured", "_validate", "_blas", "provenance"],
+    ["units", "signals", "measured", "_validate", "_blas", "provenance", "atomic"],
     ["io", "excitation", "structures", "devices"],
     ["actuators", "semiactive"],
     ["measure"],

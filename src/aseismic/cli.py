@@ -1,175 +1,277 @@
-"""The ``aseismic`` command. Errors of the package become one line on stderr and exit code 2."""
+"""The ``aseismic`` command.
+
+Exit codes: 0 success; 2 bad input, a usage error or an environment fault (one line on stderr,
+``aseismic: error: FIELD: what is wrong``); 130 interrupted (``aseismic: interrupted``); 1 a bug (one
+line saying so; the traceback with ``--debug`` or ``ASEISMIC_DEBUG=1``). Outputs are staged and
+put in place only when complete (:mod:`aseismic.atomic`).
+"""
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
+import signal
 import sys
+import threading
+import traceback
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Optional
-
-import typer
-from rich.console import Console
-from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
 from aseismic.errors import AseismicError, InputError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
-                  help="Seismic structural control with acceleration feedback (Dyke 1996, reproduced).")
-stderr = Console(stderr=True)
 DEFAULT_OUT = Path("aseismic-out")
+INTERRUPT_GRACE_S = 1.5  # how long a compiled loop may keep an interrupted run alive
 
 
-def _show_version(value: bool) -> None:
-    if value:
-        from aseismic import __version__
+class _Parser(argparse.ArgumentParser):
+    """argparse with the package's one-line usage errors (the usage at the end of the line), exit 2."""
 
-        typer.echo(f"aseismic {__version__}")
-        raise typer.Exit()
+    def error(self, message):
+        usage = " ".join(self.format_usage().split())
+        print(f"aseismic: error: {message} ({usage}; --help for more)", file=sys.stderr)
+        sys.exit(2)
 
 
-@app.callback()
-def _options(version: bool = typer.Option(False, "--version", callback=_show_version, is_eager=True,
-                                          help="print the version and exit")):
-    """Seismic structural control with acceleration feedback (Dyke 1996, reproduced)."""
+def _path(text: str) -> Path:
+    """A path argument; an empty one is an error (``Path("")`` would silently be the current directory)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("must name a path, got an empty one")
+    return Path(text)
+
+
+def _console():
+    from rich.console import Console
+
+    return Console(stderr=True)
 
 
 @contextmanager
-def _progress(total: int):
-    """A progress display on stderr; yields a callback taking the name of the step starting."""
-    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=stderr,
-                  transient=True, disable=not stderr.is_terminal) as progress:
+def _progress(total: int | None, describe=lambda name: f"running {name}"):
+    """A progress display on stderr (only on a terminal); yields a callback taking what to show."""
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    console = _console()
+    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console,
+                  transient=True, disable=not console.is_terminal) as progress:
         task = progress.add_task("starting", total=total)
 
-        def advance(name: str) -> None:
-            progress.update(task, description=f"running {name}", advance=1)
+        def advance(*what) -> None:
+            progress.update(task, description=describe(*what), advance=1)
 
         yield advance
 
 
-@app.command()
-def simulate(config: Path = typer.Argument(..., help="TOML file; schema in the README"),
-             out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
-    """Run the strategies a config describes; writes summary.json and figures."""
+def _wrote(paths: list[Path]) -> None:
+    print(f"wrote {len(paths)} files to {paths[0].parent}" if paths else "wrote no files", file=sys.stderr)
+
+
+def _output_directory(out, configured) -> Path:
+    from aseismic.atomic import check_output_directory
+
+    return check_output_directory(configured if out is None else out, "--out" if out is not None else
+                                  "output.directory")
+
+
+def _simulate(args) -> None:
     from aseismic.report import summary_markdown, write_result
     from aseismic.workflows import simulate as workflow
 
-    setup, strategies, directory = workflow.load(config)
+    setup, strategies, configured = workflow.load(args.config)
+    directory = _output_directory(args.out, configured)
     with _progress(len(strategies)) as progress:
         result = workflow.run(setup, strategies, progress)
-    paths = write_result(result, out or directory)
-    typer.echo(summary_markdown(result.data["cases"]))
-    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+    paths = write_result(result, directory)
+    print(summary_markdown(result.data["cases"]))
+    _wrote(paths)
 
 
-@contextmanager
-def _fit_progress():
-    """A progress display on stderr for damper fits; yields a callback (model, runs, cost)."""
-    with Progress(SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=stderr,
-                  transient=True, disable=not stderr.is_terminal) as progress:
-        task = progress.add_task("starting", total=None)
-
-        def update(model: str, runs: int, cost: float) -> None:
-            progress.update(task, description=f"fitting {model}: {runs} model runs, sum of E_t² {cost:.4g}")
-
-        yield update
-
-
-@app.command()
-def identify(config: Path = typer.Argument(..., help="TOML file; schema in docs/identification.md"),
-             out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
-    """Identify a reduced state-space model from shake-table tests; writes model.h5/.mat, fit.json, Bode plots."""
+def _identify(args) -> None:
     from aseismic.workflows import identify as workflow
 
-    setup = workflow.load(config)
+    setup = workflow.load(args.config)
+    directory = _output_directory(args.out, setup.directory)
     with _progress(2) as progress:
         found, result = workflow.run(setup, progress)
-    paths = workflow.write(found, result, out or setup.directory)
-    typer.echo("| mode | frequency (Hz) | damping ratio |\n| --- | --- | --- |")
+    paths = workflow.write(found, result, directory)
+    print("| mode | frequency (Hz) | damping ratio |\n| --- | --- | --- |")
     for k, mode in enumerate(result.data["modes"], 1):
-        typer.echo(f"| {k} | {mode['frequency_hz']:.4g} | {mode['damping_ratio']:.4g} |")
-    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+        print(f"| {k} | {mode['frequency_hz']:.4g} | {mode['damping_ratio']:.4g} |")
+    _wrote(paths)
 
 
-@app.command("identify-device")
-def identify_device(config: Path = typer.Argument(..., help="TOML file; schema in docs/identification.md"),
-                    out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
-    """Fit MR damper models to prescribed-motion tests; writes parameters-*.json, norms.json, force overlays."""
+def _identify_device(args) -> None:
     from aseismic.report import to_markdown
     from aseismic.workflows import identify_device as workflow
 
-    setup = workflow.load(config)
-    with _fit_progress() as progress:
+    setup = workflow.load(args.config)
+    directory = _output_directory(args.out, setup.directory)
+
+    def describe(model: str, runs: int, cost: float) -> str:
+        return f"fitting {model}: {runs} model runs, sum of E_t² {cost:.4g}"
+
+    with _progress(None, describe) as progress:
         fits, result = workflow.run(setup, progress)
-    paths = workflow.write(fits, result, out or setup.directory)
-    typer.echo(to_markdown(result.tables[0]))
-    stderr.print(f"wrote {len(paths)} files to {paths[0].parent}")
+    paths = workflow.write(fits, result, directory)
+    print(to_markdown(result.tables[0]))
+    _wrote(paths)
 
 
-@app.command()
-def reproduce(target: Optional[str] = typer.Argument(None, help="e.g. table-8.1"),
-              list_targets: bool = typer.Option(False, "--list", help="list what can be reproduced"),
-              json_path: Optional[Path] = typer.Option(None, "--json", help="write the table as JSON here"),
-              record: Optional[Path] = typer.Option(None, help="rerun on this full-scale record file"),
-              dt: Optional[float] = typer.Option(None, help="sample interval of --record (s)"),
-              units: Optional[str] = typer.Option(None, help="units of --record: g, m/s2, cm/s2"),
-              record_format: Optional[str] = typer.Option(None, "--format", help="text or at2 (default: by extension)"),
-              out: Path = typer.Option(DEFAULT_OUT, help="figures and tables go to OUT/TARGET/")):
-    """Reproduce a table of the seed beside the seed's values, with figures."""
+def _record_options_apply(args, entry) -> None:
+    record_only = {"--dt": args.dt, "--units": args.units, "--format": args.record_format}
+    given = [name for name, value in record_only.items() if value is not None]
+    if args.record is None and given:
+        raise InputError("applies only with --record", field=given[0])
+    if args.record is not None and not entry.takes_record:
+        raise InputError(f"{entry.name} is not driven by a ground-motion record", field="--record")
+
+
+def _reproduce(args) -> None:
     from aseismic.studies.registry import REPRODUCIBLE, reproducible
 
-    if list_targets or target is None:
+    if args.list or args.target is None:
         for name, entry in REPRODUCIBLE.items():
-            typer.echo(f"{name}\t{entry.description}")
+            print(f"{name}\t{entry.description}")
         return
-    entry = reproducible(target)
-    if record and not entry.takes_record:
-        raise InputError(f"{target} is not driven by a ground-motion record", field="record")
+    entry = reproducible(args.target)
+    _record_options_apply(args, entry)
+    from aseismic.atomic import check_output_directory, check_writable_file, write_text
+
+    directory = check_output_directory(Path(args.out) / args.target, "--out")
+    json_path = check_writable_file(args.json, "--json") if args.json is not None else None
     from aseismic.excitation import load_record
     from aseismic.report import to_markdown, write_result
 
-    options = entry.options(record=load_record(record, format=record_format, dt=dt, units=units)) if record \
-        else entry.options()
+    values = {}
+    if args.record is not None:
+        values["record"] = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
+    options = entry.options(**values)
     with _progress(5) as progress:
         result = entry.run(options, progress)
     for table in result.tables:
-        typer.echo(to_markdown(table))
+        print(to_markdown(table))
     if not result.tables:
-        typer.echo(json.dumps(result.data, indent=2))
-    write_result(result, out / target, data_name="summary.json")
-    if json_path:
+        print(json.dumps(result.data, indent=2))
+    write_result(result, directory, data_name="summary.json")
+    if json_path is not None:
         tables = [table.to_json() for table in result.tables]
-        content = tables[0] if len(tables) == 1 else tables or {"figure": target, "data": result.data}
-        json_path.write_text(json.dumps(content, indent=2))
-    stderr.print(f"figures and tables in {out / target}")
+        content = tables[0] if len(tables) == 1 else tables or {"figure": args.target, "data": result.data}
+        write_text(json_path, json.dumps(content, indent=2), "--json")
+    print(f"figures and tables in {directory}", file=sys.stderr)
 
 
-@app.command()
-def bench(runs: int = typer.Option(20, help="timed runs per case"),
-          case: Optional[list[str]] = typer.Option(None, help="only these cases")):
-    """Time whole closed-loop runs after compilation; prints one JSON line per case."""
+def _bench(args) -> None:
     from aseismic.workflows import bench as benchmarks
 
-    for line in benchmarks.run(runs, case):
-        typer.echo(json.dumps(line))
+    for line in benchmarks.run(args.runs, args.case):
+        print(json.dumps(line), flush=True)
+
+
+def _version() -> str:
+    from aseismic import __version__
+
+    return f"aseismic {__version__}"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="aseismic",
+                     description="Seismic structural control with acceleration feedback (Dyke 1996, reproduced).")
+    parser.add_argument("--version", action="version", version=_version())
+    parser.add_argument("--debug", action="store_true", help="print the traceback of an unexpected error")
+    commands = parser.add_subparsers(title="commands", metavar="COMMAND", parser_class=_Parser)
+
+    def command(name, handler, help_text):
+        sub = commands.add_parser(name, help=help_text, description=help_text)
+        sub.set_defaults(handler=handler)
+        return sub
+
+    def config_command(name, handler, help_text, schema):
+        sub = command(name, handler, help_text)
+        sub.add_argument("config", type=_path, help=f"TOML file; schema in {schema}")
+        sub.add_argument("--out", type=_path, help="output directory (overrides output.directory)")
+
+    config_command("simulate", _simulate, "Run the strategies a config describes; writes summary.json and figures.",
+                   "the README")
+    config_command("identify", _identify, "Identify a reduced state-space model from shake-table tests; writes "
+                   "model.h5/.mat, fit.json, Bode plots.", "docs/identification.md")
+    config_command("identify-device", _identify_device, "Fit MR damper models to prescribed-motion tests; writes "
+                   "parameters-*.json, norms.json, force overlays.", "docs/identification.md")
+
+    reproduce = command("reproduce", _reproduce, "Reproduce a table of the seed beside the seed's values, "
+                        "with figures.")
+    reproduce.add_argument("target", nargs="?", help="e.g. table-8.1 (see --list)")
+    reproduce.add_argument("--list", action="store_true", help="list what can be reproduced")
+    reproduce.add_argument("--json", type=_path, help="write the table as JSON here")
+    reproduce.add_argument("--record", type=_path, help="rerun on this full-scale record file")
+    reproduce.add_argument("--dt", type=float, help="sample interval of --record (s)")
+    reproduce.add_argument("--units", help="units of --record: g, m/s2, cm/s2")
+    reproduce.add_argument("--format", dest="record_format", help="text or at2 (default: by extension)")
+    reproduce.add_argument("--out", type=_path, default=DEFAULT_OUT, help="figures and tables go to OUT/TARGET/")
+
+    bench = command("bench", _bench, "Time whole closed-loop runs after compilation; prints one JSON line per case.")
+    bench.add_argument("--runs", type=int, default=20, help="timed runs per case")
+    bench.add_argument("--case", action="append", help="only this case (repeatable)")
+    return parser
+
+
+def _interrupt_watchdog() -> None:
+    """End the process with exit 130 if an interrupt is not handled within INTERRUPT_GRACE_S.
+
+    Python handles Ctrl-C between bytecodes, never inside a compiled loop; the loops release the
+    GIL, so this thread, woken by the signal's wakeup byte, can end the run from outside. Nothing is
+    left that looks complete: outputs are only put in place at the end of a successful run.
+    """
+    import socket
+
+    receiver, sender = socket.socketpair()
+    sender.setblocking(False)
+    try:
+        signal.set_wakeup_fd(sender.fileno(), warn_on_full_buffer=False)
+    except ValueError:  # not the main thread (an embedding application): no watchdog
+        return
+
+    def watch():
+        while signal.SIGINT not in receiver.recv(16):
+            pass
+        threading.Event().wait(INTERRUPT_GRACE_S)
+        print("aseismic: interrupted", file=sys.stderr, flush=True)
+        os._exit(130)
+
+    threading.Thread(target=watch, name="aseismic-interrupt", daemon=True).start()
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Entry point: runs the app, turning package errors into one line and exit code 2."""
-    try:
-        app(args=argv, standalone_mode=False)
-    except AseismicError as exc:
-        print(f"aseismic: error: {exc}", file=sys.stderr)
+    """Entry point: parse, run, and map the outcome to the exit codes of the module docstring."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    debug = args.debug or os.environ.get("ASEISMIC_DEBUG", "") not in ("", "0")
+    if not hasattr(args, "handler"):
+        parser.print_help(sys.stderr)
         sys.exit(2)
-    except typer.Abort:
-        sys.exit(130)
-    except Exception as exc:  # click usage errors arrive here with standalone_mode off
-        import click
+    _interrupt_watchdog()
+    try:
+        args.handler(args)
+    except AseismicError as exc:
+        _fail(2, f"aseismic: error: {exc}", debug)
+    except KeyboardInterrupt:
+        _fail(130, "aseismic: interrupted", debug)
+    except OSError as exc:  # the environment: a full disk, a permission, a vanished file
+        where = f"{exc.filename}: " if exc.filename else ""
+        _fail(2, f"aseismic: error: {where}{exc.strerror or exc}", debug)
+    except Exception as exc:
+        _fail(1, f"aseismic: bug: {type(exc).__name__}: {_one_line(exc)} (run with --debug for the traceback)",
+              debug)
 
-        if isinstance(exc, click.exceptions.ClickException):
-            exc.show()
-            sys.exit(exc.exit_code)
-        raise
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
+def _fail(code: int, line: str, debug: bool) -> None:
+    if debug:
+        traceback.print_exc()
+    print(" ".join(line.split()), file=sys.stderr)
+    sys.exit(code)
 
 
 if __name__ == "__main__":

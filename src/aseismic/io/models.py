@@ -16,6 +16,7 @@ import numpy as np
 import scipy.io
 
 from aseismic.errors import InputError
+from aseismic.atomic import atomic_file
 
 __all__ = ["read_model", "write_model"]
 
@@ -27,18 +28,19 @@ def write_model(path, system: ct.StateSpace) -> Path:
     matrices = {key: np.asarray(getattr(system, key), dtype=float) for key in "ABCD"}
     inputs, outputs = list(system.input_labels), list(system.output_labels)
     suffix = path.suffix.lower()
-    if suffix in (".h5", ".hdf5"):
-        with h5py.File(path, "w") as file:
-            group = file.create_group("model")
-            for key, matrix in matrices.items():
-                group.create_dataset(key, data=matrix)
-            group.attrs["inputs"] = inputs
-            group.attrs["outputs"] = outputs
-    elif suffix == ".mat":
-        cells = {key: np.array(names, dtype=object) for key, names in (("inputs", inputs), ("outputs", outputs))}
-        scipy.io.savemat(path, {**matrices, **cells})
-    else:
+    if suffix not in (".h5", ".hdf5", ".mat"):
         raise InputError(f"unknown format {suffix!r}; use .h5 or .mat", field="model")
+    with atomic_file(path, "model") as temporary:
+        if suffix == ".mat":
+            cells = {key: np.array(names, dtype=object) for key, names in (("inputs", inputs), ("outputs", outputs))}
+            scipy.io.savemat(temporary, {**matrices, **cells})
+        else:
+            with h5py.File(temporary, "w") as file:
+                group = file.create_group("model")
+                for key, matrix in matrices.items():
+                    group.create_dataset(key, data=matrix)
+                group.attrs["inputs"] = inputs
+                group.attrs["outputs"] = outputs
     return path
 
 

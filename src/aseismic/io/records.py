@@ -19,6 +19,7 @@ import scipy.io
 
 from aseismic import _validate
 from aseismic.errors import InputError
+from aseismic.atomic import atomic_file
 from aseismic.io.damper_csv import read_damper_csv
 from aseismic.measured import RESERVED, TestRecord
 
@@ -48,20 +49,21 @@ def write_tests(path, tests) -> Path:
     path = Path(path)
     records = list(tests.values()) if isinstance(tests, dict) else list(tests)
     suffix = path.suffix.lower()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    if suffix in HDF5_SUFFIXES:
-        with h5py.File(path, "w") as file:
-            for record in records:
-                group = file.create_group(f"tests/{record.name}")
-                group.attrs["fs"] = record.fs
-                group.attrs["excited"] = record.excited
-                for key, values in record.channels.items():
-                    group.create_dataset(key, data=values)
-    elif suffix == ".mat":
-        content = {r.name: {"fs": r.fs, "excited": r.excited, **r.channels} for r in records}
-        scipy.io.savemat(path, {"tests": content}, do_compression=True)
-    else:
+    if suffix not in (*HDF5_SUFFIXES, ".mat"):
         raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5 or .mat", field="data")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with atomic_file(path, "data") as temporary:
+        if suffix == ".mat":
+            content = {r.name: {"fs": r.fs, "excited": r.excited, **r.channels} for r in records}
+            scipy.io.savemat(temporary, {"tests": content}, do_compression=True)
+        else:
+            with h5py.File(temporary, "w") as file:
+                for record in records:
+                    group = file.create_group(f"tests/{record.name}")
+                    group.attrs["fs"] = record.fs
+                    group.attrs["excited"] = record.excited
+                    for key, values in record.channels.items():
+                        group.create_dataset(key, data=values)
     return path
 
 

@@ -223,7 +223,7 @@ def write(found: LinearIdentification, result: StudyResult, directory) -> list[P
     """Write model.h5, model.mat, fit.json, provenance.json and the Bode figures."""
     from aseismic.report import write_result
 
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    models = [write_model(directory / "model.h5", found.reduced), write_model(directory / "model.mat", found.reduced)]
-    return models + write_result(result, directory, data_name="fit.json")
+    def models(staging: Path) -> list[Path]:
+        return [write_model(staging / "model.h5", found.reduced), write_model(staging / "model.mat", found.reduced)]
+
+    return write_result(result, directory, data_name="fit.json", extra=models)

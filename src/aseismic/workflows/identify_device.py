@@ -217,11 +217,10 @@ def parameters_table(fit: DamperFit, name: str) -> dict:
 def write(fits: dict, result: StudyResult, directory) -> list[Path]:
     from aseismic.report import write_result
 
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for name, fit in fits.items():
-        path = directory / f"parameters-{name}.json"
-        path.write_text(json.dumps(parameters_table(fit, name), indent=2))
-        paths.append(path)
-    return paths + write_result(result, directory, data_name="norms.json")
+    def parameters(staging: Path) -> list[Path]:
+        paths = [staging / f"parameters-{name}.json" for name in fits]
+        for path, (name, fit) in zip(paths, fits.items()):
+            path.write_text(json.dumps(parameters_table(fit, name), indent=2))
+        return paths
+
+    return write_result(result, directory, data_name="norms.json", extra=parameters)
