@@ -11,6 +11,8 @@ from aseismic.errors import InputError
 
 def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) -> np.ndarray:
     """``value`` as a float array: finite, of ``ndim`` dimensions, with at least ``min_size`` elements."""
+    if _holds_text(value):
+        raise InputError(f"must be numeric, got text {value!r}", field=field)
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
@@ -25,9 +27,20 @@ def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) 
     return array
 
 
+def _holds_text(value) -> bool:
+    """Whether ``value`` is or contains a string (numpy would read "5" as 5.0; a config must not)."""
+    if isinstance(value, (str, bytes)):
+        return True
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind in "USO" and any(isinstance(v, (str, bytes)) for v in value.ravel())
+    if isinstance(value, (list, tuple)):
+        return any(_holds_text(v) for v in value)
+    return False
+
+
 def finite_number(value, field: str) -> float:
-    """``value`` as a finite float."""
-    if isinstance(value, bool):
+    """``value`` as a finite float (a bool or a string is not a number)."""
+    if isinstance(value, (bool, str, bytes)):
         raise InputError(f"must be a number, got {value!r}", field=field)
     try:
         number = float(value)

@@ -14,6 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+import math
+import os
+
 import control as ct
 import numpy as np
 
@@ -32,6 +35,10 @@ if TYPE_CHECKING:
 
 DEFAULT_STEP = 2e-4  # s; five steps per 1 kHz controller sample, converged (tests/simulate)
 DEFAULT_OUTPUT_RATE = 1000.0
+MIN_CONTROLLER_SAMPLES = 2
+# Work limits, raised by the environment: 5e7 steps is ~30 s of the Table 8.1 loop.
+MAX_STEPS_VARIABLE, DEFAULT_MAX_STEPS = "ASEISMIC_MAX_STEPS", 5e7
+MAX_MEMORY_VARIABLE, DEFAULT_MAX_MEMORY_GB = "ASEISMIC_MAX_MEMORY_GB", 4.0
 
 
 @dataclass(frozen=True)
@@ -110,14 +117,52 @@ def _rows(plant, names, layout, field_name):
     return np.array(c_rows, dtype=float).reshape(shape[0]), np.array(d_rows, dtype=float).reshape(shape[1])
 
 
+def step_for_rate(sample_rate: float, largest: float = DEFAULT_STEP) -> float:
+    """The largest integration step, at most ``largest``, that divides the period of ``sample_rate``
+    (Hz) into whole steps, so a controller at that rate samples exactly on steps.
+
+    >>> step_for_rate(1000.0), step_for_rate(300.0) * 300 * 17
+    (0.0002, 1.0)
+    """
+    period = 1.0 / positive(sample_rate, "sample_rate")
+    return period / math.ceil(period / positive(largest, "step") * (1.0 - 1e-12))
+
+
 def _steps_per_period(period: float, step: float, field_name: str) -> int:
-    """How many integration steps make up ``period``; the period must be a whole multiple."""
-    count = max(1, int(round(period / step)))
-    if period < step * (1 - 1e-9):
-        return 1
-    if abs(count * step - period) > 1e-9 * period:
-        raise InputError(f"period {period:g} s is not a whole multiple of the step {step:g} s", field=field_name)
+    """How many integration steps make up ``period``; it must be a whole multiple of the step (a
+    rate above the integration rate would run the controller in slow motion)."""
+    count = int(round(period / step))
+    if count < 1 or abs(count * step - period) > 1e-9 * period:
+        raise InputError(f"{1.0 / period:g} Hz is not a whole fraction of the integration rate {1.0 / step:g} Hz "
+                         f"(step {step:g} s); choose a step that divides its period (simulate.step_for_rate)",
+                         field=field_name)
     return count
+
+
+def _check_work(n_steps: int, n_records: int, channels: int, step: float) -> None:
+    """Refuse a run whose steps or recorded histories exceed the limits (raised by environment)."""
+    max_steps = _limit(MAX_STEPS_VARIABLE, DEFAULT_MAX_STEPS)
+    if n_steps > max_steps:
+        raise SimulationError(f"the run needs {n_steps:.3g} integration steps of {step:g} s, above the limit "
+                              f"{max_steps:.3g}; shorten the record or raise the limit with {MAX_STEPS_VARIABLE}",
+                              field="duration")
+    history_bytes = 8.0 * (n_steps + 1 + n_records * channels)
+    max_bytes = _limit(MAX_MEMORY_VARIABLE, DEFAULT_MAX_MEMORY_GB) * 2**30
+    if history_bytes > max_bytes:
+        raise SimulationError(f"the run needs {history_bytes / 2**30:.3g} GiB for its excitation and histories, "
+                              f"above the limit {max_bytes / 2**30:.3g} GiB; lower output_rate, shorten the record "
+                              f"or raise the limit with {MAX_MEMORY_VARIABLE}", field="duration")
+
+
+def _limit(variable: str, default: float) -> float:
+    text = os.environ.get(variable, "").strip()
+    if not text:
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"must be a number, got {text!r}", field=variable) from None
+    return positive(value, variable)
 
 
 @dataclass(frozen=True)
@@ -249,6 +294,13 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     discrete = _discrete_controller(controller, step)
     measured, demands, n_sub = discrete.inputs, discrete.outputs, discrete.steps_per_sample
     n_steps = int(np.floor(duration / step + 1e-9))
+    record_every = _steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate")
+    n_records = n_steps // record_every + 1
+    _check_work(n_steps, n_records, plant.nstates + plant.ninputs + plant.noutputs + len(devices) + len(demands),
+                step)
+    if controller is not None and n_steps // n_sub + 1 < MIN_CONTROLLER_SAMPLES:
+        raise InputError(f"the controller would sample {n_steps // n_sub + 1} time(s) in the {duration:g} s run; "
+                         f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="sample_rate")
     attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
     if np.any(attach_d[:, 1:]):
         raise InputError("a device's displacement or velocity may not depend directly on plant inputs",
@@ -263,7 +315,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         controller=discrete, device_arrays=_device_arrays(devices, demands, measured),
         direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
         excitation=excitation.at(np.arange(n_steps + 1) * step),
-        record_every=_steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate"),
+        record_every=record_every,
         step=step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
     )
 

@@ -22,7 +22,7 @@ from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.signals import DESIRED_FORCE, FORCE, GROUND_ACCELERATION, floor_names
-from aseismic.simulate.engine import DEFAULT_STEP, Attachment, Controller, simulate
+from aseismic.simulate.engine import DEFAULT_OUTPUT_RATE, Attachment, Controller, simulate, step_for_rate
 from aseismic.simulate.response import Response
 from aseismic.structures import ShearBuilding
 
@@ -59,7 +59,7 @@ class SemiActiveSetup:
     ideal_active_weights: dict[str, float] | None = None
     sensor_noise: dict[str, float] = field(default_factory=dict)
     seed: int = 0
-    step: float = DEFAULT_STEP
+    step: float | None = None  # default: the largest up to DEFAULT_STEP that divides the sample period
 
     def __post_init__(self):
         if not isinstance(self.building, ShearBuilding):
@@ -68,7 +68,9 @@ class SemiActiveSetup:
             raise InputError("must be a GroundMotion", field="excitation")
         integer_in(self.floor, 1, self.building.n, "floor")
         positive(self.v_max, "v_max")
-        positive(self.sample_rate, "sample_rate")
+        if self.step is None:
+            object.__setattr__(self, "step", step_for_rate(self.sample_rate))
+        positive(self.step, "step")
         positive(self.r, "r")
         positive(self.noise_ratio, "noise_ratio")
         outputs = self.building.state_space().output_labels
@@ -118,7 +120,13 @@ class StrategyRunner:
     def simulate(self, **kwargs) -> Response:
         s = self.setup
         return simulate(self.plant, s.excitation, excitation_input=GROUND_ACCELERATION, step=s.step,
-                        sensor_noise=s.sensor_noise, seed=s.seed, **kwargs)
+                        sensor_noise=s.sensor_noise, seed=s.seed, output_rate=self.output_rate(), **kwargs)
+
+    def output_rate(self) -> float:
+        """Histories at 1 kHz where that is a whole number of steps, else at the controller's rate."""
+        steps = 1.0 / (DEFAULT_OUTPUT_RATE * self.setup.step)
+        whole = steps >= 1 and abs(steps - round(steps)) < 1e-9 * steps
+        return DEFAULT_OUTPUT_RATE if whole else self.setup.sample_rate
 
     def damper(self, law) -> Attachment:
         floor = self.setup.floor
