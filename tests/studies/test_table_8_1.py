@@ -92,7 +92,7 @@ def test_peknold_record_uncontrolled_within_4_percent(peknold_path):
 
 
 def test_el_centro_spacing_of_0_01_s_is_what_reproduces_the_uncontrolled_row():
-    """quakeio's file says dt = 0.02 s; read that way the uncontrolled x3 would be ~80% above the seed."""
+    """The record's file says dt = 0.02 s; read that way the uncontrolled x3 would be ~80% above the seed."""
     from aseismic.excitation import GroundMotion, el_centro
 
     corrected = el_centro()

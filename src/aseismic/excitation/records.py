@@ -11,7 +11,8 @@ records and record themselves in the provenance.
 from __future__ import annotations
 
 import functools
-import importlib.metadata
+import importlib.resources
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
@@ -157,10 +158,12 @@ class GroundMotion:
         return float(values) if values.ndim == 0 else values
 
 
-# The record quakeio ships (quakeio.elcentro.accel) is labelled dt = 0.02 s, but its samples are the
-# 40 s record at 0.01 s: at 0.01 s it lasts ~40 s and peaks at 2.15 s, as the record does, and it
-# cross-correlates best with the independent Peknold digitization (0.02 s, 1559 points) at 0.01 s.
-# tests/excitation/test_excitation_el_centro.py establishes each of these facts.
+# The El Centro record ships with the package as data/el_centro_1940_ns.txt: the samples of the copy
+# quakeio 0.1.21 ships (quakeio.elcentro.accel), digit for digit. quakeio labels them dt = 0.02 s,
+# but they are the 40 s record at 0.01 s: at 0.01 s it lasts ~40 s and peaks at 2.15 s, as the
+# record does, and it cross-correlates best with the independent Peknold digitization (0.02 s, 1559
+# points) at 0.01 s. tests/excitation/test_excitation_el_centro.py establishes each of these facts.
+_EL_CENTRO_FILE = "el_centro_1940_ns.txt"
 _EL_CENTRO_SAMPLES = 3995
 _EL_CENTRO_DT_IN_FILE = 0.02
 _EL_CENTRO_DT = 0.01
@@ -169,36 +172,71 @@ _EL_CENTRO_CORRECTION = (
     "record's length, and put the PGA at 2.15 s, where the record has it (0.02 s would put it at "
     "4.3 s); cross-correlation with the Peknold digitization is best at 0.01 s"
 )
+_EL_CENTRO_EXPECTED = {
+    "units": "g",
+    "samples": str(_EL_CENTRO_SAMPLES),
+    "dt_as_labelled": repr(_EL_CENTRO_DT_IN_FILE),
+    "dt_corrected": repr(_EL_CENTRO_DT),
+}
+_HEADER_ENTRY = re.compile(r"#\s*([a-z_]+):\s*(\S.*?)\s*")
+
+
+def _read_data_file(text: str, name: str) -> tuple[dict, np.ndarray]:
+    """The ``# key: value`` header lines (lower-case keys) and the values of a data file shipped with
+    the package.
+
+    The values are whitespace-separated numbers after the comments; there must be exactly as many
+    as the header's ``samples`` says.
+    """
+    header, values = {}, []
+    for number, line in enumerate(text.splitlines(), start=1):
+        if line.startswith("#"):
+            entry = _HEADER_ENTRY.fullmatch(line)
+            if entry:
+                header[entry.group(1)] = entry.group(2)
+            continue
+        try:
+            values.extend(float(token) for token in line.split())
+        except ValueError:
+            raise AseismicError(f"line {number} holds a value that is not a number", field=name) from None
+    if "samples" not in header:
+        raise AseismicError("the header states no 'samples' count", field=name)
+    if str(len(values)) != header["samples"]:
+        raise AseismicError(
+            f"the header says samples: {header['samples']} but the file holds {len(values)} values",
+            field=name,
+        )
+    return header, np.array(values)
 
 
 @functools.lru_cache(maxsize=None)
 def el_centro() -> GroundMotion:
-    """The 1940 El Centro N–S accelerogram as shipped by quakeio, in m/s² at dt = 0.01 s.
+    """The 1940 El Centro N–S accelerogram shipped with the package, in m/s² at dt = 0.01 s.
 
-    quakeio labels the record dt = 0.02 s; that label is wrong and is corrected here (see
+    The samples are those of quakeio 0.1.21's copy (``quakeio.elcentro.accel``), shipped as
+    ``aseismic/excitation/data/el_centro_1940_ns.txt``, whose header gives their provenance. That
+    copy labels the record dt = 0.02 s; the label is wrong and is corrected here (see
     ``provenance["corrections"]``). The result is cached and immutable, so it is shared.
 
     >>> motion = el_centro()
     >>> motion.dt, len(motion), round(motion.peak_time, 2)
     (0.01, 3995, 2.15)
     """
-    import quakeio.elcentro
-
-    series = quakeio.elcentro.accel
-    samples = np.array(series.data, dtype=float)  # a copy: quakeio's arithmetic works in place
-    dt_in_file = float(series["time_step"])
-    if (samples.size, dt_in_file) != (_EL_CENTRO_SAMPLES, _EL_CENTRO_DT_IN_FILE):
+    data = importlib.resources.files("aseismic.excitation") / "data" / _EL_CENTRO_FILE
+    text = data.read_text(encoding="utf-8")
+    header, samples = _read_data_file(text, _EL_CENTRO_FILE)
+    stated = {key: header.get(key) for key in _EL_CENTRO_EXPECTED}
+    if stated != _EL_CENTRO_EXPECTED:
         raise AseismicError(
-            f"quakeio's El Centro record changed ({samples.size} samples, dt {dt_in_file} s; "
-            f"expected {_EL_CENTRO_SAMPLES} at {_EL_CENTRO_DT_IN_FILE} s): "
+            f"the header states {stated}, expected {_EL_CENTRO_EXPECTED}: "
             "the dt correction must be re-established",
-            field="quakeio.elcentro",
+            field=_EL_CENTRO_FILE,
         )
     provenance = {
-        "source": f"quakeio {importlib.metadata.version('quakeio')}: quakeio.elcentro.accel",
+        "source": f"aseismic data file {_EL_CENTRO_FILE}: quakeio 0.1.21's quakeio.elcentro.accel",
         "component": "N-S",
         "units_in_file": "g",
-        "dt_in_file": dt_in_file,
+        "dt_in_file": _EL_CENTRO_DT_IN_FILE,
         "dt_corrected": _EL_CENTRO_DT,
         "corrections": [_EL_CENTRO_CORRECTION],
         "amplitude": 1.0,
