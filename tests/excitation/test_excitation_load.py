@@ -1,6 +1,5 @@
 """load_record: plain text and PEER NGA AT2 files, units, and every refusal naming its field."""
 
-import importlib.metadata
 import tempfile
 from pathlib import Path
 
@@ -8,7 +7,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from quakeio.parse.nga import read_nga
 
 from aseismic.errors import InputError
 from aseismic.excitation import load_record
@@ -138,35 +136,24 @@ def test_at2_round_trip(write_at2, count):
     assert record.provenance["npts_in_file"] == count
 
 
-def test_quakeio_reader_drops_the_last_line(write_at2):
-    """What quakeio's read_nga does with a well-formed file: it loses the last line of values."""
-    if importlib.metadata.version("quakeio") != "0.1.21":
-        pytest.skip("finding established for quakeio 0.1.21")
-    for count, kept in [(23, 20), (20, 15), (6, 5), (5, 0)]:
-        path = write_at2(np.arange(1, count + 1) * 1e-3)
-        assert len(read_nga(str(path)).data) == kept
-
-
-def test_at2_loader_repairs_and_says_so(write_at2):
-    values = np.arange(1, 24) * 1e-3
+@pytest.mark.parametrize("count", [23, 20, 6, 5])
+def test_at2_last_line_of_values_is_read(write_at2, count):
+    # A reader that skips the last line (quakeio 0.1.21's read_nga did: genfromtxt skip_footer=1)
+    # would keep 20, 15, 5 and 0 of these samples; ours keeps all, and corrects nothing.
+    values = np.arange(1, count + 1) * 1e-3
     record = load_record(write_at2(values))
-    np.testing.assert_allclose(record.acceleration, values * G)
-    quakeio_kept = len(read_nga(str(write_at2(values))).data)
-    notes = " ".join(record.provenance["corrections"])
-    if quakeio_kept < len(values):
-        assert f"dropped the last {len(values) - quakeio_kept} sample(s)" in notes
-    else:
-        assert notes == ""
+    np.testing.assert_allclose(record.acceleration, values * G, rtol=1e-15)
+    assert record.acceleration[-1] == pytest.approx(count * 1e-3 * G, rel=1e-15)
+    assert record.provenance["corrections"] == ()
 
 
-def test_at2_header_quakeio_cannot_read(write_at2):
-    # quakeio's DT pattern needs a space after "DT="; the loader reads such headers itself.
+def test_at2_header_without_a_space_after_dt(write_at2):
     path = write_at2([0.1, 0.2, 0.3], dt=0.02)
     path.write_text(path.read_text().replace("DT= ", "DT="))
     record = load_record(path)
     assert record.dt == 0.02
     assert len(record) == 3
-    assert "read_nga failed" in " ".join(record.provenance["corrections"])
+    assert record.provenance["corrections"] == ()
 
 
 def test_at2_format_from_extension_or_argument(write_at2):
@@ -230,11 +217,19 @@ def test_at2_bad_files(write_at2, edit, words):
     assert words in str(error.value)
 
 
-def test_at2_nonstandard_header_is_refused(write_at2):
-    # quakeio skips exactly 4 header lines, so with 5 it would read the NPTS line as data: refuse.
+def test_at2_header_of_five_lines_is_read_after_its_npts_line(write_at2):
+    # The values are those after the NPTS line, wherever it is, and there must still be NPTS of them.
     path = write_at2([0.1, 0.2, 0.3])
     path.write_text(path.read_text().replace("TEST RECORD", "EXTRA LINE\nTEST RECORD"))
+    record = load_record(path)
+    np.testing.assert_allclose(record.acceleration, np.array([0.1, 0.2, 0.3]) * G, rtol=1e-15)
+    assert record.provenance["npts_in_file"] == 3
+
+
+def test_at2_text_after_the_npts_line_is_refused(write_at2):
+    path = write_at2([0.1, 0.2, 0.3])
+    path.write_text(path.read_text().replace(" SEC\n", " SEC\nAN EXTRA HEADER LINE\n"))
     with pytest.raises(InputError) as error:
         load_record(path)
     assert error.value.field == "record"
-    assert "disagree" in str(error.value)
+    assert "line 5" in str(error.value) and "'AN'" in str(error.value)

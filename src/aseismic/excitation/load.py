@@ -1,16 +1,19 @@
 """Reading ground-motion records from files: PEER NGA ``.AT2`` and plain text.
 
-AT2 files are read through quakeio and checked against the ``NPTS`` of their header. quakeio
-0.1.21's ``read_nga`` reads the values with ``numpy.genfromtxt(..., skip_footer=1)``, which always
-drops the last line of values (1 to 5 samples, or the whole record when it fits on one line), and it
-does not check NPTS. So the values are also read directly: quakeio's series must agree with them
-sample for sample, the direct read must hold exactly NPTS values, and the samples quakeio dropped
-are restored from it; ``provenance["corrections"]`` says so whenever that happens.
+Both readers are the package's own; no third-party parser is used. Ground-motion file formats stay
+in ``aseismic.excitation``, beside :class:`GroundMotion` and its provenance, and not in
+``aseismic.io`` (measured test records and identified models): that is the package's layering
+decision.
+
+An AT2 file's header is parsed for ``NPTS``, ``DT`` and the units (the ``NPTS= ..., DT= ...`` line
+must be among the first 10; the standard layout has it 4th); the values after that line are read
+one by one (each must be a finite number, its line named if not) and there must be exactly
+NPTS of them. A ``dt`` given by the caller may override the header's (recorded in
+``provenance["corrections"]``), and ``units``, when given, must agree with the header's.
 """
 
 from __future__ import annotations
 
-import importlib.metadata
 import os
 import re
 from pathlib import Path
@@ -134,7 +137,6 @@ def _read_at2(path: Path, dt, units):
     factor = _at2_units_factor(file_units, units, path)
     provenance = _base_provenance(path, "at2", file_units, file_dt)
     provenance["npts_in_file"] = npts
-    provenance["reader"] = _check_quakeio(path, values, provenance["corrections"])
     return values * factor, _at2_dt(dt, file_dt, provenance["corrections"]), provenance
 
 
@@ -187,29 +189,3 @@ def _at2_dt(dt, file_dt: float, corrections: list) -> float:
         corrections.append(f"dt {file_dt:g} s of the header overridden by the caller: {dt:g} s")
     return dt
 
-
-def _check_quakeio(path: Path, values: np.ndarray, corrections: list) -> str:
-    """Read ``path`` with quakeio, check it against the directly read ``values``, note losses."""
-    from quakeio.parse.nga import read_nga
-
-    reader = f"quakeio {importlib.metadata.version('quakeio')} read_nga"
-    try:
-        series = np.asarray(read_nga(str(path)).data, dtype=float).ravel()
-    except Exception as exc:  # a third-party parser: its failure is reported, not raised
-        corrections.append(f"{reader} failed ({exc!r}); values read directly")
-        return f"{reader} (failed), direct read"
-    common = min(series.size, values.size)
-    if series.size > values.size or not np.array_equal(series[:common], values[:common]):
-        differ = np.flatnonzero(series[:common] != values[:common])
-        where = f"at sample {differ[0]}" if differ.size else f"in count ({series.size})"
-        raise InputError(
-            f"{path.name}: {reader} and a direct read of the values disagree {where}; "
-            "is the header not the standard 4 lines?",
-            field="record",
-        )
-    if series.size < values.size:
-        corrections.append(
-            f"{reader} dropped the last {values.size - series.size} sample(s) (its genfromtxt "
-            "skip_footer=1 drops the last line); restored from a direct read of the file"
-        )
-    return f"{reader}, checked against NPTS and a direct read"
