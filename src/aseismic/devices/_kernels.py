@@ -7,7 +7,11 @@ One interface serves the prescribed-motion runner, identification and the closed
 - ``force(kind, p, q, x, v, command)``: the damper force (N), positive when it resists a positive
   piston velocity; the structure feels minus this force;
 - ``advance(kind, p, q, x0, v0, x1, v1, command, h, work)``: one classical RK4 step of length ``h``
-  with the piston displacement and velocity varying linearly from (x0, v0) to (x1, v1).
+  with the piston displacement and velocity varying linearly from (x0, v0) to (x1, v1);
+- ``advance_interval(kind, p, q, x0, v0, x1, v1, c0, c1, dt, n_sub, work)``: an interval of length
+  ``dt`` in ``n_sub`` equal RK4 steps, displacement, velocity and command linear across it, each
+  step with the command at its midpoint: the one sub-step loop of the prescribed runner, the fit's
+  kernels and the closed-loop simulator.
 
 ``p`` is the model's parameter vector in SI (layout: ``*Parameters.to_array`` in ``models.py``),
 ``command`` the voltage to the current driver (V; only the generalized model uses it), and ``work``
@@ -140,7 +144,7 @@ def rate_bound(kind, p, relative_velocity, command):
     if kind == MODIFIED_BOUC_WEN:
         alpha, k0, c, gamma, beta, a, n, filter_rate = p[5], p[1], p[0] + p[2], p[6], p[7], p[8], p[9], 0.0
     else:
-        alpha = p[7] + p[8] * max(command, 0.0)
+        alpha = _generalized_coefficients(p, max(command, 0.0))[0]
         k0, c, gamma, beta, a, n, filter_rate = p[2], p[0] + p[3], p[9], p[10], p[11], p[12], p[13]
     z_max = (a / (gamma + beta)) ** (1.0 / n)
     slope = n * (gamma + abs(beta)) * z_max ** (n - 1.0)
@@ -186,14 +190,30 @@ def advance(kind, p, q, x0, v0, x1, v1, command, h, work):
         q[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
 
+@njit(cache=True, inline="always")
+def advance_interval(kind, p, q, x0, v0, x1, v1, c0, c1, dt, n_sub, work):
+    """Advance ``q`` over an interval of length ``dt`` in ``n_sub`` equal RK4 steps (``advance``).
+
+    Displacement, velocity and command go linearly from (x0, v0, c0) to (x1, v1, c1); each step
+    takes the command at its midpoint (a held command: ``c0 == c1``).
+    """
+    h = dt / n_sub
+    dx, dv, dc = x1 - x0, v1 - v0, c1 - c0
+    for j in range(n_sub):
+        a = j / n_sub
+        b = (j + 1) / n_sub
+        advance(kind, p, q, x0 + dx * a, v0 + dv * a, x0 + dx * b, v0 + dv * b, c0 + dc * (j + 0.5) / n_sub, h,
+                work)
+
+
 @njit(cache=True)
 def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states):
     """Integrate ``q`` along a prescribed piston history; fill ``forces`` and ``states``.
 
     Between samples ``i`` and ``i + 1`` the displacement, velocity and command are taken as
-    linear in time; the interval is cut into ``ceil(dt / h_max)`` equal RK4 sub-steps (``advance``),
-    each with the command at its midpoint. ``q`` is the state at ``time[0]`` and is updated in
-    place; ``states`` has shape (len(time), n_states(kind)).
+    linear in time; the interval is cut into ``ceil(dt / h_max)`` equal RK4 sub-steps
+    (``advance_interval``), each with the command at its midpoint. ``q`` is the state at
+    ``time[0]`` and is updated in place; ``states`` has shape (len(time), n_states(kind)).
     """
     m = _N_STATES[kind]
     work = np.zeros(5 * max(m, 1))
@@ -203,23 +223,7 @@ def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states):
     for i in range(time.shape[0] - 1):
         dt = time[i + 1] - time[i]
         n_sub = max(1, int(np.ceil(dt / h_max - 1e-9)))
-        h = dt / n_sub
-        for j in range(n_sub):
-            a = j / n_sub
-            b = (j + 1) / n_sub
-            c = command[i] + (command[i + 1] - command[i]) * (j + 0.5) / n_sub
-            advance(
-                kind,
-                p,
-                q,
-                x[i] + (x[i + 1] - x[i]) * a,
-                v[i] + (v[i + 1] - v[i]) * a,
-                x[i] + (x[i + 1] - x[i]) * b,
-                v[i] + (v[i + 1] - v[i]) * b,
-                c,
-                h,
-                work,
-            )
+        advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1], dt, n_sub, work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
         for k in range(m):
             states[i + 1, k] = q[k]

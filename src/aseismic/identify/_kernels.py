@@ -15,7 +15,7 @@ residual evaluation of several tests uses every core.
 import numpy as np
 from numba import njit, prange
 
-from aseismic.devices._kernels import _N_STATES, advance, force, rate_bound
+from aseismic.devices._kernels import _N_STATES, advance_interval, force, rate_bound
 
 
 @njit(cache=True)
@@ -37,14 +37,8 @@ def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi):
     """Samples ``lo:hi`` of the concatenated arrays (interval ``i`` uses ``counts[i]``)."""
     forces[lo] = force(kind, p, q, x[lo], v[lo], command[lo])
     for i in range(lo, hi - 1):
-        n_sub = counts[i]
-        h = (time[i + 1] - time[i]) / n_sub
-        dx, dv, dc = x[i + 1] - x[i], v[i + 1] - v[i], command[i + 1] - command[i]
-        for j in range(n_sub):
-            a = j / n_sub
-            b = (j + 1) / n_sub
-            advance(kind, p, q, x[i] + dx * a, v[i] + dv * a, x[i] + dx * b, v[i] + dv * b,
-                    command[i] + dc * (j + 0.5) / n_sub, h, work)
+        advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1],
+                         time[i + 1] - time[i], counts[i], work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
         if not np.isfinite(forces[i + 1]):  # diverged: the rest of this test is meaningless
             forces[i + 1 : hi] = np.nan

@@ -17,7 +17,7 @@ view or non-inlined call with array arguments costs reference counting in the ho
 import numpy as np
 from numba import njit
 
-from aseismic.devices._kernels import advance, force, rate_bound, sliding_velocity
+from aseismic.devices._kernels import advance_interval, force, rate_bound, sliding_velocity
 from aseismic.semiactive._kernels import command
 
 
@@ -50,11 +50,7 @@ def _advance_device(kind, p, q, x0, v0, x1, v1, command, step, work):
     sliding = max(abs(sliding_velocity(kind, p, q, x0, v0, command)),
                   abs(sliding_velocity(kind, p, q, x1, v1, command)))
     n_sub = max(1, int(np.ceil(step * rate_bound(kind, p, sliding, command))))
-    h = step / n_sub
-    for k in range(n_sub):
-        a, b = k / n_sub, (k + 1) / n_sub
-        advance(kind, p, q, x0 + (x1 - x0) * a, v0 + (v1 - v0) * a, x0 + (x1 - x0) * b, v0 + (v1 - v0) * b,
-                command, h, work)
+    advance_interval(kind, p, q, x0, v0, x1, v1, command, command, step, n_sub, work)
 
 
 @njit(cache=True, inline="always")
