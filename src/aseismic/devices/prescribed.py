@@ -51,7 +51,7 @@ from aseismic.devices.models import (
 )
 from aseismic.errors import InputError, SimulationError
 
-__all__ = ["Motion", "PrescribedResult", "simulate_prescribed", "sinusoid", "stable_step"]
+__all__ = ["Motion", "PrescribedResult", "simulate_prescribed", "sinusoid", "sliding_velocity_offset", "stable_step"]
 
 STEP_SAFETY = 1.0
 """h * rho for the automatic sub-step; RK4's real stability limit is 2.785."""
@@ -115,15 +115,25 @@ def stable_step(
     return math.inf if rho <= 0.0 else STEP_SAFETY / rho
 
 
+def sliding_velocity_offset(model: DamperModel, displacement_range: float, max_voltage: float) -> float:
+    """The sliding-velocity bound: ``|v - y'| <= |v| + offset`` (m/s) across the Bouc-Wen element
+    of the modified and generalized models, over motions with peak-to-peak displacement
+    ``displacement_range`` (m) and command ``<= max_voltage`` (V), with
+    ``offset = (alpha z_max + k0 ptp(x)) / (c0 + c1)``, alpha at the largest command and the
+    smallest ``c0 + c1`` (eq. 7.17 at 0 V); 0 for the other models, which slide at ``v``.
+    """
+    if isinstance(model, ModifiedBoucWenParameters):
+        alpha, c = model.alpha, model.c0 + model.c1
+    elif isinstance(model, GeneralizedParameters):
+        alpha, c = model.at_voltage(max_voltage)[0], model.c0a + model.c1a  # smallest c0 + c1
+    else:
+        return 0.0
+    return (alpha * model.z_max + model.k0 * displacement_range) / c
+
+
 def _rate_bound(model: DamperModel, v: float, d: float, u: float) -> float:
     """Bound on the spectral radius of d(q')/dq (1/s) over a record; see the module docstring."""
-    relative_velocity = v
-    if isinstance(model, (ModifiedBoucWenParameters, GeneralizedParameters)):
-        if isinstance(model, ModifiedBoucWenParameters):
-            alpha, c = model.alpha, model.c0 + model.c1
-        else:
-            alpha, c = model.alpha_a + model.alpha_b * u, model.c0a + model.c1a  # smallest c0 + c1
-        relative_velocity = v + (alpha * model.z_max + model.k0 * d) / c
+    relative_velocity = v + sliding_velocity_offset(model, d, u)
     return float(_kernels.rate_bound(model.kind, model.to_array(), relative_velocity, u))
 
 

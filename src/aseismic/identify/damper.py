@@ -51,9 +51,8 @@ from aseismic.devices.models import (
     DamperModel,
     GamotaFiliskoParameters,
     GeneralizedParameters,
-    ModifiedBoucWenParameters,
 )
-from aseismic.devices.prescribed import STEP_SAFETY
+from aseismic.devices.prescribed import STEP_SAFETY, sliding_velocity_offset
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify import _kernels
 from aseismic.identify.error_norms import ErrorNorms, error_norms
@@ -171,14 +170,10 @@ def substeps(model: DamperModel, test: DamperTest) -> np.ndarray:
     ``h rho <= STEP_SAFETY`` with the bound ``rho`` of :func:`aseismic.devices.stable_step` taken
     at each interval's own velocity rather than the record's peak. For the modified models the
     sliding velocity ``v - y'`` is bounded by ``|v| + (alpha z_max + k0 ptp(x)) / (c0 + c1)``, with
-    alpha at the largest command and the smallest ``c0 + c1``, as ``stable_step`` does."""
+    alpha at the largest command and the smallest ``c0 + c1``
+    (:func:`aseismic.devices.prescribed.sliding_velocity_offset`, as ``stable_step`` does)."""
     u_max = float(np.max(test.command))
-    offset = 0.0
-    if isinstance(model, ModifiedBoucWenParameters):
-        offset = (model.alpha * model.z_max + model.k0 * float(np.ptp(test.displacement))) / (model.c0 + model.c1)
-    elif isinstance(model, GeneralizedParameters):
-        alpha = model.alpha_a + model.alpha_b * u_max
-        offset = (alpha * model.z_max + model.k0 * float(np.ptp(test.displacement))) / (model.c0a + model.c1a)
+    offset = sliding_velocity_offset(model, float(np.ptp(test.displacement)), u_max)
     return _kernels.substeps(model.kind, np.ascontiguousarray(model.to_array()), test.time, test.velocity,
                              offset, u_max, STEP_SAFETY)
 
