@@ -1,4 +1,4 @@
-"""Closed-loop analysis: interconnection by name, stability, rms by Lyapunov, loop gain, modes.
+"""Closed-loop analysis: interconnection by name, stability, rms by Lyapunov, loop gain (modes: ``linear_systems``).
 
 White-noise convention (the seed's): a disturbance of *two-sided* spectral density ``S0`` per
 rad/s, ``E[d(t) d(t+τ)] = 2π S0 δ(τ)``, so ``σ² = ∫_{−∞}^{∞} |H(jω)|² S0 dω``; for a single-degree-
@@ -150,21 +150,3 @@ def loop_gain(plant: ct.StateSpace, controller: ct.StateSpace, frequency_hz) -> 
     p_yu = np.asarray(plant.frequency_response(omega, squeeze=False).complex)[measured, command, :]
     k = np.asarray(controller.frequency_response(omega, squeeze=False).complex)[0, :, :]
     return LoopGain(frequency_hz, np.einsum("jw,jw->w", k, p_yu))
-
-
-@dataclass(frozen=True)
-class Modes:
-    """Oscillatory modes (complex pole pairs), by ascending natural frequency."""
-
-    frequency_hz: np.ndarray
-    damping_ratio: np.ndarray
-
-
-def modal_properties(system: ct.StateSpace) -> Modes:
-    """Natural frequencies |λ|/2π and damping ratios −Re λ/|λ| of the complex pole pairs."""
-    a = _matrices(_check_system(system, "system"))[0]
-    poles = np.linalg.eigvals(a)
-    pairs = poles[poles.imag > 1e-9 * np.abs(poles).max()]
-    order = np.argsort(np.abs(pairs))
-    pairs = pairs[order]
-    return Modes(np.abs(pairs) / (2 * np.pi), -pairs.real / np.abs(pairs))

@@ -13,7 +13,9 @@
   columns first normalized to a unit Hankel norm: inputs in different units (a ground
   acceleration in m/s², a command in m) then count alike at weight 1, where the raw units would
   let the larger column decide alone what is kept.
-- :func:`modal_properties`: natural frequencies and damping ratios of a model's poles.
+- :func:`frequency_response`: a model's response from one named input (by
+  :func:`aseismic.linear_systems.resolvent_response`); :func:`modal_properties` (natural
+  frequencies and damping ratios of a model's poles) is :func:`aseismic.linear_systems.modal_properties`.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import numpy as np
 from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify.rational import ColumnFit
+from aseismic.linear_systems import modal_properties, resolvent_response
 
 __all__ = ["balanced_reduction", "controller_canonical", "frequency_response", "modal_properties", "stack"]
 
@@ -120,17 +123,4 @@ def frequency_response(system: ct.StateSpace, input: str, frequency) -> np.ndarr
         raise InputError(f"{input!r} is not an input ({list(system.input_labels)})", field="input")
     j = list(system.input_labels).index(input)
     a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
-    s = 2j * np.pi * np.asarray(frequency, float)
-    eye = np.eye(a.shape[0])
-    resolvent = np.linalg.solve(s[:, None, None] * eye - a, np.broadcast_to(b[:, [j]], (s.size, a.shape[0], 1)))
-    return (c @ resolvent[..., 0].T) + d[:, [j]]
-
-
-def modal_properties(system_or_poles) -> tuple[np.ndarray, np.ndarray]:
-    """(natural frequencies in Hz, damping ratios) of the complex pole pairs, by frequency."""
-    poles = np.linalg.eigvals(np.asarray(system_or_poles.A, float)) if hasattr(system_or_poles, "A") \
-        else np.asarray(system_or_poles, complex)
-    pairs = poles[poles.imag > 1e-9 * np.maximum(np.abs(poles), 1.0)]
-    order = np.argsort(np.abs(pairs))
-    pairs = pairs[order]
-    return np.abs(pairs) / (2 * np.pi), -pairs.real / np.abs(pairs)
+    return resolvent_response(a, b[:, j], c, d[:, j], 2j * np.pi * np.asarray(frequency, float))

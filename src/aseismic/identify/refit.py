@@ -39,6 +39,7 @@ import scipy.optimize
 from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.identify.rational import fit_lines, line_weights
+from aseismic.linear_systems import resolvent
 from aseismic.measure.transfer import FrequencyResponse
 
 __all__ = ["refine_modes", "refit", "refit_residues", "weighted_error"]
@@ -97,9 +98,7 @@ def _feedthrough(system: ct.StateSpace, feedthrough) -> np.ndarray:
 
 def _states(a: np.ndarray, b: np.ndarray, line: _Lines) -> np.ndarray:
     """``(sI - A)^-1 b_j`` on the lines (lines x states)."""
-    n = a.shape[0]
-    shifted = line.s[:, None, None] * np.eye(n) - a
-    return np.linalg.solve(shifted, np.broadcast_to(b[:, [line.column]], (line.s.size, n, 1)))[..., 0]
+    return resolvent(a, b[:, line.column], line.s)
 
 
 def _error(a, b, c, d, lines: list[_Lines]) -> float:
@@ -159,8 +158,7 @@ def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | N
             solution = _least_squares(np.vstack(blocks), np.concatenate(targets))
             c[i], d[i, extra] = solution[:n], solution[n:]
         for line in lines:  # B for C and D held, over the outputs of the test that excites input j
-            shifted = np.swapaxes(line.s[:, None, None] * np.eye(n) - a, 1, 2)
-            left = np.linalg.solve(shifted, np.broadcast_to(c[line.rows].T, (line.s.size, n, len(line.rows))))
+            left = resolvent(a.T, c[line.rows].T, line.s)  # (sI - A)^-T C^T
             blocks = [line.weights[k][:, None] * left[:, :, k] for k in range(len(line.rows))]
             targets = [line.weights[k] * (line.response[k] - d[i, line.column]) for k, i in enumerate(line.rows)]
             b[:, line.column] = _least_squares(np.vstack(blocks), np.concatenate(targets))

@@ -25,12 +25,11 @@ from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_brac
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.io.records import TestRecord
+from aseismic.linear_systems import resolvent_response
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.structures import ShearBuilding
 
 __all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test"]
-
-_CHUNK = 16384
 
 
 def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float = 1.0e5,
@@ -78,12 +77,7 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
         raise InputError("must be asymptotically stable for a steady-state response", field="system")
     out = np.zeros((c.shape[0], spectrum.size), complex)
-    eye = np.eye(a.shape[0])
-    for start in range(0, lines.size, _CHUNK):
-        chunk = lines[start:start + _CHUNK]
-        resolvent = np.linalg.solve(1j * omega[chunk, None, None] * eye - a, np.broadcast_to(b, (chunk.size, *b.shape)))
-        gain = c @ resolvent[..., 0].T + d
-        out[:, chunk] = gain * spectrum[chunk]
+    out[:, lines] = resolvent_response(a, b[:, 0], c, d[:, 0], 1j * omega[lines]) * spectrum[lines]
     return np.fft.irfft(out, u.size, axis=1)
 
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from aseismic._validate import finite_array, integer_in
 from aseismic.errors import InputError
+from aseismic.linear_systems import modal_properties
 
 GROUND_INPUT = "xg_dd"
 
@@ -76,11 +77,9 @@ class ShearBuilding:
         return np.sort(np.sqrt(eigenvalues.real)) / (2 * np.pi)
 
     def damping_ratios(self) -> np.ndarray:
-        """Modal damping ratios of the state matrix, ordered like the frequencies."""
-        poles = np.linalg.eigvals(self._state_matrix())
-        poles = poles[poles.imag > 0]
-        order = np.argsort(np.abs(poles))
-        return -poles.real[order] / np.abs(poles[order])
+        """Modal damping ratios of the state matrix, ordered like the frequencies
+        (:func:`aseismic.linear_systems.modal_properties`)."""
+        return modal_properties(np.linalg.eigvals(self._state_matrix())).damping_ratio
 
     def device_location(self, floor: int) -> np.ndarray:
         """The column G of eq. 8.5 for a device under ``floor`` (1-based)."""

@@ -1,0 +1,88 @@
+"""Modal properties and resolvent frequency response of linear state-space models.
+
+One definition of each, low enough for ``structures``, ``measure``, ``identify`` and ``design`` to
+use (it needs numpy only; a system is anything with arrays ``A, B, C, D``, e.g. a
+``control.StateSpace``):
+
+- :func:`modal_properties`: natural frequencies ``|λ|/2π`` (Hz) and damping ratios ``−Re λ/|λ|``
+  of the complex pole pairs, by ascending frequency, as :class:`Modes` (a named tuple, so
+  ``frequencies, damping = modal_properties(system)`` also works);
+- :func:`resolvent`: ``(sI − A)⁻¹ B`` at complex frequencies ``s``, by one batched solve per chunk
+  of frequencies;
+- :func:`resolvent_response`: ``C (sI − A)⁻¹ b + d`` of one input column at ``s``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from aseismic.errors import InputError
+
+__all__ = ["Modes", "modal_properties", "resolvent", "resolvent_response"]
+
+CHUNK = 16384
+"""Frequencies per batched solve: bounds the memory of the (frequencies, n, n) stack."""
+
+
+class Modes(NamedTuple):
+    """Oscillatory modes (complex pole pairs), by ascending natural frequency."""
+
+    frequency_hz: np.ndarray
+    damping_ratio: np.ndarray
+
+
+def modal_properties(system_or_poles) -> Modes:
+    """Natural frequencies |λ|/2π (Hz) and damping ratios −Re λ/|λ| of the complex pole pairs of a
+    system (the eigenvalues of its ``A``) or of given poles, by ascending frequency.
+
+    A pole counts as one of a pair when its imaginary part exceeds ``1e-9 max(|λ|, 1)``: the upper
+    member of each pair is kept, and real poles (also those rounding leaves with a tiny imaginary
+    part) are left out.
+    """
+    if hasattr(system_or_poles, "A"):
+        poles = np.linalg.eigvals(np.asarray(system_or_poles.A, float))
+    else:
+        try:
+            poles = np.asarray(system_or_poles, complex)
+        except (TypeError, ValueError):
+            raise InputError(f"must be a state-space system or poles, got {type(system_or_poles).__name__}",
+                             field="system") from None
+        if poles.ndim != 1:
+            raise InputError(f"poles must be one-dimensional, got shape {poles.shape}", field="system")
+    pairs = poles[poles.imag > 1e-9 * np.maximum(np.abs(poles), 1.0)]
+    pairs = pairs[np.argsort(np.abs(pairs))]
+    return Modes(np.abs(pairs) / (2 * np.pi), -pairs.real / np.abs(pairs))
+
+
+def resolvent(a, b, s) -> np.ndarray:
+    """``(s_k I − A)⁻¹ B`` for each complex frequency ``s_k`` (rad/s, e.g. ``2j π f``).
+
+    ``b``: one column (n,), giving (frequencies, n), or a matrix (n, m), giving (frequencies, n, m).
+    """
+    a = np.asarray(a, float)
+    b = np.asarray(b)
+    s = np.asarray(s, complex).reshape(-1)
+    column = b.ndim == 1
+    rhs = b[:, None] if column else b
+    eye = np.eye(a.shape[0])
+    out = np.empty((s.size, *rhs.shape), complex)
+    for start in range(0, s.size, CHUNK):
+        part = s[start:start + CHUNK]
+        out[start:start + CHUNK] = np.linalg.solve(part[:, None, None] * eye - a,
+                                                   np.broadcast_to(rhs, (part.size, *rhs.shape)))
+    return out[..., 0] if column else out
+
+
+def resolvent_response(a, b, c, d, s) -> np.ndarray:
+    """``C (s_k I − A)⁻¹ b + d`` of one input column (``b``: (n,), ``d``: (outputs,)) at each
+    complex frequency ``s_k`` (rad/s): complex, (outputs, frequencies)."""
+    c = np.asarray(c, float)
+    d = np.asarray(d, float).reshape(-1)
+    s = np.asarray(s, complex).reshape(-1)
+    out = np.empty((c.shape[0], s.size), complex)
+    for start in range(0, s.size, CHUNK):
+        part = s[start:start + CHUNK]
+        out[:, start:start + CHUNK] = c @ resolvent(a, b, part).T + d[:, None]
+    return out
