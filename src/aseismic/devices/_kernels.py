@@ -195,15 +195,16 @@ def advance_interval(kind, p, q, x0, v0, x1, v1, c0, c1, dt, n_sub, work):
     """Advance ``q`` over an interval of length ``dt`` in ``n_sub`` equal RK4 steps (``advance``).
 
     Displacement, velocity and command go linearly from (x0, v0, c0) to (x1, v1, c1); each step
-    takes the command at its midpoint (a held command: ``c0 == c1``).
+    takes the command at its midpoint. A held command (``c0 == c1``, the simulator's) skips the
+    interpolation, which would give ``c0`` again.
     """
     h = dt / n_sub
     dx, dv, dc = x1 - x0, v1 - v0, c1 - c0
     for j in range(n_sub):
         a = j / n_sub
         b = (j + 1) / n_sub
-        advance(kind, p, q, x0 + dx * a, v0 + dv * a, x0 + dx * b, v0 + dv * b, c0 + dc * (j + 0.5) / n_sub, h,
-                work)
+        c = c0 + dc * (j + 0.5) / n_sub if dc != 0.0 else c0
+        advance(kind, p, q, x0 + dx * a, v0 + dv * a, x0 + dx * b, v0 + dv * b, c, h, work)
 
 
 @njit(cache=True)
