@@ -1,7 +1,8 @@
 """MR damper force under a prescribed piston motion (the seed's load-frame tests, section 7.2).
 
 Between samples the displacement, velocity and command are taken as linear in time, and the
-kernel's RK4 step (``_kernels.advance``) is applied on equal sub-steps of each sample interval.
+kernel's RK4 step is applied on equal sub-steps of each sample interval (``_kernels.advance_interval``,
+the loop the fit and the closed-loop simulator use too).
 
 Sub-step selection (:func:`stable_step`): the internal dynamics are a first-order system
 ``q' = g(q, x, v, u)``; RK4 is stable for eigenvalues of ``dg/dq`` with ``|h lambda| <= 2.785`` on
