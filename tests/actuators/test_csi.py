@@ -6,8 +6,20 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from aseismic.actuators import (COMMAND, FORCE, Mechanism, Tendon, active_bracing, dc_force_gain, model_1, model_2,
-                                model_3, seed_actuator, seed_mass_driver, seed_tendon)
+from aseismic.actuators import (
+    COMMAND,
+    FORCE,
+    Mechanism,
+    Tendon,
+    active_bracing,
+    dc_force_gain,
+    model_1,
+    model_2,
+    model_3,
+    seed_actuator,
+    seed_mass_driver,
+    seed_tendon,
+)
 from aseismic.errors import InputError
 from aseismic.structures import GROUND_INPUT, three_story_mr_benchmark
 

@@ -13,9 +13,9 @@ from aseismic.devices import (
     GamotaFiliskoParameters,
     GeneralizedParameters,
     ModifiedBoucWenParameters,
+    _kernels,
     preset,
 )
-from aseismic.devices import _kernels
 from aseismic.errors import InputError
 
 GOOD = {

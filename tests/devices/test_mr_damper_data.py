@@ -5,11 +5,12 @@ Uses ``shared/data/mr-damper/ranran_50.csv`` when present (see its README), else
 
 import numpy as np
 import pytest
+from conftest import shared_file
 
 from aseismic.devices import preset, simulate_prescribed
 from aseismic.identify import error_norms
 from aseismic.units import CM
-from conftest import shared_file
+
 
 @pytest.fixture(scope="module")
 def record():

@@ -12,7 +12,7 @@ import pytest
 from aseismic.devices import BinghamParameters, GeneralizedParameters, ModifiedBoucWenParameters, preset
 from aseismic.errors import InputError
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
-from aseismic.identify.damper import _Problem, _bounds, _free, substeps
+from aseismic.identify.damper import _bounds, _free, _Problem, substeps
 from aseismic.identify.error_norms import error_norms
 from aseismic.lab.damper_tests import section_7_4_tests
 

@@ -1,11 +1,12 @@
 """Acquisition effects: quantization, phase-matched anti-aliasing, multiplexing bias, the
 periodic response against an ODE solution."""
 
+import control as ct
 import numpy as np
 import pytest
 
 from aseismic.errors import InputError
-from aseismic.measured import TestRecord
+from aseismic.excitation import band_limited_white_noise
 from aseismic.lab import periodic_response
 from aseismic.measure import (
     AntiAliasFilter,
@@ -15,8 +16,7 @@ from aseismic.measure import (
     multiplex_phase_bias,
     quantize,
 )
-from aseismic.excitation import band_limited_white_noise
-import control as ct
+from aseismic.measured import TestRecord
 
 
 def test_quantization_error_is_within_half_a_step():

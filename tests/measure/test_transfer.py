@@ -6,9 +6,9 @@ import pytest
 
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
-from aseismic.measured import TestRecord
 from aseismic.lab import periodic_response
 from aseismic.measure import estimate_transfer, segment_length
+from aseismic.measured import TestRecord
 
 
 def test_segment_length_covers_the_record():

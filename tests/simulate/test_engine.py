@@ -11,9 +11,9 @@ from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, simulate
 from aseismic.simulate.reference import simulate_reference
+from aseismic.simulate.strategies import StrategyRunner
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 from aseismic.studies import table_8_1
-from aseismic.simulate.strategies import StrategyRunner
 
 SUMMARY = ["x1", "x2", "x3", "d1", "d2", "d3", "a1", "a2", "a3", "f"]
 

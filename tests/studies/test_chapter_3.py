@@ -19,6 +19,7 @@ from aseismic.studies.chapter_3_examples import EXAMPLES, STAND_IN_FLOOR_MASS, T
 from aseismic.studies.chapter_3_seed import SECTIONS, TABLES
 from aseismic.studies.registry import REPRODUCIBLE
 
+
 @pytest.fixture(scope="module")
 def result():
     steps = []

@@ -7,8 +7,8 @@ import pytest
 
 from aseismic.errors import InputError
 from aseismic.report import write_result
-from aseismic.studies import table_8_1
 from aseismic.simulate.strategies import run_strategies
+from aseismic.studies import table_8_1
 from aseismic.workflows import simulate as workflow
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "mr-benchmark.toml"

@@ -21,7 +21,6 @@ from aseismic.signals import FORCE
 from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
 
 
-
 def _derived(coordinate: str, letter: str) -> str:
     return letter + coordinate[1:]
 

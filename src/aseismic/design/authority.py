@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aseismic._validate import integer_in, positive
 from aseismic._blas import single_threaded_blas
+from aseismic._validate import integer_in, positive
 from aseismic.errors import DesignError, InputError
 
 

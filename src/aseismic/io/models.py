@@ -15,8 +15,8 @@ import h5py
 import numpy as np
 import scipy.io
 
-from aseismic.errors import InputError
 from aseismic.atomic import atomic_file
+from aseismic.errors import InputError
 
 __all__ = ["read_model", "write_model"]
 

@@ -18,8 +18,8 @@ import numpy as np
 import scipy.io
 
 from aseismic import _validate
-from aseismic.errors import InputError
 from aseismic.atomic import atomic_file
+from aseismic.errors import InputError
 from aseismic.io.damper_csv import read_damper_csv
 from aseismic.measured import RESERVED, TestRecord
 

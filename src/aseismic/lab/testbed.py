@@ -25,8 +25,8 @@ from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_brac
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.linear_systems import resolvent_response
-from aseismic.measured import TestRecord
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
+from aseismic.measured import TestRecord
 from aseismic.structures import ShearBuilding
 
 __all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test"]

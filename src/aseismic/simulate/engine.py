@@ -11,11 +11,10 @@ name, a controller at its own rate, command laws between controller and devices,
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
-
 import math
 import os
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import control as ct
 import numpy as np

@@ -25,12 +25,20 @@ from dataclasses import dataclass, field, replace
 import control as ct
 import numpy as np
 
-from aseismic._validate import integer_in, positive
-from aseismic.provenance import provenance
-from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1, seed_actuator, seed_tendon
-from aseismic.design import AuthorityMatch, H2Problem, close_loop, h2_design, is_stable, match_authority, \
-    modal_properties, rms_response
 from aseismic._blas import single_threaded_blas
+from aseismic._validate import integer_in, positive
+from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1, seed_actuator, seed_tendon
+from aseismic.design import (
+    AuthorityMatch,
+    H2Problem,
+    close_loop,
+    h2_design,
+    is_stable,
+    match_authority,
+    modal_properties,
+    rms_response,
+)
+from aseismic.provenance import provenance
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.chapter_3_examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.studies.chapter_3_seed import SECTIONS, TABLES, UNCONTROLLED, ZEROED

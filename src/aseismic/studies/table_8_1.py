@@ -11,11 +11,11 @@ from dataclasses import dataclass
 
 from aseismic.devices.presets import preset
 from aseismic.excitation import GroundMotion, el_centro
-from aseismic.simulate import DEFAULT_STEP
-from aseismic.structures import three_story_mr_benchmark
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.simulate import DEFAULT_STEP
 from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
+from aseismic.structures import three_story_mr_benchmark
+from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 
 COLUMNS = ["Uncontrolled", "Passive-Off", "Passive-On", "Clipped-Optimal", "Ideal Active"]

@@ -7,14 +7,14 @@ import statistics
 import time
 from collections.abc import Callable
 
+from aseismic._blas import single_threaded_blas
 from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import Controller
-from aseismic._blas import single_threaded_blas
+from aseismic.simulate.strategies import StrategyRunner
 from aseismic.studies import chapter_3, table_8_1
 from aseismic.studies.chapter_3_examples import bracing
-from aseismic.simulate.strategies import StrategyRunner
 
 
 def _table_8_1_cases() -> dict[str, Callable[[], object]]:

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic.provenance import provenance
 from aseismic._validate import integer_in, non_negative
 from aseismic.errors import InputError
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
@@ -23,6 +22,7 @@ from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.io.models import write_model
 from aseismic.io.records import read_tests
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
+from aseismic.provenance import provenance
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.workflows.config import Section, read_toml

@@ -17,12 +17,12 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic.provenance import provenance
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.io.records import read_tests
+from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 from aseismic.workflows.config import Section, read_toml

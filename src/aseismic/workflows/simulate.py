@@ -7,16 +7,15 @@ from __future__ import annotations
 
 from pathlib import Path
 
-
 from aseismic._validate import one_of, positive
 from aseismic.devices import MODEL_CLASSES, preset
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
+from aseismic.provenance import provenance
+from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
-from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
-from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.workflows.config import Section, read_toml
 
 MODEL_TYPES = {
