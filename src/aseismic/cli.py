@@ -75,6 +75,13 @@ def _fit_progress():
         yield update
 
 
+def _warn_faults(faults) -> None:
+    """One line on stderr per fault found in the data, saying whether it was left out."""
+    for fault in faults:
+        action = "left out" if fault["left_out"] else "kept"
+        print(f"aseismic: warning: {fault['message']}; {action}", file=sys.stderr)
+
+
 @app.command()
 def identify(config: Path = typer.Argument(..., help="TOML file; schema in docs/identification.md"),
              out: Optional[Path] = typer.Option(None, help="output directory (overrides output.directory)")):
@@ -84,6 +91,7 @@ def identify(config: Path = typer.Argument(..., help="TOML file; schema in docs/
     setup = workflow.load(config)
     with _progress(2) as progress:
         found, result = workflow.run(setup, progress)
+    _warn_faults(result.data["faults"])
     paths = workflow.write(found, result, out or setup.directory)
     typer.echo("| mode | frequency (Hz) | damping ratio |\n| --- | --- | --- |")
     for k, mode in enumerate(result.data["modes"], 1):
@@ -99,6 +107,7 @@ def identify_device(config: Path = typer.Argument(..., help="TOML file; schema i
     from aseismic.workflows import identify_device as workflow
 
     setup = workflow.load(config)
+    _warn_faults(workflow.fault_report(setup.faults))
     with _fit_progress() as progress:
         fits, result = workflow.run(setup, progress)
     paths = workflow.write(fits, result, out or setup.directory)

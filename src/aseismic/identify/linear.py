@@ -18,6 +18,7 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
+from aseismic._blas import single_threaded_blas
 from aseismic.errors import InputError
 from aseismic.identify.csi import structure_poles
 from aseismic.identify.rational import ColumnFit, fit_column
@@ -77,8 +78,14 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
     :class:`CsiOption`; ``refit``: fit the truncated model to the measured responses over the band
     with the rational fits' weights, times ``weights`` per input (default; see
     :func:`~aseismic.identify.refit.refit`; the result is then in real modal form), or keep the
-    plain balanced truncation.
+    plain balanced truncation. BLAS runs on one thread throughout (its threads make these small
+    least-squares problems several times slower on a few cores).
     """
+    with single_threaded_blas():
+        return _identify(measured, poles, order, zeros, weights, band, csi, refit)
+
+
+def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> LinearIdentification:
     responses = _by_input(measured)
     outputs = next(iter(responses.values())).outputs
     for name, response in responses.items():

@@ -25,8 +25,9 @@ COLUMNS = {"D": ("x", CM), "V": ("xdot", CM), "Y": ("v", 1.0), "F": ("f", 1.0)}
 """CSV column → (channel, factor to SI)."""
 
 
-def read_damper_csv(path) -> TestRecord:
-    """The damper test in ``path``; the test is named after the file (``ranran_50``)."""
+def read_damper_csv(path, screen=None) -> TestRecord:
+    """The damper test in ``path``; the test is named after the file (``ranran_50``).
+    ``screen``: as for :func:`aseismic.io.records.read_tests`."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="data")
@@ -40,4 +41,6 @@ def read_damper_csv(path) -> TestRecord:
         raise InputError(f"{path.name} lacks column(s) {missing}; expected t, D, V, Y, F, fs", field="data")
     fs = float(table["fs"][0]) if table.size else float("nan")
     channels = {channel: table[column] * factor for column, (channel, factor) in COLUMNS.items()}
+    if screen is not None:
+        channels = screen(path.stem, fs, channels)
     return TestRecord(path.stem, fs, "v", channels)

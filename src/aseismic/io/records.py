@@ -72,20 +72,24 @@ class TestRecord:
         return np.arange(len(self)) / self.fs
 
 
-def read_tests(path) -> dict[str, TestRecord]:
-    """The tests in ``path`` (HDF5, .mat or the damper CSV layout), by name."""
+def read_tests(path, screen=None) -> dict[str, TestRecord]:
+    """The tests in ``path`` (HDF5, .mat or the damper CSV layout), by name.
+
+    ``screen``: optional ``screen(name, fs, channels) -> channels``, called with each test's raw
+    channels (NaN and unequal lengths as stored) before the record is built, to find and mend
+    faults (:mod:`aseismic.measure.faults`); without it such channels are an error."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="data")
     suffix = path.suffix.lower()
     if suffix in HDF5_SUFFIXES:
-        return _read_hdf5(path)
+        return _read_hdf5(path, screen)
     if suffix == ".mat":
-        return _read_mat(path)
+        return _read_mat(path, screen)
     if suffix == ".csv":
         from aseismic.io.damper_csv import read_damper_csv
 
-        record = read_damper_csv(path)
+        record = read_damper_csv(path, screen)
         return {record.name: record}
     raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5, .mat or .csv", field="data")
 
@@ -112,7 +116,11 @@ def write_tests(path, tests) -> Path:
     return path
 
 
-def _read_hdf5(path: Path) -> dict[str, TestRecord]:
+def _screened(name: str, fs: float, channels: dict, screen) -> dict:
+    return channels if screen is None else screen(name, fs, channels)
+
+
+def _read_hdf5(path: Path, screen=None) -> dict[str, TestRecord]:
     try:
         file = h5py.File(path, "r")
     except OSError as exc:
@@ -127,12 +135,12 @@ def _read_hdf5(path: Path) -> dict[str, TestRecord]:
                 if key not in group.attrs:
                     raise InputError(f"attribute {key!r} is missing", field=field)
             channels = {key: np.asarray(item[()]) for key, item in group.items() if isinstance(item, h5py.Dataset)}
-            tests[name] = TestRecord(name, _scalar(group.attrs["fs"], f"{field}.fs"), _text(group.attrs["excited"]),
-                                     channels)
+            fs = _scalar(group.attrs["fs"], f"{field}.fs")
+            tests[name] = TestRecord(name, fs, _text(group.attrs["excited"]), _screened(name, fs, channels, screen))
     return _non_empty(tests, path)
 
 
-def _read_mat(path: Path) -> dict[str, TestRecord]:
+def _read_mat(path: Path, screen=None) -> dict[str, TestRecord]:
     try:
         content = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
     except (ValueError, OSError) as exc:
@@ -148,7 +156,8 @@ def _read_mat(path: Path) -> dict[str, TestRecord]:
             if key not in fields:
                 raise InputError(f"field {key!r} is missing", field=f"tests.{name}")
         channels = {key: np.atleast_1d(np.asarray(getattr(test, key))) for key in fields if key not in RESERVED}
-        tests[name] = TestRecord(name, _scalar(test.fs, f"tests.{name}.fs"), _text(test.excited), channels)
+        fs = _scalar(test.fs, f"tests.{name}.fs")
+        tests[name] = TestRecord(name, fs, _text(test.excited), _screened(name, fs, channels, screen))
     return _non_empty(tests, path)
 
 

@@ -72,11 +72,14 @@ def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
 
 
 def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = None, segment: int | None = None,
-                      overlap: float = 0.0) -> FrequencyResponse:
+                      overlap: float = 0.0, exclude=None) -> FrequencyResponse:
     """H1 estimates from ``record.excited`` to each of ``outputs`` (default: every other channel).
 
     Give ``averages`` (M; the segment length follows from the record length) or ``segment`` (N
     samples per segment; M follows). ``overlap`` is the fraction shared by consecutive segments.
+    ``exclude``: boolean mask of samples to leave out (faults, :mod:`aseismic.measure.faults`):
+    the segments keep their length, and are laid out anew in each stretch between excluded
+    samples, so fewer of them are averaged (the result's ``averages``).
     """
     if not isinstance(record, TestRecord):
         raise InputError(f"must be a TestRecord, got {type(record).__name__}", field="record")
@@ -99,13 +102,19 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
                          f"for segments of {max(length, 8)}{f' ({averages} averages)' if segment is None else ''}",
                          field="averages" if segment is None else "segment")
     step = length - int(round(r * length))
-    count = 1 + (n - length) // step
     u = record[record.excited]
     y = np.vstack([record[name] for name in names])
     options = dict(fs=record.fs, window="hann", nperseg=length, noverlap=length - step, detrend=False)
-    frequency, s_uu = scipy.signal.welch(u, **options)
-    _, s_uy = scipy.signal.csd(u, y, **options)
-    _, s_yy = scipy.signal.welch(y, **options)
+    spans = _spans(exclude, n, length, record.name)
+    count, s_uu, s_uy, s_yy = 0, 0.0, 0.0, 0.0
+    for start, stop in spans:  # each stretch's Welch average, weighted by its number of segments
+        segments = 1 + (stop - start - length) // step
+        frequency, p_uu = scipy.signal.welch(u[start:stop], **options)
+        _, p_uy = scipy.signal.csd(u[start:stop], y[:, start:stop], **options)
+        _, p_yy = scipy.signal.welch(y[:, start:stop], **options)
+        s_uu, s_uy, s_yy = s_uu + segments * p_uu, s_uy + segments * p_uy, s_yy + segments * p_yy
+        count += segments
+    s_uu, s_uy, s_yy = s_uu / count, s_uy / count, s_yy / count
     with np.errstate(divide="ignore", invalid="ignore"):
         h = s_uy / s_uu
         coherence = np.abs(s_uy) ** 2 / (s_uu * s_yy)
@@ -114,6 +123,25 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
         raise InputError("has no power at any frequency", field=f"tests.{record.name}.{record.excited}")
     h, coherence = np.where(valid, h, 0.0), np.where(valid, np.clip(coherence, 0.0, 1.0), 0.0)
     return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count))
+
+
+def _spans(exclude, n: int, length: int, name: str) -> list[tuple[int, int]]:
+    """The stretches (start, stop) without excluded samples that hold at least one segment."""
+    if exclude is None:
+        return [(0, n)]
+    mask = np.asarray(exclude, bool).reshape(-1)
+    if mask.size != n:
+        raise InputError(f"must have one entry per sample ({n}), got {mask.size}", field="exclude")
+    spans = []
+    keep = ~mask
+    index = np.flatnonzero(np.diff(np.concatenate([[False], keep, [False]]).astype(np.int8)))
+    for start, stop in zip(index[::2], index[1::2]):
+        if stop - start >= length:
+            spans.append((int(start), int(stop)))
+    if not spans:
+        raise InputError(f"test {name!r}: the samples left out (faults) leave no stretch of one averaging "
+                         f"segment ({length} samples)", field=f"tests.{name}")
+    return spans
 
 
 def _overlap(overlap) -> float:

@@ -22,6 +22,7 @@ from aseismic.identify.linear import CsiOption, LinearIdentification, identify_l
 from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.io.models import write_model
 from aseismic.io.records import read_tests
+from aseismic.measure.faults import Fault, Screen, fault_mask
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
@@ -31,6 +32,9 @@ __all__ = ["IdentifySetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify"
 COHERENCE_THRESHOLD = 0.9
+FAULT_OPTIONS = ("exclude", "keep")
+"""``faults = "exclude"`` (default): the faulty stretches of the channels a test's estimate uses
+are left out of it; ``"keep"``: they are only reported."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,6 +54,7 @@ class IdentifySetup:
     csi: CsiOption | None
     directory: Path
     refit: bool = True
+    faults: str = "exclude"
 
 
 def load(path) -> IdentifySetup:
@@ -77,10 +82,18 @@ def load(path) -> IdentifySetup:
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
+    faults = _fault_option(root)
     root.done()
     data_path = Path(data) if Path(data).is_absolute() else path.parent / data
     return IdentifySetup(data_path, inputs, outputs, tuple(band) if band else None, poles, zeros, averages,
-                         overlap, order, weights, csi, directory, refit)
+                         overlap, order, weights, csi, directory, refit, faults)
+
+
+def _fault_option(root: Section) -> str:
+    value = root.typed("faults", str, "exclude")
+    if value not in FAULT_OPTIONS:
+        raise InputError(f"must be one of {list(FAULT_OPTIONS)}, got {value!r}", field="faults")
+    return value
 
 
 def _names(section: Section, key: str) -> list[str]:
@@ -120,9 +133,13 @@ def _csi(section: Section, inputs, outputs) -> CsiOption | None:
     return CsiOption(force, tuple(commands), None if poles is None else integer_in(poles, 1, 200, "csi.poles"))
 
 
-def measure(setup: IdentifySetup) -> dict[str, FrequencyResponse]:
-    """The H1 estimates, one per input, from the test that excites it."""
-    tests = read_tests(setup.data)
+def measure(setup: IdentifySetup, faults: list | None = None) -> dict[str, FrequencyResponse]:
+    """The H1 estimates, one per input, from the test that excites it. The faults found in the
+    tests used (:mod:`aseismic.measure.faults`) are appended to ``faults`` as
+    ``(fault, left_out)``; with ``setup.faults == "exclude"`` those in the excited channel or an
+    output are left out of the estimate."""
+    screen = Screen()
+    tests = read_tests(setup.data, screen)
     by_input = {}
     for record in tests.values():
         if record.excited in setup.inputs:
@@ -139,7 +156,15 @@ def measure(setup: IdentifySetup) -> dict[str, FrequencyResponse]:
         missing = [o for o in setup.outputs if o not in record.channels]
         if missing:
             raise InputError(f"test {record.name!r} lacks output channel(s) {missing}", field="outputs")
-        responses[name] = estimate_transfer(record, setup.outputs, averages=setup.averages, overlap=setup.overlap)
+        found = screen.faults.get(record.name, [])
+        used = (record.excited, *setup.outputs)
+        mask = fault_mask(found, len(record), channels=used) if setup.faults == "exclude" else None
+        if faults is not None:
+            faults += [(f, setup.faults == "exclude" and (f.channel in used or f.channel == "*")) for f in found]
+        if mask is not None and not mask.any():
+            mask = None
+        responses[name] = estimate_transfer(record, setup.outputs, averages=setup.averages, overlap=setup.overlap,
+                                            exclude=mask)
     return responses
 
 
@@ -147,7 +172,8 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
     """Estimate, fit, stack and reduce; the result's data is the ``fit.json`` content."""
     if progress:
         progress("transfer functions")
-    responses = measure(setup)
+    faults: list[tuple[Fault, bool]] = []
+    responses = measure(setup, faults)
     if progress:
         progress("rational fits and reduction")
     try:
@@ -155,8 +181,16 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
                                 setup.csi, refit=setup.refit)
     except InputError as exc:
         raise InputError(str(exc).split(": ", 1)[-1], field=_config_field(exc.field)) from None
-    return found, StudyResult(name="identify", data=summary(setup, found), figures=bode_figures(found),
+    data = summary(setup, found)
+    data["faults"] = fault_report(faults)
+    return found, StudyResult(name="identify", data=data, figures=bode_figures(found),
                               provenance={"package": "aseismic", "version": __version__, "data": str(setup.data)})
+
+
+def fault_report(faults) -> list[dict]:
+    """The ``faults`` entries of the JSON outputs: one per fault, with ``left_out`` (whether its
+    samples were left out of the estimates or fits) and ``message`` (the warning line)."""
+    return [{**fault.to_dict(), "left_out": bool(left_out)} for fault, left_out in faults]
 
 
 def _config_field(field: str | None) -> str:

@@ -23,15 +23,24 @@ from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.io.records import read_tests
+from aseismic.measure.faults import Fault, Screen, clean_spans, fault_mask
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.identify import fault_report
+from aseismic.workflows.identify import _fault_option as fault_option
 from aseismic.workflows.simulate import MODEL_TYPES
 
 __all__ = ["DeviceSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify-device"
 DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "gamota-filisko", "bingham")
+CHANNELS = ("x", "xdot", "v", "f")
+"""The channels of a damper test whose faults are left out of the fits and norms."""
+COMMANDS = ("v",)
+"""Command channels: clipped at 0 V and at the driver's maximum by design, checked for NaN only."""
+SHORTEST_PART = 0.1
+"""Seconds: a stretch between faults shorter than this is left out with them."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,24 +56,34 @@ class DeviceSetup:
     max_evaluations: int
     directory: Path
     priors: dict = dataclasses.field(default_factory=dict)
+    faults: tuple = ()
+    """``(fault, left_out)`` for every fault found in the data (see :mod:`aseismic.measure.faults`)."""
 
 
 def load(path) -> DeviceSetup:
     path = Path(path)
     root = Section(read_toml(path), "")
-    data = root.typed("data", str, required=True)
-    data_path = Path(data) if Path(data).is_absolute() else path.parent / data
+    data = root.typed("data", (str, list), required=True)
+    files = [data] if isinstance(data, str) else data
+    if not files or not all(isinstance(item, str) for item in files):
+        raise InputError(f"must be a file name or a non-empty list of file names, got {data!r}", field="data")
     models = tuple(root.typed("models", list, list(DEFAULT_MODELS)))
     for name in models:
         if name not in MODEL_TYPES:
             raise InputError(f"unknown model {name!r}; choose from {sorted(MODEL_TYPES)}", field="models")
-    tests = {name: DamperTest.from_record(record) for name, record in read_tests(data_path).items()}
+    option = fault_option(root)
+    records, faults = _read_files(path, files)
+    tests, found = {}, []
+    for name, record in records.items():
+        test = DamperTest.from_record(record)
+        tests[name], left_out = _without_faults(test, faults[name], record.fs, option == "exclude")
+        found += [(fault, fault in left_out) for fault in faults[name]]
     fit_names = _test_names(root, "fit_tests", tests, list(tests))
     validation_names = _test_names(root, "validation_tests", tests, [])
     fit = root.section("fit", required=False)
     split = fit.get("split")
-    fit_tests = [tests[name] for name in fit_names]
-    validation = [tests[name] for name in validation_names]
+    fit_tests = [part for name in fit_names for part in tests[name]]
+    validation = [part for name in validation_names for part in tests[name]]
     if split is not None:
         fraction = finite_number(split, "fit.split")
         if not 0.0 < fraction < 1.0:
@@ -82,7 +101,43 @@ def load(path) -> DeviceSetup:
     output.done()
     root.done()
     return DeviceSetup(tuple(fit_tests), tuple(validation), models, starts, bounds, fixed, evaluations, directory,
-                       priors)
+                       priors, tuple(found))
+
+
+def _read_files(config: Path, files) -> tuple[dict, dict]:
+    """The tests of every file (names unique across them) and the faults of each test."""
+    records, faults, origin = {}, {}, {}
+    for item in files:
+        file = Path(item) if Path(item).is_absolute() else config.parent / item
+        if not file.is_file():
+            raise InputError(f"no such file: {file}", field="data")
+        screen = Screen(commands=COMMANDS)
+        for name, record in read_tests(file, screen).items():
+            if name in records:
+                raise InputError(f"test {name!r} is in both {origin[name]} and {file}", field="data")
+            records[name], origin[name] = record, file
+            faults[name] = screen.faults.get(name, [])
+    return records, faults
+
+
+def _without_faults(test: DamperTest, faults: list[Fault], fs: float, exclude: bool) -> tuple[list, list]:
+    """``test`` as the parts between its faults (one part keeps the test's name, several are
+    ``name#1``, ``name#2``, ...), and the faults left out; the whole test when ``exclude`` is
+    false or it has no fault in the channels of :data:`CHANNELS`."""
+    relevant = [f for f in faults if f.channel in CHANNELS or f.channel == "*"]
+    if not exclude or not relevant:
+        return [test], []
+    mask = fault_mask(relevant, test.time.size)
+    spans = clean_spans(mask, max(3, int(SHORTEST_PART * fs)))
+    if not spans:
+        raise InputError("the faults found leave no stretch to fit (use faults = \"keep\" to fit it as is)",
+                         field=f"tests.{test.name}")
+    parts = []
+    for k, (a, b) in enumerate(spans):
+        name = test.name if len(spans) == 1 else f"{test.name}#{k + 1}"
+        parts.append(DamperTest(name, test.time[a:b], test.displacement[a:b], test.velocity[a:b],
+                                test.voltage[a:b], test.force[a:b]))
+    return parts, relevant
 
 
 def _priors(fit: Section, models) -> dict:
@@ -159,6 +214,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
                   for name, fit in fits.items()}
     data = {
         "units": "SI",
+        "faults": fault_report(setup.faults),
         "fit_tests": [t.name for t in setup.fit_tests],
         "validation_tests": [t.name for t in setup.validation_tests],
         "models": {name: {"parameters": fit.model.to_dict(), "start": fit.start.to_dict(),
