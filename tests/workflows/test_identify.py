@@ -92,3 +92,37 @@ def test_refit_can_be_turned_off_for_the_plain_truncation(data):
     np.testing.assert_allclose(plain.reduced.A, plain.truncated.A)
     assert np.sort_complex(np.linalg.eigvals(plain.reduced.A)) == pytest.approx(
         np.sort_complex(np.linalg.eigvals(refitted.truncated.A)))
+
+
+def test_faults_are_reported_in_fit_json_and_left_out(data, tmp_path):
+    """A command test with a saturated a3, a dropout of f and a spike in a1: one entry each in
+    fit.json, left out of the estimate (fewer averages); ``faults = "keep"`` only reports them."""
+    from aseismic.io import read_tests
+
+    tests = read_tests(data / "tests.h5")
+    command = tests["command"]
+    channels = {k: v.copy() for k, v in command.channels.items()}
+    fs = command.fs
+    top = 1.2 * np.max(channels["a3"])
+    channels["a3"][int(50 * fs):int(52 * fs)] = top
+    channels["a3"][channels["a3"] > top] = top
+    channels["f"][int(120 * fs):int(121 * fs)] = 0.0
+    channels["a1"][int(150 * fs)] = 10 * np.max(np.abs(channels["a1"]))
+    from aseismic.io.records import TestRecord
+
+    write_tests(tmp_path / "faulty.h5", [tests["ground"], TestRecord("command", fs, "u", channels)])
+    base = config(data).read_text().replace(str(data / "tests.h5"), str(tmp_path / "faulty.h5"))
+    results = {}
+    for option in ("exclude", "keep"):
+        path = tmp_path / f"{option}.toml"
+        path.write_text(f'faults = "{option}"\n' + base)
+        found, result = workflow.run(workflow.load(path))
+        workflow.write(found, result, tmp_path / option)
+        results[option] = (found, json.loads((tmp_path / option / "fit.json").read_text()))
+    found, fit = results["exclude"]
+    assert {(f["channel"], f["kind"]) for f in fit["faults"]} == {("a3", "saturated"), ("f", "dropout"),
+                                                                   ("a1", "spike")}
+    assert all(f["left_out"] and f["test"] == "command" and f["message"] for f in fit["faults"])
+    assert fit["averages"]["u"] < fit["averages"]["xg_dd"] == 12
+    kept = results["keep"][1]
+    assert not any(f["left_out"] for f in kept["faults"]) and kept["averages"]["u"] == 12

@@ -1,6 +1,9 @@
 """``aseismic identify-device`` as a workflow: parameters that ``aseismic simulate`` accepts."""
 
 import json
+from pathlib import Path
+
+import numpy as np
 
 import pytest
 
@@ -78,3 +81,79 @@ def test_malformed_configs_name_the_key(data, tmp_path, old, new, field):
     with pytest.raises(InputError) as error:
         workflow.run(workflow.load(write(tmp_path, text.replace(old, new))))
     assert error.value.field == field
+
+
+RANRAN = Path(__file__).resolve().parents[3] / "shared" / "data" / "mr-damper" / "ranran_50.csv"
+
+
+def ranran_csv(path, seconds, saturated_tail=0):
+    """The first ``seconds`` of ranran_50.csv in its own layout; with ``saturated_tail`` samples
+    appended in which the load cell sits at 4545.45 N and the velocity spikes past 60 cm/s (a
+    stand-in for the second measured test's fault, which the shared data do not hold)."""
+    table = np.genfromtxt(RANRAN, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    fs = float(table["fs"][0])
+    n = int(seconds * fs)
+    columns = {key: table[key][:n].copy() for key in ("t", "D", "V", "Y", "F")}
+    if saturated_tail:
+        extra = {key: table[key][n:n + saturated_tail].copy() for key in columns}
+        extra["F"][:] = 4545.45
+        extra["V"][5:9] = [62.0, 71.0, 66.0, 64.0]
+        columns = {key: np.concatenate([columns[key], extra[key]]) for key in columns}
+    lines = ["t,D,V,Y,F,fs,"]
+    for k in range(columns["t"].size):
+        row = ",".join(f"{columns[key][k]:.7g}" for key in ("t", "D", "V", "Y", "F"))
+        lines.append(f"{row},{fs if k == 0 else ''},")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+DEVICE = """
+data = {data}
+models = ["bingham"]
+{extra}
+[fit]
+max_evaluations = 10
+"""
+
+
+@pytest.mark.skipif(not RANRAN.is_file(), reason="shared data not present")
+def test_a_saturated_tail_is_found_reported_and_left_out(tmp_path):
+    clean = ranran_csv(tmp_path / "clean.csv", 3.0)
+    faulty = ranran_csv(tmp_path / "faulty.csv", 3.0, saturated_tail=229)
+    runs = {}
+    for name, data, extra in [("clean", clean, ""), ("excluded", faulty, ""), ("kept", faulty, 'faults = "keep"')]:
+        setup = workflow.load(write(tmp_path, DEVICE.format(data=json.dumps(str(data)), extra=extra)))
+        fits, result = workflow.run(setup)
+        workflow.write(fits, result, tmp_path / name)
+        runs[name] = (setup, fits["bingham"], json.loads((tmp_path / name / "norms.json").read_text()))
+    setup, fit, norms = runs["excluded"]
+    kinds = {(f["channel"], f["kind"]) for f in norms["faults"]}
+    assert kinds == {("f", "saturated"), ("xdot", "spike")}
+    saturation = next(f for f in norms["faults"] if f["kind"] == "saturated")
+    assert saturation["samples"] == 229 and saturation["left_out"] and saturation["value"] == 4545.45
+    assert "channel 'f'" in saturation["message"] and "229 samples" in saturation["message"]
+    e_clean = runs["clean"][1].norms["clean"].E_t
+    e_excluded = fit.norms["faulty"].E_t
+    assert abs(e_excluded / e_clean - 1) < 0.01
+    assert setup.fit_tests[0].time.size == runs["clean"][0].fit_tests[0].time.size
+    kept = runs["kept"]
+    assert not any(f["left_out"] for f in kept[2]["faults"]) and len(kept[2]["faults"]) == 2
+    assert kept[1].norms["faulty"].E_t > 1.2 * e_clean  # the fault dominates the norm when kept
+    assert runs["clean"][2]["faults"] == []
+
+
+@pytest.mark.skipif(not RANRAN.is_file(), reason="shared data not present")
+def test_data_as_a_list_of_files(tmp_path):
+    one = ranran_csv(tmp_path / "one.csv", 1.0)
+    two = ranran_csv(tmp_path / "two.csv", 1.5)
+    text = DEVICE.format(data=json.dumps([str(one), str(two)]), extra='validation_tests = ["two"]\nfit_tests = ["one"]')
+    setup = workflow.load(write(tmp_path, text))
+    assert [t.name for t in setup.fit_tests] == ["one"] and [t.name for t in setup.validation_tests] == ["two"]
+    for data, extra, field in [([str(one), str(tmp_path / "missing.csv")], "", "data"),
+                               ([str(one), str(two)], 'validation_tests = ["three"]', "validation_tests"),
+                               ([str(one), str(one)], "", "data"),
+                               ([], "", "data"),
+                               ([str(one)], 'faults = "maybe"', "faults")]:
+        with pytest.raises(InputError) as error:
+            workflow.load(write(tmp_path, DEVICE.format(data=json.dumps(data), extra=extra)))
+        assert error.value.field == field, (data, extra)

@@ -30,6 +30,7 @@ from aseismic.identify.realize import (
     stack,
 )
 from aseismic.identify.refit import refit as refit_reduced
+from aseismic.identify.refit import weighted_error
 from aseismic.measure.transfer import FrequencyResponse
 
 __all__ = ["CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
@@ -110,8 +111,20 @@ def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> Linea
         raise InputError(f"must not exceed the stacked order {full.nstates}, got {order}", field="order")
     truncated = balanced_reduction(full, order, weights)
     first = next(iter(fits.values()))
-    reduced = refit_reduced(truncated, responses, first.band, weights) if refit else truncated
-    return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, bool(refit))
+    if not refit:
+        return LinearIdentification(responses, fits, full, truncated, fixed, first.band, truncated, False)
+    # The refit weighs the measurements by their own statistics only: the reduction weights say
+    # which states the truncation keeps, and the data then say what those states are. Where the
+    # weights are unequal, the truncation with equal weights is refitted too, and the model that
+    # fits the measurements better is kept (unequal weights can make the truncation keep a
+    # compromise of the stacked duplicates, or a spurious mode, that the refit cannot move back).
+    reduced = refit_reduced(truncated, responses, first.band)
+    if weights and any(float(w) != 1.0 for w in weights.values()):
+        plain = balanced_reduction(full, order)
+        other = refit_reduced(plain, responses, first.band)
+        if weighted_error(other, responses, first.band) < weighted_error(reduced, responses, first.band):
+            truncated, reduced = plain, other
+    return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, True)
 
 
 def _by_input(measured) -> dict[str, FrequencyResponse]:
