@@ -86,6 +86,13 @@ def _simulate(args) -> None:
     _wrote(paths)
 
 
+def _warn_faults(faults) -> None:
+    """One line on stderr per fault found in the data, saying whether it was left out."""
+    for fault in faults:
+        action = "left out" if fault["left_out"] else "kept"
+        print(f"aseismic: warning: {fault['message']}; {action}", file=sys.stderr)
+
+
 def _identify(args) -> None:
     from aseismic.workflows import identify as workflow
 
@@ -93,6 +100,7 @@ def _identify(args) -> None:
     directory = _output_directory(args.out, setup.directory)
     with _progress(2) as progress:
         found, result = workflow.run(setup, progress)
+    _warn_faults(result.data["faults"])
     paths = workflow.write(found, result, directory)
     print("| mode | frequency (Hz) | damping ratio |\n| --- | --- | --- |")
     for k, mode in enumerate(result.data["modes"], 1):
@@ -105,6 +113,7 @@ def _identify_device(args) -> None:
     from aseismic.workflows import identify_device as workflow
 
     setup = workflow.load(args.config)
+    _warn_faults(workflow.fault_report(setup.faults))
     directory = _output_directory(args.out, setup.directory)
 
     def describe(model: str, runs: int, cost: float) -> str:
