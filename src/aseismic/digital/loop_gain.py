@@ -1,0 +1,169 @@
+"""The experimental loop gain (seed 2.4.5, Figs. 4.17, 5.18, 6.18) beside the analytical one (2.47).
+
+The seed's last check before a closed-loop test: the structure's measured outputs are wired to the
+DSP's inputs, the actuator command is driven with broadband noise, the controller's output is
+measured, and the transfer function from the command to the controller output is compared with the
+analytical loop gain ``K P_yu``. :func:`experimental_loop_gain` does this with a plant standing in for
+the rig:
+
+- the analog world is a fine grid at ``oversample · fs``: the command noise is held over each fine
+  step and the plant is discretized *exactly* there (zero-order hold, matrix exponential), so the
+  only approximation of the plant is that hold, at the fine rate;
+- the plant's outputs pass through the controller's anti-aliasing filters (at the fine rate), are
+  sampled at ``fs`` and run through the :class:`DigitalController` (A/D, monitor, control law, D/A,
+  whole-sample latency);
+- its commands are held by the zero-order hold from ``delay_fraction · T`` after each sampling
+  instant, on the fine grid;
+- the H1 estimate (:func:`aseismic.measure.estimate_transfer`, Hanning window, M averages) from the
+  command noise to that held output is the experimental loop gain, and
+  :func:`aseismic.design.loop_gain` with the continuous controller (the one emulated; the discrete one
+  if there is none) is the analytical one.
+
+The loop is open (broken at the command), so the run is a chain, not a feedback simulation. A
+controller input that names the command itself (the chapter-8 LQG reads the measured force ``f``
+that it commands) is fed the command: an ideal force actuator.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control as ct
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from aseismic import _validate
+from aseismic.design import LoopGain, loop_gain
+from aseismic.digital.controller import DigitalController
+from aseismic.errors import InputError, SimulationError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.measure import estimate_transfer
+from aseismic.measured import TestRecord
+from aseismic.signals import index, indices
+
+__all__ = ["LoopGainTest", "experimental_loop_gain"]
+
+_MODAL_CONDITION = 1e8  # above this the eigenvectors are too ill-conditioned for the modal recursion
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class LoopGainTest:
+    """Experimental and analytical loop gains on the estimate's frequency grid (0 < f ≤ band top)."""
+
+    command: str
+    experimental: LoopGain
+    analytical: LoopGain
+    coherence: np.ndarray
+    averages: int
+    fs: float
+    analog_fs: float
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        return self.experimental.frequency_hz
+
+    @property
+    def difference_db(self) -> np.ndarray:
+        """Experimental minus analytical magnitude (dB)."""
+        return self.experimental.magnitude_db - self.analytical.magnitude_db
+
+    def max_difference_db(self, below_hz: float, above_hz: float = 0.0) -> float:
+        """The largest |difference| (dB) on the grid within (above_hz, below_hz]."""
+        top = _validate.positive(below_hz, "below_hz")
+        band = (self.frequency_hz > _validate.non_negative(above_hz, "above_hz")) & (self.frequency_hz <= top)
+        if not band.any():
+            raise InputError("holds no frequency of the grid", field="below_hz")
+        return float(np.max(np.abs(self.difference_db[band])))
+
+
+def _loop_systems(plant: ct.StateSpace, controller: ct.StateSpace, command: str):
+    """The plant with an output for the command where the controller reads it, and the controller
+    with its output named after the command: the pair ``design.loop_gain`` connects by name."""
+    outputs = list(plant.output_labels)
+    column = index(command, list(plant.input_labels), "command")
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (plant.A, plant.B, plant.C, plant.D))
+    if command in controller.input_labels and command not in outputs:
+        row = np.zeros((1, d.shape[1]))
+        row[0, column] = 1.0
+        c, d, outputs = np.vstack([c, np.zeros((1, c.shape[1]))]), np.vstack([d, row]), outputs + [command]
+    indices(list(controller.input_labels), outputs, "controller inputs")
+    extended = ct.ss(a, b, c, d, inputs=list(plant.input_labels), outputs=outputs, name=plant.name)
+    renamed = ct.ss(controller.A, controller.B, controller.C, controller.D, controller.dt,
+                    inputs=list(controller.input_labels), outputs=[command], name=controller.name)
+    return extended, renamed
+
+
+def _simulate_fine(phi: np.ndarray, gamma: np.ndarray, c: np.ndarray, d: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Outputs (rows of ``c``) of x(k+1) = Φ x(k) + Γ w(k), y = C x + D w from rest, one input ``w``.
+    Modal recursions (scipy.signal.lfilter, exact for a diagonalizable Φ) or, if Φ's eigenvectors are
+    ill-conditioned, scipy.signal.dlsim."""
+    if phi.shape[0] == 0:
+        return np.outer(d, w)
+    poles, vectors = scipy.linalg.eig(phi)
+    if np.linalg.cond(vectors) < _MODAL_CONDITION:
+        g = np.linalg.solve(vectors, gamma)
+        modal = np.empty((poles.size, w.size), dtype=complex)
+        for k, (pole, gain) in enumerate(zip(poles, g)):
+            modal[k] = scipy.signal.lfilter([0.0, gain], [1.0, -pole], w.astype(complex))
+        return np.real((c @ vectors) @ modal) + np.outer(d, w)
+    _, y, _ = scipy.signal.dlsim((phi, gamma[:, None], c, d[:, None], 1.0), w)
+    return y.T
+
+
+def experimental_loop_gain(plant: ct.StateSpace, controller: DigitalController, *, rms: float, duration: float,
+                           command: str | None = None, band_hz=None, oversample: int = 10, averages: int = 16,
+                           overlap: float = 0.0, seed: int = 0) -> LoopGainTest:
+    """Measure the loop gain of ``controller`` on ``plant`` (a continuous named ``StateSpace``).
+
+    ``command``: the plant input the controller's one output drives (default: the output's own name);
+    the noise on it has ``rms`` (command units) over ``band_hz`` (default 0 to fs/2) for ``duration``
+    seconds, at ``oversample · fs``; ``averages`` (M) segments overlapping by the fraction ``overlap``
+    for H1; ``seed`` for the noise. A run
+    in which the supervisory monitor turns the controller off is a SimulationError (lower ``rms`` or
+    widen the converters' spans).
+    """
+    if not isinstance(plant, ct.StateSpace) or plant.dt not in (0, None):
+        raise InputError("must be a continuous control.StateSpace", field="plant")
+    if not isinstance(controller, DigitalController):
+        raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
+    if len(controller.outputs) != 1:
+        raise InputError(f"needs one command output, got {list(controller.outputs)}", field="controller")
+    command = controller.outputs[0] if command is None else command
+    if not isinstance(command, str):
+        raise InputError(f"must name a plant input, got {command!r}", field="command")
+    reference = controller.continuous if controller.continuous is not None else controller.system
+    extended, analytical_controller = _loop_systems(plant, reference, command)
+    ratio = _validate.integer_in(oversample, 1, 1000, "oversample")
+    analog_fs = ratio * controller.fs
+    fine_dt = 1.0 / analog_fs
+    shift = controller.delay_fraction * ratio
+    if abs(shift - round(shift)) > 1e-6:
+        raise InputError(f"puts the latency fraction {controller.delay_fraction:g} T off the fine grid "
+                         f"(steps of T/{ratio}); choose an oversampling that divides it", field="oversample")
+    shift = int(round(shift))
+    band = (0.0, controller.fs / 2) if band_hz is None else band_hz
+    noise = band_limited_white_noise(duration, fine_dt, rms, band, seed, name="command-noise").acceleration
+    noise = noise[: (noise.size // ratio) * ratio]
+
+    a, b, c, d = (np.asarray(m, dtype=float) for m in (extended.A, extended.B, extended.C, extended.D))
+    column = index(command, list(extended.input_labels), "command")
+    rows = indices(list(controller.inputs), list(extended.output_labels), "controller inputs")
+    phi, gamma, *_ = scipy.signal.cont2discrete((a, b[:, [column]], c, d[:, [column]]), fine_dt, method="zoh")
+    outputs = _simulate_fine(phi, gamma[:, 0], c[rows], d[rows, column], noise)
+    run = controller.run(dict(zip(controller.inputs, outputs)), analog_fs=analog_fs)
+    if run.tripped_at is not None:
+        first = run.events[0]
+        raise SimulationError(f"the supervisory monitor turned the controller off at t = {first.time:g} s "
+                              f"({first.reason} on {first.channel}: {first.value:g}); lower rms or widen the "
+                              "converters' spans", field="controller")
+    issued = run.commands[controller.outputs[0]]
+    held = np.concatenate([np.zeros(shift), np.repeat(issued, ratio)])[: noise.size]
+    record = TestRecord("loop-gain", analog_fs, command, {command: noise, "controller-output": held})
+    estimate = estimate_transfer(record, outputs=["controller-output"], averages=averages, overlap=overlap)
+    top = float(band[1])
+    keep = (estimate.frequency > 0) & (estimate.frequency <= top)
+    frequency = estimate.frequency[keep]
+    analytical = loop_gain(extended, analytical_controller, frequency)
+    return LoopGainTest(command, LoopGain(frequency, estimate.response[0, keep]), analytical,
+                        estimate.coherence[0, keep], estimate.averages, controller.fs, analog_fs)
