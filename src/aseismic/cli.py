@@ -167,6 +167,74 @@ def _bench(args) -> None:
         print(json.dumps(line), flush=True)
 
 
+def _export_controller(args) -> None:
+    from aseismic.digital import Converter, DigitalController, export_c
+    from aseismic.io import read_model
+
+    model = read_model(args.model)
+    if args.discrete:
+        import control as ct
+
+        model = ct.ss(model.A, model.B, model.C, model.D, 1.0 / _positive(args.rate, "--rate"),
+                      inputs=list(model.input_labels), outputs=list(model.output_labels))
+    converters = {"--adc": _converters(args.adc, "--adc", Converter),
+                  "--dac": _converters(args.dac, "--dac", Converter)}
+    try:
+        controller = DigitalController(model, fs=_positive(args.rate, "--rate"), prewarp_hz=args.prewarp,
+                                       adc=converters["--adc"], dac=converters["--dac"],
+                                       latency=args.latency, limits=_assignments(args.limit, "--limit"),
+                                       name=args.name)
+    except AseismicError as exc:
+        option = {"fs": "--rate", "prewarp_hz": "--prewarp", "latency": "--latency", "limits": "--limit",
+                  "adc": "--adc", "dac": "--dac"}.get((exc.field or "").split(".")[0])
+        raise (exc.with_field(option) if option else exc) from None
+    try:
+        paths = export_c(controller, args.name, args.out, precision=args.precision)
+    except AseismicError as exc:
+        option = {"name": "--name", "directory": "--out"}.get(exc.field or "")
+        raise (exc.with_field(option) if option else exc) from None
+    print(f"{args.name}: {controller.A.shape[0]} states, inputs {', '.join(controller.inputs)}, outputs "
+          f"{', '.join(controller.outputs)}, {controller.fs:g} Hz, {args.precision} precision")
+    _wrote(paths)
+
+
+def _positive(value: float, field: str) -> float:
+    if not value > 0:
+        raise InputError(f"must be > 0, got {value:g}", field=field)
+    return value
+
+
+def _assignments(items, field: str) -> dict[str, float]:
+    """``NAME=VALUE`` options as a dict of floats."""
+    found = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        try:
+            found[name.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not name.strip():
+            raise InputError(f"must read NAME=VALUE, got {item!r}", field=field)
+    return found
+
+
+def _converters(items, field: str, kind):
+    """``NAME=SPAN[:BITS]`` options as a dict of converters."""
+    found = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        span, _, bits = value.partition(":")
+        try:
+            found[name.strip()] = kind(float(span), int(bits) if bits else None)
+        except ValueError:
+            sep = ""
+        except AseismicError as exc:
+            raise InputError(f"{item!r}: {exc.message}", field=field) from None
+        if not sep or not name.strip():
+            raise InputError(f"must read NAME=SPAN or NAME=SPAN:BITS, got {item!r}", field=field)
+    return found
+
+
 def _version() -> str:
     from aseismic import __version__
 
@@ -211,6 +279,22 @@ def build_parser() -> argparse.ArgumentParser:
     bench = command("bench", _bench, "Time whole closed-loop runs after compilation; prints one JSON line per case.")
     bench.add_argument("--runs", type=int, default=20, help="timed runs per case")
     bench.add_argument("--case", action="append", help="only this case (repeatable)")
+
+    export = command("export-controller", _export_controller, "Write a controller as C99 for a DSP: NAME.h and "
+                     "NAME.c (state, step function, supervisory limits); see docs/digital.md.")
+    export.add_argument("model", type=_path, help="controller model written by aseismic.io.write_model (.h5/.mat)")
+    export.add_argument("--name", required=True, help="C identifier prefixing the files, types and functions")
+    export.add_argument("--rate", type=float, required=True, help="loop rate (Hz); a continuous model is "
+                        "discretized by Tustin at it")
+    export.add_argument("--out", type=_path, required=True, help="directory for NAME.h and NAME.c")
+    export.add_argument("--discrete", action="store_true", help="the model is already discrete at --rate")
+    export.add_argument("--prewarp", type=float, help="pre-warp the Tustin transform at this frequency (Hz)")
+    export.add_argument("--precision", choices=["double", "single"], default="double", help="C arithmetic")
+    export.add_argument("--latency", type=float, default=0.0, help="computation latency (s); whole periods "
+                        "become a delay line")
+    export.add_argument("--adc", action="append", metavar="NAME=SPAN[:BITS]", help="A/D converter of an input")
+    export.add_argument("--dac", action="append", metavar="NAME=SPAN[:BITS]", help="D/A converter of an output")
+    export.add_argument("--limit", action="append", metavar="NAME=MAX", help="supervisory limit |input| <= MAX")
     return parser
 
 

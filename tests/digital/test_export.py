@@ -1,0 +1,248 @@
+"""The C export compiled with the system C compiler matches the Python runtime sample for sample on a
+10 s broadband run (double ≤ 1e-9 relative; single precision measured and bounded), including the
+supervisory shut-off; and the ``export-controller`` command."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import control as ct
+import numpy as np
+import pytest
+
+from aseismic.cli import build_parser
+from aseismic.design import lqg_controller
+from aseismic.digital import Converter, DigitalController, export_c, seed_converters, seed_latency, tustin
+from aseismic.errors import AseismicError, InputError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.io import write_model
+from aseismic.structures import three_story_mr_benchmark
+
+FS = 1000.0
+SECONDS = 10.0
+
+MAIN = r"""
+#include <stdio.h>
+#include "NAME.h"
+
+/* Reads the sample count (a double) and count x UPPER_INPUTS doubles; writes the commands (doubles),
+ * then trip sample, reason, channel, value and the rms of each input. */
+int main(int argc, char **argv)
+{
+    FILE *in, *out;
+    double count, yd[UPPER_INPUTS], ud[UPPER_OUTPUTS], tail[4], rms[UPPER_INPUTS];
+    NAME_real y[UPPER_INPUTS], u[UPPER_OUTPUTS];
+    NAME_state s;
+    long k, n;
+    int i;
+    if (argc != 3 || !(in = fopen(argv[1], "rb")) || !(out = fopen(argv[2], "wb"))) return 2;
+    if (fread(&count, sizeof count, 1, in) != 1) return 3;
+    n = (long)count;
+    NAME_init(&s);
+    for (k = 0; k < n; ++k) {
+        if (fread(yd, sizeof(double), UPPER_INPUTS, in) != UPPER_INPUTS) return 4;
+        for (i = 0; i < UPPER_INPUTS; ++i) y[i] = (NAME_real)yd[i];
+        NAME_step(&s, y, u);
+        for (i = 0; i < UPPER_OUTPUTS; ++i) ud[i] = (double)u[i];
+        fwrite(ud, sizeof(double), UPPER_OUTPUTS, out);
+    }
+    tail[0] = (double)s.trip_sample; tail[1] = s.trip_reason; tail[2] = s.trip_channel; tail[3] = s.trip_value;
+    fwrite(tail, sizeof(double), 4, out);
+    NAME_rms(&s, rms);
+    fwrite(rms, sizeof(double), UPPER_INPUTS, out);
+    fclose(out);
+    return 0;
+}
+"""
+
+
+def compiler() -> str:
+    found = shutil.which("cc") or shutil.which("gcc") or shutil.which("clang")
+    if found is None:
+        pytest.skip("no C compiler (cc, gcc or clang) on PATH; .ci/run installs gcc")
+    return found
+
+
+@pytest.fixture(scope="module")
+def chapter_8():
+    plant = three_story_mr_benchmark().state_space({"f": 1})
+    return lqg_controller(plant, measurements=["a1", "a2", "a3", "d1"], control="f", disturbance="xg_dd",
+                          weights={"a3": 1.0}, control_weight=1e-17, noise_ratio=50.0).controller
+
+
+def broadband(spans, seconds=SECONDS, seed=11):
+    """Independent 0–200 Hz noise on each input, rms a quarter of its span."""
+    return {name: band_limited_white_noise(seconds, 1 / FS, span / 4, (0.0, 200.0), seed + k).acceleration.copy()
+            for k, (name, span) in enumerate(spans.items())}
+
+
+def build(controller, name, directory, precision):
+    paths = export_c(controller, name, directory, precision=precision)
+    (directory / "main.c").write_text(MAIN.replace("UPPER", name.upper()).replace("NAME", name))
+    program = directory / name
+    flags = ["-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror", "-O2"]
+    done = subprocess.run([compiler(), *flags, "-o", str(program), str(directory / "main.c"), str(paths[1]), "-lm"],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return program
+
+
+def run_c(program, controller, measurements):
+    y = np.column_stack([measurements[name] for name in controller.inputs])
+    source, target = program.parent / "in.bin", program.parent / "out.bin"
+    source.write_bytes(np.concatenate([[float(y.shape[0])], y.ravel()]).astype("<f8").tobytes())
+    subprocess.run([str(program), str(source), str(target)], check=True)
+    raw = np.frombuffer(target.read_bytes(), "<f8")
+    m, p = len(controller.outputs), len(controller.inputs)
+    commands = raw[: y.shape[0] * m].reshape(-1, m)
+    tail = raw[y.shape[0] * m:]
+    return commands, tail[:4], tail[4:4 + p]
+
+
+def hardware(controller_system, limits=None):
+    spans = {"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0}
+    adc, _ = seed_converters(spans, {})
+    probe = DigitalController(controller_system, fs=FS, adc=adc)
+    peak = np.max(np.abs(probe.run(broadband(spans)).commands["fc"]))
+    _, dac = seed_converters({}, {"fc": 2.0 * peak})  # a span the 10 s run stays within
+    return spans, DigitalController(controller_system, fs=FS, adc=adc, dac=dac, latency=seed_latency(FS) + 1e-3,
+                                    limits=limits)
+
+
+def relative(c, python):
+    return float(np.max(np.abs(c - python)) / np.max(np.abs(python)))
+
+
+def test_double_precision_matches_python_sample_for_sample(chapter_8, tmp_path):
+    spans, controller = hardware(chapter_8)
+    measurements = broadband(spans)
+    python = controller.run(measurements)
+    assert python.tripped_at is None and len(python.commands["fc"]) == int(SECONDS * FS) + 1
+    commands, tail, rms = run_c(build(controller, "lqg", tmp_path, "double"), controller, measurements)
+    difference = relative(commands[:, 0], python.commands["fc"])
+    print(f"C double vs Python: max |Δu| / max |u| = {difference:.3g}")
+    assert difference <= 1e-9
+    assert tail[0] == -1  # no shut-off
+    np.testing.assert_allclose(rms, [python.rms[name] for name in controller.inputs], rtol=1e-12)
+
+
+def test_double_precision_without_converters(chapter_8, tmp_path):
+    """The bare eqs. 2.48–2.49 (no quantization to hide differences under a step)."""
+    controller = DigitalController(chapter_8, fs=FS)
+    measurements = broadband({"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0})
+    python = controller.run(measurements).commands["fc"]
+    commands, _, _ = run_c(build(controller, "bare", tmp_path, "double"), controller, measurements)
+    difference = relative(commands[:, 0], python)
+    print(f"C double (no converters) vs Python: {difference:.3g}")
+    assert difference <= 1e-9
+
+
+def test_single_precision_agreement_is_measured(chapter_8, tmp_path):
+    """float arithmetic (the TMS320C30's): the agreement measured here is stated in docs/digital.md."""
+    controller = DigitalController(chapter_8, fs=FS)
+    measurements = broadband({"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0})
+    python = controller.run(measurements).commands["fc"]
+    commands, _, _ = run_c(build(controller, "single", tmp_path, "single"), controller, measurements)
+    difference = relative(commands[:, 0], python)
+    print(f"C single vs Python double: max |Δu| / max |u| = {difference:.3g}")
+    assert np.finfo(np.float32).eps < difference <= 1e-3
+
+
+def test_c_shuts_off_where_python_does(chapter_8, tmp_path):
+    spans, controller = hardware(chapter_8, limits={"f": 600.0})
+    measurements = broadband(spans)
+    measurements["f"] *= 0.5  # 100 N rms: 600 N is six standard deviations
+    measurements["f"][6543] = 650.0
+    python = controller.run(measurements)
+    commands, tail, _ = run_c(build(controller, "limited", tmp_path, "double"), controller, measurements)
+    (event,) = python.events
+    assert event.sample == 6543 and event.channel == "f"
+    assert tail[0] == event.sample and tail[1] == 1 and controller.inputs[int(tail[2])] == "f"
+    assert tail[3] == event.value
+    np.testing.assert_array_equal(commands[6543:, 0], 0.0)
+    assert relative(commands[:, 0], python.commands["fc"]) <= 1e-9
+
+
+def test_c_saturation_shut_off(tmp_path):
+    system = ct.ss([[-10.0]], [[10.0]], [[1.0]], [[0.5]], inputs=["a1"], outputs=["u"])
+    controller = DigitalController(system, fs=FS, dac={"u": Converter(1.0, 12)})
+    y = {"a1": np.linspace(0.0, 2.0, 1000)}
+    python = controller.run(y)
+    commands, tail, _ = run_c(build(controller, "saturating", tmp_path, "double"), controller, y)
+    (event,) = python.events
+    assert event.reason == "saturation"
+    assert tail[0] == event.sample and tail[1] == 2 and tail[3] == pytest.approx(event.value, rel=1e-15)
+    np.testing.assert_array_equal(commands[:, 0], python.commands["u"])
+
+
+def test_export_refuses_bad_names(chapter_8, tmp_path):
+    controller = DigitalController(chapter_8, fs=FS)
+    for name in ("2fast", "for", "a-b", ""):
+        with pytest.raises(InputError) as error:
+            export_c(controller, name, tmp_path)
+        assert error.value.field == "name"
+    with pytest.raises(InputError) as error:
+        export_c(controller, "ok", tmp_path, precision="half")
+    assert error.value.field == "precision"
+
+
+COMMAND = Path(sys.executable).with_name("aseismic")
+
+
+def run_cli(*args):
+    """The installed command, as a user runs it."""
+    return subprocess.run([str(COMMAND), *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
+def test_export_controller_command(chapter_8, tmp_path):
+    model = write_model(tmp_path / "lqg.h5", chapter_8)
+    out = tmp_path / "dsp"
+    done = run_cli("export-controller", model, "--name", "lqg", "--rate", 1000, "--out", out,
+                   "--adc", "f=800:12", "--dac", "fc=1e12:16", "--limit", "f=500", "--latency", 2e-4)
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["lqg.c", "lqg.h"]
+    header = (out / "lqg.h").read_text()
+    assert "#define LQG_STATES 6" in header and "limit |value| <= 500" in header
+    # the same controller through the library writes the same files
+    expected = DigitalController(chapter_8, fs=FS, adc={"f": Converter(800.0, 12)}, dac={"fc": Converter(1e12, 16)},
+                                 limits={"f": 500.0}, latency=2e-4, name="lqg")
+    export_c(expected, "lqg", tmp_path / "library")
+    assert (tmp_path / "library" / "lqg.c").read_text() == (out / "lqg.c").read_text()
+    # a bad option: one line, exit 2
+    bad = run_cli("export-controller", model, "--name", "lqg", "--rate", 1000, "--out", out, "--limit", "x9=1")
+    assert bad.returncode == 2 and bad.stderr.startswith("aseismic: error: --limit: ") and bad.stderr.count("\n") == 1
+
+
+def handle(argv):
+    """Parse and run one command in this process (what ``main`` does before mapping errors)."""
+    args = build_parser().parse_args(argv)
+    args.handler(args)
+
+
+def test_a_discrete_model_is_exported_as_is(chapter_8, tmp_path, capsys):
+    discrete = tustin(chapter_8, FS)
+    model = write_model(tmp_path / "discrete.h5", discrete)
+    handle(["export-controller", str(model), "--name", "raw", "--rate", "1000", "--out", str(tmp_path), "--discrete"])
+    as_is = DigitalController(ct.ss(discrete.A, discrete.B, discrete.C, discrete.D, 1 / FS,
+                                    inputs=discrete.input_labels, outputs=discrete.output_labels), name="raw")
+    export_c(as_is, "raw", tmp_path / "library")
+    assert (tmp_path / "raw.c").read_text() == (tmp_path / "library" / "raw.c").read_text()
+    assert "raw: 6 states" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args, field", [
+    (["--rate", "-5"], "--rate"),
+    (["--rate", "1000", "--limit", "f"], "--limit"),
+    (["--rate", "1000", "--adc", "f=abc"], "--adc"),
+    (["--rate", "1000", "--adc", "f=800:1"], "--adc"),
+    (["--rate", "1000", "--dac", "q=1"], "--dac"),
+    (["--rate", "1000", "--prewarp", "900"], "--prewarp"),
+    (["--rate", "1000", "--latency", "-1"], "--latency"),
+])
+def test_export_controller_errors_name_the_option(chapter_8, tmp_path, args, field):
+    model = write_model(tmp_path / "lqg.h5", chapter_8)
+    with pytest.raises(AseismicError) as error:
+        handle(["export-controller", str(model), "--name", "lqg", "--out", str(tmp_path / "dsp"), *args])
+    assert error.value.field == field
+    assert not (tmp_path / "dsp").exists()
