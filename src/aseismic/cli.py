@@ -117,6 +117,58 @@ def _identify_device(args) -> None:
     _wrote(paths)
 
 
+@contextmanager
+def _runs_progress():
+    """Runs done of the total, rate and ETA on stderr: a bar on a terminal, else a line every 10 %."""
+    import time
+
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    console = _console()
+    state = {"done": 0, "total": 0, "computed": 0, "start": time.monotonic(), "shown": -1}
+    columns = (TextColumn("ensemble"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[rate]}"),
+               TextColumn("ETA"), TimeRemainingColumn())
+    with Progress(*columns, console=console, transient=True, disable=not console.is_terminal) as bar:
+        task = bar.add_task("ensemble", total=None, rate="")
+
+        def started(done: int, total: int) -> None:
+            state.update(done=done, total=total, start=time.monotonic())
+            bar.update(task, total=total, completed=done)
+            if not console.is_terminal:
+                print(f"ensemble: {done}/{total} runs in the store, {total - done} to compute", file=sys.stderr)
+
+        def advance(count: int) -> None:
+            state["done"] += count
+            state["computed"] += count
+            rate = state["computed"] / max(time.monotonic() - state["start"], 1e-9)
+            bar.update(task, advance=count, rate=f"{60 * rate:.0f} runs/min")
+            tenth = 10 * state["done"] // max(state["total"], 1)
+            if not console.is_terminal and tenth > state["shown"]:
+                state["shown"] = tenth
+                eta = (state["total"] - state["done"]) / rate
+                print(f"ensemble: {state['done']}/{state['total']} runs, {60 * rate:.0f} runs/min, ETA {eta:.0f} s",
+                      file=sys.stderr, flush=True)
+
+        yield started, advance
+
+
+def _ensemble(args) -> None:
+    from aseismic.report import to_markdown
+    from aseismic.workflows import ensemble as workflow
+
+    ensemble = workflow.load(args.config, out=args.out)
+    directory = _output_directory(args.out, ensemble.directory)
+    with _runs_progress() as (started, advance):
+        result, runs = workflow.run(ensemble, workers=args.workers, scheduler=args.scheduler,
+                                    processes=not args.threads, progress=advance, started=started)
+    paths = workflow.write(result, runs, directory)
+    print(to_markdown(result.tables[0]))
+    data = result.data
+    print(f"{data['runs']} runs in the store ({data['computed']} computed now, {data['failed']} failed); "
+          f"store {ensemble.store}", file=sys.stderr)
+    _wrote(paths)
+
+
 def _record_options_apply(args, entry) -> None:
     record_only = {"--dt": args.dt, "--units": args.units, "--format": args.record_format}
     given = [name for name, value in record_only.items() if value is not None]
@@ -196,6 +248,15 @@ def build_parser() -> argparse.ArgumentParser:
                    "model.h5/.mat, fit.json, Bode plots.", "docs/identification.md")
     config_command("identify-device", _identify_device, "Fit MR damper models to prescribed-motion tests; writes "
                    "parameters-*.json, norms.json, force overlays.", "docs/identification.md")
+
+    ensemble = command("ensemble", _ensemble, "Run a study over records, amplitudes and parameter samples on Dask; "
+                       "resumes from its store; writes summary.json, tables, figures, runs.csv.")
+    ensemble.add_argument("config", type=_path, help="TOML file; schema in docs/ensemble.md")
+    ensemble.add_argument("--out", type=_path, help="output directory (overrides output.directory)")
+    ensemble.add_argument("--workers", type=int, help="local Dask workers (default: one per core)")
+    ensemble.add_argument("--threads", action="store_true", help="local workers are threads, not processes")
+    ensemble.add_argument("--scheduler", metavar="ADDRESS", help="use the Dask cluster at ADDRESS (its workers "
+                          "must see the store's directory)")
 
     reproduce = command("reproduce", _reproduce, "Reproduce a table of the seed beside the seed's values, "
                         "with figures.")

@@ -1,0 +1,244 @@
+"""``aseismic ensemble CONFIG.toml``: a study crossed with records, amplitudes and parameter samples,
+run on Dask, stored run by run so that an interrupted ensemble resumes.
+
+A *run* is one (record, amplitude, parameter sample, strategy) simulation. :func:`plan` lists them
+in a fixed order with a stable key and a digest of their inputs; :func:`run` computes those the
+store lacks, in chunks, one Dask task per chunk (:func:`compute_chunk`, which writes each run's
+result to the store as it finishes), then reads the statistics from the store alone, so a resumed
+ensemble and an uninterrupted one give identical statistics.
+
+The config schema, the store and the Dask setup are in ``docs/ensemble.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import logging
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aseismic._blas import single_threaded_blas
+from aseismic.errors import AseismicError, InputError
+from aseismic.semiactive import ClippedOptimal
+from aseismic.signals import DESIRED_FORCE
+from aseismic.simulate.engine import Controller
+from aseismic.simulate.strategies import SemiActiveSetup, StrategyRun, StrategyRunner, run_strategies, summarize
+from aseismic.structures import ShearBuilding
+from aseismic.workflows.ensemble_config import Ensemble, load
+from aseismic.workflows.ensemble_stats import result_of, write
+from aseismic.workflows.ensemble_store import RunStore, run_file_name
+
+__all__ = ["Ensemble", "RunContext", "RunSpec", "compute_chunk", "default_workers", "load", "plan", "run", "write"]
+
+CHUNKS_PER_WORKER = 8  # tasks per worker: small enough to balance, and a kill loses at most a chunk each
+MAX_CHUNK = 32
+SCHEDULER_TIMEOUT_S = 10
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run's place in the ensemble and the digest of its inputs."""
+
+    key: str
+    digest: str
+    record: int
+    amplitude: int
+    sample: int
+    strategy: str
+
+    @property
+    def file_name(self) -> str:
+        return run_file_name(self.key, self.digest)
+
+
+def plan(ensemble: Ensemble) -> list[RunSpec]:
+    """Every run, ordered by record, amplitude, sample, strategy."""
+    specs = []
+    for r, record_digest in enumerate(ensemble.record_digests):
+        for a, amplitude in enumerate(ensemble.amplitudes):
+            for s in range(ensemble.samples):
+                factors = ensemble.sample(s)
+                for strategy in ensemble.strategies:
+                    inputs = {"study": ensemble.study_digest, "record": record_digest, "amplitude": repr(amplitude),
+                              "factors": {name: repr(value) for name, value in factors.items()},
+                              "strategy": strategy}
+                    digest = hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()
+                    specs.append(RunSpec(f"r{r:03d}-a{a:02d}-s{s:04d}-{strategy}", digest, r, a, s, strategy))
+    return specs
+
+
+@dataclass(frozen=True)
+class RunContext:
+    """What a worker needs to compute any run of the ensemble (sent to each worker once)."""
+
+    setup: SemiActiveSetup
+    records: list
+    amplitudes: list[float]
+    parameters: list[str]
+    factors: np.ndarray
+    design: str
+    study_digest: str
+
+    @classmethod
+    def of(cls, ensemble: Ensemble) -> "RunContext":
+        return cls(ensemble.setup, ensemble.records, ensemble.amplitudes, [u.parameter for u in ensemble.uncertain],
+                   ensemble.factors, ensemble.design, ensemble.study_digest)
+
+    def setup_for(self, spec: RunSpec) -> SemiActiveSetup:
+        """The study with this run's record, amplitude and parameter factors."""
+        setup = self.setup
+        building, damper = setup.building, setup.damper
+        structure = {"mass": building.mass, "stiffness": building.stiffness, "damping": building.damping}
+        device = damper.to_dict()
+        for name, factor in zip(self.parameters, self.factors[spec.sample]):
+            part = name.split(".")
+            if part[0] == "structure":
+                structure[part[1]] = structure[part[1]] * factor
+            else:
+                device[part[2]] = device[part[2]] * factor
+        if self.parameters:
+            building = ShearBuilding(name=building.name, **structure)
+            damper = type(damper).from_dict(device)
+        excitation = self.records[spec.record].scaled(self.amplitudes[spec.amplitude])
+        return dataclasses.replace(setup, building=building, damper=damper, excitation=excitation)
+
+
+_NOMINAL_DESIGNS: dict[str, object] = {}  # study digest → the clipped-optimal design on the nominal model
+
+
+def _nominal_design(context: RunContext):
+    if context.study_digest not in _NOMINAL_DESIGNS:
+        runner = StrategyRunner(context.setup)
+        _NOMINAL_DESIGNS[context.study_digest] = runner.design(context.setup.regulated(), context.setup.r)
+    return _NOMINAL_DESIGNS[context.study_digest]
+
+
+def _simulate(context: RunContext, setup: SemiActiveSetup, strategy: str) -> StrategyRun:
+    if strategy == "clipped-optimal" and context.design == "nominal":
+        runner = StrategyRunner(setup)
+        design = _nominal_design(context)
+        response = runner.simulate(devices=[runner.damper(ClippedOptimal(setup.v_max, DESIRED_FORCE))],
+                                   controller=Controller(design.controller, setup.sample_rate))
+        return StrategyRun(strategy, response, design)
+    # ideal-active tunes itself to the clipped-optimal peak force on the sampled model
+    return run_strategies(setup, [strategy])[strategy]
+
+
+def compute_run(context: RunContext, spec: RunSpec) -> dict:
+    """One run's result: peaks and rms of every response (SI), or the failure's message."""
+    result = {"key": spec.key, "digest": spec.digest, "record": context.records[spec.record].name,
+              "record_index": spec.record, "amplitude": context.amplitudes[spec.amplitude],
+              "amplitude_index": spec.amplitude, "sample": spec.sample,
+              "factors": {name: float(f) for name, f in zip(context.parameters, context.factors[spec.sample])},
+              "strategy": spec.strategy}
+    try:
+        setup = context.setup_for(spec)
+        summary = summarize(_simulate(context, setup, spec.strategy), setup.building.n)
+    except AseismicError as exc:  # a diverged simulation or an impossible design: a result, not a crash
+        return {**result, "status": "failed", "error": str(exc)}
+    return {**result, "status": "ok", **summary}
+
+
+def compute_chunk(context: RunContext, specs: list[RunSpec], store: str | None = None) -> list[dict]:
+    """Compute a chunk of runs (one Dask task); with ``store``, write each run's result there
+    atomically as soon as it is done. Returns the results in the order of ``specs``."""
+    target = RunStore(Path(store)) if store is not None else None
+    results = []
+    with single_threaded_blas():
+        for spec in specs:
+            result = compute_run(context, spec)
+            if target is not None:
+                target.write(result)
+            results.append(result)
+    return results
+
+
+def default_workers() -> int:
+    """The cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def _chunks(specs: list[RunSpec], workers: int) -> list[list[RunSpec]]:
+    size = max(1, min(MAX_CHUNK, math.ceil(len(specs) / (workers * CHUNKS_PER_WORKER))))
+    return [specs[i:i + size] for i in range(0, len(specs), size)]
+
+
+def _connect(workers: int, scheduler: str | None, processes: bool):
+    """A client and the local cluster it owns (None with ``scheduler``)."""
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout=SCHEDULER_TIMEOUT_S), None
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"cannot reach the Dask scheduler at {scheduler!r} ({exc})", field="--scheduler") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None,
+                           silence_logs=logging.ERROR)
+    try:
+        return Client(cluster), cluster
+    except BaseException:
+        cluster.close()
+        raise
+
+
+def _compute(context: RunContext, todo: list[RunSpec], store: RunStore, workers: int, scheduler: str | None,
+             processes: bool, progress: Callable[[int], None] | None) -> int:
+    from dask.distributed import as_completed
+
+    client, cluster = _connect(workers, scheduler, processes)
+    futures = []
+    try:
+        if scheduler is not None:
+            workers = max(1, sum(client.nthreads().values()))
+        shared = client.scatter(context, broadcast=True)
+        futures = [client.submit(compute_chunk, shared, chunk, str(store.directory), pure=False)
+                   for chunk in _chunks(todo, workers)]
+        computed = 0
+        for future in as_completed(futures):
+            computed += len(future.result())
+            if progress:
+                progress(len(future.result()))
+        return computed
+    finally:
+        if futures:
+            client.cancel(futures)
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run(ensemble: Ensemble, workers: int | None = None, scheduler: str | None = None, processes: bool = True,
+        progress: Callable[[int], None] | None = None, started: Callable[[int, int], None] | None = None):
+    """Compute the runs the store lacks; returns the ensemble's result (statistics from the store
+    alone) and the stored runs, in plan order.
+
+    ``workers``: local Dask worker processes (threads with ``processes=False``), default one per
+    core; ``scheduler``: the address of an existing Dask cluster instead (its workers must see the
+    store's directory). ``started(done, total)`` is called once before computing; ``progress(n)``
+    as each chunk of ``n`` runs finishes.
+    """
+    workers = default_workers() if workers is None else workers
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
+        raise InputError(f"must be a whole number >= 1, got {workers!r}", field="--workers")
+    store = RunStore.check(ensemble.store, ensemble.study_digest)
+    specs = plan(ensemble)
+    stored = store.completed()
+    todo = [spec for spec in specs if spec.file_name not in stored]
+    if started:
+        started(len(specs) - len(todo), len(specs))
+    computed = 0
+    if todo:
+        store.create(ensemble.study_digest, {"config": str(ensemble.config), "study": str(ensemble.study)})
+        computed = _compute(RunContext.of(ensemble), todo, store, workers, scheduler, processes, progress)
+    results = [store.read(spec.key, spec.digest) for spec in specs]
+    return result_of(ensemble, results, computed), results
