@@ -299,6 +299,7 @@ def _interrupt_watchdog() -> None:
         os._exit(130)
 
     threading.Thread(target=watch, name="aseismic-interrupt", daemon=True).start()
+    _interrupt_watchdog.sender = sender  # keep the wakeup socket open (collected, its fd closes or is reused)
 
 
 def main(argv: list[str] | None = None) -> None:

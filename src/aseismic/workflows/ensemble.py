@@ -12,12 +12,15 @@ The config schema, the store and the Dask setup are in ``docs/ensemble.md``.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
 import logging
 import math
 import os
+import signal
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -168,6 +171,13 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def dask_setup(worker) -> None:
+    """Run by each local worker process as it starts (Dask's preload): Ctrl-C reaches the whole
+    process group, and the client, not each worker, stops the cluster."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _chunks(specs: list[RunSpec], workers: int) -> list[list[RunSpec]]:
     size = max(1, min(MAX_CHUNK, math.ceil(len(specs) / (workers * CHUNKS_PER_WORKER))))
     return [specs[i:i + size] for i in range(0, len(specs), size)]
@@ -183,7 +193,7 @@ def _connect(workers: int, scheduler: str | None, processes: bool):
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler at {scheduler!r} ({exc})", field="--scheduler") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None,
-                           silence_logs=logging.ERROR)
+                           silence_logs=logging.CRITICAL + 1, preload=[__name__] if processes else [])
     try:
         return Client(cluster), cluster
     except BaseException:
@@ -195,7 +205,27 @@ def _compute(context: RunContext, todo: list[RunSpec], store: RunStore, workers:
              processes: bool, progress: Callable[[int], None] | None) -> int:
     from dask.distributed import as_completed
 
-    client, cluster = _connect(workers, scheduler, processes)
+    with _quiet_dask():
+        client, cluster = _connect(workers, scheduler, processes)
+        return _submit(client, cluster, context, todo, store, workers, scheduler, progress, as_completed)
+
+
+@contextlib.contextmanager
+def _quiet_dask():
+    """Dask's own log lines off while it runs (a run's failure reaches the caller as an exception;
+    an interrupted cluster logs its shutdown, which would break the one-line error contract)."""
+    loggers = [logging.getLogger(name) for name in ("distributed", "asyncio", "tornado")]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL + 1)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
+
+
+def _submit(client, cluster, context, todo, store, workers, scheduler, progress, as_completed) -> int:
     futures = []
     try:
         if scheduler is not None:

@@ -316,7 +316,8 @@ def _suite(section: Section) -> list[GroundMotion]:
 
 
 def _output(section: Section, out) -> tuple[Path, Path]:
-    directory = Path(out) if out is not None else Path(section.typed("directory", str, DEFAULT_OUTPUT))
+    configured = section.typed("directory", str, DEFAULT_OUTPUT)
+    directory = Path(out) if out is not None else Path(configured)
     store = section.typed("store", str)
     section.done()
     store = Path(store) if store is not None else directory.with_name(directory.name + STORE_SUFFIX)
