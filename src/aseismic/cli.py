@@ -133,7 +133,7 @@ def _runs_progress():
 
         def started(done: int, total: int) -> None:
             state.update(done=done, total=total, start=time.monotonic())
-            bar.update(task, total=total, completed=done)
+            bar.update(task, total=total, completed=done, rate="starting workers" if done < total else "")
             if not console.is_terminal:
                 print(f"ensemble: {done}/{total} runs in the store, {total - done} to compute", file=sys.stderr)
 

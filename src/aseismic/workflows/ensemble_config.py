@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -320,7 +321,11 @@ def _output(section: Section, out) -> tuple[Path, Path]:
     directory = Path(out) if out is not None else Path(configured)
     store = section.typed("store", str)
     section.done()
-    store = Path(store) if store is not None else directory.with_name(directory.name + STORE_SUFFIX)
+    if store is None:  # beside the directory ("." and ".." have no name of their own: made absolute first)
+        absolute = Path(os.path.abspath(directory))
+        store = absolute.with_name(absolute.name + STORE_SUFFIX) if directory.name in ("", "..") else \
+            directory.with_name(directory.name + STORE_SUFFIX)
+    store = Path(store)
     return directory, store
 
 
