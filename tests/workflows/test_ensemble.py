@@ -232,3 +232,35 @@ def test_bad_configs_are_one_line_exit_2_before_any_run(tmp_path, extra, words):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("aseismic: error: ") and words in lines[0]
     assert not (tmp_path / "out.store").exists() and not (tmp_path / "out").exists()
+
+
+def test_a_failed_run_is_stored_counted_and_not_retried(tmp_path, monkeypatch):
+    from aseismic.errors import SimulationError
+
+    simulate = workflow._simulate
+
+    def diverging(context, setup, strategy):
+        if strategy == "passive-on" and setup.excitation.name == "synthetic-002":
+            raise SimulationError("diverged", field="step")
+        return simulate(context, setup, strategy)
+
+    monkeypatch.setattr(workflow, "_simulate", diverging)
+    result, runs = run(tiny(tmp_path))
+    failed = [r for r in runs if r["status"] == "failed"]
+    assert [r["key"] for r in failed] == ["r001-a00-s0000-passive-on", "r001-a00-s0001-passive-on"]
+    assert failed[0]["error"] == "step: diverged"
+    assert result.data["failed"] == 2 and result.data["statistics"]["passive-on"]["runs"] == 2
+    assert result.data["statistics"]["passive-on"]["responses"]["x3"]["peak_ratio"]["count"] == 2
+    monkeypatch.setattr(workflow, "_simulate", simulate)
+    again, _ = run(tiny(tmp_path))
+    assert again.data["computed"] == 0 and again.data["failed"] == 2
+
+
+def test_a_bug_in_a_run_reaches_the_caller(tmp_path, monkeypatch):
+    def broken(context, setup, strategy):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(workflow, "_simulate", broken)
+    with pytest.raises(RuntimeError, match="a bug"):
+        run(tiny(tmp_path))
+    assert not list((tmp_path / "out.store" / "runs").iterdir())

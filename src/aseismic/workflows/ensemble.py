@@ -203,11 +203,32 @@ def _connect(workers: int, scheduler: str | None, processes: bool):
 
 def _compute(context: RunContext, todo: list[RunSpec], store: RunStore, workers: int, scheduler: str | None,
              processes: bool, progress: Callable[[int], None] | None) -> int:
+    """Compute ``todo`` on Dask, one task per chunk; returns how many runs were computed. The
+    cluster (when local) is shut down however this ends: done, an error, or an interrupt."""
     from dask.distributed import as_completed
 
     with _quiet_dask():
         client, cluster = _connect(workers, scheduler, processes)
-        return _submit(client, cluster, context, todo, store, workers, scheduler, progress, as_completed)
+        futures = []
+        try:
+            if scheduler is not None:
+                workers = max(1, sum(client.nthreads().values()))
+            shared = client.scatter(context, broadcast=True)
+            futures = [client.submit(compute_chunk, shared, chunk, str(store.directory), pure=False)
+                       for chunk in _chunks(todo, workers)]
+            computed = 0
+            for future in as_completed(futures):
+                count = len(future.result())  # a worker's exception is raised here
+                computed += count
+                if progress:
+                    progress(count)
+            return computed
+        finally:
+            if futures:
+                client.cancel(futures)
+            client.close()
+            if cluster is not None:
+                cluster.close()
 
 
 @contextlib.contextmanager
@@ -223,28 +244,6 @@ def _quiet_dask():
     finally:
         for logger, level in zip(loggers, levels):
             logger.setLevel(level)
-
-
-def _submit(client, cluster, context, todo, store, workers, scheduler, progress, as_completed) -> int:
-    futures = []
-    try:
-        if scheduler is not None:
-            workers = max(1, sum(client.nthreads().values()))
-        shared = client.scatter(context, broadcast=True)
-        futures = [client.submit(compute_chunk, shared, chunk, str(store.directory), pure=False)
-                   for chunk in _chunks(todo, workers)]
-        computed = 0
-        for future in as_completed(futures):
-            computed += len(future.result())
-            if progress:
-                progress(len(future.result()))
-        return computed
-    finally:
-        if futures:
-            client.cancel(futures)
-        client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 def run(ensemble: Ensemble, workers: int | None = None, scheduler: str | None = None, processes: bool = True,
