@@ -159,6 +159,56 @@ def _in_seed_units(channel: str, value: float | None) -> float | None:
     return value if channel == FORCE else value / (CM_PER_S2 if channel.startswith("a") else CM)
 
 
+FORCE_TOLERANCE = 1.0  # percent: every controller that reaches its case delivers the case's rms force
+BRACING = ("deviation: the bracing stand-in (Chung et al.'s matrices are not printed) matches only the uncontrolled "
+           "row; its zeroed and controlled rows are indicative (docs/chapter-3.md)")
+# The stated acceptance of the rows of Tables 3.2–3.7 (tests/studies/test_chapter_3.py), percent of the
+# seed's value, by (table, label, case) (case 0 for the nominal rows, None for both cases), all columns
+# but the force; rows not listed have none, and their note says why.
+ACCEPTANCE = {("3.2", UNCONTROLLED, 0): 1e-4, ("3.3", UNCONTROLLED, 0): 1e-4,
+              **{(name, UNCONTROLLED, 0): 3.0 for name in ("3.4", "3.5", "3.6", "3.7")},
+              ("3.4", ZEROED, 0): 10.0, ("3.5", ZEROED, 0): 10.0,
+              ("3.4", "Controller 1A", None): 15.0, ("3.4", "Controller 3A", None): 15.0,
+              ("3.5", "Controller 1B", None): 15.0, ("3.5", "Controller 2B", 1): 2.0}
+NOTES = {("3.2", UNCONTROLLED, 0): "the bracing stand-in is fitted to this row: equal by construction",
+         ("3.3", UNCONTROLLED, 0): "the bracing stand-in is fitted to this row: equal by construction",
+         ("3.4", "Controller 2A", 1): "seed misprint: σx = 3.692e-2 is ten times what its σa and σẍa imply; "
+                                      "ours is within 10% of 3.692e-3",
+         ("3.4", "Controller 2A", 2): "seed dash (unstable); reached here at the edge of stability: 10% more "
+                                      "authority is unstable",
+         ("3.2", "Controller 3A", 2): "seed dash (unstable); reached here at the edge of stability: 10% more "
+                                      "authority is unstable",
+         ("3.5", "Controller 2B", 2): "no acceptance stated (within 14%, docs/chapter-3.md)",
+         ("3.5", "Controller 3B", None): "seed misprint: its σẍa contradicts its text (3B has little effect at low "
+                                         "authority, increases σẍa at high); ours follows the text",
+         ("3.6", "Controller 2A", 1): "deviation: Model 2's 2A goes unstable at 25.1 N, before the case's force",
+         ("3.7", "Controller 2B", None): "deviation: Model 2's 2B meets the force only within 1e-5 of its "
+                                         "instability, reported as unstable",
+         ("3.7", "Controller 3B", 2): "deviation: meets 46.84 N only 0.07% from its instability, reported as "
+                                      "unstable",
+         **{(name, f"Controller 1{kind}", None): "deviation: the AMD's Model 1 designs reduce x1 more than the "
+            "seed's, with 3.1–3.5 times its stroke" for name, kind in (("3.6", "A"), ("3.7", "B"))},
+         **{(name, f"Controller 3{kind}", None): "no acceptance stated" for name, kind in (("3.6", "A"), ("3.7", "B"))}}
+
+
+def acceptance(name: str, label: str, case: int, columns: int) -> tuple[list[float | None], str | None]:
+    """The stated tolerance of each column of a row (percent; None where none is stated) and the
+    row's note: the force column of a controller takes FORCE_TOLERANCE."""
+    def find(table):
+        return table.get((name, label, case), table.get((name, label, None)))
+
+    stated = find(ACCEPTANCE)
+    tolerances = [stated] * columns
+    if label.startswith("Controller"):
+        tolerances[-1] = FORCE_TOLERANCE
+    if (name, label, case) == ("3.4", "Controller 2A", 1):
+        tolerances[1:3] = [15.0, 15.0]  # σa and σẍa; σx is the seed's misprint
+    note = find(NOTES)
+    if note is None and name in ("3.2", "3.3") and stated is None:
+        note = BRACING
+    return tolerances, note
+
+
 def table(run: ExampleRun, name: str) -> Table:
     """Table ``name`` (3.2 … 3.7) of an example run, the seed's values beside."""
     seed, kind = TABLES[name], TABLE_EXAMPLES[name][1]
@@ -167,13 +217,19 @@ def table(run: ExampleRun, name: str) -> Table:
     def values(rms):
         return [_in_seed_units(c, None if rms is None else rms.get(c)) for c in channels]
 
-    rows = [Row(UNCONTROLLED, values(run.uncontrolled), seed.nominal[UNCONTROLLED], SECTIONS[0])]
+    def stated(label, case):
+        tolerance, note = acceptance(name, label, case, len(channels))
+        return {"tolerance": tolerance, "note": note}
+
+    rows = [Row(UNCONTROLLED, values(run.uncontrolled), seed.nominal[UNCONTROLLED], SECTIONS[0],
+                **stated(UNCONTROLLED, 0))]
     if run.zeroed is not None:
-        rows.append(Row(ZEROED, values(run.zeroed), seed.nominal[ZEROED], SECTIONS[0]))
+        rows.append(Row(ZEROED, values(run.zeroed), seed.nominal[ZEROED], SECTIONS[0], **stated(ZEROED, 0)))
     for result in run.controllers:
         if result.name.endswith(kind):
-            rows.append(Row(f"Controller {result.name}", values(result.rms),
-                            seed.cases[result.case - 1][result.name], SECTIONS[result.case]))
+            label = f"Controller {result.name}"
+            rows.append(Row(label, values(result.rms), seed.cases[result.case - 1][result.name],
+                            SECTIONS[result.case], **stated(label, result.case)))
     return Table(name, seed.title, list(run.example.columns), rows)
 
 

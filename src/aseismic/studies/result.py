@@ -12,10 +12,24 @@ import numpy as np
 
 @dataclass(frozen=True)
 class Row:
+    """One row: ``values`` computed, ``seed`` the seed's printed values (None for a dash).
+
+    ``tolerance`` is the stated acceptance in percent of the seed's value (|ours − seed| ≤
+    tolerance/100 · |seed|), one for the whole row or one per column; None where no acceptance is
+    stated (a documented deviation, a seed misprint: ``note`` says which and why)."""
+
     label: str
     values: list[float | None]
     seed: list[float | None]
     section: str | None = None
+    tolerance: float | list[float | None] | None = None
+    note: str | None = None
+
+    def tolerances(self) -> list[float | None]:
+        """The stated tolerance of each column (percent), None where none is stated."""
+        if isinstance(self.tolerance, (list, tuple)):
+            return list(self.tolerance)
+        return [self.tolerance] * len(self.values)
 
 
 @dataclass(frozen=True)
@@ -32,8 +46,10 @@ class Table:
         """The ``reproduce --json`` layout."""
         return {
             "table": self.name,
+            "title": self.title,
             "columns": list(self.columns),
-            "rows": [{"section": r.section, "label": r.label, "values": list(r.values), "seed": list(r.seed)}
+            "rows": [{"section": r.section, "label": r.label, "values": list(r.values), "seed": list(r.seed),
+                      "tolerance_percent": r.tolerances(), "note": r.note}
                      for r in self.rows],
         }
 

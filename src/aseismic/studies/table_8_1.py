@@ -37,6 +37,19 @@ SEED = {
 LABELS = {**{f"x{i}": f"x{i} (cm)" for i in (1, 2, 3)}, **{f"d{i}": f"d{i} (cm)" for i in (1, 2, 3)},
           **{f"a{i}": f"ẍa{i} (cm/sec²)" for i in (1, 2, 3)}, "f": "f (N)"}
 SEED_UNIT = {"x": CM, "d": CM, "a": CM, "f": 1.0}  # SI per seed unit, by channel letter
+UNSTATED_NOTE = ("no acceptance stated for the uncontrolled drifts and accelerations (uncontrolled peaks are "
+                 "4–6% low with the package's El Centro digitization, README)")
+
+
+def tolerance(strategy: str, channel: str) -> float | None:
+    """The acceptance of a peak, percent of the seed's (tests/studies/test_table_8_1.py): uncontrolled
+    displacements 6%; controlled displacements, drifts and force 25%, accelerations 35% (50% for the
+    ideal active controller, whose weights the seed does not give); None where none is stated."""
+    if strategy == "none":
+        return 6.0 if channel.startswith("x") else None
+    if channel.startswith("a"):
+        return 50.0 if strategy == "ideal-active" else 35.0
+    return 25.0
 
 
 @dataclass(frozen=True)
@@ -79,7 +92,10 @@ def _table(summaries: dict) -> Table:
     for channel, seed in SEED.items():
         unit = SEED_UNIT[channel[0]]
         values = [summaries[s]["peaks"].get(channel) for s in STRATEGIES]
-        rows.append(Row(LABELS[channel], [None if v is None else v / unit for v in values], seed))
+        tolerances = [tolerance(s, channel) for s in STRATEGIES]
+        unstated = any(t is None and v is not None for t, v in zip(tolerances, seed))
+        rows.append(Row(LABELS[channel], [None if v is None else v / unit for v in values], seed,
+                        tolerance=tolerances, note=UNSTATED_NOTE if unstated else None))
     return Table("8.1", "Peak Responses due to the El Centro Earthquake", COLUMNS, rows)
 
 
