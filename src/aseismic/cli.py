@@ -14,7 +14,9 @@ import os
 import signal
 import sys
 import threading
+import time
 import traceback
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -73,6 +75,14 @@ def _output_directory(out, configured) -> Path:
                                   "output.directory")
 
 
+def _html(args, directory: Path) -> None:
+    """With ``--html``: the run's page, ``DIRECTORY/report.html``."""
+    if args.html:
+        from aseismic.report.html import write_html
+
+        print(f"page: {write_html(directory, field='--out')}", file=sys.stderr)
+
+
 def _simulate(args) -> None:
     from aseismic.report import summary_markdown, write_result
     from aseismic.workflows import simulate as workflow
@@ -84,6 +94,7 @@ def _simulate(args) -> None:
     paths = write_result(result, directory)
     print(summary_markdown(result.data["cases"]))
     _wrote(paths)
+    _html(args, directory)
 
 
 def _identify(args) -> None:
@@ -98,6 +109,7 @@ def _identify(args) -> None:
     for k, mode in enumerate(result.data["modes"], 1):
         print(f"| {k} | {mode['frequency_hz']:.4g} | {mode['damping_ratio']:.4g} |")
     _wrote(paths)
+    _html(args, directory)
 
 
 def _identify_device(args) -> None:
@@ -115,6 +127,7 @@ def _identify_device(args) -> None:
     paths = workflow.write(fits, result, directory)
     print(to_markdown(result.tables[0]))
     _wrote(paths)
+    _html(args, directory)
 
 
 def _record_options_apply(args, entry) -> None:
@@ -126,18 +139,49 @@ def _record_options_apply(args, entry) -> None:
         raise InputError(f"{entry.name} is not driven by a ground-motion record", field="--record")
 
 
-def _reproduce(args) -> None:
-    from aseismic.studies.registry import REPRODUCIBLE, reproducible
+def _run_study(entry, options, progress):
+    """``entry``'s result; Python warnings raised while it runs go to stderr and into its provenance
+    (``warnings``), where its page shows them."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("default")
+        result = entry.run(options, progress)
+    lines = list(dict.fromkeys(f"{w.category.__name__}: {w.message}" for w in caught))
+    for line in lines:
+        print(f"aseismic: warning: {entry.name}: {line}", file=sys.stderr)
+    if lines:
+        result.provenance = {**result.provenance, "warnings": [*result.provenance.get("warnings", []), *lines]}
+    return result
 
+
+def _reproduce_out(args) -> Path:
+    """``--out``, or the DIR of ``--html DIR`` (the same directory)."""
+    if isinstance(args.html, Path):
+        if args.out is not None and args.out != args.html:
+            raise InputError(f"names {args.html}, --out names {args.out}: give one output directory",
+                             field="--html")
+        return args.html
+    return DEFAULT_OUT if args.out is None else args.out
+
+
+def _reproduce(args) -> None:
+    from aseismic.studies.registry import ALL, REPRODUCIBLE, reproducible
+
+    if args.target is None and isinstance(args.html, Path):
+        raise InputError(f"takes a directory, got {args.html}: name the target first (reproduce TARGET --html)",
+                         field="--html")
     if args.list or args.target is None:
         for name, entry in REPRODUCIBLE.items():
             print(f"{name}\t{entry.description}")
+        print(f"{ALL}\tevery target once, and OUT/index.html: the fidelity dashboard")
         return
+    out = _reproduce_out(args)
+    if args.target == ALL:
+        return _reproduce_all(args, out)
     entry = reproducible(args.target)
     _record_options_apply(args, entry)
     from aseismic.atomic import check_output_directory, check_writable_file, write_text
 
-    directory = check_output_directory(Path(args.out) / args.target, "--out")
+    directory = check_output_directory(out / args.target, "--out")
     json_path = check_writable_file(args.json, "--json") if args.json is not None else None
     from aseismic.excitation import load_record
     from aseismic.report import to_markdown, write_result
@@ -147,7 +191,7 @@ def _reproduce(args) -> None:
         values["record"] = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
     options = entry.options(**values)
     with _progress(5) as progress:
-        result = entry.run(options, progress)
+        result = _run_study(entry, options, progress)
     for table in result.tables:
         print(to_markdown(table))
     if not result.tables:
@@ -158,6 +202,55 @@ def _reproduce(args) -> None:
         content = tables[0] if len(tables) == 1 else tables or {"figure": args.target, "data": result.data}
         write_text(json_path, json.dumps(content, indent=2), "--json")
     print(f"figures and tables in {directory}", file=sys.stderr)
+    _html(args, directory)
+
+
+def _reproduce_all(args, out: Path) -> None:
+    """Every target once (:func:`aseismic.studies.registry.everything`), each into OUT/TARGET/, then
+    OUT/index.html and OUT/fidelity.json: the fidelity dashboard."""
+    from aseismic.atomic import check_output_directory, check_writable_file
+    from aseismic.studies.registry import everything
+
+    for flag, value in {"--record": args.record, "--dt": args.dt, "--units": args.units,
+                        "--format": args.record_format}.items():
+        if value is not None:
+            raise InputError("does not apply to `reproduce all`", field=flag)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} exists and is not a directory", field="--out")
+    entries = everything()
+    directories = {entry.name: check_output_directory(out / entry.name, "--out") for entry in entries}
+    json_path = check_writable_file(args.json, "--json") if args.json is not None else None
+    from aseismic.report import write_result
+    from aseismic.report.dashboard import write_index
+    from aseismic.report.html import write_html
+
+    seconds = {}
+    started = time.perf_counter()
+    for entry in entries:
+        start = time.perf_counter()
+        with _progress(None, lambda *what, name=entry.name: " ".join([name, *map(str, what)])) as progress:
+            result = _run_study(entry, entry.options(), progress)
+        write_result(result, directories[entry.name], data_name="summary.json")
+        if args.html:
+            write_html(directories[entry.name], field="--out")
+        seconds[entry.name] = time.perf_counter() - start
+        print(f"{entry.name}: {len(result.tables)} tables, {len(result.figures)} figures, "
+              f"{seconds[entry.name]:.1f} s", file=sys.stderr)
+    index, board = write_index(out, directories, seconds, json_path)
+    print("| target | seed numbers | within | outside | no stated tolerance | not reproduced | s |\n"
+          "| --- | --- | --- | --- | --- | --- | --- |")
+    for target in [*board["targets"], {"target": "all", "counts": board["counts"],
+                                       "seconds": time.perf_counter() - started}]:
+        counts = target["counts"]
+        print(f"| {target['target']} | {counts['seed numbers']} | {counts['within']} | {counts['outside']} | "
+              f"{counts['no stated tolerance']} | {counts['not reproduced']} | {target['seconds']:.1f} |")
+    print(f"fidelity dashboard: {index}", file=sys.stderr)
+
+
+def _report(args) -> None:
+    from aseismic.report.html import write_html
+
+    print(write_html(args.directory, field="DIR"))
 
 
 def _bench(args) -> None:
@@ -189,6 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub = command(name, handler, help_text)
         sub.add_argument("config", type=_path, help=f"TOML file; schema in {schema}")
         sub.add_argument("--out", type=_path, help="output directory (overrides output.directory)")
+        sub.add_argument("--html", action="store_true", help="also write the run's page, report.html")
 
     config_command("simulate", _simulate, "Run the strategies a config describes; writes summary.json and figures.",
                    "the README")
@@ -199,14 +293,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     reproduce = command("reproduce", _reproduce, "Reproduce a table of the seed beside the seed's values, "
                         "with figures.")
-    reproduce.add_argument("target", nargs="?", help="e.g. table-8.1 (see --list)")
+    reproduce.add_argument("target", nargs="?", help="e.g. table-8.1, or all (see --list)")
     reproduce.add_argument("--list", action="store_true", help="list what can be reproduced")
-    reproduce.add_argument("--json", type=_path, help="write the table as JSON here")
+    reproduce.add_argument("--json", type=_path, help="write the table (for all: the dashboard) as JSON here")
     reproduce.add_argument("--record", type=_path, help="rerun on this full-scale record file")
     reproduce.add_argument("--dt", type=float, help="sample interval of --record (s)")
     reproduce.add_argument("--units", help="units of --record: g, m/s2, cm/s2")
     reproduce.add_argument("--format", dest="record_format", help="text or at2 (default: by extension)")
-    reproduce.add_argument("--out", type=_path, default=DEFAULT_OUT, help="figures and tables go to OUT/TARGET/")
+    reproduce.add_argument("--out", type=_path, help=f"figures and tables go to OUT/TARGET/ (default {DEFAULT_OUT})")
+    reproduce.add_argument("--html", nargs="?", const=True, default=False, type=_path, metavar="DIR",
+                           help="also write each run's page, OUT/TARGET/report.html; DIR, if given, is OUT")
+
+    report = command("report", _report, "Write DIR/report.html: a finished run's tables (beside the seed's, "
+                     "against the stated tolerances), figures, provenance and warnings, in one self-contained page.")
+    report.add_argument("directory", type=_path, metavar="DIR", help="a finished run's directory (with manifest.json)")
 
     bench = command("bench", _bench, "Time whole closed-loop runs after compilation; prints one JSON line per case.")
     bench.add_argument("--runs", type=int, default=20, help="timed runs per case")

@@ -42,6 +42,7 @@ nav a { margin-right: 14px; }
 table { border-collapse: collapse; margin: 8px 0 6px; font-size: 0.9em; }
 th, td { border: 1px solid var(--line); padding: 4px 8px; vertical-align: top; }
 th { background: #f3f5f7; text-align: left; font-weight: 600; }
+td.key { white-space: nowrap; } table.fidelity .note { max-width: 420px; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.section th { background: #e9eef3; font-style: italic; }
 td.within { background: var(--within); } td.outside { background: var(--outside); }

@@ -60,6 +60,14 @@ _ENTRIES = [
 ]
 
 REPRODUCIBLE = {entry.name: entry for entry in _ENTRIES}
+ALL = "all"  # ``reproduce all``: every target once (see everything)
+
+
+def everything() -> list[Reproducible]:
+    """What ``reproduce all`` runs: every target once. A table entry (``table-3.4``) is left out when
+    its study has a whole entry (``chapter-3``), which computes the same table with the rest."""
+    whole = {entry.module for entry in _ENTRIES if entry.table is None}
+    return [entry for entry in _ENTRIES if entry.table is None or entry.module not in whole]
 
 
 def reproducible(name: str) -> Reproducible:
