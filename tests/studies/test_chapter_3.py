@@ -44,12 +44,18 @@ def row(table, label, section=None):
     return next(r for r in table.rows if r.label == label and (section is None or r.section == section))
 
 
-def compare(row_, tolerance):
-    for value, seed in zip(row_.values, row_.seed):
+def compare(row_, tolerance, stated=True):
+    """Each value within ``tolerance`` (relative) of the seed's; with ``stated``, the table states the
+    same tolerance for it (the force of a controller: the acceptance's 1% of every force)."""
+    last = len(row_.values) - 1
+    for column, (value, seed, percent) in enumerate(zip(row_.values, row_.seed, row_.tolerances())):
         if seed is None:
             assert value is None, row_.label
         else:
             assert value == pytest.approx(seed, rel=tolerance), (row_.label, value, seed)
+            if stated:
+                force = row_.label.startswith("Controller") and column == last
+                assert percent == pytest.approx(1.0 if force else 100 * tolerance), (row_.label, column, percent)
 
 
 @pytest.mark.parametrize("name", ["3.4", "3.5", "3.6", "3.7"])
@@ -66,7 +72,7 @@ def test_bracing_uncontrolled_row_is_fitted_exactly(tables, name):
 @pytest.mark.parametrize("name", ["3.4", "3.5"])
 def test_tendon_zeroed_row_within_10_percent(tables, name):
     compare(row(tables[name], "Zeroed control"), 0.10)
-    compare(row(tables[name], "Zeroed control"), 2e-3)  # in fact to four digits
+    compare(row(tables[name], "Zeroed control"), 2e-3, stated=False)  # in fact to four digits
 
 
 def test_every_controller_delivers_its_cases_force(tables):
@@ -77,6 +83,7 @@ def test_every_controller_delivers_its_cases_force(tables):
                 case = SECTIONS.index(r.section)
                 target = EXAMPLES[TABLE_EXAMPLES[name][0]]().forces[case - 1]
                 assert r.values[-1] == pytest.approx(target, rel=1e-3), (name, r.label)
+                assert r.tolerances()[-1] == 1.0  # the table states the acceptance, 1%
 
 
 def _weighted_response(rms, example, kind):
@@ -160,6 +167,7 @@ def test_seed_defect_table_3_4_controller_2A_displacement_is_ten_times_too_large
     """Seed Table 3.4 prints σx = 3.692e-2 for 2A (Case 1) with σa and σẍa that go with ~3.7e-3:
     an exponent misprint. Ours is within 10% of 3.692e-3, and σa, σẍa within 15% of the seed."""
     computed = row(tables["3.4"], "Controller 2A", SECTIONS[1])
+    assert computed.tolerances() == [None, 15.0, 15.0, 1.0] and "misprint" in computed.note
     assert computed.values[0] == pytest.approx(computed.seed[0] / 10, rel=0.10)
     for value, seed in zip(computed.values[1:3], computed.seed[1:3]):
         assert value == pytest.approx(seed, rel=0.15)

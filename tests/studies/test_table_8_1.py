@@ -33,17 +33,28 @@ def seed(strategy: str, channel: str) -> float:
     return table_8_1.SEED[channel][STRATEGIES.index(strategy)]
 
 
-def test_uncontrolled_displacements_within_6_percent(peaks):
+def stated(result, strategy: str, channel: str) -> float | None:
+    """The tolerance the table states for a peak, as a fraction (it is in percent)."""
+    row_ = next(r for r in result.tables[0].rows if r.label == table_8_1.LABELS[channel])
+    percent = row_.tolerances()[STRATEGIES.index(strategy)]
+    return None if percent is None else percent / 100
+
+
+def test_uncontrolled_displacements_within_6_percent(result, peaks):
     for channel in ("x1", "x2", "x3"):
+        assert stated(result, "none", channel) == 0.06
         assert peaks["none"][channel] == pytest.approx(seed("none", channel), rel=0.06), channel
+    assert all(stated(result, "none", channel) is None for channel in ("d2", "d3", "a1", "a2", "a3"))
 
 
 @pytest.mark.parametrize("strategy", ["passive-off", "passive-on", "clipped-optimal", "ideal-active"])
-def test_controlled_peaks_within_the_acceptance(peaks, strategy):
+def test_controlled_peaks_within_the_acceptance(result, peaks, strategy):
     acceleration_tolerance = 0.50 if strategy == "ideal-active" else 0.35  # the seed gives no active weights
     for channel in DISPLACEMENTS + ["f"]:
+        assert stated(result, strategy, channel) == 0.25, channel
         assert peaks[strategy][channel] == pytest.approx(seed(strategy, channel), rel=0.25), channel
     for channel in ACCELERATIONS:
+        assert stated(result, strategy, channel) == acceleration_tolerance, channel
         assert peaks[strategy][channel] == pytest.approx(seed(strategy, channel), rel=acceleration_tolerance), channel
 
 
