@@ -112,7 +112,7 @@ def test_run_page_loads_clean_with_every_image_and_table(browser, site, target):
         assert [label.splitlines()[0] for label in labels] == json_labels(out / target / "table-3.2.json")
         assert labels[0].startswith("Uncontrolled")
         statuses = table.locator("td[data-status]").evaluate_all("all => all.map(c => c.dataset.status)")
-        assert len(statuses) == len(labels) * 7 and statuses[:6] == ["within"] * 6  # uncontrolled: fitted by construction
+        assert len(statuses) == len(labels) * 7 and statuses[:6] == ["within"] * 6  # uncontrolled: fitted
         assert "within" in view.locator("div.counts").inner_text()
     else:
         assert view.locator("table.reproduced").count() == 0 and not tables
