@@ -4,6 +4,7 @@ on small hand-made runs (the browser test loads real ones)."""
 import json
 import re
 from html.parser import HTMLParser
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -166,3 +167,14 @@ def test_reproduce_html_directory_and_out_must_agree(tmp_path, capsys):
         main(["reproduce", "all", "--record", str(tmp_path / "r.txt")])
     assert exit_.value.code == 2
     assert "aseismic: error: --record: does not apply to `reproduce all`" in capsys.readouterr().err
+
+
+def test_simulate_html(tmp_path, capsys):
+    example = Path(__file__).resolve().parents[2] / "examples" / "mr-benchmark.toml"
+    config = tmp_path / "run.toml"
+    config.write_text(example.read_text().replace('["none", "passive-off", "passive-on", "clipped-optimal", '
+                                                  '"ideal-active"]', '["none"]'))
+    main(["simulate", str(config), "--out", str(tmp_path / "out"), "--html"])
+    assert f"page: {tmp_path / 'out' / PAGE}" in capsys.readouterr().err
+    words = " ".join(parse((tmp_path / "out" / PAGE).read_text()).text)
+    assert "summary.json" in words and "cases.none.peaks.x3" in words

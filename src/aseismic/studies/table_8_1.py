@@ -37,8 +37,7 @@ SEED = {
 LABELS = {**{f"x{i}": f"x{i} (cm)" for i in (1, 2, 3)}, **{f"d{i}": f"d{i} (cm)" for i in (1, 2, 3)},
           **{f"a{i}": f"ẍa{i} (cm/sec²)" for i in (1, 2, 3)}, "f": "f (N)"}
 SEED_UNIT = {"x": CM, "d": CM, "a": CM, "f": 1.0}  # SI per seed unit, by channel letter
-UNSTATED_NOTE = ("no acceptance stated for the uncontrolled drifts and accelerations (uncontrolled peaks are "
-                 "4–6% low with the package's El Centro digitization, README)")
+UNSTATED_NOTE = "uncontrolled: no acceptance stated (uncontrolled peaks are 4–6% low, README)"
 
 
 def tolerance(strategy: str, channel: str) -> float | None:
