@@ -96,7 +96,7 @@ def test_a_new_amplitude_reuses_the_identical_runs(tmp_path):
 
 
 def test_interrupted_processes_leave_whole_runs_and_resume(tmp_path):
-    path = tiny(tmp_path)
+    path = tiny(tmp_path, amplitudes="[1.0, 0.5, 0.25]")  # 36 runs in 8 chunks: the interrupt comes mid-way
     seen = []
 
     def interrupt(count):
@@ -106,12 +106,12 @@ def test_interrupted_processes_leave_whole_runs_and_resume(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         run(path, workers=1, processes=True, progress=interrupt)
     stored = list((tmp_path / "out.store" / "runs").iterdir())
-    assert seen and 0 < len(stored) < 12
+    assert seen and 0 < len(stored) < 36
     assert not [p for p in stored if p.name.startswith(".")]  # no half-written run
     for p in stored:
         assert json.loads(p.read_text())["status"] == "ok"
     resumed, _ = run(path)
-    assert (resumed.data["runs"], resumed.data["computed"]) == (12, 12 - len(stored))
+    assert (resumed.data["runs"], resumed.data["computed"]) == (36, 36 - len(stored))
 
 
 def test_a_store_of_another_study_is_refused(tmp_path):
