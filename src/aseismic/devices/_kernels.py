@@ -20,8 +20,12 @@ The kernels are inlined into their callers: in the simulator's hot loop a non-in
 array arguments costs more in reference counting than the model's arithmetic.
 """
 
+import os
+
 import numpy as np
 from numba import njit
+
+from aseismic.errors import InputError
 
 BINGHAM = 0
 GAMOTA_FILISKO = 1
@@ -30,6 +34,24 @@ MODIFIED_BOUC_WEN = 3
 GENERALIZED = 4
 
 _N_STATES = np.array([0, 2, 1, 2, 3], dtype=np.int64)
+
+# Work limit of the runners: RK4 sub-steps of one device in one plant step (simulator) or one sample
+# interval (prescribed motion, identification); a stiffer device stops the run with a status.
+MAX_SUBSTEPS_VARIABLE, DEFAULT_MAX_SUBSTEPS = "ASEISMIC_MAX_SUBSTEPS", 10000
+
+
+def max_substeps() -> int:
+    """The sub-step limit: ``ASEISMIC_MAX_SUBSTEPS`` from the environment, else ``DEFAULT_MAX_SUBSTEPS``."""
+    text = os.environ.get(MAX_SUBSTEPS_VARIABLE, "").strip()
+    if not text:
+        return DEFAULT_MAX_SUBSTEPS
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"must be a number, got {text!r}", field=MAX_SUBSTEPS_VARIABLE) from None
+    if not 1.0 <= value < 2.0**62:
+        raise InputError(f"must be a number >= 1, got {text!r}", field=MAX_SUBSTEPS_VARIABLE)
+    return int(value)
 
 
 @njit(cache=True)
@@ -70,61 +92,112 @@ def _modified_bouc_wen_ydot(alpha, c0, c1, k0, y, z, x, v):
 
 
 @njit(cache=True, inline="always")
-def _generalized_coefficients(p, u):
+def _generalized_coefficients(p, po, u):
     """Eq. 7.17: alpha, c0, c1 at filtered voltage u."""
-    c0 = p[0] + p[1] * u
-    c1 = p[3] + p[4] * u
-    alpha = p[7] + p[8] * u
+    c0 = p[po] + p[po + 1] * u
+    c1 = p[po + 3] + p[po + 4] * u
+    alpha = p[po + 7] + p[po + 8] * u
     return alpha, c0, c1
+
+
+# The kernels below come in two forms: ``_name(kind, p, po, q, qo, ...)`` reads the parameters at
+# ``p[po:]`` and the states at ``q[qo:]`` (the simulator keeps every device in one flat array: an
+# array view per device and step costs more than the model's arithmetic), and the public
+# ``name(kind, p, q, ...)`` is the same with both offsets 0.
+
+
+@njit(cache=True, inline="always")
+def _derivatives(kind, p, po, q, qo, x, v, command, dq, do):
+    """``derivatives`` of ``q[qo:qo + m]`` into ``dq[do:do + m]``."""
+    if kind == GAMOTA_FILISKO:
+        # p = f_f, c0, c1, k1, k2, f0 ; q = x1, x2 ; the piston is x3 = x (eqs. 7.3-7.4)
+        f_f, c0, c1, k1, k2 = p[po], p[po + 1], p[po + 2], p[po + 3], p[po + 4]
+        spring = k2 * (x - q[qo + 1])
+        if abs(spring) > f_f:
+            dq[do] = (spring - f_f * _sign(spring)) / c0
+        else:
+            dq[do] = 0.0
+        dq[do + 1] = dq[do] + (spring - k1 * (q[qo + 1] - q[qo])) / c1
+    elif kind == BOUC_WEN:
+        # p = c0, k0, x0, alpha, gamma, beta, A, n ; q = z (eq. 7.6)
+        dq[do] = _bouc_wen_rate(q[qo], v, p[po + 4], p[po + 5], p[po + 6], p[po + 7])
+    elif kind == MODIFIED_BOUC_WEN:
+        # p = c0, k0, c1, k1, x0, alpha, gamma, beta, A, n ; q = y, z (eqs. 7.8-7.9)
+        ydot = _modified_bouc_wen_ydot(p[po + 5], p[po], p[po + 2], p[po + 1], q[qo], q[qo + 1], x, v)
+        dq[do] = ydot
+        dq[do + 1] = _bouc_wen_rate(q[qo + 1], v - ydot, p[po + 6], p[po + 7], p[po + 8], p[po + 9])
+    elif kind == GENERALIZED:
+        # p = c0a, c0b, k0, c1a, c1b, k1, x0, alpha_a, alpha_b, gamma, beta, A, n, eta
+        # q = y, z, u (eqs. 7.9, 7.8 with 7.17, and the filter 7.18)
+        alpha, c0, c1 = _generalized_coefficients(p, po, q[qo + 2])
+        ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[po + 2], q[qo], q[qo + 1], x, v)
+        dq[do] = ydot
+        dq[do + 1] = _bouc_wen_rate(q[qo + 1], v - ydot, p[po + 9], p[po + 10], p[po + 11], p[po + 12])
+        dq[do + 2] = -p[po + 13] * (q[qo + 2] - command)
 
 
 @njit(cache=True, inline="always")
 def derivatives(kind, p, q, x, v, command, dq):
+    _derivatives(kind, p, 0, q, 0, x, v, command, dq, 0)
+
+
+@njit(cache=True, inline="always")
+def _force(kind, p, po, q, qo, x, v, command):
+    if kind == BINGHAM:
+        # p = f_f, c0, f0 (eq. 7.2)
+        return p[po] * _sign(v) + p[po + 1] * v + p[po + 2]
     if kind == GAMOTA_FILISKO:
-        # p = f_f, c0, c1, k1, k2, f0 ; q = x1, x2 ; the piston is x3 = x (eqs. 7.3-7.4)
-        f_f, c0, c1, k1, k2 = p[0], p[1], p[2], p[3], p[4]
-        spring = k2 * (x - q[1])
-        if abs(spring) > f_f:
-            dq[0] = (spring - f_f * _sign(spring)) / c0
-        else:
-            dq[0] = 0.0
-        dq[1] = dq[0] + (spring - k1 * (q[1] - q[0])) / c1
-    elif kind == BOUC_WEN:
-        # p = c0, k0, x0, alpha, gamma, beta, A, n ; q = z (eq. 7.6)
-        dq[0] = _bouc_wen_rate(q[0], v, p[4], p[5], p[6], p[7])
-    elif kind == MODIFIED_BOUC_WEN:
-        # p = c0, k0, c1, k1, x0, alpha, gamma, beta, A, n ; q = y, z (eqs. 7.8-7.9)
-        ydot = _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
-        dq[0] = ydot
-        dq[1] = _bouc_wen_rate(q[1], v - ydot, p[6], p[7], p[8], p[9])
-    elif kind == GENERALIZED:
-        # p = c0a, c0b, k0, c1a, c1b, k1, x0, alpha_a, alpha_b, gamma, beta, A, n, eta
-        # q = y, z, u (eqs. 7.9, 7.8 with 7.17, and the filter 7.18)
-        alpha, c0, c1 = _generalized_coefficients(p, q[2])
-        ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
-        dq[0] = ydot
-        dq[1] = _bouc_wen_rate(q[1], v - ydot, p[9], p[10], p[11], p[12])
-        dq[2] = -p[13] * (q[2] - command)
+        return p[po + 4] * (x - q[qo + 1]) + p[po + 5]
+    if kind == BOUC_WEN:
+        # eq. 7.5
+        return p[po] * v + p[po + 1] * (x - p[po + 2]) + p[po + 3] * q[qo]
+    if kind == MODIFIED_BOUC_WEN:
+        # eq. 7.11
+        ydot = _modified_bouc_wen_ydot(p[po + 5], p[po], p[po + 2], p[po + 1], q[qo], q[qo + 1], x, v)
+        return p[po + 2] * ydot + p[po + 3] * (x - p[po + 4])
+    # GENERALIZED, eq. 7.11 with 7.17
+    alpha, c0, c1 = _generalized_coefficients(p, po, q[qo + 2])
+    ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[po + 2], q[qo], q[qo + 1], x, v)
+    return c1 * ydot + p[po + 5] * (x - p[po + 6])
 
 
 @njit(cache=True, inline="always")
 def force(kind, p, q, x, v, command):
-    if kind == BINGHAM:
-        # p = f_f, c0, f0 (eq. 7.2)
-        return p[0] * _sign(v) + p[1] * v + p[2]
-    if kind == GAMOTA_FILISKO:
-        return p[4] * (x - q[1]) + p[5]
+    return _force(kind, p, 0, q, 0, x, v, command)
+
+
+@njit(cache=True, inline="always")
+def rate_constants(kind, p, po):
+    """The parts of ``rate_bound`` that depend on the parameters alone (its powers), computed once
+    per run by the simulator: (n (gamma + |beta|) z_max^(n-1), A + |gamma - beta| z_max^n) for the
+    modified models, (n (gamma + |beta|), z_max^(n-1)) for the simple Bouc-Wen, zeros otherwise."""
     if kind == BOUC_WEN:
-        # eq. 7.5
-        return p[0] * v + p[1] * (x - p[2]) + p[3] * q[0]
+        gamma, beta, a, n = p[po + 4], p[po + 5], p[po + 6], p[po + 7]
+        return n * (gamma + abs(beta)), (a / (gamma + beta)) ** ((n - 1.0) / n)
+    if kind == MODIFIED_BOUC_WEN or kind == GENERALIZED:
+        o = po + 6 if kind == MODIFIED_BOUC_WEN else po + 9
+        gamma, beta, a, n = p[o], p[o + 1], p[o + 2], p[o + 3]
+        z_max = (a / (gamma + beta)) ** (1.0 / n)
+        return n * (gamma + abs(beta)) * z_max ** (n - 1.0), a + abs(gamma - beta) * z_max**n
+    return 0.0, 0.0
+
+
+@njit(cache=True, inline="always")
+def _rate_bound(kind, p, po, constants, relative_velocity, command):
+    """``rate_bound`` with its ``rate_constants`` given."""
+    if kind == BINGHAM:
+        return 0.0
+    if kind == GAMOTA_FILISKO:
+        return p[po + 4] / p[po + 1] + (2.0 * p[po + 3] + p[po + 4]) / p[po + 2]
+    if kind == BOUC_WEN:
+        return constants[0] * abs(relative_velocity) * constants[1]
     if kind == MODIFIED_BOUC_WEN:
-        # eq. 7.11
-        ydot = _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
-        return p[2] * ydot + p[3] * (x - p[4])
-    # GENERALIZED, eq. 7.11 with 7.17
-    alpha, c0, c1 = _generalized_coefficients(p, q[2])
-    ydot = _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
-    return c1 * ydot + p[5] * (x - p[6])
+        alpha, k0, c, filter_rate = p[po + 5], p[po + 1], p[po] + p[po + 2], 0.0
+    else:
+        alpha = _generalized_coefficients(p, po, max(command, 0.0))[0]
+        k0, c, filter_rate = p[po + 2], p[po] + p[po + 3], p[po + 13]
+    row_z = constants[0] * abs(relative_velocity) + constants[1] * (alpha + k0) / c
+    return max(row_z, (alpha + k0) / c, filter_rate)
 
 
 @njit(cache=True, inline="always")
@@ -134,60 +207,62 @@ def rate_bound(kind, p, relative_velocity, command):
 
     RK4 is stable for h·rho <= 2.785; callers take sub-steps with h·rho <= 1.
     """
-    if kind == BINGHAM:
-        return 0.0
-    if kind == GAMOTA_FILISKO:
-        return p[4] / p[1] + (2.0 * p[3] + p[4]) / p[2]
-    if kind == BOUC_WEN:
-        gamma, beta, a, n = p[4], p[5], p[6], p[7]
-        return n * (gamma + abs(beta)) * abs(relative_velocity) * (a / (gamma + beta)) ** ((n - 1.0) / n)
+    return _rate_bound(kind, p, 0, rate_constants(kind, p, 0), relative_velocity, command)
+
+
+@njit(cache=True, inline="always")
+def _sliding_velocity(kind, p, po, q, qo, x, v, command):
     if kind == MODIFIED_BOUC_WEN:
-        alpha, k0, c, gamma, beta, a, n, filter_rate = p[5], p[1], p[0] + p[2], p[6], p[7], p[8], p[9], 0.0
-    else:
-        alpha = _generalized_coefficients(p, max(command, 0.0))[0]
-        k0, c, gamma, beta, a, n, filter_rate = p[2], p[0] + p[3], p[9], p[10], p[11], p[12], p[13]
-    z_max = (a / (gamma + beta)) ** (1.0 / n)
-    slope = n * (gamma + abs(beta)) * z_max ** (n - 1.0)
-    g_max = a + abs(gamma - beta) * z_max**n
-    row_z = slope * abs(relative_velocity) + g_max * (alpha + k0) / c
-    return max(row_z, (alpha + k0) / c, filter_rate)
+        return v - _modified_bouc_wen_ydot(p[po + 5], p[po], p[po + 2], p[po + 1], q[qo], q[qo + 1], x, v)
+    if kind == GENERALIZED:
+        alpha, c0, c1 = _generalized_coefficients(p, po, q[qo + 2])
+        return v - _modified_bouc_wen_ydot(alpha, c0, c1, p[po + 2], q[qo], q[qo + 1], x, v)
+    return v
 
 
 @njit(cache=True, inline="always")
 def sliding_velocity(kind, p, q, x, v, command):
     """Velocity across the Bouc-Wen element: v for the simple model, v − ẏ for the modified ones."""
-    if kind == MODIFIED_BOUC_WEN:
-        return v - _modified_bouc_wen_ydot(p[5], p[0], p[2], p[1], q[0], q[1], x, v)
-    if kind == GENERALIZED:
-        alpha, c0, c1 = _generalized_coefficients(p, q[2])
-        return v - _modified_bouc_wen_ydot(alpha, c0, c1, p[2], q[0], q[1], x, v)
-    return v
+    return _sliding_velocity(kind, p, 0, q, 0, x, v, command)
+
+
+@njit(cache=True, inline="always")
+def _advance(kind, p, po, q, qo, x0, v0, x1, v1, command, h, work):
+    m = _N_STATES[kind]
+    if m == 0:
+        return
+    # work holds k1, k2, k3, k4 and the trial state at offsets 0, m, 2m, 3m, 4m
+    t = 4 * m
+    x_mid = 0.5 * (x0 + x1)
+    v_mid = 0.5 * (v0 + v1)
+    _derivatives(kind, p, po, q, qo, x0, v0, command, work, 0)
+    for i in range(m):
+        work[t + i] = q[qo + i] + 0.5 * h * work[i]
+    _derivatives(kind, p, po, work, t, x_mid, v_mid, command, work, m)
+    for i in range(m):
+        work[t + i] = q[qo + i] + 0.5 * h * work[m + i]
+    _derivatives(kind, p, po, work, t, x_mid, v_mid, command, work, 2 * m)
+    for i in range(m):
+        work[t + i] = q[qo + i] + h * work[2 * m + i]
+    _derivatives(kind, p, po, work, t, x1, v1, command, work, 3 * m)
+    for i in range(m):
+        q[qo + i] += h * (work[i] + 2.0 * work[m + i] + 2.0 * work[2 * m + i] + work[3 * m + i]) / 6.0
 
 
 @njit(cache=True, inline="always")
 def advance(kind, p, q, x0, v0, x1, v1, command, h, work):
-    m = _N_STATES[kind]
-    if m == 0:
-        return
-    k1 = work[0:m]
-    k2 = work[m : 2 * m]
-    k3 = work[2 * m : 3 * m]
-    k4 = work[3 * m : 4 * m]
-    trial = work[4 * m : 5 * m]
-    x_mid = 0.5 * (x0 + x1)
-    v_mid = 0.5 * (v0 + v1)
-    derivatives(kind, p, q, x0, v0, command, k1)
-    for i in range(m):
-        trial[i] = q[i] + 0.5 * h * k1[i]
-    derivatives(kind, p, trial, x_mid, v_mid, command, k2)
-    for i in range(m):
-        trial[i] = q[i] + 0.5 * h * k2[i]
-    derivatives(kind, p, trial, x_mid, v_mid, command, k3)
-    for i in range(m):
-        trial[i] = q[i] + h * k3[i]
-    derivatives(kind, p, trial, x1, v1, command, k4)
-    for i in range(m):
-        q[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+    _advance(kind, p, 0, q, 0, x0, v0, x1, v1, command, h, work)
+
+
+@njit(cache=True, inline="always")
+def _advance_interval(kind, p, po, q, qo, x0, v0, x1, v1, c0, c1, dt, n_sub, work):
+    h = dt / n_sub
+    dx, dv, dc = x1 - x0, v1 - v0, c1 - c0
+    for j in range(n_sub):
+        a = j / n_sub
+        b = (j + 1) / n_sub
+        c = c0 + dc * (j + 0.5) / n_sub if dc != 0.0 else c0
+        _advance(kind, p, po, q, qo, x0 + dx * a, v0 + dv * a, x0 + dx * b, v0 + dv * b, c, h, work)
 
 
 @njit(cache=True, inline="always")
@@ -198,13 +273,7 @@ def advance_interval(kind, p, q, x0, v0, x1, v1, c0, c1, dt, n_sub, work):
     takes the command at its midpoint. A held command (``c0 == c1``, the simulator's) skips the
     interpolation, which would give ``c0`` again.
     """
-    h = dt / n_sub
-    dx, dv, dc = x1 - x0, v1 - v0, c1 - c0
-    for j in range(n_sub):
-        a = j / n_sub
-        b = (j + 1) / n_sub
-        c = c0 + dc * (j + 0.5) / n_sub if dc != 0.0 else c0
-        advance(kind, p, q, x0 + dx * a, v0 + dv * a, x0 + dx * b, v0 + dv * b, c, h, work)
+    _advance_interval(kind, p, 0, q, 0, x0, v0, x1, v1, c0, c1, dt, n_sub, work)
 
 
 @njit(cache=True)

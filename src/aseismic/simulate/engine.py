@@ -21,6 +21,7 @@ import numpy as np
 
 from aseismic._blas import single_threaded_blas
 from aseismic._validate import non_negative, positive
+from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
@@ -341,14 +342,150 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
                         output_rate=output_rate, duration=duration)
         phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
     c, d = loop.controller, loop.device_arrays
-    states, inputs, commands, demand_values = _kernels.run_closed_loop(
+    cap = max_substeps()
+    states, inputs, commands, demand_values, status = _kernels.run_closed_loop(
         phi, gamma0, gamma1, loop.excitation, np.zeros(plant.nstates), loop.attach_c, loop.attach_d,
         loop.meas_c, loop.meas_d, loop.noise, c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states,
         d.law_kinds, d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
-        c.steps_per_sample, loop.record_every, loop.step)
+        c.steps_per_sample, loop.record_every, loop.step, cap)
+    return _finish(loop, states, inputs, commands, demand_values, status, cap)
+
+
+def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status, cap: int) -> Response:
+    """The response of a finished kernel run, or the SimulationError its status or states call for."""
+    if status[0] == _kernels.TOO_MANY_SUBSTEPS:
+        step_index, needed, device = int(status[1]), int(status[2]), int(status[3])
+        model = loop.devices[device].model
+        values = ", ".join(f"{name}={value:.4g}" for name, value in model.to_dict().items())
+        raise SimulationError(
+            f"device {device} ({loop.devices[device].force_input!r}), {type(model).__name__}({values}), needs "
+            f"{needed:.3g} RK4 sub-steps in the plant step at t = {step_index * loop.step:.6g} s, above the limit "
+            f"{cap} per step: the parameter set is too stiff to integrate; check it, or raise the limit with "
+            f"{MAX_SUBSTEPS_VARIABLE}", field=f"devices[{device}].model")
     if not np.all(np.isfinite(states)):
         raise SimulationError("the response diverged; try a smaller step", field="step")
     return response(loop, states, inputs, commands, demand_values)
+
+
+def _shape(loop: LoopAssembly, phi) -> tuple:
+    """What must agree for loops to share one batched kernel call."""
+    c, d = loop.controller, loop.device_arrays
+    arrays = (phi, loop.attach_c, loop.attach_d, loop.meas_c, loop.meas_d, c.a, c.b, c.c, c.d, d.parameters,
+              d.initial_states, loop.direct_demands)
+    return tuple(a.shape for a in arrays) + (loop.noise.shape[1],)
+
+
+def _stack(arrays, dtype=float) -> np.ndarray:
+    return np.ascontiguousarray(np.stack(arrays), dtype=dtype)
+
+
+def _padded(arrays) -> np.ndarray:
+    """Arrays of equal trailing shape, zero-padded along the first axis to the longest."""
+    out = np.zeros((len(arrays), max(a.shape[0] for a in arrays)) + arrays[0].shape[1:])
+    for row, a in zip(out, arrays):
+        row[: a.shape[0]] = a
+    return out
+
+
+def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
+    """Run many assembled loops (:func:`assemble`) through the compiled integrator, in parallel
+    over the machine's cores, and return their responses in order: each equal to what
+    :func:`simulate` returns for the same arguments.
+
+    Loops of one shape (plant order, devices and their state counts, controller and measurement
+    sizes) share one compiled call; excitations, durations, steps, rates, parameters, devices'
+    models and laws, controllers and noise may all differ from loop to loop. Loops of different
+    shapes are grouped and run one group after another. The first loop that fails (a device needing
+    more sub-steps than the limit, a diverged response) raises its :class:`SimulationError` after
+    the batch has run; use :func:`simulate_many` for keyword descriptions of the runs.
+
+    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> from aseismic.excitation import el_centro
+    >>> plant = three_story_mr_benchmark().state_space()
+    >>> record = el_centro().time_compressed(5)
+    >>> loops = [assemble(plant, record.scaled(k)) for k in (0.5, 1.0)]
+    >>> [round(r.peaks(["x3"])["x3"] * 100, 3) for r in simulate_batch(loops)]  # cm
+    [0.46, 0.92]
+    """
+    loops = list(loops)
+    for position, loop in enumerate(loops):
+        if not isinstance(loop, LoopAssembly):
+            raise InputError(f"must be a list of LoopAssembly (simulate.assemble), got {type(loop).__name__} at "
+                             f"position {position}", field="loops")
+    holds, groups = {}, {}
+    with single_threaded_blas():
+        for position, loop in enumerate(loops):
+            key = (loop.a.tobytes(), loop.b.tobytes(), loop.a.shape, loop.b.shape, loop.step)
+            if key not in holds:  # one matrix exponential per plant and step
+                holds[key] = first_order_hold(loop.a, loop.b, loop.step)
+            groups.setdefault(_shape(loop, holds[key][0]), []).append((position, loop, holds[key]))
+    cap = max_substeps()
+    results = [None] * len(loops)
+    for members in groups.values():
+        for (position, loop, _), outcome in zip(members, _run_group(members, cap)):
+            results[position] = (loop, outcome)
+    return [_finish(loop, *outcome, cap) for loop, outcome in results]
+
+
+def _run_group(members, cap: int) -> list[tuple]:
+    """One batched kernel call for loops of one shape; per loop (states, inputs, commands, demands, status)."""
+    loops = [loop for _, loop, _ in members]
+    cs, ds = [loop.controller for loop in loops], [loop.device_arrays for loop in loops]
+    n_steps = np.array([loop.excitation.shape[0] - 1 for loop in loops], dtype=np.int64)
+    record_every = np.array([loop.record_every for loop in loops], dtype=np.int64)
+    n_rec = n_steps // record_every + 1
+    runs, rows = len(loops), int(n_rec.max())
+    ns, nu = loops[0].b.shape
+    states = np.zeros((runs, rows, ns))
+    inputs = np.zeros((runs, rows, nu))
+    commands = np.zeros((runs, rows, ds[0].kinds.shape[0]))
+    demands = np.zeros((runs, rows, cs[0].c.shape[0]))
+    status = np.zeros((runs, _kernels.STATUS_SIZE), dtype=np.int64)
+    _kernels.run_closed_loop_batch(
+        _stack([h[0] for _, _, h in members]), _stack([h[1] for _, _, h in members]),
+        _stack([h[2] for _, _, h in members]), _padded([loop.excitation for loop in loops]), n_steps,
+        np.zeros((runs, ns)), _stack([lp.attach_c for lp in loops]), _stack([lp.attach_d for lp in loops]),
+        _stack([lp.meas_c for lp in loops]), _stack([lp.meas_d for lp in loops]),
+        _padded([lp.noise for lp in loops]), _stack([c.a for c in cs]), _stack([c.b for c in cs]),
+        _stack([c.c for c in cs]), _stack([c.d for c in cs]), _stack([d.kinds for d in ds], np.int64),
+        _stack([d.parameters for d in ds]), _stack([d.initial_states for d in ds]),
+        _stack([d.law_kinds for d in ds], np.int64), _stack([d.law_parameters for d in ds]),
+        _stack([d.law_demands for d in ds], np.int64), _stack([d.force_channels for d in ds], np.int64),
+        _stack([lp.direct_demands for lp in loops], np.int64),
+        np.array([c.steps_per_sample for c in cs], dtype=np.int64), record_every,
+        np.array([lp.step for lp in loops], dtype=float), cap, states, inputs, commands, demands, status)
+    return [(states[r, : n_rec[r]], inputs[r, : n_rec[r]], commands[r, : n_rec[r]], demands[r, : n_rec[r]], status[r])
+            for r in range(runs)]
+
+
+def simulate_many(runs, **common) -> list[Response]:
+    """:func:`simulate` for many runs at once, in parallel over the cores (:func:`simulate_batch`).
+
+    ``runs``: one mapping per run of :func:`simulate`'s arguments (``plant``, ``excitation``,
+    ``devices``, ``controller``, ``seed``, ...); ``common``: arguments shared by every run, which a
+    run's own mapping overrides. Returns the responses in order, each equal to ``simulate(**common,
+    **run)``.
+
+    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> from aseismic.excitation import el_centro
+    >>> record = el_centro().time_compressed(5)
+    >>> responses = simulate_many([dict(excitation=record.scaled(k)) for k in (0.5, 1.0, 2.0)],
+    ...                           plant=three_story_mr_benchmark().state_space())
+    >>> [round(r.peaks(["x3"])["x3"] * 100, 3) for r in responses]  # cm
+    [0.46, 0.92, 1.84]
+    """
+    loops = []
+    with single_threaded_blas():
+        for position, run in enumerate(runs):
+            if not isinstance(run, dict):
+                raise InputError(f"must be a list of dicts of simulate's arguments, got {type(run).__name__} at "
+                                 f"position {position}", field="runs")
+            arguments = {**common, **run}
+            missing = [name for name in ("plant", "excitation") if name not in arguments]
+            if missing:
+                raise InputError(f"run {position} has no {' or '.join(missing)}", field="runs")
+            loops.append(assemble(arguments.pop("plant"), arguments.pop("excitation"), **arguments))
+    return simulate_batch(loops)
 
 
 def response(loop: LoopAssembly, states, inputs, commands, demand_values) -> Response:
