@@ -276,14 +276,17 @@ def advance_interval(kind, p, q, x0, v0, x1, v1, c0, c1, dt, n_sub, work):
     _advance_interval(kind, p, 0, q, 0, x0, v0, x1, v1, c0, c1, dt, n_sub, work)
 
 
-@njit(cache=True)
-def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states):
+@njit(cache=True, nogil=True)
+def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states, max_substeps=DEFAULT_MAX_SUBSTEPS):
     """Integrate ``q`` along a prescribed piston history; fill ``forces`` and ``states``.
 
     Between samples ``i`` and ``i + 1`` the displacement, velocity and command are taken as
     linear in time; the interval is cut into ``ceil(dt / h_max)`` equal RK4 sub-steps
     (``advance_interval``), each with the command at its midpoint. ``q`` is the state at
     ``time[0]`` and is updated in place; ``states`` has shape (len(time), n_states(kind)).
+
+    Returns ``(-1, 0)``, or ``(i, count)`` where interval ``i`` would need ``count`` sub-steps,
+    more than ``max_substeps``: the run stops there (samples after ``i`` are left unset).
     """
     m = _N_STATES[kind]
     work = np.zeros(5 * max(m, 1))
@@ -292,8 +295,12 @@ def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states):
         states[0, k] = q[k]
     for i in range(time.shape[0] - 1):
         dt = time[i + 1] - time[i]
-        n_sub = max(1, int(np.ceil(dt / h_max - 1e-9)))
+        needed = np.ceil(dt / h_max - 1e-9)
+        if needed > max_substeps:
+            return i, int(min(needed, 9e18))
+        n_sub = max(1, int(needed))
         advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1], dt, n_sub, work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
         for k in range(m):
             states[i + 1, k] = q[k]
+    return -1, 0

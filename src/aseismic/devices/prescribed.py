@@ -174,7 +174,14 @@ def simulate_prescribed(
     h = min(h, float(np.max(np.diff(t))))
     forces = np.empty(t.size)
     states = np.empty((t.size, model.n_states))
-    _kernels.run_prescribed(kind, params, q, t, x, v, u, h, forces, states)
+    cap = _kernels.max_substeps()
+    stopped, needed = _kernels.run_prescribed(kind, params, q, t, x, v, u, h, forces, states, cap)
+    if stopped >= 0:
+        values = ", ".join(f"{name}={value:.4g}" for name, value in model.to_dict().items())
+        raise SimulationError(f"{type(model).__name__}({values}) needs {needed:.3g} RK4 sub-steps of {h:.3g} s in "
+                              f"the sample interval at t = {t[stopped]:g} s, above the limit {cap} per interval: "
+                              f"the parameter set is too stiff to integrate; check it, or raise the limit with "
+                              f"{_kernels.MAX_SUBSTEPS_VARIABLE}", field="model")
     _check_converged(model, forces, states, h)
     return PrescribedResult(model, t, x, v, u, forces, states, h)
 

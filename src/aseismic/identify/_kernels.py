@@ -9,16 +9,18 @@ sixth of the peak: about four times fewer sub-steps than one step for the whole 
 ``run_batch`` integrates every (parameter row, test) pair in parallel (``prange``); the tests are
 concatenated, test ``k`` holding samples ``bounds[k]:bounds[k + 1]``. All rows use the same
 sub-step counts, so the columns of a finite-difference Jacobian see no change of step, and one
-residual evaluation of several tests uses every core.
+residual evaluation of several tests uses every core. An interval with more than ``max_substeps``
+sub-steps (a parameter set too stiff to integrate) ends its test as a diverged run does: the
+forces from there on are nan. Both release the GIL.
 """
 
 import numpy as np
 from numba import njit, prange
 
-from aseismic.devices._kernels import _N_STATES, advance_interval, force, rate_bound
+from aseismic.devices._kernels import _N_STATES, DEFAULT_MAX_SUBSTEPS, advance_interval, force, rate_bound
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def substeps(kind, p, time, v, offset, u_max, safety):
     """Sub-steps of each interval ``[time[i], time[i+1]]``: ``ceil(dt rho / safety)`` (at least 1)
     with ``rho = rate_bound(kind, p, max(|v[i]|, |v[i+1]|) + offset, u_max)``; ``offset`` bounds
@@ -32,11 +34,14 @@ def substeps(kind, p, time, v, offset, u_max, safety):
     return counts
 
 
-@njit(cache=True)
-def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi):
+@njit(cache=True, nogil=True)
+def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi, max_substeps):
     """Samples ``lo:hi`` of the concatenated arrays (interval ``i`` uses ``counts[i]``)."""
     forces[lo] = force(kind, p, q, x[lo], v[lo], command[lo])
     for i in range(lo, hi - 1):
+        if counts[i] > max_substeps:  # too stiff to integrate: as diverged
+            forces[i + 1 : hi] = np.nan
+            return
         advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1],
                          time[i + 1] - time[i], counts[i], work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
@@ -45,8 +50,8 @@ def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi):
             return
 
 
-@njit(parallel=True, cache=True)
-def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces):
+@njit(parallel=True, cache=True, nogil=True)
+def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces, max_substeps=DEFAULT_MAX_SUBSTEPS):
     """Fill ``forces[j, bounds[k]:bounds[k+1]]`` with the force of parameter row ``params[j]`` on
     test ``k``, started from ``states[j, k]``, with ``counts[i]`` equal RK4 sub-steps in sample
     interval ``i`` (the command at each sub-step's midpoint, displacement and velocity linear in
@@ -59,4 +64,5 @@ def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces)
         k = task % n_tests
         q = states[j, k].copy()
         work = np.zeros(5 * max(m, 1))
-        _run(kind, params[j], q, time, x, v, command, counts, forces[j], work, bounds[k], bounds[k + 1])
+        _run(kind, params[j], q, time, x, v, command, counts, forces[j], work, bounds[k], bounds[k + 1],
+             max_substeps)

@@ -47,6 +47,7 @@ import scipy.optimize
 
 from aseismic import _validate
 from aseismic.devices import MODEL_CLASSES, preset, simulate_prescribed
+from aseismic.devices._kernels import max_substeps
 from aseismic.devices.models import (
     DamperModel,
     GamotaFiliskoParameters,
@@ -334,7 +335,7 @@ class _Problem:
                 states[j, k, : m.n_states] = m.initial_state(test.displacement[0], test.command[0])
         forces = np.empty((len(models), self.time.size))
         _kernels.run_batch(self.start.kind, params, states, self.bounds, self.time, self.x, self.v, self.command,
-                           counts, forces)
+                           counts, forces, max_substeps())
         self.evaluations += len(models)
         return forces
 
