@@ -16,14 +16,16 @@ devices' parameters and states are one flat array each, read at per-device offse
 device and step cost a quarter of the run). The powers in the devices' rate bounds depend on the
 parameters only and are taken once per run (``devices._kernels.rate_constants``).
 
-``run_closed_loop`` runs one loop; ``run_closed_loop_batch`` runs many loops of the same shape,
-in parallel over the runs (``prange``). Both release the GIL. A device that would need more than
+``run_closed_loop`` runs one loop; ``run_closed_loop_batch`` runs many loops of the same shape in
+one call. Both release the GIL: the engine runs batches on several threads at once (threads, not
+``prange``: OpenMP's workers spin after each parallel region and slowed the Python assembly of the
+next runs by half). A device that would need more than
 ``max_substeps`` RK4 sub-steps in one plant step stops the run: ``status`` then holds
 ``(1, step index, sub-steps needed, device)`` and the histories end at that step.
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from aseismic.devices._kernels import (
     BINGHAM,
@@ -251,16 +253,16 @@ def run_closed_loop(phi, gamma0, gamma1, excitation, s0, attach_c, attach_d, mea
     return states_out, inputs_out, commands_out, demands_out, status
 
 
-@njit(cache=True, nogil=True, parallel=True)
+@njit(cache=True, nogil=True)
 def run_closed_loop_batch(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
                           ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands,
                           law_force_channels, direct_demands, n_sub, record_every, step, max_substeps,
                           states_out, inputs_out, commands_out, demands_out, status):
-    """``run_closed_loop`` for many loops of one shape, in parallel: every argument gains a leading
+    """``run_closed_loop`` for many loops of one shape: every argument gains a leading
     axis, one entry per run (``excitation`` and ``noise`` padded; run ``r`` uses
     ``excitation[r, :n_steps[r] + 1]``), and the histories and statuses are written into the
     preallocated ``*_out`` and ``status`` arrays (rows past a run's length are left alone)."""
-    for r in prange(excitation.shape[0]):
+    for r in range(excitation.shape[0]):
         _run(phi[r], gamma0[r], gamma1[r], excitation[r], n_steps[r], s0[r], attach_c[r], attach_d[r], meas_c[r],
              meas_d[r], noise[r], ad[r], bd[r], cc[r], dc[r], kinds[r], params[r], q0[r], law_kinds[r],
              law_parameters[r], law_demands[r], law_force_channels[r], direct_demands[r], n_sub[r],

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 import os
+import threading
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -208,6 +210,8 @@ def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, 
     if unknown:
         raise InputError(f"noise on unmeasured signal(s) {unknown}; measured: {measured}", field="sensor_noise")
     rms = np.array([non_negative(noise.get(name, 0.0), f"sensor_noise.{name}") for name in measured])
+    if not np.any(rms):  # no noise: the draws times zero, without drawing them
+        return np.zeros((n_samples, len(measured)))
     return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms
 
 
@@ -340,7 +344,7 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         loop = assemble(plant, excitation, excitation_input=excitation_input, devices=devices,
                         controller=controller, direct=direct, sensor_noise=sensor_noise, seed=seed, step=step,
                         output_rate=output_rate, duration=duration)
-        phi, gamma0, gamma1 = first_order_hold(loop.a, loop.b, loop.step)
+        phi, gamma0, gamma1 = _hold(loop)
     c, d = loop.controller, loop.device_arrays
     cap = max_substeps()
     states, inputs, commands, demand_values, status = _kernels.run_closed_loop(
@@ -349,6 +353,26 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         d.law_kinds, d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
         c.steps_per_sample, loop.record_every, loop.step, cap)
     return _finish(loop, states, inputs, commands, demand_values, status, cap)
+
+
+_CHUNK = 8  # runs per batched kernel call in simulate_many
+_WORKERS = max(1, os.cpu_count() or 1)  # threads running batched kernel calls
+_HOLDS: dict = {}
+_HOLDS_LOCK = threading.Lock()
+_MAX_HOLDS = 32
+
+
+def _hold(loop: LoopAssembly) -> tuple:
+    """``first_order_hold`` of the loop's plant and step, remembered for the last few plants (a
+    study runs one plant many times; the matrix exponential is a tenth of a run)."""
+    key = (loop.a.shape, loop.b.shape, loop.a.tobytes(), loop.b.tobytes(), loop.step)
+    with _HOLDS_LOCK:  # the batch's worker threads share it
+        hold = _HOLDS.get(key)
+        if hold is None:
+            if len(_HOLDS) >= _MAX_HOLDS:
+                _HOLDS.pop(next(iter(_HOLDS)))
+            hold = _HOLDS[key] = first_order_hold(loop.a, loop.b, loop.step)  # the kernels only read them
+    return hold
 
 
 def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status, cap: int) -> Response:
@@ -412,13 +436,19 @@ def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
         if not isinstance(loop, LoopAssembly):
             raise InputError(f"must be a list of LoopAssembly (simulate.assemble), got {type(loop).__name__} at "
                              f"position {position}", field="loops")
-    holds, groups = {}, {}
-    with single_threaded_blas():
-        for position, loop in enumerate(loops):
-            key = (loop.a.tobytes(), loop.b.tobytes(), loop.a.shape, loop.b.shape, loop.step)
-            if key not in holds:  # one matrix exponential per plant and step
-                holds[key] = first_order_hold(loop.a, loop.b, loop.step)
-            groups.setdefault(_shape(loop, holds[key][0]), []).append((position, loop, holds[key]))
+    size = max(1, -(-len(loops) // _WORKERS))
+    parts = [loops[i : i + size] for i in range(0, len(loops), size)]
+    with single_threaded_blas(), ThreadPoolExecutor(max_workers=len(parts) or 1,
+                                                    thread_name_prefix="aseismic-batch") as pool:
+        results = list(pool.map(_batch, parts))
+    return [response for part in results for response in part]
+
+
+def _batch(loops: list[LoopAssembly]) -> list[Response]:
+    groups = {}
+    for position, loop in enumerate(loops):
+        hold = _hold(loop)  # one matrix exponential per plant and step
+        groups.setdefault(_shape(loop, hold[0]), []).append((position, loop, hold))
     cap = max_substeps()
     results = [None] * len(loops)
     for members in groups.values():
@@ -474,18 +504,32 @@ def simulate_many(runs, **common) -> list[Response]:
     >>> [round(r.peaks(["x3"])["x3"] * 100, 3) for r in responses]  # cm
     [0.46, 0.92, 1.84]
     """
-    loops = []
-    with single_threaded_blas():
-        for position, run in enumerate(runs):
-            if not isinstance(run, dict):
-                raise InputError(f"must be a list of dicts of simulate's arguments, got {type(run).__name__} at "
-                                 f"position {position}", field="runs")
-            arguments = {**common, **run}
-            missing = [name for name in ("plant", "excitation") if name not in arguments]
-            if missing:
-                raise InputError(f"run {position} has no {' or '.join(missing)}", field="runs")
-            loops.append(assemble(arguments.pop("plant"), arguments.pop("excitation"), **arguments))
-    return simulate_batch(loops)
+    runs = list(runs)
+    for position, run in enumerate(runs):
+        if not isinstance(run, dict):
+            raise InputError(f"must be a list of dicts of simulate's arguments, got {type(run).__name__} at "
+                             f"position {position}", field="runs")
+        missing = [name for name in ("plant", "excitation") if name not in {**common, **run}]
+        if missing:
+            raise InputError(f"run {position} has no {' or '.join(missing)}", field="runs")
+    # Assembly is Python (it holds the GIL); the compiled batches do not. Chunks are assembled here
+    # while earlier chunks integrate on the worker threads, so every core stays busy. One BLAS
+    # limit for all threads: contexts entered and left by several threads would not nest.
+    with single_threaded_blas(), ThreadPoolExecutor(max_workers=_WORKERS, thread_name_prefix="aseismic-batch") as pool:
+        pending = []
+        try:
+            for start in range(0, len(runs), _CHUNK):
+                loops = []
+                for run in runs[start : start + _CHUNK]:
+                    arguments = {**common, **run}
+                    loops.append(assemble(arguments.pop("plant"), arguments.pop("excitation"), **arguments))
+                pending.append(pool.submit(_batch, loops))
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+        results = [future.result() for future in pending]
+    return [response for chunk in results for response in chunk]
 
 
 def response(loop: LoopAssembly, states, inputs, commands, demand_values) -> Response:

@@ -1,5 +1,6 @@
-"""Timing cases for ``aseismic bench``: each times a whole simulation after compilation, or one
-H2/LQG design with the Lyapunov rms of its closed loop."""
+"""Timing cases for ``aseismic bench``: each times a whole simulation after compilation, one
+H2/LQG design with the Lyapunov rms of its closed loop, or a batch of runs through one parallel
+compiled call (``ensemble/...``: also reported in runs per minute)."""
 
 from __future__ import annotations
 
@@ -12,9 +13,12 @@ from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulate import Controller
+from aseismic.simulate.engine import simulate_many
 from aseismic.simulate.strategies import StrategyRunner
 from aseismic.studies import chapter_3, table_8_1
 from aseismic.studies.chapter_3_examples import bracing
+
+ENSEMBLE_RUNS = 64  # clipped-optimal runs per batched call
 
 
 def _table_8_1_cases() -> dict[str, Callable[[], object]]:
@@ -22,10 +26,23 @@ def _table_8_1_cases() -> dict[str, Callable[[], object]]:
     design = runner.design(runner.setup.regulated(), runner.setup.r)
     clipped = dict(devices=[runner.damper(ClippedOptimal(runner.setup.v_max))],
                    controller=Controller(design.controller, runner.setup.sample_rate))
+    s = runner.setup
+    common = dict(plant=runner.plant, step=s.step, sensor_noise=s.sensor_noise, seed=s.seed,
+                  output_rate=runner.output_rate(), **clipped)
+    calls = iter(range(10**9))
+
+    def ensemble():
+        """The El Centro record at amplitudes 1 ± a few per mille, new ones at every call, so each
+        run is assembled and integrated afresh."""
+        call = next(calls)
+        amplitudes = [1.0 + 1e-3 * ((call * ENSEMBLE_RUNS + k) % 97 - 48) / 48 for k in range(ENSEMBLE_RUNS)]
+        return simulate_many([dict(excitation=s.excitation.scaled(a)) for a in amplitudes], **common)
+
     return {
         "table-8.1/uncontrolled": lambda: runner.simulate(),
         "table-8.1/passive-on": lambda: runner.simulate(devices=[runner.damper(ConstantVoltage(runner.setup.v_max))]),
         "table-8.1/clipped-optimal": lambda: runner.simulate(**clipped),
+        "ensemble/table-8.1-clipped": ensemble,
     }
 
 
@@ -50,8 +67,14 @@ def cases() -> dict[str, Callable[[], object]]:
     return {**_table_8_1_cases(), **_lqg_lyapunov_cases()}
 
 
+def _runs_per_call(name: str) -> int:
+    return ENSEMBLE_RUNS if name.startswith("ensemble/") else 1
+
+
 def run(runs: int = 20, selected: list[str] | None = None):
-    """Yield one dict per case: ``case``, ``runs``, ``median_ms``, ``min_ms``, ``max_ms``."""
+    """Yield one dict per case: ``case``, ``runs``, ``median_ms``, ``min_ms``, ``max_ms`` (wall
+    time of one call); the ``ensemble/`` cases add ``runs_per_call``, ``runs_per_minute`` (from the
+    median call) and ``cpu_ms_per_run`` (process time of all threads, median call)."""
     runs = integer_in(runs, 1, 10_000, "runs")
     available = cases()
     unknown = sorted(set(selected or []) - set(available))
@@ -61,10 +84,17 @@ def run(runs: int = 20, selected: list[str] | None = None):
         if selected and name not in selected:
             continue
         case()  # compile and warm up
-        times = []
+        times, cpu = [], []
         for _ in range(runs):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             case()
             times.append(1e3 * (time.perf_counter() - start))
-        yield {"case": name, "runs": runs, "median_ms": round(statistics.median(times), 2),
-               "min_ms": round(min(times), 2), "max_ms": round(max(times), 2)}
+            cpu.append(1e3 * (time.process_time() - start_cpu))
+        line = {"case": name, "runs": runs, "median_ms": round(statistics.median(times), 2),
+                "min_ms": round(min(times), 2), "max_ms": round(max(times), 2)}
+        per_call = _runs_per_call(name)
+        if per_call > 1:
+            line.update(runs_per_call=per_call,
+                        runs_per_minute=round(per_call * 60e3 / statistics.median(times)),
+                        cpu_ms_per_run=round(statistics.median(cpu) / per_call, 2))
+        yield line
