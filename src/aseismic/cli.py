@@ -15,6 +15,7 @@ import signal
 import sys
 import threading
 import traceback
+import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -250,7 +251,11 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(2)
     _interrupt_watchdog()
     try:
-        args.handler(args)
+        with warnings.catch_warnings(record=True) as held:
+            warnings.simplefilter("default")  # each distinct warning once
+            args.handler(args)
+        for warning in held:  # printed only after a successful run; an error's line stands alone
+            print(f"aseismic: warning: {warning.category.__name__}: {_one_line(warning.message)}", file=sys.stderr)
     except AseismicError as exc:
         _fail(2, f"aseismic: error: {exc}", debug)
     except KeyboardInterrupt:

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 from typing import NamedTuple
 
 import numpy as np
@@ -52,7 +53,13 @@ from aseismic.devices.models import (
 )
 from aseismic.errors import InputError, SimulationError
 
-__all__ = ["Motion", "PrescribedResult", "simulate_prescribed", "sinusoid", "sliding_velocity_offset", "stable_step"]
+__all__ = ["Motion", "PrescribedResult", "check_substeps", "simulate_prescribed", "sinusoid", "sliding_velocity_offset",
+           "stable_step"]
+
+MAX_SUBSTEPS_VARIABLE, DEFAULT_MAX_SUBSTEPS = "ASEISMIC_MAX_SUBSTEPS", 2e8
+"""The most RK4 sub-steps one integration of a device over its record may take (about ten seconds
+of the compiled loop); a stiff parameter set needs more and is refused before it starts. The
+environment variable raises (or lowers) it."""
 
 STEP_SAFETY = 1.0
 """h * rho for the automatic sub-step; RK4's real stability limit is 2.785."""
@@ -116,6 +123,21 @@ def stable_step(
     return math.inf if rho <= 0.0 else STEP_SAFETY / rho
 
 
+def check_substeps(total: float, step: float, what: str, field: str, error=SimulationError) -> None:
+    """Refuse (``error`` about ``field``) an integration of ``total`` device sub-steps of about
+    ``step`` s when that is above the limit :data:`DEFAULT_MAX_SUBSTEPS` (or the environment's)."""
+    text = os.environ.get(MAX_SUBSTEPS_VARIABLE, "").strip()
+    try:
+        limit = float(text) if text else DEFAULT_MAX_SUBSTEPS
+    except ValueError:
+        raise InputError(f"must be a number, got {text!r}", field=MAX_SUBSTEPS_VARIABLE) from None
+    limit = _validate.positive(limit, MAX_SUBSTEPS_VARIABLE)
+    if total > limit:
+        raise error(f"{what} needs about {total:.3g} RK4 sub-steps of the damper model ({step:.3g} s each), above the "
+                    f"limit {limit:.3g}: a parameter set this stiff would run for minutes; check the parameters or "
+                    f"raise the limit with {MAX_SUBSTEPS_VARIABLE}", field=field)
+
+
 def sliding_velocity_offset(model: DamperModel, displacement_range: float, max_voltage: float) -> float:
     """The sliding-velocity bound: ``|v - y'| <= |v| + offset`` (m/s) across the Bouc-Wen element
     of the modified and generalized models, over motions with peak-to-peak displacement
@@ -172,6 +194,8 @@ def simulate_prescribed(
     else:
         h = _validate.positive(step, "step")
     h = min(h, float(np.max(np.diff(t))))
+    if model.n_states:
+        check_substeps(float(np.sum(np.ceil(np.diff(t) / h - 1e-9))), h, "the prescribed motion", "model")
     forces = np.empty(t.size)
     states = np.empty((t.size, model.n_states))
     _kernels.run_prescribed(kind, params, q, t, x, v, u, h, forces, states)

@@ -52,7 +52,7 @@ from aseismic.devices.models import (
     GamotaFiliskoParameters,
     GeneralizedParameters,
 )
-from aseismic.devices.prescribed import STEP_SAFETY, sliding_velocity_offset
+from aseismic.devices.prescribed import STEP_SAFETY, check_substeps, sliding_velocity_offset
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify import _kernels
 from aseismic.identify.error_norms import ErrorNorms, error_norms
@@ -343,6 +343,12 @@ class _Problem:
         counts = np.ones(self.time.size, dtype=np.int64)
         for k, test in enumerate(self.tests):
             counts[self.bounds[k] : self.bounds[k + 1] - 1] = substeps(model, test)
+        if model.n_states:  # refuse a stiff set before the compiled loop spends minutes on it
+            at_start = np.array_equal(np.asarray(theta, float), self.initial)
+            total = float(np.sum(counts)) - len(self.tests)  # a test's last sample starts no interval
+            duration = sum(float(test.time[-1] - test.time[0]) for test in self.tests)
+            check_substeps(total, duration / max(total, 1.0), f"one run of {type(model).__name__} over the tests",
+                           "start" if at_start else "bounds", IdentificationError)
         return counts
 
     def _data_residual(self, forces: np.ndarray) -> np.ndarray:

@@ -30,14 +30,26 @@ def read_damper_csv(path) -> TestRecord:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="data")
+    if path.stat().st_size == 0:
+        raise InputError(f"{path} is empty (0 bytes)", field="data")
     try:
-        table = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-    except ValueError as exc:
-        raise InputError(f"{path} is not a CSV table ({exc})", field="data") from None
+        table = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8", invalid_raise=True)
+    except (ValueError, UnicodeDecodeError, IndexError, StopIteration) as exc:
+        raise InputError(f"{path} is not a CSV table ({' '.join(str(exc).split())})", field="data") from None
     names = table.dtype.names or ()
     missing = [column for column in (*COLUMNS, "fs") if column not in names]
     if missing:
-        raise InputError(f"{path.name} lacks column(s) {missing}; expected t, D, V, Y, F, fs", field="data")
-    fs = float(table["fs"][0]) if table.size else float("nan")
+        raise InputError(f"{path} lacks column(s) {missing}; expected t, D, V, Y, F, fs", field="data")
+    table = np.atleast_1d(table)
+    if table.size < 2:
+        raise InputError(f"{path} has {table.size} data row(s); a test needs at least 2", field="data")
+    for column in COLUMNS:
+        bad = np.flatnonzero(~np.isfinite(table[column]))
+        if bad.size:
+            raise InputError(f"{path}: column {column} of data row {bad[0] + 1} (line {bad[0] + 2}) is not a number",
+                             field="data")
+    fs = float(table["fs"][0])
+    if not np.isfinite(fs) or fs <= 0:
+        raise InputError(f"{path}: the fs column's first data row must hold the sample rate (Hz) > 0", field="data")
     channels = {channel: table[column] * factor for column, (channel, factor) in COLUMNS.items()}
     return TestRecord(path.stem, fs, "v", channels)

@@ -45,23 +45,48 @@ def write_model(path, system: ct.StateSpace) -> Path:
 
 
 def read_model(path) -> ct.StateSpace:
-    """The named ``StateSpace`` stored in ``path`` by :func:`write_model`."""
+    """The named ``StateSpace`` stored in ``path`` by :func:`write_model`; a damaged or foreign file is
+    an :class:`~aseismic.errors.InputError` about ``model`` naming the file and what is wrong."""
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="model")
-    if path.suffix.lower() == ".mat":
-        content = scipy.io.loadmat(path, squeeze_me=False)
-        matrices = [np.atleast_2d(content[key]).astype(float) for key in "ABCD"]
-        names = [[str(np.ravel(item)[0]) for item in np.ravel(content[key])] for key in ("inputs", "outputs")]
-    else:
-        with h5py.File(path, "r") as file:
-            group = file["model"]
-            matrices = [np.atleast_2d(group[key][()]) for key in "ABCD"]
-            names = [[_text(name) for name in group.attrs[key]] for key in ("inputs", "outputs")]
-    a, b, c, d = matrices
-    b = b.reshape(a.shape[0], len(names[0]))
-    c = c.reshape(len(names[1]), a.shape[0])
-    return ct.ss(a, b, c, d.reshape(len(names[1]), len(names[0])), inputs=names[0], outputs=names[1])
+    if path.stat().st_size == 0:
+        raise InputError(f"{path} is empty (0 bytes)", field="model")
+    try:
+        matrices, names = _read_mat(path) if path.suffix.lower() == ".mat" else _read_hdf5(path)
+        a, b, c, d = matrices
+        b = b.reshape(a.shape[0], len(names[0]))
+        c = c.reshape(len(names[1]), a.shape[0])
+        return ct.ss(a, b, c, d.reshape(len(names[1]), len(names[0])), inputs=names[0], outputs=names[1])
+    except InputError:
+        raise
+    except Exception as exc:  # h5py, scipy and python-control raise many kinds on a damaged file
+        raise InputError(f"{path} is damaged or not a model file ({type(exc).__name__}: {exc})",
+                         field="model") from None
+
+
+def _read_mat(path: Path):
+    content = scipy.io.loadmat(path, squeeze_me=False)
+    missing = [key for key in ("A", "B", "C", "D", "inputs", "outputs") if key not in content]
+    if missing:
+        raise InputError(f"{path} lacks the variable(s) {missing}", field="model")
+    matrices = [np.atleast_2d(content[key]).astype(float) for key in "ABCD"]
+    names = [[str(np.ravel(item)[0]) for item in np.ravel(content[key])] for key in ("inputs", "outputs")]
+    return matrices, names
+
+
+def _read_hdf5(path: Path):
+    with h5py.File(path, "r") as file:
+        group = file.get("model")
+        if not isinstance(group, h5py.Group):
+            raise InputError(f"{path} has no group /model", field="model")
+        missing = [key for key in "ABCD" if not isinstance(group.get(key), h5py.Dataset)]
+        missing += [key for key in ("inputs", "outputs") if key not in group.attrs]
+        if missing:
+            raise InputError(f"{path}: /model lacks {missing}", field="model")
+        matrices = [np.atleast_2d(group[key][()]).astype(float) for key in "ABCD"]
+        names = [[_text(name) for name in group.attrs[key]] for key in ("inputs", "outputs")]
+    return matrices, names
 
 
 def _text(value) -> str:

@@ -29,19 +29,35 @@ HDF5_SUFFIXES = (".h5", ".hdf5")
 
 
 def read_tests(path) -> dict[str, TestRecord]:
-    """The tests in ``path`` (HDF5, .mat or the damper CSV layout), by name."""
+    """The tests in ``path`` (HDF5, .mat or the damper CSV layout), by name.
+
+    Every fault of the file (empty, damaged, not the layout above, a channel that is no record)
+    is an :class:`~aseismic.errors.InputError` about ``data`` naming the file and what is wrong.
+    """
     path = Path(path)
     if not path.is_file():
-        raise InputError(f"no such file: {path}", field="data")
+        raise InputError(f"no such file: {path}" + (" (a directory)" if path.is_dir() else ""), field="data")
     suffix = path.suffix.lower()
-    if suffix in HDF5_SUFFIXES:
-        return _read_hdf5(path)
-    if suffix == ".mat":
-        return _read_mat(path)
-    if suffix == ".csv":
-        record = read_damper_csv(path)
-        return {record.name: record}
-    raise InputError(f"unknown format {suffix!r}; use .h5/.hdf5, .mat or .csv", field="data")
+    readers = {**dict.fromkeys(HDF5_SUFFIXES, _read_hdf5), ".mat": _read_mat, ".csv": _read_csv}
+    if suffix not in readers:
+        raise InputError(f"unknown format {suffix!r} of {path}; use .h5/.hdf5, .mat or .csv", field="data")
+    if path.stat().st_size == 0:
+        raise InputError(f"{path} is empty (0 bytes)", field="data")
+    try:
+        return readers[suffix](path)
+    except InputError as exc:
+        if exc.field == "data":
+            raise
+        raise InputError(f"{path}: {exc}", field="data") from None
+    except Exception as exc:  # a damaged file: h5py, scipy and numpy raise many kinds
+        kind = {".mat": "MATLAB"}.get(suffix, "HDF5" if suffix in HDF5_SUFFIXES else "CSV")
+        raise InputError(f"{path} is damaged or not a {kind} test file ({type(exc).__name__}: {exc})",
+                         field="data") from None
+
+
+def _read_csv(path: Path) -> dict[str, TestRecord]:
+    record = read_damper_csv(path)
+    return {record.name: record}
 
 
 def write_tests(path, tests) -> Path:
@@ -78,6 +94,8 @@ def _read_hdf5(path: Path) -> dict[str, TestRecord]:
         tests = {}
         for name, group in file["tests"].items():
             field = f"tests.{name}"
+            if not isinstance(group, h5py.Group):
+                raise InputError("is a dataset, not a group of channels (/tests/<name>/<channel>)", field=field)
             for key in RESERVED:
                 if key not in group.attrs:
                     raise InputError(f"attribute {key!r} is missing", field=field)
@@ -95,10 +113,14 @@ def _read_mat(path: Path) -> dict[str, TestRecord]:
     if "tests" not in content:
         raise InputError(f"{path} has no variable 'tests'", field="data")
     root = content["tests"]
+    if not hasattr(root, "_fieldnames"):
+        raise InputError(f"{path}: 'tests' is not a struct of tests", field="data")
     tests = {}
-    for name in getattr(root, "_fieldnames", []):
+    for name in root._fieldnames:
         test = getattr(root, name)
-        fields = getattr(test, "_fieldnames", [])
+        if not hasattr(test, "_fieldnames"):
+            raise InputError("is not a struct of channels", field=f"tests.{name}")
+        fields = test._fieldnames
         for key in RESERVED:
             if key not in fields:
                 raise InputError(f"field {key!r} is missing", field=f"tests.{name}")

@@ -153,6 +153,31 @@ def _check_work(n_steps: int, n_records: int, channels: int, step: float) -> Non
                               f"or raise the limit with {MAX_MEMORY_VARIABLE}", field="duration")
 
 
+def _check_device_work(devices: list[Attachment], excitation: GroundMotion, n_steps: int, step: float) -> None:
+    """Refuse a device whose RK4 sub-steps would explode (a stiff parameter set), before the loop.
+
+    The loop takes ``ceil(step rho)`` sub-steps per step with ``rho`` the rate bound at the current
+    sliding velocity (``devices._kernels.rate_bound``). Before the run that velocity is unknown; the
+    estimate takes the record's peak ground velocity (the integral of its acceleration), the scale
+    of a device's velocity in a building, and the command law's largest voltage.
+    """
+    from aseismic.devices import _kernels as device_kernels
+    from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
+
+    stateful = [d for d in devices if d.model.n_states]
+    if not stateful:
+        return
+    dt = excitation.dt
+    ground_velocity = float(np.max(np.abs(np.cumsum(excitation.acceleration) * dt)))
+    for device in stateful:
+        command = float(device.law.parameter)
+        velocity = ground_velocity + sliding_velocity_offset(device.model, 0.0, command)
+        rate = float(device_kernels.rate_bound(device.model.kind, device.model.to_array(), velocity, command))
+        per_step = max(1.0, math.ceil(step * rate - 1e-9))
+        check_substeps(n_steps * per_step, step / per_step, f"the device {device.force_input!r} (estimated at "
+                       f"the record's peak ground velocity {ground_velocity:.3g} m/s)", "devices")
+
+
 def _limit(variable: str, default: float) -> float:
     text = os.environ.get(variable, "").strip()
     if not text:
@@ -297,6 +322,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     n_records = n_steps // record_every + 1
     _check_work(n_steps, n_records, plant.nstates + plant.ninputs + plant.noutputs + len(devices) + len(demands),
                 step)
+    _check_device_work(devices, excitation, n_steps, step)
     if controller is not None and n_steps // n_sub + 1 < MIN_CONTROLLER_SAMPLES:
         raise InputError(f"the controller would sample {n_steps // n_sub + 1} time(s) in the {duration:g} s run; "
                          f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="sample_rate")

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import difflib
 import tomllib
 from pathlib import Path
 
+from aseismic import _validate
 from aseismic.errors import InputError
 
 
@@ -36,9 +38,46 @@ class Section:
         self.used.add(key)
         if key not in self.table:
             if required:
+                typo = self._close(key, set(self.table) - self.used)
+                if typo:  # the key is there, mistyped: name the key as written
+                    raise InputError(f"unknown key; did you mean {key!r}?", field=self.field(typo))
                 raise InputError("is required", field=self.field(key))
             return default
         return self.table[key]
+
+    def number(self, key: str, default=None, required: bool = False) -> float | None:
+        """A finite number (a string, a bool or a list is not one)."""
+        value = self.get(key, default, required)
+        return None if value is None else _validate.finite_number(value, self.field(key))
+
+    def names(self, key: str, default=None, required: bool = False, choices=None,
+              allow_empty: bool = False) -> list[str] | None:
+        """A list of distinct strings (from ``choices`` when given); not one string, not nested lists."""
+        value = self.get(key, default, required)
+        if value is None:
+            return None
+        field = self.field(key)
+        if not isinstance(value, list) or not all(isinstance(name, str) for name in value):
+            raise InputError(f"must be a list of names, e.g. [\"a\", \"b\"], got {value!r}", field=field)
+        if not value and not allow_empty:
+            raise InputError("must name at least one", field=field)
+        repeated = sorted({name for name in value if value.count(name) > 1})
+        if repeated:
+            raise InputError(f"names {repeated} more than once", field=field)
+        for name in value:
+            if choices is not None and name not in choices:
+                raise InputError(f"unknown value {name!r}; choose from {sorted(choices)}", field=field)
+        return list(value)
+
+    def table_of_numbers(self, key: str, default=None, required: bool = False) -> dict[str, float] | None:
+        """A table of name = number."""
+        value = self.get(key, default, required)
+        if value is None:
+            return None
+        if not isinstance(value, dict):
+            raise InputError(f"must be a table of name = number, e.g. {{ a3 = 1.0 }}, got {value!r}",
+                             field=self.field(key))
+        return {name: _validate.finite_number(number, f"{self.field(key)}.{name}") for name, number in value.items()}
 
     def typed(self, key: str, kind, default=None, required: bool = False):
         value = self.get(key, default, required)
@@ -52,5 +91,17 @@ class Section:
 
     def done(self) -> None:
         unknown = sorted(set(self.table) - self.used)
+        if len(unknown) == 1:
+            close = self._close(unknown[0], self.used - set(self.table))
+            hint = f"; did you mean {close!r}?" if close else f"; known keys: {sorted(self.used)}"
+            raise InputError(f"unknown key{hint}", field=self.field(unknown[0]))
         if unknown:
-            raise InputError(f"unknown key(s) {unknown}", field=self.name or "config")
+            hints = [f"{key!r} -> {close!r}" for key in unknown if (close := self._close(key, self.used))]
+            hint = f" (did you mean {', '.join(hints)}?)" if hints else ""
+            raise InputError(f"unknown key(s) {unknown}{hint}", field=self.name or "config")
+
+    @staticmethod
+    def _close(key: str, candidates) -> str | None:
+        """The candidate that looks most like ``key`` (a typo of it), if any."""
+        matches = difflib.get_close_matches(key, sorted(candidates), n=1, cutoff=0.75)
+        return matches[0] if matches else None

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic._validate import integer_in, non_negative
+from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
@@ -60,17 +60,18 @@ def load(path) -> IdentifySetup:
     inputs = tuple(_names(root, "inputs"))
     outputs = tuple(_names(root, "outputs"))
     fit = root.section("fit")
-    band = fit.typed("band", list)
-    if band is not None and len(band) != 2:
-        raise InputError(f"must be [f_lo, f_hi] in Hz, got {band!r}", field="fit.band")
-    poles = _per_input(fit, "poles", inputs, required=True)
-    zeros = _per_input(fit, "zeros", inputs, required=False)
+    band = _band(fit)
+    poles = _per_input(fit, "poles", inputs, required=True, check=_degree)
+    zeros = _per_input(fit, "zeros", inputs, required=False, check=_degree)
     averages = integer_in(fit.get("averages", required=True), 1, 10**6, "fit.averages")
     overlap = non_negative(fit.get("overlap", 0.0), "fit.overlap")
+    if overlap >= 1.0:
+        raise InputError(f"must be below 1 (the fraction shared by consecutive segments), got {overlap:g}",
+                         field="fit.overlap")
     fit.done()
     reduction = root.section("reduction")
     order = integer_in(reduction.get("order", required=True), 1, 10**6, "reduction.order")
-    weights = _per_input(reduction, "weights", inputs, required=False)
+    weights = _per_input(reduction, "weights", inputs, required=False, check=positive)
     refit = reduction.typed("refit", bool, True)
     reduction.done()
     csi = _csi(root.section("csi", required=False), inputs, outputs)
@@ -90,12 +91,35 @@ def _names(section: Section, key: str) -> list[str]:
     return names
 
 
-def _per_input(section: Section, key: str, inputs, required: bool) -> dict:
+def _band(fit: Section):
+    band = fit.typed("band", list)
+    if band is None:
+        return None
+    if len(band) != 2:
+        raise InputError(f"must be [f_lo, f_hi] in Hz, got {band!r}", field="fit.band")
+    low, high = (non_negative(value, "fit.band") for value in band)
+    if not low < high:
+        raise InputError(f"must be [f_lo, f_hi] with f_lo < f_hi, got {band!r}", field="fit.band")
+    return [low, high]
+
+
+def _degree(value, field: str):
+    """A polynomial degree: an integer, or a table output = integer (numerator degrees per output)."""
+    if isinstance(value, dict):
+        return {name: integer_in(v, 0, 200, f"{field}.{name}") for name, v in value.items()}
+    return integer_in(value, 0, 200, field)
+
+
+def _per_input(section: Section, key: str, inputs, required: bool, check) -> dict:
+    """One value per input (a table input = value, or one value for every input), each by ``check``."""
     value = section.get(key, required=required)
     if value is None:
         return {}
     if not isinstance(value, dict):
+        check(value, section.field(key))
         value = dict.fromkeys(inputs, value)
+    else:
+        value = {name: check(v, f"{section.field(key)}.{name}") for name, v in value.items()}
     unknown = sorted(set(value) - set(inputs))
     if unknown:
         raise InputError(f"names {unknown}, which are not among the inputs {list(inputs)}", field=section.field(key))
@@ -111,10 +135,15 @@ def _csi(section: Section, inputs, outputs) -> CsiOption | None:
         return None
     if force not in outputs:
         raise InputError(f"{force!r} is not among the outputs {list(outputs)}", field="csi.force")
-    commands = section.typed("inputs", list, [name for name in inputs if name != GROUND_INPUT])
+    given = "inputs" in section.table
+    commands = section.names("inputs", [name for name in inputs if name != GROUND_INPUT], allow_empty=True)
     for name in commands:
         if name not in inputs:
             raise InputError(f"{name!r} is not among the inputs {list(inputs)}", field="csi.inputs")
+    if not [name for name in commands if name != GROUND_INPUT]:
+        raise InputError(f"needs a command input (an input other than {GROUND_INPUT!r}) whose force is {force!r}; "
+                         f"{'the list names none' if given else 'the inputs have none'}",
+                         field="csi.inputs" if given else "csi")
     poles = section.get("poles")
     section.done()
     return CsiOption(force, tuple(commands), None if poles is None else integer_in(poles, 1, 200, "csi.poles"))
@@ -139,7 +168,12 @@ def measure(setup: IdentifySetup) -> dict[str, FrequencyResponse]:
         missing = [o for o in setup.outputs if o not in record.channels]
         if missing:
             raise InputError(f"test {record.name!r} lacks output channel(s) {missing}", field="outputs")
-        responses[name] = estimate_transfer(record, setup.outputs, averages=setup.averages, overlap=setup.overlap)
+        try:
+            responses[name] = estimate_transfer(record, setup.outputs, averages=setup.averages, overlap=setup.overlap)
+        except InputError as exc:
+            if exc.field in ("averages", "overlap"):
+                raise exc.with_field(f"fit.{exc.field}") from None
+            raise
     return responses
 
 

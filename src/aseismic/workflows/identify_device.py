@@ -19,7 +19,7 @@ import numpy as np
 
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
-from aseismic.errors import InputError
+from aseismic.errors import IdentificationError, InputError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.io.records import read_tests
 from aseismic.provenance import provenance
@@ -31,6 +31,7 @@ from aseismic.workflows.simulate import MODEL_TYPES
 __all__ = ["DeviceSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify-device"
+SIGNED_PARAMETERS = ("x0", "f0")  # offsets; every other damper parameter is a coefficient >= 0
 DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "gamota-filisko", "bingham")
 
 
@@ -54,13 +55,10 @@ def load(path) -> DeviceSetup:
     root = Section(read_toml(path), "")
     data = root.typed("data", str, required=True)
     data_path = Path(data) if Path(data).is_absolute() else path.parent / data
-    models = tuple(root.typed("models", list, list(DEFAULT_MODELS)))
-    for name in models:
-        if name not in MODEL_TYPES:
-            raise InputError(f"unknown model {name!r}; choose from {sorted(MODEL_TYPES)}", field="models")
+    models = tuple(root.names("models", list(DEFAULT_MODELS), choices=MODEL_TYPES))
     tests = {name: DamperTest.from_record(record) for name, record in read_tests(data_path).items()}
     fit_names = _test_names(root, "fit_tests", tests, list(tests))
-    validation_names = _test_names(root, "validation_tests", tests, [])
+    validation_names = _test_names(root, "validation_tests", tests, [], allow_empty=True)
     fit = root.section("fit", required=False)
     split = fit.get("split")
     fit_tests = [tests[name] for name in fit_names]
@@ -105,8 +103,8 @@ def _prior(value, field: str) -> float:
     return weight
 
 
-def _test_names(root: Section, key: str, tests: dict, default: list) -> list[str]:
-    names = root.typed(key, list, default)
+def _test_names(root: Section, key: str, tests: dict, default: list, allow_empty: bool = False) -> list[str]:
+    names = root.names(key, default, allow_empty=allow_empty)
     for name in names:
         if name not in tests:
             raise InputError(f"no test {name!r} in the data (tests: {sorted(tests)})", field=key)
@@ -125,14 +123,27 @@ def _per_model(section: Section, models, convert) -> dict:
 
 def _start(value, field: str):
     if isinstance(value, str):
-        return preset(value)
+        try:
+            return preset(value)
+        except InputError as exc:
+            raise exc.with_field(field) from None
     raise InputError(f"must be a preset name, got {value!r}", field=field)
 
 
 def _table(value, field: str) -> dict:
     if not isinstance(value, dict):
-        raise InputError("must be a table of name = [low, high]", field=field)
-    return value
+        raise InputError(f"must be a table of name = [low, high], got {value!r}", field=field)
+    bounds = {}
+    for name, pair in value.items():
+        where = f"{field}.{name}"
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise InputError(f"must be a pair [low, high], got {pair!r}", field=where)
+        low, high = (finite_number(v, where) for v in pair)
+        if low < 0 and name not in SIGNED_PARAMETERS:
+            raise InputError(f"must not go below 0 ({name} is a physical coefficient >= 0), got [{low:g}, {high:g}]",
+                             field=where)
+        bounds[name] = (low, high)
+    return bounds
 
 
 def _strings(value, field: str) -> list[str]:
@@ -153,8 +164,12 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
             fits[name] = fit_damper(setup.fit_tests, MODEL_TYPES[name], setup.starts.get(name),
                                     setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report,
                                     prior=setup.priors.get(name, PRIOR))
-        except InputError as exc:
+        except (InputError, IdentificationError) as exc:
             raise exc.with_field(_config_field(exc.field, name)) from None
+        bad = [test for test, norms in fits[name].norms.items() if not all(np.isfinite(list(norms)))]
+        if bad:
+            raise IdentificationError(f"the fitted {name} model gives non-finite error norms on {bad} (it diverges); "
+                                      "tighten the bounds", field=f"fit.bounds.{name}")
     validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
                   for name, fit in fits.items()}
     data = {

@@ -5,13 +5,18 @@ The schema is documented in the README; ``examples/mr-benchmark.toml`` is the se
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
-from aseismic._validate import one_of, positive
+import numpy as np
+
+from aseismic._validate import positive
 from aseismic.devices import MODEL_CLASSES, preset
-from aseismic.errors import InputError
+from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro, load_record
 from aseismic.provenance import provenance
+from aseismic.semiactive import ConstantVoltage
+from aseismic.simulate.engine import MIN_CONTROLLER_SAMPLES, assemble
 from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
@@ -23,6 +28,8 @@ MODEL_TYPES = {
     "modified-bouc-wen": MODEL_CLASSES[3], "generalized": MODEL_CLASSES[4],
 }
 DEFAULT_OUTPUT = "aseismic-out/simulate"
+MIN_RECORD_SAMPLES = 2  # a one-sample record holds no motion (every peak would be 0)
+MAX_GROUND_ACCELERATION = 1e4  # m/s², 1000 g: far above any earthquake; above it the response overflows
 
 
 def _building(section: Section) -> ShearBuilding:
@@ -47,11 +54,22 @@ def _excitation(section: Section, base: Path):
         motion = el_centro()
     else:
         path = Path(record) if Path(record).is_absolute() else base / record
-        motion = load_record(path, format=section.typed("format", str), dt=section.get("dt"),
-                             units=section.typed("units", str))
+        dt = section.get("dt")
+        try:
+            motion = load_record(path, format=section.typed("format", str),
+                                 dt=None if dt is None else positive(dt, "dt"), units=section.typed("units", str))
+        except InputError as exc:  # load_record's fields are the excitation's keys
+            raise exc.within(section.name) from None
     time_scale = positive(section.get("time_scale", 1.0), section.field("time_scale"))
     amplitude = positive(section.get("amplitude", 1.0), section.field("amplitude"))
     section.done()
+    if len(motion) < MIN_RECORD_SAMPLES:
+        raise InputError(f"is too short: {len(motion)} sample(s); a record needs at least {MIN_RECORD_SAMPLES}",
+                         field=section.field("record"))
+    peak = motion.peak * amplitude
+    if peak > MAX_GROUND_ACCELERATION:
+        raise InputError(f"gives a peak ground acceleration of {peak:.3g} m/s², above {MAX_GROUND_ACCELERATION:g} "
+                         "(a unit slip? amplitude multiplies the record)", field=section.field("amplitude"))
     return motion.scaled(amplitude).time_compressed(time_scale)
 
 
@@ -64,7 +82,10 @@ def _damper(section: Section):
     if (name is None) == (parameters is None):
         raise InputError("give exactly one of 'preset' and 'parameters'", field=section.name)
     if name is not None:
-        model = preset(name)
+        try:
+            model = preset(name)
+        except InputError as exc:
+            raise exc.with_field(section.field("preset")) from None
     else:
         model = _explicit_parameters(Section(parameters, section.field("parameters")))
     if section.typed("remove_offset", bool, False):
@@ -88,17 +109,17 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     path = Path(path)
     root = Section(read_toml(path), "")
     building = _building(root.section("structure"))
-    excitation = _excitation(root.section("excitation"), path.parent)
+    excitation_section = root.section("excitation")
+    excitation = _excitation(excitation_section, path.parent)
     device = root.section("device")
     damper = _damper(device)
-    floor, v_max = device.get("floor", 1), device.get("v_max", 2.25)
+    floor, v_max = device.typed("floor", int, 1), device.number("v_max", 2.25)
     device.done()
     control = root.section("control")
-    strategies = control.typed("strategies", list, list(STRATEGIES))
-    for name in strategies:
-        one_of(name, STRATEGIES, control.field("strategies"))
-    settings = {key: control.get(key) for key in ("measurements", "weights", "r", "noise_ratio", "sample_rate",
-                                                   "ideal_active_weights")}
+    strategies = control.names("strategies", list(STRATEGIES), choices=STRATEGIES)
+    settings = {"measurements": control.names("measurements"), "weights": control.table_of_numbers("weights"),
+                **{key: control.number(key) for key in ("r", "noise_ratio", "sample_rate")},
+                "ideal_active_weights": control.table_of_numbers("ideal_active_weights")}
     control.done()
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
@@ -113,7 +134,52 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     except InputError as exc:
         section = "device" if exc.field in ("floor", "v_max") else "control"
         raise exc.within(section) from None
+    _check_work(setup, device, strategies, "dt" in excitation_section.table)
     return setup, strategies, directory
+
+
+def _check_device_stiffness(setup: SemiActiveSetup, field: str) -> None:
+    """A Bouc-Wen damper is a spring ``k0 + alpha A`` (N/m) at small motion (dz/dx = A at z = 0):
+    on its floor's mass it oscillates at ``sqrt(k / m)``, which the loop's explicit step must follow
+    (RK4 is stable for ``h omega < 2.8``); a stiffer set would diverge while its sub-steps grow
+    without bound, so it is refused here."""
+    model = setup.damper
+    if not isinstance(model, MODEL_TYPES["bouc-wen"]):
+        return
+    stiffness = model.k0 + model.alpha * model.A
+    mass = float(np.asarray(setup.building.mass)[setup.floor - 1, setup.floor - 1])
+    omega = math.sqrt(stiffness / mass)
+    if omega * setup.step > 2.0:
+        raise InputError(f"the damper's small-motion stiffness k0 + alpha·A = {stiffness:.3g} N/m on floor "
+                         f"{setup.floor}'s {mass:.3g} kg oscillates at {omega:.3g} rad/s, too fast for the "
+                         f"{setup.step:g} s step (the run would diverge); check alpha and A", field=field)
+
+
+def _check_work(setup: SemiActiveSetup, device: Section, strategies, dt_given: bool) -> None:
+    """The engine's limits on steps and device sub-steps, checked while loading: a run that would
+    take minutes or terabytes is refused with the config key behind it."""
+    from aseismic.simulate.strategies import StrategyRunner
+
+    field = device.field("parameters" if "parameters" in device.table else "preset")
+    duration = setup.excitation.duration
+    if duration < 2 * setup.step:
+        raise InputError(f"the record lasts {duration:.3g} s, less than two integration steps of {setup.step:g} s",
+                         field="excitation.dt" if dt_given else "excitation")
+    _check_device_stiffness(setup, field)
+    runner = StrategyRunner(setup)
+    try:
+        assemble(runner.plant, setup.excitation, step=setup.step, output_rate=runner.output_rate(),
+                 devices=[runner.damper(ConstantVoltage(setup.v_max))])
+    except (InputError, SimulationError) as exc:
+        if exc.field == "devices":
+            raise exc.with_field(field) from None
+        if exc.field == "duration":
+            raise type(exc)(f"the record lasts {duration:.3g} s: {exc.message}", field="excitation") from None
+        raise
+    samples = int(setup.excitation.duration * setup.sample_rate + 1e-9) + 1
+    if {"clipped-optimal", "ideal-active"} & set(strategies) and samples < MIN_CONTROLLER_SAMPLES:
+        raise InputError(f"the controller would sample {samples} time(s) in the {setup.excitation.duration:g} s "
+                         f"record; it needs at least {MIN_CONTROLLER_SAMPLES}", field="control.sample_rate")
 
 
 def run(setup: SemiActiveSetup, strategies: list[str], progress=None) -> StudyResult:

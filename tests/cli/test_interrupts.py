@@ -1,0 +1,166 @@
+"""Ctrl-C (SIGINT) to the installed command at random moments (seeded): never exit 0 while the run
+goes on, and never leave an output directory that looks complete but is not (issue 13).
+
+A new output directory either does not exist or is complete (its ``manifest.json`` is written last);
+a staging directory ``.NAME.incomplete-PID`` is removed or, if left, has no manifest.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aseismic.io import write_tests
+from aseismic.measured import TestRecord
+
+COMMAND = Path(sys.executable).with_name("aseismic")
+SEED = 13
+
+SIMULATE = """[structure]
+mass = [98.3, 98.3, 98.3]
+stiffness = [[1.20e6, -6.84e5, 0.0], [-6.84e5, 1.37e6, -6.84e5], [0.0, -6.84e5, 6.84e5]]
+damping = [[175.0, -50.0, 0.0], [-50.0, 100.0, -50.0], [0.0, -50.0, 50.0]]
+
+[excitation]
+record = "el-centro"
+time_scale = 5.0
+
+[device]
+type = "mr-damper"
+floor = 1
+v_max = 2.25
+
+[device.parameters]   # a Gamota-Filisko set stiff enough that each step takes ~SUBSTEPS RK4 sub-steps
+model = "gamota-filisko"
+f_f = 670.0
+c0 = 5.0e5
+c1 = 1.3e5
+k1 = 5.0e6
+k2 = K2
+f0 = 0.0
+
+[control]
+strategies = ["passive-off", "passive-on"]
+
+[output]
+directory = "out"
+"""
+
+
+def simulate_config(substeps_per_step: float) -> str:
+    """The long simulate run: k2 sets the device's rate bound (k2 / c0 + (2 k1 + k2) / c1, 1/s), so
+    that each 0.2 ms step takes about ``substeps_per_step`` sub-steps in the compiled loop."""
+    rate = substeps_per_step / 2e-4
+    k2 = rate / (1 / 5.0e5 + 1 / 1.3e5)
+    return SIMULATE.replace("K2", f"{k2:.6g}")
+
+
+def _damper_tests() -> list[TestRecord]:
+    fs = 2000.0
+    t = np.arange(4000) / fs
+    tests = []
+    for k, name in enumerate(("a", "b")):
+        x = 0.01 * np.sin(2 * np.pi * (2.0 + k) * t) + 0.003 * np.sin(2 * np.pi * 7.0 * t)
+        xdot = np.gradient(x, t)
+        v = 1.0 + np.sin(2 * np.pi * 0.5 * t)
+        f = 2e3 * xdot + 500.0 * (1 + v) * np.tanh(50 * xdot)
+        tests.append(TestRecord(name, fs, "v", {"x": x, "xdot": xdot, "v": v, "f": f}))
+    return tests
+
+
+@pytest.fixture(scope="module")
+def configs(tmp_path_factory):
+    from aseismic.lab import csi_bracing_plant, shake_table_test
+    from aseismic.structures import three_story_mr_benchmark
+
+    root = tmp_path_factory.mktemp("interrupts")
+    write_tests(root / "damper.h5", _damper_tests())
+    plant = csi_bracing_plant(three_story_mr_benchmark())
+    outputs = ["x1", "a1", "a2", "a3", "f"]
+    write_tests(root / "tests.h5", [
+        shake_table_test(plant, "xg_dd", outputs, 120.0, 256.0, 1.0, (0.0, 50.0), seed=1, name="ground"),
+        shake_table_test(plant, "u", outputs, 120.0, 256.0, 1e-3, (0.0, 50.0), seed=2, name="command")])
+    examples = Path(__file__).resolve().parents[2] / "examples"
+    identify = (examples / "identify" / "identify.toml").read_text()
+    identify = identify.replace('"../../aseismic-out/example-identify/tests.h5"', f'"{root / "tests.h5"}"')
+    device = (f'data = "{root / "damper.h5"}"\nmodels = ["generalized", "bouc-wen", "modified-bouc-wen"]\n'
+              'validation_tests = ["b"]\nfit_tests = ["a"]\n[fit]\nmax_evaluations = 200\n')
+    return {"identify": identify, "identify-device": device, "simulate": simulate_config(300)}
+
+
+def _environment() -> dict:
+    env = {key: value for key, value in os.environ.items() if not key.startswith("ASEISMIC_")}
+    return {**env, "ASEISMIC_MAX_SUBSTEPS": "1e12"}
+
+
+def _start(command: str, config: str, directory: Path) -> subprocess.Popen:
+    directory.mkdir(parents=True)
+    (directory / "run.toml").write_text(config)
+    return subprocess.Popen([str(COMMAND), command, "run.toml", "--out", "out"], cwd=directory, env=_environment(),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def _check_outputs(directory: Path) -> None:
+    out = directory / "out"
+    assert not out.exists() or (out / "manifest.json").is_file(), sorted(p.name for p in out.iterdir())
+    for staging in directory.glob(".out.incomplete-*"):
+        assert not (staging / "manifest.json").exists(), staging
+
+
+RUNS = [(command, k) for command in ("identify", "identify-device", "simulate") for k in range(4)]
+"""12 runs: each command interrupted at four moments drawn from SEED."""
+
+
+@pytest.mark.parametrize("command, k", RUNS, ids=[f"{c}-{k}" for c, k in RUNS])
+def test_sigint_at_a_random_moment(configs, tmp_path, command, k):
+    rng = np.random.default_rng([SEED, RUNS.index((command, k))])
+    delay = float(rng.uniform(0.2, 8.0))  # from start-up (imports) well into the work
+    process = _start(command, configs[command], tmp_path / "run")
+    deadline = time.monotonic() + delay
+    while time.monotonic() < deadline:
+        assert process.poll() is None, f"{command} ended before the interrupt: {process.stderr.read()}"
+        time.sleep(0.02)
+    assert process.poll() is None, "the run must still be going when the signal is sent"
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=300)
+    assert process.returncode != 0, stderr
+    if process.returncode == 130:
+        assert stderr.strip().splitlines()[-1] == "aseismic: interrupted", stderr
+    _check_outputs(tmp_path / "run")
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to see the run's CPU time")
+@pytest.mark.xfail(strict=False, reason="needs nogil kernels from the loop-fast branch")
+def test_sigint_in_a_compiled_loop_ends_within_two_seconds(tmp_path):
+    """The run spends all but its first seconds in one compiled loop (~3000 device sub-steps per
+    step); the signal is sent once the process has used well more CPU than start-up takes."""
+    process = _start("simulate", simulate_config(3000), tmp_path / "run")
+    startup = 6.0  # CPU seconds: imports and the set-up take ~2-3 s
+    while _cpu_seconds(process.pid) < startup:
+        assert process.poll() is None, process.stderr.read()
+        time.sleep(0.05)
+    assert process.poll() is None
+    sent = time.monotonic()
+    process.send_signal(signal.SIGINT)
+    try:
+        _, stderr = process.communicate(timeout=2.0)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.communicate()
+        pytest.fail("the run went on for more than 2 s after SIGINT")
+    assert time.monotonic() - sent <= 2.0
+    assert process.returncode == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "aseismic: interrupted"
+    _check_outputs(tmp_path / "run")
