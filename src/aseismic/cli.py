@@ -145,10 +145,19 @@ def _reproduce(args) -> None:
 
     values = {}
     if args.record is not None:
-        values["record"] = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
+        record = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
+        if len(record) < 2:
+            raise InputError(f"is too short: {len(record)} sample(s); a record needs at least 2", field="--record")
+        values["record"] = record
     options = entry.options(**values)
-    with _progress(5) as progress:
-        result = entry.run(options, progress)
+    try:
+        with _progress(5) as progress:
+            result = entry.run(options, progress)
+    except AseismicError as exc:  # the record's length in time (samples times --dt) is what the run can't take
+        if args.record is not None and exc.field in ("duration", "sample_rate"):
+            raise type(exc)(f"the record lasts {record.duration:.3g} s: {exc.message}",
+                            field="--dt" if args.dt is not None else "--record") from None
+        raise
     for table in result.tables:
         print(to_markdown(table))
     if not result.tables:

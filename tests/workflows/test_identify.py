@@ -64,9 +64,9 @@ def test_example_config_writes_the_documented_outputs(data, tmp_path, name):
     ("poles = { xg_dd = 7, u = 7 }", "poles = { xg_dd = 7 }", "fit.poles"),
     ('inputs = ["xg_dd", "u"]', 'inputs = ["xg_dd", "u2"]', "fit.poles"),
     ('force = "f"', 'force = "f9"', "csi.force"),
-    ("averages = 12", "averages = 60000", "averages"),
+    ("averages = 12", "averages = 60000", "fit.averages"),
     ("band = [0.5, 40.0]", "band = [0.5]", "fit.band"),
-    ("[output]", "colour = 1\n[output]", "csi"),
+    ("[output]", "colour = 1\n[output]", "csi.colour"),
     ("order = 7", "order = 7\nrefit = 1", "reduction.refit"),
 ])
 def test_malformed_configs_name_the_key(data, old, new, field):

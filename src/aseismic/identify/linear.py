@@ -97,6 +97,10 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
         try:
             fits[name] = fit_column(response, poles[name], zeros.get(name), band, fixed_zeros)
         except InputError as exc:
+            if fixed_zeros is not None and exc.field == "zeros" and "fixed zeros" in exc.message:
+                raise InputError(f"the {count} structure poles fixed as zeros of {name} -> {csi.force} exceed its "
+                                 f"zeros ({exc.message}); lower csi.poles or raise the zeros of {name}",
+                                 field="csi.poles") from None
             raise exc.with_field(f"{exc.field}.{name}") from None
     full = stack([controller_canonical(fit) for fit in fits.values()])
     if order > full.nstates:

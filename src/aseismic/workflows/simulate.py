@@ -177,7 +177,7 @@ def _check_work(setup: SemiActiveSetup, device: Section, strategies, dt_given: b
             raise type(exc)(f"the record lasts {duration:.3g} s: {exc.message}", field="excitation") from None
         raise
     samples = int(setup.excitation.duration * setup.sample_rate + 1e-9) + 1
-    if {"clipped-optimal", "ideal-active"} & set(strategies) and samples < MIN_CONTROLLER_SAMPLES:
+    if samples < MIN_CONTROLLER_SAMPLES:  # given for no controller strategy, it is still a mistake
         raise InputError(f"the controller would sample {samples} time(s) in the {setup.excitation.duration:g} s "
                          f"record; it needs at least {MIN_CONTROLLER_SAMPLES}", field="control.sample_rate")
 
