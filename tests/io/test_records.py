@@ -56,7 +56,8 @@ def test_hdf5_with_missing_excited_channel_is_an_error(tmp_path):
         group["a1"] = np.ones(10)
     with pytest.raises(InputError) as error:
         read_tests(path)
-    assert error.value.field == "tests.ground.excited"
+    assert error.value.field == "data" and "tests.ground.excited" in error.value.message
+    assert str(path) in error.value.message
 
 
 def test_unknown_format_and_missing_file(tmp_path):

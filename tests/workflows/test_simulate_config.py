@@ -79,13 +79,13 @@ def test_any_building_writes_the_summary_schema(tmp_path):
     ('strategies = ["none", "passive-on"]', 'strategies = ["none"]\nr = 0.0', "control.r"),
     ("floor = 2", "floor = 3", "device.floor"),
     ("v_max = 2.0", "v_max = 0.0", "device.v_max"),
-    ("v_max = 2.0", "v_max = 2.0\ncolour = 1", "device"),
+    ("v_max = 2.0", "v_max = 2.0\ncolour = 1", "device.colour"),
     ('model = "bouc-wen"', 'model = "magic"', "device.parameters.model"),
     ("c0 = 5000.0", "c0 = -5000.0", "device.parameters.c0"),
     ("n = 2.0", "n = 0.5", "device.parameters.n"),
     ("stiffness = [[4e5, -2e5], [-2e5, 2e5]]", "stiffness = [[4e5, -2e5], [-2e5, -2e5]]", "structure.stiffness"),
     ("mass = [[200.0, 0.0], [0.0, 150.0]]", "", "structure.mass"),
-    ('record = "el-centro"', 'record = "missing.dat"\ndt = 0.01\nunits = "g"', "record"),
+    ('record = "el-centro"', 'record = "missing.dat"\ndt = 0.01\nunits = "g"', "excitation.record"),
     ("time_scale = 2.0", "time_scale = -2.0", "excitation.time_scale"),
     ("amplitude = 0.5", "amplitude = nan", "excitation.amplitude"),
 ])
@@ -107,7 +107,7 @@ def test_preset_and_parameters_are_exclusive(tmp_path):
 def test_unknown_preset_and_bad_toml(tmp_path):
     with pytest.raises(InputError) as error:
         workflow.load(write(tmp_path, EXAMPLE.read_text().replace('"table-7.2"', '"table-7.3"')))
-    assert error.value.field == "preset"
+    assert error.value.field == "device.preset"
     with pytest.raises(InputError) as error:
         workflow.load(write(tmp_path, "[structure\nmass = 1"))
     assert error.value.field == "config"

@@ -38,6 +38,7 @@ MIN_CONTROLLER_SAMPLES = 2
 # Work limits, raised by the environment: 5e7 steps is ~30 s of the Table 8.1 loop.
 MAX_STEPS_VARIABLE, DEFAULT_MAX_STEPS = "ASEISMIC_MAX_STEPS", 5e7
 MAX_MEMORY_VARIABLE, DEFAULT_MAX_MEMORY_GB = "ASEISMIC_MAX_MEMORY_GB", 4.0
+VELOCITY_WINDOW_S = 1.0  # s; the ground velocity behind the device sub-step estimate (_check_device_work)
 
 
 @dataclass(frozen=True)
@@ -158,8 +159,9 @@ def _check_device_work(devices: list[Attachment], excitation: GroundMotion, n_st
 
     The loop takes ``ceil(step rho)`` sub-steps per step with ``rho`` the rate bound at the current
     sliding velocity (``devices._kernels.rate_bound``). Before the run that velocity is unknown; the
-    estimate takes the record's peak ground velocity (the integral of its acceleration), the scale
-    of a device's velocity in a building, and the command law's largest voltage.
+    estimate takes the record's peak ground velocity (the integral of its acceleration, forgetting
+    with the time constant VELOCITY_WINDOW_S), the scale of a device's velocity in a building, and the
+    command law's largest voltage.
     """
     from aseismic.devices import _kernels as device_kernels
     from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
@@ -167,8 +169,11 @@ def _check_device_work(devices: list[Attachment], excitation: GroundMotion, n_st
     stateful = [d for d in devices if d.model.n_states]
     if not stateful:
         return
-    dt = excitation.dt
-    ground_velocity = float(np.max(np.abs(np.cumsum(excitation.acceleration) * dt)))
+    from scipy.signal import lfilter
+
+    dt = excitation.dt  # a leaky integral: an uncorrected or noise record's velocity drifts, a building's doesn't
+    leak = math.exp(-dt / VELOCITY_WINDOW_S)
+    ground_velocity = float(np.max(np.abs(lfilter([dt], [1.0, -leak], excitation.acceleration))))
     for device in stateful:
         command = float(device.law.parameter)
         velocity = ground_velocity + sliding_velocity_offset(device.model, 0.0, command)
