@@ -23,6 +23,7 @@ from aseismic.errors import AseismicError, InputError
 
 DEFAULT_OUT = Path("aseismic-out")
 INTERRUPT_GRACE_S = 1.5  # how long a compiled loop may keep an interrupted run alive
+_WAKEUP: list = []  # the watchdog's socket pair, held for the life of the process
 
 
 class _Parser(argparse.ArgumentParser):
@@ -240,6 +241,12 @@ def _interrupt_watchdog() -> None:
     except ValueError:  # not the main thread (an embedding application): no watchdog
         return
 
+    _WAKEUP[:] = [receiver, sender]  # the sockets must outlive this function: a collected sender closes its fd,
+    # and the signal's byte would then go to whatever file reuses the number (seen: a segfault in numba)
+
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not where the parent ignores Ctrl-C
+        signal.signal(signal.SIGINT, _exit_interrupted)
+
     def watch():
         while signal.SIGINT not in receiver.recv(16):
             pass
@@ -248,6 +255,15 @@ def _interrupt_watchdog() -> None:
         os._exit(130)
 
     threading.Thread(target=watch, name="aseismic-interrupt", daemon=True).start()
+
+
+def _exit_interrupted(signum, frame) -> None:
+    """SIGINT: end at once with 130. A KeyboardInterrupt raised where the handler happens to run can
+    be inside numba's return path from a compiled loop (its ``_numba_unpickle`` callback), which then
+    crashes (SIGSEGV) instead of unwinding; ending here is safe, and leaves at most a staging
+    directory without a manifest, which is the marker of an incomplete run."""
+    print("aseismic: interrupted", file=sys.stderr, flush=True)
+    os._exit(130)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -425,6 +425,23 @@ CASES = [
          files={"rec.txt": "0.0 0.1 0.0\n"}, id="reproduce-dt-huge"),
 ]
 
+EXTRA = set("""
+hdf5-signature-only hdf5-fs-is-an-array hdf5-channel-text mat-garbage csv-header-only csv-ragged-row
+csv-binary data-is-a-directory sim-weights-nested sim-measurements-nested sim-measurement-unknown
+sim-strategies-empty sim-mass-nested sim-output-scalar sim-record-dt-text sim-record-units sim-record-missing
+id-inputs-duplicated id-weights-text id-poles-list id-band-text id-band-nested dev-fit-tests-string
+dev-fit-tests-unknown dev-models-duplicated dev-bound-scalar dev-bound-three dev-start-scalar dev-fixed-string
+sim-max-steps-text dev-max-substeps-negative id-csi-inputs-empty dev-bound-negative-yield sim-floor-text
+sim-v-max-text sim-noise-ratio-text sim-sample-rate-text sim-weight-text sim-amplitude-text
+sim-remove-offset-text id-overlap-text id-order-text id-refit-text dev-evaluations-text dev-split-text
+dev-bound-text dev-split-range sim-mass-tiny reproduce-dt-huge sim-strategies-nested id-weights-nested
+mat-test-not-a-struct hdf5-excited-missing
+""".split())
+"""Further cases of classes already covered above; each process costs ~2 s of CPU for its imports, so
+they run only with ASEISMIC_ALL_BAD_INPUTS=1 (the default set keeps the file near a minute)."""
+if not os.environ.get("ASEISMIC_ALL_BAD_INPUTS"):
+    CASES = [param for param in CASES if param.id not in EXTRA]
+
 
 def _damper_tests() -> list[TestRecord]:
     """Small synthetic prescribed-motion tests (shapes and names only matter here)."""

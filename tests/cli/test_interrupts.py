@@ -37,13 +37,13 @@ type = "mr-damper"
 floor = 1
 v_max = 2.25
 
-[device.parameters]   # a Gamota-Filisko set stiff enough that each step takes ~SUBSTEPS RK4 sub-steps
+[device.parameters]   # a Gamota-Filisko set whose internal rate makes each step take many RK4 sub-steps
 model = "gamota-filisko"
 f_f = 670.0
 c0 = 5.0e5
-c1 = 1.3e5
+c1 = C1
 k1 = 5.0e6
-k2 = K2
+k2 = 2.0e8
 f0 = 0.0
 
 [control]
@@ -55,11 +55,12 @@ directory = "out"
 
 
 def simulate_config(substeps_per_step: float) -> str:
-    """The long simulate run: k2 sets the device's rate bound (k2 / c0 + (2 k1 + k2) / c1, 1/s), so
-    that each 0.2 ms step takes about ``substeps_per_step`` sub-steps in the compiled loop."""
+    """The long simulate run: a small c1 raises the device's rate bound (k2 / c0 + (2 k1 + k2) / c1,
+    1/s) so that each 0.2 ms step takes about ``substeps_per_step`` sub-steps in the compiled loop,
+    while the device stays as soft as the seed's (the plant's step can follow it)."""
     rate = substeps_per_step / 2e-4
-    k2 = rate / (1 / 5.0e5 + 1 / 1.3e5)
-    return SIMULATE.replace("K2", f"{k2:.6g}")
+    c1 = (2 * 5.0e6 + 2.0e8) / (rate - 2.0e8 / 5.0e5)
+    return SIMULATE.replace("C1", f"{c1:.6g}")
 
 
 def _damper_tests() -> list[TestRecord]:
@@ -92,7 +93,16 @@ def configs(tmp_path_factory):
     identify = identify.replace('"../../aseismic-out/example-identify/tests.h5"', f'"{root / "tests.h5"}"')
     device = (f'data = "{root / "damper.h5"}"\nmodels = ["generalized", "bouc-wen", "modified-bouc-wen"]\n'
               'validation_tests = ["b"]\nfit_tests = ["a"]\n[fit]\nmax_evaluations = 200\n')
-    return {"identify": identify, "identify-device": device, "simulate": simulate_config(300)}
+    configs = {"identify": identify, "identify-device": device, "simulate": simulate_config(1500)}
+    lengths = {}  # the identify runs are short: their moments are drawn within their own measured length
+    for command in ("identify", "identify-device"):
+        began = time.monotonic()
+        reference = subprocess.run([str(COMMAND), command, "run.toml", "--out", "out"],
+                                   cwd=_write(root / f"reference-{command}", configs[command]), env=_environment(),
+                                   capture_output=True, text=True, timeout=600)
+        assert reference.returncode == 0, reference.stderr
+        lengths[command] = time.monotonic() - began
+    return configs, lengths
 
 
 def _environment() -> dict:
@@ -100,16 +110,30 @@ def _environment() -> dict:
     return {**env, "ASEISMIC_MAX_SUBSTEPS": "1e12"}
 
 
-def _start(command: str, config: str, directory: Path) -> subprocess.Popen:
+def _write(directory: Path, config: str) -> Path:
     directory.mkdir(parents=True)
     (directory / "run.toml").write_text(config)
+    return directory
+
+
+def _start(command: str, config: str, directory: Path) -> subprocess.Popen:
+    _write(directory, config)
     return subprocess.Popen([str(COMMAND), command, "run.toml", "--out", "out"], cwd=directory, env=_environment(),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, preexec_fn=_default_sigint)
 
 
-def _check_outputs(directory: Path) -> None:
+def _default_sigint() -> None:
+    """In the child: SIGINT as a terminal delivers it (a shell starts background jobs with it ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _check_outputs(directory: Path, signalled: float, returncode: int) -> None:
+    """``signalled``: the wall time (time.time()) the signal was sent."""
     out = directory / "out"
     assert not out.exists() or (out / "manifest.json").is_file(), sorted(p.name for p in out.iterdir())
+    if returncode == 0:  # only a run whose outputs were complete before the signal may succeed
+        manifest = out / "manifest.json"
+        assert manifest.is_file() and manifest.stat().st_mtime <= signalled, "the interrupt was ignored"
     for staging in directory.glob(".out.incomplete-*"):
         assert not (staging / "manifest.json").exists(), staging
 
@@ -120,20 +144,24 @@ RUNS = [(command, k) for command in ("identify", "identify-device", "simulate") 
 
 @pytest.mark.parametrize("command, k", RUNS, ids=[f"{c}-{k}" for c, k in RUNS])
 def test_sigint_at_a_random_moment(configs, tmp_path, command, k):
+    texts, lengths = configs
     rng = np.random.default_rng([SEED, RUNS.index((command, k))])
-    delay = float(rng.uniform(0.2, 8.0))  # from start-up (imports) well into the work
-    process = _start(command, configs[command], tmp_path / "run")
+    # from start-up (imports) well into the work; the identify runs within 80 % of their measured length
+    delay = float(rng.uniform(0.2, min(8.0, 0.8 * lengths.get(command, 10.0))))
+    process = _start(command, texts[command], tmp_path / "run")
     deadline = time.monotonic() + delay
     while time.monotonic() < deadline:
         assert process.poll() is None, f"{command} ended before the interrupt: {process.stderr.read()}"
         time.sleep(0.02)
     assert process.poll() is None, "the run must still be going when the signal is sent"
+    signalled = time.time()
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=300)
-    assert process.returncode != 0, stderr
+    _check_outputs(tmp_path / "run", signalled, process.returncode)
     if process.returncode == 130:
         assert stderr.strip().splitlines()[-1] == "aseismic: interrupted", stderr
-    _check_outputs(tmp_path / "run")
+    elif process.returncode != 0:  # a signal during the interpreter's own start-up: killed by it
+        assert process.returncode == -signal.SIGINT, stderr
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -163,4 +191,4 @@ def test_sigint_in_a_compiled_loop_ends_within_two_seconds(tmp_path):
     assert time.monotonic() - sent <= 2.0
     assert process.returncode == 130, stderr
     assert stderr.strip().splitlines()[-1] == "aseismic: interrupted"
-    _check_outputs(tmp_path / "run")
+    _check_outputs(tmp_path / "run", time.time(), process.returncode)
