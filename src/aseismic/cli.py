@@ -24,6 +24,7 @@ from aseismic.errors import AseismicError, InputError
 
 DEFAULT_OUT = Path("aseismic-out")
 INTERRUPT_GRACE_S = 1.5  # how long a compiled loop may keep an interrupted run alive
+_WAKEUP: list = []  # the watchdog's socket pair, held for the life of the process
 
 
 class _Parser(argparse.ArgumentParser):
@@ -250,10 +251,19 @@ def _reproduce(args) -> None:
 
     values = {}
     if args.record is not None:
-        values["record"] = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
+        record = load_record(args.record, format=args.record_format, dt=args.dt, units=args.units)
+        if len(record) < 2:
+            raise InputError(f"is too short: {len(record)} sample(s); a record needs at least 2", field="--record")
+        values["record"] = record
     options = entry.options(**values)
-    with _progress(5) as progress:
-        result = _run_study(entry, options, progress)
+    try:
+        with _progress(5) as progress:
+            result = _run_study(entry, options, progress)
+    except AseismicError as exc:  # the record's length in time (samples times --dt) is what the run can't take
+        if args.record is not None and exc.field in ("duration", "sample_rate"):
+            raise type(exc)(f"the record lasts {record.duration:.3g} s: {exc.message}",
+                            field="--dt" if args.dt is not None else "--record") from None
+        raise
     for table in result.tables:
         print(to_markdown(table))
     if not result.tables:
@@ -485,6 +495,12 @@ def _interrupt_watchdog() -> None:
     except ValueError:  # not the main thread (an embedding application): no watchdog
         return
 
+    _WAKEUP[:] = [receiver, sender]  # the sockets must outlive this function: a collected sender closes its fd,
+    # and the signal's byte would then go to whatever file reuses the number (seen: a segfault in numba)
+
+    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not where the parent ignores Ctrl-C
+        signal.signal(signal.SIGINT, _exit_interrupted)
+
     def watch():
         while signal.SIGINT not in receiver.recv(16):
             pass
@@ -493,7 +509,15 @@ def _interrupt_watchdog() -> None:
         os._exit(130)
 
     threading.Thread(target=watch, name="aseismic-interrupt", daemon=True).start()
-    _interrupt_watchdog.sender = sender  # keep the wakeup socket open (collected, its fd closes or is reused)
+
+
+def _exit_interrupted(signum, frame) -> None:
+    """SIGINT: end at once with 130. A KeyboardInterrupt raised where the handler happens to run can
+    be inside numba's return path from a compiled loop (its ``_numba_unpickle`` callback), which then
+    crashes (SIGSEGV) instead of unwinding; ending here is safe, and leaves at most a staging
+    directory without a manifest, which is the marker of an incomplete run."""
+    print("aseismic: interrupted", file=sys.stderr, flush=True)
+    os._exit(130)
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -506,7 +530,11 @@ def main(argv: list[str] | None = None) -> None:
         sys.exit(2)
     _interrupt_watchdog()
     try:
-        args.handler(args)
+        with warnings.catch_warnings(record=True) as held:
+            warnings.simplefilter("default")  # each distinct warning once
+            args.handler(args)
+        for warning in held:  # printed only after a successful run; an error's line stands alone
+            print(f"aseismic: warning: {warning.category.__name__}: {_one_line(warning.message)}", file=sys.stderr)
     except AseismicError as exc:
         _fail(2, f"aseismic: error: {exc}", debug)
     except KeyboardInterrupt:

@@ -19,7 +19,7 @@ import numpy as np
 
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
-from aseismic.errors import InputError
+from aseismic.errors import IdentificationError, InputError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.io.records import read_tests
 from aseismic.measure.faults import Fault, Screen, clean_spans, fault_mask
@@ -34,6 +34,7 @@ from aseismic.workflows.simulate import MODEL_TYPES
 __all__ = ["DeviceSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify-device"
+SIGNED_PARAMETERS = ("x0", "f0")  # offsets; every other damper parameter is a coefficient >= 0
 DEFAULT_MODELS = ("generalized", "modified-bouc-wen", "bouc-wen", "gamota-filisko", "bingham")
 CHANNELS = ("x", "xdot", "v", "f")
 """The channels of a damper test whose faults are left out of the fits and norms."""
@@ -67,10 +68,7 @@ def load(path) -> DeviceSetup:
     files = [data] if isinstance(data, str) else data
     if not files or not all(isinstance(item, str) for item in files):
         raise InputError(f"must be a file name or a non-empty list of file names, got {data!r}", field="data")
-    models = tuple(root.typed("models", list, list(DEFAULT_MODELS)))
-    for name in models:
-        if name not in MODEL_TYPES:
-            raise InputError(f"unknown model {name!r}; choose from {sorted(MODEL_TYPES)}", field="models")
+    models = tuple(root.names("models", list(DEFAULT_MODELS), choices=MODEL_TYPES))
     option = fault_option(root)
     records, faults = _read_files(path, files)
     tests, found = {}, []
@@ -79,7 +77,7 @@ def load(path) -> DeviceSetup:
         tests[name], left_out = _without_faults(test, faults[name], record.fs, option == "exclude")
         found += [(fault, fault in left_out) for fault in faults[name]]
     fit_names = _test_names(root, "fit_tests", tests, list(tests))
-    validation_names = _test_names(root, "validation_tests", tests, [])
+    validation_names = _test_names(root, "validation_tests", tests, [], allow_empty=True)
     fit = root.section("fit", required=False)
     split = fit.get("split")
     fit_tests = [part for name in fit_names for part in tests[name]]
@@ -160,8 +158,8 @@ def _prior(value, field: str) -> float:
     return weight
 
 
-def _test_names(root: Section, key: str, tests: dict, default: list) -> list[str]:
-    names = root.typed(key, list, default)
+def _test_names(root: Section, key: str, tests: dict, default: list, allow_empty: bool = False) -> list[str]:
+    names = root.names(key, default, allow_empty=allow_empty)
     for name in names:
         if name not in tests:
             raise InputError(f"no test {name!r} in the data (tests: {sorted(tests)})", field=key)
@@ -180,14 +178,27 @@ def _per_model(section: Section, models, convert) -> dict:
 
 def _start(value, field: str):
     if isinstance(value, str):
-        return preset(value)
+        try:
+            return preset(value)
+        except InputError as exc:
+            raise exc.with_field(field) from None
     raise InputError(f"must be a preset name, got {value!r}", field=field)
 
 
 def _table(value, field: str) -> dict:
     if not isinstance(value, dict):
-        raise InputError("must be a table of name = [low, high]", field=field)
-    return value
+        raise InputError(f"must be a table of name = [low, high], got {value!r}", field=field)
+    bounds = {}
+    for name, pair in value.items():
+        where = f"{field}.{name}"
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise InputError(f"must be a pair [low, high], got {pair!r}", field=where)
+        low, high = (finite_number(v, where) for v in pair)
+        if low < 0 and name not in SIGNED_PARAMETERS:
+            raise InputError(f"must not go below 0 ({name} is a physical coefficient >= 0), got [{low:g}, {high:g}]",
+                             field=where)
+        bounds[name] = (low, high)
+    return bounds
 
 
 def _strings(value, field: str) -> list[str]:
@@ -208,8 +219,12 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
             fits[name] = fit_damper(setup.fit_tests, MODEL_TYPES[name], setup.starts.get(name),
                                     setup.bounds.get(name), setup.fixed.get(name), setup.max_evaluations, report,
                                     prior=setup.priors.get(name, PRIOR))
-        except InputError as exc:
+        except (InputError, IdentificationError) as exc:
             raise exc.with_field(_config_field(exc.field, name)) from None
+        bad = [test for test, norms in fits[name].norms.items() if not all(np.isfinite(list(norms)))]
+        if bad:
+            raise IdentificationError(f"the fitted {name} model gives non-finite error norms on {bad} (it diverges); "
+                                      "tighten the bounds", field=f"fit.bounds.{name}")
     validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
                   for name, fit in fits.items()}
     data = {
