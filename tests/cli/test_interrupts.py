@@ -170,7 +170,6 @@ def _cpu_seconds(pid: int) -> float:
 
 
 @pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to see the run's CPU time")
-@pytest.mark.xfail(strict=False, reason="needs nogil kernels from the loop-fast branch")
 def test_sigint_in_a_compiled_loop_ends_within_two_seconds(tmp_path):
     """The run spends all but its first seconds in one compiled loop (~3000 device sub-steps per
     step); the signal is sent once the process has used well more CPU than start-up takes."""

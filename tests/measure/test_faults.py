@@ -103,7 +103,7 @@ def test_the_estimate_leaves_the_faults_out(record, tmp_path):
             group.create_dataset(key, data=values)
     with pytest.raises(InputError) as error:
         read_tests(path)  # without a screen NaN is an error, as before
-    assert error.value.field == "tests.command.a2"
+    assert error.value.field == "data" and "tests.command.a2" in error.value.message  # the file's key, then where
     screen = Screen()
     test = read_tests(path, screen)["command"]
     assert {(f.channel, f.kind) for f in screen.faults["command"]} == {

@@ -90,6 +90,13 @@ def test_simulate_many_refuses_runs_without_a_plant_or_record(runner):
     assert error.value.field == "loops"
 
 
+@pytest.fixture
+def past_the_estimate(monkeypatch):
+    """The estimate before a run (ASEISMIC_MAX_TOTAL_SUBSTEPS) would refuse the stiff damper first:
+    lifted here, so the in-kernel cap is what stops it."""
+    monkeypatch.setenv("ASEISMIC_MAX_TOTAL_SUBSTEPS", "1e18")
+
+
 def stiff_clipped(runner, controller, **changes):
     s = runner.setup
     damper = dataclasses.replace(s.damper, A=1e9)
@@ -97,7 +104,7 @@ def stiff_clipped(runner, controller, **changes):
                      controller=controller, **changes)
 
 
-def test_a_stiff_damper_stops_at_the_substep_limit(runner, controller, monkeypatch):
+def test_a_stiff_damper_stops_at_the_substep_limit(runner, controller, monkeypatch, past_the_estimate):
     """Issue 13 item 6: A = 1e9 needs ~1e5 sub-steps per plant step; the run stops at the first
     step with an error naming the parameter set and the limit instead of running for hours."""
     monkeypatch.delenv(MAX_SUBSTEPS_VARIABLE, raising=False)
@@ -114,7 +121,7 @@ def test_a_stiff_damper_stops_at_the_substep_limit(runner, controller, monkeypat
     assert f"above the limit {DEFAULT_MAX_SUBSTEPS} per step" in message and MAX_SUBSTEPS_VARIABLE in message
 
 
-def test_the_substep_limit_is_raised_by_the_environment(runner, controller, monkeypatch):
+def test_the_substep_limit_is_raised_by_the_environment(runner, controller, monkeypatch, past_the_estimate):
     monkeypatch.setenv(MAX_SUBSTEPS_VARIABLE, "1e6")
     run = stiff_clipped(runner, controller, duration=0.002)  # 10 plant steps of ~1.2e5 sub-steps
     response = simulate(run.pop("plant"), run.pop("excitation"), **run)
@@ -125,7 +132,7 @@ def test_the_substep_limit_is_raised_by_the_environment(runner, controller, monk
     assert error.value.field == MAX_SUBSTEPS_VARIABLE
 
 
-def test_a_stiff_run_in_a_batch_raises_after_the_others_ran(runner, controller, monkeypatch):
+def test_a_stiff_run_in_a_batch_raises_after_the_others_ran(runner, controller, monkeypatch, past_the_estimate):
     monkeypatch.delenv(MAX_SUBSTEPS_VARIABLE, raising=False)
     good = arguments(runner, devices=[runner.damper(ClippedOptimal(2.25))], controller=controller, duration=1.0)
     with pytest.raises(SimulationError) as error:
@@ -133,7 +140,7 @@ def test_a_stiff_run_in_a_batch_raises_after_the_others_ran(runner, controller, 
     assert error.value.field == "devices[0].model" and "A=1e+09" in error.value.message
 
 
-def test_the_prescribed_runner_and_the_fit_stop_at_the_substep_limit(runner, monkeypatch):
+def test_the_prescribed_runner_and_the_fit_stop_at_the_substep_limit(runner, monkeypatch, past_the_estimate):
     """The same limit per sample interval: the prescribed runner raises, the fit's kernel ends the
     test as a diverged run (nan forces) instead of integrating for hours."""
     from aseismic.devices import simulate_prescribed

@@ -254,6 +254,8 @@ class Screen:
         self.faults: dict[str, list[Fault]] = {}
 
     def __call__(self, name: str, fs: float, channels: dict) -> dict:
+        if any(np.ndim(values) > 1 for values in channels.values()):
+            return channels  # not a record: the record's own validation names the channel
         try:
             arrays = {key: np.asarray(values, float).reshape(-1) for key, values in channels.items()}
             rate = float(fs)
