@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
@@ -81,3 +82,16 @@ def integer_in(value, low: int, high: int, field: str) -> int:
     if not low <= int(value) <= high:
         raise InputError(f"must be between {low} and {high}, got {value}", field=field)
     return int(value)
+
+
+def environment_limit(variable: str, default: float) -> float:
+    """A work limit a user can raise: the number in environment variable ``variable`` (> 0), else
+    ``default``; anything else there is an InputError naming the variable."""
+    text = os.environ.get(variable, "").strip()
+    if not text:
+        return default
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"must be a number, got {text!r}", field=variable) from None
+    return positive(value, variable)

@@ -150,6 +150,7 @@ def test_the_prescribed_runner_and_the_fit_stop_at_the_substep_limit(runner, mon
     stiff = dataclasses.replace(runner.setup.damper, A=1e9)
     t = np.linspace(0.0, 1.0, 1001)
     x = 0.01 * np.sin(2 * np.pi * 2 * t)
+    simulate_prescribed(runner.setup.damper, t[:11], x[:11])  # compiled before the clock starts
     start = time.perf_counter()
     with pytest.raises(SimulationError) as error:
         simulate_prescribed(stiff, t, x)

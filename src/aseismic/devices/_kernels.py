@@ -20,11 +20,11 @@ The kernels are inlined into their callers: in the simulator's hot loop a non-in
 array arguments costs more in reference counting than the model's arithmetic.
 """
 
-import os
 
 import numpy as np
 from numba import njit
 
+from aseismic._validate import environment_limit
 from aseismic.errors import InputError
 
 BINGHAM = 0
@@ -42,15 +42,9 @@ MAX_SUBSTEPS_VARIABLE, DEFAULT_MAX_SUBSTEPS = "ASEISMIC_MAX_SUBSTEPS", 10000
 
 def max_substeps() -> int:
     """The sub-step limit: ``ASEISMIC_MAX_SUBSTEPS`` from the environment, else ``DEFAULT_MAX_SUBSTEPS``."""
-    text = os.environ.get(MAX_SUBSTEPS_VARIABLE, "").strip()
-    if not text:
-        return DEFAULT_MAX_SUBSTEPS
-    try:
-        value = float(text)
-    except ValueError:
-        raise InputError(f"must be a number, got {text!r}", field=MAX_SUBSTEPS_VARIABLE) from None
+    value = environment_limit(MAX_SUBSTEPS_VARIABLE, DEFAULT_MAX_SUBSTEPS)
     if not 1.0 <= value < 2.0**62:
-        raise InputError(f"must be a number >= 1, got {text!r}", field=MAX_SUBSTEPS_VARIABLE)
+        raise InputError(f"must be a number >= 1, got {value:g}", field=MAX_SUBSTEPS_VARIABLE)
     return int(value)
 
 

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from typing import NamedTuple
 
 import numpy as np
@@ -126,12 +125,7 @@ def stable_step(
 def check_substeps(total: float, step: float, what: str, field: str, error=SimulationError) -> None:
     """Refuse (``error`` about ``field``) an integration of ``total`` device sub-steps of about
     ``step`` s when that is above the limit :data:`DEFAULT_MAX_TOTAL_SUBSTEPS` (or the environment's)."""
-    text = os.environ.get(MAX_TOTAL_SUBSTEPS_VARIABLE, "").strip()
-    try:
-        limit = float(text) if text else DEFAULT_MAX_TOTAL_SUBSTEPS
-    except ValueError:
-        raise InputError(f"must be a number, got {text!r}", field=MAX_TOTAL_SUBSTEPS_VARIABLE) from None
-    limit = _validate.positive(limit, MAX_TOTAL_SUBSTEPS_VARIABLE)
+    limit = _validate.environment_limit(MAX_TOTAL_SUBSTEPS_VARIABLE, DEFAULT_MAX_TOTAL_SUBSTEPS)
     if total > limit:
         raise error(f"{what} needs about {total:.3g} RK4 sub-steps of the damper model ({step:.3g} s each), above the "
                     f"limit {limit:.3g}: a parameter set this stiff would run for minutes; check the parameters or "

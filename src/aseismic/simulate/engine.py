@@ -22,7 +22,7 @@ import control as ct
 import numpy as np
 
 from aseismic._blas import single_threaded_blas
-from aseismic._validate import non_negative, positive
+from aseismic._validate import environment_limit, non_negative, positive
 from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
@@ -144,13 +144,13 @@ def _steps_per_period(period: float, step: float, field_name: str) -> int:
 
 def _check_work(n_steps: int, n_records: int, channels: int, step: float) -> None:
     """Refuse a run whose steps or recorded histories exceed the limits (raised by environment)."""
-    max_steps = _limit(MAX_STEPS_VARIABLE, DEFAULT_MAX_STEPS)
+    max_steps = environment_limit(MAX_STEPS_VARIABLE, DEFAULT_MAX_STEPS)
     if n_steps > max_steps:
         raise SimulationError(f"the run needs {n_steps:.3g} integration steps of {step:g} s, above the limit "
                               f"{max_steps:.3g}; shorten the record or raise the limit with {MAX_STEPS_VARIABLE}",
                               field="duration")
     history_bytes = 8.0 * (n_steps + 1 + n_records * channels)
-    max_bytes = _limit(MAX_MEMORY_VARIABLE, DEFAULT_MAX_MEMORY_GB) * 2**30
+    max_bytes = environment_limit(MAX_MEMORY_VARIABLE, DEFAULT_MAX_MEMORY_GB) * 2**30
     if history_bytes > max_bytes:
         raise SimulationError(f"the run needs {history_bytes / 2**30:.3g} GiB for its excitation and histories, "
                               f"above the limit {max_bytes / 2**30:.3g} GiB; lower output_rate, shorten the record "
@@ -184,17 +184,6 @@ def _check_device_work(devices: list[Attachment], excitation: GroundMotion, n_st
         per_step = max(1.0, math.ceil(step * rate - 1e-9))
         check_substeps(n_steps * per_step, step / per_step, f"the device {device.force_input!r} (estimated at "
                        f"the record's peak ground velocity {ground_velocity:.3g} m/s)", "devices")
-
-
-def _limit(variable: str, default: float) -> float:
-    text = os.environ.get(variable, "").strip()
-    if not text:
-        return default
-    try:
-        value = float(text)
-    except ValueError:
-        raise InputError(f"must be a number, got {text!r}", field=variable) from None
-    return positive(value, variable)
 
 
 @dataclass(frozen=True)
