@@ -6,6 +6,28 @@ from pathlib import Path
 import pytest
 
 
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels():
+    """Compile the closed-loop and prescribed-motion kernels once, in this process, before any test
+    starts ``aseismic`` in subprocesses: numba writes its cache beside the sources, and a fresh
+    checkout would otherwise have many subprocesses compile the closed loop (~100 s) at once."""
+    from aseismic.devices import preset, simulate_prescribed, sinusoid
+    from aseismic.excitation import el_centro
+    from aseismic.semiactive import ConstantVoltage
+    from aseismic.simulate import Attachment, simulate
+    from aseismic.simulate.engine import simulate_many
+    from aseismic.structures import three_story_mr_benchmark
+
+    plant = three_story_mr_benchmark().state_space({"f": 1})
+    damper = preset("table-7.2").with_offset_removed()
+    attached = Attachment(damper, "f", "d1", "d1_dot", ConstantVoltage(2.25))
+    record = el_centro().time_compressed(5)
+    simulate(plant, record, devices=[attached], duration=0.01)
+    simulate_many([dict(duration=0.01), dict(duration=0.02)], plant=plant, excitation=record, devices=[attached])
+    motion = sinusoid(2.0, 0.01, 0.05, 1000.0)
+    simulate_prescribed(damper, motion.time, motion.displacement, 1.0, velocity=motion.velocity)
+
+
 def shared_data_dir() -> Path:
     """``$ASEISMIC_SHARED/data`` if set, else ``<repo>/../shared/data``."""
     if os.environ.get("ASEISMIC_SHARED"):

@@ -317,6 +317,9 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     discrete = _discrete_controller(controller, step)
     measured, demands, n_sub = discrete.inputs, discrete.outputs, discrete.steps_per_sample
     n_steps = int(np.floor(duration / step + 1e-9))
+    if n_steps < 1:
+        raise InputError(f"the run lasts {duration:.3g} s, less than one integration step ({step:g} s)",
+                         field="duration")
     record_every = _steps_per_period(1.0 / positive(output_rate, "output_rate"), step, "output_rate")
     n_records = n_steps // record_every + 1
     _check_work(n_steps, n_records, plant.nstates + plant.ninputs + plant.noutputs + len(devices) + len(demands),
