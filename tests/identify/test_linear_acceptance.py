@@ -12,7 +12,7 @@ from aseismic.identify import CsiOption, identify_linear, modal_properties, resp
 from aseismic.identify.refit import weighted_error
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
-from aseismic.structures import ShearBuilding, three_story_mr_benchmark
+from aseismic.structures import ShearBuilding, story_stiffness, three_story_mr_benchmark
 
 FS = 256.0
 
@@ -69,12 +69,7 @@ def test_other_structures_and_orders(stories, floor, duration):
 def story_building(masses, stiffnesses, alpha, beta, name):
     """A shear building from floor masses (kg) and story stiffnesses (N/m), ground up, with Rayleigh
     damping ``alpha M + beta K``."""
-    n = len(masses)
-    k = np.zeros((n, n))
-    for i, ki in enumerate(stiffnesses):
-        k[i, i] += ki
-        if i > 0:
-            k[i - 1 : i + 1, i - 1 : i + 1] += ki * np.array([[1.0, -1.0], [-1.0, 0.0]])
+    k = story_stiffness(stiffnesses)
     return ShearBuilding(np.diag(masses), alpha * np.diag(masses) + beta * k, k, name=name)
 
 

@@ -21,21 +21,10 @@ import pytest
 from aseismic.identify import CsiOption, frequency_response, identify_linear, modal_properties
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
-from aseismic.structures import ShearBuilding
+from aseismic.structures import ShearBuilding, story_stiffness
 
 FS = 256.0
 RIGS = 40
-
-
-def story_matrix(values):
-    """The tridiagonal matrix of story elements (stiffness or dampers) between floors, ground up."""
-    n = len(values)
-    k = np.zeros((n, n))
-    for i, ki in enumerate(values):
-        k[i, i] += ki
-        if i > 0:
-            k[i - 1 : i + 1, i - 1 : i + 1] += ki * np.array([[1.0, -1.0], [-1.0, 0.0]])
-    return k
 
 
 def modal_damping(mass, stiffness, zeta):
@@ -53,7 +42,7 @@ def random_rig(seed):
         rng = np.random.default_rng(1000 * seed + attempt)
         n = int(rng.integers(2, 6))
         mass = np.diag(rng.uniform(60.0, 200.0, n))
-        k = story_matrix(rng.uniform(0.4e6, 2.0e6, n))
+        k = story_stiffness(rng.uniform(0.4e6, 2.0e6, n))
         f1 = np.sqrt(np.min(np.linalg.eigvals(np.linalg.solve(mass, k)).real)) / (2 * np.pi)
         k *= (rng.uniform(2.5, 8.0) / f1) ** 2
         zeta = np.exp(rng.uniform(np.log(0.002), np.log(0.03), n))

@@ -33,6 +33,19 @@ def _check_definite(matrix: np.ndarray, field_name: str, semi: bool) -> None:
         raise InputError(f"must be {kind}; smallest eigenvalue is {smallest:.4g}", field=field_name)
 
 
+def story_stiffness(stories) -> np.ndarray:
+    """The tridiagonal matrix of story elements (stiffnesses, or dampers) between floors, listed
+    from the ground up: story ``i`` joins floor ``i - 1`` (the ground for the first) to floor ``i``.
+
+    >>> story_stiffness([3.0, 2.0, 1.0]).tolist()
+    [[5.0, -2.0, 0.0], [-2.0, 3.0, -1.0], [0.0, -1.0, 1.0]]
+    """
+    values = finite_array(stories, "stories", ndim=1)
+    k = np.append(values, 0.0)
+    n = values.size
+    return np.diag(k[:n] + k[1:]) - np.diag(k[1:n], 1) - np.diag(k[1:n], -1)
+
+
 @dataclass(frozen=True)
 class ShearBuilding:
     """An n-story shear building, M ẍ + C ẋ + K x = G f − M L ẍg (eq. 8.5).

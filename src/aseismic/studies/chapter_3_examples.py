@@ -24,7 +24,7 @@ from scipy.optimize import least_squares
 from aseismic.actuators import Mechanism, active_bracing, building_alone, seed_mass_driver, seed_tendon
 from aseismic.design import rms_response
 from aseismic.errors import DesignError
-from aseismic.structures import GROUND_INPUT, ShearBuilding
+from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness
 from aseismic.studies.chapter_3_seed import BRACING_NOMINAL, SPECTRAL_DENSITY, UNCONTROLLED
 from aseismic.units import CM, CM_PER_S2
 
@@ -56,15 +56,9 @@ def modal_damping(mass: np.ndarray, stiffness: np.ndarray, ratios) -> np.ndarray
     return (damping + damping.T) / 2
 
 
-def shear_stiffness(stories) -> np.ndarray:
-    k = np.append(np.asarray(stories, dtype=float), 0.0)
-    n = len(stories)
-    return np.diag(k[:n] + k[1:]) - np.diag(k[1:n], 1) - np.diag(k[1:n], -1)
-
-
 def _stand_in(parameters: np.ndarray) -> ShearBuilding:
     mass = np.diag([STAND_IN_FLOOR_MASS] * 3)
-    stiffness = shear_stiffness(parameters[:3])
+    stiffness = story_stiffness(parameters[:3])
     return ShearBuilding(mass, modal_damping(mass, stiffness, parameters[3:]), stiffness, name="chung-1989-stand-in")
 
 
