@@ -177,9 +177,11 @@ class DigitalController:
         values = _validate.finite_array(y, "y", ndim=1, min_size=0)
         if values.size != len(self.inputs):
             raise InputError(f"must hold {len(self.inputs)} values ({list(self.inputs)}), got {values.size}", field="y")
-        return self._step(values)
+        return self.step_values(values)
 
-    def _step(self, y: np.ndarray) -> np.ndarray:
+    def step_values(self, y: np.ndarray) -> np.ndarray:
+        """:meth:`step` without its checks, for a loop that already holds a finite float array of
+        one value per input (a closed-loop engine calls it every sample)."""
         k = self.sample
         y, _ = convert_values(y, self._adc_table)
         self.monitor.observe(k, y)
@@ -235,7 +237,7 @@ class DigitalController:
                              tripped, self.monitor.rms)
 
     def _run(self, samples: np.ndarray):
-        """:meth:`_step` over many samples with the same result (tests check it): the conversions and
+        """:meth:`step_values` over many samples with the same result (tests check it): the conversions and
         the monitor are memoryless, and the state does not depend on the command, so only the state
         recursion is a loop."""
         count = samples.shape[0]

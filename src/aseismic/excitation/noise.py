@@ -9,14 +9,17 @@ from aseismic.errors import InputError
 from aseismic.excitation.records import GroundMotion
 
 
-def band_limited_white_noise(duration, dt, rms, band, seed, *, name="white-noise") -> GroundMotion:
+def band_limited_white_noise(duration, dt, rms, band, seed, *, name="white-noise", flat: bool = False) -> GroundMotion:
     """Gaussian white noise (m/s²) limited to ``band`` = (f_lo, f_hi) Hz, of exactly ``rms`` m/s².
 
     Gaussian white noise from ``numpy.random.default_rng(seed)`` is transformed (real FFT), every
     frequency outside f_lo <= f <= f_hi and the mean (f = 0) are set to zero, and the inverse
-    transform is scaled to the requested rms. The record has round(duration/dt) + 1 samples, so its
-    ``duration`` is ``duration`` to within dt/2. 0 <= f_lo < f_hi <= 1/(2 dt); ``seed`` (an int) is
-    required and recorded in the provenance: the same arguments give the same record.
+    transform is scaled to the requested rms. With ``flat`` every line in the band keeps its random
+    phase but gets the same amplitude (a random-phase multisine: the rms of a linear system's periodic
+    response to it has no statistical scatter, which suits rms tests). The record has
+    round(duration/dt) + 1 samples, so its ``duration`` is ``duration`` to within dt/2.
+    0 <= f_lo < f_hi <= 1/(2 dt); ``seed`` (an int) is required and recorded in the provenance:
+    the same arguments give the same record.
 
     >>> noise = band_limited_white_noise(10.0, 0.01, 0.5, (0.5, 20.0), seed=1)
     >>> len(noise), round(float(np.sqrt(np.mean(noise.acceleration**2))), 12)
@@ -40,11 +43,14 @@ def band_limited_white_noise(duration, dt, rms, band, seed, *, name="white-noise
         )
     spectrum = np.fft.rfft(np.random.default_rng(seed).standard_normal(samples))
     spectrum[~keep] = 0.0
+    if flat:
+        spectrum[keep] = np.exp(1j * np.angle(spectrum[keep]))
     signal = np.fft.irfft(spectrum, samples)
     signal *= rms / np.sqrt(np.mean(signal**2))
     provenance = {
         "source": "band_limited_white_noise",
-        "method": "numpy default_rng standard normal, FFT band-limited, scaled to rms",
+        "method": "numpy default_rng standard normal, FFT band-limited" + (", flat amplitudes" if flat else "")
+                  + ", scaled to rms",
         "seed": seed,
         "band_hz": (f_lo, f_hi),
         "rms": rms,

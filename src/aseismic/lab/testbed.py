@@ -29,7 +29,7 @@ from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.measured import TestRecord
 from aseismic.structures import ShearBuilding
 
-__all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test"]
+__all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test", "with_sensor_noise"]
 
 
 def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float = 1.0e5,
@@ -81,6 +81,19 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     return np.fft.irfft(out, u.size, axis=1)
 
 
+def with_sensor_noise(analog: dict, fine: float, noise: dict, band, seeds) -> dict:
+    """``analog`` (name → array at ``fine`` Hz) with band-limited white sensor noise of rms
+    ``noise[name]`` over ``band`` added to each channel (channel k drawn from ``seeds[k]``)."""
+    noisy = {}
+    for seed, (channel, values) in zip(seeds, analog.items()):
+        size = noise.get(channel, 0.0)
+        if size > 0:
+            sensor = band_limited_white_noise((values.size - 1) / fine, 1.0 / fine, size, band, seed=int(seed))
+            values = values + sensor.acceleration[: values.size]
+        noisy[channel] = values
+    return noisy
+
+
 def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: float, fs: float, rms: float,
                      band: tuple[float, float], seed: int, noise: float = 0.01, bits: int | None = 16,
                      oversample: int = 4, antialias: AntiAliasFilter | None = None, skew: float = 0.0,
@@ -109,12 +122,7 @@ def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: floa
     drive = drive[: drive.size - drive.size % factor]  # whole samples at fs
     column = plant[names, excited]
     analog = {excited: drive, **dict(zip(names, periodic_response(column, drive, fine)))}
-    noise_band = (0.0, min(filt.cutoff, 0.5 * fine))
-    for k, (channel, values) in enumerate(analog.items()):
-        size = float(np.sqrt(np.mean(values**2)))
-        if level > 0 and size > 0:
-            sensor = band_limited_white_noise((values.size - 1) / fine, 1.0 / fine, level * size, noise_band,
-                                              seed=int(seeds[k + 1])).acceleration
-            analog[channel] = values + sensor[: values.size]
+    noise = {channel: level * float(np.sqrt(np.mean(values**2))) for channel, values in analog.items()}
+    analog = with_sensor_noise(analog, fine, noise, (0.0, min(filt.cutoff, 0.5 * fine)), seeds[1:])
     sampled = acquire(analog, fine, rate, filt, bits=bits, skew=skew)
     return TestRecord(name or f"{excited}-test", rate, excited, sampled)

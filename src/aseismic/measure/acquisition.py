@@ -80,6 +80,19 @@ class AntiAliasFilter:
             raise InputError(f"must be below half the analog rate ({fs / 2:g} Hz)", field="cutoff")
         return scipy.signal.ellip(self.order, self.ripple_db, self.attenuation_db, self.cutoff, fs=fs, output="sos")
 
+    def state_space(self, analog_fs: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The filter at ``analog_fs`` as discrete matrices (A, B, C, D): its second-order sections
+        in series (each section's own realization, so no high-order polynomial is formed)."""
+        a, b, c, d = np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1))
+        for section in self.sos(analog_fs):
+            a2, b2, c2, d2 = scipy.signal.tf2ss(section[:3], section[3:])
+            n1, n2 = a.shape[0], a2.shape[0]
+            a = np.block([[a, np.zeros((n1, n2))], [b2 @ c, a2]])
+            b = np.vstack([b, b2 @ d])
+            c = np.hstack([d2 @ c, c2])
+            d = d2 @ d
+        return a, b, c, d
+
     def response(self, frequency, analog_fs: float) -> np.ndarray:
         """Complex frequency response at ``frequency`` (Hz)."""
         _, h = scipy.signal.sosfreqz(self.sos(analog_fs), worN=np.asarray(frequency, float), fs=analog_fs)

@@ -1,0 +1,208 @@
+"""A test on the rig, with the digital controller in the loop or without one.
+
+The table is driven by a periodic displacement command; the rig is linear, so its response is the
+sum of two parts:
+
+- the **drive part**, the exact periodic steady state of the rig to the drive with u = 0
+  (:func:`~aseismic.lab.testbed.periodic_response` on the fine grid), with each sensor's noise
+  floor, through the DSP's anti-aliasing filters (run over two periods so they are in steady state
+  too);
+- the **control part**, the response to the command from rest: the rig and the anti-aliasing
+  filters discretized exactly on the fine grid (zero-order hold), the command updated a latency
+  after each sampling instant and held (:meth:`DigitalController.step` issues it, with its A/D and
+  D/A converters, whole-sample delay and supervisory monitor).
+
+At each sampling instant the controller reads the two parts' sum, as the DSP's A/D converters
+would. With no controller (uncontrolled, zeroed control) only the drive part exists. The run lasts
+``settle`` seconds plus whole drive periods; rms values are taken over the last period.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.linalg
+import scipy.signal
+
+from aseismic import _validate
+from aseismic.digital import DigitalController
+from aseismic.errors import InputError, SimulationError
+from aseismic.lab.rig import Rig
+from aseismic.lab.testbed import periodic_response, with_sensor_noise
+from aseismic.measure.acquisition import AntiAliasFilter
+
+__all__ = ["REPORTED", "RigRun", "rig_test"]
+
+REPORTED = ("xg_dd", "x_p", "a1", "a2", "a3", "f", "x1", "x2", "x3", "d1", "d2", "d3")
+"""The rig's channels every run reports (SI), measured ones through their sensors."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class RigRun:
+    """A test: at the controller's rate ``fs``, the ``measured`` channels (SI, as the sensors and the
+    anti-aliasing filters give them, noise included), the ``truth`` (SI, the rig's own state, for
+    what no sensor measures: x1–x3, d1–d3), the command ``u`` (V), the monitor's events and rms
+    values over the last drive period (``rms``: measured where a sensor exists, else truth)."""
+
+    fs: float
+    measured: dict[str, np.ndarray]
+    truth: dict[str, np.ndarray]
+    u: np.ndarray
+    events: tuple
+    rms: dict[str, float]
+    period_samples: int
+
+
+def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attached: bool,
+             controller: DigitalController | None = None, settle: float = 10.0,
+             antialias: AntiAliasFilter | None = None, seed: int = 0) -> RigRun:
+    """Run ``rig`` under the periodic table ``drive`` (m, at ``analog_fs``) for ``settle`` s plus one
+    period, sampled at ``fs`` (an integer divisor of ``analog_fs``), with ``controller`` (its
+    inputs name measured channels, in volts; its one output is the command u) or none (u = 0).
+    ``antialias``: the DSP's input filters (default: elliptic, order 4, at 0.3 fs); ``seed``: the
+    sensor noise."""
+    fine = _validate.positive(analog_fs, "analog_fs")
+    rate = _validate.positive(fs, "fs")
+    ratio = fine / rate
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 2:
+        raise InputError(f"must be an integer multiple (≥ 2) of fs = {rate:g} Hz, got {fine:g} Hz",
+                         field="analog_fs")
+    ratio = int(round(ratio))
+    values = _validate.finite_array(drive, "drive", ndim=1, min_size=2 * ratio)
+    values = values[: values.size - values.size % ratio]
+    if controller is not None:
+        if not attached:
+            raise InputError("needs the bracing attached", field="controller")
+        if abs(controller.fs - rate) > 1e-9 * rate:
+            raise InputError(f"runs at {controller.fs:g} Hz, the test at {rate:g} Hz", field="controller")
+        if list(controller.outputs) != ["u"]:
+            raise InputError(f"must have the one output 'u', has {list(controller.outputs)}", field="controller")
+        unknown = [name for name in controller.inputs if name not in rig.sensors]
+        if unknown:
+            raise InputError(f"reads {unknown}, which the rig does not measure ({sorted(rig.sensors)})",
+                             field="controller")
+    filt = antialias or AntiAliasFilter(0.3 * rate, order=4)
+    period = values.size // ratio
+    samples = int(np.ceil(_validate.non_negative(settle, "settle") * rate)) + period
+    plant = rig.plant(attached)
+    measured_names = [name for name in REPORTED if name in rig.sensors]
+    truth_names = [name for name in REPORTED if name not in rig.sensors]
+    drive_part = _drive_part(rig, plant, values, fine, ratio, samples, measured_names, truth_names, filt, seed)
+    if controller is None:
+        control = {name: np.zeros(samples) for name in REPORTED}
+        u, events = np.zeros(samples), ()
+    else:
+        control, u, events = _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt)
+    measured = {name: drive_part[name] + control[name] for name in measured_names}
+    truth = {name: drive_part[name] + control[name] for name in truth_names}
+    last = slice(samples - period, samples)
+    rms = {name: float(np.sqrt(np.mean(series[last] ** 2))) for name, series in {**measured, **truth}.items()}
+    rms["u"] = float(np.sqrt(np.mean(u[last] ** 2)))
+    return RigRun(rate, measured, truth, u, events, rms, period)
+
+
+def _drive_part(rig, plant, drive, fine, ratio, samples, measured_names, truth_names, filt, seed):
+    """The drive part at the sampling instants, SI: measured channels with noise, filtered."""
+    outputs = measured_names + truth_names
+    analog = dict(zip(outputs, periodic_response(plant[outputs, "drive"], drive, fine)))
+    noise = {name: rig.sensors[name].noise for name in measured_names}
+    seeds = np.random.SeedSequence(seed).generate_state(len(outputs))
+    doubled = {name: np.tile(analog[name], 2) for name in measured_names}
+    noisy = with_sensor_noise(doubled, fine, noise, (0.0, 0.5 * fine), seeds)
+    sos = filt.sos(fine)
+    period = drive.size // ratio
+    reps = -(-samples // period)
+    parts = {}
+    for name in outputs:
+        if name in noisy:
+            steady = scipy.signal.sosfilt(sos, noisy[name])[drive.size:]
+        else:
+            steady = analog[name]
+        parts[name] = np.tile(steady[::ratio], reps)[:samples]
+    return parts
+
+
+def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt):
+    """The control part by the lifted recursion, and the commands; raises SimulationError if the
+    closed loop diverges."""
+    inputs = list(controller.inputs)
+    names = list(REPORTED)
+    column = plant[names, "u"]
+    a, b, c, d = (np.asarray(m, float) for m in (column.A, column.B, column.C, column.D))
+    phi, gamma = _zero_order_hold(a, b[:, 0], 1.0 / fine)
+    rows = [names.index(name) for name in inputs]
+    gains = np.array([rig.sensors[name].gain for name in inputs])
+    a_f, b_f, c_f, d_f = filt.state_space(fine)
+    order, channels = a_f.shape[0], len(inputs)
+    # z = [x; filter states of each measured channel], one fine step, input u held.
+    size = phi.shape[0] + order * channels
+    step = np.zeros((size, size))
+    step_in = np.zeros(size)
+    step[: phi.shape[0], : phi.shape[0]] = phi
+    step_in[: phi.shape[0]] = gamma
+    for j, row in enumerate(rows):
+        block = slice(phi.shape[0] + j * order, phi.shape[0] + (j + 1) * order)
+        step[block, block] = a_f
+        step[block, : phi.shape[0]] = b_f @ c[row:row + 1]
+        step_in[block] = b_f[:, 0] * d[row, 0]
+    read = np.zeros((channels, size))  # filtered measurement (SI) at a sampling instant
+    read_u = np.zeros(channels)
+    for j, row in enumerate(rows):
+        block = slice(phi.shape[0] + j * order, phi.shape[0] + (j + 1) * order)
+        read[j, block] = c_f[0]
+        read[j, : phi.shape[0]] += d_f[0, 0] * c[row]
+        read_u[j] = d_f[0, 0] * d[row, 0]
+    lifted, before, after = _lift(step, step_in, ratio, _update_step(controller, ratio))
+    report = np.hstack([c, np.zeros((len(names), size - phi.shape[0]))])
+    drive_measured = np.column_stack([drive_part[name] for name in inputs]) if inputs else np.zeros((samples, 0))
+    z = np.zeros(size)
+    held = 0.0
+    u = np.zeros(samples)
+    truth = np.zeros((samples, len(names)))
+    filtered = np.zeros((samples, channels))
+    controller.reset()
+    for k in range(samples):
+        sensed = read @ z + read_u * held
+        filtered[k] = sensed
+        truth[k] = report @ z + d[:, 0] * held
+        command = controller.step_values((drive_measured[k] + sensed) * gains)[0]
+        u[k] = command
+        z = lifted @ z + before * held + after * command
+        held = command
+        if not np.isfinite(command) or abs(command) > 1e6:
+            raise SimulationError(f"the closed loop diverged at t = {k / controller.fs:.3f} s", field="controller")
+    control = {name: truth[:, i] for i, name in enumerate(names)}
+    for j, name in enumerate(inputs):
+        control[name] = filtered[:, j]
+    return control, u, tuple(controller.monitor.events)
+
+
+def _update_step(controller: DigitalController, ratio: int) -> int:
+    """The fine step within a period at which the D/A updates: the latency's fraction of a period,
+    at least one fine step (the measurement is read before the command it produces)."""
+    if controller.delay_samples:
+        raise InputError("has a latency of a whole sample or more; the rig test supports less than one period",
+                         field="controller.latency")
+    return max(1, int(round(controller.delay_fraction * ratio)))
+
+
+def _zero_order_hold(a, b, dt):
+    n = a.shape[0]
+    block = np.zeros((n + 1, n + 1))
+    block[:n, :n], block[:n, n] = a * dt, b * dt
+    exponential = scipy.linalg.expm(block)
+    return exponential[:n, :n], exponential[:n, n]
+
+
+def _lift(step, step_in, ratio, update):
+    """One period of ``ratio`` fine steps: z ← L z + B_old u_old + B_new u_new, the new command
+    held from fine step ``update`` on."""
+    lifted = np.eye(step.shape[0])
+    before = np.zeros(step.shape[0])
+    after = np.zeros(step.shape[0])
+    for j in range(ratio):
+        lifted = step @ lifted
+        before = step @ before + (step_in if j < update else 0.0)
+        after = step @ after + (0.0 if j < update else step_in)
+    return lifted, before, after

@@ -1,0 +1,345 @@
+"""The seed's experimental procedure on a rig, end to end (seed 2.2–2.4, chapter 4).
+
+1. **Calibrate** the rig where the seed leaves numbers out (:mod:`aseismic.lab.calibrate`).
+2. **Identification tests**, one per input (:func:`~aseismic.lab.records.identification_test`),
+   H1 estimates with a Hanning window and M averages, column fits, stacking, balanced reduction
+   and refit (:func:`~aseismic.identify.identify_linear`): the design model is made from the
+   rig's records only.
+3. **Designs**: H2/LQG from the identified model (weights on named outputs, the measurements, the
+   noise ratio). A design's authority is its control weight r, given or calibrated so the
+   controlled rms force on the rig reaches a printed value, searched only among designs whose
+   analytical loop gain meets the −5 dB rule (:func:`rule_limit`).
+4. **Loop-gain check**: analytical (identified model) and experimental (the digital controller on
+   the rig, :func:`~aseismic.digital.experimental_loop_gain`); a design that fails the rule is
+   reported and not run.
+5. **Digital controller**: Tustin at the DSP's rate, the seed's converters and latency.
+6. **Closed-loop tests** on the rig (:func:`~aseismic.lab.closed_loop.rig_test`): uncontrolled
+   (bracing detached), zeroed control (attached, u = 0) and each design, under one table drive
+   whose level is set by the uncontrolled test's measured table acceleration.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.design.analysis import LoopGain, loop_gain
+from aseismic.design.authority import AuthorityMatch, match_authority
+from aseismic.design.h2 import H2Problem, h2_design
+from aseismic.digital import DigitalController, LoopGainTest, experimental_loop_gain, seed_converters, seed_latency
+from aseismic.errors import DesignError, InputError, SimulationError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear
+from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate_table
+from aseismic.lab.closed_loop import RigRun, rig_test
+from aseismic.lab.records import CHANNELS, identification_test
+from aseismic.lab.rig import FULL_SCALE_V, Rig
+from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
+from aseismic.measured import TestRecord
+from aseismic.signals import GROUND_ACCELERATION
+
+__all__ = ["BroadbandTest", "DesignSpec", "DesignOutcome", "ExperimentResult", "ExperimentSpec",
+           "IdentificationPlan", "LoopGainRule", "run_experiment", "rule_limit"]
+
+UNCONTROLLED, ZEROED = "Uncontrolled", "Zeroed-Control"
+SEARCH_PERIOD_S = 10.0
+"""The drive period of the authority search's runs (the final test runs the full period)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class IdentificationPlan:
+    """The identification tests and fit: records of ``duration`` s at ``fs``, noise over ``band`` of
+    ``ground_rms`` (m/s², the bare table's acceleration) and ``command_rms`` (V); ``averages`` for H1;
+    ``poles`` per input column, the fit ``fit_band``, the reduced ``order``, the CSI constraint."""
+
+    fs: float = 512.0
+    duration: float = 200.0
+    band: tuple[float, float] = (0.0, 100.0)
+    ground_rms: float = 1.0
+    command_rms: float = 0.01
+    averages: int = 20
+    poles: dict = dataclasses.field(default_factory=lambda: {GROUND_ACCELERATION: 10, "u": 12})
+    fit_band: tuple[float, float] = (1.0, 100.0)
+    order: int = 14
+    csi: bool = True
+    seed: int = 1
+
+
+@dataclasses.dataclass(frozen=True)
+class DesignSpec:
+    """One H2/LQG design: ``weights`` on outputs of the identified model, its ``measurements``, the
+    noise ratio γ; the authority r is ``control_weight`` or, with ``force_rms`` (N), calibrated to
+    the controlled rms force on the rig (see :func:`run_experiment`)."""
+
+    name: str
+    weights: dict
+    measurements: tuple[str, ...] = CHANNELS
+    noise_ratio: float = 50.0
+    control_weight: float | None = None
+    force_rms: float | None = None
+
+    def __post_init__(self):
+        if (self.control_weight is None) == (self.force_rms is None):
+            raise InputError("give exactly one of control_weight and force_rms", field=f"design.{self.name}")
+
+
+@dataclasses.dataclass(frozen=True)
+class LoopGainRule:
+    """The seed's acceptance: the loop gain below ``limit_db`` above ``above_hz`` (L576, L1249); the
+    experimental check drives the command with ``rms`` V of noise for ``duration`` s."""
+
+    above_hz: float = 50.0
+    limit_db: float = -5.0
+    rms: float = 0.005
+    duration: float = 64.0
+    averages: int = 16
+
+
+@dataclasses.dataclass(frozen=True)
+class BroadbandTest:
+    """The closed-loop test: a flat random-phase multisine over ``band`` whose measured table
+    acceleration in the uncontrolled test has ``rms`` (m/s²); one ``period`` (s) after ``settle`` s."""
+
+    rms: float = 0.922
+    band: tuple[float, float] = (0.0, 100.0)
+    period: float = 40.0
+    settle: float = 5.0
+    seed: int = 11
+    analog_oversample: int = 5
+
+
+@dataclasses.dataclass(frozen=True)
+class ExperimentSpec:
+    """A rig, what to calibrate (``sensor_gain``: (peak Hz, peak number from 1); ``table``:
+    (output, rms in SI)), the identification, the designs, the DSP rate, the loop-gain rule and the test."""
+
+    rig: Rig
+    identification: IdentificationPlan = IdentificationPlan()
+    designs: tuple[DesignSpec, ...] = ()
+    dsp_fs: float = 1000.0
+    rule: LoopGainRule = LoopGainRule()
+    test: BroadbandTest = BroadbandTest()
+    sensor_gain: tuple[float, int] | None = None
+    table: tuple[str, float] | None = None
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DesignOutcome:
+    """A design: the weight used and how it was set (``authority``: the calibration search, None for
+    a given weight), the controller (continuous and digital), the loop gains, whether it passed the
+    rule, and its closed-loop run (None when it failed the rule)."""
+
+    spec: DesignSpec
+    control_weight: float
+    authority: AuthorityMatch | None
+    rule_weight: float | None
+    controller: ct.StateSpace
+    digital: DigitalController
+    analytical: LoopGain
+    experimental: LoopGainTest | None
+    passed: bool
+    run: RigRun | None
+    note: str = ""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ExperimentResult:
+    rig: Rig
+    calibrations: tuple[Calibration, ...]
+    records: dict[str, TestRecord]
+    identification: LinearIdentification
+    uncontrolled: RigRun
+    zeroed: RigRun
+    designs: tuple[DesignOutcome, ...]
+    drive_scale: float
+
+
+def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None = None) -> ExperimentResult:
+    """Run the procedure of the module docstring; ``progress`` is told each step as it starts."""
+    say = progress or (lambda message: None)
+    rig, calibrations = _calibrate(spec, say)
+    say("identification tests")
+    records = _identification_records(rig, spec.identification)
+    say("identification: H1, fits, stacking, reduction")
+    identified = _identify(records, spec.identification)
+    say("uncontrolled and zeroed-control tests")
+    drive, analog_fs, scale = _test_drive(rig, spec)
+    uncontrolled = _run(rig, drive, analog_fs, spec, attached=False)
+    zeroed = _run(rig, drive, analog_fs, spec, attached=True)
+    outcomes = []
+    for design in spec.designs:
+        say(f"design {design.name}")
+        outcomes.append(_design(rig, identified.reduced, design, spec, drive, analog_fs, say))
+    return ExperimentResult(rig, tuple(calibrations), records, identified, uncontrolled, zeroed, tuple(outcomes),
+                            scale)
+
+
+def _calibrate(spec: ExperimentSpec, say) -> tuple[Rig, list[Calibration]]:
+    rig, found = spec.rig, []
+    if spec.sensor_gain is not None:
+        say("calibration: position-sensor gain")
+        peak_hz, number = spec.sensor_gain
+        rig, calibration = calibrate_sensor_gain(rig, peak_hz, number - 1)
+        found.append(calibration)
+    if spec.table is not None:
+        say("calibration: shake table")
+        output, rms = spec.table
+        rig, calibration = calibrate_table(rig, output, rms, spec.test.rms, _test_lines(spec))
+        found.append(calibration)
+    return rig, found
+
+
+def _identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, TestRecord]:
+    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
+    return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms,
+                                                     seed=plan.seed, **common),
+            "u": identification_test(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)}
+
+
+def _identify(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
+    measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, list(CHANNELS), averages=plan.averages)
+                                              for name, record in records.items()}
+    csi = CsiOption("f", ("u",)) if plan.csi else None
+    return identify_linear(measured, dict(plan.poles), plan.order, band=plan.fit_band, csi=csi)
+
+
+def _test_lines(spec: ExperimentSpec) -> np.ndarray:
+    """The spectral lines of the broadband test's drive."""
+    fine = spec.test.analog_oversample * spec.dsp_fs
+    samples = _period_samples(spec)
+    lines = np.fft.rfftfreq(samples, 1.0 / fine)
+    low, high = spec.test.band
+    return lines[(lines > 0) & (lines >= low) & (lines <= high)]
+
+
+def _period_samples(spec: ExperimentSpec) -> int:
+    fine = spec.test.analog_oversample * spec.dsp_fs
+    return int(round(_validate.positive(spec.test.period, "test.period") * fine))
+
+
+def _test_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, float]:
+    """The table command of the broadband test, its rate, and the factor from a unit-rms flat
+    acceleration to it: the level at which the uncontrolled test measures the test's rms."""
+    fine = spec.test.analog_oversample * spec.dsp_fs
+    samples = _period_samples(spec)
+    flat = band_limited_white_noise((samples - 1) / fine, 1.0 / fine, 1.0, spec.test.band, spec.test.seed,
+                                    flat=True).acceleration
+    drive = rig.drive(flat, fine)
+    probe = rig_test(rig, drive, fine, fs=spec.dsp_fs, attached=False, settle=0.0, seed=spec.test.seed)
+    scale = spec.test.rms / probe.rms[GROUND_ACCELERATION]
+    return drive * scale, fine, scale
+
+
+def _run(rig, drive, analog_fs, spec, attached, controller=None) -> RigRun:
+    return rig_test(rig, drive, analog_fs, fs=spec.dsp_fs, attached=attached, controller=controller,
+                    settle=spec.test.settle, seed=spec.test.seed)
+
+
+def design_controller(model: ct.StateSpace, design: DesignSpec, control_weight: float) -> ct.StateSpace:
+    """The continuous H2/LQG controller of ``design`` at weight r on the identified ``model``."""
+    problem = H2Problem(model, control="u", disturbance=GROUND_ACCELERATION, measurements=list(design.measurements),
+                        regulated=dict(design.weights), control_weight=control_weight,
+                        relative_weight=math.sqrt(design.noise_ratio))
+    return h2_design(problem).controller
+
+
+def digital_controller(controller: ct.StateSpace, fs: float) -> DigitalController:
+    """``controller`` as the seed's DSP runs it: Tustin at ``fs``, its A/D and D/A converters (±10 V),
+    the latency that makes its total delay ~700 μs."""
+    adc, dac = seed_converters(dict.fromkeys(controller.input_labels, FULL_SCALE_V), {"u": FULL_SCALE_V})
+    return DigitalController(controller, fs=fs, adc=adc, dac=dac, latency=seed_latency(fs))
+
+
+def _loop_grid(spec: ExperimentSpec) -> np.ndarray:
+    return np.linspace(0.25, spec.dsp_fs / 2, 2000)
+
+
+def rule_limit(model: ct.StateSpace, design: DesignSpec, spec: ExperimentSpec,
+               start: float = 1e12, stop: float = 1e-3) -> float:
+    """The smallest control weight r (most authority) whose analytical loop gain meets the rule,
+    by bisection in log r between ``start`` (must meet it) and ``stop``."""
+    grid = _loop_grid(spec)
+
+    def meets(weight):
+        gain = loop_gain(model, design_controller(model, design, weight), grid)
+        return gain.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
+
+    if not meets(start):
+        raise DesignError(f"even r = {start:g} fails the loop-gain rule", field=f"design.{design.name}")
+    if meets(stop):
+        return stop
+    high, low = math.log(start), math.log(stop)
+    while high - low > 1e-3:
+        middle = 0.5 * (high + low)
+        high, low = (middle, low) if meets(math.exp(middle)) else (high, middle)
+    return math.exp(high)
+
+
+def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_fs, say) -> DesignOutcome:
+    authority, limit, note = None, None, ""
+    if design.control_weight is not None:
+        weight = _validate.positive(design.control_weight, f"design.{design.name}.control_weight")
+    else:
+        limit = rule_limit(model, design, spec)
+        say(f"design {design.name}: authority search (rule limit r = {limit:.3g})")
+        authority, weight, note = _calibrate_authority(rig, model, design, spec, analog_fs, limit)
+    controller = design_controller(model, design, weight)
+    digital = digital_controller(controller, spec.dsp_fs)
+    analytical = loop_gain(model, controller, _loop_grid(spec))
+    passed = analytical.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
+    experimental = _experimental_loop_gain(rig, digital, spec)
+    if not passed:
+        return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, False,
+                             None, "fails the loop-gain rule: not run")
+    say(f"design {design.name}: closed-loop test")
+    run = _run(rig, drive, analog_fs, spec, attached=True, controller=digital)
+    return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, True, run,
+                         note)
+
+
+def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
+    """r such that the controlled rms force on the rig is ``design.force_rms``, among weights that
+    meet the rule (r ≥ ``limit``); if none reaches it, the rule's limit, with a note."""
+    target = _validate.positive(design.force_rms, f"design.{design.name}.force_rms")
+    short = dataclasses.replace(spec, test=dataclasses.replace(spec.test, settle=2.0, period=SEARCH_PERIOD_S))
+    search_drive, _, _ = _test_drive(rig, short)
+
+    def force(weight):
+        try:
+            run = _run(rig, search_drive, analog_fs, short, attached=True,
+                       controller=digital_controller(design_controller(model, design, weight), spec.dsp_fs))
+        except SimulationError:
+            return None
+        return None if run.events else run.rms["f"]
+
+    try:
+        match = match_authority(force, target, start=1e3 * limit, stop=limit)
+    except DesignError as exc:
+        return None, limit, (f"the force target {target:g} N is not reached among designs that meet the loop-gain "
+                             f"rule ({exc.message}); the design at the rule's limit is used")
+    if not match.reached:
+        return match, limit, (f"the force target {target:g} N is not reached before instability; the design at "
+                              "the rule's limit is used")
+    return match, match.weight, ""
+
+
+def _experimental_loop_gain(rig: Rig, digital: DigitalController, spec: ExperimentSpec) -> LoopGainTest | None:
+    """The seed's loop-gain test on the rig (L637–639): the command driven by noise, the table held
+    fixed as in the command's identification test."""
+    plant = rig.plant(attached=True, table_locked=True)
+    names = list(digital.inputs)
+    column = plant[names, "u"]
+    gains = np.array([rig.sensors[name].gain for name in names])[:, None]
+    volts = ct.ss(column.A, column.B, gains * np.asarray(column.C), gains * np.asarray(column.D),
+                  inputs=["u"], outputs=names)
+    try:
+        return experimental_loop_gain(volts, digital, rms=spec.rule.rms, duration=spec.rule.duration,
+                                      oversample=spec.test.analog_oversample, averages=spec.rule.averages,
+                                      seed=spec.test.seed)
+    except SimulationError:
+        return None

@@ -1,0 +1,66 @@
+"""The identification tests of a rig (seed 2.2, 4.2): one test per input, recorded as a lab's data
+acquisition records them.
+
+- ``xg_dd``: the table is driven (through the bare table's compensation, :meth:`Rig.drive`) with
+  band-limited white noise, the actuator attached with u = 0; the excited channel is the *measured*
+  table acceleration, so its dips at the resonances are in the record, as in a real test;
+- ``u``: the actuator command is band-limited white noise, the table held fixed (L340). In the
+  closed-loop tests the table is driven, and the actuator's reaction on it is a loop the
+  identified model does not have.
+
+Every channel is recorded in volts, as its conditioned sensor gives it (:attr:`Sensor.gain`; the
+command u is volts already), so the identified model is in volts, as the seed's were (eq. 3.21).
+The analog signals are the exact periodic response of the rig to the periodic noise at
+``oversample · fs``; every sensor adds its noise floor, and the acquisition chain of
+:func:`aseismic.measure.acquire` filters, samples and quantizes them (auto-ranged, as the analyzer's
+input amplifiers are set to fill the converters). The result is a :class:`~aseismic.measured.TestRecord`
+that ``aseismic identify`` reads like a real one.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.lab.rig import Rig
+from aseismic.lab.testbed import periodic_response, with_sensor_noise
+from aseismic.measure.acquisition import AntiAliasFilter, acquire
+from aseismic.measured import TestRecord
+from aseismic.signals import GROUND_ACCELERATION
+
+__all__ = ["CHANNELS", "identification_test"]
+
+CHANNELS = ("x_p", "a1", "a2", "a3", "f")
+"""The measured outputs of the bracing rig (seed L1146): x_p, ẍa1–ẍa3 and f."""
+
+EXCITED = (GROUND_ACCELERATION, "u")
+
+
+def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: float, fs: float, seed: int,
+                        outputs=CHANNELS, oversample: int = 4, bits: int | None = 16) -> TestRecord:
+    """One identification test of ``rig`` (see the module docstring): ``rms`` in m/s² (the bare
+    table's acceleration) or V (the command), over ``band`` (Hz), ``duration`` s at ``fs``."""
+    if excited not in EXCITED:
+        raise InputError(f"must be one of {list(EXCITED)}, got {excited!r}", field="excited")
+    factor = _validate.integer_in(oversample, 1, 64, "oversample")
+    rate = _validate.positive(fs, "fs")
+    fine = factor * rate
+    names = [name for name in outputs if name != excited]
+    seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 2)
+    noise = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
+    noise = noise[: noise.size - noise.size % factor]
+    if excited == GROUND_ACCELERATION:
+        channels = [GROUND_ACCELERATION, *names]
+        column = rig.plant(attached=True)[channels, "drive"]
+        analog = dict(zip(channels, periodic_response(column, rig.drive(noise, fine), fine)))
+    else:
+        column = rig.plant(attached=True, table_locked=True)[names, "u"]
+        analog = {"u": noise, **dict(zip(names, periodic_response(column, noise, fine)))}
+    analog = rig.volts(analog)
+    antialias = AntiAliasFilter(0.4 * rate)
+    floors = {name: rig.sensors[name].noise * rig.sensors[name].gain for name in analog if name in rig.sensors}
+    analog = with_sensor_noise(analog, fine, floors, (0.0, min(antialias.cutoff, 0.5 * fine)), seeds[1:])
+    sampled = acquire(analog, fine, rate, antialias, bits=bits)
+    return TestRecord(f"{excited}-test", rate, excited, sampled)

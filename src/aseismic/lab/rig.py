@@ -1,0 +1,319 @@
+"""A rig: the truth an experiment runs on, richer than any model identified from it.
+
+The rig of the seed's chapter 4 (and the frame of chapters 6 and 9): a three-story frame on a
+shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace. Its linear physics:
+
+- **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
+  give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``. The frame is not a shear
+  building (its f3/f1 is 4.96, a uniform shear building's 4.05), so K is not tridiagonal.
+- **Torsional mode** (:class:`TorsionalMode`): a lightly damped mode the uniaxial table excites a
+  little (eccentricity) and the accelerometers see, but the centerline actuator does not
+  (seed L1269). It stays out of every design model.
+- **Actuator** (:class:`BracingActuator`): eqs. 3.5–3.13 with the servo valve's spool lag:
+  ``τ ḟ + f = K_f c − C_a ẋ_1`` with the valve command ``c = γ (u − g_x x_1)`` through a
+  first-order valve, the natural velocity feedback ``C_a = K_f (A/k_q) g_x`` and the position
+  loop through the sensor gain ``g_x`` (V/m). u (V) is the command into the servo amplifier.
+- **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
+  servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
+  the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
+  the lab drives it through the *bare* table's compensation (:meth:`Rig.drive`), so the
+  acceleration would be flat without a specimen.
+
+:meth:`Rig.plant` is the continuous model: inputs ``drive`` (the table's displacement command, m)
+and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), ``x_p`` (floor 1 relative to the
+table, the actuator's position sensor), the floor accelerations ``a1..a3`` (m/s², absolute, with
+the torsional component where the sensors sit), the actuator force ``f`` (N), and ``x1..x3``,
+``d1..d3`` for reporting. With ``attached=False`` the bracing is disconnected: no actuator, f = 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.errors import InputError
+from aseismic.linear_systems import resolvent_response
+
+__all__ = ["FLOORS", "FULL_SCALE_V", "BracingActuator", "Frame", "Rig", "Sensor", "ShakeTable", "TorsionalMode"]
+
+FLOORS = 3
+
+
+def _vector(values, field: str, size: int, check) -> tuple[float, ...]:
+    array = _validate.finite_array(values, field, ndim=1)
+    if array.size != size:
+        raise InputError(f"must hold {size} values, got {array.size}", field=field)
+    return tuple(check(float(v), field) for v in array)
+
+
+@dataclasses.dataclass(frozen=True)
+class Frame:
+    """Floor masses (kg), bare modes (Hz, damping ratios) and mode shapes (one column per mode,
+    any scaling; they must be M-orthogonal)."""
+
+    masses: tuple[float, ...]
+    frequencies_hz: tuple[float, ...]
+    damping: tuple[float, ...]
+    shapes: tuple[tuple[float, ...], ...]
+
+    def __post_init__(self):
+        n = len(self.masses)
+        _vector(self.masses, "frame.masses", n, _validate.positive)
+        _vector(self.frequencies_hz, "frame.frequencies_hz", n, _validate.positive)
+        _vector(self.damping, "frame.damping", n, _validate.positive)
+        shapes = _validate.finite_array(self.shapes, "frame.shapes", ndim=2)
+        if shapes.shape != (n, n):
+            raise InputError(f"must be {n}x{n} (one column per mode), got {shapes.shape}", field="frame.shapes")
+        gram = shapes.T @ np.diag(self.masses) @ shapes
+        off = gram - np.diag(np.diag(gram))
+        if np.max(np.abs(off)) > 1e-6 * np.max(np.abs(np.diag(gram))):
+            raise InputError("must be orthogonal with respect to the masses", field="frame.shapes")
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """M, C, K (SI) in modal form."""
+        m = np.diag(self.masses)
+        shapes = np.asarray(self.shapes, float)
+        shapes = shapes / np.sqrt(np.diag(shapes.T @ m @ shapes))  # mass-normalized
+        omega = 2.0 * np.pi * np.asarray(self.frequencies_hz)
+        left = m @ shapes
+        k = left @ np.diag(omega**2) @ left.T
+        c = left @ np.diag(2.0 * np.asarray(self.damping) * omega) @ left.T
+        return m, (c + c.T) / 2, (k + k.T) / 2
+
+
+@dataclasses.dataclass(frozen=True)
+class TorsionalMode:
+    """A mode of unit modal mass at ``frequency_hz`` with ``damping``: the table excites it with
+    participation ``participation`` (kg^½) and the floor accelerometers see ``sensor_shape`` (kg^-½)
+    of its acceleration."""
+
+    frequency_hz: float
+    damping: float
+    participation: float
+    sensor_shape: tuple[float, ...]
+
+    def __post_init__(self):
+        _validate.positive(self.frequency_hz, "torsion.frequency_hz")
+        _validate.positive(self.damping, "torsion.damping")
+        _validate.non_negative(self.participation, "torsion.participation")
+        _vector(self.sensor_shape, "torsion.sensor_shape", FLOORS, _validate.finite_number)
+
+
+@dataclasses.dataclass(frozen=True)
+class BracingActuator:
+    """The servo-hydraulic actuator between the table and floor 1 (eqs. 3.5–3.13).
+
+    ``force_gain`` K_f = A k_q/k_c (N per volt of valve command), ``position_gain`` γ (V/V),
+    ``time_constant`` τ = V/(2βk_c) (s), ``velocity_ratio`` A/k_q (s, in sensor volts),
+    ``sensor_gain`` g_x (V/m) of the position sensor in the loop, ``valve_bandwidth_hz`` the spool's
+    first-order lag."""
+
+    force_gain: float
+    position_gain: float
+    time_constant: float
+    velocity_ratio: float
+    sensor_gain: float
+    valve_bandwidth_hz: float
+
+    def __post_init__(self):
+        for name in ("force_gain", "position_gain", "time_constant", "velocity_ratio", "sensor_gain",
+                     "valve_bandwidth_hz"):
+            _validate.positive(getattr(self, name), f"actuator.{name}")
+
+    @property
+    def loop_stiffness(self) -> float:
+        """K_f γ g_x (N/m): the static stiffness of the position loop."""
+        return self.force_gain * self.position_gain * self.sensor_gain
+
+    @property
+    def velocity_feedback(self) -> float:
+        """C_a = K_f (A/k_q) g_x = A²/k_c (N·s/m)."""
+        return self.force_gain * self.velocity_ratio * self.sensor_gain
+
+
+@dataclasses.dataclass(frozen=True)
+class ShakeTable:
+    """The slip table (``mass``, kg) under displacement control: the bare table's loop is second
+    order at ``bandwidth_hz`` with ``damping`` (its servo spring ``mass ω²``, damper ``2 ζ mass ω``)."""
+
+    mass: float
+    bandwidth_hz: float
+    damping: float
+
+    def __post_init__(self):
+        _validate.positive(self.mass, "table.mass")
+        _validate.positive(self.bandwidth_hz, "table.bandwidth_hz")
+        _validate.positive(self.damping, "table.damping")
+
+    @property
+    def stiffness(self) -> float:
+        return self.mass * (2.0 * np.pi * self.bandwidth_hz) ** 2
+
+    @property
+    def damper(self) -> float:
+        return 2.0 * self.damping * self.mass * 2.0 * np.pi * self.bandwidth_hz
+
+    def bare_response(self, frequency_hz) -> np.ndarray:
+        """Acceleration per unit displacement command of the table alone, at ``frequency_hz``."""
+        s = 2j * np.pi * np.asarray(frequency_hz, float)
+        return s**2 * self.stiffness / (self.mass * s**2 + self.damper * s + self.stiffness)
+
+
+FULL_SCALE_V = 10.0
+"""Every sensor's conditioned output spans ±10 V (the DSP's and the analyzer's input range)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Sensor:
+    """A measurement channel: ±``span`` (SI) gives ±10 V; ``noise`` is its rms noise floor (SI)."""
+
+    span: float
+    noise: float
+
+    def __post_init__(self):
+        _validate.positive(self.span, "sensor.span")
+        _validate.non_negative(self.noise, "sensor.noise")
+
+    @property
+    def gain(self) -> float:
+        """Volts per SI unit."""
+        return FULL_SCALE_V / self.span
+
+
+@dataclasses.dataclass(frozen=True)
+class Rig:
+    """The frame, its torsional mode, the actuator, the table and the sensors by channel name."""
+
+    name: str
+    frame: Frame
+    torsion: TorsionalMode
+    actuator: BracingActuator
+    table: ShakeTable
+    sensors: dict[str, Sensor]
+
+    def plant(self, attached: bool = True, table_locked: bool = False) -> ct.StateSpace:
+        """The rig's continuous model (see the module docstring); ``attached``: the bracing in place;
+        ``table_locked``: the table held fixed (the seed's command tests, L340): its coordinate is
+        removed, the drive does nothing and ``xg_dd`` is zero."""
+        m, c, k = self.frame.matrices()
+        n = FLOORS
+        ones = np.ones(n)
+        # Coordinates q = [x_1..x_n (relative to the table), x_t (table), theta (torsion)].
+        gamma = self.torsion.participation
+        mass = np.zeros((n + 2, n + 2))
+        mass[:n, :n] = m
+        mass[:n, n] = mass[n, :n] = m @ ones
+        mass[n, n] = self.table.mass + ones @ m @ ones + gamma**2
+        mass[n, n + 1] = mass[n + 1, n] = gamma
+        mass[n + 1, n + 1] = 1.0
+        damping = np.zeros_like(mass)
+        stiffness = np.zeros_like(mass)
+        damping[:n, :n], stiffness[:n, :n] = c, k
+        damping[n, n], stiffness[n, n] = self.table.damper, self.table.stiffness
+        omega_t = 2.0 * np.pi * self.torsion.frequency_hz
+        damping[n + 1, n + 1] = 2.0 * self.torsion.damping * omega_t
+        stiffness[n + 1, n + 1] = omega_t**2
+        # Forces on q: the table servo's drive k_t x_c, and the actuator force f on floor 1.
+        drive = np.zeros(n + 2)
+        drive[n] = self.table.stiffness
+        on_floor_1 = np.zeros(n + 2)
+        on_floor_1[0] = 1.0
+        names = [f"x{i}" for i in range(1, n + 1)] + ["x_t", "theta"]
+        if table_locked:
+            keep = [i for i in range(n + 2) if i != n]
+            mass, damping, stiffness = (x[np.ix_(keep, keep)] for x in (mass, damping, stiffness))
+            drive, on_floor_1, names = np.zeros(n + 1), on_floor_1[keep], [names[i] for i in keep]
+        dof = len(names)
+        inverse = np.linalg.inv(mass)
+        states = names + [f"v_{name}" for name in names]
+        a = np.block([[np.zeros((dof, dof)), np.eye(dof)], [-inverse @ stiffness, -inverse @ damping]])
+        b = np.zeros((2 * dof, 2))
+        b[dof:, 0] = inverse @ drive
+        force_input = np.concatenate([np.zeros(dof), inverse @ on_floor_1])[:, None]
+        if attached:
+            a, b, states = self._with_actuator(a, b, force_input, states)
+        return self._outputs(a, b, states, attached, names)
+
+    def _with_actuator(self, a, b, force_input, states):
+        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13)."""
+        act = self.actuator
+        size = a.shape[0]
+        tau, lag = act.time_constant, 1.0 / (2.0 * np.pi * act.valve_bandwidth_hz)
+        x1, v1 = 0, size // 2  # floor 1's relative displacement and velocity
+        grown = np.zeros((size + 2, size + 2))
+        grown[:size, :size] = a
+        grown[:size, size + 1] = force_input[:, 0]
+        spool, force = size, size + 1
+        grown[spool, spool] = -1.0 / lag
+        grown[spool, x1] = -act.position_gain * act.sensor_gain / lag
+        grown[force, spool] = act.force_gain / tau
+        grown[force, force] = -1.0 / tau
+        grown[force, v1] = -act.velocity_feedback / tau
+        inputs = np.zeros((size + 2, 2))
+        inputs[:size] = b
+        inputs[spool, 1] = act.position_gain / lag
+        return grown, inputs, [*states, "spool", "f"]
+
+    def _outputs(self, a, b, states, attached: bool, coordinates) -> ct.StateSpace:
+        n = FLOORS
+        size = a.shape[0]
+        dof = len(coordinates)
+        position = {name: k for k, name in enumerate(states)}
+
+        def state_row(name):
+            row = np.zeros(size)
+            row[position[name]] = 1.0
+            return row
+
+        def acceleration(name):
+            if name not in coordinates:
+                return np.zeros(size), np.zeros(2)
+            k = coordinates.index(name)
+            return a[dof + k], b[dof + k]
+
+        table_a, table_b = acceleration("x_t")
+        twist_a, twist_b = acceleration("theta")
+        rows = {"xg_dd": (table_a, table_b), "x_p": (state_row("x1"), np.zeros(2))}
+        for i in range(1, n + 1):
+            floor_a, floor_b = acceleration(f"x{i}")
+            shape = self.torsion.sensor_shape[i - 1]
+            rows[f"a{i}"] = (floor_a + table_a + shape * twist_a, floor_b + table_b + shape * twist_b)
+        rows["f"] = (state_row("f") if attached else np.zeros(size), np.zeros(2))
+        for i in range(1, n + 1):
+            rows[f"x{i}"] = (state_row(f"x{i}"), np.zeros(2))
+        for i in range(1, n + 1):
+            below = state_row(f"x{i - 1}") if i > 1 else 0.0
+            rows[f"d{i}"] = (state_row(f"x{i}") - below, np.zeros(2))
+        c = np.array([row for row, _ in rows.values()])
+        d = np.array([feed for _, feed in rows.values()])
+        return ct.ss(a, b, c, d, inputs=["drive", "u"], outputs=list(rows), states=states,
+                     name=f"{self.name}{'' if attached else ' (bracing detached)'}")
+
+    def volts(self, signals: dict) -> dict:
+        """``signals`` (name → SI values) as their sensors' volts; channels without a sensor as given."""
+        return {name: values * self.sensors[name].gain if name in self.sensors else values
+                for name, values in signals.items()}
+
+    def drive(self, acceleration: np.ndarray, fs: float) -> np.ndarray:
+        """The table's displacement command that makes the *bare* table (no specimen) follow the
+        periodic ``acceleration`` (sampled at ``fs``): its spectrum divided by the bare table's
+        acceleration response, line by line (the mean and any line at 0 Hz are left out)."""
+        values = _validate.finite_array(acceleration, "acceleration", ndim=1, min_size=2)
+        spectrum = np.fft.rfft(values)
+        frequency = np.fft.rfftfreq(values.size, 1.0 / _validate.positive(fs, "fs"))
+        command = np.zeros_like(spectrum)
+        lines = frequency > 0
+        command[lines] = spectrum[lines] / self.table.bare_response(frequency[lines])
+        return np.fft.irfft(command, values.size)
+
+    def frequency_response(self, output: str, input: str, frequency_hz, attached: bool = True) -> np.ndarray:
+        """The complex response of ``output`` to ``input`` at ``frequency_hz``."""
+        plant = self.plant(attached)
+        row = list(plant.output_labels).index(output)
+        column = list(plant.input_labels).index(input)
+        s = 2j * np.pi * np.asarray(frequency_hz, float)
+        a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
+        return resolvent_response(a, b[:, column], c[row:row + 1], d[row:row + 1, column], s)[0]
