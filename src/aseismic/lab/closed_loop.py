@@ -43,7 +43,9 @@ class RigRun:
     """A test: at the controller's rate ``fs``, the ``measured`` channels (SI, as the sensors and the
     anti-aliasing filters give them, noise included), the ``truth`` (SI, the rig's own state, for
     what no sensor measures: x1–x3, d1–d3), the command ``u`` (V), the monitor's events and rms
-    values over the last drive period (``rms``: measured where a sensor exists, else truth)."""
+    values over the last drive period (``rms``: measured where a sensor exists, else truth) and, with
+    a controller, the spectral radius of the sampled closed loop without its converters (below 1:
+    stable on the rig, with every mode and the latency)."""
 
     fs: float
     measured: dict[str, np.ndarray]
@@ -52,6 +54,7 @@ class RigRun:
     events: tuple
     rms: dict[str, float]
     period_samples: int
+    spectral_radius: float | None = None
 
 
 def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attached: bool,
@@ -89,17 +92,18 @@ def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attach
     measured_names = [name for name in REPORTED if name in rig.sensors]
     truth_names = [name for name in REPORTED if name not in rig.sensors]
     drive_part = _drive_part(rig, plant, values, fine, ratio, samples, measured_names, truth_names, filt, seed)
+    radius = None
     if controller is None:
         control = {name: np.zeros(samples) for name in REPORTED}
         u, events = np.zeros(samples), ()
     else:
-        control, u, events = _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt)
+        control, u, events, radius = _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt)
     measured = {name: drive_part[name] + control[name] for name in measured_names}
     truth = {name: drive_part[name] + control[name] for name in truth_names}
     last = slice(samples - period, samples)
     rms = {name: float(np.sqrt(np.mean(series[last] ** 2))) for name, series in {**measured, **truth}.items()}
     rms["u"] = float(np.sqrt(np.mean(u[last] ** 2)))
-    return RigRun(rate, measured, truth, u, events, rms, period)
+    return RigRun(rate, measured, truth, u, events, rms, period, radius)
 
 
 def _drive_part(rig, plant, drive, fine, ratio, samples, measured_names, truth_names, filt, seed):
@@ -154,6 +158,7 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
         read[j, : phi.shape[0]] += d_f[0, 0] * c[row]
         read_u[j] = d_f[0, 0] * d[row, 0]
     lifted, before, after = _lift(step, step_in, ratio, _update_step(controller, ratio))
+    radius = _spectral_radius(lifted, before, after, read * gains[:, None], read_u * gains, controller)
     report = np.hstack([c, np.zeros((len(names), size - phi.shape[0]))])
     drive_measured = np.column_stack([drive_part[name] for name in inputs]) if inputs else np.zeros((samples, 0))
     z = np.zeros(size)
@@ -175,7 +180,25 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
     control = {name: truth[:, i] for i, name in enumerate(names)}
     for j, name in enumerate(inputs):
         control[name] = filtered[:, j]
-    return control, u, tuple(controller.monitor.events)
+    return control, u, tuple(controller.monitor.events), radius
+
+
+def _spectral_radius(lifted, before, after, read, read_u, controller) -> float:
+    """Largest |eigenvalue| of the sampled loop on [z; controller state; previous command]:
+    y = read z + read_u u_prev, u = C x_c + D y, x_c ← A x_c + B y, z ← L z + b_old u_prev + b_new u."""
+    a, b, c, d = controller.A, controller.B, controller.C, controller.D
+    n, m = lifted.shape[0], a.shape[0]
+    # u = c x_c + d (read z + read_u u_prev)
+    u_z, u_x, u_prev = d @ read, c, d @ read_u[:, None]
+    loop = np.zeros((n + m + 1, n + m + 1))
+    loop[:n, :n] = lifted + np.outer(after, u_z[0])
+    loop[:n, n:n + m] = np.outer(after, u_x[0])
+    loop[:n, n + m] = before + after * u_prev[0, 0]
+    loop[n:n + m, :n] = b @ read
+    loop[n:n + m, n:n + m] = a
+    loop[n:n + m, n + m] = (b @ read_u[:, None])[:, 0]
+    loop[n + m, :n], loop[n + m, n:n + m], loop[n + m, n + m] = u_z[0], u_x[0], u_prev[0, 0]
+    return float(np.max(np.abs(np.linalg.eigvals(loop))))
 
 
 def _update_step(controller: DigitalController, ratio: int) -> int:

@@ -51,6 +51,8 @@ _ENTRIES = [
                  "figure_2_3"),
     Reproducible("figure-7.3", "MR damper loops at 0/0.75/1.5/2.25 V, generalized model of Table 7.2 (seed ch. 7)",
                  "figure_7_3"),
+    Reproducible("table-4.1", "Active bracing experiment on the virtual laboratory: rms responses to broadband "
+                 "excitation (seed ch. 4)", "table_4_1"),
     Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
                  "table_8_1", takes_record=True),
     *(Reproducible(f"table-{name}", description, "chapter_3", table=name)

@@ -13,19 +13,18 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-import numpy as np
-
 from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
-from aseismic.identify.realize import frequency_response, modal_properties
+from aseismic.identify.realize import modal_properties
 from aseismic.io.models import write_model
 from aseismic.io.records import read_tests
 from aseismic.measure.faults import Fault, Screen, fault_mask
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.provenance import provenance
 from aseismic.structures import GROUND_INPUT
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.studies.bode import bode_figures
+from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
 
 __all__ = ["IdentifySetup", "load", "run", "write"]
@@ -263,28 +262,6 @@ def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
 
 def _modes(frequencies, damping) -> list[dict]:
     return [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)]
-
-
-def bode_figures(found: LinearIdentification) -> dict[str, FigureSpec]:
-    """One figure per transfer function: magnitude (dB) and phase (deg), measured, full, reduced."""
-    figures = {}
-    for name, measured in found.measured.items():
-        data = measured.select(band=(found.band[0], found.band[1]))
-        f = data.frequency
-        full = frequency_response(found.full, name, f)
-        reduced = frequency_response(found.reduced, name, f)
-        for i, output in enumerate(data.outputs):
-            row = list(found.full.output_labels).index(output)
-            curves = [(f"measured (H1, {measured.averages} averages)", data.response[i], "."),
-                      (f"full ({found.full.nstates} states)", full[row], "-"),
-                      (f"reduced ({found.reduced.nstates} states)", reduced[row], "--")]
-            magnitude = [Curve(label, f, 20 * np.log10(np.abs(h)), style) for label, h, style in curves]
-            phase = [Curve(label, f, np.degrees(np.unwrap(np.angle(h))), style) for label, h, style in curves]
-            figures[f"bode-{name}-{output}"] = FigureSpec(
-                f"{name} -> {output}",
-                [Panel("magnitude (dB)", magnitude, "frequency (Hz)", xscale="log"),
-                 Panel("phase (deg)", phase, "frequency (Hz)", xscale="log")])
-    return figures
 
 
 def write(found: LinearIdentification, result: StudyResult, directory) -> list[Path]:

@@ -1,0 +1,239 @@
+"""Seed Table 4.1: rms responses of the active bracing experiment to broadband excitation (ch. 4).
+
+The whole procedure runs on the Notre Dame rig of :mod:`aseismic.lab.presets`
+(:func:`~aseismic.lab.presets.chapter_4_experiment`): calibration, identification tests, the 14-state
+identified model, the H2/LQG design with equal weights on ẍa1–ẍa3, the loop-gain check, the digital
+controller, and the uncontrolled, zeroed-control and controlled tests at 92.2 cm/s² rms.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from aseismic.design.analysis import loop_gain
+from aseismic.identify.linear import response_errors
+from aseismic.identify.realize import frequency_response, modal_properties
+from aseismic.lab.calibrate import attached_peaks
+from aseismic.lab.closed_loop import RigRun
+from aseismic.lab.experiment import ExperimentResult, run_experiment
+from aseismic.lab.presets import SOURCES, chapter_4_experiment
+from aseismic.measure.transfer import estimate_transfer
+from aseismic.measured import TestRecord
+from aseismic.provenance import provenance
+from aseismic.signals import GROUND_ACCELERATION
+from aseismic.studies.bode import bode_figures
+from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.units import CM
+
+COLUMNS = ["x_p (cm)", "ẍa1 (cm/s²)", "ẍa2 (cm/s²)", "ẍa3 (cm/s²)", "f (N)"]
+CHANNELS = ("x_p", "a1", "a2", "a3", "f")
+UNIT = {"x_p": CM, "a1": CM, "a2": CM, "a3": CM, "f": 1.0}
+
+# The seed's Table 4.1 (L1262–1267), for comparison only.
+SEED = {
+    "Uncontrolled": [0.693e-2, 159.4, 179.5, 232.0, None],
+    "Zeroed-Control": [0.197e-3, 121.9, 137.8, 168.5, 297.0],
+    "Controlled": [0.310e-3, 99.80, 78.23, 90.40, 167.0],
+}
+SEED_REDUCTION = {"Zeroed-Control": [97.4, 23.5, 23.2, 27.4, None], "Controlled": [95.6, 37.8, 56.4, 61.0, None]}
+SEED_PEAKS_HZ = (8.28, 24.9, 41.5, 47.8)
+SEED_BARE_HZ = (5.7, 17.3, 28.3)
+POINTS = 10.0  # the acceptance of a reduction: ±10 percentage points
+
+X_P_NOTE = ("x_p: the seed's magnitudes look ~27× too small for the stated excitation (experiments.md §2.6); "
+            "compared in percent only")
+
+
+@dataclass(frozen=True)
+class Options:
+    """No options: the chapter 4 preset is the experiment (``aseismic experiment`` runs variations)."""
+
+
+def run(options: Options = Options(), progress=None) -> StudyResult:
+    result = run_experiment(chapter_4_experiment(), progress)
+    return study_result(result, "table-4.1")
+
+
+def study_result(result: ExperimentResult, name: str) -> StudyResult:
+    """Table 4.1, its figures and the experiment's checks from an experiment on the chapter 4 rig."""
+    controlled = result.designs[0]
+    runs = {"Uncontrolled": result.uncontrolled, "Zeroed-Control": result.zeroed}
+    if controlled.run is not None:
+        runs["Controlled"] = controlled.run
+    return StudyResult(
+        name=name,
+        tables=[_table(runs, controlled.note)],
+        figures={**_frf_figures(runs), **_loop_gain_figure(result), **_bode(result)},
+        data=checks(result),
+        provenance=provenance(None, rig=result.rig.name, control_weight=controlled.control_weight,
+                              drive_scale=result.drive_scale),
+    )
+
+
+def rms_row(run: RigRun, detached: bool) -> list[float | None]:
+    """x_p, ẍa1–3, f of a run in the seed's units (f: none with the bracing detached)."""
+    return [None if (detached and name == "f") else run.rms[name] / UNIT[name] for name in CHANNELS]
+
+
+def _table(runs: dict[str, RigRun], authority_note: str) -> Table:
+    rows, values = [], {}
+    for label, run in runs.items():
+        values[label] = rms_row(run, detached=label == "Uncontrolled")
+    rows.append(Row("Uncontrolled", values["Uncontrolled"], SEED["Uncontrolled"],
+                    tolerance=[None, 10.0, 10.0, 10.0, None],
+                    note=f"ẍa3 calibrated (the table's bandwidth); ẍa1, ẍa2 predicted. {X_P_NOTE}"))
+    for label in ("Zeroed-Control", "Controlled"):
+        if label not in values:
+            continue
+        force_note = ("f calibrated to 167 N" + (f" — {authority_note}" if authority_note else "")
+                      if label == "Controlled" else "f predicted")
+        rows.append(Row(label, values[label], SEED[label],
+                        tolerance=[None, None, None, None, 5.0 if label == "Controlled" else 30.0],
+                        note=f"{force_note}; the accelerations are compared as reductions (next row)"))
+        reductions = [None if seed is None or ours is None or unc is None else 100.0 * (1.0 - ours / unc)
+                      for ours, unc, seed in zip(values[label], values["Uncontrolled"], SEED_REDUCTION[label])]
+        rows.append(Row(f"{label} (% reduction)", reductions, SEED_REDUCTION[label],
+                        tolerance=_reduction_tolerances(label),
+                        note=_reduction_note(label)))
+    return Table("4.1", "RMS Responses of the Controlled System to Broadband Excitation (0–100 Hz)", COLUMNS, rows)
+
+
+def _reduction_tolerances(label: str) -> list[float | None]:
+    """±10 points on ẍa1–3 as a percentage of each seed value; for the controlled x_p, "above 90 %"."""
+    seeds = SEED_REDUCTION[label]
+    accelerations = [100.0 * POINTS / seed for seed in seeds[1:4]]
+    x_p = 100.0 * (seeds[0] - 90.0) / seeds[0] if label == "Controlled" else None
+    return [x_p, *accelerations, None]
+
+
+def _reduction_note(label: str) -> str:
+    if label == "Controlled":
+        return "predicted; ẍa1–3 within ±10 points, x_p above 90 %"
+    return "predicted; ẍa1–3 within ±10 points; x_p not stated"
+
+
+def checks(result: ExperimentResult) -> dict:
+    """Calibrations, the rig's sources, the identified model against the seed and the rig, the
+    loop-gain checks and the controller: the numbers the acceptance names."""
+    found = result.identification
+    model = found.reduced
+    errors = {name: response_errors(model, measured, band=(found.band[0], 50.0))
+              for name, measured in found.measured.items()}
+    frequencies, damping = modal_properties(model)
+    design = result.designs[0]
+    data = {
+        "units": "SI unless a key says otherwise",
+        "calibrations": [c.to_dict() for c in result.calibrations],
+        "rig_sources": SOURCES.get(result.rig.name, {}),
+        "rig_attached_peaks_hz": [float(f) for f in attached_peaks(result.rig)],
+        "identified": {
+            "states": model.nstates,
+            "modes": [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)],
+            "peaks_hz": identified_peaks(model),
+            "seed_peaks_hz": list(SEED_PEAKS_HZ),
+            "force_zeros_hz": force_zeros(model),
+            "seed_bare_modes_hz": list(SEED_BARE_HZ),
+            "errors_coherence_above_0.9_below_50_hz": errors,
+        },
+        "design": {
+            "control_weight": design.control_weight,
+            "rule_limit_weight": design.rule_weight,
+            "note": design.note,
+            "passed_rule": design.passed,
+            "analytical_last_above_minus_5_db_hz": design.analytical.last_frequency_above(),
+        },
+        "table_rms_m_s2": {label: run.rms[GROUND_ACCELERATION] for label, run in
+                           (("Uncontrolled", result.uncontrolled), ("Zeroed-Control", result.zeroed),
+                            *((("Controlled", design.run),) if design.run else ()))},
+    }
+    if design.experimental is not None:
+        data["design"]["loop_gain"] = loop_gain_agreement(result)
+    if design.run is not None:
+        data["design"]["events"] = [event.__dict__ for event in design.run.events]
+        data["design"]["rms_command_v"] = design.run.rms["u"]
+        data["design"]["rig_closed_loop_spectral_radius"] = design.run.spectral_radius
+    return data
+
+
+def identified_peaks(model) -> list[float]:
+    """Local maxima (Hz) of |ẍg → ẍa1| of the identified model, 1–100 Hz."""
+    grid = np.linspace(1.0, 100.0, 9901)
+    magnitude = np.abs(frequency_response(model, GROUND_ACCELERATION, grid)[list(model.output_labels).index("a1")])
+    inner = np.flatnonzero((magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] > magnitude[2:])) + 1
+    return [float(grid[i]) for i in inner]
+
+
+def force_zeros(model) -> list[float]:
+    """The lightly damped zeros (Hz) of u → f of the identified model: the CSI check (they should be the
+    bare structure's poles, L1172)."""
+    column = model["f", "u"]
+    zeros = ct.zeros(ct.ss(column.A, column.B, column.C, column.D))
+    oscillatory = zeros[(zeros.imag > 0) & (np.abs(zeros.real) < 0.2 * np.abs(zeros))]
+    return sorted(float(abs(z) / (2 * np.pi)) for z in oscillatory)
+
+
+def loop_gain_agreement(result: ExperimentResult) -> dict:
+    """Experimental against analytical (identified model) loop gain: the largest difference below
+    40 Hz over every line and over lines with coherence > 0.9, and each one's last frequency at or
+    above −5 dB."""
+    design = result.designs[0]
+    test = design.experimental
+    frequency = test.frequency_hz
+    analytical = loop_gain(result.identification.reduced, design.controller, frequency)
+    difference = test.experimental.magnitude_db - analytical.magnitude_db
+    phase = np.degrees(np.angle(test.experimental.response / analytical.response))
+    below = frequency <= 40.0
+    coherent = below & (test.coherence > 0.9)
+    return {
+        "max_difference_db_below_40_hz": float(np.max(np.abs(difference[below]))),
+        "max_difference_db_below_40_hz_coherent": float(np.max(np.abs(difference[coherent]))),
+        "max_phase_difference_deg_below_40_hz_coherent": float(np.max(np.abs(phase[coherent]))),
+        "experimental_last_above_minus_5_db_hz": test.experimental.last_frequency_above(),
+        "analytical_last_above_minus_5_db_hz": analytical.last_frequency_above(),
+    }
+
+
+def _loop_gain_figure(result: ExperimentResult) -> dict[str, FigureSpec]:
+    design = result.designs[0]
+    analytical = design.analytical
+    curves = [Curve("analytical (identified model)", analytical.frequency_hz, analytical.magnitude_db, "-")]
+    if design.experimental is not None:
+        curves.append(Curve("experimental (rig, digital controller)", design.experimental.frequency_hz,
+                            design.experimental.experimental.magnitude_db, "."))
+    grid = design.analytical.frequency_hz
+    curves.append(Curve("−5 dB", grid, np.full(grid.size, -5.0), "k:"))
+    return {"figure-4.17": FigureSpec("Fig. 4.17: loop gain, analytical and experimental",
+                                      [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])}
+
+
+def _frf_figures(runs: dict[str, RigRun]) -> dict[str, FigureSpec]:
+    """Figs. 4.18–4.22: ẍg → x_p, ẍa1–3, f of the rig, uncontrolled, zeroed and controlled (H1 from
+    the test records, 8 Hanning averages)."""
+    estimates = {}
+    for label, run in runs.items():
+        last = slice(len(run.u) - run.period_samples, len(run.u))
+        channels = {name: run.measured[name][last] for name in (GROUND_ACCELERATION, *CHANNELS)}
+        record = TestRecord(label, run.fs, GROUND_ACCELERATION, channels)
+        estimates[label] = estimate_transfer(record, list(CHANNELS), averages=8)
+    styles = {"Uncontrolled": "0.6", "Zeroed-Control": "C1--", "Controlled": "C0"}
+    figures = {}
+    for number, name in zip(range(18, 23), ("x_p", "a1", "a2", "a3", "f")):
+        curves = []
+        for label, estimate in estimates.items():
+            if name == "f" and label == "Uncontrolled":
+                continue
+            keep = (estimate.frequency > 0) & (estimate.frequency <= 100.0)
+            h = estimate.response[estimate.index(name), keep]
+            curves.append(Curve(label, estimate.frequency[keep], 20 * np.log10(np.abs(h)), styles[label]))
+        figures[f"figure-4.{number}"] = FigureSpec(f"Fig. 4.{number}: ẍg → {name} on the rig",
+                                                   [Panel("magnitude (dB)", curves, "frequency (Hz)")])
+    return figures
+
+
+def _bode(result: ExperimentResult) -> dict[str, FigureSpec]:
+    """Figs. 4.7–4.16: the identified model against the rig's measured FRFs."""
+    return {f"figure-4.{7 + k}-{key}": figure
+            for k, (key, figure) in enumerate(bode_figures(result.identification).items())}

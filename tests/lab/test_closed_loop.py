@@ -1,0 +1,91 @@
+"""Tests on the rig with the digital controller: the lifted recursion against a brute-force
+fine-grid simulation, the periodic steady state, stability, divergence and bad inputs."""
+
+import dataclasses
+
+import control as ct
+import numpy as np
+import pytest
+import scipy.signal
+
+from aseismic.digital import DigitalController, seed_latency
+from aseismic.errors import InputError, SimulationError
+from aseismic.excitation import band_limited_white_noise
+from aseismic.lab.calibrate import flat_drive_rms
+from aseismic.lab.closed_loop import rig_test
+from aseismic.lab.presets import notre_dame_bracing
+from aseismic.lab.rig import Sensor
+from aseismic.measure.acquisition import AntiAliasFilter
+
+FS, FINE = 1000.0, 5000.0
+
+
+@pytest.fixture(scope="module")
+def quiet_rig():
+    rig = notre_dame_bracing()
+    return dataclasses.replace(rig, sensors={name: Sensor(s.span, 0.0) for name, s in rig.sensors.items()})
+
+
+def drive_for(rig, period=2.0, rms=1.0, seed=5):
+    flat = band_limited_white_noise(period - 1 / FINE, 1 / FINE, rms, (0.0, 100.0), seed, flat=True).acceleration
+    return rig.drive(flat, FINE)
+
+
+def velocity_feedback(gain=-0.002):
+    """u = gain · a1 (V per V), a static discrete controller with the seed's latency."""
+    static = ct.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[gain]], 1 / FS, inputs=["a1"], outputs=["u"])
+    return DigitalController(static, latency=seed_latency(FS))
+
+
+def test_control_part_matches_a_fine_grid_simulation(quiet_rig):
+    rig = quiet_rig
+    drive = drive_for(rig)
+    controlled = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=velocity_feedback(), settle=0.5)
+    zeroed = rig_test(rig, drive, FINE, fs=FS, attached=True, settle=0.5)
+    ratio = int(FINE / FS)
+    update = 1  # 200 μs latency: one fine step
+    held = np.concatenate([np.zeros(update), np.repeat(controlled.u, ratio)])[: controlled.u.size * ratio]
+    column = rig.plant(attached=True)[["x1", "a1"], "u"]
+    phi, gamma, c, d, _ = scipy.signal.cont2discrete((column.A, column.B, column.C, column.D), 1 / FINE, "zoh")
+    _, outputs, _ = scipy.signal.dlsim((phi, gamma, c, d, 1 / FINE), held)
+    x1 = outputs[::ratio, 0]
+    np.testing.assert_allclose(controlled.truth["x1"] - zeroed.truth["x1"], x1, atol=1e-9 * np.max(np.abs(x1)))
+    a1 = scipy.signal.sosfilt(AntiAliasFilter(0.3 * FS, order=4).sos(FINE), outputs[:, 1])[::ratio]
+    np.testing.assert_allclose(controlled.measured["a1"] - zeroed.measured["a1"], a1, atol=1e-9 * np.max(np.abs(a1)))
+
+
+def test_without_a_controller_the_rms_is_the_periodic_steady_state(quiet_rig):
+    rig = quiet_rig
+    drive = drive_for(rig, period=4.0)
+    run = rig_test(rig, drive, FINE, fs=FS, attached=False, settle=0.0)
+    lines = np.fft.rfftfreq(drive.size, 1 / FINE)
+    lines = lines[(lines > 0) & (lines <= 100.0)]
+    expected = flat_drive_rms(rig, ["x1", "d2"], run.rms["xg_dd"], lines)
+    assert run.rms["x1"] == pytest.approx(expected["x1"], rel=1e-3)
+    assert run.rms["d2"] == pytest.approx(expected["d2"], rel=1e-3)
+
+
+def test_a_stabilizing_loop_has_spectral_radius_below_one_and_an_unstable_one_diverges(quiet_rig):
+    """No D/A converter here, so nothing shuts the positive feedback off before it diverges."""
+    rig = quiet_rig
+    drive = drive_for(rig)
+    stable = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=velocity_feedback(-0.002), settle=0.5)
+    assert stable.spectral_radius < 1 and not stable.events
+    with pytest.raises(SimulationError) as error:
+        rig_test(rig, drive, FINE, fs=FS, attached=True, controller=velocity_feedback(+5.0), settle=5.0)
+    assert "diverged" in error.value.message
+
+
+def test_bad_inputs_name_the_field(quiet_rig):
+    rig = quiet_rig
+    drive = drive_for(rig)
+    with pytest.raises(InputError) as error:
+        rig_test(rig, drive, 4500.0, fs=FS, attached=True)
+    assert error.value.field == "analog_fs"
+    with pytest.raises(InputError) as error:
+        rig_test(rig, drive, FINE, fs=FS, attached=False, controller=velocity_feedback())
+    assert error.value.field == "controller"
+    wrong = ct.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[1.0]], 1 / FS, inputs=["x3"], outputs=["u"])
+    with pytest.raises(InputError) as error:
+        rig_test(rig, drive, FINE, fs=FS, attached=True, controller=DigitalController(wrong))
+    assert "does not measure" in error.value.message

@@ -1,0 +1,128 @@
+"""The rig's physics: frequencies, damping, static gains, signs, the table's compensation, the
+calibrations and the identification records."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from aseismic.errors import InputError
+from aseismic.lab.calibrate import attached_peaks, calibrate_sensor_gain, calibrate_table, flat_drive_rms
+from aseismic.lab.presets import notre_dame_bracing, preset
+from aseismic.lab.records import identification_test
+from aseismic.lab.rig import Frame
+from aseismic.linear_systems import modal_properties
+from aseismic.measure.transfer import estimate_transfer
+
+
+@pytest.fixture(scope="module")
+def rig():
+    return notre_dame_bracing()
+
+
+def test_frame_has_the_printed_modes(rig):
+    m, c, k = rig.frame.matrices()
+    omega2, shapes = scipy.linalg.eigh(k, m)
+    np.testing.assert_allclose(np.sqrt(omega2) / (2 * np.pi), [5.7, 17.3, 28.3], rtol=1e-12)
+    modal_damping = np.diag(shapes.T @ c @ shapes) / (2 * np.sqrt(omega2))
+    np.testing.assert_allclose(modal_damping, [0.0033, 0.0023, 0.0030], rtol=1e-10)
+    assert np.allclose(k, k.T) and np.all(np.linalg.eigvalsh(k) > 0)
+
+
+def test_frame_refuses_shapes_that_are_not_mass_orthogonal():
+    with pytest.raises(InputError) as error:
+        Frame((1.0, 1.0), (1.0, 2.0), (0.01, 0.01), ((1.0, 1.0), (0.5, 1.0)))
+    assert error.value.field == "frame.shapes"
+
+
+def test_on_a_locked_table_without_the_bracing_the_rig_has_the_bare_modes(rig):
+    plant = rig.plant(attached=False, table_locked=True)
+    frequencies, damping = modal_properties(plant)
+    np.testing.assert_allclose(frequencies, [5.7, 17.3, 28.3, 47.8], rtol=1e-9)
+    np.testing.assert_allclose(damping, [0.0033, 0.0023, 0.0030, 0.003], rtol=1e-6)
+    assert np.allclose(np.asarray(plant["xg_dd", :].C), 0) and np.allclose(np.asarray(plant["xg_dd", :].D), 0)
+
+
+def test_static_force_of_the_position_loop(rig):
+    """At 0 Hz with the table locked, f = K_f γ (u − g_x x1) and x1 = F11 f, F11 the frame's
+    flexibility at floor 1: a positive command pushes floor 1 positively."""
+    plant = rig.plant(attached=True, table_locked=True)
+    act = rig.actuator
+    _, _, k = rig.frame.matrices()
+    flexibility = np.linalg.inv(k)[0, 0]
+    static = plant(0.0)
+    outputs = list(plant.output_labels)
+    expected_f = act.force_gain * act.position_gain / (1 + act.loop_stiffness * flexibility)
+    np.testing.assert_allclose(static[outputs.index("f"), 1].real, expected_f, rtol=1e-9)
+    np.testing.assert_allclose(static[outputs.index("x1"), 1].real, flexibility * expected_f, rtol=1e-9)
+    assert static[outputs.index("x1"), 1].real > 0
+
+
+def test_bare_table_compensation_makes_the_bare_table_follow(rig):
+    fine = 2000.0
+    time = np.arange(4000) / fine
+    acceleration = np.sin(2 * np.pi * 5.0 * time) + 0.3 * np.cos(2 * np.pi * 40.0 * time)
+    command = rig.drive(acceleration, fine)
+    spectrum = np.fft.rfft(command) * rig.table.bare_response(np.fft.rfftfreq(command.size, 1 / fine))
+    np.testing.assert_allclose(np.fft.irfft(spectrum, command.size), acceleration, atol=1e-9)
+
+
+def test_the_table_dips_at_the_structures_resonances(rig):
+    """Shake-table–structure interaction: the measured table acceleration per unit of the bare
+    table's falls at the attached resonances."""
+    frequency = np.linspace(2.0, 60.0, 5801)
+    ratio = np.abs(rig.frequency_response("xg_dd", "drive", frequency) / rig.table.bare_response(frequency))
+    for peak in attached_peaks(rig)[:2]:
+        assert ratio[np.argmin(np.abs(frequency - peak))] < 0.7
+
+
+def test_calibrations_reach_their_targets(rig):
+    tuned, found = calibrate_sensor_gain(rig, 41.5, 2)
+    assert found.parameter == "actuator.sensor_gain" and found.achieved == pytest.approx(41.5, abs=0.01)
+    assert attached_peaks(tuned)[2] == pytest.approx(41.5, abs=0.01)
+    lines = np.arange(1, 1001) * 0.1
+    tuned, found = calibrate_table(tuned, "a3", 2.32, 0.922, lines)
+    assert flat_drive_rms(tuned, ["a3"], 0.922, lines)["a3"] == pytest.approx(2.32, rel=1e-8)
+    assert "table.bandwidth_hz" in found.line()
+
+
+def test_an_unreachable_calibration_is_an_input_error(rig):
+    with pytest.raises(InputError) as error:
+        calibrate_sensor_gain(rig, 400.0, 2)
+    assert error.value.field == "calibrate.peak_hz"
+
+
+def test_unknown_preset_names_the_field():
+    with pytest.raises(InputError) as error:
+        preset("notre-dame")
+    assert error.value.field == "rig.preset" and "notre-dame-bracing" in error.value.message
+
+
+def test_command_test_records_the_locked_table_rig_in_volts(rig):
+    record = identification_test(rig, "u", rms=0.01, band=(0.0, 100.0), duration=40.0, fs=512.0, seed=3)
+    assert record.excited == "u" and set(record.channels) == {"u", "x_p", "a1", "a2", "a3", "f"}
+    estimate = estimate_transfer(record, ["a1", "f"], averages=8)
+    keep = (estimate.frequency > 2) & (estimate.frequency < 60) & (estimate.coherence.min(axis=0) > 0.99)
+    plant = rig.plant(attached=True, table_locked=True)
+    for i, name in enumerate(["a1", "f"]):
+        truth = plant[name, "u"](2j * np.pi * estimate.frequency[keep]) * rig.sensors[name].gain
+        error_db = np.abs(20 * np.log10(np.abs(estimate.response[i, keep] / truth)))
+        assert np.median(error_db) < 0.1  # the record is the rig, in volts
+        assert np.max(error_db) < 1.0  # Hanning bias at the peaks with 5 s segments (0.2 Hz lines)
+
+
+def test_identification_test_refuses_an_unknown_input(rig):
+    with pytest.raises(InputError) as error:
+        identification_test(rig, "drive", rms=1.0, band=(0.0, 50.0), duration=10.0, fs=256.0, seed=0)
+    assert error.value.field == "excited"
+
+
+def test_sensor_gain_scales_to_ten_volts(rig):
+    volts = rig.volts({"a1": np.array([20.0]), "u": np.array([1.5])})
+    assert volts["a1"][0] == pytest.approx(10.0) and volts["u"][0] == 1.5
+
+
+def test_replacing_a_parameter_rebuilds_the_plant(rig):
+    stiffer = dataclasses.replace(rig, actuator=dataclasses.replace(rig.actuator, sensor_gain=20.0))
+    assert attached_peaks(stiffer)[0] > attached_peaks(rig)[0]
