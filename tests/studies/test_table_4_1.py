@@ -1,0 +1,185 @@
+"""Seed Table 4.1 on the virtual laboratory: the whole chapter 4 procedure once, and the
+acceptance of issue 9 checked on it.
+
+Where we stand (documented in the README and the closing note): the uncontrolled row (ẍa3
+calibrated), the identified model, the CSI zeros, the loop gains, the stability on the rig and the
+controlled ẍa1–ẍa2 reductions hold. Predictions that miss are strict xfails with their cause:
+the zeroed-control force (154 N against 297 N) and the zeroed ẍa2/ẍa3 reductions (the rig's attached
+first mode is 4-7 % damped by the printed actuator ratios (likely cause), so the response spreads over the higher
+modes and the bracing carries about half the inertial base shear instead of nearly all of it); the
+controlled force cannot reach 167 N among designs that meet the −5 dB rule (it falls below the zeroed
+force as authority grows), and with it the controlled ẍa3 reduction is 45 % against 61 %.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from c_export_harness import build, run_c
+
+from aseismic.studies import table_4_1
+from aseismic.studies.registry import reproducible
+
+POINTS = 10.0
+
+
+@pytest.fixture(scope="module")
+def experiment():
+    from aseismic.lab.experiment import run_experiment
+    from aseismic.lab.presets import chapter_4_experiment
+
+    return run_experiment(chapter_4_experiment())
+
+
+@pytest.fixture(scope="module")
+def result(experiment):
+    return table_4_1.study_result(experiment, "table-4.1")
+
+
+def row(result, label):
+    return next(r for r in result.tables[0].rows if r.label == label)
+
+
+def column(name):
+    return table_4_1.CHANNELS.index(name)
+
+
+def test_table_layout_is_the_seeds(result):
+    table = result.tables[0].to_json()
+    assert table["table"] == "4.1"
+    assert table["columns"] == ["x_p (cm)", "ẍa1 (cm/s²)", "ẍa2 (cm/s²)", "ẍa3 (cm/s²)", "f (N)"]
+    labels = [r["label"] for r in table["rows"]]
+    assert labels[:2] == ["Uncontrolled", "Zeroed-Control"] and "Controlled" in labels
+    assert all(len(r["values"]) == 5 and len(r["seed"]) == 5 for r in table["rows"])
+    json.dumps(result.data)  # the checks are JSON-ready
+
+
+def test_uncontrolled_accelerations_within_10_percent(result):
+    uncontrolled = row(result, "Uncontrolled")
+    for k, name in enumerate(("a1", "a2", "a3"), start=1):
+        assert uncontrolled.tolerances()[k] == 10.0
+        assert uncontrolled.values[k] == pytest.approx(uncontrolled.seed[k], rel=0.10), name
+    assert uncontrolled.values[column("a3")] == pytest.approx(232.0, rel=1e-3)  # calibrated
+
+
+def test_calibrations_are_stated_and_reached(result):
+    calibrations = {c["parameter"]: c for c in result.data["calibrations"]}
+    assert set(calibrations) == {"actuator.sensor_gain", "table.bandwidth_hz"}
+    for found in calibrations.values():
+        assert found["achieved"] == pytest.approx(found["printed"], rel=1e-6)
+    sources = result.data["rig_sources"]
+    assert all(sources[key].startswith("calibrated") for key in calibrations)
+
+
+def test_identified_model_within_1_db_and_10_degrees_on_the_command_column(result):
+    for output, error in result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["u"].items():
+        assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, output
+
+
+def test_identified_model_phase_within_10_degrees_on_the_ground_column(result):
+    for output, error in result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["xg_dd"].items():
+        assert error["max_phase_deg"] <= 10.0, output
+        assert error["max_magnitude_db"] <= 1.25, output  # see the strict xfail below
+
+
+@pytest.mark.xfail(strict=True, reason="the ground column's ẍa2/ẍa3 fit is 1.1-1.2 dB off at a few lines: the table's "
+                                       "acceleration dips at the resonances, where the measured input is weakest "
+                                       "(the seed found the ground column harder too, L1243)")
+def test_identified_model_within_1_db_on_the_ground_column(result):
+    errors = result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["xg_dd"]
+    assert all(error["max_magnitude_db"] <= 1.0 for error in errors.values())
+
+
+def test_identified_modes_at_the_attached_peaks(result):
+    """The identified model's modes within 2 % of the seed's attached peaks 8.28, 24.9, 41.5 Hz."""
+    modes = [mode["frequency_hz"] for mode in result.data["identified"]["modes"]]
+    for peak in (8.28, 24.9, 41.5):
+        assert min(abs(f / peak - 1) for f in modes) <= 0.02, peak
+    assert result.data["identified"]["states"] == 14
+
+
+def test_csi_zeros_of_u_to_f_are_the_bare_structures_poles(result):
+    zeros = result.data["identified"]["force_zeros_hz"]
+    for pole in (5.7, 17.3, 28.3):
+        assert min(abs(z / pole - 1) for z in zeros) <= 0.005, pole
+
+
+def test_loop_gains_agree_and_roll_off(result):
+    design = result.data["design"]
+    assert design["passed_rule"]
+    agreement = design["loop_gain"]
+    assert agreement["max_difference_db_below_40_hz_coherent"] <= 2.0
+    for key in ("experimental_last_above_minus_5_db_hz", "analytical_last_above_minus_5_db_hz"):
+        assert agreement[key] <= 50.0, key
+
+
+def test_controller_is_stable_on_the_rig(result, experiment):
+    design = result.data["design"]
+    assert design["rig_closed_loop_spectral_radius"] < 1.0
+    assert design["events"] == []
+    run = experiment.designs[0].run
+    half = len(run.u) // 2
+    assert np.std(run.u[half:]) < 1.5 * np.std(run.u[:half])  # bounded, not growing
+
+
+def test_controlled_reductions_of_a1_a2_and_x_p(result):
+    controlled = row(result, "Controlled (% reduction)")
+    for name in ("a1", "a2"):
+        k = column(name)
+        assert abs(controlled.values[k] - controlled.seed[k]) <= POINTS, name
+        assert controlled.tolerances()[k] == pytest.approx(100 * POINTS / controlled.seed[k])
+    assert controlled.values[column("x_p")] > 90.0
+
+
+def test_controlled_force_below_the_zeroed_force(result):
+    assert row(result, "Controlled").values[column("f")] < row(result, "Zeroed-Control").values[column("f")]
+
+
+def test_zeroed_a1_reduction_within_10_points(result):
+    zeroed = row(result, "Zeroed-Control (% reduction)")
+    assert abs(zeroed.values[column("a1")] - zeroed.seed[column("a1")]) <= POINTS
+
+
+@pytest.mark.xfail(strict=True, reason="predicted zeroed force 154 N against 297 N: the attached first mode is 4-7 % "
+                                       "damped by the printed actuator ratios, so the bracing carries about half the "
+                                       "inertial base shear")
+def test_zeroed_force_within_30_percent(result):
+    zeroed = row(result, "Zeroed-Control")
+    assert zeroed.values[column("f")] == pytest.approx(297.0, rel=0.30)
+
+
+@pytest.mark.xfail(strict=True, reason="zeroed ẍa2/ẍa3 reductions 41/38 % against 23/27 %: the same cause as the force")
+def test_zeroed_a2_a3_reductions_within_10_points(result):
+    zeroed = row(result, "Zeroed-Control (% reduction)")
+    for name in ("a2", "a3"):
+        assert abs(zeroed.values[column(name)] - zeroed.seed[column(name)]) <= POINTS, name
+
+
+@pytest.mark.xfail(strict=True, reason="no design meeting the -5 dB rule reaches 167 N: the rms force falls below "
+                                       "the zeroed force (154 N) as authority grows; the rule's limit is used")
+def test_controlled_force_calibrated_to_167_n(result):
+    assert row(result, "Controlled").values[column("f")] == pytest.approx(167.0, rel=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="controlled ẍa3 reduction 45 % against 61 %: the authority is capped by the "
+                                       "rule below the seed's (its force is 131 N, not 167 N)")
+def test_controlled_a3_reduction_within_10_points(result):
+    controlled = row(result, "Controlled (% reduction)")
+    assert abs(controlled.values[column("a3")] - controlled.seed[column("a3")]) <= POINTS
+
+
+def test_c_export_matches_the_python_runtime_on_the_rigs_records(experiment, tmp_path):
+    """The chapter 4 controller exported to C, fed 10 s of what its A/D converters read on the rig."""
+    digital = experiment.designs[0].digital
+    run = experiment.designs[0].run
+    samples = int(10.0 * run.fs)
+    volts = {name: run.measured[name][:samples] * experiment.rig.sensors[name].gain for name in digital.inputs}
+    python = digital.run(volts)
+    commands, tail, _ = run_c(build(digital, "bracing", tmp_path, "double"), digital, volts)
+    reference = python.commands["u"]
+    assert np.max(np.abs(commands[:, 0] - reference)) <= 1e-9 * np.max(np.abs(reference))
+    assert tail[0] == -1
+
+
+def test_reproduce_lists_table_4_1():
+    assert reproducible("table-4.1").module == "table_4_1"
