@@ -121,6 +121,25 @@ def _identify(args) -> None:
     _html(args, directory)
 
 
+def _experiment(args) -> None:
+    from aseismic.report import to_markdown
+    from aseismic.workflows import experiment as workflow
+
+    setup = workflow.load(args.config)
+    directory = _output_directory(args.out, setup.directory)
+    with _progress(workflow.STEPS + 3 * len(setup.spec.designs), lambda step: step) as progress:
+        found, result = workflow.run(setup, progress)
+    paths = workflow.write(found, result, directory)
+    for calibration in found.calibrations:
+        print(calibration.line())
+    print(to_markdown(result.tables[0]))
+    for design in found.designs:
+        if design.note:
+            print(f"aseismic: warning: design {design.spec.name}: {design.note}", file=sys.stderr)
+    _wrote(paths)
+    _html(args, directory)
+
+
 def _identify_device(args) -> None:
     from aseismic.report import to_markdown
     from aseismic.workflows import identify_device as workflow
@@ -429,6 +448,9 @@ def build_parser() -> argparse.ArgumentParser:
                    "the README")
     config_command("identify", _identify, "Identify a reduced state-space model from shake-table tests; writes "
                    "model.h5/.mat, fit.json, Bode plots.", "docs/identification.md")
+    config_command("experiment", _experiment, "Run the seed's experimental procedure on a laboratory rig: "
+                   "calibration, identification, designs, loop gains, digital closed-loop tests.",
+                   "docs/laboratory.md")
     config_command("identify-device", _identify_device, "Fit MR damper models to prescribed-motion tests; writes "
                    "parameters-*.json, norms.json, force overlays.", "docs/identification.md")
 

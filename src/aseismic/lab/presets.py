@@ -93,3 +93,27 @@ def chapter_4_experiment():
     design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, force_rms=167.0)
     return ExperimentSpec(rig=notre_dame_bracing(), designs=(design,), sensor_gain=(41.5, 3),
                           table=("a3", 232.0 * CM))
+
+
+def with_parameters(rig: Rig, parameters: dict) -> Rig:
+    """``rig`` with ``parameters`` (dotted names as in :data:`SOURCES`, e.g. ``"table.mass"``) replaced;
+    a vector parameter takes a list. Errors name ``rig.parameters.<name>``."""
+    import dataclasses
+
+    for name, value in parameters.items():
+        field = f"rig.parameters.{name}"
+        part, _, key = name.partition(".")
+        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table") else None
+        if component is None or key not in {f.name for f in dataclasses.fields(component)}:
+            known = sorted(k for k in SOURCES.get(rig.name, {}) if "." in k)
+            raise InputError(f"unknown rig parameter; known: {known}", field=field)
+        current = getattr(component, key)
+        if isinstance(current, tuple) != isinstance(value, list):
+            raise InputError(f"must be {'a list' if isinstance(current, tuple) else 'a number'}, got {value!r}",
+                             field=field)
+        new = tuple(value) if isinstance(value, list) else value
+        try:
+            rig = dataclasses.replace(rig, **{part: dataclasses.replace(component, **{key: new})})
+        except InputError as exc:
+            raise exc.with_field(field) from None
+    return rig

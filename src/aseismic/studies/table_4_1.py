@@ -61,11 +61,11 @@ def study_result(result: ExperimentResult, name: str) -> StudyResult:
     """Table 4.1, its figures and the experiment's checks from an experiment on the chapter 4 rig."""
     controlled = result.designs[0]
     runs = {"Uncontrolled": result.uncontrolled, "Zeroed-Control": result.zeroed}
-    if controlled.run is not None:
-        runs["Controlled"] = controlled.run
+    runs.update({design.spec.name: design.run for design in result.designs if design.run is not None})
+    notes = {design.spec.name: design.note for design in result.designs}
     return StudyResult(
         name=name,
-        tables=[_table(runs, controlled.note)],
+        tables=[_table(runs, notes)],
         figures={**_frf_figures(runs), **_loop_gain_figure(result), **_bode(result)},
         data=checks(result),
         provenance=provenance(None, rig=result.rig.name, control_weight=controlled.control_weight,
@@ -78,25 +78,26 @@ def rms_row(run: RigRun, detached: bool) -> list[float | None]:
     return [None if (detached and name == "f") else run.rms[name] / UNIT[name] for name in CHANNELS]
 
 
-def _table(runs: dict[str, RigRun], authority_note: str) -> Table:
-    rows, values = [], {}
-    for label, run in runs.items():
-        values[label] = rms_row(run, detached=label == "Uncontrolled")
-    rows.append(Row("Uncontrolled", values["Uncontrolled"], SEED["Uncontrolled"],
-                    tolerance=[None, 10.0, 10.0, 10.0, None],
-                    note=f"ẍa3 calibrated (the table's bandwidth); ẍa1, ẍa2 predicted. {X_P_NOTE}"))
-    for label in ("Zeroed-Control", "Controlled"):
-        if label not in values:
-            continue
-        force_note = ("f calibrated to 167 N" + (f" — {authority_note}" if authority_note else "")
-                      if label == "Controlled" else "f predicted")
-        rows.append(Row(label, values[label], SEED[label],
-                        tolerance=[None, None, None, None, 5.0 if label == "Controlled" else 30.0],
+def _table(runs: dict[str, RigRun], notes: dict[str, str]) -> Table:
+    """Uncontrolled, zeroed control and each design, each but the first with its reductions; the
+    seed's values beside the rows it has (a design named otherwise than "Controlled" has none)."""
+    values = {label: rms_row(run, detached=label == "Uncontrolled") for label, run in runs.items()}
+    rows = [Row("Uncontrolled", values["Uncontrolled"], SEED["Uncontrolled"], tolerance=[None, 10.0, 10.0, 10.0, None],
+                note=f"ẍa3 calibrated (the table's bandwidth); ẍa1, ẍa2 predicted. {X_P_NOTE}")]
+    for label in list(values)[1:]:
+        seed = SEED.get(label, [None] * len(CHANNELS))
+        seed_reduction = SEED_REDUCTION.get(label, [None] * len(CHANNELS))
+        if label == "Zeroed-Control":
+            force_tolerance, force_note = 30.0, "f predicted"
+        else:
+            force_tolerance = 5.0 if label == "Controlled" else None
+            force_note = "f: the design's authority" + (f" — {notes[label]}" if notes.get(label) else "")
+        rows.append(Row(label, values[label], seed, tolerance=[None, None, None, None, force_tolerance],
                         note=f"{force_note}; the accelerations are compared as reductions (next row)"))
-        reductions = [None if seed is None or ours is None or unc is None else 100.0 * (1.0 - ours / unc)
-                      for ours, unc, seed in zip(values[label], values["Uncontrolled"], SEED_REDUCTION[label])]
-        rows.append(Row(f"{label} (% reduction)", reductions, SEED_REDUCTION[label],
-                        tolerance=_reduction_tolerances(label),
+        reductions = [None if ours is None or unc is None or name == "f" else 100.0 * (1.0 - ours / unc)
+                      for ours, unc, name in zip(values[label], values["Uncontrolled"], CHANNELS)]
+        rows.append(Row(f"{label} (% reduction)", reductions, seed_reduction,
+                        tolerance=_reduction_tolerances(label) if label in SEED_REDUCTION else None,
                         note=_reduction_note(label)))
     return Table("4.1", "RMS Responses of the Controlled System to Broadband Excitation (0–100 Hz)", COLUMNS, rows)
 
@@ -112,7 +113,9 @@ def _reduction_tolerances(label: str) -> list[float | None]:
 def _reduction_note(label: str) -> str:
     if label == "Controlled":
         return "predicted; ẍa1–3 within ±10 points, x_p above 90 %"
-    return "predicted; ẍa1–3 within ±10 points; x_p not stated"
+    if label == "Zeroed-Control":
+        return "predicted; ẍa1–3 within ±10 points; x_p not stated"
+    return "from the uncontrolled row; the seed has no such design"
 
 
 def checks(result: ExperimentResult) -> dict:

@@ -1,0 +1,207 @@
+"""``aseismic experiment CONFIG.toml``: the seed's experimental procedure on a rig of the laboratory.
+
+The config names a rig preset (and any parameters to change), what to calibrate, the
+identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
+``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the chapter 4
+config. The run writes the rms table beside the seed's Table 4.1, the checks (``summary.json``),
+the identification records (``records.h5``, the layout ``aseismic identify`` reads), the
+identified model (``model.h5``), the closed-loop test records (``tests.h5``) and the figures.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from aseismic._validate import integer_in, non_negative, positive
+from aseismic.errors import InputError
+from aseismic.lab.experiment import (
+    BroadbandTest,
+    DesignSpec,
+    ExperimentResult,
+    ExperimentSpec,
+    IdentificationPlan,
+    LoopGainRule,
+    run_experiment,
+)
+from aseismic.lab.presets import preset, with_parameters
+from aseismic.lab.records import CHANNELS
+from aseismic.measured import TestRecord
+from aseismic.signals import GROUND_ACCELERATION
+from aseismic.studies.result import StudyResult
+from aseismic.studies.table_4_1 import study_result
+from aseismic.workflows.config import Section, read_toml
+
+__all__ = ["ExperimentSetup", "load", "run", "write"]
+
+DEFAULT_OUTPUT = "aseismic-out/experiment"
+STEPS = 7  # progress steps before the designs: calibrations (2), tests, identification, open tests
+
+
+@dataclasses.dataclass(frozen=True)
+class ExperimentSetup:
+    spec: ExperimentSpec
+    directory: Path
+
+
+def load(path) -> ExperimentSetup:
+    """The experiment a config file describes (errors name the offending key)."""
+    root = Section(read_toml(Path(path)), "")
+    rig = _rig(root.section("rig"))
+    calibrate = root.section("calibrate", required=False)
+    sensor_gain, table = _sensor_gain(calibrate), _table(calibrate)
+    calibrate.done()
+    identification = _identification(root.section("identification", required=False))
+    dsp = root.section("dsp", required=False)
+    dsp_fs = positive(dsp.get("fs", 1000.0), "dsp.fs")
+    dsp.done()
+    rule = _rule(root.section("loop_gain", required=False))
+    test = _test(root.section("test", required=False))
+    designs = _designs(root.get("design", required=True))
+    output = root.section("output", required=False)
+    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    output.done()
+    root.done()
+    spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
+                          test=test, sensor_gain=sensor_gain, table=table)
+    return ExperimentSetup(spec, directory)
+
+
+def _rig(section: Section):
+    rig = preset(section.typed("preset", str, required=True))
+    parameters = section.typed("parameters", dict, {})
+    section.done()
+    return with_parameters(rig, parameters)
+
+
+def _sensor_gain(calibrate: Section):
+    table = calibrate.section("sensor_gain", required=False)
+    if not table.table:
+        table.done()
+        return None
+    peak_hz = positive(table.get("peak_hz", required=True), "calibrate.sensor_gain.peak_hz")
+    peak = integer_in(table.get("peak", required=True), 1, 20, "calibrate.sensor_gain.peak")
+    table.done()
+    return peak_hz, peak
+
+
+def _table(calibrate: Section):
+    table = calibrate.section("table", required=False)
+    if not table.table:
+        table.done()
+        return None
+    output = table.typed("output", str, required=True)
+    if output not in CHANNELS:
+        raise InputError(f"must be a measured channel {list(CHANNELS)}, got {output!r}", field="calibrate.table.output")
+    rms = positive(table.get("rms", required=True), "calibrate.table.rms")
+    table.done()
+    return output, rms
+
+
+def _pair(section: Section, key: str, default):
+    value = section.typed(key, list, None)
+    if value is None:
+        return default
+    if len(value) != 2:
+        raise InputError(f"must be [low, high] in Hz, got {value!r}", field=section.field(key))
+    low, high = (non_negative(v, section.field(key)) for v in value)
+    if not low < high:
+        raise InputError(f"must have low < high, got {value!r}", field=section.field(key))
+    return (low, high)
+
+
+def _identification(section: Section) -> IdentificationPlan:
+    base = IdentificationPlan()
+    poles = section.typed("poles", dict, base.poles)
+    unknown = sorted(set(poles) - {GROUND_ACCELERATION, "u"})
+    if unknown or set(poles) != {GROUND_ACCELERATION, "u"}:
+        raise InputError(f"needs poles for {GROUND_ACCELERATION!r} and 'u' exactly, got {sorted(poles)}",
+                         field="identification.poles")
+    plan = IdentificationPlan(
+        fs=positive(section.get("fs", base.fs), "identification.fs"),
+        duration=positive(section.get("duration", base.duration), "identification.duration"),
+        band=_pair(section, "band", base.band),
+        ground_rms=positive(section.get("ground_rms", base.ground_rms), "identification.ground_rms"),
+        command_rms=positive(section.get("command_rms", base.command_rms), "identification.command_rms"),
+        averages=integer_in(section.get("averages", base.averages), 1, 10**4, "identification.averages"),
+        poles={name: integer_in(count, 1, 200, f"identification.poles.{name}") for name, count in poles.items()},
+        fit_band=_pair(section, "fit_band", base.fit_band),
+        order=integer_in(section.get("order", base.order), 1, 200, "identification.order"),
+        csi=section.typed("csi", bool, base.csi),
+        seed=integer_in(section.get("seed", base.seed), 0, 2**62, "identification.seed"),
+    )
+    section.done()
+    if plan.band[1] >= 0.4 * plan.fs:
+        raise InputError(f"must end below the anti-aliasing cutoff 0.4 fs = {0.4 * plan.fs:g} Hz, got {plan.band}",
+                         field="identification.band")
+    return plan
+
+
+def _rule(section: Section) -> LoopGainRule:
+    base = LoopGainRule()
+    rule = LoopGainRule(above_hz=positive(section.get("above_hz", base.above_hz), "loop_gain.above_hz"),
+                        limit_db=section.number("limit_db", base.limit_db),
+                        rms=positive(section.get("rms", base.rms), "loop_gain.rms"),
+                        duration=positive(section.get("duration", base.duration), "loop_gain.duration"),
+                        averages=integer_in(section.get("averages", base.averages), 1, 10**4, "loop_gain.averages"))
+    section.done()
+    return rule
+
+
+def _test(section: Section) -> BroadbandTest:
+    base = BroadbandTest()
+    test = BroadbandTest(rms=positive(section.get("rms", base.rms), "test.rms"),
+                         band=_pair(section, "band", base.band),
+                         period=positive(section.get("period", base.period), "test.period"),
+                         settle=non_negative(section.get("settle", base.settle), "test.settle"),
+                         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "test.seed"))
+    section.done()
+    return test
+
+
+def _designs(tables) -> tuple[DesignSpec, ...]:
+    if not isinstance(tables, list) or not tables:
+        raise InputError("must be one or more [[design]] tables", field="design")
+    designs, names = [], set()
+    for k, table in enumerate(tables):
+        section = Section(table, f"design[{k}]")
+        name = section.typed("name", str, required=True)
+        if name in names:
+            raise InputError(f"names {name!r} twice", field=f"design[{k}].name")
+        names.add(name)
+        weights = section.table_of_numbers("weights", required=True)
+        measurements = section.names("measurements", list(CHANNELS), choices=CHANNELS)
+        noise_ratio = positive(section.get("noise_ratio", 50.0), section.field("noise_ratio"))
+        weight, force = section.get("control_weight"), section.get("force_rms")
+        if (weight is None) == (force is None):
+            raise InputError("give exactly one of control_weight and force_rms", field=f"design[{k}]")
+        section.done()
+        designs.append(DesignSpec(name, weights, tuple(measurements), noise_ratio,
+                                  None if weight is None else positive(weight, f"design[{k}].control_weight"),
+                                  None if force is None else positive(force, f"design[{k}].force_rms")))
+    return tuple(designs)
+
+
+def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyResult]:
+    found = run_experiment(setup.spec, progress)
+    return found, study_result(found, "experiment")
+
+
+def write(found: ExperimentResult, result: StudyResult, directory) -> list[Path]:
+    """The study's outputs, with the records and the identified model."""
+    from aseismic.io import write_model, write_tests
+    from aseismic.report import write_result
+
+    def extra(staging: Path) -> list[Path]:
+        return [write_tests(staging / "records.h5", list(found.records.values())),
+                write_model(staging / "model.h5", found.identification.reduced),
+                write_tests(staging / "tests.h5", _closed_loop_records(found))]
+
+    return write_result(result, directory, extra=extra)
+
+
+def _closed_loop_records(found: ExperimentResult) -> list[TestRecord]:
+    """The closed-loop tests as lab records: the measured channels (SI) and the command, at the DSP rate."""
+    runs = [("uncontrolled", found.uncontrolled), ("zeroed-control", found.zeroed)]
+    runs += [(design.spec.name, design.run) for design in found.designs if design.run is not None]
+    return [TestRecord(name, run.fs, GROUND_ACCELERATION, {**run.measured, "u": run.u}) for name, run in runs]
