@@ -89,3 +89,17 @@ def test_bad_inputs_name_the_field(quiet_rig):
     with pytest.raises(InputError) as error:
         rig_test(rig, drive, FINE, fs=FS, attached=True, controller=DigitalController(wrong))
     assert "does not measure" in error.value.message
+
+
+def test_a_force_past_its_limit_on_the_rig_shuts_the_controller_off(quiet_rig):
+    rig = quiet_rig
+    drive = drive_for(rig)
+    static = ct.ss(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((1, 0)), [[-0.002, 0.0]], 1 / FS,
+                   inputs=["a1", "f"], outputs=["u"])
+    unlimited = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=DigitalController(static), settle=0.5)
+    limit_volts = 0.8 * np.max(np.abs(unlimited.measured["f"])) * rig.sensors["f"].gain  # reached, not at once
+    controller = DigitalController(static, latency=seed_latency(FS), limits={"f": limit_volts})
+    run = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=controller, settle=0.5)
+    first = run.events[0]
+    assert first.reason == "limit" and first.channel == "f" and abs(first.value) > limit_volts
+    assert np.all(run.u[first.sample:] == 0.0) and np.any(run.u[:first.sample] != 0.0)
