@@ -8,7 +8,9 @@ the zeroed-control force (154 N against 297 N) and the zeroed ẍa2/ẍa3 reduct
 first mode is 4-7 % damped by the printed actuator ratios (likely cause), so the response spreads over the higher
 modes and the bracing carries about half the inertial base shear instead of nearly all of it); the
 controlled force cannot reach 167 N among designs that meet the −5 dB rule (it falls below the zeroed
-force as authority grows), and with it the controlled ẍa3 reduction is 45 % against 61 %.
+force as authority grows), and with it the controlled ẍa3 reduction is 45 % against 61 %. With
+A/k_q = 0.05 instead of the printed 0.15 the zeroed predictions fall within their acceptance
+(docs/laboratory.md): the printed ratio, measured on the SDOF configuration, is the likely cause.
 """
 
 import json
