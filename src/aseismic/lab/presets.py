@@ -96,13 +96,17 @@ def chapter_4_experiment():
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:
-    """``rig`` with ``parameters`` (dotted names as in :data:`SOURCES`, e.g. ``"table.mass"``) replaced;
-    a vector parameter takes a list. Errors name ``rig.parameters.<name>``."""
+    """``rig`` with ``parameters`` (dotted names as in :data:`SOURCES`, e.g. ``"table.mass"``, or
+    ``"sensors.<channel>.span"``/``".noise"``) replaced; a vector parameter takes a list. Errors name
+    ``rig.parameters.<name>``."""
     import dataclasses
 
     for name, value in parameters.items():
         field = f"rig.parameters.{name}"
         part, _, key = name.partition(".")
+        if part == "sensors":
+            rig = _with_sensor(rig, key, value, field)
+            continue
         component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table") else None
         if component is None or key not in {f.name for f in dataclasses.fields(component)}:
             known = sorted(k for k in SOURCES.get(rig.name, {}) if "." in k)
@@ -117,3 +121,16 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
         except InputError as exc:
             raise exc.with_field(field) from None
     return rig
+
+
+def _with_sensor(rig: Rig, key: str, value, field: str) -> Rig:
+    import dataclasses
+
+    channel, _, attribute = key.partition(".")
+    if channel not in rig.sensors or attribute not in ("span", "noise"):
+        raise InputError(f"must be sensors.<channel>.span or .noise, channels {sorted(rig.sensors)}", field=field)
+    try:
+        sensor = dataclasses.replace(rig.sensors[channel], **{attribute: value})
+    except InputError as exc:
+        raise exc.with_field(field) from None
+    return dataclasses.replace(rig, sensors={**rig.sensors, channel: sensor})
