@@ -58,7 +58,7 @@ def test_a_short_experiment_writes_its_outputs(written):
 def test_identify_reads_the_records_as_a_real_laboratorys(written, tmp_path):
     text = (EXAMPLES / "identify-records.toml").read_text()
     text = text.replace('"../../aseismic-out/experiment/records.h5"', f'"{written / "records.h5"}"')
-    text = text.replace("averages = 20", "averages = 8")
+    text = text.replace("averages = 20", "averages = 8").replace("order = 14", "order = 14\nrefit = false")
     path = tmp_path / "identify.toml"
     path.write_text(text)
     setup = identify.load(path)
