@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from c_export_harness import build, run_c
 
+from aseismic.linear_systems import modal_properties
 from aseismic.studies import table_4_1
 from aseismic.studies.registry import reproducible
 
@@ -73,31 +74,36 @@ def test_calibrations_are_stated_and_reached(result):
     assert all(sources[key].startswith("calibrated") for key in calibrations)
 
 
-def test_identified_model_within_1_db_and_10_degrees_on_the_command_column(result):
-    for output, error in result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["u"].items():
-        assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, output
+def test_identified_model_within_1_db_and_10_degrees_of_the_rigs_measured_frfs(result):
+    """Where coherence > 0.9 below 50 Hz, every one of the ten transfer functions."""
+    for column, errors in result.data["identified"]["errors_coherence_above_0.9_below_50_hz"].items():
+        for output, error in errors.items():
+            assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, (column, output)
 
 
-def test_identified_model_phase_within_10_degrees_on_the_ground_column(result):
-    for output, error in result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["xg_dd"].items():
-        assert error["max_phase_deg"] <= 10.0, output
-        assert error["max_magnitude_db"] <= 1.25, output  # see the strict xfail below
-
-
-@pytest.mark.xfail(strict=True, reason="the ground column's ẍa2/ẍa3 fit is 1.1-1.2 dB off at a few lines: the table's "
-                                       "acceleration dips at the resonances, where the measured input is weakest "
-                                       "(the seed found the ground column harder too, L1243)")
-def test_identified_model_within_1_db_on_the_ground_column(result):
-    errors = result.data["identified"]["errors_coherence_above_0.9_below_50_hz"]["xg_dd"]
-    assert all(error["max_magnitude_db"] <= 1.0 for error in errors.values())
-
-
-def test_identified_modes_at_the_attached_peaks(result):
-    """The identified model's modes within 2 % of the seed's attached peaks 8.28, 24.9, 41.5 Hz."""
-    modes = [mode["frequency_hz"] for mode in result.data["identified"]["modes"]]
-    for peak in (8.28, 24.9, 41.5):
-        assert min(abs(f / peak - 1) for f in modes) <= 0.02, peak
+def test_identified_modes_are_the_rigs(result, experiment):
+    """Against the rig's own modes (bracing attached, table held: the system the tests identify):
+    frequencies within 0.5 %, damping within 15 %."""
+    truth_f, truth_z = modal_properties(experiment.rig.plant(attached=True, table_locked=True))
+    modes = result.data["identified"]["modes"]
+    for f, z in zip(truth_f, truth_z):
+        nearest = min(modes, key=lambda mode: abs(mode["frequency_hz"] / f - 1))
+        assert abs(nearest["frequency_hz"] / f - 1) < 0.005 and abs(nearest["damping_ratio"] / z - 1) < 0.15, f
     assert result.data["identified"]["states"] == 14
+
+
+def nearest_mode(result, peak):
+    return min(abs(mode["frequency_hz"] / peak - 1) for mode in result.data["identified"]["modes"])
+
+
+def test_identified_modes_within_2_percent_of_the_first_and_third_attached_peaks(result):
+    assert nearest_mode(result, 8.28) <= 0.02 and nearest_mode(result, 41.5) <= 0.02
+
+
+@pytest.mark.xfail(strict=True, reason="the rig's second attached mode is at 24.35 Hz (-2.2 %), a prediction of the "
+                                       "assumed mode shapes (the chapter 8 model's); the identification finds it")
+def test_identified_second_mode_within_2_percent_of_24_9_hz(result):
+    assert nearest_mode(result, 24.9) <= 0.02
 
 
 def test_csi_zeros_of_u_to_f_are_the_bare_structures_poles(result):

@@ -64,7 +64,7 @@ class IdentificationPlan:
     command_rms: float = 0.01
     averages: int = 20
     poles: dict = dataclasses.field(default_factory=lambda: {GROUND_ACCELERATION: 10, "u": 12})
-    fit_band: tuple[float, float] = (1.0, 100.0)
+    fit_band: tuple[float, float] = (1.0, 60.0)
     order: int = 14
     csi: bool = True
     seed: int = 1
