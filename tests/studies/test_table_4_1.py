@@ -113,7 +113,7 @@ def test_csi_zeros_of_u_to_f_are_the_bare_structures_poles(result):
 
 
 def test_loop_gains_agree_and_roll_off(result):
-    design = result.data["design"]
+    design = result.data["designs"]["Controlled"]
     assert design["passed_rule"]
     agreement = design["loop_gain"]
     assert agreement["max_difference_db_below_40_hz_coherent"] <= 2.0
@@ -122,7 +122,7 @@ def test_loop_gains_agree_and_roll_off(result):
 
 
 def test_controller_is_stable_on_the_rig(result, experiment):
-    design = result.data["design"]
+    design = result.data["designs"]["Controlled"]
     assert design["rig_closed_loop_spectral_radius"] < 1.0
     assert design["events"] == []
     run = experiment.designs[0].run

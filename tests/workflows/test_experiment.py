@@ -37,7 +37,10 @@ def config(tmp_path, changes=SHORT, extra=""):
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     directory = tmp_path_factory.mktemp("experiment")
-    main(["experiment", str(config(directory)), "--out", str(directory / "out")])
+    second = '\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\ncontrol_weight = 1e7\n'
+    text = config(directory).read_text().replace("[output]", second + "\n[output]")
+    (directory / "two.toml").write_text(text)
+    main(["experiment", str(directory / "two.toml"), "--out", str(directory / "out")])
     return directory / "out"
 
 
@@ -47,11 +50,15 @@ def test_a_short_experiment_writes_its_outputs(written):
             "figure-4.21.png", "manifest.json"} <= names
     table = json.loads((written / "table-4.1.json").read_text())
     assert [row["label"] for row in table["rows"]] == ["Uncontrolled", "Zeroed-Control", "Zeroed-Control (% reduction)",
-                                                      "Controlled", "Controlled (% reduction)"]
+                                                      "Controlled", "Controlled (% reduction)", "Light",
+                                                      "Light (% reduction)"]
+    assert table["rows"][-1]["seed"] == [None] * 5  # the seed has no such design
     summary = json.loads((written / "summary.json").read_text())
-    assert summary["design"]["control_weight"] == 1e6 and summary["design"]["rig_closed_loop_spectral_radius"] < 1
+    design = summary["designs"]["Controlled"]
+    assert design["control_weight"] == 1e6 and design["rig_closed_loop_spectral_radius"] < 1
+    assert summary["designs"]["Light"]["passed_rule"] and "figure-4.17-Light.png" in names
     with h5py.File(written / "tests.h5") as tests:
-        assert set(tests["tests"]) == {"uncontrolled", "zeroed-control", "Controlled"}
+        assert set(tests["tests"]) == {"uncontrolled", "zeroed-control", "Controlled", "Light"}
         assert tests["tests/Controlled"].attrs["fs"] == 1000.0
 
 

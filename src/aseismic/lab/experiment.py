@@ -292,10 +292,11 @@ def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_
     digital = digital_controller(controller, spec.dsp_fs)
     analytical = loop_gain(model, controller, _loop_grid(spec))
     passed = analytical.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
-    experimental = _experimental_loop_gain(rig, digital, spec)
+    experimental, unmeasured = _experimental_loop_gain(rig, digital, spec)
+    note = "; ".join(part for part in (note, unmeasured) if part)
     if not passed:
         return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, False,
-                             None, "fails the loop-gain rule: not run")
+                             None, "; ".join(part for part in ("fails the loop-gain rule: not run", note) if part))
     say(f"design {design.name}: closed-loop test")
     run = _run(rig, drive, analog_fs, spec, attached=True, controller=digital)
     return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, True, run,
@@ -328,7 +329,8 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
     return match, match.weight, ""
 
 
-def _experimental_loop_gain(rig: Rig, digital: DigitalController, spec: ExperimentSpec) -> LoopGainTest | None:
+def _experimental_loop_gain(rig: Rig, digital: DigitalController,
+                            spec: ExperimentSpec) -> tuple[LoopGainTest | None, str]:
     """The seed's loop-gain test on the rig (L637–639): the command driven by noise, the table held
     fixed as in the command's identification test."""
     plant = rig.plant(attached=True, table_locked=True)
@@ -340,6 +342,11 @@ def _experimental_loop_gain(rig: Rig, digital: DigitalController, spec: Experime
     try:
         return experimental_loop_gain(volts, digital, rms=spec.rule.rms, duration=spec.rule.duration,
                                       oversample=spec.test.analog_oversample, averages=spec.rule.averages,
-                                      seed=spec.test.seed)
-    except SimulationError:
-        return None
+                                      seed=spec.test.seed), ""
+    except SimulationError as exc:
+        return None, f"experimental loop gain not measured: {exc.message}"
+    except InputError as exc:
+        if "no power" not in exc.message:
+            raise
+        return None, (f"experimental loop gain not measured: the controller's output to {spec.rule.rms:g} V rms of "
+                      "command noise stays within one D/A step (raise loop_gain.rms)")

@@ -8,6 +8,7 @@ controller, and the uncontrolled, zeroed-control and controlled tests at 92.2 cm
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import control as ct
@@ -18,7 +19,7 @@ from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.lab.calibrate import attached_peaks
 from aseismic.lab.closed_loop import RigRun
-from aseismic.lab.experiment import ExperimentResult, run_experiment
+from aseismic.lab.experiment import DesignOutcome, ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
 from aseismic.measure.transfer import estimate_transfer
 from aseismic.measured import TestRecord
@@ -59,17 +60,16 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
 
 def study_result(result: ExperimentResult, name: str) -> StudyResult:
     """Table 4.1, its figures and the experiment's checks from an experiment on the chapter 4 rig."""
-    controlled = result.designs[0]
     runs = {"Uncontrolled": result.uncontrolled, "Zeroed-Control": result.zeroed}
     runs.update({design.spec.name: design.run for design in result.designs if design.run is not None})
     notes = {design.spec.name: design.note for design in result.designs}
     return StudyResult(
         name=name,
         tables=[_table(runs, notes)],
-        figures={**_frf_figures(runs), **_loop_gain_figure(result), **_bode(result)},
+        figures={**_frf_figures(runs), **_loop_gain_figures(result), **_bode(result)},
         data=checks(result),
-        provenance=provenance(None, rig=result.rig.name, control_weight=controlled.control_weight,
-                              drive_scale=result.drive_scale),
+        provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
+                              control_weights={d.spec.name: d.control_weight for d in result.designs}),
     )
 
 
@@ -119,15 +119,16 @@ def _reduction_note(label: str) -> str:
 
 
 def checks(result: ExperimentResult) -> dict:
-    """Calibrations, the rig's sources, the identified model against the seed and the rig, the
-    loop-gain checks and the controller: the numbers the acceptance names."""
+    """Calibrations, the rig's sources, the identified model against the seed and the rig, and per
+    design its loop-gain checks and its run: the numbers the acceptance names."""
     found = result.identification
     model = found.reduced
     errors = {name: response_errors(model, measured, band=(found.band[0], 50.0))
               for name, measured in found.measured.items()}
     frequencies, damping = modal_properties(model)
-    design = result.designs[0]
-    data = {
+    runs = {"Uncontrolled": result.uncontrolled, "Zeroed-Control": result.zeroed,
+            **{design.spec.name: design.run for design in result.designs if design.run is not None}}
+    return {
         "units": "SI unless a key says otherwise",
         "calibrations": [c.to_dict() for c in result.calibrations],
         "rig_sources": SOURCES.get(result.rig.name, {}),
@@ -141,23 +142,26 @@ def checks(result: ExperimentResult) -> dict:
             "seed_bare_modes_hz": list(SEED_BARE_HZ),
             "errors_coherence_above_0.9_below_50_hz": errors,
         },
-        "design": {
-            "control_weight": design.control_weight,
-            "rule_limit_weight": design.rule_weight,
-            "note": design.note,
-            "passed_rule": design.passed,
-            "analytical_last_above_minus_5_db_hz": design.analytical.last_frequency_above(),
-        },
-        "table_rms_m_s2": {label: run.rms[GROUND_ACCELERATION] for label, run in
-                           (("Uncontrolled", result.uncontrolled), ("Zeroed-Control", result.zeroed),
-                            *((("Controlled", design.run),) if design.run else ()))},
+        "designs": {design.spec.name: design_checks(result, design) for design in result.designs},
+        "table_rms_m_s2": {label: run.rms[GROUND_ACCELERATION] for label, run in runs.items()},
+    }
+
+
+def design_checks(result: ExperimentResult, design: DesignOutcome) -> dict:
+    """A design's weight (and how it was set), its loop gains against the rule and its run on the rig."""
+    data = {
+        "control_weight": design.control_weight,
+        "rule_limit_weight": design.rule_weight,
+        "note": design.note,
+        "passed_rule": design.passed,
+        "analytical_last_above_minus_5_db_hz": design.analytical.last_frequency_above(),
     }
     if design.experimental is not None:
-        data["design"]["loop_gain"] = loop_gain_agreement(result)
+        data["loop_gain"] = loop_gain_agreement(result, design)
     if design.run is not None:
-        data["design"]["events"] = [event.__dict__ for event in design.run.events]
-        data["design"]["rms_command_v"] = design.run.rms["u"]
-        data["design"]["rig_closed_loop_spectral_radius"] = design.run.spectral_radius
+        data["events"] = [dataclasses.asdict(event) for event in design.run.events]
+        data["rms_command_v"] = design.run.rms["u"]
+        data["rig_closed_loop_spectral_radius"] = design.run.spectral_radius
     return data
 
 
@@ -178,11 +182,10 @@ def force_zeros(model) -> list[float]:
     return sorted(float(abs(z) / (2 * np.pi)) for z in oscillatory)
 
 
-def loop_gain_agreement(result: ExperimentResult) -> dict:
+def loop_gain_agreement(result: ExperimentResult, design: DesignOutcome) -> dict:
     """Experimental against analytical (identified model) loop gain: the largest difference below
     40 Hz over every line and over lines with coherence > 0.9, and each one's last frequency at or
     above −5 dB."""
-    design = result.designs[0]
     test = design.experimental
     frequency = test.frequency_hz
     analytical = loop_gain(result.identification.reduced, design.controller, frequency)
@@ -199,17 +202,20 @@ def loop_gain_agreement(result: ExperimentResult) -> dict:
     }
 
 
-def _loop_gain_figure(result: ExperimentResult) -> dict[str, FigureSpec]:
-    design = result.designs[0]
-    analytical = design.analytical
-    curves = [Curve("analytical (identified model)", analytical.frequency_hz, analytical.magnitude_db, "-")]
-    if design.experimental is not None:
-        curves.append(Curve("experimental (rig, digital controller)", design.experimental.frequency_hz,
-                            design.experimental.experimental.magnitude_db, "."))
-    grid = design.analytical.frequency_hz
-    curves.append(Curve("−5 dB", grid, np.full(grid.size, -5.0), "k:"))
-    return {"figure-4.17": FigureSpec("Fig. 4.17: loop gain, analytical and experimental",
-                                      [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])}
+def _loop_gain_figures(result: ExperimentResult) -> dict[str, FigureSpec]:
+    """Fig. 4.17 for each design: the analytical and the experimental loop gain, and the −5 dB line."""
+    figures = {}
+    for k, design in enumerate(result.designs):
+        analytical = design.analytical
+        curves = [Curve("analytical (identified model)", analytical.frequency_hz, analytical.magnitude_db, "-")]
+        if design.experimental is not None:
+            curves.append(Curve("experimental (rig, digital controller)", design.experimental.frequency_hz,
+                                design.experimental.experimental.magnitude_db, "."))
+        curves.append(Curve("−5 dB", analytical.frequency_hz, np.full(analytical.frequency_hz.size, -5.0), "k:"))
+        key = "figure-4.17" if k == 0 else f"figure-4.17-{design.spec.name}"
+        figures[key] = FigureSpec(f"Fig. 4.17: loop gain of {design.spec.name}, analytical and experimental",
+                                  [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])
+    return figures
 
 
 def _frf_figures(runs: dict[str, RigRun]) -> dict[str, FigureSpec]:
@@ -221,7 +227,9 @@ def _frf_figures(runs: dict[str, RigRun]) -> dict[str, FigureSpec]:
         channels = {name: run.measured[name][last] for name in (GROUND_ACCELERATION, *CHANNELS)}
         record = TestRecord(label, run.fs, GROUND_ACCELERATION, channels)
         estimates[label] = estimate_transfer(record, list(CHANNELS), averages=8)
-    styles = {"Uncontrolled": "0.6", "Zeroed-Control": "C1--", "Controlled": "C0"}
+    designs = [label for label in estimates if label not in ("Uncontrolled", "Zeroed-Control")]
+    styles = {"Uncontrolled": "0.6", "Zeroed-Control": "C1--",
+              **{label: f"C{2 * k}" if k else "C0" for k, label in enumerate(designs)}}
     figures = {}
     for number, name in zip(range(18, 23), ("x_p", "a1", "a2", "a3", "f")):
         curves = []
