@@ -37,7 +37,8 @@ def config(tmp_path, changes=SHORT, extra=""):
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     directory = tmp_path_factory.mktemp("experiment")
-    second = '\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\ncontrol_weight = 1e7\n'
+    second = ('\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\n'
+              'control_weight = 1e7\n')
     text = config(directory).read_text().replace("[output]", second + "\n[output]")
     (directory / "two.toml").write_text(text)
     main(["experiment", str(directory / "two.toml"), "--out", str(directory / "out")])
