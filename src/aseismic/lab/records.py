@@ -13,7 +13,8 @@ command u is volts already), so the identified model is in volts, as the seed's 
 The analog signals are the exact periodic response of the rig to the periodic noise at
 ``oversample · fs``; every sensor adds its noise floor, and the acquisition chain of
 :func:`aseismic.measure.acquire` filters, samples and quantizes them (auto-ranged, as the analyzer's
-input amplifiers are set to fill the converters). The result is a :class:`~aseismic.measured.TestRecord`
+input amplifiers are set to fill the converters), each channel through its own filter, matched
+to within 1° as the seed's were (:data:`CUTOFF_SPREAD`). The result is a :class:`~aseismic.measured.TestRecord`
 that ``aseismic identify`` reads like a real one.
 """
 
@@ -36,6 +37,9 @@ CHANNELS = ("x_p", "a1", "a2", "a3", "f")
 """The measured outputs of the bracing rig (seed L1146): x_p, ẍa1–ẍa3 and f."""
 
 EXCITED = (GROUND_ACCELERATION, "u")
+CUTOFF_SPREAD = 0.0015
+"""The channels' anti-aliasing cutoffs differ by up to ±0.15 %: within 0.06 dB / 1° of each other up
+to 90 % of the cutoff, the XFM82's matching (L303)."""
 
 
 def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: float, fs: float, seed: int,
@@ -48,7 +52,7 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     rate = _validate.positive(fs, "fs")
     fine = factor * rate
     names = [name for name in outputs if name != excited]
-    seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 2)
+    seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 3)
     noise = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
     noise = noise[: noise.size - noise.size % factor]
     if excited == GROUND_ACCELERATION:
@@ -59,8 +63,10 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
         column = rig.plant(attached=True, table_locked=True)[names, "u"]
         analog = {"u": noise, **dict(zip(names, periodic_response(column, noise, fine)))}
     analog = rig.volts(analog)
-    antialias = AntiAliasFilter(0.4 * rate)
     floors = {name: rig.sensors[name].noise * rig.sensors[name].gain for name in analog if name in rig.sensors}
-    analog = with_sensor_noise(analog, fine, floors, (0.0, min(antialias.cutoff, 0.5 * fine)), seeds[1:])
-    sampled = acquire(analog, fine, rate, antialias, bits=bits)
+    analog = with_sensor_noise(analog, fine, floors, (0.0, min(0.4 * rate, 0.5 * fine)), seeds[1:])
+    spread = np.random.default_rng(seeds[-1]).uniform(-CUTOFF_SPREAD, CUTOFF_SPREAD, len(analog))
+    sampled = {}
+    for name, deviation in zip(analog, spread):  # each channel its own filter, matched as the XFM82s are
+        sampled |= acquire({name: analog[name]}, fine, rate, AntiAliasFilter(0.4 * rate * (1 + deviation)), bits=bits)
     return TestRecord(f"{excited}-test", rate, excited, sampled)
