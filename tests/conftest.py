@@ -8,9 +8,10 @@ import pytest
 
 @pytest.fixture(scope="session", autouse=True)
 def compiled_kernels():
-    """Compile the closed-loop and prescribed-motion kernels once, in this process, before any test
-    starts ``aseismic`` in subprocesses: numba writes its cache beside the sources, and a fresh
-    checkout would otherwise have many subprocesses compile the closed loop (~100 s) at once."""
+    """Compile the closed-loop kernel of the Table 8.1 damper's model and the prescribed-motion
+    kernel once, in this process, before any test starts ``aseismic`` in subprocesses: numba writes
+    its cache beside the sources, and a fresh checkout would otherwise have many subprocesses
+    compile the same kernels (~10 s each) at once."""
     from aseismic.devices import preset, simulate_prescribed, sinusoid
     from aseismic.excitation import el_centro
     from aseismic.semiactive import ConstantVoltage

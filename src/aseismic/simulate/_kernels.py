@@ -16,13 +16,25 @@ devices' parameters and states are one flat array each, read at per-device offse
 device and step cost a quarter of the run). The powers in the devices' rate bounds depend on the
 parameters only and are taken once per run (``devices._kernels.rate_constants``).
 
-``run_closed_loop`` runs one loop; ``run_closed_loop_batch`` runs many loops of the same shape in
-one call. Both release the GIL: the engine runs batches on several threads at once (threads, not
+``loop_kernel(mask)`` is the loop for devices of the model kinds in ``mask``: many loops of one
+shape in one call (a single run is a batch of one). Only the kinds a loop has are compiled into
+it, each kernel at its first call and then from numba's cache: all five models inlined into one
+loop took ~100 s to compile in a fresh checkout, one model a few seconds. The models are
+dispatched in the kernel's own code on the mask, a constant of the closure, so numba prunes the
+absent models before it inlines the present ones (a branch in an inlined helper is pruned only
+after the helper, every model in it, has been inlined). The per-model device step is a closure
+with the model a constant too (``_device_step``). Numba's on-disk cache
+does not notice an edit of an inlined function in another file: delete the ``.nbi``/``.nbc``
+files under ``__pycache__`` after editing ``devices/_kernels.py``.
+
+The kernels release the GIL: the engine runs batches on several threads at once (threads, not
 ``prange``: OpenMP's workers spin after each parallel region and slowed the Python assembly of the
 next runs by half). A device that would need more than
 ``max_substeps`` RK4 sub-steps in one plant step stops the run: ``status`` then holds
 ``(1, step index, sub-steps needed, device)`` and the histories end at that step.
 """
+
+import functools
 
 import numpy as np
 from numba import njit
@@ -43,6 +55,11 @@ from aseismic.semiactive._kernels import command
 
 OK, TOO_MANY_SUBSTEPS = 0, 1
 STATUS_SIZE = 4  # code, step index, sub-steps needed, device
+# One bit per device model kind (``kinds_mask``): module constants, so the loop's branch on
+# ``mask & BIT`` is pruned before typing.
+BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT = 1 << BINGHAM, 1 << GAMOTA_FILISKO, 1 << BOUC_WEN
+MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT = 1 << MODIFIED_BOUC_WEN, 1 << GENERALIZED
+_KIND_BITS = (BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT, MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT)
 
 
 @njit(cache=True, inline="always")
@@ -67,61 +84,35 @@ def _attachment_motion(motion, attach_c, attach_d, s, u):
     _matvec_add(motion, attach_d, u)
 
 
-@njit(cache=True, inline="always")
-def _device_forces(u, kinds, p, n_p, q, n_q, motion, commands):
-    # one call per model kind, the kind a constant: with the kind read from ``kinds`` the model's
-    # branches keep numba from pairing the reference counts of ``p`` and ``q`` (four atomic calls
-    # per force, a third of the Table 8.1 run)
-    for d in range(kinds.shape[0]):
-        kind, po, qo, x, v, c = kinds[d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1], commands[d]
-        if kind == GENERALIZED:
-            u[1 + d] = _force(GENERALIZED, p, po, q, qo, x, v, c)
-        elif kind == MODIFIED_BOUC_WEN:
-            u[1 + d] = _force(MODIFIED_BOUC_WEN, p, po, q, qo, x, v, c)
-        elif kind == BOUC_WEN:
-            u[1 + d] = _force(BOUC_WEN, p, po, q, qo, x, v, c)
-        elif kind == GAMOTA_FILISKO:
-            u[1 + d] = _force(GAMOTA_FILISKO, p, po, q, qo, x, v, c)
-        else:
-            u[1 + d] = _force(BINGHAM, p, po, q, qo, x, v, c)
+def _device_step(kind: int):
+    """The plant step of one device of model ``kind``, the kind a constant of the closure: numba
+    prunes the other models from it (the branches of the inlined device kernels) before the loop
+    kernel inlines it, so only that model is compiled into the loop.
+
+    ``step(p, po, q, qo, x0, v0, x1, v1, c, step, rate_0, rate_1, cap, work)`` advances the device
+    in as many equal RK4 sub-steps as its stiffness at the larger sliding velocity of the step's
+    ends needs (h·rho <= 1, see ``devices._kernels.rate_bound``) and returns ``(0, force at the
+    step's end)``, or ``(count, 0)`` where the count needed is above ``cap`` (the device is then
+    left as it was)."""
+
+    @njit(inline="always")
+    def device_step(p, po, q, qo, x0, v0, x1, v1, c, step, rate_0, rate_1, cap, work):
+        sliding = max(abs(_sliding_velocity(kind, p, po, q, qo, x0, v0, c)),
+                      abs(_sliding_velocity(kind, p, po, q, qo, x1, v1, c)))
+        needed = np.ceil(step * _rate_bound(kind, p, po, (rate_0, rate_1), sliding, c))
+        if needed > cap:
+            return needed, 0.0
+        _advance_interval(kind, p, po, q, qo, x0, v0, x1, v1, c, c, step, max(1, int(needed)), work)
+        return 0.0, _force(kind, p, po, q, qo, x1, v1, c)
+
+    return device_step
 
 
-@njit(cache=True, inline="always")
-def _advance_device(kind, p, po, q, qo, x0, v0, x1, v1, c, step, rate_0, rate_1, cap, work):
-    """Advance one device over a plant step in as many equal RK4 sub-steps as its stiffness at the
-    larger sliding velocity of the step's ends needs (h·rho <= 1, see ``devices._kernels.rate_bound``);
-    returns 0, or the count needed where it is above ``cap`` (the device is then left as it was)."""
-    sliding = max(abs(_sliding_velocity(kind, p, po, q, qo, x0, v0, c)),
-                  abs(_sliding_velocity(kind, p, po, q, qo, x1, v1, c)))
-    needed = np.ceil(step * _rate_bound(kind, p, po, (rate_0, rate_1), sliding, c))
-    if needed > cap:
-        return needed
-    _advance_interval(kind, p, po, q, qo, x0, v0, x1, v1, c, c, step, max(1, int(needed)), work)
-    return 0.0
-
-
-@njit(cache=True, inline="always")
-def _step_devices(u_next, kinds, p, n_p, q, n_q, motion, motion_next, commands, step, rates, cap, work, status):
-    """Advance every device over one plant step (``_advance_device``), then write their forces
-    into ``u_next``; a device needing more than ``cap`` sub-steps stops the loop with the count and
-    the device in ``status``. One call per model kind, as ``_device_forces``."""
-    for d in range(kinds.shape[0]):
-        kind, po, qo, c, r0, r1 = kinds[d], d * n_p, d * n_q, commands[d], rates[d, 0], rates[d, 1]
-        x0, v0, x1, v1 = motion[2 * d], motion[2 * d + 1], motion_next[2 * d], motion_next[2 * d + 1]
-        if kind == GENERALIZED:
-            over = _advance_device(GENERALIZED, p, po, q, qo, x0, v0, x1, v1, c, step, r0, r1, cap, work)
-        elif kind == MODIFIED_BOUC_WEN:
-            over = _advance_device(MODIFIED_BOUC_WEN, p, po, q, qo, x0, v0, x1, v1, c, step, r0, r1, cap, work)
-        elif kind == BOUC_WEN:
-            over = _advance_device(BOUC_WEN, p, po, q, qo, x0, v0, x1, v1, c, step, r0, r1, cap, work)
-        elif kind == GAMOTA_FILISKO:
-            over = _advance_device(GAMOTA_FILISKO, p, po, q, qo, x0, v0, x1, v1, c, step, r0, r1, cap, work)
-        else:
-            over = _advance_device(BINGHAM, p, po, q, qo, x0, v0, x1, v1, c, step, r0, r1, cap, work)
-        if over > 0.0:
-            status[0], status[2], status[3] = TOO_MANY_SUBSTEPS, int(min(over, 9e18)), d
-            return
-    _device_forces(u_next, kinds, p, n_p, q, n_q, motion_next, commands)
+# The models with states (a Bingham model's force is all there is to it).
+_gamota_filisko_step = _device_step(GAMOTA_FILISKO)
+_bouc_wen_step = _device_step(BOUC_WEN)
+_modified_bouc_wen_step = _device_step(MODIFIED_BOUC_WEN)
+_generalized_step = _device_step(GENERALIZED)
 
 
 @njit(cache=True, inline="always")
@@ -141,27 +132,29 @@ def _sample_controller(s, u, y, meas_c, meas_d, noise, k, xc, xc_next, ad, bd, c
 
 
 @njit(cache=True, inline="always")
+def _commands(commands, y, u, demands, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands,
+              n_dev):
+    """The devices' commands from their laws at a controller sample; the direct inputs' demands into ``u``."""
+    for d in range(n_dev):
+        channel = law_force_channels[d]
+        measured = y[channel] if channel >= 0 else u[1 + d]
+        demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
+        commands[d] = command(law_kinds[d], law_parameters[d], demand, measured)
+    for k in range(direct_demands.shape[0]):
+        u[1 + n_dev + k] = demands[direct_demands[k]]
+
+
+@njit(cache=True, inline="always")
 def _record(history, row, values):
     for i in range(values.shape[0]):
         history[row, i] = values[i]
 
 
-@njit(cache=True, nogil=True, error_model="numpy")
-def _run(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
-          ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels,
-          direct_demands, n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out,
-          demands_out, status):
-    """One loop over ``excitation[:n_steps + 1]``, recording into the ``*_out`` arrays (rows
-    ``0 .. n_steps // record_every``); ``status`` as the module docstring says.
-
-    ``error_model="numpy"``: a division by zero gives inf or nan (the run then reports divergence)
-    instead of raising; without the raising paths numba can pair and drop the reference counting
-    of the arrays handed to the inlined device kernels, which otherwise cost four atomic calls per
-    device evaluation.
-    """
-    ns, nu = gamma0.shape
+@njit(cache=True, inline="always")
+def _start(kinds, params, q0, status):
+    """A run's device arrays and rate constants, cleared status."""
     n_dev = kinds.shape[0]
-    n_p, n_q = params.shape[1], q0.shape[1]
+    n_p = params.shape[1]
     p = params.reshape(-1)  # C-contiguous: views, made once
     q = q0.copy().reshape(-1)
     rates = np.zeros((max(n_dev, 1), 2))
@@ -169,105 +162,143 @@ def _run(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_
         rates[d, 0], rates[d, 1] = rate_constants(kinds[d], p, d * n_p)
     for i in range(status.shape[0]):
         status[i] = 0
-
-    s, s_base, s_next = s0.copy(), np.empty(ns), np.empty(ns)
-    u, u_next, du = np.zeros(nu), np.zeros(nu), np.zeros(nu)
-    motion, motion_next = np.empty(2 * n_dev), np.empty(2 * n_dev)
-    y, demands = np.zeros(meas_c.shape[0]), np.zeros(cc.shape[0])
-    xc, xc_next = np.zeros(ad.shape[0]), np.zeros(ad.shape[0])
-    commands = np.zeros(n_dev)
-    work = np.empty(5 * max(1, n_q))
-    cap = float(max_substeps)
-
-    u[0] = excitation[0]
-    _attachment_motion(motion, attach_c, attach_d, s, u)
-    _device_forces(u, kinds, p, n_p, q, n_q, motion, commands)
-    to_sample, to_record, sample, row = 0, 0, 0, 0  # steps until the next sample / record
-    for j in range(n_steps + 1):
-        if to_sample == 0:
-            to_sample = n_sub
-            _sample_controller(s, u, y, meas_c, meas_d, noise, sample, xc, xc_next, ad, bd, cc, dc, demands)
-            sample += 1
-            for d in range(n_dev):
-                channel = law_force_channels[d]
-                measured = y[channel] if channel >= 0 else u[1 + d]
-                demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
-                commands[d] = command(law_kinds[d], law_parameters[d], demand, measured)
-            for k in range(direct_demands.shape[0]):
-                u[1 + n_dev + k] = demands[direct_demands[k]]
-        to_sample -= 1
-        if to_record == 0:
-            to_record = record_every
-            _record(states_out, row, s)
-            _record(inputs_out, row, u)
-            _record(commands_out, row, commands)
-            _record(demands_out, row, demands)
-            row += 1
-        to_record -= 1
-        if j == n_steps:
-            break
-
-        for i in range(nu):
-            u_next[i] = u[i]
-        u_next[0] = excitation[j + 1]
-        _zero(s_base)
-        _matvec_add(s_base, phi, s)
-        _matvec_add(s_base, gamma0, u)
-        # predictor: device forces held over the step
-        for i in range(ns):
-            s_next[i] = s_base[i] + gamma1[i, 0] * (u_next[0] - u[0])
-        _attachment_motion(motion_next, attach_c, attach_d, s_next, u_next)
-        _step_devices(u_next, kinds, p, n_p, q, n_q, motion, motion_next, commands, step, rates, cap, work,
-                      status)
-        if status[0] != OK:
-            status[1] = j
-            return
-        # corrector: forces linear over the step
-        for i in range(nu):
-            du[i] = u_next[i] - u[i]
-            u[i] = u_next[i]
-        for i in range(ns):
-            s[i] = s_base[i]
-        _matvec_add(s, gamma1, du)
-        _attachment_motion(motion, attach_c, attach_d, s, u)
-        _device_forces(u, kinds, p, n_p, q, n_q, motion, commands)
+    return p, q, rates
 
 
-@njit(cache=True, nogil=True)
-def run_closed_loop(phi, gamma0, gamma1, excitation, s0, attach_c, attach_d, meas_c, meas_d, noise,
-                    ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands,
-                    law_force_channels, direct_demands, n_sub, record_every, step, max_substeps):
-    """``q0`` holds one row of internal states per device (padded); returns the recorded
-    plant states, plant inputs, device commands and controller demands every ``record_every``
-    sub-steps, and the status (module docstring)."""
-    n_steps = excitation.shape[0] - 1
-    n_rec = n_steps // record_every + 1
-    states_out = np.zeros((n_rec, gamma0.shape[0]))
-    inputs_out = np.zeros((n_rec, gamma0.shape[1]))
-    commands_out = np.zeros((n_rec, kinds.shape[0]))
-    demands_out = np.zeros((n_rec, cc.shape[0]))
-    status = np.zeros(STATUS_SIZE, dtype=np.int64)
-    _run(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise, ad, bd, cc, dc,
-         kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands, n_sub,
-         record_every, step, max_substeps, states_out, inputs_out, commands_out, demands_out, status)
-    return states_out, inputs_out, commands_out, demands_out, status
+def kinds_mask(kinds) -> int:
+    """The bit set of the device model kinds in ``kinds`` (bit ``1 << kind`` per kind)."""
+    mask = 0
+    for kind in kinds:
+        mask |= 1 << int(kind)
+    return mask
 
 
-@njit(cache=True, nogil=True)
-def run_closed_loop_batch(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
-                          ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands,
-                          law_force_channels, direct_demands, n_sub, record_every, step, max_substeps,
-                          states_out, inputs_out, commands_out, demands_out, status):
-    """``run_closed_loop`` for many loops of one shape: every argument gains a leading
-    axis, one entry per run (``excitation`` and ``noise`` padded; run ``r`` uses
-    ``excitation[r, :n_steps[r] + 1]``), and the histories and statuses are written into the
-    preallocated ``*_out`` and ``status`` arrays (rows past a run's length are left alone)."""
-    for r in range(excitation.shape[0]):
-        _run(phi[r], gamma0[r], gamma1[r], excitation[r], n_steps[r], s0[r], attach_c[r], attach_d[r], meas_c[r],
-             meas_d[r], noise[r], ad[r], bd[r], cc[r], dc[r], kinds[r], params[r], q0[r], law_kinds[r],
-             law_parameters[r], law_demands[r], law_force_channels[r], direct_demands[r], n_sub[r],
-             record_every[r], step[r], max_substeps, states_out[r], inputs_out[r], commands_out[r], demands_out[r],
-             status[r])
+@functools.cache
+def loop_kernel(mask: int):
+    """The compiled loop for devices of the kinds in ``mask`` (``kinds_mask``; module docstring),
+    compiled at its first call and cached on disk per mask.
+
+    ``kernel(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
+    ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels,
+    direct_demands, n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out,
+    demands_out, status)`` runs many loops of one shape in one call: every argument but
+    ``max_substeps`` has a leading axis, one entry per run (``excitation`` and ``noise`` padded;
+    run ``r`` uses ``excitation[r, :n_steps[r] + 1]``); ``q0`` holds one row of internal states per
+    device (padded). The recorded plant states, plant inputs, device commands and controller demands
+    every ``record_every`` sub-steps, and the status (module docstring), are written into the
+    preallocated ``*_out`` and ``status`` arrays (rows past a run's length are left alone). A
+    device of a kind outside ``mask`` is not simulated: its force stays zero.
+
+    ``error_model="numpy"``: a division by zero gives inf or nan (the run then reports divergence)
+    instead of raising; without the raising paths numba can pair and drop the reference counting
+    of the arrays handed to the inlined device kernels, which otherwise cost four atomic calls per
+    device evaluation.
+    """
+    if not 0 <= mask < 1 << len(_KIND_BITS):
+        raise ValueError(f"not a mask of device kinds: {mask}")
+
+    @njit(cache=True, nogil=True, error_model="numpy")
+    def kernel(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise, ad, bd, cc,
+               dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands,
+               n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out, demands_out, status):
+        # The device models are dispatched here, in the kernel's own code, on ``mask`` (a constant
+        # of the closure): numba prunes the absent models' branches before it inlines the models.
+        # One call per model kind, the kind a constant: with the kind read from ``kinds`` the model's
+        # branches keep numba from pairing the reference counts of ``p`` and ``q`` (four atomic
+        # calls per force, a third of the Table 8.1 run).
+        ns, nu = gamma0.shape[1:]
+        n_dev, n_p, n_q = kinds.shape[1], params.shape[2], q0.shape[2]
+        cap = float(max_substeps)
+        for r in range(excitation.shape[0]):
+            p, q, rates = _start(kinds[r], params[r], q0[r], status[r])
+            s, s_base, s_next = s0[r].copy(), np.empty(ns), np.empty(ns)
+            u, u_next, du = np.zeros(nu), np.zeros(nu), np.zeros(nu)
+            motion, motion_next = np.empty(2 * n_dev), np.empty(2 * n_dev)
+            y, demands = np.zeros(meas_c.shape[1]), np.zeros(cc.shape[1])
+            xc, xc_next = np.zeros(ad.shape[1]), np.zeros(ad.shape[1])
+            commands = np.zeros(n_dev)
+            work = np.empty(5 * max(1, n_q))
+
+            u[0] = excitation[r, 0]
+            to_sample, to_record, sample, row = 0, 0, 0, 0  # steps until the next sample / record
+            for j in range(n_steps[r] + 1):
+                # the devices' forces at the step's start
+                _attachment_motion(motion, attach_c[r], attach_d[r], s, u)
+                for d in range(n_dev):
+                    kind, po, qo, x, v, c = kinds[r, d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1], commands[d]
+                    if mask & GENERALIZED_BIT and kind == GENERALIZED:
+                        u[1 + d] = _force(GENERALIZED, p, po, q, qo, x, v, c)
+                    elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
+                        u[1 + d] = _force(MODIFIED_BOUC_WEN, p, po, q, qo, x, v, c)
+                    elif mask & BOUC_WEN_BIT and kind == BOUC_WEN:
+                        u[1 + d] = _force(BOUC_WEN, p, po, q, qo, x, v, c)
+                    elif mask & GAMOTA_FILISKO_BIT and kind == GAMOTA_FILISKO:
+                        u[1 + d] = _force(GAMOTA_FILISKO, p, po, q, qo, x, v, c)
+                    elif mask & BINGHAM_BIT:
+                        u[1 + d] = _force(BINGHAM, p, po, q, qo, x, v, c)
+                if to_sample == 0:
+                    to_sample = n_sub[r]
+                    _sample_controller(s, u, y, meas_c[r], meas_d[r], noise[r], sample, xc, xc_next, ad[r], bd[r],
+                                       cc[r], dc[r], demands)
+                    sample += 1
+                    _commands(commands, y, u, demands, law_kinds[r], law_parameters[r], law_demands[r],
+                              law_force_channels[r], direct_demands[r], n_dev)
+                to_sample -= 1
+                if to_record == 0:
+                    to_record = record_every[r]
+                    _record(states_out[r], row, s)
+                    _record(inputs_out[r], row, u)
+                    _record(commands_out[r], row, commands)
+                    _record(demands_out[r], row, demands)
+                    row += 1
+                to_record -= 1
+                if j == n_steps[r]:
+                    break
+
+                for i in range(nu):
+                    u_next[i] = u[i]
+                u_next[0] = excitation[r, j + 1]
+                _zero(s_base)
+                _matvec_add(s_base, phi[r], s)
+                _matvec_add(s_base, gamma0[r], u)
+                # predictor: device forces held over the step
+                for i in range(ns):
+                    s_next[i] = s_base[i] + gamma1[r, i, 0] * (u_next[0] - u[0])
+                _attachment_motion(motion_next, attach_c[r], attach_d[r], s_next, u_next)
+                # the devices advance along the predicted motion; their forces at its end
+                for d in range(n_dev):
+                    kind, po, qo, c, r0, r1 = kinds[r, d], d * n_p, d * n_q, commands[d], rates[d, 0], rates[d, 1]
+                    x0, v0, x1, v1 = motion[2 * d], motion[2 * d + 1], motion_next[2 * d], motion_next[2 * d + 1]
+                    over = 0.0
+                    if mask & GENERALIZED_BIT and kind == GENERALIZED:
+                        over, u_next[1 + d] = _generalized_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1,
+                                                                cap, work)
+                    elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
+                        over, u_next[1 + d] = _modified_bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0,
+                                                                      r1, cap, work)
+                    elif mask & BOUC_WEN_BIT and kind == BOUC_WEN:
+                        over, u_next[1 + d] = _bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1, cap,
+                                                             work)
+                    elif mask & GAMOTA_FILISKO_BIT and kind == GAMOTA_FILISKO:
+                        over, u_next[1 + d] = _gamota_filisko_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1,
+                                                                   cap, work)
+                    elif mask & BINGHAM_BIT:
+                        u_next[1 + d] = _force(BINGHAM, p, po, q, qo, x1, v1, c)  # no states
+                    if over > 0.0:
+                        status[r, 0], status[r, 1] = TOO_MANY_SUBSTEPS, j
+                        status[r, 2], status[r, 3] = int(min(over, 9e18)), d
+                        break
+                if status[r, 0] != OK:
+                    break
+                # corrector: forces linear over the step
+                for i in range(nu):
+                    du[i] = u_next[i] - u[i]
+                    u[i] = u_next[i]
+                for i in range(ns):
+                    s[i] = s_base[i]
+                _matvec_add(s, gamma1[r], du)
+
+    return kernel
 
 
 @njit(cache=True, nogil=True)

@@ -367,15 +367,10 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         loop = assemble(plant, excitation, excitation_input=excitation_input, devices=devices,
                         controller=controller, direct=direct, sensor_noise=sensor_noise, seed=seed, step=step,
                         output_rate=output_rate, duration=duration)
-        phi, gamma0, gamma1 = _hold(loop)
-    c, d = loop.controller, loop.device_arrays
+        hold = _hold(loop)
     cap = max_substeps()
-    states, inputs, commands, demand_values, status = _kernels.run_closed_loop(
-        phi, gamma0, gamma1, loop.excitation, np.zeros(plant.nstates), loop.attach_c, loop.attach_d,
-        loop.meas_c, loop.meas_d, loop.noise, c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states,
-        d.law_kinds, d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
-        c.steps_per_sample, loop.record_every, loop.step, cap)
-    return _finish(loop, states, inputs, commands, demand_values, status, cap)
+    (outcome,) = _run_group([(0, loop, hold)], cap)  # the batched kernel, one run: one compiled loop
+    return _finish(loop, *outcome, cap)
 
 
 _CHUNK = 8  # runs per batched kernel call in simulate_many
@@ -419,7 +414,7 @@ def _shape(loop: LoopAssembly, phi) -> tuple:
     c, d = loop.controller, loop.device_arrays
     arrays = (phi, loop.attach_c, loop.attach_d, loop.meas_c, loop.meas_d, c.a, c.b, c.c, c.d, d.parameters,
               d.initial_states, loop.direct_demands)
-    return tuple(a.shape for a in arrays) + (loop.noise.shape[1],)
+    return tuple(a.shape for a in arrays) + (loop.noise.shape[1], _kernels.kinds_mask(d.kinds))
 
 
 def _stack(arrays, dtype=float) -> np.ndarray:
@@ -439,8 +434,8 @@ def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
     over the machine's cores, and return their responses in order: each equal to what
     :func:`simulate` returns for the same arguments.
 
-    Loops of one shape (plant order, devices and their state counts, controller and measurement
-    sizes) share one compiled call; excitations, durations, steps, rates, parameters, devices'
+    Loops of one shape (plant order, devices, their state counts and model kinds, controller and
+    measurement sizes) share one compiled call; excitations, durations, steps, rates, parameters, devices'
     models and laws, controllers and noise may all differ from loop to loop. Loops of different
     shapes are grouped and run one group after another. The first loop that fails (a device needing
     more sub-steps than the limit, a diverged response) raises its :class:`SimulationError` after
@@ -494,7 +489,8 @@ def _run_group(members, cap: int) -> list[tuple]:
     commands = np.zeros((runs, rows, ds[0].kinds.shape[0]))
     demands = np.zeros((runs, rows, cs[0].c.shape[0]))
     status = np.zeros((runs, _kernels.STATUS_SIZE), dtype=np.int64)
-    _kernels.run_closed_loop_batch(
+    kernel = _kernels.loop_kernel(_kernels.kinds_mask(np.concatenate([d.kinds for d in ds])))
+    kernel(
         _stack([h[0] for _, _, h in members]), _stack([h[1] for _, _, h in members]),
         _stack([h[2] for _, _, h in members]), _padded([loop.excitation for loop in loops]), n_steps,
         np.zeros((runs, ns)), _stack([lp.attach_c for lp in loops]), _stack([lp.attach_d for lp in loops]),
