@@ -239,14 +239,24 @@ def test_bad_configs_are_one_line_exit_2_before_any_run(tmp_path, extra, words):
 def test_a_failed_run_is_stored_counted_and_not_retried(tmp_path, monkeypatch):
     from aseismic.errors import SimulationError
 
-    simulate = workflow._simulate
+    simulate, simulate_many = workflow._simulate, workflow.simulate_many
+
+    def fails(setup, strategy):
+        return strategy == "passive-on" and setup.excitation.name == "synthetic-002"
 
     def diverging(context, setup, strategy):
-        if strategy == "passive-on" and setup.excitation.name == "synthetic-002":
+        if fails(setup, strategy):
             raise SimulationError("diverged", field="step")
         return simulate(context, setup, strategy)
 
+    def diverging_batch(runs, **common):  # the batched engine raises a batch's first failure
+        passive_on = [r for r in runs if r.get("devices") and r.get("controller") is None]
+        if any(r["excitation"].name == "synthetic-002" for r in passive_on):
+            raise SimulationError("diverged", field="step")
+        return simulate_many(runs, **common)
+
     monkeypatch.setattr(workflow, "_simulate", diverging)
+    monkeypatch.setattr(workflow, "simulate_many", diverging_batch)
     result, runs = run(tiny(tmp_path))
     failed = [r for r in runs if r["status"] == "failed"]
     assert [r["key"] for r in failed] == ["r001-a00-s0000-passive-on", "r001-a00-s0001-passive-on"]
@@ -254,15 +264,22 @@ def test_a_failed_run_is_stored_counted_and_not_retried(tmp_path, monkeypatch):
     assert result.data["failed"] == 2 and result.data["statistics"]["passive-on"]["runs"] == 2
     assert result.data["statistics"]["passive-on"]["responses"]["x3"]["peak_ratio"]["count"] == 2
     monkeypatch.setattr(workflow, "_simulate", simulate)
+    monkeypatch.setattr(workflow, "simulate_many", simulate_many)
     again, _ = run(tiny(tmp_path))
     assert again.data["computed"] == 0 and again.data["failed"] == 2
+    # the other runs of the failed run's batch, run alone, give what the batched engine gives
+    fresh, fresh_runs = run(tiny(tmp_path, out="fresh", name="fresh.toml"))
+    assert fresh.data["failed"] == 0
+    assert [r for r in runs if r["status"] == "ok"] == [r for r in fresh_runs if r["key"] not in
+                                                        {f["key"] for f in failed}]
 
 
 def test_a_bug_in_a_run_reaches_the_caller(tmp_path, monkeypatch):
-    def broken(context, setup, strategy):
+    def broken(*args, **kwargs):
         raise RuntimeError("a bug")
 
     monkeypatch.setattr(workflow, "_simulate", broken)
+    monkeypatch.setattr(workflow, "simulate_many", broken)
     with pytest.raises(RuntimeError, match="a bug"):
         run(tiny(tmp_path))
     assert not list((tmp_path / "out.store" / "runs").iterdir())

@@ -118,9 +118,14 @@ class StrategyRunner:
         self.plant = setup.building.state_space({FORCE: setup.floor})
 
     def simulate(self, **kwargs) -> Response:
+        return simulate(**self.arguments(**kwargs))
+
+    def arguments(self, **kwargs) -> dict:
+        """``simulate``'s arguments for this setup and ``kwargs`` (devices, controller, ...), as
+        ``simulate_many`` takes a run."""
         s = self.setup
-        return simulate(self.plant, s.excitation, excitation_input=GROUND_ACCELERATION, step=s.step,
-                        sensor_noise=s.sensor_noise, seed=s.seed, output_rate=self.output_rate(), **kwargs)
+        return dict(plant=self.plant, excitation=s.excitation, excitation_input=GROUND_ACCELERATION, step=s.step,
+                    sensor_noise=s.sensor_noise, seed=s.seed, output_rate=self.output_rate(), **kwargs)
 
     def output_rate(self) -> float:
         """Histories at 1 kHz where that is a whole number of steps, else at the controller's rate."""
@@ -137,15 +142,24 @@ class StrategyRunner:
         return lqg_controller(self.plant, measurements=s.measured(), control=FORCE, disturbance=GROUND_ACCELERATION,
                               weights=weights, control_weight=r, noise_ratio=s.noise_ratio)
 
+    def passive_arguments(self, voltage: float) -> dict:
+        return self.arguments(devices=[self.damper(ConstantVoltage(voltage))])
+
     def passive(self, voltage: float) -> StrategyRun:
         name = "passive-on" if voltage > 0 else "passive-off"
-        return StrategyRun(name, self.simulate(devices=[self.damper(ConstantVoltage(voltage))]))
+        return StrategyRun(name, simulate(**self.passive_arguments(voltage)))
 
-    def clipped_optimal(self) -> StrategyRun:
-        design = self.design(self.setup.regulated(), self.setup.r)
-        response = self.simulate(devices=[self.damper(ClippedOptimal(self.setup.v_max, DESIRED_FORCE))],
-                                 controller=Controller(design.controller, self.setup.sample_rate))
-        return StrategyRun("clipped-optimal", response, design)
+    def clipped_optimal_design(self):
+        return self.design(self.setup.regulated(), self.setup.r)
+
+    def clipped_optimal_arguments(self, design) -> dict:
+        return self.arguments(devices=[self.damper(ClippedOptimal(self.setup.v_max, DESIRED_FORCE))],
+                              controller=Controller(design.controller, self.setup.sample_rate))
+
+    def clipped_optimal(self, design=None) -> StrategyRun:
+        """The clipped-optimal run with ``design`` (default: designed on this setup's model)."""
+        design = self.clipped_optimal_design() if design is None else design
+        return StrategyRun("clipped-optimal", simulate(**self.clipped_optimal_arguments(design)), design)
 
     def ideal_active(self, r: float) -> StrategyRun:
         design = self.design(self.setup.ideal_active_regulated(), r)

@@ -3,9 +3,10 @@ run on Dask, stored run by run so that an interrupted ensemble resumes.
 
 A *run* is one (record, amplitude, parameter sample, strategy) simulation. :func:`plan` lists them
 in a fixed order with a stable key and a digest of their inputs; :func:`run` computes those the
-store lacks, in chunks, one Dask task per chunk (:func:`compute_chunk`, which writes each run's
-result to the store as it finishes), then reads the statistics from the store alone, so a resumed
-ensemble and an uninterrupted one give identical statistics.
+store lacks, in chunks, one Dask task per chunk (:func:`compute_chunk`, which runs a few runs at a
+time through the batched engine and writes each run's result to the store as its batch finishes),
+then reads the statistics from the store alone, so a resumed ensemble and an uninterrupted one give
+identical statistics.
 
 The config schema, the store and the Dask setup are in ``docs/ensemble.md``.
 """
@@ -29,9 +30,7 @@ import numpy as np
 
 from aseismic._blas import single_threaded_blas
 from aseismic.errors import AseismicError, InputError
-from aseismic.semiactive import ClippedOptimal
-from aseismic.signals import DESIRED_FORCE
-from aseismic.simulate.engine import Controller
+from aseismic.simulate.engine import simulate_many
 from aseismic.simulate.strategies import SemiActiveSetup, StrategyRun, StrategyRunner, run_strategies, summarize
 from aseismic.structures import ShearBuilding
 from aseismic.workflows.ensemble_config import Ensemble, load
@@ -42,6 +41,7 @@ __all__ = ["Ensemble", "RunContext", "RunSpec", "compute_chunk", "default_worker
 
 CHUNKS_PER_WORKER = 8  # tasks per worker: small enough to balance, and a kill loses at most a chunk each
 MAX_CHUNK = 32
+BATCH = 8  # runs per batched engine call in a chunk
 SCHEDULER_TIMEOUT_S = 10
 
 
@@ -124,42 +124,96 @@ def _nominal_design(context: RunContext):
 
 
 def _simulate(context: RunContext, setup: SemiActiveSetup, strategy: str) -> StrategyRun:
+    """One run alone."""
     if strategy == "clipped-optimal" and context.design == "nominal":
-        runner = StrategyRunner(setup)
-        design = _nominal_design(context)
-        response = runner.simulate(devices=[runner.damper(ClippedOptimal(setup.v_max, DESIRED_FORCE))],
-                                   controller=Controller(design.controller, setup.sample_rate))
-        return StrategyRun(strategy, response, design)
+        return StrategyRunner(setup).clipped_optimal(_nominal_design(context))
     # ideal-active tunes itself to the clipped-optimal peak force on the sampled model
     return run_strategies(setup, [strategy])[strategy]
 
 
-def compute_run(context: RunContext, spec: RunSpec) -> dict:
-    """One run's result: peaks and rms of every response (SI), or the failure's message."""
-    result = {"key": spec.key, "digest": spec.digest, "record": context.records[spec.record].name,
-              "record_index": spec.record, "amplitude": context.amplitudes[spec.amplitude],
-              "amplitude_index": spec.amplitude, "sample": spec.sample,
-              "factors": {name: float(f) for name, f in zip(context.parameters, context.factors[spec.sample])},
-              "strategy": spec.strategy}
+def _one_simulation(context: RunContext, setup: SemiActiveSetup, strategy: str) -> tuple[dict, object] | None:
+    """``simulate``'s arguments and the design of a run that is one simulation, the same as
+    ``_simulate`` runs; None for ideal-active (it tunes its design by simulating)."""
+    runner = StrategyRunner(setup)
+    if strategy == "none":
+        return runner.arguments(), None
+    if strategy in ("passive-off", "passive-on"):
+        return runner.passive_arguments(setup.v_max if strategy == "passive-on" else 0.0), None
+    if strategy == "clipped-optimal":
+        design = _nominal_design(context) if context.design == "nominal" else runner.clipped_optimal_design()
+        return runner.clipped_optimal_arguments(design), design
+    return None
+
+
+def _simulate_all(context: RunContext, runs: list[tuple[SemiActiveSetup, str]]) -> list:
+    """Each (setup, strategy) run's StrategyRun, or the AseismicError that ended it. The runs that
+    are one simulation go through the batched engine together (``simulate_many``); ideal-active
+    runs, and every run of a batch in which one failed (the batch raises the first failure), run
+    alone (``_simulate``). Either way a run's response is the same, bit for bit."""
+    outcomes, batch = [None] * len(runs), []
+    for position, (setup, strategy) in enumerate(runs):
+        try:
+            prepared = _one_simulation(context, setup, strategy)
+        except AseismicError as exc:  # an impossible design
+            outcomes[position] = exc
+            continue
+        if prepared is not None:
+            batch.append((position, strategy, *prepared))
     try:
-        setup = context.setup_for(spec)
-        summary = summarize(_simulate(context, setup, spec.strategy), setup.building.n)
-    except AseismicError as exc:  # a diverged simulation or an impossible design: a result, not a crash
-        return {**result, "status": "failed", "error": str(exc)}
-    return {**result, "status": "ok", **summary}
+        responses = simulate_many([arguments for _, _, arguments, _ in batch])
+    except AseismicError:
+        responses = None
+    if responses is not None:
+        for (position, strategy, _, design), response in zip(batch, responses):
+            outcomes[position] = StrategyRun(strategy, response, design)
+    for position, (setup, strategy) in enumerate(runs):
+        if outcomes[position] is None:
+            try:
+                outcomes[position] = _simulate(context, setup, strategy)
+            except AseismicError as exc:  # a diverged simulation or an impossible design
+                outcomes[position] = exc
+    return outcomes
+
+
+def _header(context: RunContext, spec: RunSpec) -> dict:
+    return {"key": spec.key, "digest": spec.digest, "record": context.records[spec.record].name,
+            "record_index": spec.record, "amplitude": context.amplitudes[spec.amplitude],
+            "amplitude_index": spec.amplitude, "sample": spec.sample,
+            "factors": {name: float(f) for name, f in zip(context.parameters, context.factors[spec.sample])},
+            "strategy": spec.strategy}
+
+
+def compute_runs(context: RunContext, specs: list[RunSpec]) -> list[dict]:
+    """The runs' results, in order: peaks and rms of every response (SI), or the failure's message
+    (a diverged simulation or an impossible design is a result, not a crash)."""
+    results, runs = [_header(context, spec) for spec in specs], []
+    for result, spec in zip(results, specs):
+        try:
+            runs.append((context.setup_for(spec), spec.strategy))
+        except AseismicError as exc:
+            result.update(status="failed", error=str(exc))
+    pending = [result for result in results if "status" not in result]
+    for result, (setup, _), outcome in zip(pending, runs, _simulate_all(context, runs)):
+        if isinstance(outcome, AseismicError):
+            result.update(status="failed", error=str(outcome))
+        else:
+            result.update(status="ok", **summarize(outcome, setup.building.n))
+    return results
 
 
 def compute_chunk(context: RunContext, specs: list[RunSpec], store: str | None = None) -> list[dict]:
-    """Compute a chunk of runs (one Dask task); with ``store``, write each run's result there
-    atomically as soon as it is done. Returns the results in the order of ``specs``."""
+    """Compute a chunk of runs (one Dask task), ``BATCH`` at a time through the batched engine;
+    with ``store``, write each run's result there atomically as soon as its batch is done (a kill
+    loses at most the batch in flight, which no store holds). Returns the results in the order of
+    ``specs``."""
     target = RunStore(Path(store)) if store is not None else None
     results = []
     with single_threaded_blas():
-        for spec in specs:
-            result = compute_run(context, spec)
-            if target is not None:
-                target.write(result)
-            results.append(result)
+        for start in range(0, len(specs), BATCH):
+            for result in compute_runs(context, specs[start:start + BATCH]):
+                if target is not None:
+                    target.write(result)
+                results.append(result)
     return results
 
 
