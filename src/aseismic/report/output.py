@@ -36,7 +36,7 @@ def write_files(result: StudyResult, directory: Path, data_name: str = "summary.
         paths.append(_write(directory / data_name, json.dumps(json_safe(result.data), indent=2, allow_nan=False)))
     for table in result.tables:
         stem = f"table-{table.name}"
-        paths += [_write(directory / f"{stem}.md", to_markdown(table) + "\n"),
+        paths += [_write(directory / f"{stem}.md", to_markdown(table, tolerances=True) + "\n"),
                   _write(directory / f"{stem}.csv", to_csv(table)),
                   _write(directory / f"{stem}.json", to_json_text(table))]
     if result.provenance:

@@ -19,27 +19,49 @@ def to_json_text(table: Table) -> str:
     return json.dumps(table.to_json(), indent=2)
 
 
-def to_markdown(table: Table, digits: int = 3) -> str:
-    """Each cell as ``computed (seed, ±%)``."""
+def has_seed(table: Table) -> bool:
+    """Whether any row has a seed value to compare with."""
+    return any(value is not None for row in table.rows for value in row.seed)
+
+
+def to_markdown(table: Table, digits: int = 3, tolerances: bool = False) -> str:
+    """Each cell as ``computed (seed, ±%)``; with ``tolerances``, where the table has a seed value,
+    two more columns: each row's stated tolerance (percent of the seed's value, ``_tolerance_text``)
+    and its note. (The terminal prints the table without them, the written files have them.)"""
+    extra = ["tolerance", "note"] if tolerances and has_seed(table) else []
     lines = [f"Table {table.name}: {table.title}", "",
-             "| " + " | ".join(["response", *table.columns]) + " |",
-             "|" + "---|" * (len(table.columns) + 1)]
+             "| " + " | ".join(["response", *table.columns, *extra]) + " |",
+             "|" + "---|" * (len(table.columns) + len(extra) + 1)]
     section = None
     for row in table.rows:
         if row.section and row.section != section:
             section = row.section
-            lines.append(f"| **{section}** |" + " |" * len(table.columns))
+            lines.append(f"| **{section}** |" + " |" * (len(table.columns) + len(extra)))
         cells = [_cell(v, s, digits) for v, s in zip(row.values, row.seed)]
+        if extra:
+            cells += [_tolerance_text(row.tolerances()), " ".join((row.note or "").split()).replace("|", "\\|")]
         lines.append("| " + " | ".join([row.label, *cells]) + " |")
     return "\n".join(lines)
 
 
+def _tolerance_text(tolerances: list[float | None]) -> str:
+    """``±10%`` for a whole row, ``±10% / – / ±15%`` column by column where they differ; ``–``
+    where none is stated."""
+    texts = ["–" if t is None else f"±{t:g}%" for t in tolerances]
+    return texts[0] if len(set(texts)) == 1 else " / ".join(texts)
+
+
 def to_csv(table: Table) -> str:
+    """Values, then the seed's, then (where the table has a seed value) each column's stated
+    tolerance in percent and the row's note."""
+    extra = has_seed(table)
     buffer = io.StringIO()
     writer = csv.writer(buffer)
-    writer.writerow(["section", "label", *table.columns, *(f"seed {c}" for c in table.columns)])
+    writer.writerow(["section", "label", *table.columns, *(f"seed {c}" for c in table.columns),
+                     *([f"tolerance % {c}" for c in table.columns] + ["note"] if extra else [])])
     for row in table.rows:
-        writer.writerow([row.section or "", row.label, *_blank(row.values), *_blank(row.seed)])
+        tolerance = _blank(row.tolerances()) + [row.note or ""] if extra else []
+        writer.writerow([row.section or "", row.label, *_blank(row.values), *_blank(row.seed), *tolerance])
     return buffer.getvalue()
 
 

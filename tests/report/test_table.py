@@ -1,0 +1,35 @@
+"""The written tables show each row's stated tolerance and note where the table has seed values;
+the table printed on the terminal does not."""
+
+import csv
+import io
+
+from aseismic.report.table import to_csv, to_markdown
+from aseismic.studies.result import Row, Table
+
+SEEDED = Table("9.9", "A test", ["A", "B"], [
+    Row("x (cm)", [1.0, 2.0], [1.1, 2.1], tolerance=10.0),
+    Row("y (cm)", [3.0, None], [3.3, None], tolerance=[15.0, None], note="B: a seed misprint | see README"),
+])
+UNSEEDED = Table("9.8", "No seed", ["A"], [Row("x (cm)", [1.0], [None])])
+
+
+def test_markdown_files_show_tolerance_and_note_columns():
+    lines = to_markdown(SEEDED, tolerances=True).splitlines()
+    assert lines[2] == "| response | A | B | tolerance | note |"
+    assert lines[3] == "|---|---|---|---|---|"
+    assert lines[4].endswith("| ±10% |  |")
+    assert lines[5].endswith("| ±15% / – | B: a seed misprint \\| see README |")
+
+
+def test_the_printed_table_and_tables_without_seed_values_have_no_such_columns():
+    assert "tolerance" not in to_markdown(SEEDED)
+    assert to_markdown(UNSEEDED, tolerances=True) == to_markdown(UNSEEDED)
+    assert "tolerance" not in to_csv(UNSEEDED)
+
+
+def test_csv_has_a_tolerance_per_column_and_the_note():
+    rows = list(csv.reader(io.StringIO(to_csv(SEEDED))))
+    assert rows[0][-3:] == ["tolerance % A", "tolerance % B", "note"]
+    assert rows[1][-3:] == ["10", "10", ""]
+    assert rows[2][-3:] == ["15", "", "B: a seed misprint | see README"]
