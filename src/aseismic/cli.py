@@ -517,6 +517,8 @@ def _interrupt_watchdog() -> None:
     except ValueError:  # not the main thread (an embedding application): no watchdog
         return
 
+    for previous in _WAKEUP[1:]:  # main ran before in this process: end that watchdog (its receiver sees EOF)
+        previous.close()
     _WAKEUP[:] = [receiver, sender]  # the sockets must outlive this function: a collected sender closes its fd,
     # and the signal's byte would then go to whatever file reuses the number (seen: a segfault in numba)
 
@@ -524,8 +526,13 @@ def _interrupt_watchdog() -> None:
         signal.signal(signal.SIGINT, _exit_interrupted)
 
     def watch():
-        while signal.SIGINT not in receiver.recv(16):
-            pass
+        while True:
+            woken = receiver.recv(16)
+            if not woken:  # end of file: main ran again in this process and replaced the sockets
+                receiver.close()
+                return
+            if signal.SIGINT in woken:
+                break
         threading.Event().wait(INTERRUPT_GRACE_S)
         print("aseismic: interrupted", file=sys.stderr, flush=True)
         os._exit(130)

@@ -191,3 +191,23 @@ def test_sigint_in_a_compiled_loop_ends_within_two_seconds(tmp_path):
     assert process.returncode == 130, stderr
     assert stderr.strip().splitlines()[-1] == "aseismic: interrupted"
     _check_outputs(tmp_path / "run", time.time(), process.returncode)
+
+
+def test_main_run_again_in_one_process_keeps_one_watchdog_and_no_spinning_thread(capsys):
+    """Each run installs a new wakeup socket pair; the previous watchdog must end (it used to spin on
+    the closed socket's end of file, one busy thread per earlier run: tests calling main() slowed
+    everything after them)."""
+    import threading
+    import time
+
+    from aseismic.cli import main
+
+    for _ in range(3):
+        main(["reproduce", "--list"])
+    time.sleep(0.2)
+    watchdogs = [t for t in threading.enumerate() if t.name == "aseismic-interrupt"]
+    assert len(watchdogs) == 1
+    start = time.process_time()
+    time.sleep(0.5)
+    assert time.process_time() - start < 0.2  # nothing spins while the process sleeps
+    assert "ResourceWarning" not in capsys.readouterr().err
