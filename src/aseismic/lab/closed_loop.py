@@ -133,44 +133,23 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
     inputs = list(controller.inputs)
     names = list(REPORTED)
     column = plant[names, "u"]
-    a, b, c, d = (np.asarray(m, float) for m in (column.A, column.B, column.C, column.D))
-    phi, gamma = _zero_order_hold(a, b[:, 0], 1.0 / fine)
-    rows = [names.index(name) for name in inputs]
+    c, d = np.asarray(column.C, float), np.asarray(column.D, float)[:, 0]
+    step, step_in, read, read_u = _filtered_fine_system(column, [names.index(name) for name in inputs], filt, fine)
     gains = np.array([rig.sensors[name].gain for name in inputs])
-    a_f, b_f, c_f, d_f = filt.state_space(fine)
-    order, channels = a_f.shape[0], len(inputs)
-    # z = [x; filter states of each measured channel], one fine step, input u held.
-    size = phi.shape[0] + order * channels
-    step = np.zeros((size, size))
-    step_in = np.zeros(size)
-    step[: phi.shape[0], : phi.shape[0]] = phi
-    step_in[: phi.shape[0]] = gamma
-    for j, row in enumerate(rows):
-        block = slice(phi.shape[0] + j * order, phi.shape[0] + (j + 1) * order)
-        step[block, block] = a_f
-        step[block, : phi.shape[0]] = b_f @ c[row:row + 1]
-        step_in[block] = b_f[:, 0] * d[row, 0]
-    read = np.zeros((channels, size))  # filtered measurement (SI) at a sampling instant
-    read_u = np.zeros(channels)
-    for j, row in enumerate(rows):
-        block = slice(phi.shape[0] + j * order, phi.shape[0] + (j + 1) * order)
-        read[j, block] = c_f[0]
-        read[j, : phi.shape[0]] += d_f[0, 0] * c[row]
-        read_u[j] = d_f[0, 0] * d[row, 0]
     lifted, before, after = _lift(step, step_in, ratio, _update_step(controller, ratio))
     radius = _spectral_radius(lifted, before, after, read * gains[:, None], read_u * gains, controller)
-    report = np.hstack([c, np.zeros((len(names), size - phi.shape[0]))])
+    report = np.hstack([c, np.zeros((len(names), step.shape[0] - c.shape[1]))])
     drive_measured = np.column_stack([drive_part[name] for name in inputs]) if inputs else np.zeros((samples, 0))
-    z = np.zeros(size)
+    z = np.zeros(step.shape[0])
     held = 0.0
     u = np.zeros(samples)
     truth = np.zeros((samples, len(names)))
-    filtered = np.zeros((samples, channels))
+    filtered = np.zeros((samples, len(inputs)))
     controller.reset()
     for k in range(samples):
         sensed = read @ z + read_u * held
         filtered[k] = sensed
-        truth[k] = report @ z + d[:, 0] * held
+        truth[k] = report @ z + d * held
         command = controller.step_values((drive_measured[k] + sensed) * gains)[0]
         u[k] = command
         z = lifted @ z + before * held + after * command
@@ -178,9 +157,31 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
         if not np.isfinite(command) or abs(command) > 1e6:
             raise SimulationError(f"the closed loop diverged at t = {k / controller.fs:.3f} s", field="controller")
     control = {name: truth[:, i] for i, name in enumerate(names)}
-    for j, name in enumerate(inputs):
-        control[name] = filtered[:, j]
+    control.update({name: filtered[:, j] for j, name in enumerate(inputs)})
     return control, u, tuple(controller.monitor.events), radius
+
+
+def _filtered_fine_system(column, rows, filt, fine):
+    """One fine step of the rig's command column (zero-order hold) with the anti-aliasing filter of
+    each measured output ``rows``: z ← step z + step_in u, on z = [x; filter states by channel], and
+    what a sampling instant reads, ``read z + read_u u`` (SI)."""
+    a, b, c, d = (np.asarray(m, float) for m in (column.A, column.B, column.C, column.D))
+    phi, gamma = _zero_order_hold(a, b[:, 0], 1.0 / fine)
+    a_f, b_f, c_f, d_f = filt.state_space(fine)
+    n, order = phi.shape[0], a_f.shape[0]
+    size = n + order * len(rows)
+    step, step_in = np.zeros((size, size)), np.zeros(size)
+    step[:n, :n], step_in[:n] = phi, gamma
+    read, read_u = np.zeros((len(rows), size)), np.zeros(len(rows))
+    for j, row in enumerate(rows):
+        block = slice(n + j * order, n + (j + 1) * order)
+        step[block, block] = a_f
+        step[block, :n] = b_f @ c[row:row + 1]
+        step_in[block] = b_f[:, 0] * d[row, 0]
+        read[j, block] = c_f[0]
+        read[j, :n] = d_f[0, 0] * c[row]
+        read_u[j] = d_f[0, 0] * d[row, 0]
+    return step, step_in, read, read_u
 
 
 def _spectral_radius(lifted, before, after, read, read_u, controller) -> float:

@@ -46,7 +46,6 @@ from aseismic.signals import GROUND_ACCELERATION
 __all__ = ["BroadbandTest", "DesignSpec", "DesignOutcome", "ExperimentResult", "ExperimentSpec",
            "IdentificationPlan", "LoopGainRule", "run_experiment", "rule_limit"]
 
-UNCONTROLLED, ZEROED = "Uncontrolled", "Zeroed-Control"
 SEARCH_PERIOD_S = 10.0
 """The drive period of the authority search's runs (the final test runs the full period)."""
 
