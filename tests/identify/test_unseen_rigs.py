@@ -103,10 +103,13 @@ def identify(plant, measured, band, weights):
 WORST = {}
 
 
-KNOWN_MISSES = {18: "damping of a lightly damped mode 27 % off (weights 0.47/0.13)",
-                26: "damping of a lightly damped mode 19 % off (weights 0.30/0.14)"}
-"""Rigs the pipeline does not yet meet the acceptance on (magnitude and phase pass, damping does
-not); strict, so that a fix shows."""
+KNOWN_MISSES = {18: "damping of the 13.23 Hz mode (0.02 %: half-power bandwidth 0.006 Hz) 27 % high: narrower "
+                    "than the 0.04 Hz lines of 300 s / 12 averages; 1200 s records bring it to 6 %",
+                26: "damping of the 4.24 Hz mode (0.19 %: half-power bandwidth 0.016 Hz) 19 % high: narrower "
+                    "than the 0.04 Hz lines of 300 s / 12 averages; 1200 s records bring it to 2 %"}
+"""Rigs the pipeline does not meet the acceptance on (magnitude and phase pass, damping does not):
+the measurement's frequency resolution, not the fit, limits them (the joint common-pole fit gives the
+same models). Strict, so that a change shows."""
 
 
 IN_EVERY_RUN = 4
