@@ -43,8 +43,9 @@ from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.measured import TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 
-__all__ = ["BroadbandTest", "DesignSpec", "DesignOutcome", "ExperimentResult", "ExperimentSpec",
-           "IdentificationPlan", "LoopGainRule", "run_experiment", "rule_limit"]
+__all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "ExperimentResult", "ExperimentSpec", "IdentificationPlan",
+           "LoopGainRule", "broadband_drive", "broadband_test", "calibrate_rig", "design_controller",
+           "digital_controller", "identification_records", "identify_records", "run_experiment", "rule_limit"]
 
 SEARCH_PERIOD_S = 10.0
 """The drive period of the authority search's runs (the final test runs the full period)."""
@@ -161,15 +162,15 @@ class ExperimentResult:
 def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None = None) -> ExperimentResult:
     """Run the procedure of the module docstring; ``progress`` is told each step as it starts."""
     say = progress or (lambda message: None)
-    rig, calibrations = _calibrate(spec, say)
+    rig, calibrations = calibrate_rig(spec, say)
     say("identification tests")
-    records = _identification_records(rig, spec.identification)
+    records = identification_records(rig, spec.identification)
     say("identification: H1, fits, stacking, reduction")
-    identified = _identify(records, spec.identification)
+    identified = identify_records(records, spec.identification)
     say("uncontrolled and zeroed-control tests")
-    drive, analog_fs, scale = _test_drive(rig, spec)
-    uncontrolled = _run(rig, drive, analog_fs, spec, attached=False)
-    zeroed = _run(rig, drive, analog_fs, spec, attached=True)
+    drive, analog_fs, scale = broadband_drive(rig, spec)
+    uncontrolled = broadband_test(rig, drive, analog_fs, spec, attached=False)
+    zeroed = broadband_test(rig, drive, analog_fs, spec, attached=True)
     outcomes = []
     for design in spec.designs:
         say(f"design {design.name}")
@@ -178,7 +179,8 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
                             scale)
 
 
-def _calibrate(spec: ExperimentSpec, say) -> tuple[Rig, list[Calibration]]:
+def calibrate_rig(spec: ExperimentSpec, say=lambda message: None) -> tuple[Rig, list[Calibration]]:
+    """Step 1: ``spec.rig`` with what ``spec`` calibrates set, and the calibrations."""
     rig, found = spec.rig, []
     if spec.sensor_gain is not None:
         say("calibration: position-sensor gain")
@@ -193,14 +195,16 @@ def _calibrate(spec: ExperimentSpec, say) -> tuple[Rig, list[Calibration]]:
     return rig, found
 
 
-def _identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, TestRecord]:
+def identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, TestRecord]:
+    """Step 2: one identification test per input, by input name."""
     common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
     return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms,
                                                      seed=plan.seed, **common),
             "u": identification_test(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)}
 
 
-def _identify(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
+def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
+    """Step 2: H1 estimates, column fits (CSI on u → f), stacking, balanced reduction and refit."""
     measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, list(CHANNELS), averages=plan.averages)
                                               for name, record in records.items()}
     csi = CsiOption("f", ("u",)) if plan.csi else None
@@ -221,7 +225,7 @@ def _period_samples(spec: ExperimentSpec) -> int:
     return int(round(_validate.positive(spec.test.period, "test.period") * fine))
 
 
-def _test_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, float]:
+def broadband_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, float]:
     """The table command of the broadband test, its rate, and the factor from a unit-rms flat
     acceleration to it: the level at which the uncontrolled test measures the test's rms."""
     fine = spec.test.analog_oversample * spec.dsp_fs
@@ -234,7 +238,8 @@ def _test_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, floa
     return drive * scale, fine, scale
 
 
-def _run(rig, drive, analog_fs, spec, attached, controller=None) -> RigRun:
+def broadband_test(rig, drive, analog_fs, spec, attached, controller=None) -> RigRun:
+    """Step 6: one broadband test of the rig with ``spec.test``'s settling and seed."""
     return rig_test(rig, drive, analog_fs, fs=spec.dsp_fs, attached=attached, controller=controller,
                     settle=spec.test.settle, seed=spec.test.seed)
 
@@ -297,7 +302,7 @@ def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_
         return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, False,
                              None, "; ".join(part for part in ("fails the loop-gain rule: not run", note) if part))
     say(f"design {design.name}: closed-loop test")
-    run = _run(rig, drive, analog_fs, spec, attached=True, controller=digital)
+    run = broadband_test(rig, drive, analog_fs, spec, attached=True, controller=digital)
     return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, True, run,
                          note)
 
@@ -307,11 +312,11 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
     meet the rule (r ≥ ``limit``); if none reaches it, the rule's limit, with a note."""
     target = _validate.positive(design.force_rms, f"design.{design.name}.force_rms")
     short = dataclasses.replace(spec, test=dataclasses.replace(spec.test, settle=2.0, period=SEARCH_PERIOD_S))
-    search_drive, _, _ = _test_drive(rig, short)
+    search_drive, _, _ = broadband_drive(rig, short)
 
     def force(weight):
         try:
-            run = _run(rig, search_drive, analog_fs, short, attached=True,
+            run = broadband_test(rig, search_drive, analog_fs, short, attached=True,
                        controller=digital_controller(design_controller(model, design, weight), spec.dsp_fs))
         except SimulationError:
             return None

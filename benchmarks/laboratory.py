@@ -1,0 +1,57 @@
+"""Laboratory timings: the stages of the chapter 4 experiment (``aseismic reproduce table-4.1``).
+
+Run: ``python benchmarks/laboratory.py [RUNS]``. Prints one JSON line per stage with the median and
+range of its wall time over RUNS repetitions (default 3); the closed-loop test is the one the table
+reports (5 s settling plus a 40 s drive period at 1 kHz, the digital controller in the loop).
+Figures are reported in the README; nothing here passes or fails on time.
+"""
+
+import json
+import platform
+import statistics
+import sys
+import time
+
+from aseismic.lab import experiment
+from aseismic.lab.presets import chapter_4_experiment
+
+CONTROL_WEIGHT = 5.0e5  # about the weight the authority search settles on (the rule's limit)
+
+
+def timed(runs, stage):
+    times, result = [], None
+    for _ in range(runs):
+        start = time.perf_counter()
+        result = stage()
+        times.append(time.perf_counter() - start)
+    return result, {"runs": runs, "median_s": round(statistics.median(times), 3),
+                    "min_s": round(min(times), 3), "max_s": round(max(times), 3)}
+
+
+def main(runs: int) -> None:
+    spec = chapter_4_experiment()
+    plan = spec.identification
+    print(json.dumps({"machine": platform.processor() or platform.machine(), "python": platform.python_version()}))
+    (rig, _), line = timed(runs, lambda: experiment.calibrate_rig(spec))
+    print(json.dumps({"stage": "calibration (sensor gain and table)", **line}))
+    records, line = timed(runs, lambda: experiment.identification_records(rig, plan))
+    print(json.dumps({"stage": f"identification records (2 x {plan.duration:g} s at {plan.fs:g} Hz)", **line}))
+    found, line = timed(runs, lambda: experiment.identify_records(records, plan))
+    print(json.dumps({"stage": f"identification (H1, fits, stacking, reduction to {plan.order}, refit)", **line}))
+    (drive, analog_fs, _), line = timed(runs, lambda: experiment.broadband_drive(rig, spec))
+    print(json.dumps({"stage": "test drive and its level", **line}))
+    design = spec.designs[0]
+    controller, line = timed(runs, lambda: experiment.design_controller(found.reduced, design, CONTROL_WEIGHT))
+    print(json.dumps({"stage": "H2/LQG design on the identified model", **line}))
+    digital = experiment.digital_controller(controller, spec.dsp_fs)
+    _, line = timed(runs, lambda: experiment.broadband_test(rig, drive, analog_fs, spec, attached=True))
+    print(json.dumps({"stage": "zeroed-control test (no controller)", **line}))
+    _, line = timed(runs, lambda: experiment.broadband_test(rig, drive, analog_fs, spec, attached=True,
+                                                            controller=digital))
+    samples = int((spec.test.settle + spec.test.period) * spec.dsp_fs)
+    print(json.dumps({"stage": f"controlled test ({samples} samples, digital controller in the loop)", **line,
+                      "us_per_sample": round(1e6 * line["median_s"] / samples, 1)}))
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
