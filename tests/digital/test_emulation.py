@@ -6,19 +6,10 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from aseismic.design import lqg_controller
 from aseismic.digital import tustin
 from aseismic.errors import InputError
-from aseismic.structures import three_story_mr_benchmark
 
 FS = 1000.0
-
-
-@pytest.fixture(scope="module")
-def chapter_8():
-    plant = three_story_mr_benchmark().state_space({"f": 1})
-    return lqg_controller(plant, measurements=["a1", "a2", "a3", "d1"], control="f", disturbance="xg_dd",
-                          weights={"a3": 1.0}, control_weight=1e-17, noise_ratio=50.0).controller
 
 
 def lead_lag():

@@ -12,22 +12,13 @@ import pytest
 from c_export_harness import build, run_c
 
 from aseismic.cli import build_parser
-from aseismic.design import lqg_controller
 from aseismic.digital import Converter, DigitalController, export_c, seed_converters, seed_latency, tustin
 from aseismic.errors import AseismicError, InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.io import write_model
-from aseismic.structures import three_story_mr_benchmark
 
 FS = 1000.0
 SECONDS = 10.0
-
-@pytest.fixture(scope="module")
-def chapter_8():
-    plant = three_story_mr_benchmark().state_space({"f": 1})
-    return lqg_controller(plant, measurements=["a1", "a2", "a3", "d1"], control="f", disturbance="xg_dd",
-                          weights={"a3": 1.0}, control_weight=1e-17, noise_ratio=50.0).controller
-
 
 def broadband(spans, seconds=SECONDS, seed=11):
     """Independent 0–200 Hz noise on each input, rms a quarter of its span."""
@@ -62,24 +53,26 @@ def test_double_precision_matches_python_sample_for_sample(chapter_8, tmp_path):
     np.testing.assert_allclose(rms, [python.rms[name] for name in controller.inputs], rtol=1e-12)
 
 
-def test_double_precision_without_converters(chapter_8, tmp_path):
-    """The bare eqs. 2.48–2.49 (no quantization to hide differences under a step)."""
-    controller = DigitalController(chapter_8, fs=FS)
+def bare_difference(system, directory, precision) -> float:
+    """max |Δu| / max |u| of the C export in ``precision`` against the Python runtime, without
+    converters (no quantization to hide differences under a step)."""
+    controller = DigitalController(system, fs=FS)
     measurements = broadband({"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0})
     python = controller.run(measurements).commands["fc"]
-    commands, _, _ = run_c(build(controller, "bare", tmp_path, "double"), controller, measurements)
-    difference = relative(commands[:, 0], python)
+    commands, _, _ = run_c(build(controller, f"bare_{precision}", directory, precision), controller, measurements)
+    return relative(commands[:, 0], python)
+
+
+def test_double_precision_without_converters(chapter_8, tmp_path):
+    """The bare eqs. 2.48–2.49."""
+    difference = bare_difference(chapter_8, tmp_path, "double")
     print(f"C double (no converters) vs Python: {difference:.3g}")
     assert difference <= 1e-9
 
 
 def test_single_precision_agreement_is_measured(chapter_8, tmp_path):
     """float arithmetic (the TMS320C30's): the agreement measured here is stated in docs/digital.md."""
-    controller = DigitalController(chapter_8, fs=FS)
-    measurements = broadband({"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0})
-    python = controller.run(measurements).commands["fc"]
-    commands, _, _ = run_c(build(controller, "single", tmp_path, "single"), controller, measurements)
-    difference = relative(commands[:, 0], python)
+    difference = bare_difference(chapter_8, tmp_path, "single")
     print(f"C single vs Python double: max |Δu| / max |u| = {difference:.3g}")
     assert np.finfo(np.float32).eps < difference <= 1e-3
 
