@@ -122,12 +122,13 @@ def _identify(args) -> None:
 
 
 def _experiment(args) -> None:
+    from aseismic.lab.experiment import progress_steps
     from aseismic.report import to_markdown
     from aseismic.workflows import experiment as workflow
 
     setup = workflow.load(args.config)
     directory = _output_directory(args.out, setup.directory)
-    with _progress(workflow.STEPS + 3 * len(setup.spec.designs), lambda step: step) as progress:
+    with _progress(progress_steps(setup.spec), lambda step: step) as progress:
         found, result = workflow.run(setup, progress)
     paths = workflow.write(found, result, directory)
     for calibration in found.calibrations:

@@ -26,12 +26,22 @@ from aseismic.studies.registry import reproducible
 POINTS = 10.0
 
 
+STEPS_TOLD = []
+
+
 @pytest.fixture(scope="module")
 def experiment():
     from aseismic.lab.experiment import run_experiment
     from aseismic.lab.presets import chapter_4_experiment
 
-    return run_experiment(chapter_4_experiment())
+    return run_experiment(chapter_4_experiment(), STEPS_TOLD.append)
+
+
+def test_progress_is_told_every_counted_step(experiment):
+    from aseismic.lab.experiment import progress_steps
+    from aseismic.lab.presets import chapter_4_experiment
+
+    assert len(STEPS_TOLD) == progress_steps(chapter_4_experiment())
 
 
 @pytest.fixture(scope="module")

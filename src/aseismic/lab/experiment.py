@@ -45,7 +45,8 @@ from aseismic.signals import GROUND_ACCELERATION
 
 __all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "ExperimentResult", "ExperimentSpec", "IdentificationPlan",
            "LoopGainRule", "broadband_drive", "broadband_test", "calibrate_rig", "design_controller",
-           "digital_controller", "identification_records", "identify_records", "run_experiment", "rule_limit"]
+           "digital_controller", "identification_records", "identify_records", "progress_steps", "run_experiment",
+           "rule_limit"]
 
 SEARCH_PERIOD_S = 10.0
 """The drive period of the authority search's runs (the final test runs the full period)."""
@@ -127,6 +128,16 @@ class ExperimentSpec:
     sensor_gain: tuple[float, int] | None = None
     table: tuple[str, float] | None = None
 
+    @property
+    def analog_fs(self) -> float:
+        """The fine rate (Hz) that stands for the rig's analog signals in the broadband tests."""
+        return self.test.analog_oversample * self.dsp_fs
+
+    @property
+    def period_samples(self) -> int:
+        """Samples of one drive period at :attr:`analog_fs`."""
+        return int(round(_validate.positive(self.test.period, "test.period") * self.analog_fs))
+
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class DesignOutcome:
@@ -157,6 +168,14 @@ class ExperimentResult:
     zeroed: RigRun
     designs: tuple[DesignOutcome, ...]
     drive_scale: float
+
+
+def progress_steps(spec: ExperimentSpec) -> int:
+    """How many steps :func:`run_experiment` tells ``progress`` at most (a design that fails the
+    loop-gain rule skips its closed-loop test)."""
+    calibrations = (spec.sensor_gain is not None) + (spec.table is not None)
+    per_design = [2 + (design.force_rms is not None) for design in spec.designs]
+    return calibrations + 3 + sum(per_design)
 
 
 def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None = None) -> ExperimentResult:
@@ -213,25 +232,17 @@ def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -
 
 def _test_lines(spec: ExperimentSpec) -> np.ndarray:
     """The spectral lines of the broadband test's drive."""
-    fine = spec.test.analog_oversample * spec.dsp_fs
-    samples = _period_samples(spec)
-    lines = np.fft.rfftfreq(samples, 1.0 / fine)
+    lines = np.fft.rfftfreq(spec.period_samples, 1.0 / spec.analog_fs)
     low, high = spec.test.band
     return lines[(lines > 0) & (lines >= low) & (lines <= high)]
-
-
-def _period_samples(spec: ExperimentSpec) -> int:
-    fine = spec.test.analog_oversample * spec.dsp_fs
-    return int(round(_validate.positive(spec.test.period, "test.period") * fine))
 
 
 def broadband_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, float]:
     """The table command of the broadband test, its rate, and the factor from a unit-rms flat
     acceleration to it: the level at which the uncontrolled test measures the test's rms."""
-    fine = spec.test.analog_oversample * spec.dsp_fs
-    samples = _period_samples(spec)
-    flat = band_limited_white_noise((samples - 1) / fine, 1.0 / fine, 1.0, spec.test.band, spec.test.seed,
-                                    flat=True).acceleration
+    fine = spec.analog_fs
+    flat = band_limited_white_noise((spec.period_samples - 1) / fine, 1.0 / fine, 1.0, spec.test.band,
+                                    spec.test.seed, flat=True).acceleration
     drive = rig.drive(flat, fine)
     probe = rig_test(rig, drive, fine, fs=spec.dsp_fs, attached=False, settle=0.0, seed=spec.test.seed)
     scale = spec.test.rms / probe.rms[GROUND_ACCELERATION]

@@ -79,6 +79,19 @@ class Section:
                              field=self.field(key))
         return {name: _validate.finite_number(number, f"{self.field(key)}.{name}") for name, number in value.items()}
 
+    def band(self, key: str, default=None, required: bool = False) -> tuple[float, float] | None:
+        """A frequency band ``[f_lo, f_hi]`` in Hz, 0 <= f_lo < f_hi."""
+        band = self.typed(key, list, None, required)
+        if band is None:
+            return default
+        field = self.field(key)
+        if len(band) != 2:
+            raise InputError(f"must be [f_lo, f_hi] in Hz, got {band!r}", field=field)
+        low, high = (_validate.non_negative(value, field) for value in band)
+        if not low < high:
+            raise InputError(f"must be [f_lo, f_hi] with f_lo < f_hi, got {band!r}", field=field)
+        return low, high
+
     def typed(self, key: str, kind, default=None, required: bool = False):
         value = self.get(key, default, required)
         if value is not None and not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:

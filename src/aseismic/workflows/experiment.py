@@ -35,7 +35,6 @@ from aseismic.workflows.config import Section, read_toml
 __all__ = ["ExperimentSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/experiment"
-STEPS = 7  # progress steps before the designs: calibrations (2), tests, identification, open tests
 
 
 @dataclasses.dataclass(frozen=True)
@@ -98,34 +97,21 @@ def _table(calibrate: Section):
     return output, rms
 
 
-def _pair(section: Section, key: str, default):
-    value = section.typed(key, list, None)
-    if value is None:
-        return default
-    if len(value) != 2:
-        raise InputError(f"must be [low, high] in Hz, got {value!r}", field=section.field(key))
-    low, high = (non_negative(v, section.field(key)) for v in value)
-    if not low < high:
-        raise InputError(f"must have low < high, got {value!r}", field=section.field(key))
-    return (low, high)
-
-
 def _identification(section: Section) -> IdentificationPlan:
     base = IdentificationPlan()
     poles = section.typed("poles", dict, base.poles)
-    unknown = sorted(set(poles) - {GROUND_ACCELERATION, "u"})
-    if unknown or set(poles) != {GROUND_ACCELERATION, "u"}:
+    if set(poles) != {GROUND_ACCELERATION, "u"}:
         raise InputError(f"needs poles for {GROUND_ACCELERATION!r} and 'u' exactly, got {sorted(poles)}",
                          field="identification.poles")
     plan = IdentificationPlan(
         fs=positive(section.get("fs", base.fs), "identification.fs"),
         duration=positive(section.get("duration", base.duration), "identification.duration"),
-        band=_pair(section, "band", base.band),
+        band=section.band("band", base.band),
         ground_rms=positive(section.get("ground_rms", base.ground_rms), "identification.ground_rms"),
         command_rms=positive(section.get("command_rms", base.command_rms), "identification.command_rms"),
         averages=integer_in(section.get("averages", base.averages), 1, 10**4, "identification.averages"),
         poles={name: integer_in(count, 1, 200, f"identification.poles.{name}") for name, count in poles.items()},
-        fit_band=_pair(section, "fit_band", base.fit_band),
+        fit_band=section.band("fit_band", base.fit_band),
         order=integer_in(section.get("order", base.order), 1, 200, "identification.order"),
         csi=section.typed("csi", bool, base.csi),
         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "identification.seed"),
@@ -151,7 +137,7 @@ def _rule(section: Section) -> LoopGainRule:
 def _test(section: Section) -> BroadbandTest:
     base = BroadbandTest()
     test = BroadbandTest(rms=positive(section.get("rms", base.rms), "test.rms"),
-                         band=_pair(section, "band", base.band),
+                         band=section.band("band", base.band),
                          period=positive(section.get("period", base.period), "test.period"),
                          settle=non_negative(section.get("settle", base.settle), "test.settle"),
                          seed=integer_in(section.get("seed", base.seed), 0, 2**62, "test.seed"))
@@ -173,12 +159,13 @@ def _designs(tables) -> tuple[DesignSpec, ...]:
         measurements = section.names("measurements", list(CHANNELS), choices=CHANNELS)
         noise_ratio = positive(section.get("noise_ratio", 50.0), section.field("noise_ratio"))
         weight, force = section.get("control_weight"), section.get("force_rms")
-        if (weight is None) == (force is None):
-            raise InputError("give exactly one of control_weight and force_rms", field=f"design[{k}]")
         section.done()
-        designs.append(DesignSpec(name, weights, tuple(measurements), noise_ratio,
-                                  None if weight is None else positive(weight, f"design[{k}].control_weight"),
-                                  None if force is None else positive(force, f"design[{k}].force_rms")))
+        try:
+            designs.append(DesignSpec(name, weights, tuple(measurements), noise_ratio,
+                                      None if weight is None else positive(weight, f"design[{k}].control_weight"),
+                                      None if force is None else positive(force, f"design[{k}].force_rms")))
+        except InputError as exc:
+            raise exc.with_field(f"design[{k}]") if exc.field == f"design.{name}" else exc from None
     return tuple(designs)
 
 

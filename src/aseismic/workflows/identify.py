@@ -64,7 +64,7 @@ def load(path) -> IdentifySetup:
     inputs = tuple(_names(root, "inputs"))
     outputs = tuple(_names(root, "outputs"))
     fit = root.section("fit")
-    band = _band(fit)
+    band = fit.band("band")
     poles = _per_input(fit, "poles", inputs, required=True, check=_degree)
     zeros = _per_input(fit, "zeros", inputs, required=False, check=_degree)
     averages = integer_in(fit.get("averages", required=True), 1, 10**6, "fit.averages")
@@ -85,7 +85,7 @@ def load(path) -> IdentifySetup:
     faults = _fault_option(root)
     root.done()
     data_path = Path(data) if Path(data).is_absolute() else path.parent / data
-    return IdentifySetup(data_path, inputs, outputs, tuple(band) if band else None, poles, zeros, averages,
+    return IdentifySetup(data_path, inputs, outputs, band, poles, zeros, averages,
                          overlap, order, weights, csi, directory, refit, faults)
 
 
@@ -101,18 +101,6 @@ def _names(section: Section, key: str) -> list[str]:
     if not names or not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
         raise InputError(f"must be a list of distinct channel names, got {names!r}", field=section.field(key))
     return names
-
-
-def _band(fit: Section):
-    band = fit.typed("band", list)
-    if band is None:
-        return None
-    if len(band) != 2:
-        raise InputError(f"must be [f_lo, f_hi] in Hz, got {band!r}", field="fit.band")
-    low, high = (non_negative(value, "fit.band") for value in band)
-    if not low < high:
-        raise InputError(f"must be [f_lo, f_hi] with f_lo < f_hi, got {band!r}", field="fit.band")
-    return [low, high]
 
 
 def _degree(value, field: str):
