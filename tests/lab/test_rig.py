@@ -72,7 +72,7 @@ def test_the_table_dips_at_the_structures_resonances(rig):
     """Shake-table–structure interaction: the measured table acceleration per unit of the bare
     table's falls at the attached resonances."""
     frequency = np.linspace(2.0, 60.0, 5801)
-    ratio = np.abs(rig.frequency_response("xg_dd", "drive", frequency) / rig.table.bare_response(frequency))
+    ratio = np.abs(rig.frequency_response(["xg_dd"], "drive", frequency)[0] / rig.table.bare_response(frequency))
     for peak in attached_peaks(rig)[:2]:
         assert ratio[np.argmin(np.abs(frequency - peak))] < 0.7
 

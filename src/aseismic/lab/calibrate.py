@@ -22,7 +22,8 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.lab.rig import Rig
 
-__all__ = ["Calibration", "attached_peaks", "calibrate_sensor_gain", "calibrate_table", "flat_drive_rms"]
+__all__ = ["Calibration", "attached_peaks", "calibrate_sensor_gain", "calibrate_table", "flat_drive_rms",
+           "local_maxima"]
 
 _PEAK_GRID = np.linspace(1.0, 100.0, 19801)
 
@@ -46,13 +47,17 @@ class Calibration:
                 f"{self.achieved:.4g} (seed {self.printed:g})")
 
 
-def attached_peaks(rig: Rig, frequency_hz=_PEAK_GRID, output: str = "a1") -> np.ndarray:
-    """Frequencies (Hz) of the local maxima of |ẍg → ``output``| with the bracing attached, u = 0."""
-    ratio = (rig.frequency_response(output, "drive", frequency_hz)
-             / rig.frequency_response("xg_dd", "drive", frequency_hz))
-    magnitude = np.abs(ratio)
+def local_maxima(frequency_hz, magnitude) -> np.ndarray:
+    """The frequencies of a sampled magnitude's interior local maxima."""
+    magnitude = np.asarray(magnitude)
     inner = np.flatnonzero((magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] > magnitude[2:])) + 1
     return np.asarray(frequency_hz)[inner]
+
+
+def attached_peaks(rig: Rig, frequency_hz=_PEAK_GRID, output: str = "a1") -> np.ndarray:
+    """Frequencies (Hz) of the local maxima of |ẍg → ``output``| with the bracing attached, u = 0."""
+    response, table = rig.frequency_response([output, "xg_dd"], "drive", frequency_hz)
+    return local_maxima(frequency_hz, np.abs(response / table))
 
 
 def calibrate_sensor_gain(rig: Rig, peak_hz: float, peak: int, bracket=(1.0, 100.0)) -> tuple[Rig, Calibration]:
@@ -82,11 +87,11 @@ def flat_drive_rms(rig: Rig, outputs, level: float, lines_hz, attached: bool = F
     bare-table acceleration is flat over the spectral lines ``lines_hz`` (exact for a periodic drive
     of equal-amplitude lines)."""
     lines = _validate.finite_array(lines_hz, "lines_hz", ndim=1, min_size=1)
-    bare = rig.table.bare_response(lines)
-    table = np.abs(rig.frequency_response("xg_dd", "drive", lines, attached) / bare)
-    scale = level / np.sqrt(np.mean(table**2))
-    return {name: float(scale * np.sqrt(np.mean(np.abs(rig.frequency_response(name, "drive", lines, attached)
-                                                         / bare) ** 2))) for name in outputs}
+    names = list(outputs)
+    per_bare = np.abs(rig.frequency_response(["xg_dd", *names], "drive", lines, attached)
+                      / rig.table.bare_response(lines))
+    rms = np.sqrt(np.mean(per_bare**2, axis=1))
+    return {name: float(level * value / rms[0]) for name, value in zip(names, rms[1:])}
 
 
 def calibrate_table(rig: Rig, output: str, rms: float, level: float, lines_hz,

@@ -7,10 +7,13 @@ numbers), *assumed* (not in the seed: a stated choice) and *calibrated* (not in 
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import scipy.linalg
 
 from aseismic.errors import InputError
+from aseismic.lab.experiment import DesignSpec, ExperimentSpec
 from aseismic.lab.rig import BracingActuator, Frame, Rig, Sensor, ShakeTable, TorsionalMode
 from aseismic.units import CM, LBF
 
@@ -88,8 +91,6 @@ def chapter_4_experiment():
     oil-column peak at 41.5 Hz and the uncontrolled rms ẍa3 of 232.0 cm/s² calibrate the rig; one
     design with equal weights on ẍa1–ẍa3, measurements x_p, ẍa1–ẍa3 and f, its authority calibrated
     to the controlled rms force of 167 N."""
-    from aseismic.lab.experiment import DesignSpec, ExperimentSpec
-
     design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, force_rms=167.0)
     return ExperimentSpec(rig=notre_dame_bracing(), designs=(design,), sensor_gain=(41.5, 3),
                           table=("a3", 232.0 * CM))
@@ -99,8 +100,6 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
     """``rig`` with ``parameters`` (dotted names as in :data:`SOURCES`, e.g. ``"table.mass"``, or
     ``"sensors.<channel>.span"``/``".noise"``) replaced; a vector parameter takes a list. Errors name
     ``rig.parameters.<name>``."""
-    import dataclasses
-
     for name, value in parameters.items():
         field = f"rig.parameters.{name}"
         part, _, key = name.partition(".")
@@ -124,8 +123,6 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
 
 
 def _with_sensor(rig: Rig, key: str, value, field: str) -> Rig:
-    import dataclasses
-
     channel, _, attribute = key.partition(".")
     if channel not in rig.sensors or attribute not in ("span", "noise"):
         raise InputError(f"must be sensors.<channel>.span or .noise, channels {sorted(rig.sensors)}", field=field)

@@ -309,11 +309,12 @@ class Rig:
         command[lines] = spectrum[lines] / self.table.bare_response(frequency[lines])
         return np.fft.irfft(command, values.size)
 
-    def frequency_response(self, output: str, input: str, frequency_hz, attached: bool = True) -> np.ndarray:
-        """The complex response of ``output`` to ``input`` at ``frequency_hz``."""
+    def frequency_response(self, outputs, input: str, frequency_hz, attached: bool = True) -> np.ndarray:
+        """The complex response of each of ``outputs`` (a list of names) to ``input`` at
+        ``frequency_hz`` (outputs x frequencies), from one plant and one resolvent."""
         plant = self.plant(attached)
-        row = list(plant.output_labels).index(output)
+        rows = [list(plant.output_labels).index(name) for name in outputs]
         column = list(plant.input_labels).index(input)
         s = 2j * np.pi * np.asarray(frequency_hz, float)
         a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
-        return resolvent_response(a, b[:, column], c[row:row + 1], d[row:row + 1, column], s)[0]
+        return resolvent_response(a, b[:, column], c[rows], d[rows, column], s)

@@ -17,7 +17,7 @@ import numpy as np
 from aseismic.design.analysis import loop_gain
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
-from aseismic.lab.calibrate import attached_peaks
+from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import DesignOutcome, ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
@@ -169,8 +169,7 @@ def identified_peaks(model) -> list[float]:
     """Local maxima (Hz) of |ẍg → ẍa1| of the identified model, 1–100 Hz."""
     grid = np.linspace(1.0, 100.0, 9901)
     magnitude = np.abs(frequency_response(model, GROUND_ACCELERATION, grid)[list(model.output_labels).index("a1")])
-    inner = np.flatnonzero((magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] > magnitude[2:])) + 1
-    return [float(grid[i]) for i in inner]
+    return [float(f) for f in local_maxima(grid, magnitude)]
 
 
 def force_zeros(model) -> list[float]:
