@@ -103,3 +103,21 @@ def test_a_force_past_its_limit_on_the_rig_shuts_the_controller_off(quiet_rig):
     first = run.events[0]
     assert first.reason == "limit" and first.channel == "f" and abs(first.value) > limit_volts
     assert np.all(run.u[first.sample:] == 0.0) and np.any(run.u[:first.sample] != 0.0)
+
+
+def test_a_transient_run_from_rest_is_the_response_to_the_padded_record(quiet_rig):
+    """``duration``: the first seconds of a drive padded with zeros to a long period, from rest, equal
+    the plant's response to the record from rest (the wrapped-around tail has died out)."""
+    rig = quiet_rig
+    time = np.arange(int(30.0 * FINE)) / FINE
+    displacement = np.where(time < 1.0, np.sin(np.pi * time) ** 2 * np.sin(2 * np.pi * 6.0 * time), 0.0)
+    pulse = np.gradient(np.gradient(displacement, 1 / FINE), 1 / FINE)  # a table motion that ends at rest
+    drive = rig.drive(pulse, FINE)
+    run = rig_test(rig, drive, FINE, fs=FS, attached=True, settle=0.0, duration=3.0)
+    assert run.u.size == 3000
+    column = rig.plant(attached=True)[["x3"], "drive"]
+    ratio = int(FINE / FS)
+    times = time[: 3000 * ratio]
+    _, x3 = ct.forced_response(column, times, drive[: times.size] - drive[0])  # the drive's mean is removed
+    np.testing.assert_allclose(run.truth["x3"], x3[::ratio], atol=1e-4 * np.max(np.abs(x3)))
+    assert run.peak["x3"] == pytest.approx(np.max(np.abs(x3[::ratio])), rel=1e-4)

@@ -3,6 +3,7 @@ calibrations and the identification records."""
 
 import dataclasses
 
+import control as ct
 import numpy as np
 import pytest
 import scipy.linalg
@@ -126,3 +127,47 @@ def test_sensor_gain_scales_to_ten_volts(rig):
 def test_replacing_a_parameter_rebuilds_the_plant(rig):
     stiffer = dataclasses.replace(rig, actuator=dataclasses.replace(rig.actuator, sensor_gain=20.0))
     assert attached_peaks(stiffer)[0] > attached_peaks(rig)[0]
+
+
+@pytest.fixture(scope="module")
+def mass_driver_rig():
+    return preset("notre-dame-amd")
+
+
+def test_a_clamped_mass_driver_is_mass_on_floor_3(mass_driver_rig):
+    """Clamped (``attached=False``) on a locked table: the frame's K with the driver's whole mass
+    (moving and fixed) added to floor 3."""
+    rig = mass_driver_rig
+    m, _, k = rig.frame.matrices()
+    m = m.copy()
+    m[2, 2] += rig.mass_driver.moving_mass + rig.mass_driver.fixed_mass
+    expected = np.sqrt(scipy.linalg.eigh(k, m, eigvals_only=True)) / (2 * np.pi)
+    frequencies, _ = modal_properties(rig.plant(attached=False, table_locked=True))
+    lateral = sorted(f for f in frequencies if f < 40.0)
+    np.testing.assert_allclose(lateral, expected, rtol=1e-3)
+    assert all(f < bare for f, bare in zip(lateral, rig.frame.frequencies_hz))
+
+
+def test_the_mass_drivers_position_loop_holds_its_stroke_at_one_over_g_x(mass_driver_rig):
+    rig = mass_driver_rig
+    stroke = rig.frequency_response(["x_a"], "u", [0.01])[0, 0]
+    assert stroke.real == pytest.approx(1.0 / rig.actuator.sensor_gain, rel=1e-3)
+    assert rig.stroke == "x_a" and rig.channels == ("a_m", "a1", "a2", "a3")
+
+
+def test_the_mass_drivers_acceleration_is_floor_3s_plus_its_stroke(mass_driver_rig):
+    """On a locked table (no path through the table to the torsion, which a3 also sees)."""
+    frequency = np.array([3.0, 12.0, 40.0])
+    plant = mass_driver_rig.plant(attached=True, table_locked=True)
+    a3, a_m, x_a = (ct.frequency_response(plant[name, "u"], 2 * np.pi * frequency).complex for name in
+                    ("a3", "a_m", "x_a"))
+    np.testing.assert_allclose(a_m, a3 + (2j * np.pi * frequency) ** 2 * x_a, rtol=1e-9)
+
+
+def test_the_mass_driver_pushes_its_mass_and_the_reaction_moves_the_frame_the_other_way(mass_driver_rig):
+    """At a low frequency (quasi-static for the light mass) a positive stroke pushes floor 3 back:
+    the momentum of the moving mass and the frame's inertial reaction have opposite signs."""
+    a3, x_a, f = mass_driver_rig.frequency_response(["a3", "x_a", "f"], "u", [0.5], )[:, 0]
+    assert x_a.real > 0 and f.real < 0  # below its loop's bandwidth the mass follows; the force decelerates it
+    plant = mass_driver_rig.plant(attached=True, table_locked=True)
+    assert "x_a" in plant.state_labels and "f" in plant.state_labels

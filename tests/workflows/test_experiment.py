@@ -114,3 +114,67 @@ def test_a_bad_config_is_one_line_and_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("aseismic: error: test.rms:")
     assert not (tmp_path / "out").exists()
+
+
+AMD_EXAMPLE = EXAMPLES / "chapter-6.toml"
+AMD_SHORT = {  # the chapter 6 config, cheaper: shorter records, tests and earthquake, given authorities
+    "duration = 200.0": "duration = 80.0",
+    "averages = 20": "averages = 8",
+    "period = 40.0": "period = 10.0",
+    "settle = 5.0": "settle = 2.0",
+    "speed = 5.0": "speed = 5.0\nperiod = 20.0\ntail = 1.0",
+    "command_rms = 0.057       # V: calibrate the authority to this controlled rms command": "control_weight = 1e3",
+    "command_rms = 0.055": "control_weight = 100.0",
+}
+
+
+def amd_config(tmp_path, changes=AMD_SHORT):
+    text = AMD_EXAMPLE.read_text()
+    for old, new in changes.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / "chapter-6.toml"
+    path.write_text(text)
+    return path
+
+
+def test_the_mass_driver_experiment_writes_tables_6_2_and_6_3(tmp_path):
+    main(["experiment", str(amd_config(tmp_path)), "--out", str(tmp_path / "out")])
+    out = tmp_path / "out"
+    tables = {number: json.loads((out / f"table-{number}.json").read_text()) for number in ("6.2", "6.3")}
+    for found in tables.values():
+        assert [row["label"] for row in found["rows"]] == ["Uncontrolled", "Controller A", "Controller A (% reduction)",
+                                                          "Controller B", "Controller B (% reduction)"]
+    uncontrolled = tables["6.2"]["rows"][0]["values"]
+    assert uncontrolled[2] == pytest.approx(76.0, rel=1e-3)  # the level: ẍa3 in in/s²
+    assert tables["6.3"]["rows"][0]["values"][2] == pytest.approx(274.0, rel=0.01)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["designs"]["Controller B"]["control_weight"] == 100.0
+    with h5py.File(out / "records.h5") as records:
+        assert set(records["tests/u-test"]) >= {"u", "a_m", "a1", "a2", "a3"}
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({'channel = "a3"            # the level': 'channel = "a9"            # the level'}, "test.channel"),
+    ({'uncontrolled = "zeroed"': 'uncontrolled = "removed"'}, "test.uncontrolled"),
+    ({'calibrate = { channel = "a3", peak = 6.9596 }': 'calibrate = { channel = "x3", peak = 6.9596 }'},
+     "earthquake.calibrate.channel"),
+    ({'calibrate = { channel = "a3", peak = 6.9596 }': 'calibrate = { channel = "a3", peak = -1.0 }'},
+     "earthquake.calibrate.peak"),
+    ({"speed = 5.0": "speed = 5.0\nperiod = 5.0"}, "earthquake.period"),
+    ({'record = "el-centro"': 'record = "missing.at2"'}, "earthquake.record"),
+    ({"rolloff = { corner_hz = 35.0, gain = 10.0 }": "rolloff = { corner_hz = 35.0 }"}, "design[1].rolloff.gain"),
+    ({"rolloff = { corner_hz = 35.0, gain = 10.0 }": "rolloff = { corner_hz = -35.0, gain = 10.0 }"},
+     "design[1].rolloff.corner_hz"),
+    ({"command_rms = 0.055": "command_rms = 0.055\nforce_rms = 100.0"}, "design[1]"),
+    ({"command_rms = 0.055": "command_rms = -0.055"}, "design[1].command_rms"),
+    ({'weights = { a2 = 1.0, a3 = 1.0 }\nmeasurements = ["a_m", "a1", "a2", "a3"]\nground_filter = { omega_g = 78.0, '
+      'zeta_g = 0.6 }\nrolloff': 'weights = { a2 = 1.0, a3 = 1.0 }\nmeasurements = ["a_m", "a1", "a2", "a3"]\n'
+      'ground_filter = { omega_g = 78.0 }\nrolloff'}, "design[1].ground_filter.zeta_g"),
+    ({'measurements = ["a_m", "a1", "a2", "a3"]\nground_filter = { omega_g = 78.0, zeta_g = 0.6 }   #':
+      'measurements = ["x_p", "a1"]\nground_filter = { omega_g = 78.0, zeta_g = 0.6 }   #'}, "design[0].measurements"),
+])
+def test_bad_mass_driver_configs_name_the_key(tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(amd_config(tmp_path, changes))
+    assert error.value.field == field

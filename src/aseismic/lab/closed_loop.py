@@ -14,7 +14,9 @@ sum of two parts:
 
 At each sampling instant the controller reads the two parts' sum, as the DSP's A/D converters
 would. With no controller (uncontrolled, zeroed control) only the drive part exists. The run lasts
-``settle`` seconds plus whole drive periods; rms values are taken over the last period.
+``settle`` seconds plus one drive period; rms values are taken over the last period. A transient
+(an earthquake) is run as the first ``duration`` seconds of a drive padded with zeros to a period
+long enough for the rig to come to rest (``settle=0``): from rest, the peaks over the run.
 """
 
 from __future__ import annotations
@@ -32,10 +34,7 @@ from aseismic.lab.rig import Rig
 from aseismic.lab.testbed import periodic_response, with_sensor_noise
 from aseismic.measure.acquisition import AntiAliasFilter
 
-__all__ = ["REPORTED", "RigRun", "rig_test"]
-
-REPORTED = ("xg_dd", "x_p", "a1", "a2", "a3", "f", "x1", "x2", "x3", "d1", "d2", "d3")
-"""The rig's channels every run reports (SI), measured ones through their sensors."""
+__all__ = ["RigRun", "rig_test"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -53,18 +52,19 @@ class RigRun:
     u: np.ndarray
     events: tuple
     rms: dict[str, float]
+    peak: dict[str, float]
     period_samples: int
     spectral_radius: float | None = None
 
 
 def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attached: bool,
-             controller: DigitalController | None = None, settle: float = 10.0,
+             controller: DigitalController | None = None, settle: float = 10.0, duration: float | None = None,
              antialias: AntiAliasFilter | None = None, seed: int = 0) -> RigRun:
     """Run ``rig`` under the periodic table ``drive`` (m, at ``analog_fs``) for ``settle`` s plus one
-    period, sampled at ``fs`` (an integer divisor of ``analog_fs``), with ``controller`` (its
-    inputs name measured channels, in volts; its one output is the command u) or none (u = 0).
-    ``antialias``: the DSP's input filters (default: elliptic, order 4, at 0.3 fs); ``seed``: the
-    sensor noise."""
+    period (or only the first ``duration`` s), sampled at ``fs`` (an integer divisor of
+    ``analog_fs``), with ``controller`` (its inputs name measured channels, in volts; its one output
+    is the command u) or none (u = 0). ``antialias``: the DSP's input filters (default: elliptic,
+    order 4, at 0.3 fs); ``seed``: the sensor noise."""
     fine = _validate.positive(analog_fs, "analog_fs")
     rate = _validate.positive(fs, "fs")
     ratio = fine / rate
@@ -76,7 +76,7 @@ def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attach
     values = values[: values.size - values.size % ratio]
     if controller is not None:
         if not attached:
-            raise InputError("needs the bracing attached", field="controller")
+            raise InputError("needs the actuator attached", field="controller")
         if abs(controller.fs - rate) > 1e-9 * rate:
             raise InputError(f"runs at {controller.fs:g} Hz, the test at {rate:g} Hz", field="controller")
         if list(controller.outputs) != ["u"]:
@@ -88,22 +88,26 @@ def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attach
     filt = antialias or AntiAliasFilter(0.3 * rate, order=4)
     period = values.size // ratio
     samples = int(np.ceil(_validate.non_negative(settle, "settle") * rate)) + period
+    if duration is not None:
+        samples = min(samples, int(np.ceil(_validate.positive(duration, "duration") * rate)))
     plant = rig.plant(attached)
-    measured_names = [name for name in REPORTED if name in rig.sensors]
-    truth_names = [name for name in REPORTED if name not in rig.sensors]
+    reported = list(plant.output_labels)
+    measured_names = [name for name in reported if name in rig.sensors]
+    truth_names = [name for name in reported if name not in rig.sensors]
     drive_part = _drive_part(rig, plant, values, fine, ratio, samples, measured_names, truth_names, filt, seed)
     radius = None
     if controller is None:
-        control = {name: np.zeros(samples) for name in REPORTED}
+        control = {name: np.zeros(samples) for name in reported}
         u, events = np.zeros(samples), ()
     else:
         control, u, events, radius = _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt)
     measured = {name: drive_part[name] + control[name] for name in measured_names}
     truth = {name: drive_part[name] + control[name] for name in truth_names}
-    last = slice(samples - period, samples)
-    rms = {name: float(np.sqrt(np.mean(series[last] ** 2))) for name, series in {**measured, **truth}.items()}
-    rms["u"] = float(np.sqrt(np.mean(u[last] ** 2)))
-    return RigRun(rate, measured, truth, u, events, rms, period, radius)
+    last = slice(max(0, samples - period), samples)
+    every = {**measured, **truth, "u": u}
+    rms = {name: float(np.sqrt(np.mean(series[last] ** 2))) for name, series in every.items()}
+    peak = {name: float(np.max(np.abs(series))) for name, series in every.items()}
+    return RigRun(rate, measured, truth, u, events, rms, peak, period, radius)
 
 
 def _drive_part(rig, plant, drive, fine, ratio, samples, measured_names, truth_names, filt, seed):
@@ -131,7 +135,7 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
     """The control part by the lifted recursion, and the commands; raises SimulationError if the
     closed loop diverges."""
     inputs = list(controller.inputs)
-    names = list(REPORTED)
+    names = list(plant.output_labels)
     column = plant[names, "u"]
     c, d = np.asarray(column.C, float), np.asarray(column.D, float)[:, 0]
     step, step_in, read, read_u = _filtered_fine_system(column, [names.index(name) for name in inputs], filt, fine)

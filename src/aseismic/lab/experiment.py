@@ -6,16 +6,19 @@
    and refit (:func:`~aseismic.identify.identify_linear`): the design model is made from the
    rig's records only.
 3. **Designs**: H2/LQG from the identified model (weights on named outputs, the measurements, the
-   noise ratio). A design's authority is its control weight r, given or calibrated so the
-   controlled rms force on the rig reaches a printed value, searched only among designs whose
-   analytical loop gain meets the −5 dB rule (:func:`rule_limit`).
+   noise ratio, optionally a roll-off of the control effort above a corner). A design's authority
+   is its control weight r, given or calibrated so a controlled rms on the rig (the force, the
+   command) reaches a printed value, searched only among designs whose analytical loop gain meets
+   the −5 dB rule (:func:`rule_limit`).
 4. **Loop-gain check**: analytical (identified model) and experimental (the digital controller on
    the rig, :func:`~aseismic.digital.experimental_loop_gain`); a design that fails the rule is
    reported and not run.
 5. **Digital controller**: Tustin at the DSP's rate, the seed's converters and latency.
 6. **Closed-loop tests** on the rig (:func:`~aseismic.lab.closed_loop.rig_test`): uncontrolled
-   (bracing detached), zeroed control (attached, u = 0) and each design, under one table drive
-   whose level is set by the uncontrolled test's measured table acceleration.
+   (the actuator out, or in place with u = 0 where the seed's uncontrolled case is that: the mass
+   driver's), zeroed control (attached, u = 0) and each design, under one table drive whose level
+   is set by one measured rms of the uncontrolled test; optionally an earthquake test
+   (:class:`EarthquakeTest`), its amplitude set by one uncontrolled peak.
 """
 
 from __future__ import annotations
@@ -33,20 +36,20 @@ from aseismic.design.authority import AuthorityMatch, match_authority
 from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.digital import DigitalController, LoopGainTest, experimental_loop_gain, seed_converters, seed_latency
 from aseismic.errors import DesignError, InputError, SimulationError
-from aseismic.excitation import band_limited_white_noise
+from aseismic.excitation import GroundMotion, band_limited_white_noise, kanai_tajimi
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear
 from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate_table
 from aseismic.lab.closed_loop import RigRun, rig_test
-from aseismic.lab.records import CHANNELS, identification_test
+from aseismic.lab.records import identification_test
 from aseismic.lab.rig import FULL_SCALE_V, Rig
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.measured import TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 
-__all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "ExperimentResult", "ExperimentSpec", "IdentificationPlan",
-           "LoopGainRule", "broadband_drive", "broadband_test", "calibrate_rig", "design_controller",
-           "digital_controller", "identification_records", "identify_records", "progress_steps", "run_experiment",
-           "rule_limit"]
+__all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "EarthquakeTest", "ExperimentResult", "ExperimentSpec",
+           "IdentificationPlan", "LoopGainRule", "RollOff", "broadband_drive", "broadband_test", "calibrate_rig",
+           "design_controller", "digital_controller", "earthquake_tests", "identification_records",
+           "identify_records", "progress_steps", "run_experiment", "rule_limit"]
 
 SEARCH_PERIOD_S = 10.0
 """The drive period of the authority search's runs (the final test runs the full period)."""
@@ -72,21 +75,44 @@ class IdentificationPlan:
 
 
 @dataclasses.dataclass(frozen=True)
+class RollOff:
+    """A roll-off of the control effort (loop shaping in the H2 weights): the command is also
+    penalized through a second-order Butterworth high-pass at ``corner_hz``, ``gain`` times the
+    constant weight, so above the corner the effort costs (1 + gain²) times more."""
+
+    corner_hz: float
+    gain: float
+
+    def __post_init__(self):
+        _validate.positive(self.corner_hz, "rolloff.corner_hz")
+        _validate.positive(self.gain, "rolloff.gain")
+
+    def weighting(self) -> ct.StateSpace:
+        omega = 2.0 * np.pi * self.corner_hz
+        return ct.tf([self.gain, 0.0, 0.0], [1.0, math.sqrt(2.0) * omega, omega**2])
+
+
+@dataclasses.dataclass(frozen=True)
 class DesignSpec:
-    """One H2/LQG design: ``weights`` on outputs of the identified model, its ``measurements``, the
-    noise ratio γ; the authority r is ``control_weight`` or, with ``force_rms`` (N), calibrated to
-    the controlled rms force on the rig (see :func:`run_experiment`)."""
+    """One H2/LQG design: ``weights`` on outputs of the identified model, its ``measurements``
+    (default: every output the identification recorded), the noise ratio γ, an optional
+    :class:`RollOff`, an optional Kanai–Tajimi ``ground_filter`` (ω_g in rad/s, ζ_g) shaping the
+    design's ground acceleration (white without one); the authority r is ``control_weight`` or,
+    with ``target`` (a channel and an rms, SI: the force ``f`` in N, the command ``u`` in V),
+    calibrated so the controlled test on the rig reaches it (see :func:`run_experiment`)."""
 
     name: str
     weights: dict
-    measurements: tuple[str, ...] = CHANNELS
+    measurements: tuple[str, ...] | None = None
     noise_ratio: float = 50.0
     control_weight: float | None = None
-    force_rms: float | None = None
+    target: tuple[str, float] | None = None
+    rolloff: RollOff | None = None
+    ground_filter: tuple[float, float] | None = None
 
     def __post_init__(self):
-        if (self.control_weight is None) == (self.force_rms is None):
-            raise InputError("give exactly one of control_weight and force_rms", field=f"design.{self.name}")
+        if (self.control_weight is None) == (self.target is None):
+            raise InputError("give exactly one of control_weight and a calibration target", field=f"design.{self.name}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -103,11 +129,13 @@ class LoopGainRule:
 
 @dataclasses.dataclass(frozen=True)
 class BroadbandTest:
-    """The closed-loop test: a flat random-phase multisine over ``band`` whose measured table
-    acceleration in the uncontrolled test has ``rms`` (m/s²); one ``period`` (s) after ``settle`` s."""
+    """The closed-loop test: a flat random-phase multisine over ``band`` whose measured ``channel``
+    (default the table acceleration) in the uncontrolled test has ``rms`` (SI); one ``period`` (s)
+    after ``settle`` s."""
 
     rms: float = 0.922
     band: tuple[float, float] = (0.0, 100.0)
+    channel: str = GROUND_ACCELERATION
     period: float = 40.0
     settle: float = 5.0
     seed: int = 11
@@ -115,9 +143,35 @@ class BroadbandTest:
 
 
 @dataclasses.dataclass(frozen=True)
+class EarthquakeTest:
+    """A transient test: ``record`` played ``speed`` times faster on the table (through the bare
+    table's compensation), its amplitude scaled so the uncontrolled test's peak ``channel`` is
+    ``peak`` (SI); run from rest for the record plus ``tail`` s, the drive padded with zeros to
+    ``period`` s so the rig is at rest when it starts."""
+
+    record: GroundMotion
+    channel: str
+    peak: float
+    speed: float = 5.0
+    tail: float = 3.0
+    period: float = 60.0
+
+    def __post_init__(self):
+        _validate.positive(self.peak, "earthquake.peak")
+        _validate.positive(self.speed, "earthquake.speed")
+        _validate.non_negative(self.tail, "earthquake.tail")
+        played = self.record.duration / self.speed + self.tail
+        if _validate.positive(self.period, "earthquake.period") < played + 10.0:
+            raise InputError(f"must exceed the run ({played:.3g} s) by 10 s, for the rig to come to rest",
+                             field="earthquake.period")
+
+
+@dataclasses.dataclass(frozen=True)
 class ExperimentSpec:
     """A rig, what to calibrate (``sensor_gain``: (peak Hz, peak number from 1); ``table``:
-    (output, rms in SI)), the identification, the designs, the DSP rate, the loop-gain rule and the test."""
+    (output, rms in SI)), the identification, the designs, the DSP rate, the loop-gain rule, the
+    broadband test, an optional earthquake test and what the uncontrolled case is (``detached``:
+    the actuator out; ``zeroed``: in place with u = 0)."""
 
     rig: Rig
     identification: IdentificationPlan = IdentificationPlan()
@@ -127,6 +181,18 @@ class ExperimentSpec:
     test: BroadbandTest = BroadbandTest()
     sensor_gain: tuple[float, int] | None = None
     table: tuple[str, float] | None = None
+    earthquake: EarthquakeTest | None = None
+    uncontrolled: str = "detached"
+
+    def __post_init__(self):
+        if self.uncontrolled not in ("detached", "zeroed"):
+            raise InputError(f"must be 'detached' or 'zeroed', got {self.uncontrolled!r}", field="uncontrolled")
+        measured = sorted(self.rig.sensors)
+        if self.test.channel not in measured:
+            raise InputError(f"must be a measured channel {measured}, got {self.test.channel!r}", field="test.channel")
+        if self.earthquake is not None and self.earthquake.channel not in measured:
+            raise InputError(f"must be a measured channel {measured}, got {self.earthquake.channel!r}",
+                             field="earthquake.channel")
 
     @property
     def analog_fs(self) -> float:
@@ -168,14 +234,16 @@ class ExperimentResult:
     zeroed: RigRun
     designs: tuple[DesignOutcome, ...]
     drive_scale: float
+    earthquake: dict[str, RigRun] | None = None
+    earthquake_scale: float | None = None
 
 
 def progress_steps(spec: ExperimentSpec) -> int:
     """How many steps :func:`run_experiment` tells ``progress`` at most (a design that fails the
     loop-gain rule skips its closed-loop test)."""
     calibrations = (spec.sensor_gain is not None) + (spec.table is not None)
-    per_design = [2 + (design.force_rms is not None) for design in spec.designs]
-    return calibrations + 3 + sum(per_design)
+    per_design = [2 + (design.target is not None) for design in spec.designs]
+    return calibrations + 3 + sum(per_design) + (spec.earthquake is not None)
 
 
 def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None = None) -> ExperimentResult:
@@ -188,14 +256,19 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
     identified = identify_records(records, spec.identification)
     say("uncontrolled and zeroed-control tests")
     drive, analog_fs, scale = broadband_drive(rig, spec)
-    uncontrolled = broadband_test(rig, drive, analog_fs, spec, attached=False)
     zeroed = broadband_test(rig, drive, analog_fs, spec, attached=True)
+    uncontrolled = zeroed if spec.uncontrolled == "zeroed" else broadband_test(rig, drive, analog_fs, spec,
+                                                                                 attached=False)
     outcomes = []
     for design in spec.designs:
         say(f"design {design.name}")
         outcomes.append(_design(rig, identified.reduced, design, spec, drive, analog_fs, say))
+    earthquake, earthquake_scale = None, None
+    if spec.earthquake is not None:
+        say("earthquake tests")
+        earthquake, earthquake_scale = earthquake_tests(rig, spec, outcomes)
     return ExperimentResult(rig, tuple(calibrations), records, identified, uncontrolled, zeroed, tuple(outcomes),
-                            scale)
+                            scale, earthquake, earthquake_scale)
 
 
 def calibrate_rig(spec: ExperimentSpec, say=lambda message: None) -> tuple[Rig, list[Calibration]]:
@@ -223,8 +296,12 @@ def identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, Test
 
 
 def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
-    """Step 2: H1 estimates, column fits (CSI on u → f), stacking, balanced reduction and refit."""
-    measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, list(CHANNELS), averages=plan.averages)
+    """Step 2: H1 estimates of every recorded output, column fits (CSI on u → f), stacking, balanced
+    reduction and refit."""
+    outputs = [name for name in records["u"].channels if name != "u"]
+    if plan.csi and "f" not in outputs:
+        raise InputError(f"needs a recorded force 'f' (the records hold {outputs})", field="identification.csi")
+    measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, outputs, averages=plan.averages)
                                               for name, record in records.items()}
     csi = CsiOption("f", ("u",)) if plan.csi else None
     return identify_linear(measured, dict(plan.poles), plan.order, band=plan.fit_band, csi=csi)
@@ -244,8 +321,9 @@ def broadband_drive(rig: Rig, spec: ExperimentSpec) -> tuple[np.ndarray, float, 
     flat = band_limited_white_noise((spec.period_samples - 1) / fine, 1.0 / fine, 1.0, spec.test.band,
                                     spec.test.seed, flat=True).acceleration
     drive = rig.drive(flat, fine)
-    probe = rig_test(rig, drive, fine, fs=spec.dsp_fs, attached=False, settle=0.0, seed=spec.test.seed)
-    scale = spec.test.rms / probe.rms[GROUND_ACCELERATION]
+    probe = rig_test(rig, drive, fine, fs=spec.dsp_fs, attached=spec.uncontrolled == "zeroed", settle=0.0,
+                     seed=spec.test.seed)
+    scale = spec.test.rms / probe.rms[spec.test.channel]
     return drive * scale, fine, scale
 
 
@@ -257,8 +335,17 @@ def broadband_test(rig, drive, analog_fs, spec, attached, controller=None) -> Ri
 
 def design_controller(model: ct.StateSpace, design: DesignSpec, control_weight: float) -> ct.StateSpace:
     """The continuous H2/LQG controller of ``design`` at weight r on the identified ``model``."""
-    problem = H2Problem(model, control="u", disturbance=GROUND_ACCELERATION, measurements=list(design.measurements),
-                        regulated=dict(design.weights), control_weight=control_weight,
+    measurements = design.measurements or [name for name in model.output_labels]
+    regulated, weighting = dict(design.weights), None
+    if design.rolloff is not None:
+        regulated["u_rolloff"] = {"u": math.sqrt(control_weight)}
+        weighting = ct.append(ct.ss([], [], [], np.eye(len(design.weights))), ct.ss(design.rolloff.weighting()))
+        weighting = ct.ss(weighting.A, weighting.B, weighting.C, weighting.D, inputs=list(regulated),
+                          outputs=list(regulated))
+    ground = None if design.ground_filter is None else kanai_tajimi(*design.ground_filter)
+    problem = H2Problem(model, control="u", disturbance=GROUND_ACCELERATION, measurements=list(measurements),
+                        regulated=regulated, control_weight=control_weight, output_weighting=weighting,
+                        disturbance_filter=ground,
                         relative_weight=math.sqrt(design.noise_ratio))
     return h2_design(problem).controller
 
@@ -319,9 +406,10 @@ def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_
 
 
 def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
-    """r such that the controlled rms force on the rig is ``design.force_rms``, among weights that
-    meet the rule (r ≥ ``limit``); if none reaches it, the rule's limit, with a note."""
-    target = _validate.positive(design.force_rms, f"design.{design.name}.force_rms")
+    """r such that the controlled rms of ``design.target``'s channel on the rig is its value, among
+    weights that meet the rule (r ≥ ``limit``); if none reaches it, the rule's limit, with a note."""
+    channel, target = design.target
+    target = _validate.positive(target, f"design.{design.name}.target")
     short = dataclasses.replace(spec, test=dataclasses.replace(spec.test, settle=2.0, period=SEARCH_PERIOD_S))
     search_drive, _, _ = broadband_drive(rig, short)
 
@@ -331,16 +419,16 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
                        controller=digital_controller(design_controller(model, design, weight), spec.dsp_fs))
         except SimulationError:
             return None
-        return None if run.events else run.rms["f"]
+        return None if run.events else run.rms[channel]
 
     try:
         match = match_authority(force, target, start=1e3 * limit, stop=limit)
     except DesignError as exc:
-        return None, limit, (f"the force target {target:g} N is not reached among designs that meet the loop-gain "
-                             f"rule ({exc.message}); the design at the rule's limit is used")
+        return None, limit, (f"the target rms {channel} {target:g} is not reached among designs that meet the "
+                             f"loop-gain rule ({exc.message}); the design at the rule's limit is used")
     if not match.reached:
-        return match, limit, (f"the force target {target:g} N is not reached before instability; the design at "
-                              "the rule's limit is used")
+        return match, limit, (f"the target rms {channel} {target:g} is not reached before instability; the design "
+                              "at the rule's limit is used")
     return match, match.weight, ""
 
 
@@ -365,3 +453,24 @@ def _experimental_loop_gain(rig: Rig, digital: DigitalController,
             raise
         return None, (f"experimental loop gain not measured: the controller's output to {spec.rule.rms:g} V rms of "
                       "command noise stays within one D/A step (raise loop_gain.rms)")
+
+
+def earthquake_tests(rig: Rig, spec: ExperimentSpec, designs) -> tuple[dict[str, RigRun], float]:
+    """The earthquake test: uncontrolled and every design that passed the rule, by name, and the
+    record's amplitude factor (the uncontrolled peak of ``spec.earthquake.channel`` set to its
+    target)."""
+    test = spec.earthquake
+    fine = spec.analog_fs
+    played = test.record.time_compressed(test.speed)
+    time = np.arange(int(round(test.period * fine))) / fine
+    drive = rig.drive(played.at(time), fine)
+    common = dict(fs=spec.dsp_fs, settle=0.0, duration=played.duration + test.tail, seed=spec.test.seed)
+    attached = spec.uncontrolled == "zeroed"
+    probe = rig_test(rig, drive, fine, attached=attached, **common)
+    scale = test.peak / probe.peak[test.channel]
+    drive = drive * scale
+    runs = {"Uncontrolled": rig_test(rig, drive, fine, attached=attached, **common)}
+    for outcome in designs:
+        if outcome.passed:
+            runs[outcome.spec.name] = rig_test(rig, drive, fine, attached=True, controller=outcome.digital, **common)
+    return runs, scale

@@ -13,9 +13,20 @@ import numpy as np
 import scipy.linalg
 
 from aseismic.errors import InputError
-from aseismic.lab.experiment import DesignSpec, ExperimentSpec
-from aseismic.lab.rig import BracingActuator, Frame, Rig, Sensor, ShakeTable, TorsionalMode
-from aseismic.units import CM, LBF
+from aseismic.excitation import el_centro
+from aseismic.lab.experiment import (
+    BroadbandTest,
+    DesignSpec,
+    EarthquakeTest,
+    ExperimentSpec,
+    IdentificationPlan,
+    LoopGainRule,
+    RollOff,
+    calibrate_rig,
+)
+from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
+from aseismic.signals import GROUND_ACCELERATION
+from aseismic.units import CM, INCH, LBF
 
 __all__ = ["PRESETS", "SOURCES", "preset"]
 
@@ -29,26 +40,76 @@ def _chapter_8_shapes() -> tuple[tuple[float, ...], ...]:
     return tuple(tuple(float(v) for v in row) for row in shapes)
 
 
+def _sensor(span: float) -> Sensor:
+    """A channel spanning ±``span`` (SI) with its noise floor 75 dB below (L297)."""
+    return Sensor(span=span, noise=span * 10 ** (-75 / 20))
+
+
+def _notre_dame_frame() -> Frame:
+    return Frame(masses=(227.0 / 3.0,) * 3, frequencies_hz=(5.7, 17.3, 28.3), damping=(0.0033, 0.0023, 0.0030),
+                 shapes=_chapter_8_shapes())
+
+
+def _notre_dame_torsion() -> TorsionalMode:
+    return TorsionalMode(frequency_hz=47.8, damping=0.003, participation=0.3, sensor_shape=(0.03, 0.06, 0.1))
+
+
 def notre_dame_bracing() -> Rig:
     """The chapter 4 rig: the Notre Dame three-story frame with the active bracing (seed 4.1)."""
-    floor = 227.0 / 3.0
-    sensors = {
-        "xg_dd": Sensor(span=10.0, noise=10.0 * 10 ** (-75 / 20)),
-        "x_p": Sensor(span=0.5 * CM, noise=0.5 * CM * 10 ** (-75 / 20)),
-        **{f"a{i}": Sensor(span=20.0, noise=20.0 * 10 ** (-75 / 20)) for i in (1, 2, 3)},
-        "f": Sensor(span=2000.0, noise=2000.0 * 10 ** (-75 / 20)),
-    }
+    sensors = {"xg_dd": _sensor(10.0), "x_p": _sensor(0.5 * CM), **{f"a{i}": _sensor(20.0) for i in (1, 2, 3)},
+               "f": _sensor(2000.0)}
     return Rig(
         name="notre-dame-bracing",
-        frame=Frame(masses=(floor,) * 3, frequencies_hz=(5.7, 17.3, 28.3), damping=(0.0033, 0.0023, 0.0030),
-                    shapes=_chapter_8_shapes()),
-        torsion=TorsionalMode(frequency_hz=47.8, damping=0.003, participation=1.5, sensor_shape=(0.03, 0.06, 0.1)),
-        actuator=BracingActuator(force_gain=12500.0 * LBF, position_gain=2.5, time_constant=0.015,
-                                 velocity_ratio=0.15, sensor_gain=7.0, valve_bandwidth_hz=200.0),
+        frame=_notre_dame_frame(),
+        torsion=_notre_dame_torsion(),
+        actuator=ServoActuator(force_gain=12500.0 * LBF, position_gain=2.5, time_constant=0.015,
+                               velocity_ratio=0.15, sensor_gain=7.0, valve_bandwidth_hz=200.0),
         table=ShakeTable(mass=150.0, bandwidth_hz=25.0, damping=0.7),
         sensors=sensors,
     )
 
+
+# The mass driver's cylinder (seed L1734–1736): 1.5 in bore; the rod and the oil are assumed.
+_AMD_AREA = np.pi / 4 * (1.5**2 - 0.625**2) * INCH**2  # m², a double-ended 0.625 in rod
+_AMD_OIL_STIFFNESS = 4 * 1.38e9 * _AMD_AREA**2 / (_AMD_AREA * 12 * INCH)  # 4βA²/V, V the 12 in stroke's oil
+_AMD_FORCE_GAIN = _AMD_AREA * 3000 * LBF / INCH**2  # N/V: the blocked force at 3000 psi per volt of valve command
+_AMD_STROKE_PER_VOLT = 0.0903 * INCH / 0.057  # m/V: Table 6.2, controller A's rms x_a per rms u
+_AMD_LOOP_BANDWIDTH = 2 * np.pi * 45.0 / 2  # rad/s: the position loop's kinematic pole, half the valve's
+
+
+def _amd_actuator() -> ServoActuator:
+    """The mass driver's actuator: its position loop's static gain 1/g_x and kinematic pole
+    γ/(A/k_q), the oil column C_a/τ = 4βA²/V."""
+    gain = 2.5
+    sensor_gain = 1.0 / _AMD_STROKE_PER_VOLT
+    velocity_ratio = gain / _AMD_LOOP_BANDWIDTH
+    velocity_feedback = _AMD_FORCE_GAIN * velocity_ratio * sensor_gain
+    return ServoActuator(force_gain=_AMD_FORCE_GAIN, position_gain=gain,
+                         time_constant=velocity_feedback / _AMD_OIL_STIFFNESS, velocity_ratio=velocity_ratio,
+                         sensor_gain=sensor_gain, valve_bandwidth_hz=45.0)
+
+
+def notre_dame_amd() -> Rig:
+    """The chapter 6 rig: the chapter 4 frame with the active mass driver on floor 3 (seed 6.1), on
+    the same shake table, whose bandwidth is the chapter 4 calibration's."""
+    actuator = _amd_actuator()
+    sensors = {"xg_dd": _sensor(10.0), "x_a": _sensor(FULL_SCALE_V / actuator.sensor_gain),
+               **{f"a{i}": _sensor(20.0) for i in (1, 2, 3)}, "a_m": _sensor(100.0)}
+    rig = Rig(name="notre-dame-amd", frame=_notre_dame_frame(), torsion=_notre_dame_torsion(), actuator=actuator,
+              table=ShakeTable(mass=150.0, bandwidth_hz=25.0, damping=0.7), sensors=sensors,
+              mass_driver=MassDriver(moving_mass=5.2, fixed_mass=5.0))
+    return dataclasses.replace(rig, table=_chapter_4_table())
+
+
+def _chapter_4_table() -> ShakeTable:
+    calibrated, _ = calibrate_rig(chapter_4_experiment())
+    return calibrated.table
+
+
+_TORSION_PARTICIPATION = (
+    "assumed: 0.3 kg^½ (an effective mass of 0.09 kg), bounded by the seed: the torsional mode, which no "
+    "controller moves (L1269, L1897), must carry less of ẍa3 than the controlled totals, 90.4 cm/s² (Table 4.1) "
+    "and 13.2 in/s² (Table 6.2, A); it carries about 20 cm/s² and 6 in/s² (at 1.5 kg^½, 94 cm/s² and 32 in/s²)")
 
 SOURCES = {
     "notre-dame-bracing": {
@@ -58,7 +119,7 @@ SOURCES = {
         "frame.shapes": "assumed: the mode shapes of the chapter 8 model of the same building (eq. 8.5)",
         "torsion.frequency_hz": "printed: the fourth peak, 47.8 Hz, not moved by the actuator (L1168, L1269)",
         "torsion.damping": "assumed: 0.3 %, like the lateral modes",
-        "torsion.participation": "assumed: 1.5 kg^½ (an effective mass of 2.25 kg, 1 % of the floors')",
+        "torsion.participation": _TORSION_PARTICIPATION,
         "torsion.sensor_shape": "assumed: the accelerometers' offsets from the centerline",
         "actuator.force_gain": f"printed: k_q A/k_c = 12500 lb/V (eq. 3.22, L824) = {12500 * LBF:.0f} N/V",
         "actuator.position_gain": "printed: γ = 2.5 (L809)",
@@ -73,9 +134,39 @@ SOURCES = {
         "table.bandwidth_hz": "calibrated: the uncontrolled rms ẍa3 of Table 4.1, 232.0 cm/s²",
         "sensors": "assumed: spans so the tests use a fair part of full scale; noise 75 dB below span (L297)",
     },
+    "notre-dame-amd": {
+        "frame": "as notre-dame-bracing: the chapter 4 frame (L1734)",
+        "torsion": "as notre-dame-bracing",
+        "mass_driver.moving_mass": "printed: 5.2 kg, piston, rod and steel disks (L1736)",
+        "mass_driver.fixed_mass": ("assumed: 5 kg of cylinder, valve and mounts on floor 3; the printed 300 kg total "
+                                   "(L1736) includes the frame's columns, so it does not fix the split"),
+        "actuator.force_gain": ("assumed: the blocked force per volt of valve command, the 1.5 in bore with a 0.625 in "
+                                f"rod at 3000 psi: {_AMD_FORCE_GAIN:.0f} N/V"),
+        "actuator.position_gain": "assumed: γ = 2.5, chapter 3's servo setting (L809)",
+        "actuator.time_constant": (f"computed: C_a/k_h with the oil column k_h = 4βA²/V = {_AMD_OIL_STIFFNESS:.3g} N/m "
+                                   "(β = 1.38 GPa, V the 12 in stroke's oil)"),
+        "actuator.velocity_ratio": ("assumed: the position loop's kinematic pole γ/(A/k_q) at 22.5 Hz, half the "
+                                    "valve's band (a loop damped at 0.7 with the valve)"),
+        "actuator.sensor_gain": ("computed: 1/g_x = the stroke per volt that Table 6.2 implies for controller A, "
+                                 "0.0903 in / 0.057 V (the LVDT's conditioning is not printed); A's x_a is therefore "
+                                 "not a prediction"),
+        "actuator.valve_bandwidth_hz": "printed: the Dyval valve's operating range 0–45 Hz (L1736), first order",
+        "table": ("the chapter 4 calibration (the same table, its bandwidth set by Table 4.1's uncontrolled ẍa3), "
+                  "not recalibrated"),
+        "sensors": ("assumed as notre-dame-bracing; the mass driver's accelerometer spans ±100 m/s² (its peaks, "
+                    "Table 6.3)"),
+        "test.level": "calibrated: the uncontrolled rms ẍa3 of Table 6.2, 76.0 in/s² (the level is not printed)",
+        "earthquake.amplitude": ("calibrated: the uncontrolled peak ẍa3 that Table 6.3's percentages imply, 274 in/s² "
+                                 "(the record and its scaling are not printed; El Centro at 5× speed assumed)"),
+        "design.ground_filter": ("assumed: Kanai–Tajimi with Kanai's firm ground, ω_g = 15.6 rad/s and ζ_g = 0.6, "
+                                 "ω_g scaled by the 1:5 time scale (the seed's F, L1851, has no parameters)"),
+        "design.rolloff": ("assumed: controller B's loop shaping, the command penalized 1 + 10² times more above 35 Hz "
+                           "through a 2nd-order high-pass (the seed names the technique, not the filter, L1853)"),
+        "design.authority": "calibrated: each controller's rms command of Table 6.2 (0.057 V, 0.055 V)",
+    },
 }
 
-PRESETS = {"notre-dame-bracing": notre_dame_bracing}
+PRESETS = {"notre-dame-bracing": notre_dame_bracing, "notre-dame-amd": notre_dame_amd}
 
 
 def preset(name: str) -> Rig:
@@ -91,9 +182,31 @@ def chapter_4_experiment():
     oil-column peak at 41.5 Hz and the uncontrolled rms ẍa3 of 232.0 cm/s² calibrate the rig; one
     design with equal weights on ẍa1–ẍa3, measurements x_p, ẍa1–ẍa3 and f, its authority calibrated
     to the controlled rms force of 167 N."""
-    design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, force_rms=167.0)
+    design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, target=("f", 167.0))
     return ExperimentSpec(rig=notre_dame_bracing(), designs=(design,), sensor_gain=(41.5, 3),
                           table=("a3", 232.0 * CM))
+
+
+def chapter_6_experiment() -> ExperimentSpec:
+    """The chapter 6 experiment on :func:`notre_dame_amd` (seed 6.2–6.4, Tables 6.2–6.3): the 0–100 Hz
+    identification, 10 + 14 states reduced to 14; controllers A and B, equal weights on ẍa2 and
+    ẍa3, measurements ẍam and ẍa1–ẍa3, B with the control effort rolled off above 35 Hz, each
+    authority calibrated to its rms command of Table 6.2; the −5 dB rule above 35 Hz; the 0–50 Hz
+    broadband test at the level of Table 6.2's uncontrolled ẍa3 (76.0 in/s²); El Centro at 5× speed
+    at the amplitude of the uncontrolled peak ẍa3 that Table 6.3's percentages imply (274 in/s²).
+    Uncontrolled is the mass driver in place with the command at zero (L1886)."""
+    weights, measurements = {"a2": 1.0, "a3": 1.0}, ("a_m", "a1", "a2", "a3")
+    ground = (5.0 * 15.6, 0.6)
+    designs = (DesignSpec("Controller A", weights, measurements, target=("u", 0.057), ground_filter=ground),
+               DesignSpec("Controller B", weights, measurements, target=("u", 0.055), rolloff=RollOff(35.0, 10.0),
+                          ground_filter=ground))
+    identification = IdentificationPlan(band=(0.0, 100.0), poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
+                                        fit_band=(2.0, 80.0), csi=False)
+    return ExperimentSpec(rig=notre_dame_amd(), identification=identification, designs=designs,
+                          rule=LoopGainRule(above_hz=35.0), test=BroadbandTest(rms=76.0 * INCH, band=(0.0, 50.0),
+                                                                               channel="a3"),
+                          earthquake=EarthquakeTest(el_centro(), "a3", 274.0 * INCH, speed=5.0),
+                          uncontrolled="zeroed")
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

@@ -31,10 +31,7 @@ from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.measured import TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 
-__all__ = ["CHANNELS", "identification_test"]
-
-CHANNELS = ("x_p", "a1", "a2", "a3", "f")
-"""The measured outputs of the bracing rig (seed L1146): x_p, ẍa1–ẍa3 and f."""
+__all__ = ["identification_test"]
 
 EXCITED = (GROUND_ACCELERATION, "u")
 CUTOFF_SPREAD = 0.0015
@@ -43,15 +40,16 @@ to 90 % of the cutoff, the XFM82's matching (L303)."""
 
 
 def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: float, fs: float, seed: int,
-                        outputs=CHANNELS, oversample: int = 4, bits: int | None = 16) -> TestRecord:
+                        outputs=None, oversample: int = 4, bits: int | None = 16) -> TestRecord:
     """One identification test of ``rig`` (see the module docstring): ``rms`` in m/s² (the bare
-    table's acceleration) or V (the command), over ``band`` (Hz), ``duration`` s at ``fs``."""
+    table's acceleration) or V (the command), over ``band`` (Hz), ``duration`` s at ``fs``;
+    ``outputs`` default to the rig's :attr:`~aseismic.lab.rig.Rig.channels`."""
     if excited not in EXCITED:
         raise InputError(f"must be one of {list(EXCITED)}, got {excited!r}", field="excited")
     factor = _validate.integer_in(oversample, 1, 64, "oversample")
     rate = _validate.positive(fs, "fs")
     fine = factor * rate
-    names = [name for name in outputs if name != excited]
+    names = [name for name in (rig.channels if outputs is None else outputs) if name != excited]
     seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 3)
     noise = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
     noise = noise[: noise.size - noise.size % factor]

@@ -1,7 +1,8 @@
 """A rig: the truth an experiment runs on, richer than any model identified from it.
 
-The rig of the seed's chapter 4 (and the frame of chapters 6 and 9): a three-story frame on a
-shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace. Its linear physics:
+The rigs of the seed's chapters 4 and 6 (and the frame of chapter 9): a three-story frame on a
+shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (chapter 4), or
+driving a moving mass on the top floor (:class:`MassDriver`, chapter 6). Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
   give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``. The frame is not a shear
@@ -9,10 +10,12 @@ shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace. I
 - **Torsional mode** (:class:`TorsionalMode`): a lightly damped mode the uniaxial table excites a
   little (eccentricity) and the accelerometers see, but the centerline actuator does not
   (seed L1269). It stays out of every design model.
-- **Actuator** (:class:`BracingActuator`): eqs. 3.5–3.13 with the servo valve's spool lag:
-  ``τ ḟ + f = K_f c − C_a ẋ_1`` with the valve command ``c = γ (u − g_x x_1)`` through a
+- **Actuator** (:class:`ServoActuator`): eqs. 3.5–3.13 with the servo valve's spool lag:
+  ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve command ``c = γ (u − g_x x_s)`` through a
   first-order valve, the natural velocity feedback ``C_a = K_f (A/k_q) g_x`` and the position
-  loop through the sensor gain ``g_x`` (V/m). u (V) is the command into the servo amplifier.
+  loop through the sensor gain ``g_x`` (V/m), on the stroke x_s: floor 1 relative to the table
+  (``x_p``, the bracing) or the moving mass relative to floor 3 (``x_a``, the mass driver). u (V)
+  is the command into the servo amplifier.
 - **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
   servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
   the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
@@ -20,10 +23,11 @@ shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace. I
   acceleration would be flat without a specimen.
 
 :meth:`Rig.plant` is the continuous model: inputs ``drive`` (the table's displacement command, m)
-and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), ``x_p`` (floor 1 relative to the
-table, the actuator's position sensor), the floor accelerations ``a1..a3`` (m/s², absolute, with
-the torsional component where the sensors sit), the actuator force ``f`` (N), and ``x1..x3``,
-``d1..d3`` for reporting. With ``attached=False`` the bracing is disconnected: no actuator, f = 0.
+and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), the stroke (``x_p`` or ``x_a``,
+the actuator's position sensor), the floor accelerations ``a1..a3`` (m/s², absolute, with
+the torsional component where the sensors sit), the mass driver's absolute acceleration ``a_m``,
+the actuator force ``f`` (N), and ``x1..x3``, ``d1..d3`` for reporting. With ``attached=False`` the
+actuator is out: the bracing disconnected, or the moving mass clamped to its floor; f = 0.
 """
 
 from __future__ import annotations
@@ -37,7 +41,8 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.linear_systems import resolvent_response
 
-__all__ = ["FLOORS", "FULL_SCALE_V", "BracingActuator", "Frame", "Rig", "Sensor", "ShakeTable", "TorsionalMode"]
+__all__ = ["FLOORS", "FULL_SCALE_V", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator", "ShakeTable",
+           "TorsionalMode"]
 
 FLOORS = 3
 
@@ -103,8 +108,9 @@ class TorsionalMode:
 
 
 @dataclasses.dataclass(frozen=True)
-class BracingActuator:
-    """The servo-hydraulic actuator between the table and floor 1 (eqs. 3.5–3.13).
+class ServoActuator:
+    """A servo-hydraulic actuator under position feedback (eqs. 3.5–3.13): the bracing's, between
+    the table and floor 1, or the mass driver's, between the top floor and the moving mass.
 
     ``force_gain`` K_f = A k_q/k_c (N per volt of valve command), ``position_gain`` γ (V/V),
     ``time_constant`` τ = V/(2βk_c) (s), ``velocity_ratio`` A/k_q (s, in sensor volts),
@@ -132,6 +138,20 @@ class BracingActuator:
     def velocity_feedback(self) -> float:
         """C_a = K_f (A/k_q) g_x = A²/k_c (N·s/m)."""
         return self.force_gain * self.velocity_ratio * self.sensor_gain
+
+
+@dataclasses.dataclass(frozen=True)
+class MassDriver:
+    """The active mass driver on the top floor (seed ch. 6): the actuator pushes its ``moving_mass``
+    (kg: piston, rod and the steel disks) against the floor, which carries its ``fixed_mass`` (kg:
+    cylinder and mounts). The actuator's position loop acts on the stroke x_a."""
+
+    moving_mass: float
+    fixed_mass: float
+
+    def __post_init__(self):
+        _validate.positive(self.moving_mass, "mass_driver.moving_mass")
+        _validate.non_negative(self.fixed_mass, "mass_driver.fixed_mass")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -190,68 +210,95 @@ class Rig:
     name: str
     frame: Frame
     torsion: TorsionalMode
-    actuator: BracingActuator
+    actuator: ServoActuator
     table: ShakeTable
     sensors: dict[str, Sensor]
+    mass_driver: MassDriver | None = None
+
+    @property
+    def stroke(self) -> str:
+        """The actuator's stroke channel: ``x_a`` (the mass driver relative to its floor) or ``x_p``
+        (floor 1 relative to the table, the bracing)."""
+        return "x_a" if self.mass_driver is not None else "x_p"
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        """The outputs the identification tests record: the bracing's x_p, ẍa1–ẍa3 and f (seed L1146);
+        the mass driver's ẍam and ẍa1–ẍa3 (L1742: the LVDT only closes the actuator's loop)."""
+        floors = tuple(f"a{i}" for i in range(1, FLOORS + 1))
+        return ("a_m", *floors) if self.mass_driver is not None else ("x_p", *floors, "f")
 
     def plant(self, attached: bool = True, table_locked: bool = False) -> ct.StateSpace:
-        """The rig's continuous model (see the module docstring); ``attached``: the bracing in place;
+        """The rig's continuous model (see the module docstring); ``attached``: the actuator in place
+        (the bracing connected; the mass driver free to move, else its mass is clamped to its floor);
         ``table_locked``: the table held fixed (the seed's command tests, L340): its coordinate is
         removed, the drive does nothing and ``xg_dd`` is zero."""
-        m, c, k = self.frame.matrices()
-        n = FLOORS
-        ones = np.ones(n)
-        # Coordinates q = [x_1..x_n (relative to the table), x_t (table), theta (torsion)].
-        gamma = self.torsion.participation
-        mass = np.zeros((n + 2, n + 2))
-        mass[:n, :n] = m
-        mass[:n, n] = mass[n, :n] = m @ ones
-        mass[n, n] = self.table.mass + ones @ m @ ones + gamma**2
-        mass[n, n + 1] = mass[n + 1, n] = gamma
-        mass[n + 1, n + 1] = 1.0
-        damping = np.zeros_like(mass)
-        stiffness = np.zeros_like(mass)
-        damping[:n, :n], stiffness[:n, :n] = c, k
-        damping[n, n], stiffness[n, n] = self.table.damper, self.table.stiffness
-        omega_t = 2.0 * np.pi * self.torsion.frequency_hz
-        damping[n + 1, n + 1] = 2.0 * self.torsion.damping * omega_t
-        stiffness[n + 1, n + 1] = omega_t**2
-        # Forces on q: the table servo's drive k_t x_c, and the actuator force f on floor 1.
-        drive = np.zeros(n + 2)
-        drive[n] = self.table.stiffness
-        on_floor_1 = np.zeros(n + 2)
-        on_floor_1[0] = 1.0
-        names = [f"x{i}" for i in range(1, n + 1)] + ["x_t", "theta"]
+        names, mass, damping, stiffness, drive, actuator_force = self._mechanics(attached)
         if table_locked:
-            keep = [i for i in range(n + 2) if i != n]
+            keep = [i for i, name in enumerate(names) if name != "x_t"]
             mass, damping, stiffness = (x[np.ix_(keep, keep)] for x in (mass, damping, stiffness))
-            drive, on_floor_1, names = np.zeros(n + 1), on_floor_1[keep], [names[i] for i in keep]
+            drive, actuator_force, names = np.zeros(len(keep)), actuator_force[keep], [names[i] for i in keep]
         dof = len(names)
         inverse = np.linalg.inv(mass)
         states = names + [f"v_{name}" for name in names]
         a = np.block([[np.zeros((dof, dof)), np.eye(dof)], [-inverse @ stiffness, -inverse @ damping]])
         b = np.zeros((2 * dof, 2))
         b[dof:, 0] = inverse @ drive
-        force_input = np.concatenate([np.zeros(dof), inverse @ on_floor_1])[:, None]
+        force_input = np.concatenate([np.zeros(dof), inverse @ actuator_force])
         if attached:
-            a, b, states = self._with_actuator(a, b, force_input, states)
+            stroke = names.index("x_a" if self.mass_driver is not None else "x1")
+            a, b, states = self._with_actuator(a, b, force_input, states, stroke)
         return self._outputs(a, b, states, attached, names)
 
-    def _with_actuator(self, a, b, force_input, states):
-        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13)."""
+    def _mechanics(self, attached: bool):
+        """Coordinates q = [x_1..x_n (relative to the table), (x_a, the mass driver relative to its
+        floor), x_t (table), theta (torsion)] and M, C, K, the drive's and the actuator's force
+        vectors on them. Each mass enters as ``m T T'`` with T its absolute velocity per q̇."""
+        m, c, k = self.frame.matrices()
+        n = FLOORS
+        driver = self.mass_driver is not None and attached
+        names = [f"x{i}" for i in range(1, n + 1)] + (["x_a"] if driver else []) + ["x_t", "theta"]
+        size = len(names)
+        unit = {name: np.eye(size)[i] for i, name in enumerate(names)}
+        mass = np.zeros((size, size))
+
+        def add(amount, velocity):
+            mass[:] += amount * np.outer(velocity, velocity)
+
+        for i in range(n):
+            add(m[i, i], unit[f"x{i + 1}"] + unit["x_t"])
+        add(self.table.mass, unit["x_t"])
+        add(1.0, self.torsion.participation * unit["x_t"] + unit["theta"])
+        if self.mass_driver is not None:
+            top = unit[f"x{n}"] + unit["x_t"]
+            add(self.mass_driver.fixed_mass, top)
+            add(self.mass_driver.moving_mass, top + unit["x_a"] if driver else top)
+        damping, stiffness = np.zeros_like(mass), np.zeros_like(mass)
+        damping[:n, :n], stiffness[:n, :n] = c, k
+        table = names.index("x_t")
+        damping[table, table], stiffness[table, table] = self.table.damper, self.table.stiffness
+        omega_t = 2.0 * np.pi * self.torsion.frequency_hz
+        damping[-1, -1], stiffness[-1, -1] = 2.0 * self.torsion.damping * omega_t, omega_t**2
+        # The bracing pushes floor 1 against the table; the mass driver its mass against floor n.
+        actuator_force = unit["x_a"] if driver else unit["x1"]
+        return names, mass, damping, stiffness, self.table.stiffness * unit["x_t"], actuator_force
+
+    def _with_actuator(self, a, b, force_input, states, stroke):
+        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13); the position loop
+        and the velocity feedback act on the coordinate number ``stroke``."""
         act = self.actuator
         size = a.shape[0]
         tau, lag = act.time_constant, 1.0 / (2.0 * np.pi * act.valve_bandwidth_hz)
-        x1, v1 = 0, size // 2  # floor 1's relative displacement and velocity
+        position, velocity = stroke, size // 2 + stroke
         grown = np.zeros((size + 2, size + 2))
         grown[:size, :size] = a
-        grown[:size, size + 1] = force_input[:, 0]
+        grown[:size, size + 1] = force_input
         spool, force = size, size + 1
         grown[spool, spool] = -1.0 / lag
-        grown[spool, x1] = -act.position_gain * act.sensor_gain / lag
+        grown[spool, position] = -act.position_gain * act.sensor_gain / lag
         grown[force, spool] = act.force_gain / tau
         grown[force, force] = -1.0 / tau
-        grown[force, v1] = -act.velocity_feedback / tau
+        grown[force, velocity] = -act.velocity_feedback / tau
         inputs = np.zeros((size + 2, 2))
         inputs[:size] = b
         inputs[spool, 1] = act.position_gain / lag
@@ -265,7 +312,8 @@ class Rig:
 
         def state_row(name):
             row = np.zeros(size)
-            row[position[name]] = 1.0
+            if name in position:
+                row[position[name]] = 1.0
             return row
 
         def acceleration(name):
@@ -276,11 +324,16 @@ class Rig:
 
         table_a, table_b = acceleration("x_t")
         twist_a, twist_b = acceleration("theta")
-        rows = {"xg_dd": (table_a, table_b), "x_p": (state_row("x1"), np.zeros(2))}
+        rows = {"xg_dd": (table_a, table_b),
+                self.stroke: (state_row("x_a" if self.mass_driver is not None else "x1"), np.zeros(2))}
         for i in range(1, n + 1):
             floor_a, floor_b = acceleration(f"x{i}")
             shape = self.torsion.sensor_shape[i - 1]
             rows[f"a{i}"] = (floor_a + table_a + shape * twist_a, floor_b + table_b + shape * twist_b)
+        if self.mass_driver is not None:  # on the centerline: no torsion
+            stroke_a, stroke_b = acceleration("x_a")
+            top_a, top_b = acceleration(f"x{n}")
+            rows["a_m"] = (top_a + stroke_a + table_a, top_b + stroke_b + table_b)
         rows["f"] = (state_row("f") if attached else np.zeros(size), np.zeros(2))
         for i in range(1, n + 1):
             rows[f"x{i}"] = (state_row(f"x{i}"), np.zeros(2))
@@ -289,8 +342,9 @@ class Rig:
             rows[f"d{i}"] = (state_row(f"x{i}") - below, np.zeros(2))
         c = np.array([row for row, _ in rows.values()])
         d = np.array([feed for _, feed in rows.values()])
+        detached = " (mass driver clamped)" if self.mass_driver is not None else " (bracing detached)"
         return ct.ss(a, b, c, d, inputs=["drive", "u"], outputs=list(rows), states=states,
-                     name=f"{self.name}{'' if attached else ' (bracing detached)'}")
+                     name=f"{self.name}{'' if attached else detached}")
 
     def volts(self, signals: dict) -> dict:
         """``signals`` (name → SI values) as their sensors' volts; channels without a sensor as given."""

@@ -53,6 +53,11 @@ _ENTRIES = [
                  "figure_7_3"),
     Reproducible("table-4.1", "Active bracing experiment on the virtual laboratory: rms responses to broadband "
                  "excitation (seed ch. 4)", "table_4_1"),
+    Reproducible("table-6.2", "Active mass driver experiment on the virtual laboratory: rms responses to broadband "
+                 "excitation (seed ch. 6)", "chapter_6", table="6.2"),
+    Reproducible("table-6.3", "Active mass driver experiment on the virtual laboratory: peak responses to El Centro "
+                 "at 5x speed (seed ch. 6)", "chapter_6", table="6.3"),
+    Reproducible("chapter-6", "Active mass driver experiment: Tables 6.2-6.3 from one run (seed ch. 6)", "chapter_6"),
     Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
                  "table_8_1", takes_record=True),
     *(Reproducible(f"table-{name}", description, "chapter_3", table=name)

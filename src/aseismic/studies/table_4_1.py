@@ -8,24 +8,23 @@ controller, and the uncontrolled, zeroed-control and controlled tests at 92.2 cm
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import control as ct
 import numpy as np
 
-from aseismic.design.analysis import loop_gain
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
-from aseismic.lab.experiment import DesignOutcome, ExperimentResult, run_experiment
+from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
 from aseismic.measure.transfer import estimate_transfer
 from aseismic.measured import TestRecord
 from aseismic.provenance import provenance
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.studies.bode import bode_figures
+from aseismic.studies.lab_checks import design_checks, loop_gain_figures
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 
@@ -66,7 +65,7 @@ def study_result(result: ExperimentResult, name: str) -> StudyResult:
     return StudyResult(
         name=name,
         tables=[_table(runs, notes)],
-        figures={**_frf_figures(runs), **_loop_gain_figures(result), **_bode(result)},
+        figures={**_frf_figures(runs), **loop_gain_figures(result, "4.17"), **_bode(result)},
         data=checks(result),
         provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}),
@@ -142,27 +141,9 @@ def checks(result: ExperimentResult) -> dict:
             "seed_bare_modes_hz": list(SEED_BARE_HZ),
             "errors_coherence_above_0.9_below_50_hz": errors,
         },
-        "designs": {design.spec.name: design_checks(result, design) for design in result.designs},
+        "designs": {design.spec.name: design_checks(result, design, 40.0) for design in result.designs},
         "table_rms_m_s2": {label: run.rms[GROUND_ACCELERATION] for label, run in runs.items()},
     }
-
-
-def design_checks(result: ExperimentResult, design: DesignOutcome) -> dict:
-    """A design's weight (and how it was set), its loop gains against the rule and its run on the rig."""
-    data = {
-        "control_weight": design.control_weight,
-        "rule_limit_weight": design.rule_weight,
-        "note": design.note,
-        "passed_rule": design.passed,
-        "analytical_last_above_minus_5_db_hz": design.analytical.last_frequency_above(),
-    }
-    if design.experimental is not None:
-        data["loop_gain"] = loop_gain_agreement(result, design)
-    if design.run is not None:
-        data["events"] = [dataclasses.asdict(event) for event in design.run.events]
-        data["rms_command_v"] = design.run.rms["u"]
-        data["rig_closed_loop_spectral_radius"] = design.run.spectral_radius
-    return data
 
 
 def identified_peaks(model) -> list[float]:
@@ -179,42 +160,6 @@ def force_zeros(model) -> list[float]:
     zeros = ct.zeros(ct.ss(column.A, column.B, column.C, column.D))
     oscillatory = zeros[(zeros.imag > 0) & (np.abs(zeros.real) < 0.2 * np.abs(zeros))]
     return sorted(float(abs(z) / (2 * np.pi)) for z in oscillatory)
-
-
-def loop_gain_agreement(result: ExperimentResult, design: DesignOutcome) -> dict:
-    """Experimental against analytical (identified model) loop gain: the largest difference below
-    40 Hz over every line and over lines with coherence > 0.9, and each one's last frequency at or
-    above −5 dB."""
-    test = design.experimental
-    frequency = test.frequency_hz
-    analytical = loop_gain(result.identification.reduced, design.controller, frequency)
-    difference = test.experimental.magnitude_db - analytical.magnitude_db
-    phase = np.degrees(np.angle(test.experimental.response / analytical.response))
-    below = frequency <= 40.0
-    coherent = below & (test.coherence > 0.9)
-    return {
-        "max_difference_db_below_40_hz": float(np.max(np.abs(difference[below]))),
-        "max_difference_db_below_40_hz_coherent": float(np.max(np.abs(difference[coherent]))),
-        "max_phase_difference_deg_below_40_hz_coherent": float(np.max(np.abs(phase[coherent]))),
-        "experimental_last_above_minus_5_db_hz": test.experimental.last_frequency_above(),
-        "analytical_last_above_minus_5_db_hz": analytical.last_frequency_above(),
-    }
-
-
-def _loop_gain_figures(result: ExperimentResult) -> dict[str, FigureSpec]:
-    """Fig. 4.17 for each design: the analytical and the experimental loop gain, and the −5 dB line."""
-    figures = {}
-    for k, design in enumerate(result.designs):
-        analytical = design.analytical
-        curves = [Curve("analytical (identified model)", analytical.frequency_hz, analytical.magnitude_db, "-")]
-        if design.experimental is not None:
-            curves.append(Curve("experimental (rig, digital controller)", design.experimental.frequency_hz,
-                                design.experimental.experimental.magnitude_db, "."))
-        curves.append(Curve("−5 dB", analytical.frequency_hz, np.full(analytical.frequency_hz.size, -5.0), "k:"))
-        key = "figure-4.17" if k == 0 else f"figure-4.17-{design.spec.name}"
-        figures[key] = FigureSpec(f"Fig. 4.17: loop gain of {design.spec.name}, analytical and experimental",
-                                  [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])
-    return figures
 
 
 def _frf_figures(runs: dict[str, RigRun]) -> dict[str, FigureSpec]:

@@ -15,26 +15,28 @@ from pathlib import Path
 
 from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
+from aseismic.excitation import el_centro, load_record
 from aseismic.lab.experiment import (
     BroadbandTest,
     DesignSpec,
+    EarthquakeTest,
     ExperimentResult,
     ExperimentSpec,
     IdentificationPlan,
     LoopGainRule,
+    RollOff,
     run_experiment,
 )
 from aseismic.lab.presets import preset, with_parameters
-from aseismic.lab.records import CHANNELS
 from aseismic.measured import TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.studies.result import StudyResult
-from aseismic.studies.table_4_1 import study_result
 from aseismic.workflows.config import Section, read_toml
 
 __all__ = ["ExperimentSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/experiment"
+_CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "earthquake.channel": "earthquake.calibrate.channel"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,21 +50,28 @@ def load(path) -> ExperimentSetup:
     root = Section(read_toml(Path(path)), "")
     rig = _rig(root.section("rig"))
     calibrate = root.section("calibrate", required=False)
-    sensor_gain, table = _sensor_gain(calibrate), _table(calibrate)
+    sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, rig.channels)
     calibrate.done()
     identification = _identification(root.section("identification", required=False))
     dsp = root.section("dsp", required=False)
     dsp_fs = positive(dsp.get("fs", 1000.0), "dsp.fs")
     dsp.done()
     rule = _rule(root.section("loop_gain", required=False))
-    test = _test(root.section("test", required=False))
-    designs = _designs(root.get("design", required=True))
+    test_section = root.section("test", required=False)
+    uncontrolled = test_section.typed("uncontrolled", str, "detached")
+    test = _test(test_section)
+    earthquake = _earthquake(root.section("earthquake", required=False), Path(path).parent)
+    designs = _designs(root.get("design", required=True), rig.channels)
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
     root.done()
-    spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
-                          test=test, sensor_gain=sensor_gain, table=table)
+    try:
+        spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
+                              test=test, sensor_gain=sensor_gain, table=table, earthquake=earthquake,
+                              uncontrolled=uncontrolled)
+    except InputError as exc:
+        raise exc.with_field(_CONFIG_FIELDS.get(exc.field, exc.field)) from None
     return ExperimentSetup(spec, directory)
 
 
@@ -84,14 +93,14 @@ def _sensor_gain(calibrate: Section):
     return peak_hz, peak
 
 
-def _table(calibrate: Section):
+def _table(calibrate: Section, channels):
     table = calibrate.section("table", required=False)
     if not table.table:
         table.done()
         return None
     output = table.typed("output", str, required=True)
-    if output not in CHANNELS:
-        raise InputError(f"must be a measured channel {list(CHANNELS)}, got {output!r}", field="calibrate.table.output")
+    if output not in channels:
+        raise InputError(f"must be a measured channel {list(channels)}, got {output!r}", field="calibrate.table.output")
     rms = positive(table.get("rms", required=True), "calibrate.table.rms")
     table.done()
     return output, rms
@@ -138,6 +147,7 @@ def _test(section: Section) -> BroadbandTest:
     base = BroadbandTest()
     test = BroadbandTest(rms=positive(section.get("rms", base.rms), "test.rms"),
                          band=section.band("band", base.band),
+                         channel=section.typed("channel", str, base.channel),
                          period=positive(section.get("period", base.period), "test.period"),
                          settle=non_negative(section.get("settle", base.settle), "test.settle"),
                          seed=integer_in(section.get("seed", base.seed), 0, 2**62, "test.seed"))
@@ -145,7 +155,51 @@ def _test(section: Section) -> BroadbandTest:
     return test
 
 
-def _designs(tables) -> tuple[DesignSpec, ...]:
+def _earthquake(section: Section, base: Path) -> EarthquakeTest | None:
+    """``[earthquake]``: ``record`` ("el-centro", the package's, or a file beside the config), the
+    ``speed``, the uncontrolled peak ``{ channel, peak }`` its amplitude is set to, ``tail``, ``period``."""
+    if not section.table:
+        section.done()
+        return None
+    source = section.typed("record", str, "el-centro")
+    try:
+        record = el_centro() if source == "el-centro" else load_record(base / source)
+    except InputError as exc:
+        raise exc.with_field("earthquake.record") from None
+    target = section.section("calibrate")
+    channel, peak = target.typed("channel", str, required=True), target.get("peak", required=True)
+    target.done()
+    base_test = EarthquakeTest(record, channel, 1.0)
+    test = EarthquakeTest(record, channel, positive(peak, "earthquake.calibrate.peak"),
+                          speed=positive(section.get("speed", base_test.speed), "earthquake.speed"),
+                          tail=non_negative(section.get("tail", base_test.tail), "earthquake.tail"),
+                          period=positive(section.get("period", base_test.period), "earthquake.period"))
+    section.done()
+    return test
+
+
+def _rolloff(section: Section) -> RollOff | None:
+    if not section.table:
+        section.done()
+        return None
+    rolloff = RollOff(positive(section.get("corner_hz", required=True), section.field("corner_hz")),
+                      positive(section.get("gain", required=True), section.field("gain")))
+    section.done()
+    return rolloff
+
+
+def _ground_filter(section: Section) -> tuple[float, float] | None:
+    """A design's Kanai–Tajimi filter ``{ omega_g = rad/s, zeta_g }``."""
+    if not section.table:
+        section.done()
+        return None
+    found = (positive(section.get("omega_g", required=True), section.field("omega_g")),
+             positive(section.get("zeta_g", required=True), section.field("zeta_g")))
+    section.done()
+    return found
+
+
+def _designs(tables, channels) -> tuple[DesignSpec, ...]:
     if not isinstance(tables, list) or not tables:
         raise InputError("must be one or more [[design]] tables", field="design")
     designs, names = [], set()
@@ -156,21 +210,34 @@ def _designs(tables) -> tuple[DesignSpec, ...]:
             raise InputError(f"names {name!r} twice", field=f"design[{k}].name")
         names.add(name)
         weights = section.table_of_numbers("weights", required=True)
-        measurements = section.names("measurements", list(CHANNELS), choices=CHANNELS)
+        measurements = section.names("measurements", list(channels), choices=channels)
         noise_ratio = positive(section.get("noise_ratio", 50.0), section.field("noise_ratio"))
-        weight, force = section.get("control_weight"), section.get("force_rms")
+        weight = section.get("control_weight")
+        targets = [(key, channel) for key, channel in (("force_rms", "f"), ("command_rms", "u"))
+                   if section.get(key) is not None]
+        if len(targets) > 1:
+            raise InputError("give one of force_rms and command_rms", field=f"design[{k}]")
+        target = [(channel, positive(section.get(key), section.field(key))) for key, channel in targets]
+        rolloff = _rolloff(section.section("rolloff", required=False))
+        ground_filter = _ground_filter(section.section("ground_filter", required=False))
         section.done()
         try:
             designs.append(DesignSpec(name, weights, tuple(measurements), noise_ratio,
                                       None if weight is None else positive(weight, f"design[{k}].control_weight"),
-                                      None if force is None else positive(force, f"design[{k}].force_rms")))
+                                      target[0] if target else None, rolloff, ground_filter))
         except InputError as exc:
             raise exc.with_field(f"design[{k}]") if exc.field == f"design.{name}" else exc from None
     return tuple(designs)
 
 
 def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyResult]:
+    """The experiment and its table: Table 6.2's (and 6.3's) layout for a mass-driver rig, Table
+    4.1's for the bracing."""
     found = run_experiment(setup.spec, progress)
+    if setup.spec.rig.mass_driver is not None:
+        from aseismic.studies.chapter_6 import study_result
+    else:
+        from aseismic.studies.table_4_1 import study_result
     return found, study_result(found, "experiment")
 
 

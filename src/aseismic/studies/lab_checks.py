@@ -1,0 +1,72 @@
+"""What every experiment on a rig reports per design: the weight and how it was set, the loop
+gains against the rule (analytical on the identified model, experimental on the rig) and the
+closed-loop run's command, events and stability; and the loop-gain figure."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from aseismic.design.analysis import loop_gain
+from aseismic.lab.experiment import DesignOutcome, ExperimentResult
+from aseismic.studies.result import Curve, FigureSpec, Panel
+
+__all__ = ["design_checks", "loop_gain_agreement", "loop_gain_figures"]
+
+
+def design_checks(result: ExperimentResult, design: DesignOutcome, below_hz: float) -> dict:
+    """A design's weight (and how it was set), its loop gains against the rule (compared below
+    ``below_hz``) and its run on the rig."""
+    data = {
+        "control_weight": design.control_weight,
+        "rule_limit_weight": design.rule_weight,
+        "note": design.note,
+        "passed_rule": design.passed,
+        "analytical_last_above_minus_5_db_hz": design.analytical.last_frequency_above(),
+    }
+    if design.experimental is not None:
+        data["loop_gain"] = loop_gain_agreement(result, design, below_hz)
+    if design.run is not None:
+        data["events"] = [dataclasses.asdict(event) for event in design.run.events]
+        data["rms_command_v"] = design.run.rms["u"]
+        data["rig_closed_loop_spectral_radius"] = design.run.spectral_radius
+    return data
+
+
+def loop_gain_agreement(result: ExperimentResult, design: DesignOutcome, below_hz: float) -> dict:
+    """Experimental against analytical (identified model) loop gain: the largest difference below
+    ``below_hz`` over every line and over lines with coherence > 0.9, and each one's last frequency at
+    or above −5 dB."""
+    test = design.experimental
+    frequency = test.frequency_hz
+    analytical = loop_gain(result.identification.reduced, design.controller, frequency)
+    difference = test.experimental.magnitude_db - analytical.magnitude_db
+    phase = np.degrees(np.angle(test.experimental.response / analytical.response))
+    below = frequency <= below_hz
+    coherent = below & (test.coherence > 0.9)
+    band = f"below_{below_hz:g}_hz"
+    return {
+        f"max_difference_db_{band}": float(np.max(np.abs(difference[below]))),
+        f"max_difference_db_{band}_coherent": float(np.max(np.abs(difference[coherent]))),
+        f"max_phase_difference_deg_{band}_coherent": float(np.max(np.abs(phase[coherent]))),
+        "experimental_last_above_minus_5_db_hz": test.experimental.last_frequency_above(),
+        "analytical_last_above_minus_5_db_hz": analytical.last_frequency_above(),
+    }
+
+
+def loop_gain_figures(result: ExperimentResult, number: str) -> dict[str, FigureSpec]:
+    """Fig. ``number`` for each design (the first without a suffix): the analytical and the
+    experimental loop gain, and the −5 dB line."""
+    figures = {}
+    for k, design in enumerate(result.designs):
+        analytical = design.analytical
+        curves = [Curve("analytical (identified model)", analytical.frequency_hz, analytical.magnitude_db, "-")]
+        if design.experimental is not None:
+            curves.append(Curve("experimental (rig, digital controller)", design.experimental.frequency_hz,
+                                design.experimental.experimental.magnitude_db, "."))
+        curves.append(Curve("−5 dB", analytical.frequency_hz, np.full(analytical.frequency_hz.size, -5.0), "k:"))
+        key = f"figure-{number}" if k == 0 else f"figure-{number}-{design.spec.name}"
+        figures[key] = FigureSpec(f"Fig. {number}: loop gain of {design.spec.name}, analytical and experimental",
+                                  [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])
+    return figures
