@@ -12,12 +12,14 @@ import dataclasses
 import numpy as np
 import scipy.linalg
 
+from aseismic.devices.presets import preset as damper_preset
 from aseismic.errors import InputError
+from aseismic.lab.damper_rig import CurrentDriver, DamperRig
 from aseismic.lab.experiment import DesignSpec, ExperimentSpec
 from aseismic.lab.rig import BracingActuator, Frame, Rig, Sensor, ShakeTable, TorsionalMode
 from aseismic.units import CM, LBF
 
-__all__ = ["PRESETS", "SOURCES", "preset"]
+__all__ = ["PRESETS", "SOURCES", "notre_dame_damper", "preset"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
 _CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
@@ -50,6 +52,22 @@ def notre_dame_bracing() -> Rig:
     )
 
 
+def notre_dame_damper() -> DamperRig:
+    """The chapter 9 rig: the same frame, its bare modes as chapter 9 identified them, the bracing
+    removed and the prototype MR damper between the table and floor 1 (seed 9.1)."""
+    bracing = notre_dame_bracing()
+    frame = dataclasses.replace(bracing.frame, frequencies_hz=(5.88, 17.5, 28.3))
+    sensors = {
+        "xg_dd": bracing.sensors["xg_dd"],
+        **{f"a{i}": bracing.sensors[f"a{i}"] for i in (1, 2, 3)},
+        "x_d": Sensor(span=1.0 * CM, noise=1.0 * CM * 10 ** (-75 / 20)),
+        "f": Sensor(span=3000.0, noise=3000.0 * 10 ** (-75 / 20)),
+    }
+    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors)
+    driver = CurrentDriver(resistance=4.0, inductance=0.040, loop_gain=4.0, max_current=1.0)
+    return DamperRig("notre-dame-damper", rig, damper_preset("table-9.1"), driver, v_max=2.25)
+
+
 SOURCES = {
     "notre-dame-bracing": {
         "frame.masses": "printed: 227 kg in total, evenly distributed (L1142)",
@@ -72,6 +90,28 @@ SOURCES = {
         "table.damping": "assumed: 0.7 of critical, the bare table's displacement loop",
         "table.bandwidth_hz": "calibrated: the uncontrolled rms ẍa3 of Table 4.1, 232.0 cm/s²",
         "sensors": "assumed: spans so the tests use a fair part of full scale; noise 75 dB below span (L297)",
+    },
+    "notre-dame-damper": {
+        "frame.masses": "printed: the chapter 4 frame, 227 kg in total (L1142; the same building, L2527)",
+        "frame.frequencies_hz": "printed: 5.88, 17.5, 28.3 Hz, damper disconnected (L2554)",
+        "frame.damping": "assumed: chapter 4's 0.33, 0.23, 0.30 % (L1142); chapter 9 prints none",
+        "frame.shapes": "assumed: the mode shapes of the chapter 8 model of the same building (eq. 8.5)",
+        "torsion": "assumed: chapter 4's torsional mode (47.8 Hz, L1168), the same frame",
+        "table": ("assumed: chapter 4's table preset (150 kg, 25 Hz, 0.7), not calibrated here (the calibration "
+                  "to Table 9.5 belongs to the controlled tests)"),
+        "actuator": "unused: the bracing is detached; kept for the structure's force-column test (seed 9.2.1)",
+        "damper": "printed: Table 9.1, the generalized model updated in place (L2616–2625), as the rig's truth",
+        "damper.x0": ("printed: 14.3 cm, and it acts: Table 9.1 fits it to in-place records that include the "
+                      "measured force (L2603); chapter 8 removed it for its simulation only (L2432)"),
+        "driver.resistance": "printed: 4 Ω (L2025)",
+        "driver.inductance": "printed: 40 mH, L/R = 10 ms (L2025)",
+        "driver.loop_gain": ("assumed: 4, a current loop making the coil's current a 2 ms lag (95 % in 6.0 ms): "
+                             "the damper reaches rheological equilibrium in < 6.5 ms (L2025)"),
+        "driver.max_current": "printed: 0–1 A for a 0–3 V command (L2025)",
+        "v_max": "printed: 2.25 V, where the MR effect saturates (L2063, L2655)",
+        "sensors.x_d": "assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025); noise 75 dB below",
+        "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
+        "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
     },
 }
 

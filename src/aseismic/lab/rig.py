@@ -194,10 +194,12 @@ class Rig:
     table: ShakeTable
     sensors: dict[str, Sensor]
 
-    def plant(self, attached: bool = True, table_locked: bool = False) -> ct.StateSpace:
+    def plant(self, attached: bool = True, table_locked: bool = False, floor_force: bool = False) -> ct.StateSpace:
         """The rig's continuous model (see the module docstring); ``attached``: the bracing in place;
         ``table_locked``: the table held fixed (the seed's command tests, L340): its coordinate is
-        removed, the drive does nothing and ``xg_dd`` is zero."""
+        removed, the drive does nothing and ``xg_dd`` is zero; ``floor_force``: one more input ``f1``
+        (N), a force between the table and floor 1 pushing floor 1 in +x (a device in the bracing's
+        place; the reaction is on the table)."""
         m, c, k = self.frame.matrices()
         n = FLOORS
         ones = np.ones(n)
@@ -235,6 +237,8 @@ class Rig:
         force_input = np.concatenate([np.zeros(dof), inverse @ on_floor_1])[:, None]
         if attached:
             a, b, states = self._with_actuator(a, b, force_input, states)
+        if floor_force:
+            b = np.hstack([b, np.pad(force_input, ((0, a.shape[0] - force_input.shape[0]), (0, 0)))])
         return self._outputs(a, b, states, attached, names)
 
     def _with_actuator(self, a, b, force_input, states):
@@ -262,6 +266,7 @@ class Rig:
         size = a.shape[0]
         dof = len(coordinates)
         position = {name: k for k, name in enumerate(states)}
+        none = np.zeros(b.shape[1])
 
         def state_row(name):
             row = np.zeros(size)
@@ -270,26 +275,26 @@ class Rig:
 
         def acceleration(name):
             if name not in coordinates:
-                return np.zeros(size), np.zeros(2)
+                return np.zeros(size), none
             k = coordinates.index(name)
             return a[dof + k], b[dof + k]
 
         table_a, table_b = acceleration("x_t")
         twist_a, twist_b = acceleration("theta")
-        rows = {"xg_dd": (table_a, table_b), "x_p": (state_row("x1"), np.zeros(2))}
+        rows = {"xg_dd": (table_a, table_b), "x_p": (state_row("x1"), none)}
         for i in range(1, n + 1):
             floor_a, floor_b = acceleration(f"x{i}")
             shape = self.torsion.sensor_shape[i - 1]
             rows[f"a{i}"] = (floor_a + table_a + shape * twist_a, floor_b + table_b + shape * twist_b)
-        rows["f"] = (state_row("f") if attached else np.zeros(size), np.zeros(2))
+        rows["f"] = (state_row("f") if attached else np.zeros(size), none)
         for i in range(1, n + 1):
-            rows[f"x{i}"] = (state_row(f"x{i}"), np.zeros(2))
+            rows[f"x{i}"] = (state_row(f"x{i}"), none)
         for i in range(1, n + 1):
             below = state_row(f"x{i - 1}") if i > 1 else 0.0
-            rows[f"d{i}"] = (state_row(f"x{i}") - below, np.zeros(2))
+            rows[f"d{i}"] = (state_row(f"x{i}") - below, none)
         c = np.array([row for row, _ in rows.values()])
         d = np.array([feed for _, feed in rows.values()])
-        return ct.ss(a, b, c, d, inputs=["drive", "u"], outputs=list(rows), states=states,
+        return ct.ss(a, b, c, d, inputs=["drive", "u", "f1"][: b.shape[1]], outputs=list(rows), states=states,
                      name=f"{self.name}{'' if attached else ' (bracing detached)'}")
 
     def volts(self, signals: dict) -> dict:

@@ -53,6 +53,8 @@ _ENTRIES = [
                  "figure_7_3"),
     Reproducible("table-4.1", "Active bracing experiment on the virtual laboratory: rms responses to broadband "
                  "excitation (seed ch. 4)", "table_4_1"),
+    Reproducible("table-9.1", "MR damper experiment on the virtual laboratory: the generalized model identified in "
+                 "place, beside Table 9.1 (seed ch. 9)", "table_9_1"),
     Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
                  "table_8_1", takes_record=True),
     *(Reproducible(f"table-{name}", description, "chapter_3", table=name)

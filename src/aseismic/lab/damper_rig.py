@@ -1,0 +1,210 @@
+"""The MR damper rig of the seed's chapter 9: the chapter 4 frame on the shake table, its bracing
+removed, and the prototype MR damper between the table and floor 1 (x_d = x_1, L2529).
+
+- **Linear part**: :meth:`Rig.plant` with the bracing detached and a force input on floor 1
+  (``floor_force``): frame (bare modes 5.88/17.5/28.3 Hz, L2554), torsional mode, the table under
+  displacement control.
+- **Damper** (the rig's truth): the generalized model (eqs. 7.9–7.11, 7.17–7.18) with Table 9.1's
+  in-place parameters, nonlinear, its force ``f`` resisting its own positive velocity, so floor 1
+  feels ``-f`` and the table ``+f``.
+- **Current driver** (:class:`CurrentDriver`): the coil (4 Ω, 40 mH, L/R = 10 ms) inside a linear
+  current driver that makes 0–1 A from 0–3 V (L2025); its current loop makes the coil's current a
+  first-order lag, short enough that the damper is at rheological equilibrium in < 6.5 ms.
+  The damper sees the current as its equivalent command (3 V/A) through its own filter (eq. 7.18).
+- **Accumulator offset x0 acts**: Table 9.1 lists x0 = 14.3 cm among the 14 parameters fitted to
+  the in-place records, which include the measured force (L2603); chapter 8 removed the offset by a
+  change of coordinates for its simulation only ("the essential effect was to eliminate the need
+  to consider asymmetry", L2432) and chapter 9 says nothing of removing it; the nitrogen accumulator
+  is physical and the force ring in series measures what the damper pushes. So the preload
+  ``k1 x0`` (172 N) acts on floor 1: the rig starts at rest in the static equilibrium it gives,
+  and the LVDT and the force ring read it.
+
+:func:`simulate` integrates the coupled system with a fixed step (:data:`STEP`) in the compiled loop
+of ``_kernels.py``; the damper takes as many RK4 sub-steps of each step as its Bouc–Wen stiffness
+needs (the bound of :func:`aseismic.devices.stable_step`), and the run is refused before it starts
+when its estimated sub-steps exceed the package's limit (:func:`~aseismic.devices.prescribed.check_substeps`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.devices import _kernels as device_kernels
+from aseismic.devices.models import GeneralizedParameters
+from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
+from aseismic.errors import InputError, SimulationError
+from aseismic.lab import _kernels
+from aseismic.lab.rig import FLOORS, Rig
+from aseismic.simulate.discretize import first_order_hold
+
+__all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "simulate"]
+
+STEP = 1e-4
+"""s: the integration step; halving it changes the damper force by < 0.5 % of its rms
+(tests/lab/test_damper_rig.py)."""
+INPUTS = ("drive", "f1")
+VOLTS_PER_AMP = 3.0
+"""The driver makes 0–1 A for 0–3 V (L2025): the command's equivalent of the coil current."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CurrentDriver:
+    """The coil (``resistance`` Ω, ``inductance`` H) in a current driver whose current loop has
+    gain ``loop_gain`` (dimensionless, its transconductance times R): the current follows the
+    commanded ``command / VOLTS_PER_AMP`` (clipped to [0, ``max_current``]) as a first-order lag
+    of ``(L/R) / (1 + loop_gain)``."""
+
+    resistance: float
+    inductance: float
+    loop_gain: float
+    max_current: float
+
+    def __post_init__(self):
+        for name in ("resistance", "inductance", "max_current"):
+            _validate.positive(getattr(self, name), f"driver.{name}")
+        _validate.non_negative(self.loop_gain, "driver.loop_gain")
+
+    @property
+    def time_constant(self) -> float:
+        """s: the current's first-order lag."""
+        return self.inductance / self.resistance / (1.0 + self.loop_gain)
+
+    def settling_time(self, fraction: float = 0.95) -> float:
+        """s: the time a step of the command takes to reach ``fraction`` (0–1) of its current."""
+        level = _validate.positive(fraction, "fraction")
+        if level >= 1.0:
+            raise InputError(f"must be below 1, got {level:g}", field="fraction")
+        return -self.time_constant * math.log(1.0 - level)
+
+    def commanded_current(self, command) -> np.ndarray:
+        """A: the current the driver settles at for ``command`` (V)."""
+        values = _validate.finite_array(command, "command")
+        return np.clip(values / VOLTS_PER_AMP, 0.0, self.max_current)
+
+
+@dataclasses.dataclass(frozen=True)
+class DamperRig:
+    """The frame, torsion, table and sensors of ``rig`` (its bracing detached), the ``damper``
+    between table and floor 1, its ``driver`` and the largest command ``v_max`` (V)."""
+
+    name: str
+    rig: Rig
+    damper: GeneralizedParameters
+    driver: CurrentDriver
+    v_max: float
+
+    def __post_init__(self):
+        if not isinstance(self.rig, Rig):
+            raise InputError(f"must be a Rig, got {type(self.rig).__name__}", field="rig")
+        if not isinstance(self.damper, GeneralizedParameters):
+            raise InputError(f"must be a GeneralizedParameters, got {type(self.damper).__name__}", field="damper")
+        if not isinstance(self.driver, CurrentDriver):
+            raise InputError(f"must be a CurrentDriver, got {type(self.driver).__name__}", field="driver")
+        _validate.positive(self.v_max, "v_max")
+
+    def plant(self):
+        """The linear rig with the damper removed: inputs ``drive`` (m) and ``f1`` (N, on floor 1)."""
+        plant = self.rig.plant(attached=False, floor_force=True)
+        columns = [list(plant.input_labels).index(name) for name in INPUTS]
+        return ct.ss(plant.A, np.asarray(plant.B)[:, columns], plant.C, np.asarray(plant.D)[:, columns],
+                     inputs=list(INPUTS), outputs=plant.output_labels, states=plant.state_labels, name=self.name)
+
+    def rest(self, command: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
+        """The plant state, damper state and current at rest under the accumulator's preload with
+        ``command`` (V) held: floor 1 deflected by ``x_s = g k1 x0 / (1 + g k1)``, g its static
+        compliance to a force on it."""
+        plant = self.plant()
+        a, b = np.asarray(plant.A, float), np.asarray(plant.B, float)
+        per_newton = -np.linalg.solve(a, b[:, 1])
+        compliance = float(per_newton[_state(plant, "x1")])
+        k1, x0 = self.damper.k1, self.damper.x0
+        displacement = compliance * k1 * x0 / (1.0 + compliance * k1)
+        current = float(self.driver.commanded_current(command))
+        state = self.damper.initial_state(displacement, VOLTS_PER_AMP * current)
+        return per_newton * (-k1 * (displacement - x0)), state, current
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DamperRun:
+    """A run at the integration rate ``fs``: the rig's ``channels`` (SI, truth, no sensor):
+    ``xg_dd``, ``a1..a3``, ``x1..x3``, ``d1..d3``, ``x_d``, ``v_d``, the damper force ``f``, the
+    command ``v`` (V), the driver's current ``i`` (A) and the damper's filtered command ``u`` (V)."""
+
+    fs: float
+    channels: dict[str, np.ndarray]
+
+    @property
+    def time(self) -> np.ndarray:
+        return np.arange(next(iter(self.channels.values())).size) / self.fs
+
+
+def simulate(rig: DamperRig, drive, command, step: float = STEP) -> DamperRun:
+    """Run ``rig`` from rest under the table ``drive`` (m, one value per ``step``) and the voltage
+    ``command`` (V, a number or one value per step, held over each step)."""
+    if not isinstance(rig, DamperRig):
+        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+    h = _validate.positive(step, "step")
+    table = np.ascontiguousarray(_validate.finite_array(drive, "drive", ndim=1, min_size=2))
+    volts = _command(command, table.size)
+    target = np.ascontiguousarray(rig.driver.commanded_current(volts))
+    plant = rig.plant()
+    _check_work(rig, table, volts, h)
+    phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
+    x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in ("x1", "v_x1"))
+    s, q, current = rig.rest(float(volts[0]))
+    n = table.size
+    states, force, amps, filtered = np.empty((n, plant.nstates)), np.empty(n), np.empty(n), np.empty(n)
+    status = np.zeros(3, dtype=np.int64)
+    cap = device_kernels.max_substeps()
+    _kernels.run_damper_rig(phi, gamma0, gamma1, table, target, math.exp(-h / rig.driver.time_constant),
+                            VOLTS_PER_AMP, x_row, v_row, rig.damper.to_array(), q, s, current, h, cap, states,
+                            force, amps, filtered, status)
+    if status[0] != _kernels.OK:
+        raise SimulationError(f"the damper needs {status[2]} RK4 sub-steps in the step at t = {status[1] * h:.6g} s, "
+                              f"above the limit {cap} per step; check its parameters", field="damper")
+    if not np.all(np.isfinite(states)):
+        raise SimulationError("the run diverged; try a smaller step", field="step")
+    return DamperRun(1.0 / h, _channels(plant, states, table, force, volts, amps, filtered))
+
+
+def _state(plant, name: str) -> int:
+    return list(plant.state_labels).index(name)
+
+
+def _command(command, n: int) -> np.ndarray:
+    if np.ndim(command) == 0:
+        return np.full(n, _validate.finite_number(command, "command"))
+    values = np.ascontiguousarray(_validate.finite_array(command, "command", ndim=1))
+    if values.size != n:
+        raise InputError(f"must have one value per drive sample ({n}), got {values.size}", field="command")
+    return values
+
+
+def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: float) -> None:
+    """Refuse a run whose damper would take more RK4 sub-steps than the package's limit, before
+    it starts. The damper slides at most at floor 1's velocity relative to the table plus the
+    offset of :func:`sliding_velocity_offset`; floor 1's is taken as 1/(2 zeta_1) = 150 times the
+    table's peak velocity, the resonant amplification of the bare first mode (an upper bound: the
+    damper only lowers it)."""
+    table_velocity = float(np.max(np.abs(np.gradient(drive, step))))
+    amplification = 1.0 / (2.0 * min(rig.rig.frame.damping))
+    u_max = float(np.max(rig.driver.commanded_current(command))) * VOLTS_PER_AMP
+    velocity = amplification * table_velocity + sliding_velocity_offset(rig.damper, 0.0, u_max)
+    rate = float(device_kernels.rate_bound(rig.damper.kind, rig.damper.to_array(), velocity, u_max))
+    per_step = max(1.0, math.ceil(step * rate - 1e-9))
+    check_substeps((drive.size - 1) * per_step, step / per_step, f"the damper rig {rig.name!r}", "drive")
+
+
+def _channels(plant, states, drive, force, volts, amps, filtered) -> dict[str, np.ndarray]:
+    inputs = np.column_stack([drive, -force])
+    outputs = states @ np.asarray(plant.C, float).T + inputs @ np.asarray(plant.D, float).T
+    labels = list(plant.output_labels)
+    channels = {name: outputs[:, labels.index(name)] for name in
+                ["xg_dd", *(f"{p}{i}" for p in "axd" for i in range(1, FLOORS + 1))]}
+    channels.update(x_d=channels["x1"], v_d=states[:, _state(plant, "v_x1")], f=force, v=volts, i=amps, u=filtered)
+    return channels
