@@ -27,7 +27,7 @@ from aseismic.measured import TestRecord
 from aseismic.units import G
 
 __all__ = ["FADE", "PRE_ROLL", "VELOCITY_CUTOFF", "in_place_test", "in_place_tests", "step_command",
-           "velocity_estimate"]
+           "table_drive", "velocity_estimate"]
 
 PRE_ROLL = 0.1
 """s at rest before the drive starts, cut from the record (the converters' filters settle on the
@@ -61,7 +61,7 @@ def in_place_test(rig: DamperRig, voltage, *, rms: float, band, duration: float,
     command = _command(voltage, samples)
     seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(MEASURED) + 2)
     pre = int(round(PRE_ROLL * rate))
-    run = simulate(rig, _drive(rig, rms, band, samples * ratio, int(seeds[0]), pre * ratio),
+    run = simulate(rig, table_drive(rig, rms, band, samples * ratio, int(seeds[0]), pre * ratio),
                    np.repeat(np.concatenate([np.full(pre, command[0]), command]), ratio))
     analog = {name: run.channels[name] for name in (*MEASURED, "v")}
     floors = {name: rig.rig.sensors[name].noise for name in MEASURED}
@@ -72,12 +72,16 @@ def in_place_test(rig: DamperRig, voltage, *, rms: float, band, duration: float,
     return TestRecord(name, rate, "xg_dd", channels)
 
 
-def _drive(rig: DamperRig, rms, band, samples: int, seed: int, pre: int) -> np.ndarray:
-    """The table's displacement command (m) at the integration rate: the bare table's compensation
-    of the noise (:meth:`Rig.drive`), faded in and out, after ``pre`` samples of rest."""
-    noise = band_limited_white_noise((samples - 1) * STEP, STEP, _validate.positive(rms, "rms"), band,
+def table_drive(rig: DamperRig, rms: float, band, samples: int, seed: int, rest: int = 0) -> np.ndarray:
+    """The table's displacement command (m), ``rest`` + ``samples`` values at the rig's integration
+    rate: ``rest`` at rest, then band-limited white noise of ``rms`` (m/s², the bare table's
+    acceleration) over ``band`` (Hz) through the bare table's compensation (:meth:`Rig.drive`),
+    faded in and out over :data:`FADE` s."""
+    count = _validate.integer_in(samples, 2, 2**40, "samples")
+    pre = _validate.integer_in(rest, 0, 2**40, "rest")
+    noise = band_limited_white_noise((count - 1) * STEP, STEP, _validate.positive(rms, "rms"), band,
                                      seed=seed).acceleration
-    fade = scipy.signal.windows.tukey(samples, 2 * FADE / (samples * STEP))
+    fade = scipy.signal.windows.tukey(count, min(1.0, 2 * FADE / (count * STEP)))
     return np.concatenate([np.zeros(pre), rig.rig.drive(noise, 1.0 / STEP) * fade])
 
 
