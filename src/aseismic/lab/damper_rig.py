@@ -45,7 +45,8 @@ from aseismic.simulate.discretize import first_order_hold
 __all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "simulate"]
 
 STEP = 1e-4
-"""s: the integration step; halving it changes the damper force by < 0.5 % of its rms
+"""s: the integration step. On the in-place tests halving it changes the damper force by about 1e-5
+of its rms, and the loop agrees with scipy's LSODA on the same equations to 3e-5
 (tests/lab/test_damper_rig.py)."""
 INPUTS = ("drive", "f1")
 VOLTS_PER_AMP = 3.0
@@ -188,9 +189,9 @@ def _command(command, n: int) -> np.ndarray:
 def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: float) -> None:
     """Refuse a run whose damper would take more RK4 sub-steps than the package's limit, before
     it starts. The damper slides at most at floor 1's velocity relative to the table plus the
-    offset of :func:`sliding_velocity_offset`; floor 1's is taken as 1/(2 zeta_1) = 150 times the
-    table's peak velocity, the resonant amplification of the bare first mode (an upper bound: the
-    damper only lowers it)."""
+    offset of :func:`sliding_velocity_offset`; floor 1's is taken as 1/(2 zeta) times the table's
+    peak velocity, zeta the frame's lightest damping (217 for 0.23 %): a bare mode's resonant
+    amplification, an upper bound (the damper only lowers it)."""
     table_velocity = float(np.max(np.abs(np.gradient(drive, step))))
     amplification = 1.0 / (2.0 * min(rig.rig.frame.damping))
     u_max = float(np.max(rig.driver.commanded_current(command))) * VOLTS_PER_AMP

@@ -119,6 +119,8 @@ def in_place_tests(rig: DamperRig, *, duration: float = 4.0, fs: float = 2000.0,
     """The seed's three in-place tests (0 V, V_max, a step 0 → V_max at mid-record) under 0–20 Hz
     noise of ``rms`` (m/s²), and a held-out test with another seed and excitation (1–15 Hz at 1.5
     ``rms``) under a random command in [0, V_max] (0–5 Hz noise, clipped), each ``duration`` s."""
+    if not isinstance(rig, DamperRig):
+        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     seeds = [int(s) for s in np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed"))
              .generate_state(5)]
     samples = int(round(_validate.positive(duration, "duration") * _validate.positive(fs, "fs")))

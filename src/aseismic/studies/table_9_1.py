@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 
+from aseismic import _validate
 from aseismic.devices.presets import preset
 from aseismic.identify.damper import DamperTest, damper_norms, fit_damper
 from aseismic.lab.in_place import in_place_tests
@@ -53,6 +54,9 @@ class Options:
     rms: float = 0.1 * G
     seed: int = 0
     max_evaluations: int = 60
+
+    def __post_init__(self):
+        _validate.integer_in(self.max_evaluations, 1, 10**5, "max_evaluations")
 
 
 @functools.lru_cache(maxsize=4)
