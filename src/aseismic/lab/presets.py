@@ -12,8 +12,10 @@ import dataclasses
 import numpy as np
 import scipy.linalg
 
+from aseismic.devices.presets import preset as damper_preset
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
+from aseismic.lab.damper_rig import CurrentDriver, DamperRig
 from aseismic.lab.experiment import (
     BroadbandTest,
     DesignSpec,
@@ -28,7 +30,7 @@ from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, Servo
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
-__all__ = ["PRESETS", "SOURCES", "preset"]
+__all__ = ["PRESETS", "SOURCES", "notre_dame_damper", "preset"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
 _CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
@@ -106,6 +108,18 @@ def _chapter_4_table() -> ShakeTable:
     return calibrated.table
 
 
+def notre_dame_damper() -> DamperRig:
+    """The chapter 9 rig: the same frame, its bare modes as chapter 9 identified them, the bracing
+    removed and the prototype MR damper between the table and floor 1 (seed 9.1)."""
+    bracing = notre_dame_bracing()
+    frame = dataclasses.replace(bracing.frame, frequencies_hz=(5.88, 17.5, 28.3))
+    sensors = {"xg_dd": bracing.sensors["xg_dd"], **{f"a{i}": bracing.sensors[f"a{i}"] for i in (1, 2, 3)},
+               "x_d": _sensor(1.0 * CM), "f": _sensor(3000.0)}
+    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors)
+    driver = CurrentDriver(resistance=4.0, inductance=0.040, loop_gain=4.0, max_current=1.0)
+    return DamperRig("notre-dame-damper", rig, damper_preset("table-9.1"), driver, v_max=2.25)
+
+
 _TORSION_PARTICIPATION = (
     "assumed: 0.3 kg^½ (an effective mass of 0.09 kg), bounded by the seed: the torsional mode, which no "
     "controller moves (L1269, L1897), must carry less of ẍa3 than the controlled totals, 90.4 cm/s² (Table 4.1) "
@@ -163,6 +177,28 @@ SOURCES = {
         "design.rolloff": ("assumed: controller B's loop shaping, the command penalized 1 + 10² times more above 35 Hz "
                            "through a 2nd-order high-pass (the seed names the technique, not the filter, L1853)"),
         "design.authority": "calibrated: each controller's rms command of Table 6.2 (0.057 V, 0.055 V)",
+    },
+    "notre-dame-damper": {
+        "frame.masses": "printed: the chapter 4 frame, 227 kg in total (L1142; the same building, L2527)",
+        "frame.frequencies_hz": "printed: 5.88, 17.5, 28.3 Hz, damper disconnected (L2554)",
+        "frame.damping": "assumed: chapter 4's 0.33, 0.23, 0.30 % (L1142); chapter 9 prints none",
+        "frame.shapes": "assumed: the mode shapes of the chapter 8 model of the same building (eq. 8.5)",
+        "torsion": "assumed: chapter 4's torsional mode (47.8 Hz, L1168), the same frame",
+        "table": ("assumed: chapter 4's table preset (150 kg, 25 Hz, 0.7), not calibrated here (the calibration "
+                  "to Table 9.5 belongs to the controlled tests)"),
+        "actuator": "unused: the bracing is detached; kept for the structure's force-column test (seed 9.2.1)",
+        "damper": "printed: Table 9.1, the generalized model updated in place (L2616–2625), as the rig's truth",
+        "damper.x0": ("printed: 14.3 cm, and it acts: Table 9.1 fits it to in-place records that include the "
+                      "measured force (L2603); chapter 8 removed it for its simulation only (L2432)"),
+        "driver.resistance": "printed: 4 Ω (L2025)",
+        "driver.inductance": "printed: 40 mH, L/R = 10 ms (L2025)",
+        "driver.loop_gain": ("assumed: 4, a current loop making the coil's current a 2 ms lag (95 % in 6.0 ms): "
+                             "the damper reaches rheological equilibrium in < 6.5 ms (L2025)"),
+        "driver.max_current": "printed: 0–1 A for a 0–3 V command (L2025)",
+        "v_max": "printed: 2.25 V, where the MR effect saturates (L2063, L2655)",
+        "sensors.x_d": "assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025); noise 75 dB below",
+        "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
+        "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
     },
 }
 

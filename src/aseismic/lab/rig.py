@@ -228,11 +228,13 @@ class Rig:
         floors = tuple(f"a{i}" for i in range(1, FLOORS + 1))
         return ("a_m", *floors) if self.mass_driver is not None else ("x_p", *floors, "f")
 
-    def plant(self, attached: bool = True, table_locked: bool = False) -> ct.StateSpace:
+    def plant(self, attached: bool = True, table_locked: bool = False, floor_force: bool = False) -> ct.StateSpace:
         """The rig's continuous model (see the module docstring); ``attached``: the actuator in place
         (the bracing connected; the mass driver free to move, else its mass is clamped to its floor);
         ``table_locked``: the table held fixed (the seed's command tests, L340): its coordinate is
-        removed, the drive does nothing and ``xg_dd`` is zero."""
+        removed, the drive does nothing and ``xg_dd`` is zero; ``floor_force``: one more input ``f1``
+        (N), a force between the table and floor 1 pushing floor 1 in +x (a device in the bracing's
+        place; the reaction is on the table)."""
         names, mass, damping, stiffness, drive, actuator_force = self._mechanics(attached)
         if table_locked:
             keep = [i for i, name in enumerate(names) if name != "x_t"]
@@ -248,6 +250,10 @@ class Rig:
         if attached:
             stroke = names.index("x_a" if self.mass_driver is not None else "x1")
             a, b, states = self._with_actuator(a, b, force_input, states, stroke)
+        if floor_force:
+            on_floor_1 = np.zeros(a.shape[0])
+            on_floor_1[dof:2 * dof] = inverse[:, names.index("x1")]
+            b = np.column_stack([b, on_floor_1])
         return self._outputs(a, b, states, attached, names)
 
     def _mechanics(self, attached: bool):
@@ -310,6 +316,8 @@ class Rig:
         dof = len(coordinates)
         position = {name: k for k, name in enumerate(states)}
 
+        none = np.zeros(b.shape[1])
+
         def state_row(name):
             row = np.zeros(size)
             if name in position:
@@ -318,14 +326,14 @@ class Rig:
 
         def acceleration(name):
             if name not in coordinates:
-                return np.zeros(size), np.zeros(2)
+                return np.zeros(size), none
             k = coordinates.index(name)
             return a[dof + k], b[dof + k]
 
         table_a, table_b = acceleration("x_t")
         twist_a, twist_b = acceleration("theta")
         rows = {"xg_dd": (table_a, table_b),
-                self.stroke: (state_row("x_a" if self.mass_driver is not None else "x1"), np.zeros(2))}
+                self.stroke: (state_row("x_a" if self.mass_driver is not None else "x1"), none)}
         for i in range(1, n + 1):
             floor_a, floor_b = acceleration(f"x{i}")
             shape = self.torsion.sensor_shape[i - 1]
@@ -334,16 +342,16 @@ class Rig:
             stroke_a, stroke_b = acceleration("x_a")
             top_a, top_b = acceleration(f"x{n}")
             rows["a_m"] = (top_a + stroke_a + table_a, top_b + stroke_b + table_b)
-        rows["f"] = (state_row("f") if attached else np.zeros(size), np.zeros(2))
+        rows["f"] = (state_row("f") if attached else np.zeros(size), none)
         for i in range(1, n + 1):
-            rows[f"x{i}"] = (state_row(f"x{i}"), np.zeros(2))
+            rows[f"x{i}"] = (state_row(f"x{i}"), none)
         for i in range(1, n + 1):
             below = state_row(f"x{i - 1}") if i > 1 else 0.0
-            rows[f"d{i}"] = (state_row(f"x{i}") - below, np.zeros(2))
+            rows[f"d{i}"] = (state_row(f"x{i}") - below, none)
         c = np.array([row for row, _ in rows.values()])
         d = np.array([feed for _, feed in rows.values()])
         detached = " (mass driver clamped)" if self.mass_driver is not None else " (bracing detached)"
-        return ct.ss(a, b, c, d, inputs=["drive", "u"], outputs=list(rows), states=states,
+        return ct.ss(a, b, c, d, inputs=["drive", "u", "f1"][: b.shape[1]], outputs=list(rows), states=states,
                      name=f"{self.name}{'' if attached else detached}")
 
     def volts(self, signals: dict) -> dict:

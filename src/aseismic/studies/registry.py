@@ -58,6 +58,8 @@ _ENTRIES = [
     Reproducible("table-6.3", "Active mass driver experiment on the virtual laboratory: peak responses to El Centro "
                  "at 5x speed (seed ch. 6)", "chapter_6", table="6.3"),
     Reproducible("chapter-6", "Active mass driver experiment: Tables 6.2-6.3 from one run (seed ch. 6)", "chapter_6"),
+    Reproducible("table-9.1", "MR damper experiment on the virtual laboratory: the generalized model identified in "
+                 "place, beside Table 9.1 (seed ch. 9)", "table_9_1"),
     Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
                  "table_8_1", takes_record=True),
     *(Reproducible(f"table-{name}", description, "chapter_3", table=name)
