@@ -8,11 +8,11 @@ a strict xfail with its cause:
 - controller A cannot reach its rms command (0.057 V) within the −5 dB rule above 35 Hz: the
   identified model's torsional mode (47.8 Hz: the accelerometers see it, the command cannot move it)
   makes A's observer resonate there, a narrow loop-gain peak at −5 dB while the rest above 35 Hz is
-  below −14 dB; A runs at the rule's limit (about 0.034 V), so B's effort is not half of A's;
+  below −14 dB; A runs at the rule's limit (0.036 V), so B's effort is not half of A's;
 - the rms reductions (Table 6.2) and the earthquake peak reductions of ẍa3 (Table 6.3) fall short:
   the chapter 4 table's interaction damps the uncontrolled first mode to about 1.2 % as seen from the
   table's command, where the seed's 80 % reductions need the frame's own 0.3 % (with a table that
-  follows its command, 300 Hz, B gives 82/80/81 % against 73/77/80 %: docs/laboratory.md).
+  follows its command, 300 Hz, B gives 83/80/81 % against 73/77/80 %: docs/laboratory.md).
 """
 
 import json
@@ -116,13 +116,13 @@ def test_both_controllers_reduce_every_floor(result):
             assert all(value > 10.0 for value in reductions), (number, name, reductions)
 
 
-@pytest.mark.xfail(strict=True, reason="A runs at the rule's limit (about 0.034 V): its observer resonates at the "
+@pytest.mark.xfail(strict=True, reason="A runs at the rule's limit (0.036 V): its observer resonates at the "
                                        "identified torsional mode, 47.8 Hz, a narrow loop-gain peak at -5 dB")
 def test_controller_a_calibrated_to_its_rms_command(result):
     assert row(result, "6.2", "Controller A").values[column("u")] == pytest.approx(0.057, rel=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="with A capped by the rule, B's rms ẍam is 87 % of A's (seed 50 %) at 1.6× A's "
+@pytest.mark.xfail(strict=True, reason="with A capped by the rule, B's rms ẍam is 86 % of A's (seed 50 %) at 1.5× A's "
                                        "stroke")
 def test_b_needs_half_the_actuator_acceleration_at_about_the_same_stroke(result):
     ratios = result.data["b_over_a"]
@@ -131,7 +131,7 @@ def test_b_needs_half_the_actuator_acceleration_at_about_the_same_stroke(result)
 
 @pytest.mark.xfail(strict=True, reason="the chapter 4 table's interaction damps the uncontrolled first mode (about "
                                        "1.2 % seen from the table's command against the frame's 0.3 %): reductions "
-                                       "51/46/45 % (A) and 59/57/56 % (B) against 77/80/83 and 73/77/80")
+                                       "52/47/47 % (A) and 59/57/56 % (B) against 77/80/83 and 73/77/80")
 def test_rms_reductions_within_10_points(result):
     for name in chapter_6.DESIGNS:
         reductions = row(result, "6.2", f"{name} (% reduction)")
@@ -140,7 +140,7 @@ def test_rms_reductions_within_10_points(result):
 
 
 @pytest.mark.xfail(strict=True, reason="the same cause as the rms reductions, and A's authority: peak ẍa3 reduced "
-                                       "12 % (A) and 29 % (B) against 65.0 and 55.2")
+                                       "14 % (A) and 29 % (B) against 65.0 and 55.2")
 def test_earthquake_peak_a3_reductions_within_12_points(result):
     for name in chapter_6.DESIGNS:
         reductions = row(result, "6.3", f"{name} (% reduction)")

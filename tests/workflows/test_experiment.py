@@ -152,6 +152,8 @@ def test_the_mass_driver_experiment_writes_tables_6_2_and_6_3(tmp_path):
     assert summary["designs"]["Controller B"]["control_weight"] == 100.0
     with h5py.File(out / "records.h5") as records:
         assert set(records["tests/u-test"]) >= {"u", "a_m", "a1", "a2", "a3"}
+    with h5py.File(out / "tests.h5") as tests:
+        assert {"earthquake-Uncontrolled", "earthquake-Controller A", "earthquake-Controller B"} <= set(tests["tests"])
 
 
 @pytest.mark.parametrize("changes, field", [

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import control as ct
 import numpy as np
+import scipy.linalg
 
 from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
@@ -109,11 +110,15 @@ def balanced_reduction(system: ct.StateSpace, order: int, weights: dict | None =
 
 def _hankel_norms(system: ct.StateSpace) -> np.ndarray:
     """The Hankel norm (largest Hankel singular value) of each input's column."""
+    a, b, c = (np.asarray(m, float) for m in (system.A, system.B, system.C))
+    observability = scipy.linalg.solve_continuous_lyapunov(a.T, -c.T @ c)
     norms = []
     for j in range(system.ninputs):
-        column = ct.ss(system.A, np.asarray(system.B)[:, [j]], system.C, np.asarray(system.D)[:, [j]])
-        norm = float(np.max(np.real(ct.hsvd(column))))  # real by theory; rounding can leave an imaginary part
-        norms.append(norm if norm > 0 else 1.0)
+        controllability = scipy.linalg.solve_continuous_lyapunov(a, -np.outer(b[:, j], b[:, j]))
+        # The largest eigenvalue of Wc Wo is the squared norm; rounding leaves the zero ones (a column
+        # that does not reach every state) slightly negative or complex, which the max ignores.
+        largest = float(np.max(np.linalg.eigvals(controllability @ observability).real))
+        norms.append(np.sqrt(largest) if largest > 0 else 1.0)
     return np.array(norms)
 
 

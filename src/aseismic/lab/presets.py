@@ -123,7 +123,8 @@ def notre_dame_damper() -> DamperRig:
 _TORSION_PARTICIPATION = (
     "assumed: 0.3 kg^½ (an effective mass of 0.09 kg), bounded by the seed: the torsional mode, which no "
     "controller moves (L1269, L1897), must carry less of ẍa3 than the controlled totals, 90.4 cm/s² (Table 4.1) "
-    "and 13.2 in/s² (Table 6.2, A); it carries about 20 cm/s² and 6 in/s² (at 1.5 kg^½, 94 cm/s² and 32 in/s²)")
+    "and 13.2 in/s² (Table 6.2, A); it carries 30 cm/s² and 9.9 in/s² of the uncontrolled ẍa3 (at 1.5 kg^½, 93 cm/s² "
+    "and 28 in/s²)")
 
 SOURCES = {
     "notre-dame-bracing": {

@@ -255,7 +255,9 @@ def write(found: ExperimentResult, result: StudyResult, directory) -> list[Path]
 
 
 def _closed_loop_records(found: ExperimentResult) -> list[TestRecord]:
-    """The closed-loop tests as lab records: the measured channels (SI) and the command, at the DSP rate."""
+    """The closed-loop tests as lab records (the earthquake's as ``earthquake-<run>``): the measured
+    channels (SI) and the command, at the DSP rate."""
     runs = [("uncontrolled", found.uncontrolled), ("zeroed-control", found.zeroed)]
     runs += [(design.spec.name, design.run) for design in found.designs if design.run is not None]
+    runs += [(f"earthquake-{label}", run) for label, run in (found.earthquake or {}).items()]
     return [TestRecord(name, run.fs, GROUND_ACCELERATION, {**run.measured, "u": run.u}) for name, run in runs]
