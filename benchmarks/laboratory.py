@@ -1,4 +1,6 @@
-"""Laboratory timings: the stages of the chapter 4 experiment (``aseismic reproduce table-4.1``).
+"""Laboratory timings: the stages of the chapter 4 experiment (``aseismic reproduce table-4.1``) and
+those the chapter 6 experiment adds (``aseismic reproduce chapter-6``: the mass driver's
+identification, a design with Kanai–Tajimi filter and roll-off, the earthquake tests from rest).
 
 Run: ``python benchmarks/laboratory.py [RUNS]``. Prints one JSON line per stage with the median and
 range of its wall time over RUNS repetitions (default 3); the closed-loop test is the one the table
@@ -13,9 +15,10 @@ import sys
 import time
 
 from aseismic.lab import experiment
-from aseismic.lab.presets import chapter_4_experiment
+from aseismic.lab.presets import chapter_4_experiment, chapter_6_experiment
 
 CONTROL_WEIGHT = 5.0e5  # about the weight the authority search settles on (the rule's limit)
+MASS_DRIVER_WEIGHT = 70.0  # about controller B's calibrated weight
 
 
 def timed(runs, stage):
@@ -53,5 +56,24 @@ def main(runs: int) -> None:
                       "us_per_sample": round(1e6 * line["median_s"] / samples, 1)}))
 
 
+def mass_driver(runs: int) -> None:
+    spec = chapter_6_experiment()
+    plan = spec.identification
+    rig = spec.rig
+    records = experiment.identification_records(rig, plan)
+    found, line = timed(runs, lambda: experiment.identify_records(records, plan))
+    print(json.dumps({"stage": f"mass driver: identification ({sum(plan.poles.values())} -> {plan.order} states)",
+                      **line}))
+    design = spec.designs[1]
+    controller, line = timed(runs, lambda: experiment.design_controller(found.reduced, design, MASS_DRIVER_WEIGHT))
+    print(json.dumps({"stage": "mass driver: H2/LQG design with Kanai-Tajimi filter and roll-off", **line}))
+    passed = experiment.DesignOutcome(design, MASS_DRIVER_WEIGHT, None, None, controller,
+                                      experiment.digital_controller(controller, spec.dsp_fs), None, None, True, None)
+    _, line = timed(runs, lambda: experiment.earthquake_tests(rig, spec, [passed]))
+    print(json.dumps({"stage": "mass driver: earthquake tests (calibration, uncontrolled, one design)", **line}))
+
+
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 3)
+    repetitions = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+    main(repetitions)
+    mass_driver(repetitions)
