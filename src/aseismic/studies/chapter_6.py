@@ -20,8 +20,7 @@ from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_6_experiment
 from aseismic.provenance import provenance
-from aseismic.studies.bode import bode_figures
-from aseismic.studies.lab_checks import design_checks, loop_gain_figures
+from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import INCH
 
@@ -93,7 +92,9 @@ def study_result(result: ExperimentResult, name: str, tables=TABLES) -> StudyRes
     return StudyResult(
         name=name,
         tables=built,
-        figures={**loop_gain_figures(result, "6.18"), **_earthquake_figures(result), **_bode(result)},
+        figures={**test_frf_figures(broadband, {"a1": "6.21", "a2": "6.22", "a3": "6.23"}, 50.0),
+                 **loop_gain_figures(result, "6.18"), **_earthquake_figures(result),
+                 **identification_figures(result, 6, 10)},
         data=checks(result),
         provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
                               earthquake_scale=result.earthquake_scale,
@@ -196,9 +197,3 @@ def _earthquake_figures(result: ExperimentResult) -> dict[str, FigureSpec]:
             curves.append(Curve(run_label, np.arange(series.size) / run.fs, series / INCH, f"C{k}"))
         panels.append(Panel(label, curves))
     return {"figure-6.31": FigureSpec("Figs. 6.31–6.36: earthquake test on the rig", panels)}
-
-
-def _bode(result: ExperimentResult) -> dict[str, FigureSpec]:
-    """Figs. 6.10–6.17: the identified model against the rig's measured FRFs."""
-    return {f"figure-6.{10 + k}-{key}": figure
-            for k, (key, figure) in enumerate(bode_figures(result.identification).items())}

@@ -1,6 +1,7 @@
 """What every experiment on a rig reports per design: the weight and how it was set, the loop
 gains against the rule (analytical on the identified model, experimental on the rig) and the
-closed-loop run's command, events and stability; and the loop-gain figure."""
+closed-loop run's command, events and stability; and the figures every experiment draws: the
+identified model against the measured FRFs, the loop gains, the rig's FRFs in each test."""
 
 from __future__ import annotations
 
@@ -9,10 +10,15 @@ import dataclasses
 import numpy as np
 
 from aseismic.design.analysis import loop_gain
+from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import DesignOutcome, ExperimentResult
+from aseismic.measure.transfer import estimate_transfer
+from aseismic.measured import TestRecord
+from aseismic.signals import GROUND_ACCELERATION
+from aseismic.studies.bode import bode_figures
 from aseismic.studies.result import Curve, FigureSpec, Panel
 
-__all__ = ["design_checks", "loop_gain_agreement", "loop_gain_figures"]
+__all__ = ["design_checks", "identification_figures", "loop_gain_agreement", "loop_gain_figures", "test_frf_figures"]
 
 
 def design_checks(result: ExperimentResult, design: DesignOutcome, below_hz: float) -> dict:
@@ -69,4 +75,39 @@ def loop_gain_figures(result: ExperimentResult, number: str) -> dict[str, Figure
         key = f"figure-{number}" if k == 0 else f"figure-{number}-{design.spec.name}"
         figures[key] = FigureSpec(f"Fig. {number}: loop gain of {design.spec.name}, analytical and experimental",
                                   [Panel("loop gain (dB)", curves, "frequency (Hz)", xscale="log")])
+    return figures
+
+
+def identification_figures(result: ExperimentResult, chapter: int, first: int) -> dict[str, FigureSpec]:
+    """Figs. ``chapter.first`` on: the identified model against the rig's measured FRFs, one per
+    transfer function."""
+    return {f"figure-{chapter}.{first + k}-{key}": figure
+            for k, (key, figure) in enumerate(bode_figures(result.identification).items())}
+
+
+def test_frf_figures(runs: dict[str, RigRun], numbers: dict[str, str], band_hz: float,
+                     left_out=()) -> dict[str, FigureSpec]:
+    """Fig. ``numbers[channel]`` for each channel: ẍg → channel on the rig in each run (H1 from the
+    run's last drive period, 8 Hanning averages) up to ``band_hz``; the (run, channel) pairs in
+    ``left_out`` (a sensor that reads only its noise: the force with the bracing detached) are not drawn."""
+    estimates = {}
+    for label, run in runs.items():
+        last = slice(len(run.u) - run.period_samples, len(run.u))
+        channels = {name: run.measured[name][last] for name in (GROUND_ACCELERATION, *numbers)}
+        record = TestRecord(label, run.fs, GROUND_ACCELERATION, channels)
+        estimates[label] = estimate_transfer(record, list(numbers), averages=8)
+    designs = [label for label in estimates if label not in ("Uncontrolled", "Zeroed-Control")]
+    styles = {"Uncontrolled": "0.6", "Zeroed-Control": "C1--",
+              **{label: f"C{2 * k}" if k else "C0" for k, label in enumerate(designs)}}
+    figures = {}
+    for name, number in numbers.items():
+        curves = []
+        for label, estimate in estimates.items():
+            keep = (estimate.frequency > 0) & (estimate.frequency <= band_hz)
+            if (label, name) in left_out:
+                continue
+            h = estimate.response[estimate.index(name), keep]
+            curves.append(Curve(label, estimate.frequency[keep], 20 * np.log10(np.abs(h)), styles[label]))
+        figures[f"figure-{number}"] = FigureSpec(f"Fig. {number}: ẍg → {name} on the rig",
+                                                 [Panel("magnitude (dB)", curves, "frequency (Hz)")])
     return figures

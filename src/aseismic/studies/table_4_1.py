@@ -19,13 +19,10 @@ from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
-from aseismic.measure.transfer import estimate_transfer
-from aseismic.measured import TestRecord
 from aseismic.provenance import provenance
 from aseismic.signals import GROUND_ACCELERATION
-from aseismic.studies.bode import bode_figures
-from aseismic.studies.lab_checks import design_checks, loop_gain_figures
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
+from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import CM
 
 COLUMNS = ["x_p (cm)", "ẍa1 (cm/s²)", "ẍa2 (cm/s²)", "ẍa3 (cm/s²)", "f (N)"]
@@ -65,7 +62,9 @@ def study_result(result: ExperimentResult, name: str) -> StudyResult:
     return StudyResult(
         name=name,
         tables=[_table(runs, notes)],
-        figures={**_frf_figures(runs), **loop_gain_figures(result, "4.17"), **_bode(result)},
+        figures={**test_frf_figures(runs, {name: f"4.{18 + k}" for k, name in enumerate(CHANNELS)}, 100.0,
+                                    left_out={("Uncontrolled", "f")}),
+                 **loop_gain_figures(result, "4.17"), **identification_figures(result, 4, 7)},
         data=checks(result),
         provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}),
@@ -160,35 +159,3 @@ def force_zeros(model) -> list[float]:
     zeros = ct.zeros(ct.ss(column.A, column.B, column.C, column.D))
     oscillatory = zeros[(zeros.imag > 0) & (np.abs(zeros.real) < 0.2 * np.abs(zeros))]
     return sorted(float(abs(z) / (2 * np.pi)) for z in oscillatory)
-
-
-def _frf_figures(runs: dict[str, RigRun]) -> dict[str, FigureSpec]:
-    """Figs. 4.18–4.22: ẍg → x_p, ẍa1–3, f of the rig, uncontrolled, zeroed and controlled (H1 from
-    the test records, 8 Hanning averages)."""
-    estimates = {}
-    for label, run in runs.items():
-        last = slice(len(run.u) - run.period_samples, len(run.u))
-        channels = {name: run.measured[name][last] for name in (GROUND_ACCELERATION, *CHANNELS)}
-        record = TestRecord(label, run.fs, GROUND_ACCELERATION, channels)
-        estimates[label] = estimate_transfer(record, list(CHANNELS), averages=8)
-    designs = [label for label in estimates if label not in ("Uncontrolled", "Zeroed-Control")]
-    styles = {"Uncontrolled": "0.6", "Zeroed-Control": "C1--",
-              **{label: f"C{2 * k}" if k else "C0" for k, label in enumerate(designs)}}
-    figures = {}
-    for number, name in zip(range(18, 23), ("x_p", "a1", "a2", "a3", "f")):
-        curves = []
-        for label, estimate in estimates.items():
-            if name == "f" and label == "Uncontrolled":
-                continue
-            keep = (estimate.frequency > 0) & (estimate.frequency <= 100.0)
-            h = estimate.response[estimate.index(name), keep]
-            curves.append(Curve(label, estimate.frequency[keep], 20 * np.log10(np.abs(h)), styles[label]))
-        figures[f"figure-4.{number}"] = FigureSpec(f"Fig. 4.{number}: ẍg → {name} on the rig",
-                                                   [Panel("magnitude (dB)", curves, "frequency (Hz)")])
-    return figures
-
-
-def _bode(result: ExperimentResult) -> dict[str, FigureSpec]:
-    """Figs. 4.7–4.16: the identified model against the rig's measured FRFs."""
-    return {f"figure-4.{7 + k}-{key}": figure
-            for k, (key, figure) in enumerate(bode_figures(result.identification).items())}
