@@ -1,13 +1,20 @@
 """Identification on rigs the package has never seen (issue 8).
 
 A sweep of 40 random rigs: 2-5 stories with uneven floor masses and story stiffnesses, modal
-damping of the bare building 0.2-3 % (log-uniform, per mode), a hydraulic actuator under any
-floor with time constant 2-15 ms, loop stiffness 3-40 % of the mean story stiffness and natural
-velocity feedback that puts the command -> force notches (the bare building's poles) within
-0.1-6 % of the rig's poles. Measured like the issue's rig but cheaper: 300 s per input at
-256 Hz (not 600 s at 1 kHz), 12 averages, 1 % sensor noise, 16-bit quantization; fitted over
-[f1/4, 1.6 f_top] with CSI, reduced to the true order. Each rig is identified with two
-reduction weightings from the range 0.1-10 per input (one drawn at random, one at an extreme).
+damping of the bare building 0.2-3 % (log-uniform, per mode) and of the rig itself (building and
+actuator together: the modes identified) within the issue's 0.2-3 % (a rig outside is redrawn), a
+hydraulic actuator under any floor with time constant 2-15 ms, loop stiffness 3-40 % of the mean
+story stiffness and natural velocity feedback that puts the command -> force notches (the bare
+building's poles) within 0.1-6 % of the rig's poles. Measured as the issue's rig is, but sampled at
+256 Hz (not 1 kHz: the bands end below 0.4 fs): 600 s per input, 36 averages (0.06 Hz lines), 1 %
+sensor noise, 16-bit quantization; fitted over [f1/4, 1.6 f_top] with CSI, reduced to the true
+order. Each rig is identified with two reduction weightings from the range 0.1-10 per input (one
+drawn at random, one at an extreme). Many of these modes are narrower than the lines (a 0.2 % mode
+at 3 Hz spans 0.012 Hz): the refit models the Hann window's leakage (aseismic.identify.leakage).
+
+The rigs the first draw put outside the range (the actuator's coupling can leave a mode at 0.02 %
+or above 4 %) are identified too, as a second set beyond the issue's range (strict xfails where
+they miss, with the numbers).
 
 Acceptance (the issue's): against the true transfer functions, within 1 dB and 10 degrees
 wherever an entry is within 30 dB of its peak and the coherence exceeds 0.9, between 1.5 times
@@ -36,9 +43,19 @@ def modal_damping(mass, stiffness, zeta):
     return 0.5 * (c + c.T)
 
 
-def random_rig(seed):
-    """A rig from ``seed`` (the first stable draw of a few)."""
-    for attempt in range(20):
+DAMPING_RANGE = (0.002, 0.03)
+"""The issue's modal damping range, held by the rig's modes (not its actuator's real pole)."""
+
+
+def in_range(plant) -> bool:
+    damping = modal_properties(plant)[1]
+    return bool(np.all((damping >= DAMPING_RANGE[0]) & (damping <= DAMPING_RANGE[1])))
+
+
+def random_rig(seed, within_range=True):
+    """A rig from ``seed``: the first stable draw of a few (with ``within_range``, the first whose
+    modes' damping is also within :data:`DAMPING_RANGE`)."""
+    for attempt in range(40):
         rng = np.random.default_rng(1000 * seed + attempt)
         n = int(rng.integers(2, 6))
         mass = np.diag(rng.uniform(60.0, 200.0, n))
@@ -52,7 +69,7 @@ def random_rig(seed):
         plant = csi_bracing_plant(building, floor=floor, stiffness=stiffness,
                                   time_constant=rng.uniform(0.002, 0.015),
                                   damping=stiffness * rng.uniform(0.002, 0.02))
-        if np.max(np.linalg.eigvals(plant.A).real) < 0:
+        if np.max(np.linalg.eigvals(plant.A).real) < 0 and (in_range(plant) or not within_range):
             accelerations = [f"a{i}" for i in range(1, n + 1)]
             if n > 3:
                 accelerations = sorted(rng.choice(accelerations, 3, replace=False).tolist())
@@ -64,7 +81,7 @@ def random_rig(seed):
     raise AssertionError("no stable rig drawn")
 
 
-def measure(plant, outputs, band, seed, duration=300.0, averages=12):
+def measure(plant, outputs, band, seed, duration=600.0, averages=36):
     drive = (0.0, min(0.35 * FS, 1.25 * band[1]))
     tests = [shake_table_test(plant, "xg_dd", outputs, duration, FS, 1.0, drive, seed=2 * seed + 1, oversample=1),
              shake_table_test(plant, "u", outputs, duration, FS, 1e-3, drive, seed=2 * seed + 2, oversample=1)]
@@ -103,13 +120,16 @@ def identify(plant, measured, band, weights):
 WORST = {}
 
 
-KNOWN_MISSES = {18: "damping of the 13.23 Hz mode (0.02 %: half-power bandwidth 0.006 Hz) 27 % high: narrower "
-                    "than the 0.04 Hz lines of 300 s / 12 averages; 1200 s records bring it to 6 %",
-                26: "damping of the 4.24 Hz mode (0.19 %: half-power bandwidth 0.016 Hz) 19 % high: narrower "
-                    "than the 0.04 Hz lines of 300 s / 12 averages; 1200 s records bring it to 2 %"}
-"""Rigs the pipeline does not meet the acceptance on (magnitude and phase pass, damping does not):
-the measurement's frequency resolution, not the fit, limits them (the joint common-pole fit gives the
-same models). Strict, so that a change shows."""
+BEYOND_RANGE = (7, 9, 18, 19, 20, 23, 24, 26, 30, 36, 39)
+"""The seeds whose first stable draw has a mode outside :data:`DAMPING_RANGE` (test_beyond_range_
+lists them): the second set."""
+
+KNOWN_MISSES = {18: "damping of the 13.23 Hz mode 31 % off: at 0.022 % (a tenth of the issue's lower bound) its "
+                    "half-power band, 0.006 Hz, is a tenth of the 0.06 Hz lines, so one line holds the mode, too "
+                    "little to pin its damping even with the window's leakage modelled"}
+"""Rigs beyond the range the pipeline does not meet the acceptance on (magnitude and phase pass,
+damping does not): the measurement's frequency resolution, not the fit, limits them. Strict, so
+that a change shows."""
 
 
 IN_EVERY_RUN = 4
@@ -117,13 +137,30 @@ IN_EVERY_RUN = 4
 
 
 def _sweep_marks(seed: int) -> list:
+    return [pytest.mark.slow] if seed >= IN_EVERY_RUN else []
+
+
+def _beyond_marks(seed: int) -> list:
     marks = [pytest.mark.xfail(reason=KNOWN_MISSES[seed], strict=True)] if seed in KNOWN_MISSES else []
-    return marks + ([pytest.mark.slow] if seed >= IN_EVERY_RUN else [])
+    return marks + [pytest.mark.slow]
 
 
 @pytest.mark.parametrize("seed", [pytest.param(s, marks=_sweep_marks(s)) for s in range(RIGS)])
 def test_unseen_rig(seed):
-    building, plant, outputs, band, drawn = random_rig(seed)
+    check_rig(seed, random_rig(seed))
+
+
+@pytest.mark.parametrize("seed", [pytest.param(s, marks=_beyond_marks(s)) for s in BEYOND_RANGE])
+def test_unseen_rig_beyond_the_damping_range(seed):
+    check_rig(seed, random_rig(seed, within_range=False))
+
+
+def test_beyond_range_lists_the_first_draws_outside_it():
+    assert tuple(s for s in range(RIGS) if not in_range(random_rig(s, within_range=False)[1])) == BEYOND_RANGE
+
+
+def check_rig(seed, rig):
+    building, plant, outputs, band, drawn = rig
     measured = measure(plant, outputs, band, seed)
     extreme = {"xg_dd": 10.0, "u": 0.1} if seed % 2 else {"xg_dd": 0.1, "u": 10.0}
     for weights in (drawn, extreme):

@@ -19,7 +19,10 @@ deviation of the H1 estimate, on the lines of the band), in two stages:
    (Levenberg-Marquardt, scipy's ``least_squares``, with the analytic Jacobian) in modal coordinates,
    ``H(s) = sum_k c_k b_k^T / (s - p_k) + D`` over conjugate pairs and real poles, started from
    stage 1. The result is kept only if it is stable and lowers the weighted error. The modal form
-   keeps the number of complex pairs and real poles of its start.
+   keeps the number of complex pairs and real poles of its start. Where the measurement is a
+   Hann-windowed H1 estimate (``FrequencyResponse.window``), the model is compared with what such
+   an estimate reads of it (:mod:`~aseismic.identify.leakage`): a mode narrower than the lines
+   keeps its damping instead of taking on the window's.
 
 :func:`refit` runs both; :func:`weighted_error` is their objective. Stage 2's model comes in real
 modal form: one 2x2 block ``[[sigma, -omega], [omega, sigma]]`` per complex pair and one state per
@@ -38,6 +41,7 @@ import scipy.optimize
 
 from aseismic import _validate
 from aseismic.errors import InputError
+from aseismic.identify.leakage import hann_pole_basis
 from aseismic.identify.rational import fit_lines, line_weights
 from aseismic.linear_systems import resolvent
 from aseismic.measure.transfer import FrequencyResponse
@@ -52,13 +56,22 @@ modal coordinates would be ill defined (nearly repeated, defective poles)."""
 @dataclasses.dataclass(frozen=True, eq=False)
 class _Lines:
     """The measured lines of one input: its column ``j`` of the model, the model rows of the
-    measured outputs, ``s = jw`` (rad/s), the responses and the residual weights (rows x lines)."""
+    measured outputs, ``s = jw`` (rad/s), the responses, the residual weights (rows x lines) and,
+    for a Hann-windowed estimate, its segments' ``length`` (s), whose leakage the model is given."""
 
     column: int
     rows: list[int]
     s: np.ndarray
     response: np.ndarray
     weights: np.ndarray
+    length: float | None = None
+
+    def basis(self, poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """What these lines read of ``1/(s - p)`` and of its derivative in p (lines x poles)."""
+        if self.length is None:
+            g = 1.0 / (self.s[:, None] - poles[None, :])
+            return g, g**2
+        return hann_pole_basis(self.s, poles, self.length)
 
 
 def _lines(system: ct.StateSpace, measured, band, weights, coherence_weighting: bool) -> list[_Lines]:
@@ -82,9 +95,10 @@ def _lines(system: ct.StateSpace, measured, band, weights, coherence_weighting: 
         if unknown:
             raise InputError(f"outputs {unknown} are not outputs of the model ({outputs})", field="measured")
         data, _ = fit_lines(item, band)
+        length = 1.0 / float(np.min(np.diff(item.frequency))) if item.window == "hann" else None
         lines.append(_Lines(inputs.index(item.input), [outputs.index(o) for o in data.outputs],
                             2j * np.pi * data.frequency, data.response,
-                            scale[item.input] * line_weights(data, coherence_weighting)))
+                            scale[item.input] * line_weights(data, coherence_weighting), length))
     return lines
 
 
@@ -112,8 +126,12 @@ def _error(a, b, c, d, lines: list[_Lines]) -> float:
 def weighted_error(system: ct.StateSpace, measured, band=None, weights: dict | None = None,
                    coherence_weighting: bool = True) -> float:
     """The objective of the refit: the sum over the measured lines in ``band`` of
-    ``|w (H_model - H)|^2``, ``w`` the weights of the rational fits times the input's ``weights``."""
+    ``|w (H_model - H)|^2``, ``w`` the weights of the rational fits times the input's ``weights``,
+    with ``H_model`` as a Hann-windowed estimate reads the model where the measurement is one."""
     lines = _lines(system, measured, band, weights, coherence_weighting)
+    modal = _Modal.of(system) if any(line.length is not None for line in lines) else None
+    if modal is not None:
+        return float(np.sum(modal.residuals(lines, np.ones(np.shape(system.D), bool)) ** 2))
     return _error(*(np.asarray(m, float) for m in (system.A, system.B, system.C, system.D)), lines)
 
 
@@ -250,9 +268,9 @@ class _Modal:
         parts = []
         for line in lines:
             j, rows = line.column, line.rows
-            g = 1.0 / (line.s[:, None] - self.pair_poles[None, :])  # lines x pairs
-            gc = 1.0 / (line.s[:, None] - self.pair_poles.conj()[None, :])
-            gr = 1.0 / (line.s[:, None] - self.real_poles[None, :])
+            g, g2 = line.basis(self.pair_poles)  # lines x pairs
+            gc, gc2 = line.basis(self.pair_poles.conj())
+            gr, gr2 = line.basis(self.real_poles)
             cb = self.cp[rows] * self.bp[:, j]  # rows x pairs
             cbr = self.cr[rows] * self.br[:, j]
             if not jacobian:
@@ -260,15 +278,15 @@ class _Modal:
                 parts.append((line.weights * (model - line.response)).ravel())
                 continue
             jac = np.zeros((len(rows), line.s.size, size), complex)
-            jac[..., at["p_re"]] = cb[:, None, :] * g**2 + cb.conj()[:, None, :] * gc**2
-            jac[..., at["p_im"]] = 1j * (cb[:, None, :] * g**2 - cb.conj()[:, None, :] * gc**2)
+            jac[..., at["p_re"]] = cb[:, None, :] * g2 + cb.conj()[:, None, :] * gc2
+            jac[..., at["p_im"]] = 1j * (cb[:, None, :] * g2 - cb.conj()[:, None, :] * gc2)
             b_term, b_conj = self.bp[:, j] * g, self.bp[:, j].conj() * gc
             c_term = self.cp[rows][:, None, :] * g[None]
             c_conj = self.cp[rows].conj()[:, None, :] * gc[None]
             pair_inputs = np.arange(pairs) * inputs + j
             jac[..., at["bp_re"].start + pair_inputs] = c_term + c_conj
             jac[..., at["bp_im"].start + pair_inputs] = 1j * (c_term - c_conj)
-            jac[..., at["real"]] = cbr[:, None, :] * gr**2
+            jac[..., at["real"]] = cbr[:, None, :] * gr2
             jac[..., at["br"].start + np.arange(reals) * inputs + j] = self.cr[rows][:, None, :] * gr[None]
             for k, i in enumerate(rows):
                 row = jac[k]  # lines x parameters: output i's entries of C and D

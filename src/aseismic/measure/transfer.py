@@ -24,7 +24,10 @@ __all__ = ["FrequencyResponse", "estimate_transfer", "segment_length"]
 @dataclasses.dataclass(frozen=True, eq=False)
 class FrequencyResponse:
     """Transfer functions from one ``input`` to several ``outputs`` at ``frequency`` (Hz):
-    ``response[i]`` (complex, SI units of output i per unit input) and ``coherence[i]`` in [0, 1]."""
+    ``response[i]`` (complex, SI units of output i per unit input) and ``coherence[i]`` in [0, 1].
+    ``window``: the segments' window of an estimate (``"hann"`` for :func:`estimate_transfer`'s),
+    whose leakage a fit can model (:mod:`aseismic.identify.leakage`); None for responses known
+    exactly or measured otherwise."""
 
     input: str
     outputs: tuple[str, ...]
@@ -32,6 +35,7 @@ class FrequencyResponse:
     response: np.ndarray
     coherence: np.ndarray
     averages: int = 1
+    window: str | None = None
 
     def __post_init__(self):
         f = _validate.finite_array(self.frequency, "frequency", ndim=1)
@@ -60,7 +64,7 @@ class FrequencyResponse:
             keep = (self.frequency >= band[0]) & (self.frequency <= band[1])
         return FrequencyResponse(self.input, tuple(self.outputs[r] for r in rows), self.frequency[keep],
                                  self.response[np.ix_(rows, keep)], self.coherence[np.ix_(rows, keep)],
-                                 self.averages)
+                                 self.averages, self.window)
 
 
 def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
@@ -122,7 +126,7 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
     if not np.any(valid[1:]):
         raise InputError("has no power at any frequency", field=f"tests.{record.name}.{record.excited}")
     h, coherence = np.where(valid, h, 0.0), np.where(valid, np.clip(coherence, 0.0, 1.0), 0.0)
-    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count))
+    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count), "hann")
 
 
 def _spans(exclude, n: int, length: int, name: str) -> list[tuple[int, int]]:
