@@ -59,7 +59,11 @@ SEARCH_PERIOD_S = 10.0
 class IdentificationPlan:
     """The identification tests and fit: records of ``duration`` s at ``fs``, noise over ``band`` of
     ``ground_rms`` (m/s², the bare table's acceleration) and ``command_rms`` (V); ``averages`` for H1;
-    ``poles`` per input column, the fit ``fit_band``, the reduced ``order``, the CSI constraint."""
+    ``poles`` per input column (``zeros``: numerator degrees as :func:`~aseismic.identify.identify_linear`
+    takes them, default poles − 1), the fit ``fit_band``, the reduced ``order``, the CSI constraint;
+    ``force_column``: the semi-active identification (seed 2.2.2), the ground test with the actuator
+    detached (f = 0) and the second column measured from the force ring, f → outputs (the command
+    only drives the actuator standing in the device's place; no CSI constraint applies)."""
 
     fs: float = 512.0
     duration: float = 200.0
@@ -72,6 +76,13 @@ class IdentificationPlan:
     order: int = 14
     csi: bool = True
     seed: int = 1
+    force_column: bool = False
+    zeros: int | dict | None = None
+
+    def __post_init__(self):
+        if self.csi and self.force_column:
+            raise InputError("must be False with force_column: f → outputs has no command → force zeros",
+                             field="identification.csi")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -288,23 +299,30 @@ def calibrate_rig(spec: ExperimentSpec, say=lambda message: None) -> tuple[Rig, 
 
 
 def identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, TestRecord]:
-    """Step 2: one identification test per input, by input name."""
+    """Step 2: one identification test per input, by input name (``xg_dd`` and ``u``, or with
+    ``plan.force_column`` ``xg_dd`` and ``f``)."""
     common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
-    return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms,
-                                                     seed=plan.seed, **common),
-            "u": identification_test(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)}
+    command = identification_test(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)
+    if not plan.force_column:
+        return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms,
+                                                         seed=plan.seed, **common), "u": command}
+    outputs = [name for name in rig.channels if name != "f"]
+    force = TestRecord("f-test", command.fs, "f", {name: command[name] for name in ("f", *outputs)})
+    return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms, seed=plan.seed,
+                                                     outputs=outputs, attached=False, **common), "f": force}
 
 
 def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
     """Step 2: H1 estimates of every recorded output, column fits (CSI on u → f), stacking, balanced
     reduction and refit."""
-    outputs = [name for name in records["u"].channels if name != "u"]
+    command = "f" if plan.force_column else "u"
+    outputs = [name for name in records[command].channels if name != command]
     if plan.csi and "f" not in outputs:
         raise InputError(f"needs a recorded force 'f' (the records hold {outputs})", field="identification.csi")
     measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, outputs, averages=plan.averages)
                                               for name, record in records.items()}
     csi = CsiOption("f", ("u",)) if plan.csi else None
-    return identify_linear(measured, dict(plan.poles), plan.order, band=plan.fit_band, csi=csi)
+    return identify_linear(measured, dict(plan.poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi)
 
 
 def _test_lines(spec: ExperimentSpec) -> np.ndarray:

@@ -30,7 +30,7 @@ from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, Servo
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
-__all__ = ["PRESETS", "SOURCES", "notre_dame_damper", "preset"]
+__all__ = ["PRESETS", "SOURCES", "chapter_9_identification", "notre_dame_damper", "preset"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
 _CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
@@ -115,6 +115,7 @@ def notre_dame_damper() -> DamperRig:
     frame = dataclasses.replace(bracing.frame, frequencies_hz=(5.88, 17.5, 28.3))
     sensors = {"xg_dd": bracing.sensors["xg_dd"], **{f"a{i}": bracing.sensors[f"a{i}"] for i in (1, 2, 3)},
                "x_d": _sensor(1.0 * CM), "f": _sensor(3000.0)}
+    sensors["x_p"] = sensors["x_d"]  # one LVDT: x_d = x_1, the stroke of the actuator in the damper's place
     rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors)
     driver = CurrentDriver(resistance=4.0, inductance=0.040, loop_gain=4.0, max_current=1.0)
     return DamperRig("notre-dame-damper", rig, damper_preset("table-9.1"), driver, v_max=2.25)
@@ -197,6 +198,7 @@ SOURCES = {
         "driver.max_current": "printed: 0–1 A for a 0–3 V command (L2025)",
         "v_max": "printed: 2.25 V, where the MR effect saturates (L2063, L2655)",
         "sensors.x_d": "assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025); noise 75 dB below",
+        "sensors.x_p": "the damper's LVDT (x_d = x_1): the stroke of the actuator standing in the damper's place",
         "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
         "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
     },
@@ -243,6 +245,17 @@ def chapter_6_experiment() -> ExperimentSpec:
                                                                                channel="a3"),
                           earthquake=EarthquakeTest(el_centro(), "a3", 274.0 * INCH, speed=5.0),
                           uncontrolled="zeroed")
+
+
+def chapter_9_identification() -> IdentificationPlan:
+    """The structure identification of seed 9.2 step 1 on :func:`notre_dame_damper`: 0–50 Hz noise,
+    20 averages, each column 6 poles (three modes), the accelerations' numerators of degree 6 (they
+    are biproper: a floor's absolute acceleration follows the table's, and a force on floor 1
+    accelerates it at once), 6 + 6 → 6 states. The fit stops at 30 Hz: above the third mode the
+    torsional mode (47.8 Hz), which no 6-state model of the frame holds, shapes ẍa3's antiresonance."""
+    return IdentificationPlan(fs=512.0, duration=200.0, band=(0.0, 50.0), ground_rms=1.0, command_rms=0.01,
+                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6}, zeros=6, fit_band=(0.5, 30.0),
+                              order=6, csi=False, force_column=True)
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

@@ -2,7 +2,8 @@
 acquisition records them.
 
 - ``xg_dd``: the table is driven (through the bare table's compensation, :meth:`Rig.drive`) with
-  band-limited white noise, the actuator attached with u = 0; the excited channel is the *measured*
+  band-limited white noise, the actuator attached with u = 0 (or, ``attached=False``, detached:
+  f = 0, the semi-active identification's ground test, seed 2.2.2); the excited channel is the *measured*
   table acceleration, so its dips at the resonances are in the record, as in a real test;
 - ``u``: the actuator command is band-limited white noise, the table held fixed (L340). In the
   closed-loop tests the table is driven, and the actuator's reaction on it is a loop the
@@ -40,12 +41,15 @@ to 90 % of the cutoff, the XFM82's matching (L303)."""
 
 
 def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: float, fs: float, seed: int,
-                        outputs=None, oversample: int = 4, bits: int | None = 16) -> TestRecord:
+                        outputs=None, oversample: int = 4, bits: int | None = 16, attached: bool = True) -> TestRecord:
     """One identification test of ``rig`` (see the module docstring): ``rms`` in m/s² (the bare
     table's acceleration) or V (the command), over ``band`` (Hz), ``duration`` s at ``fs``;
-    ``outputs`` default to the rig's :attr:`~aseismic.lab.rig.Rig.channels`."""
+    ``outputs`` default to the rig's :attr:`~aseismic.lab.rig.Rig.channels`; ``attached``: the
+    actuator in place in the ground test (the command test needs it)."""
     if excited not in EXCITED:
         raise InputError(f"must be one of {list(EXCITED)}, got {excited!r}", field="excited")
+    if not isinstance(attached, bool) or (excited == "u" and not attached):
+        raise InputError(f"must be True or False, and True for the command test, got {attached!r}", field="attached")
     factor = _validate.integer_in(oversample, 1, 64, "oversample")
     rate = _validate.positive(fs, "fs")
     fine = factor * rate
@@ -55,7 +59,7 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     noise = noise[: noise.size - noise.size % factor]
     if excited == GROUND_ACCELERATION:
         channels = [GROUND_ACCELERATION, *names]
-        column = rig.plant(attached=True)[channels, "drive"]
+        column = rig.plant(attached=attached)[channels, "drive"]
         analog = dict(zip(channels, periodic_response(column, rig.drive(noise, fine), fine)))
     else:
         column = rig.plant(attached=True, table_locked=True)[names, "u"]
