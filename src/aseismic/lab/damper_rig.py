@@ -37,12 +37,15 @@ from aseismic import _validate
 from aseismic.devices import _kernels as device_kernels
 from aseismic.devices.models import GeneralizedParameters
 from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
+from aseismic.digital.emulation import tustin
 from aseismic.errors import InputError, SimulationError
 from aseismic.lab import _kernels
 from aseismic.lab.rig import FLOORS, Rig
+from aseismic.semiactive import ClippedOptimal, CommandLaw
+from aseismic.signals import DESIRED_FORCE, FORCE
 from aseismic.simulate.discretize import first_order_hold
 
-__all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "simulate"]
+__all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "DspControl", "simulate"]
 
 STEP = 1e-4
 """s: the integration step. On the in-place tests halving it changes the damper force by about 1e-5
@@ -131,6 +134,31 @@ class DamperRig:
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
+class DspControl:
+    """The DSP closing the damper's loop: the continuous ``controller`` (inputs: channels the rig
+    measures, SI, the damper force ``f`` last; one output, the desired force ``fc``, N) emulated
+    by Tustin at ``fs`` (Hz, a whole fraction of the integration rate), and the command ``law``
+    (default: clipped-optimal at the rig's V_max) on its desired force and the measured force.
+    Each sample reads every channel with its sensor's noise floor (drawn from ``seed``)."""
+
+    controller: ct.StateSpace
+    fs: float = 1000.0
+    law: CommandLaw | None = None
+    seed: int = 0
+
+    def __post_init__(self):
+        if not isinstance(self.controller, ct.StateSpace) or self.controller.dt not in (0, None):
+            raise InputError("must be a continuous control.StateSpace", field="control.controller")
+        if list(self.controller.output_labels) != [DESIRED_FORCE] or list(self.controller.input_labels)[-1:] != [FORCE]:
+            raise InputError(f"must have the one output {DESIRED_FORCE!r} and the force {FORCE!r} as its last input",
+                             field="control.controller")
+        _validate.positive(self.fs, "control.fs")
+        if self.law is not None and not isinstance(self.law, CommandLaw):
+            raise InputError(f"must be a CommandLaw, got {type(self.law).__name__}", field="control.law")
+        _validate.integer_in(self.seed, 0, 2**63 - 1, "control.seed")
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
 class DamperRun:
     """A run at the integration rate ``fs``: the rig's ``channels`` (SI, truth, no sensor):
     ``xg_dd``, ``a1..a3``, ``x1..x3``, ``d1..d3``, ``x_d``, ``v_d``, the damper force ``f``, the
@@ -144,33 +172,89 @@ class DamperRun:
         return np.arange(next(iter(self.channels.values())).size) / self.fs
 
 
-def simulate(rig: DamperRig, drive, command, step: float = STEP) -> DamperRun:
+def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: DspControl | None = None,
+             velocity_bound: float | None = None) -> DamperRun:
     """Run ``rig`` from rest under the table ``drive`` (m, one value per ``step``) and the voltage
-    ``command`` (V, a number or one value per step, held over each step)."""
+    ``command`` (V, a number or one value per step, held over each step), or with ``control`` the
+    DSP's command (``command`` then unused; the run's channels add the desired force ``fc``).
+    ``velocity_bound`` (m/s): the largest velocity of floor 1 relative to the table the run can
+    reach, for the work estimate (default: the bare frame's resonant bound, see ``_check_work``)."""
     if not isinstance(rig, DamperRig):
         raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+    if control is not None and not isinstance(control, DspControl):
+        raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
     h = _validate.positive(step, "step")
     table = np.ascontiguousarray(_validate.finite_array(drive, "drive", ndim=1, min_size=2))
-    volts = _command(command, table.size)
+    volts = _command(command if control is None else 0.0, table.size)
     target = np.ascontiguousarray(rig.driver.commanded_current(volts))
     plant = rig.plant()
-    _check_work(rig, table, volts, h)
+    dsp = _Dsp.build(rig, plant, control, h, table.size)
+    bound = None if velocity_bound is None else _validate.positive(velocity_bound, "velocity_bound")
+    _check_work(rig, table, volts if control is None else np.array([rig.v_max]), h, bound)
     phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
     x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in ("x1", "v_x1"))
     s, q, current = rig.rest(float(volts[0]))
     n = table.size
     states, force, amps, filtered = np.empty((n, plant.nstates)), np.empty(n), np.empty(n), np.empty(n)
+    demand = np.zeros(n)
     status = np.zeros(3, dtype=np.int64)
     cap = device_kernels.max_substeps()
     _kernels.run_damper_rig(phi, gamma0, gamma1, table, target, math.exp(-h / rig.driver.time_constant),
                             VOLTS_PER_AMP, x_row, v_row, rig.damper.to_array(), q, s, current, h, cap, states,
-                            force, amps, filtered, status)
+                            force, amps, filtered, status, *dsp.arguments(), rig.driver.max_current, volts, demand)
     if status[0] != _kernels.OK:
         raise SimulationError(f"the damper needs {status[2]} RK4 sub-steps in the step at t = {status[1] * h:.6g} s, "
                               f"above the limit {cap} per step; check its parameters", field="damper")
     if not np.all(np.isfinite(states)):
         raise SimulationError("the run diverged; try a smaller step", field="step")
-    return DamperRun(1.0 / h, _channels(plant, states, table, force, volts, amps, filtered))
+    channels = _channels(plant, states, table, force, volts, amps, filtered)
+    if control is not None:
+        channels[DESIRED_FORCE] = demand
+    return DamperRun(1.0 / h, channels)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Dsp:
+    """The kernel's DSP arguments: steps per sample (0: none), measured rows, noise, the discrete
+    controller, the law."""
+
+    ratio: int
+    read: np.ndarray
+    feed: np.ndarray
+    noise: np.ndarray
+    matrices: tuple
+    law: int
+    parameter: float
+
+    @classmethod
+    def build(cls, rig: DamperRig, plant, control: DspControl | None, step: float, steps: int) -> "_Dsp":
+        if control is None:
+            empty = np.zeros((0, 0))
+            return cls(0, np.zeros((0, plant.nstates)), np.zeros((0, 2)), np.zeros((1, 1)),
+                       (empty, np.zeros((0, 1)), np.zeros((1, 0)), np.zeros((1, 1))), 0, 0.0)
+        ratio = int(round(1.0 / (control.fs * step)))
+        if ratio < 1 or abs(ratio * control.fs * step - 1.0) > 1e-9:
+            raise InputError(f"must divide the integration rate {1.0 / step:g} Hz by a whole number, got "
+                             f"{control.fs:g}", field="control.fs")
+        names = list(control.controller.input_labels)
+        unknown = [name for name in names if name not in rig.rig.sensors]
+        if unknown:
+            raise InputError(f"reads {unknown}, which the rig does not measure ({sorted(rig.rig.sensors)})",
+                             field="control.controller")
+        labels = list(plant.output_labels)
+        rows = [labels.index("x1" if name == "x_d" else name) for name in names[:-1]]
+        floors = np.array([rig.rig.sensors[name].noise for name in names])
+        noise = np.random.default_rng(control.seed).standard_normal((steps // ratio + 1, len(names))) * floors
+        discrete = tustin(control.controller, control.fs)
+        law = control.law or ClippedOptimal(rig.v_max)
+        return cls(ratio, np.ascontiguousarray(np.asarray(plant.C, float)[rows]),
+                   np.ascontiguousarray(np.asarray(plant.D, float)[rows]), noise,
+                   tuple(np.ascontiguousarray(np.asarray(m, float)) for m in (discrete.A, discrete.B, discrete.C,
+                                                                            discrete.D)),
+                   law.kind, float(law.parameter))
+
+    def arguments(self) -> tuple:
+        return (self.ratio, self.read, self.feed, self.noise, *self.matrices, self.law, self.parameter)
 
 
 def _state(plant, name: str) -> int:
@@ -186,16 +270,17 @@ def _command(command, n: int) -> np.ndarray:
     return values
 
 
-def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: float) -> None:
+def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: float, bound: float | None) -> None:
     """Refuse a run whose damper would take more RK4 sub-steps than the package's limit, before
     it starts. The damper slides at most at floor 1's velocity relative to the table plus the
     offset of :func:`sliding_velocity_offset`; floor 1's is taken as 1/(2 zeta) times the table's
     peak velocity, zeta the frame's lightest damping (217 for 0.23 %): a bare mode's resonant
-    amplification, an upper bound (the damper only lowers it)."""
-    table_velocity = float(np.max(np.abs(np.gradient(drive, step))))
-    amplification = 1.0 / (2.0 * min(rig.rig.frame.damping))
+    amplification, an upper bound (the damper only lowers it), unless the caller gives a ``bound``
+    (the detached frame's own peak under the same drive, which the damper lowers as well)."""
+    if bound is None:
+        bound = float(np.max(np.abs(np.gradient(drive, step)))) / (2.0 * min(rig.rig.frame.damping))
     u_max = float(np.max(rig.driver.commanded_current(command))) * VOLTS_PER_AMP
-    velocity = amplification * table_velocity + sliding_velocity_offset(rig.damper, 0.0, u_max)
+    velocity = bound + sliding_velocity_offset(rig.damper, 0.0, u_max)
     rate = float(device_kernels.rate_bound(rig.damper.kind, rig.damper.to_array(), velocity, u_max))
     per_step = max(1.0, math.ceil(step * rate - 1e-9))
     check_substeps((drive.size - 1) * per_step, step / per_step, f"the damper rig {rig.name!r}", "drive")

@@ -249,13 +249,15 @@ def chapter_6_experiment() -> ExperimentSpec:
 
 def chapter_9_identification() -> IdentificationPlan:
     """The structure identification of seed 9.2 step 1 on :func:`notre_dame_damper`: 0–50 Hz noise,
-    20 averages, each column 6 poles (three modes), the accelerations' numerators of degree 6 (they
-    are biproper: a floor's absolute acceleration follows the table's, and a force on floor 1
-    accelerates it at once), 6 + 6 → 6 states. The fit stops at 30 Hz: above the third mode the
-    torsional mode (47.8 Hz), which no 6-state model of the frame holds, shapes ẍa3's antiresonance."""
+    20 averages, each column 6 poles (three modes); the force column's numerators of degree 6 (a
+    force on a floor accelerates it at once: biproper), the ground column's 5 (an absolute
+    acceleration lags the table's by the frame's springs and dampers); 6 + 6 → 6 states. The fit
+    stops at 30 Hz: above the third mode the torsional mode (47.8 Hz), which no 6-state model of the
+    frame holds, shapes ẍa3's antiresonance."""
     return IdentificationPlan(fs=512.0, duration=200.0, band=(0.0, 50.0), ground_rms=1.0, command_rms=0.01,
-                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6}, zeros=6, fit_band=(0.5, 30.0),
-                              order=6, csi=False, force_column=True)
+                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6},
+                              zeros={GROUND_ACCELERATION: 5, "f": 6}, fit_band=(0.5, 30.0), order=6, csi=False,
+                              force_column=True)
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

@@ -1,0 +1,69 @@
+"""The clipped-optimal designs of the seed's chapter 9 (Table 9.2) on the identified structure.
+
+:func:`design_model` turns the identified model (volts, inputs ``xg_dd`` and the force ring's
+``f``, outputs ``x_p``, ``a1..a3``) into the design model of eqs. 8.1–8.2 in SI: inputs the ground
+acceleration and the damper force ``f`` (positive opposing floor 1, so the ring's force, which
+pushes floor 1, is −f), outputs ``x_d`` (= x_p, the LVDT), ``a1..a3``, and two the identified
+outputs imply: the damper's velocity ``v_d`` (ẋ_d = C A x, the displacement row having no
+feedthrough) and the third floor's displacement relative to the ground ``x3`` (C A⁻² x of the
+relative acceleration ẍa3 − ẍg; controller A weights it, seed §7.5). :func:`clipped_optimal`
+designs the H2/LQG controller of eqs. 8.8–8.13 on it (measurements ẍa1–3 and x_d, the measured
+force fed to the estimator): its output is the desired force ``fc``.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.design import lqg_controller
+from aseismic.errors import InputError
+from aseismic.identify.linear import LinearIdentification
+from aseismic.lab.damper_rig import DamperRig
+from aseismic.signals import FORCE, GROUND_ACCELERATION
+
+__all__ = ["MEASUREMENTS", "clipped_optimal", "design_model"]
+
+MEASUREMENTS = ("a1", "a2", "a3", "x_d")
+"""The feedback of chapter 9 besides the measured force (L2531)."""
+
+
+def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
+    """The identified structure of ``found`` (from ``rig``'s records) as the SI design model of the
+    module docstring."""
+    if not isinstance(found, LinearIdentification):
+        raise InputError(f"must be a LinearIdentification, got {type(found).__name__}", field="identification")
+    if not isinstance(rig, DamperRig):
+        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+    model = found.reduced
+    inputs, outputs = list(model.input_labels), list(model.output_labels)
+    if sorted(inputs) != sorted([GROUND_ACCELERATION, FORCE]) or not {"x_p", "a1", "a2", "a3"} <= set(outputs):
+        raise InputError(f"must map xg_dd and f to x_p, a1..a3 (has {inputs} -> {outputs})", field="identification")
+    sensors = rig.rig.sensors
+    columns = [inputs.index(GROUND_ACCELERATION), inputs.index(FORCE)]
+    into = np.array([sensors[GROUND_ACCELERATION].gain, -sensors[FORCE].gain])  # the ring's force is -f
+    rows = [outputs.index(name) for name in ("x_p", "a1", "a2", "a3")]
+    out = np.array([1.0 / sensors[name].gain for name in ("x_p", "a1", "a2", "a3")])[:, None]
+    a = np.asarray(model.A, float)
+    b = np.asarray(model.B, float)[:, columns] * into
+    c = np.asarray(model.C, float)[rows] * out
+    d = np.asarray(model.D, float)[np.ix_(rows, columns)] * into * out
+    velocity = c[0] @ a
+    relative = np.linalg.solve(a.T, np.linalg.solve(a.T, c[3]))  # C_a3 A^-2: x3 from ẍa3 - ẍg
+    c = np.vstack([c, velocity, relative])
+    d = np.vstack([d, np.zeros((2, 2))])
+    return ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE], outputs=["x_d", "a1", "a2", "a3", "v_d", "x3"],
+                 name="chapter-9-design-model")
+
+
+def clipped_optimal(model: ct.StateSpace, weights: dict[str, float], control_weight: float,
+                    noise_ratio: float = 50.0) -> ct.StateSpace:
+    """The H2/LQG controller of eqs. 8.8–8.13 on ``model`` (:func:`design_model`): ``weights`` on
+    its outputs, r = ``control_weight`` (SI), γ = ``noise_ratio``; inputs ẍa1–3, x_d and the
+    measured force ``f``, output ``fc`` (N)."""
+    if not isinstance(model, ct.StateSpace):
+        raise InputError(f"must be a control.StateSpace, got {type(model).__name__}", field="model")
+    _validate.positive(control_weight, "control_weight")
+    return lqg_controller(model, measurements=list(MEASUREMENTS), control=FORCE, disturbance=GROUND_ACCELERATION,
+                          weights=dict(weights), control_weight=control_weight, noise_ratio=noise_ratio).controller
