@@ -9,26 +9,28 @@ and broadband 0–20 Hz at 0.06, 0.13 and 0.20 g rms (Tables 9.5–9.7), against
 damper detached; run at 50 % and scaled ×2 as the seed did, and at 100 % beside), passive-off
 (0 V) and passive-on (2.25 V).
 
-**The random tests' level.** Table 9.5's uncontrolled x3 (0.467 cm at 0.20 g) is several times
-below a flat 0–20 Hz spectrum's (4.6 cm on this rig). The seed's uncontrolled accelerations say
-why: ẍa2 (576 cm/s²) is well below ẍa1 and ẍa3 (1020, 999), the signature of the second mode
-(17.5 Hz, its shape small at floor 2), where a flat acceleration spectrum would make the first mode
-dominate every floor. The table's acceleration spectrum rises with frequency (a shake table under
-displacement control driven by noise shaped by its own servo): its density rises as ``f^p``, and
-``p`` is the one calibrated number, pinned by Table 9.5's uncontrolled x3 (and kept for every level
-and every case).
+**The random tests' level.** Table 9.5's uncontrolled x3 (0.467 cm at 0.20 g) is below a flat
+0–20 Hz spectrum's (0.674 cm on this rig, whose table interaction already damps the first mode;
+1.68 cm on the chapter 8 model). The seed's uncontrolled accelerations say which number to move:
+ẍa2 (576 cm/s²) is below ẍa1 and ẍa3 (1020, 999), the signature of the second mode (17.5 Hz, its
+shape small at floor 2), where a flat acceleration spectrum makes the first mode dominate (623 <
+774 < 955 cm/s² here) — more energy near 20 Hz than near 6 Hz, not a wider band (a band beyond
+20 Hz would lower every floor alike). So the table's acceleration density rises as ``f^p`` over
+0–20 Hz, and ``p`` is the one calibrated number, pinned by Table 9.5's uncontrolled x3 (p ≈ 1.2,
+between flat acceleration and flat velocity; it gives ẍa1 598 < ẍa3 746, ẍa2 552 the lowest) and
+kept for every level and case.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from aseismic import _validate
+from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
 from aseismic.lab.damper_experiment import (
@@ -139,10 +141,21 @@ def _say(progress):
     return progress or (lambda message: None)
 
 
-@functools.lru_cache(maxsize=2)
+_SHARED: dict[Options, Chapter9] = {}
+
+
 def experiment(options: Options = Options(), progress: Callable | None = None) -> Chapter9:
-    """The chapter 9 procedure once per options within a process (``progress`` told each step)."""
-    say, seconds, clock = _say(progress), {}, time.perf_counter()
+    """The chapter 9 procedure once per options within a process (``progress`` is told each step
+    the first time)."""
+    if not isinstance(options, Options):
+        raise InputError(f"must be chapter_9.Options, got {type(options).__name__}", field="options")
+    if options not in _SHARED:
+        _SHARED[options] = _experiment(options, _say(progress))
+    return _SHARED[options]
+
+
+def _experiment(options: Options, say) -> Chapter9:
+    seconds, clock = {}, time.perf_counter()
     rig = notre_dame_damper()
     say("structure identification (0-50 Hz, 6 + 6 -> 6 states)")
     found = identify_structure(rig, chapter_9_identification())
@@ -203,6 +216,7 @@ def table_runner(name: str) -> Callable:
 
 
 def study_result(found: Chapter9, name: str, tables=TABLES) -> StudyResult:
+    """The tables ``tables`` of ``found``, its checks and provenance."""
     return StudyResult(
         name=name,
         tables=[_table(found, number) for number in tables],
@@ -230,9 +244,6 @@ def _table(found: Chapter9, number: str) -> Table:
     for i, (name, label) in enumerate(ROWS.items()):
         ours = [values(found, number, column)[i] for column in COLUMNS]
         rows.append(Row(label, ours, seed[i], note=_note(number, name)))
-    beside = values(found, number, "Uncontrolled (100 %)")
-    rows.append(Row("x3 (cm), uncontrolled at 100 %", [beside[2]] + [None] * 6, [None] * 7,
-                    note="the uncontrolled run at full level (the column above: at 50 %, scaled ×2, as the seed)"))
     return Table(number, TITLES[number], COLUMNS, rows)
 
 
@@ -254,6 +265,7 @@ def reduction(found: Chapter9, number: str, column: str, name: str) -> float:
 
 
 def seed_reduction(number: str, column: str, name: str) -> float:
+    """The seed's :func:`reduction`, from its table."""
     j = COLUMNS.index(column)
     rows = list(ROWS)
     pick = (lambda c: max(SEED[number][rows.index(f"d{i}")][c] for i in (1, 2, 3))) if name == "d" else \
@@ -262,6 +274,8 @@ def seed_reduction(number: str, column: str, name: str) -> float:
 
 
 def checks(found: Chapter9) -> dict:
+    """The rig's sources, the identified modes, the calibrated numbers, the timings, the uncontrolled
+    runs at full level (the tables' column is the 50 % run ×2) and the reductions beside the seed's."""
     return {
         "units": "SI unless a key says otherwise",
         "rig_sources": SOURCES.get(found.rig.name, {}),
@@ -269,6 +283,8 @@ def checks(found: Chapter9) -> dict:
         "control_weights": found.weights,
         "random_spectrum_exponent": found.exponent,
         "seconds": found.seconds,
+        "uncontrolled_at_100_percent": {number: dict(zip(ROWS, values(found, number, "Uncontrolled (100 %)")))
+                                        for number in TABLES},
         "reductions_percent": {number: {column: {name: {"rig": reduction(found, number, column, name),
                                                         "seed": seed_reduction(number, column, name)}
                                                  for name in ("x3", "d")} for column in COLUMNS[1:]}

@@ -60,6 +60,14 @@ _ENTRIES = [
     Reproducible("chapter-6", "Active mass driver experiment: Tables 6.2-6.3 from one run (seed ch. 6)", "chapter_6"),
     Reproducible("table-9.1", "MR damper experiment on the virtual laboratory: the generalized model identified in "
                  "place, beside Table 9.1 (seed ch. 9)", "table_9_1"),
+    *(Reproducible(f"table-{name}", f"MR damper experiment on the virtual laboratory: {description} (seed ch. 9)",
+                   "chapter_9", table=name) for name, description in (
+        ("9.3", "peak responses to 120% El Centro at 5x speed"),
+        ("9.4", "peak responses to 80% El Centro at 5x speed"),
+        ("9.5", "rms responses to 0.20 g rms broadband 0-20 Hz"),
+        ("9.6", "rms responses to 0.13 g rms broadband 0-20 Hz"),
+        ("9.7", "rms responses to 0.06 g rms broadband 0-20 Hz"))),
+    Reproducible("chapter-9", "MR damper experiment: Tables 9.3-9.7 from one run (seed ch. 9)", "chapter_9"),
     Reproducible("table-8.1", "Peak responses to El Centro: passive, clipped-optimal, ideal active (seed ch. 8)",
                  "table_8_1", takes_record=True),
     *(Reproducible(f"table-{name}", description, "chapter_3", table=name)
