@@ -73,6 +73,8 @@ def test_registered_for_reproduce_and_sharing_one_experiment(found):
     one = reproducible("table-9.4").run(OPTIONS)
     assert [t.name for t in one.tables] == ["9.4"]
     assert chapter_9.experiment(OPTIONS) is found
+    alone = chapter_9.experiment(chapter_9.Options(random_duration=21.0), tables=("9.3",))
+    assert set(alone.results) == {"9.3", "9.4"}  # an earthquake table runs no random test
 
 
 def test_each_design_reaches_its_peak_force_at_120_percent(found):

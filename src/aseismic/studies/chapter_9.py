@@ -124,8 +124,9 @@ class Options:
 @dataclass(frozen=True, eq=False)
 class Chapter9:
     """What one run computes: the rig, the identification and design model, each design's
-    calibrated weight and controller, the random spectrum's exponent and every case's results by
-    table (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``), and timings (s)."""
+    calibrated weight and controller, the random spectrum's exponent, every case's results by table
+    (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled per group of tables
+    as they are asked for, :func:`results`) and timings (s)."""
 
     rig: object
     identification: object
@@ -133,8 +134,9 @@ class Chapter9:
     weights: dict
     controllers: dict
     exponent: float
-    results: dict
-    seconds: dict
+    options: Options
+    results: dict = dataclasses.field(default_factory=dict)
+    seconds: dict = dataclasses.field(default_factory=dict)
 
 
 def _say(progress):
@@ -144,46 +146,70 @@ def _say(progress):
 _SHARED: dict[Options, Chapter9] = {}
 
 
-def experiment(options: Options = Options(), progress: Callable | None = None) -> Chapter9:
-    """The chapter 9 procedure once per options within a process (``progress`` is told each step
-    the first time)."""
+def experiment(options: Options = Options(), progress: Callable | None = None, tables=TABLES) -> Chapter9:
+    """The chapter 9 procedure once per options within a process, its runs for ``tables`` done
+    (the identification and designs first; ``progress`` is told each step as it starts)."""
     if not isinstance(options, Options):
         raise InputError(f"must be chapter_9.Options, got {type(options).__name__}", field="options")
+    say = _say(progress)
     if options not in _SHARED:
-        _SHARED[options] = _experiment(options, _say(progress))
-    return _SHARED[options]
+        _SHARED[options] = _designed(options, say)
+    found = _SHARED[options]
+    for number in tables:
+        results(found, number, say)
+    return found
 
 
-def _experiment(options: Options, say) -> Chapter9:
-    seconds, clock = {}, time.perf_counter()
+def _designed(options: Options, say) -> Chapter9:
+    clock = time.perf_counter()
     rig = notre_dame_damper()
     say("structure identification (0-50 Hz, 6 + 6 -> 6 states)")
     found = identify_structure(rig, chapter_9_identification())
     model = design_model(found, rig)
-    seconds["identification"] = time.perf_counter() - clock
-    drives = {number: earthquake_drive(rig, el_centro(), speed=5.0, amplitude=level)
-              for number, level in EARTHQUAKES.items()}
+    drive = earthquake_drive(rig, el_centro(), speed=5.0, amplitude=EARTHQUAKES["9.3"])
     weights, controllers = {}, {}
     for design in DESIGNS:
         say(f"{design.name}: weight calibrated to its peak force {design.peak_force:g} N at 120 % El Centro")
-        weights[design.name], _ = calibrate_design(rig, model, design, drives["9.3"])
+        weights[design.name], _ = calibrate_design(rig, model, design, drive)
         controllers[design.name] = DspControl(clipped_optimal(model, design.weights, weights[design.name]))
-    seconds["designs"] = time.perf_counter() - clock - sum(seconds.values())
-    results = {}
+    exponent = spectrum_exponent(rig, channel="x3", target=UNCONTROLLED_X3, rms=RANDOM["9.5"] * G, band=BAND)
+    return Chapter9(rig, found, model, weights, controllers, exponent, options,
+                    seconds={"identification_and_designs": time.perf_counter() - clock})
+
+
+def results(found: Chapter9, number: str, progress: Callable | None = None) -> dict[str, CaseResult]:
+    """Every case's run for Table ``number`` (computed once: the earthquake tables together, the
+    random tables together, which share one drive)."""
+    if number not in TABLES:
+        raise InputError(f"must be one of {list(TABLES)}, got {number!r}", field="table")
+    if number not in found.results:
+        clock, say = time.perf_counter(), _say(progress)
+        group = "earthquakes" if number in EARTHQUAKES else "random"
+        found.results.update(_earthquakes(found, say) if group == "earthquakes" else _random(found, say))
+        found.seconds[group] = time.perf_counter() - clock
+    return found.results[number]
+
+
+def _earthquakes(found: Chapter9, say) -> dict:
+    runs = {}
     for number, level in EARTHQUAKES.items():
         say(f"Table {number}: El Centro at {100 * level:g} %")
-        results[number] = _cases(rig, drives[number], controllers, transient=True,
-                                 half=earthquake_drive(rig, el_centro(), speed=5.0, amplitude=level / 2))
-    seconds["earthquakes"] = time.perf_counter() - clock - sum(seconds.values())
-    exponent = spectrum_exponent(rig, channel="x3", target=UNCONTROLLED_X3, rms=RANDOM["9.5"] * G, band=BAND)
-    unit = random_drive(rig, rms=1.0, band=BAND, duration=options.random_duration, exponent=exponent,
-                        seed=options.seed)
+        runs[number] = _cases(found.rig, earthquake_drive(found.rig, el_centro(), speed=5.0, amplitude=level),
+                              found.controllers, transient=True,
+                              half=earthquake_drive(found.rig, el_centro(), speed=5.0, amplitude=level / 2))
+    return runs
+
+
+def _random(found: Chapter9, say) -> dict:
+    duration = found.options.random_duration
+    unit = random_drive(found.rig, rms=1.0, band=BAND, duration=duration, exponent=found.exponent,
+                        seed=found.options.seed)
+    runs = {}
     for number, level in RANDOM.items():
-        say(f"Table {number}: broadband 0-20 Hz at {level:g} g rms, {options.random_duration:g} s")
+        say(f"Table {number}: broadband 0-20 Hz at {level:g} g rms, {duration:g} s")
         drive = unit * level * G
-        results[number] = _cases(rig, drive, controllers, transient=False, half=drive / 2)
-    seconds["random"] = time.perf_counter() - clock - sum(seconds.values())
-    return Chapter9(rig, found, model, weights, controllers, exponent, results, seconds)
+        runs[number] = _cases(found.rig, drive, found.controllers, transient=False, half=drive / 2)
+    return runs
 
 
 def _cases(rig, drive, controllers, *, transient: bool, half) -> dict[str, CaseResult]:
@@ -209,7 +235,7 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
 def table_runner(name: str) -> Callable:
     """``run(options, progress)`` for one table (the experiment is shared within a process)."""
     def run_one(options: Options = Options(), progress=None) -> StudyResult:
-        return study_result(experiment(options, progress), f"table-{name}", tables=(name,))
+        return study_result(experiment(options, progress, tables=(name,)), f"table-{name}", tables=(name,))
 
     run_one.__doc__ = f"Seed Table {name}."
     return run_one
@@ -220,7 +246,7 @@ def study_result(found: Chapter9, name: str, tables=TABLES) -> StudyResult:
     return StudyResult(
         name=name,
         tables=[_table(found, number) for number in tables],
-        data=checks(found),
+        data=checks(found, tables),
         provenance=provenance(None, rig=found.rig.name, control_weights=found.weights,
                               random_spectrum_exponent=found.exponent, seconds=found.seconds),
     )
@@ -232,7 +258,7 @@ def _statistic(number: str) -> str:
 
 def values(found: Chapter9, number: str, column: str) -> list[float | None]:
     """One column of Table ``number`` in the seed's units (blank x_d and f uncontrolled)."""
-    run = found.results[number][column]
+    run = results(found, number)[column]
     stats = getattr(run, _statistic(number))
     return [None if column.startswith("Uncontrolled") and name in ("x_d", "f") else stats[name] / UNIT[name]
             for name in ROWS]
@@ -258,7 +284,7 @@ def _note(number: str, name: str) -> str | None:
 def reduction(found: Chapter9, number: str, column: str, name: str) -> float:
     """Percent reduction of ``name`` (``x3`` or the largest drift ``d``) from uncontrolled."""
     def value(label):
-        stats = getattr(found.results[number][label], _statistic(number))
+        stats = getattr(results(found, number)[label], _statistic(number))
         return max(stats[f"d{i}"] for i in (1, 2, 3)) if name == "d" else stats[name]
 
     return 100.0 * (1.0 - value(column) / value("Uncontrolled"))
@@ -273,7 +299,7 @@ def seed_reduction(number: str, column: str, name: str) -> float:
     return 100.0 * (1.0 - pick(j) / pick(0))
 
 
-def checks(found: Chapter9) -> dict:
+def checks(found: Chapter9, tables=TABLES) -> dict:
     """The rig's sources, the identified modes, the calibrated numbers, the timings, the uncontrolled
     runs at full level (the tables' column is the 50 % run ×2) and the reductions beside the seed's."""
     return {
@@ -284,9 +310,9 @@ def checks(found: Chapter9) -> dict:
         "random_spectrum_exponent": found.exponent,
         "seconds": found.seconds,
         "uncontrolled_at_100_percent": {number: dict(zip(ROWS, values(found, number, "Uncontrolled (100 %)")))
-                                        for number in TABLES},
+                                        for number in tables},
         "reductions_percent": {number: {column: {name: {"rig": reduction(found, number, column, name),
                                                         "seed": seed_reduction(number, column, name)}
                                                  for name in ("x3", "d")} for column in COLUMNS[1:]}
-                               for number in TABLES},
+                               for number in tables},
     }
