@@ -58,7 +58,7 @@ def test_ground_column_x_d_and_a1_within_1_db_and_10_degrees_below_35_hz(errors)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "ground column ẍa2 1.10 dB at 35.0 Hz and ẍa3 14.6 dB / 21° at 34.9 Hz: the torsional mode (47.8 Hz) makes "
+    "ground column ẍa2 1.48 dB at 35.0 Hz and ẍa3 16.7 dB / 22° at 34.9 Hz: the torsional mode (47.8 Hz) makes "
     "ẍa3's antiresonance −50 dB there (−34 dB without it), which a 6-state model of the three lateral modes cannot "
     "hold; with the torsion's participation at zero every column is within 0.13 dB / 1.4°"))
 def test_ground_column_a2_a3_within_1_db_and_10_degrees_below_35_hz(errors):

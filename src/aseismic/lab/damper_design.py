@@ -5,8 +5,9 @@
 acceleration and the damper force ``f`` (positive opposing floor 1, so the ring's force, which
 pushes floor 1, is −f), outputs ``x_d`` (= x_p, the LVDT), ``a1..a3``, and two the identified
 outputs imply: the damper's velocity ``v_d`` (ẋ_d = C A x, the displacement row having no
-feedthrough) and the third floor's displacement relative to the ground ``x3`` (C A⁻² x of the
-relative acceleration ẍa3 − ẍg; controller A weights it, seed §7.5). :func:`clipped_optimal`
+feedthrough) and the floors' displacements relative to the ground ``x2``, ``x3`` (C A⁻² x of the
+relative accelerations ẍa − ẍg; controller A weights x3, seed §7.5). :func:`integrated_response`
+closes it with the identified device (seed Fig. 9.9). :func:`clipped_optimal`
 designs the H2/LQG controller of eqs. 8.8–8.13 on it (measurements ẍa1–3 and x_d, the measured
 force fed to the estimator): its output is the desired force ``fc``.
 """
@@ -18,12 +19,17 @@ import numpy as np
 
 from aseismic import _validate
 from aseismic.design import lqg_controller
+from aseismic.devices.models import DamperModel
 from aseismic.errors import InputError
+from aseismic.excitation import GroundMotion
 from aseismic.identify.linear import LinearIdentification
-from aseismic.lab.damper_rig import DamperRig
+from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
+from aseismic.semiactive import ClippedOptimal
 from aseismic.signals import FORCE, GROUND_ACCELERATION
+from aseismic.simulate.engine import Attachment, Controller, simulate
+from aseismic.simulate.response import Response
 
-__all__ = ["MEASUREMENTS", "clipped_optimal", "design_model"]
+__all__ = ["MEASUREMENTS", "clipped_optimal", "design_model", "integrated_response"]
 
 MEASUREMENTS = ("a1", "a2", "a3", "x_d")
 """The feedback of chapter 9 besides the measured force (L2531)."""
@@ -50,11 +56,27 @@ def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
     c = np.asarray(model.C, float)[rows] * out
     d = np.asarray(model.D, float)[np.ix_(rows, columns)] * into * out
     velocity = c[0] @ a
-    relative = np.linalg.solve(a.T, np.linalg.solve(a.T, c[3]))  # C_a3 A^-2: x3 from ẍa3 - ẍg
-    c = np.vstack([c, velocity, relative])
-    d = np.vstack([d, np.zeros((2, 2))])
-    return ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE], outputs=["x_d", "a1", "a2", "a3", "v_d", "x3"],
-                 name="chapter-9-design-model")
+    relative = [np.linalg.solve(a.T, np.linalg.solve(a.T, c[k])) for k in (2, 3)]  # C A^-2: x from ẍa - ẍg
+    c = np.vstack([c, velocity, *relative])
+    d = np.vstack([d, np.zeros((3, 2))])
+    return ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE],
+                 outputs=["x_d", "a1", "a2", "a3", "v_d", "x2", "x3"], name="chapter-9-design-model")
+
+
+def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspControl, table_acceleration,
+                        fs: float, v_max: float) -> Response:
+    """The integrated model (seed Fig. 9.9): the design ``model`` with the identified ``device``
+    between the ground and floor 1 under ``control``'s controller and law (clipped-optimal at
+    ``v_max`` by default), driven by a measured ``table_acceleration`` (m/s², at ``fs`` Hz), from
+    rest; the closed-loop engine (:func:`aseismic.simulate.simulate`) at 10 kHz, histories at ``fs``."""
+    if not isinstance(control, DspControl):
+        raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
+    rate = _validate.positive(fs, "fs")
+    motion = GroundMotion("table", 1.0 / rate, _validate.finite_array(table_acceleration, "table_acceleration",
+                                                                     ndim=1, min_size=2))
+    law = control.law or ClippedOptimal(_validate.positive(v_max, "v_max"))
+    return simulate(model, motion, devices=[Attachment(device, FORCE, "x_d", "v_d", law)],
+                    controller=Controller(control.controller, control.fs), step=STEP, output_rate=rate)
 
 
 def clipped_optimal(model: ct.StateSpace, weights: dict[str, float], control_weight: float,

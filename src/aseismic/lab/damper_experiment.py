@@ -28,13 +28,13 @@ from aseismic import _validate
 from aseismic.design import match_authority
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, band_limited_white_noise
-from aseismic.lab.damper_design import clipped_optimal
+from aseismic.lab.damper_design import clipped_optimal, integrated_response
 from aseismic.lab.damper_rig import STEP, DamperRig, DspControl, simulate
 from aseismic.lab.in_place import FADE
 from aseismic.lab.testbed import periodic_response
 
-__all__ = ["CHANNELS", "CaseResult", "DamperDesign", "calibrate_design", "earthquake_drive", "random_drive",
-           "run_case", "spectrum_exponent"]
+__all__ = ["CHANNELS", "VALIDATED", "CaseResult", "DamperDesign", "calibrate_design", "earthquake_drive",
+           "integrated_model_check", "random_drive", "run_case", "spectrum_exponent"]
 
 CHANNELS = ("x1", "x2", "x3", "d1", "d2", "d3", "a1", "a2", "a3", "x_d", "f")
 PAD = 10.0
@@ -204,3 +204,29 @@ def calibrate_design(rig: DamperRig, model, design: DamperDesign, drive, *, fs: 
         raise InputError(f"no weight within {bounds} reaches the peak force {design.peak_force:g} N",
                          field=f"design.{design.name}.peak_force")
     return found.weight, found
+
+
+VALIDATED = ("x1", "x2", "x3", "a1", "a2", "a3", "f")
+"""The floor responses (and the force) the integrated model is compared on."""
+
+
+def integrated_model_check(rig: DamperRig, model, device, control: DspControl, drive, *,
+                           settle: float = 5.0) -> dict[str, dict[str, float]]:
+    """The rig under ``control`` and ``drive`` against the integrated model
+    (:func:`~aseismic.lab.damper_design.integrated_response`) driven by the rig's table
+    acceleration: per channel of :data:`VALIDATED`, both rms values (SI, about the mean, after
+    ``settle`` s: the model starts from rest, not from the preload's equilibrium) and their ratio."""
+    _rig(rig)
+    table = _validate.finite_array(drive, "drive", ndim=1, min_size=2)
+    bound = run_case(rig, table, None, transient=False).velocity
+    channels = simulate(rig, table, control=control, velocity_bound=bound).channels
+    ratio = DETACHED_DECIMATION
+    fs = 1.0 / (STEP * ratio)
+    response = integrated_response(model, device, control, channels["xg_dd"][::ratio], fs, rig.v_max)
+    start = int(round(_validate.non_negative(settle, "settle") * fs))
+    checks = {}
+    for name in VALIDATED:
+        ours = float(np.std(channels[name][::ratio][start:]))
+        theirs = float(np.std(np.asarray(response["x_d" if name == "x1" else name])[start:]))
+        checks[name] = {"rig": ours, "model": theirs, "ratio": theirs / ours}
+    return checks

@@ -38,6 +38,7 @@ from aseismic.lab.damper_experiment import (
     DamperDesign,
     calibrate_design,
     earthquake_drive,
+    integrated_model_check,
     random_drive,
     run_case,
     spectrum_exponent,
@@ -46,6 +47,7 @@ from aseismic.lab.damper_rig import DspControl
 from aseismic.lab.damper_structure import identify_structure
 from aseismic.lab.presets import SOURCES, chapter_9_identification, notre_dame_damper
 from aseismic.provenance import provenance
+from aseismic.studies import table_9_1
 from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import CM, G
 
@@ -66,6 +68,8 @@ DESIGNS = (DamperDesign("Clipped-opt. A", {"x3": OMEGA_1**4}, 696.0),
 EARTHQUAKES = {"9.3": 1.2, "9.4": 0.8}
 RANDOM = {"9.5": 0.20, "9.6": 0.13, "9.7": 0.06}
 BAND = (0.0, 20.0)
+VALIDATION_S = 40.0
+"""s of the integrated model's validation test (0.20 g rms, controller A; Figs. 9.10–9.11)."""
 UNCONTROLLED_X3 = 0.467 * CM  # Table 9.5, the one number the random tests' spectrum is calibrated to
 TITLES = {"9.3": "Peak Responses due to the 120% El Centro Earthquake",
           "9.4": "Peak Responses due to the 80% El Centro Earthquake",
@@ -124,7 +128,9 @@ class Options:
 @dataclass(frozen=True, eq=False)
 class Chapter9:
     """What one run computes: the rig, the identification and design model, each design's
-    calibrated weight and controller, the random spectrum's exponent, every case's results by table
+    calibrated weight and controller, the random spectrum's exponent, the integrated model's check
+    against the rig (:func:`~aseismic.lab.damper_experiment.integrated_model_check`, Figs. 9.10–9.11),
+    every case's results by table
     (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled per group of tables
     as they are asked for, :func:`results`) and timings (s)."""
 
@@ -135,6 +141,7 @@ class Chapter9:
     controllers: dict
     exponent: float
     options: Options
+    validation: dict
     results: dict = dataclasses.field(default_factory=dict)
     seconds: dict = dataclasses.field(default_factory=dict)
 
@@ -173,7 +180,12 @@ def _designed(options: Options, say) -> Chapter9:
         weights[design.name], _ = calibrate_design(rig, model, design, drive)
         controllers[design.name] = DspControl(clipped_optimal(model, design.weights, weights[design.name]))
     exponent = spectrum_exponent(rig, channel="x3", target=UNCONTROLLED_X3, rms=RANDOM["9.5"] * G, band=BAND)
-    return Chapter9(rig, found, model, weights, controllers, exponent, options,
+    say("integrated model (structure + device identified in place) against the rig under controller A")
+    _, _, fit, _ = table_9_1.identification(table_9_1.Options())
+    drive = random_drive(rig, rms=RANDOM["9.5"] * G, band=BAND, duration=VALIDATION_S, exponent=exponent,
+                         seed=options.seed + 1)
+    validation = integrated_model_check(rig, model, fit.model, controllers["Clipped-opt. A"], drive)
+    return Chapter9(rig, found, model, weights, controllers, exponent, options, validation,
                     seconds={"identification_and_designs": time.perf_counter() - clock})
 
 
@@ -308,6 +320,7 @@ def checks(found: Chapter9, tables=TABLES) -> dict:
         "identified_modes": found.identification.modes(),
         "control_weights": found.weights,
         "random_spectrum_exponent": found.exponent,
+        "integrated_model_rms_under_controller_a": found.validation,
         "seconds": found.seconds,
         "uncontrolled_at_100_percent": {number: dict(zip(ROWS, values(found, number, "Uncontrolled (100 %)")))
                                         for number in tables},
