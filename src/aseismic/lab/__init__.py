@@ -8,7 +8,10 @@ everything after it read lab records and real records through the same code.
   sensor noise, the acquisition chain of :mod:`aseismic.measure`); the CSI bracing plant;
 - :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper (seed section 7.4);
 - :mod:`~aseismic.lab.damper_rig`: the chapter 9 rig, the MR damper between the table and floor 1;
-  :mod:`~aseismic.lab.in_place`: its in-place device tests (seed 9.2.2).
+  :mod:`~aseismic.lab.in_place`: its in-place device tests (seed 9.2.2);
+  :mod:`~aseismic.lab.damper_structure`: its structure identification (9.2 step 1);
+  :mod:`~aseismic.lab.damper_design`: the design and integrated models and the clipped-optimal
+  designs on them; :mod:`~aseismic.lab.damper_experiment`: the controlled tests (9.3).
 """
 
 from aseismic.lab.damper_tests import (
