@@ -1,0 +1,91 @@
+"""The clipped-optimal designs of the seed's chapter 9 (Table 9.2) on the identified structure.
+
+:func:`design_model` turns the identified model (volts, inputs ``xg_dd`` and the force ring's
+``f``, outputs ``x_p``, ``a1..a3``) into the design model of eqs. 8.1–8.2 in SI: inputs the ground
+acceleration and the damper force ``f`` (positive opposing floor 1, so the ring's force, which
+pushes floor 1, is −f), outputs ``x_d`` (= x_p, the LVDT), ``a1..a3``, and two the identified
+outputs imply: the damper's velocity ``v_d`` (ẋ_d = C A x, the displacement row having no
+feedthrough) and the floors' displacements relative to the ground ``x2``, ``x3`` (C A⁻² x of the
+relative accelerations ẍa − ẍg; controller A weights x3, seed §7.5). :func:`integrated_response`
+closes it with the identified device (seed Fig. 9.9). :func:`clipped_optimal`
+designs the H2/LQG controller of eqs. 8.8–8.13 on it (measurements ẍa1–3 and x_d, the measured
+force fed to the estimator): its output is the desired force ``fc``.
+"""
+
+from __future__ import annotations
+
+import control as ct
+import numpy as np
+
+from aseismic import _validate
+from aseismic.design import lqg_controller
+from aseismic.devices.models import DamperModel
+from aseismic.errors import InputError
+from aseismic.excitation import GroundMotion
+from aseismic.identify.linear import LinearIdentification
+from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
+from aseismic.semiactive import ClippedOptimal
+from aseismic.signals import FORCE, GROUND_ACCELERATION
+from aseismic.simulate.engine import Attachment, Controller, simulate
+from aseismic.simulate.response import Response
+
+__all__ = ["MEASUREMENTS", "clipped_optimal", "design_model", "integrated_response"]
+
+MEASUREMENTS = ("a1", "a2", "a3", "x_d")
+"""The feedback of chapter 9 besides the measured force (L2531)."""
+
+
+def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
+    """The identified structure of ``found`` (from ``rig``'s records) as the SI design model of the
+    module docstring."""
+    if not isinstance(found, LinearIdentification):
+        raise InputError(f"must be a LinearIdentification, got {type(found).__name__}", field="identification")
+    if not isinstance(rig, DamperRig):
+        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+    model = found.reduced
+    inputs, outputs = list(model.input_labels), list(model.output_labels)
+    if sorted(inputs) != sorted([GROUND_ACCELERATION, FORCE]) or not {"x_p", "a1", "a2", "a3"} <= set(outputs):
+        raise InputError(f"must map xg_dd and f to x_p, a1..a3 (has {inputs} -> {outputs})", field="identification")
+    sensors = rig.rig.sensors
+    columns = [inputs.index(GROUND_ACCELERATION), inputs.index(FORCE)]
+    into = np.array([sensors[GROUND_ACCELERATION].gain, -sensors[FORCE].gain])  # the ring's force is -f
+    rows = [outputs.index(name) for name in ("x_p", "a1", "a2", "a3")]
+    out = np.array([1.0 / sensors[name].gain for name in ("x_p", "a1", "a2", "a3")])[:, None]
+    a = np.asarray(model.A, float)
+    b = np.asarray(model.B, float)[:, columns] * into
+    c = np.asarray(model.C, float)[rows] * out
+    d = np.asarray(model.D, float)[np.ix_(rows, columns)] * into * out
+    velocity = c[0] @ a
+    relative = [np.linalg.solve(a.T, np.linalg.solve(a.T, c[k])) for k in (2, 3)]  # C A^-2: x from ẍa - ẍg
+    c = np.vstack([c, velocity, *relative])
+    d = np.vstack([d, np.zeros((3, 2))])
+    return ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE],
+                 outputs=["x_d", "a1", "a2", "a3", "v_d", "x2", "x3"], name="chapter-9-design-model")
+
+
+def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspControl, table_acceleration,
+                        fs: float, v_max: float) -> Response:
+    """The integrated model (seed Fig. 9.9): the design ``model`` with the identified ``device``
+    between the ground and floor 1 under ``control``'s controller and law (clipped-optimal at
+    ``v_max`` by default), driven by a measured ``table_acceleration`` (m/s², at ``fs`` Hz), from
+    rest; the closed-loop engine (:func:`aseismic.simulate.simulate`) at 10 kHz, histories at ``fs``."""
+    if not isinstance(control, DspControl):
+        raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
+    rate = _validate.positive(fs, "fs")
+    motion = GroundMotion("table", 1.0 / rate, _validate.finite_array(table_acceleration, "table_acceleration",
+                                                                     ndim=1, min_size=2))
+    law = control.law or ClippedOptimal(_validate.positive(v_max, "v_max"))
+    return simulate(model, motion, devices=[Attachment(device, FORCE, "x_d", "v_d", law)],
+                    controller=Controller(control.controller, control.fs), step=STEP, output_rate=rate)
+
+
+def clipped_optimal(model: ct.StateSpace, weights: dict[str, float], control_weight: float,
+                    noise_ratio: float = 50.0) -> ct.StateSpace:
+    """The H2/LQG controller of eqs. 8.8–8.13 on ``model`` (:func:`design_model`): ``weights`` on
+    its outputs, r = ``control_weight`` (SI), γ = ``noise_ratio``; inputs ẍa1–3, x_d and the
+    measured force ``f``, output ``fc`` (N)."""
+    if not isinstance(model, ct.StateSpace):
+        raise InputError(f"must be a control.StateSpace, got {type(model).__name__}", field="model")
+    _validate.positive(control_weight, "control_weight")
+    return lqg_controller(model, measurements=list(MEASUREMENTS), control=FORCE, disturbance=GROUND_ACCELERATION,
+                          weights=dict(weights), control_weight=control_weight, noise_ratio=noise_ratio).controller
