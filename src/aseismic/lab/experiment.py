@@ -321,6 +321,10 @@ def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -
         raise InputError(f"needs a recorded force 'f' (the records hold {outputs})", field="identification.csi")
     measured: dict[str, FrequencyResponse] = {name: estimate_transfer(record, outputs, averages=plan.averages)
                                               for name, record in records.items()}
+    if plan.force_column:
+        # The leakage model (identify.leakage) takes the excited input's spectrum as flat across a
+        # few lines; a measured force is not (it has the structure's notches): fitted as it reads.
+        measured["f"] = dataclasses.replace(measured["f"], window=None)
     csi = CsiOption("f", ("u",)) if plan.csi else None
     return identify_linear(measured, dict(plan.poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi)
 
