@@ -281,8 +281,20 @@ def _table(found: Chapter9, number: str) -> Table:
     rows = []
     for i, (name, label) in enumerate(ROWS.items()):
         ours = [values(found, number, column)[i] for column in COLUMNS]
-        rows.append(Row(label, ours, seed[i], note=_note(number, name)))
+        rows.append(Row(label, ours, seed[i], tolerance=_tolerance(number, name), note=_note(number, name)))
     return Table(number, TITLES[number], COLUMNS, rows)
+
+
+def _tolerance(number: str, name: str) -> list[float | None] | None:
+    """Issue 11's acceptance where it states one: the uncontrolled El Centro peaks within 15 %, the
+    passive peaks of x3, the drifts and ẍa3 within 25 % (Tables 9.3-9.4), each design's peak force
+    at 120 % within 5 % (its calibration); the reductions' acceptance is in the checks."""
+    if number not in ("9.3", "9.4"):
+        return None
+    uncontrolled = 15.0 if name in ROWS and name not in ("x_d", "f") else None
+    passive = 25.0 if name in ("x3", "d1", "d2", "d3", "a3") else None
+    designs = 5.0 if number == "9.3" and name == "f" else None
+    return [uncontrolled, passive, passive, *[designs] * 4]
 
 
 def _note(number: str, name: str) -> str | None:
