@@ -26,11 +26,14 @@ from aseismic.lab.experiment import (
     RollOff,
     calibrate_rig,
 )
+from aseismic.lab.nceer import FIXED as _TENDON_FIXED
+from aseismic.lab.nceer import PINNED as _TENDON_PINNED
+from aseismic.lab.nceer import nceer_tendon
 from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
-__all__ = ["PRESETS", "SOURCES", "notre_dame_damper", "preset"]
+__all__ = ["PRESETS", "SOURCES", "nceer_tendon", "notre_dame_damper", "preset"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
 _CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
@@ -178,6 +181,37 @@ SOURCES = {
                            "through a 2nd-order high-pass (the seed names the technique, not the filter, L1853)"),
         "design.authority": "calibrated: each controller's rms command of Table 6.2 (0.057 V, 0.055 V)",
     },
+    "nceer-tendon": {
+        "frame.masses": "printed: 6,250 lb distributed evenly among the three floors (L1329), 945 kg each",
+        "frame.shapes": ("assumed: a shear building (Chung et al.'s model is one, Example 1, L894); its three "
+                         "story stiffnesses set the bare frequencies"),
+        "frame.frequencies_hz": f"calibrated: {_TENDON_PINNED['frame.frequencies_hz']}",
+        "frame.damping": f"calibrated: {_TENDON_PINNED['frame.damping']}",
+        "frame": ("the stories are calibrated with the frequencies; of the two shear buildings with these poles, "
+                          "the one whose first mode has Table 5.2's uncontrolled profile (x1/x3 = 0.29: 0.36, the "
+                          "other 0.08). Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does not describe it"),
+        "torsion": "assumed: none (participation 0; the seed reports no torsional mode for this building)",
+        "tendons.stiffness": "printed: k_0 = 8496 lb/in, 4 × 2124 (Example 2, L981: the same tendons)",
+        "tendons.angle": "printed: 36° (Example 2, L981)",
+        "tendons.damping": "printed: c_0 = 0 (Example 2, L981)",
+        "tendons.frame_mass": (f"calibrated: {_TENDON_PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
+                               "gives no pair near 40 Hz with this stroke)"),
+        "actuator.force_gain": "assumed: chapter 3's 12,500 lb/V (eq. 3.22)",
+        "actuator.sensor_gain": "assumed: the LVDT, ±0.1 in for ±10 V (x_a peaks at 0.044 in, Table 5.3)",
+        "actuator.position_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.pressure_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.valve_bandwidth_hz": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.differentiator_hz": "calibrated: the real pole at −140 Hz (L1396)",
+        "actuator.time_constant": f"assumed: {_TENDON_FIXED['actuator.time_constant']} s (see lab.nceer.FIXED)",
+        "actuator.velocity_ratio": f"assumed: {_TENDON_FIXED['actuator.velocity_ratio']} s (see lab.nceer.FIXED)",
+        "actuator.velocity_gain": f"assumed: {_TENDON_FIXED['actuator.velocity_gain']} s (see lab.nceer.FIXED)",
+        "actuator": ("the two actuator pairs decay at nearly one rate with one frame coordinate; the fit gives "
+                          "40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, 43.26; −2.01, −3.03)"),
+        "table": "assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 40 Hz, 0.7",
+        "sensors": ("assumed: accelerometers ±20 m/s², the tendons' force sum ±20 kN, the LVDT ±0.1 in; noise 75 dB "
+                    "below span (L297)"),
+        "drift": "printed: about a 1 % decrease of the first three frequencies before the control tests (L1460)",
+    },
     "notre-dame-damper": {
         "frame.masses": "printed: the chapter 4 frame, 227 kg in total (L1142; the same building, L2527)",
         "frame.frequencies_hz": "printed: 5.88, 17.5, 28.3 Hz, damper disconnected (L2554)",
@@ -202,7 +236,7 @@ SOURCES = {
     },
 }
 
-PRESETS = {"notre-dame-bracing": notre_dame_bracing, "notre-dame-amd": notre_dame_amd}
+PRESETS = {"notre-dame-bracing": notre_dame_bracing, "notre-dame-amd": notre_dame_amd, "nceer-tendon": nceer_tendon}
 
 
 def preset(name: str) -> Rig:
@@ -255,7 +289,7 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
         if part == "sensors":
             rig = _with_sensor(rig, key, value, field)
             continue
-        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table") else None
+        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table", "tendons") else None
         if component is None or key not in {f.name for f in dataclasses.fields(component)}:
             known = sorted(k for k in SOURCES.get(rig.name, {}) if "." in k)
             raise InputError(f"unknown rig parameter; known: {known}", field=field)

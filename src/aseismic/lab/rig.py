@@ -2,7 +2,8 @@
 
 The rigs of the seed's chapters 4 and 6 (and the frame of chapter 9): a three-story frame on a
 shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (chapter 4), or
-driving a moving mass on the top floor (:class:`MassDriver`, chapter 6). Its linear physics:
+driving a moving mass on the top floor (:class:`MassDriver`, chapter 6), or pulling pretensioned
+tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
   give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``. The frame is not a shear
@@ -14,8 +15,15 @@ driving a moving mass on the top floor (:class:`MassDriver`, chapter 6). Its lin
   ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve command ``c = γ (u − g_x x_s)`` through a
   first-order valve, the natural velocity feedback ``C_a = K_f (A/k_q) g_x`` and the position
   loop through the sensor gain ``g_x`` (V/m), on the stroke x_s: floor 1 relative to the table
-  (``x_p``, the bracing) or the moving mass relative to floor 3 (``x_a``, the mass driver). u (V)
-  is the command into the servo amplifier.
+  (``x_p``, the bracing), the moving mass relative to floor 3 (``x_a``, the mass driver) or the
+  tendons' frame relative to the table (``x_a``, the tendons). u (V) is the command into the servo
+  amplifier. Optionally (eqs. 3.17–3.20) the valve command also subtracts the stroke's velocity, from
+  the LVDT's signal through an analog differentiator (one more state), and the pressure across the
+  piston (the force f).
+- **Tendons** (:class:`Tendons`, seed ch. 5 and Example 2): the actuator moves a frame of its own
+  mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1, stretched by
+  ``x_a + cos θ · x_1`` (eq. 3.33's kinematics), so the reported ``f`` is their force above the
+  pretension.
 - **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
   servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
   the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
@@ -27,7 +35,8 @@ and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), the stroke (``x
 the actuator's position sensor), the floor accelerations ``a1..a3`` (m/s², absolute, with
 the torsional component where the sensors sit), the mass driver's absolute acceleration ``a_m``,
 the actuator force ``f`` (N), and ``x1..x3``, ``d1..d3`` for reporting. With ``attached=False`` the
-actuator is out: the bracing disconnected, or the moving mass clamped to its floor; f = 0.
+actuator is out: the bracing disconnected, the moving mass clamped to its floor, or the tendons and
+their frame removed; f = 0.
 """
 
 from __future__ import annotations
@@ -42,7 +51,7 @@ from aseismic.errors import InputError
 from aseismic.linear_systems import resolvent_response
 
 __all__ = ["FLOORS", "FULL_SCALE_V", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator", "ShakeTable",
-           "TorsionalMode"]
+           "Tendons", "TorsionalMode"]
 
 FLOORS = 3
 
@@ -115,7 +124,9 @@ class ServoActuator:
     ``force_gain`` K_f = A k_q/k_c (N per volt of valve command), ``position_gain`` γ (V/V),
     ``time_constant`` τ = V/(2βk_c) (s), ``velocity_ratio`` A/k_q (s, in sensor volts),
     ``sensor_gain`` g_x (V/m) of the position sensor in the loop, ``valve_bandwidth_hz`` the spool's
-    first-order lag."""
+    first-order lag; optionally ``velocity_gain`` η (s: volts per V/s of the position signal through
+    an analog differentiator with its corner at ``differentiator_hz``) and ``pressure_gain`` δ (V/N
+    of the force across the piston) in the stabilizing loop (eqs. 3.17–3.20)."""
 
     force_gain: float
     position_gain: float
@@ -123,11 +134,19 @@ class ServoActuator:
     velocity_ratio: float
     sensor_gain: float
     valve_bandwidth_hz: float
+    velocity_gain: float = 0.0
+    differentiator_hz: float = 0.0
+    pressure_gain: float = 0.0
 
     def __post_init__(self):
         for name in ("force_gain", "position_gain", "time_constant", "velocity_ratio", "sensor_gain",
                      "valve_bandwidth_hz"):
             _validate.positive(getattr(self, name), f"actuator.{name}")
+        for name in ("velocity_gain", "differentiator_hz", "pressure_gain"):
+            _validate.non_negative(getattr(self, name), f"actuator.{name}")
+        if self.velocity_gain > 0 and self.differentiator_hz <= 0:
+            raise InputError("must be positive with a velocity gain (the analog differentiator's corner)",
+                             field="actuator.differentiator_hz")
 
     @property
     def loop_stiffness(self) -> float:
@@ -152,6 +171,29 @@ class MassDriver:
     def __post_init__(self):
         _validate.positive(self.moving_mass, "mass_driver.moving_mass")
         _validate.non_negative(self.fixed_mass, "mass_driver.fixed_mass")
+
+
+@dataclasses.dataclass(frozen=True)
+class Tendons:
+    """The active tendons (seed ch. 5): ``stiffness`` k_0 (N/m, all tendons along their axis) and
+    ``damping`` c_0 (N·s/m) at ``angle`` θ (rad) from the frame to floor 1; the frame between the
+    actuator and the tendons has ``frame_mass`` (kg, with the piston and rod)."""
+
+    stiffness: float
+    angle: float
+    frame_mass: float
+    damping: float = 0.0
+
+    def __post_init__(self):
+        _validate.positive(self.stiffness, "tendons.stiffness")
+        _validate.positive(self.frame_mass, "tendons.frame_mass")
+        _validate.non_negative(self.damping, "tendons.damping")
+        if not 0.0 <= _validate.finite_number(self.angle, "tendons.angle") < np.pi / 2:
+            raise InputError(f"must be in [0, π/2) rad, got {self.angle:g}", field="tendons.angle")
+
+    def stretch(self, unit: dict) -> np.ndarray:
+        """The tendons' stretch per generalized coordinate (``unit``: name → unit vector)."""
+        return unit["x_a"] + np.cos(self.angle) * unit["x1"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -205,7 +247,8 @@ class Sensor:
 
 @dataclasses.dataclass(frozen=True)
 class Rig:
-    """The frame, its torsional mode, the actuator, the table and the sensors by channel name."""
+    """The frame, its torsional mode, the actuator, the table, the sensors by channel name and what
+    the actuator drives: the bracing (neither part), a mass driver or tendons."""
 
     name: str
     frame: Frame
@@ -214,18 +257,26 @@ class Rig:
     table: ShakeTable
     sensors: dict[str, Sensor]
     mass_driver: MassDriver | None = None
+    tendons: Tendons | None = None
+
+    def __post_init__(self):
+        if self.mass_driver is not None and self.tendons is not None:
+            raise InputError("a rig has a mass driver or tendons, not both", field="rig.tendons")
 
     @property
     def stroke(self) -> str:
-        """The actuator's stroke channel: ``x_a`` (the mass driver relative to its floor) or ``x_p``
-        (floor 1 relative to the table, the bracing)."""
-        return "x_a" if self.mass_driver is not None else "x_p"
+        """The actuator's stroke channel: ``x_a`` (the mass driver relative to its floor, the tendons'
+        frame relative to the table) or ``x_p`` (floor 1 relative to the table, the bracing)."""
+        return "x_a" if self.mass_driver is not None or self.tendons is not None else "x_p"
 
     @property
     def channels(self) -> tuple[str, ...]:
         """The outputs the identification tests record: the bracing's x_p, ẍa1–ẍa3 and f (seed L1146);
-        the mass driver's ẍam and ẍa1–ẍa3 (L1742: the LVDT only closes the actuator's loop)."""
+        the mass driver's ẍam and ẍa1–ẍa3 (L1742: the LVDT only closes the actuator's loop); the
+        tendons' x_a and ẍa1–ẍa3 (L1351)."""
         floors = tuple(f"a{i}" for i in range(1, FLOORS + 1))
+        if self.tendons is not None:
+            return ("x_a", *floors)
         return ("a_m", *floors) if self.mass_driver is not None else ("x_p", *floors, "f")
 
     def plant(self, attached: bool = True, table_locked: bool = False, floor_force: bool = False) -> ct.StateSpace:
@@ -248,22 +299,27 @@ class Rig:
         b[dof:, 0] = inverse @ drive
         force_input = np.concatenate([np.zeros(dof), inverse @ actuator_force])
         if attached:
-            stroke = names.index("x_a" if self.mass_driver is not None else "x1")
-            a, b, states = self._with_actuator(a, b, force_input, states, stroke)
+            a, b, states = self._with_actuator(a, b, force_input, states, names.index(self._stroke_coordinate))
         if floor_force:
             on_floor_1 = np.zeros(a.shape[0])
             on_floor_1[dof:2 * dof] = inverse[:, names.index("x1")]
             b = np.column_stack([b, on_floor_1])
         return self._outputs(a, b, states, attached, names)
 
+    @property
+    def _stroke_coordinate(self) -> str:
+        return "x1" if self.stroke == "x_p" else "x_a"
+
     def _mechanics(self, attached: bool):
         """Coordinates q = [x_1..x_n (relative to the table), (x_a, the mass driver relative to its
-        floor), x_t (table), theta (torsion)] and M, C, K, the drive's and the actuator's force
-        vectors on them. Each mass enters as ``m T T'`` with T its absolute velocity per q̇."""
+        floor or the tendons' frame relative to the table), x_t (table), theta (torsion)] and M, C, K,
+        the drive's and the actuator's force vectors on them. Each mass enters as ``m T T'`` with T
+        its absolute velocity per q̇."""
         m, c, k = self.frame.matrices()
         n = FLOORS
         driver = self.mass_driver is not None and attached
-        names = [f"x{i}" for i in range(1, n + 1)] + (["x_a"] if driver else []) + ["x_t", "theta"]
+        tendons = self.tendons if attached else None
+        names = [f"x{i}" for i in range(1, n + 1)] + (["x_a"] if driver or tendons else []) + ["x_t", "theta"]
         size = len(names)
         unit = {name: np.eye(size)[i] for i, name in enumerate(names)}
         mass = np.zeros((size, size))
@@ -279,24 +335,33 @@ class Rig:
             top = unit[f"x{n}"] + unit["x_t"]
             add(self.mass_driver.fixed_mass, top)
             add(self.mass_driver.moving_mass, top + unit["x_a"] if driver else top)
+        if tendons is not None:
+            add(tendons.frame_mass, unit["x_a"] + unit["x_t"])
         damping, stiffness = np.zeros_like(mass), np.zeros_like(mass)
         damping[:n, :n], stiffness[:n, :n] = c, k
+        if tendons is not None:
+            stretch = tendons.stretch(unit)
+            damping += tendons.damping * np.outer(stretch, stretch)
+            stiffness += tendons.stiffness * np.outer(stretch, stretch)
         table = names.index("x_t")
         damping[table, table], stiffness[table, table] = self.table.damper, self.table.stiffness
         omega_t = 2.0 * np.pi * self.torsion.frequency_hz
         damping[-1, -1], stiffness[-1, -1] = 2.0 * self.torsion.damping * omega_t, omega_t**2
-        # The bracing pushes floor 1 against the table; the mass driver its mass against floor n.
-        actuator_force = unit["x_a"] if driver else unit["x1"]
+        # The bracing pushes floor 1 against the table; the mass driver its mass against floor n; the
+        # tendons' actuator their frame against the table.
+        actuator_force = unit["x_a"] if driver or tendons else unit["x1"]
         return names, mass, damping, stiffness, self.table.stiffness * unit["x_t"], actuator_force
 
     def _with_actuator(self, a, b, force_input, states, stroke):
-        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13); the position loop
-        and the velocity feedback act on the coordinate number ``stroke``."""
+        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13), and with velocity
+        feedback the differentiator's state ``z`` (its output ω_d (g_x x_s − z)); the position and
+        velocity loops and the natural velocity feedback act on the coordinate number ``stroke``."""
         act = self.actuator
         size = a.shape[0]
+        extra = 3 if act.velocity_gain > 0 else 2
         tau, lag = act.time_constant, 1.0 / (2.0 * np.pi * act.valve_bandwidth_hz)
         position, velocity = stroke, size // 2 + stroke
-        grown = np.zeros((size + 2, size + 2))
+        grown = np.zeros((size + extra, size + extra))
         grown[:size, :size] = a
         grown[:size, size + 1] = force_input
         spool, force = size, size + 1
@@ -305,10 +370,20 @@ class Rig:
         grown[force, spool] = act.force_gain / tau
         grown[force, force] = -1.0 / tau
         grown[force, velocity] = -act.velocity_feedback / tau
-        inputs = np.zeros((size + 2, 2))
+        if act.pressure_gain > 0:
+            grown[spool, force] = -act.position_gain * act.pressure_gain / lag
+        added = ["spool", "f"]
+        if act.velocity_gain > 0:
+            filtered, corner = size + 2, 2.0 * np.pi * act.differentiator_hz
+            grown[filtered, position], grown[filtered, filtered] = corner * act.sensor_gain, -corner
+            feedback = act.position_gain * act.velocity_gain / lag
+            grown[spool, position] -= feedback * corner * act.sensor_gain
+            grown[spool, filtered] = feedback * corner
+            added.append("z")
+        inputs = np.zeros((size + extra, 2))
         inputs[:size] = b
         inputs[spool, 1] = act.position_gain / lag
-        return grown, inputs, [*states, "spool", "f"]
+        return grown, inputs, [*states, *added]
 
     def _outputs(self, a, b, states, attached: bool, coordinates) -> ct.StateSpace:
         n = FLOORS
@@ -332,8 +407,7 @@ class Rig:
 
         table_a, table_b = acceleration("x_t")
         twist_a, twist_b = acceleration("theta")
-        rows = {"xg_dd": (table_a, table_b),
-                self.stroke: (state_row("x_a" if self.mass_driver is not None else "x1"), none)}
+        rows = {"xg_dd": (table_a, table_b), self.stroke: (state_row(self._stroke_coordinate), none)}
         for i in range(1, n + 1):
             floor_a, floor_b = acceleration(f"x{i}")
             shape = self.torsion.sensor_shape[i - 1]
@@ -342,7 +416,7 @@ class Rig:
             stroke_a, stroke_b = acceleration("x_a")
             top_a, top_b = acceleration(f"x{n}")
             rows["a_m"] = (top_a + stroke_a + table_a, top_b + stroke_b + table_b)
-        rows["f"] = (state_row("f") if attached else np.zeros(size), none)
+        rows["f"] = (self._force_row(a, states, attached, coordinates), none)
         for i in range(1, n + 1):
             rows[f"x{i}"] = (state_row(f"x{i}"), none)
         for i in range(1, n + 1):
@@ -350,9 +424,24 @@ class Rig:
             rows[f"d{i}"] = (state_row(f"x{i}") - below, none)
         c = np.array([row for row, _ in rows.values()])
         d = np.array([feed for _, feed in rows.values()])
-        detached = " (mass driver clamped)" if self.mass_driver is not None else " (bracing detached)"
+        detached = (" (mass driver clamped)" if self.mass_driver is not None else
+                    " (tendons removed)" if self.tendons is not None else " (bracing detached)")
         return ct.ss(a, b, c, d, inputs=["drive", "u", "f1"][: b.shape[1]], outputs=list(rows), states=states,
                      name=f"{self.name}{'' if attached else detached}")
+
+    def _force_row(self, a, states, attached: bool, coordinates) -> np.ndarray:
+        """The reported force: the actuator's, or the tendons' above their pretension."""
+        row = np.zeros(a.shape[0])
+        if not attached:
+            return row
+        if self.tendons is None:
+            row[states.index("f")] = 1.0
+            return row
+        dof = len(coordinates)
+        unit = {name: np.eye(dof)[i] for i, name in enumerate(coordinates)}
+        stretch = self.tendons.stretch(unit)
+        row[:dof], row[dof:2 * dof] = self.tendons.stiffness * stretch, self.tendons.damping * stretch
+        return row
 
     def volts(self, signals: dict) -> dict:
         """``signals`` (name → SI values) as their sensors' volts; channels without a sensor as given."""
