@@ -9,12 +9,16 @@
    noise ratio, optionally a roll-off of the control effort above a corner). A design's authority
    is its control weight r, given or calibrated so a controlled rms on the rig (the force, the
    command) reaches a printed value, searched only among designs whose analytical loop gain meets
-   the −5 dB rule (:func:`rule_limit`).
+   the −5 dB rule (:func:`rule_limit`). With ``relative_displacements`` the design model also has
+   the floors' displacements relative to the ground, derived from its accelerations
+   (:func:`~aseismic.identify.displacements.relative_displacements`); a design that measures the
+   ground acceleration reads the model's ground input.
 4. **Loop-gain check**: analytical (identified model) and experimental (the digital controller on
    the rig, :func:`~aseismic.digital.experimental_loop_gain`); a design that fails the rule is
    reported and not run.
 5. **Digital controller**: Tustin at the DSP's rate, the seed's converters and latency.
-6. **Closed-loop tests** on the rig (:func:`~aseismic.lab.closed_loop.rig_test`): uncontrolled
+6. **Closed-loop tests** on the rig (:func:`~aseismic.lab.closed_loop.rig_test`), softened by
+   ``drift`` since its identification (seed L1460): uncontrolled
    (the actuator out, or in place with u = 0 where the seed's uncontrolled case is that: the mass
    driver's), zeroed control (attached, u = 0) and each design, under one table drive whose level
    is set by one measured rms of the uncontrolled test; optionally an earthquake test
@@ -37,6 +41,7 @@ from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.digital import DigitalController, LoopGainTest, experimental_loop_gain, seed_converters, seed_latency
 from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion, band_limited_white_noise, kanai_tajimi
+from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear
 from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate_table
 from aseismic.lab.closed_loop import RigRun, rig_test
@@ -48,7 +53,7 @@ from aseismic.signals import GROUND_ACCELERATION
 
 __all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "EarthquakeTest", "ExperimentResult", "ExperimentSpec",
            "IdentificationPlan", "LoopGainRule", "RollOff", "broadband_drive", "broadband_test", "calibrate_rig",
-           "design_controller", "digital_controller", "earthquake_tests", "identification_records",
+           "design_controller", "design_model", "digital_controller", "earthquake_tests", "identification_records",
            "identify_records", "progress_steps", "run_experiment", "rule_limit"]
 
 SEARCH_PERIOD_S = 10.0
@@ -131,7 +136,8 @@ class LoopGainRule:
 class BroadbandTest:
     """The closed-loop test: a flat random-phase multisine over ``band`` whose measured ``channel``
     (default the table acceleration) in the uncontrolled test has ``rms`` (SI); one ``period`` (s)
-    after ``settle`` s."""
+    after ``settle`` s. The authority search runs ``search_period`` s after ``search_settle`` s and
+    stops within ``search_tolerance`` (relative) of its target."""
 
     rms: float = 0.922
     band: tuple[float, float] = (0.0, 100.0)
@@ -140,24 +146,34 @@ class BroadbandTest:
     settle: float = 5.0
     seed: int = 11
     analog_oversample: int = 5
+    search_period: float = SEARCH_PERIOD_S
+    search_settle: float = 2.0
+    search_tolerance: float = 1e-4
 
 
 @dataclasses.dataclass(frozen=True)
 class EarthquakeTest:
     """A transient test: ``record`` played ``speed`` times faster on the table (through the bare
     table's compensation), its amplitude scaled so the uncontrolled test's peak ``channel`` is
-    ``peak`` (SI); run from rest for the record plus ``tail`` s, the drive padded with zeros to
-    ``period`` s so the rig is at rest when it starts."""
+    ``peak`` (SI), or by the given ``amplitude`` (uncalibrated: ``peak`` None); run from rest for the
+    record plus ``tail`` s, the drive padded with zeros to ``period`` s so the rig is at rest when it
+    starts."""
 
     record: GroundMotion
     channel: str
-    peak: float
+    peak: float | None
     speed: float = 5.0
     tail: float = 3.0
     period: float = 60.0
+    amplitude: float | None = None
 
     def __post_init__(self):
-        _validate.positive(self.peak, "earthquake.peak")
+        if (self.peak is None) == (self.amplitude is None):
+            raise InputError("give exactly one of a calibration peak and an amplitude", field="earthquake.peak")
+        if self.peak is not None:
+            _validate.positive(self.peak, "earthquake.peak")
+        else:
+            _validate.positive(self.amplitude, "earthquake.amplitude")
         _validate.positive(self.speed, "earthquake.speed")
         _validate.non_negative(self.tail, "earthquake.tail")
         played = self.record.duration / self.speed + self.tail
@@ -170,8 +186,11 @@ class EarthquakeTest:
 class ExperimentSpec:
     """A rig, what to calibrate (``sensor_gain``: (peak Hz, peak number from 1); ``table``:
     (output, rms in SI)), the identification, the designs, the DSP rate, the loop-gain rule, the
-    broadband test, an optional earthquake test and what the uncontrolled case is (``detached``:
-    the actuator out; ``zeroed``: in place with u = 0)."""
+    broadband test, an optional earthquake test, what the uncontrolled case is (``detached``:
+    the actuator out; ``zeroed``: in place with u = 0), ``drift`` (the fraction by which the rig's
+    structure has softened between the identification and the closed-loop tests, see
+    :meth:`~aseismic.lab.rig.Rig.softened`) and whether the design model gets the floors' relative
+    displacements ``x1``–``x3`` (``relative_displacements``)."""
 
     rig: Rig
     identification: IdentificationPlan = IdentificationPlan()
@@ -183,8 +202,12 @@ class ExperimentSpec:
     table: tuple[str, float] | None = None
     earthquake: EarthquakeTest | None = None
     uncontrolled: str = "detached"
+    drift: float = 0.0
+    relative_displacements: bool = False
 
     def __post_init__(self):
+        if not 0.0 <= _validate.finite_number(self.drift, "drift") < 0.5:
+            raise InputError(f"must be in [0, 0.5), got {self.drift:g}", field="drift")
         if self.uncontrolled not in ("detached", "zeroed"):
             raise InputError(f"must be 'detached' or 'zeroed', got {self.uncontrolled!r}", field="uncontrolled")
         measured = sorted(self.rig.sensors)
@@ -236,6 +259,18 @@ class ExperimentResult:
     drive_scale: float
     earthquake: dict[str, RigRun] | None = None
     earthquake_scale: float | None = None
+    test_rig: Rig | None = None
+    model: ct.StateSpace | None = None
+
+    @property
+    def tested(self) -> Rig:
+        """The rig the closed-loop tests ran on (softened by the spec's drift)."""
+        return self.test_rig if self.test_rig is not None else self.rig
+
+    @property
+    def design_model(self) -> ct.StateSpace:
+        """The model the designs came from: the identified one, with any derived outputs."""
+        return self.model if self.model is not None else self.identification.reduced
 
 
 def progress_steps(spec: ExperimentSpec) -> int:
@@ -254,21 +289,43 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
     records = identification_records(rig, spec.identification)
     say("identification: H1, fits, stacking, reduction")
     identified = identify_records(records, spec.identification)
+    model = design_model(identified.reduced, rig, spec)
+    tested = rig.softened(spec.drift) if spec.drift else rig
     say("uncontrolled and zeroed-control tests")
-    drive, analog_fs, scale = broadband_drive(rig, spec)
-    zeroed = broadband_test(rig, drive, analog_fs, spec, attached=True)
-    uncontrolled = zeroed if spec.uncontrolled == "zeroed" else broadband_test(rig, drive, analog_fs, spec,
+    drive, analog_fs, scale = broadband_drive(tested, spec)
+    zeroed = broadband_test(tested, drive, analog_fs, spec, attached=True)
+    uncontrolled = zeroed if spec.uncontrolled == "zeroed" else broadband_test(tested, drive, analog_fs, spec,
                                                                                  attached=False)
     outcomes = []
     for design in spec.designs:
         say(f"design {design.name}")
-        outcomes.append(_design(rig, identified.reduced, design, spec, drive, analog_fs, say))
+        outcomes.append(_design(tested, model, design, spec, drive, analog_fs, say))
     earthquake, earthquake_scale = None, None
     if spec.earthquake is not None:
         say("earthquake tests")
-        earthquake, earthquake_scale = earthquake_tests(rig, spec, outcomes)
+        earthquake, earthquake_scale = earthquake_tests(tested, spec, outcomes)
     return ExperimentResult(rig, tuple(calibrations), records, identified, uncontrolled, zeroed, tuple(outcomes),
-                            scale, earthquake, earthquake_scale)
+                            scale, earthquake, earthquake_scale, tested if spec.drift else None,
+                            None if model is identified.reduced else model)
+
+
+def design_model(identified: ct.StateSpace, rig: Rig, spec: ExperimentSpec) -> ct.StateSpace:
+    """The identified model with what the designs need beyond its outputs: with
+    ``spec.relative_displacements`` the floors' displacements relative to the ground (m) from its
+    acceleration outputs (in their sensors' volts), and, for a design that measures it, the ground
+    acceleration, the model's own input."""
+    model = identified
+    if spec.relative_displacements:
+        floors = [name for name in model.output_labels if name in ("a1", "a2", "a3")]
+        model = relative_displacements(model, {f"x{name[1]}": (name, 1.0 / rig.sensors[name].gain) for name in floors})
+    measured = {name for design in spec.designs for name in (design.measurements or ())}
+    if GROUND_ACCELERATION in measured and GROUND_ACCELERATION not in model.output_labels:
+        ground = np.array(list(model.input_labels)) == GROUND_ACCELERATION
+        model = ct.ss(model.A, model.B, np.vstack([model.C, np.zeros(model.nstates)]),
+                      np.vstack([model.D, ground.astype(float)]), inputs=list(model.input_labels),
+                      outputs=[*model.output_labels, GROUND_ACCELERATION], states=list(model.state_labels),
+                      name=model.name)
+    return model
 
 
 def calibrate_rig(spec: ExperimentSpec, say=lambda message: None) -> tuple[Rig, list[Calibration]]:
@@ -410,7 +467,8 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
     weights that meet the rule (r ≥ ``limit``); if none reaches it, the rule's limit, with a note."""
     channel, target = design.target
     target = _validate.positive(target, f"design.{design.name}.target")
-    short = dataclasses.replace(spec, test=dataclasses.replace(spec.test, settle=2.0, period=SEARCH_PERIOD_S))
+    short = dataclasses.replace(spec, test=dataclasses.replace(spec.test, settle=spec.test.search_settle,
+                                                               period=spec.test.search_period))
     search_drive, _, _ = broadband_drive(rig, short)
 
     def force(weight):
@@ -422,7 +480,7 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
         return None if run.events else run.rms[channel]
 
     try:
-        match = match_authority(force, target, start=1e3 * limit, stop=limit)
+        match = _match_from_above(force, target, limit, spec.test.search_tolerance)
     except DesignError as exc:
         return None, limit, (f"the target rms {channel} {target:g} is not reached among designs that meet the "
                              f"loop-gain rule ({exc.message}); the design at the rule's limit is used")
@@ -430,6 +488,20 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
         return match, limit, (f"the target rms {channel} {target:g} is not reached before instability; the design "
                               "at the rule's limit is used")
     return match, match.weight, ""
+
+
+def _match_from_above(force, target, limit, tolerance, tries=3) -> AuthorityMatch:
+    """match_authority from 1e3 × the rule's limit down to it, starting 1e3 times higher (up to
+    ``tries`` times) where the design there already exceeds the target (the rule binds far below)."""
+    start = 1e3 * limit
+    for _ in range(tries - 1):
+        try:
+            return match_authority(force, target, start=start, stop=limit, relative_tolerance=tolerance)
+        except DesignError as exc:
+            if exc.field != "start":
+                raise
+        start *= 1e3
+    return match_authority(force, target, start=start, stop=limit, relative_tolerance=tolerance)
 
 
 def _experimental_loop_gain(rig: Rig, digital: DigitalController,
@@ -466,8 +538,11 @@ def earthquake_tests(rig: Rig, spec: ExperimentSpec, designs) -> tuple[dict[str,
     drive = rig.drive(played.at(time), fine)
     common = dict(fs=spec.dsp_fs, settle=0.0, duration=played.duration + test.tail, seed=spec.test.seed)
     attached = spec.uncontrolled == "zeroed"
-    probe = rig_test(rig, drive, fine, attached=attached, **common)
-    scale = test.peak / probe.peak[test.channel]
+    if test.peak is None:
+        scale = test.amplitude
+    else:
+        probe = rig_test(rig, drive, fine, attached=attached, **common)
+        scale = test.peak / probe.peak[test.channel]
     drive = drive * scale
     runs = {"Uncontrolled": rig_test(rig, drive, fine, attached=attached, **common)}
     for outcome in designs:

@@ -50,13 +50,20 @@ STORIES_START = np.array([3e5, 7e5, 2.5e6])
 has Table 5.2's uncontrolled profile (x1/x3 = 0.29: this one 0.36, the other 0.08)."""
 TORSION_HZ = 100.0  # where the (unexcited) torsional mode is kept out of the way
 
-LVDT_GAIN = 10.0 / (0.1 * INCH)  # V/m: assumed, ±0.1 in for ±10 V (x_a peaks at 0.044 in, Table 5.3)
-START = {"tendons.frame_mass": 241.5, "actuator.position_gain": 5.19, "actuator.pressure_gain": 9.8e-5,
+LVDT_GAIN = 0.162 / (0.008 * INCH)
+"""V/m: the command per stroke Table 5.2 implies for controller A, 0.162 V per 0.008 in rms (B–E give
+0.048–0.050 in/V too: the position loop's static gain 1/g_x); x_a is then not a prediction."""
+_SEARCH_LOOP_GAIN = 20418.0  # V/m: γ g_x where the global search found the two pairs
+_SEARCH_VELOCITY_FEEDBACK = 9.93e5  # N·s/m: C_a there
+START = {"tendons.frame_mass": 241.5, "actuator.position_gain": _SEARCH_LOOP_GAIN / LVDT_GAIN,
+         "actuator.pressure_gain": 9.8e-5 * 5.19 * LVDT_GAIN / _SEARCH_LOOP_GAIN,
          "actuator.valve_bandwidth_hz": 5.9, "actuator.differentiator_hz": 140.0}
 """Where the actuator fit starts: a global search (differential evolution) over the frame on its
 tendons with the loop of eqs. 3.17–3.20 found this region, the only one with two light pairs near
 40 Hz: a slow valve stage (the servo amplifier and valve, first order) integrates the loop's error."""
-FIXED = {"actuator.time_constant": 0.040, "actuator.velocity_ratio": 4.54e-3, "actuator.velocity_gain": 1e-5}
+FIXED = {"actuator.time_constant": 0.040,
+         "actuator.velocity_ratio": _SEARCH_VELOCITY_FEEDBACK / (12500 * LBF * LVDT_GAIN),
+         "actuator.velocity_gain": 1e-5}
 """Held, not fitted (the printed numbers leave these directions free): the force lag τ and the natural
 velocity feedback A/k_q (in the LVDT's volts) at the global search's values; the velocity gain η
 small (s), so the differentiator's pole, the seed's real pole, acts (the fit would drive η to zero,
@@ -205,7 +212,7 @@ def _uncalibrated() -> Rig:
     return Rig(name="nceer-tendon", frame=shear_frame(STORIES_START, UNCONTROLLED_DAMPING),
                torsion=TorsionalMode(frequency_hz=TORSION_HZ, damping=0.01, participation=0.0,
                                      sensor_shape=(0.0, 0.0, 0.0)),
-               actuator=actuator, table=ShakeTable(mass=4500.0, bandwidth_hz=40.0, damping=0.7), sensors=sensors,
+               actuator=actuator, table=ShakeTable(mass=4500.0, bandwidth_hz=100.0, damping=0.7), sensors=sensors,
                tendons=Tendons(stiffness=8496 * LBF / INCH, angle=math.radians(36.0),
                                frame_mass=START["tendons.frame_mass"]))
 

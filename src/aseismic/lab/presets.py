@@ -197,7 +197,8 @@ SOURCES = {
         "tendons.frame_mass": (f"calibrated: {_TENDON_PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
                                "gives no pair near 40 Hz with this stroke)"),
         "actuator.force_gain": "assumed: chapter 3's 12,500 lb/V (eq. 3.22)",
-        "actuator.sensor_gain": "assumed: the LVDT, ±0.1 in for ±10 V (x_a peaks at 0.044 in, Table 5.3)",
+        "actuator.sensor_gain": ("computed: 1/g_x = the stroke per volt Table 5.2 implies for controller A, "
+                                 "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a prediction"),
         "actuator.position_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.pressure_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.valve_bandwidth_hz": f"calibrated: {_TENDON_PINNED['actuator']}",
@@ -207,9 +208,11 @@ SOURCES = {
         "actuator.velocity_gain": f"assumed: {_TENDON_FIXED['actuator.velocity_gain']} s (see lab.nceer.FIXED)",
         "actuator": ("the two actuator pairs decay at nearly one rate with one frame coordinate; the fit gives "
                           "40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, 43.26; −2.01, −3.03)"),
-        "table": "assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 40 Hz, 0.7",
-        "sensors": ("assumed: accelerometers ±20 m/s², the tendons' force sum ±20 kN, the LVDT ±0.1 in; noise 75 dB "
-                    "below span (L297)"),
+        "table": ("assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 100 Hz, 0.7; "
+                  "at 40 Hz controller E, which measures ẍg, destabilizes the loop through the table (the actuator "
+                  "reacts on it) at 41 Hz, where the seed found all 21 designs stable (L1460)"),
+        "sensors": ("assumed: accelerometers ±20 m/s², the tendons' force sum ±20 kN, the LVDT its loop's ±10 V; "
+                    "noise 75 dB below span (L297)"),
         "drift": "printed: about a 1 % decrease of the first three frequencies before the control tests (L1460)",
     },
     "notre-dame-damper": {
@@ -277,6 +280,53 @@ def chapter_6_experiment() -> ExperimentSpec:
                                                                                channel="a3"),
                           earthquake=EarthquakeTest(el_centro(), "a3", 274.0 * INCH, speed=5.0),
                           uncontrolled="zeroed")
+
+
+TENDON_STROKE_WEIGHT = 0.1
+"""The "small weighting on the actuator displacement" of designs A and B (Table 5.1), per metre of
+stroke against one per metre of floor displacement (not printed: assumed)."""
+TENDON_ROLLOFF = RollOff(15.0, 30.0)
+"""Every chapter 5 design rolls its effort off toward 20 Hz, where the model stops (L1392–1394: "the
+techniques used to roll-off the control effort were discussed in Chapter 2"); the filter is not
+printed: the effort costs 1 + 30² times more above 15 Hz (assumed; chapter 6's B's 35 Hz, 10 lets
+the rule above 20 Hz stop A, B and D at about 0.10 V, short of their printed commands)."""
+
+
+def chapter_5_experiment() -> ExperimentSpec:
+    """The chapter 5 experiment on :func:`nceer_tendon` (seed 5.2–5.4, Tables 5.1–5.5): the 0–50 Hz
+    identification of both columns, 6 + 11 states reduced to 10; designs A–E of Table 5.1, each
+    measuring x_a and ẍa1–ẍa3 (E also ẍg), a Kanai–Tajimi ground filter, each authority calibrated to
+    its rms command of Table 5.2; A and B weight relative displacements derived from the model's
+    accelerations; the −5 dB rule above 20 Hz, where the model stops (L1392); the 0–10 Hz broadband
+    test at Table 5.2's uncontrolled ẍa3 (53.0 in/s²); El Centro at 2× speed and ¼ of its recorded
+    amplitude (not calibrated). Uncontrolled is the tendons in place with u = 0 (L1478); the tests
+    run on the rig softened by 1 % (L1460). The authority search runs the test itself (its drive and
+    length): the uncontrolled level is set by a 1 %-damped peak, which a different line spacing
+    samples differently (a 15 s search for a 30 s test left every command 8 % short)."""
+    rig = nceer_tendon()
+    mm = 1000.0  # displacements weighted per mm, so the authority search's range of r fits both kinds
+    stroke = mm * TENDON_STROKE_WEIGHT / rig.sensors["x_a"].gain  # the model's x_a is in volts
+    measured = ("x_a", "a1", "a2", "a3")
+    ground = (2.0 * 15.6, 0.6)
+    targets = {"A": 0.162, "B": 0.125, "C": 0.168, "D": 0.210, "E": 0.220}
+    weights = {
+        "A": {"x1": mm, "x2": mm, "x3": mm, "x_a": stroke},
+        "B": {"x1": mm, "d2": {"x2": mm, "x1": -mm}, "d3": {"x3": mm, "x2": -mm}, "x_a": stroke},
+        "C": {"a1": 1.0, "a2": 1.0, "a3": 1.0},
+        "D": {"a3": 1.0},
+        "E": {"a3": 1.0},
+    }
+    designs = tuple(DesignSpec(name, weights[name], (*measured, GROUND_ACCELERATION) if name == "E" else measured,
+                               target=("u", targets[name]), ground_filter=ground, rolloff=TENDON_ROLLOFF)
+                    for name in targets)
+    identification = IdentificationPlan(fs=128.0, duration=800.0, band=(0.0, 50.0), command_rms=0.1,
+                                        poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
+                                        csi=False)
+    return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
+                          test=BroadbandTest(rms=53.0 * INCH, band=(0.0, 10.0), channel="a3", period=20.0, settle=8.0,
+                                             search_period=20.0, search_settle=8.0, search_tolerance=0.02),
+                          earthquake=EarthquakeTest(el_centro(), "a3", None, speed=2.0, amplitude=0.25, period=50.0),
+                          uncontrolled="zeroed", drift=0.01, relative_displacements=True)
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

@@ -443,6 +443,18 @@ class Rig:
         row[:dof], row[dof:2 * dof] = self.tendons.stiffness * stretch, self.tendons.damping * stretch
         return row
 
+    def softened(self, fraction: float) -> Rig:
+        """The rig after its structure softened by ``fraction`` (seed L1460: about 1 % in the first three
+        frequencies over the weeks between identification and control tests): the frame's bare
+        frequencies and, with them, the tendons' stiffness (as a frequency) lowered by ``fraction``."""
+        if not 0.0 <= _validate.finite_number(fraction, "fraction") < 0.5:
+            raise InputError(f"must be in [0, 0.5), got {fraction:g}", field="fraction")
+        keep = 1.0 - fraction
+        frame = dataclasses.replace(self.frame, frequencies_hz=tuple(f * keep for f in self.frame.frequencies_hz))
+        tendons = None if self.tendons is None else dataclasses.replace(self.tendons,
+                                                                        stiffness=self.tendons.stiffness * keep**2)
+        return dataclasses.replace(self, frame=frame, tendons=tendons)
+
     def volts(self, signals: dict) -> dict:
         """``signals`` (name → SI values) as their sensors' volts; channels without a sensor as given."""
         return {name: values * self.sensors[name].gain if name in self.sensors else values
