@@ -220,6 +220,8 @@ def _record_options_apply(args, entry) -> None:
         raise InputError("applies only with --record", field=given[0])
     if args.record is not None and not entry.takes_record:
         raise InputError(f"{entry.name} is not driven by a ground-motion record", field="--record")
+    if args.taft is not None and not entry.takes_taft:
+        raise InputError(f"{entry.name} does not run the Taft record (table-5.4 and chapter-5 do)", field="--taft")
 
 
 def _run_study(entry, options, progress):
@@ -275,6 +277,8 @@ def _reproduce(args) -> None:
         if len(record) < 2:
             raise InputError(f"is too short: {len(record)} sample(s); a record needs at least 2", field="--record")
         values["record"] = record
+    if args.taft is not None:
+        values["taft"] = load_record(args.taft)
     options = entry.options(**values)
     try:
         with _progress(5) as progress:
@@ -304,7 +308,7 @@ def _reproduce_all(args, out: Path) -> None:
     from aseismic.studies.registry import everything
 
     for flag, value in {"--record": args.record, "--dt": args.dt, "--units": args.units,
-                        "--format": args.record_format}.items():
+                        "--format": args.record_format, "--taft": args.taft}.items():
         if value is not None:
             raise InputError("does not apply to `reproduce all`", field=flag)
     if out.exists() and not out.is_dir():
@@ -470,6 +474,7 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument("--json", type=_path, help="write the table (for all: the dashboard) as JSON here")
     reproduce.add_argument("--record", type=_path, help="rerun on this full-scale record file")
     reproduce.add_argument("--dt", type=float, help="sample interval of --record (s)")
+    reproduce.add_argument("--taft", type=_path, help="the Taft N21E record (PEER AT2) for table-5.4 / chapter-5")
     reproduce.add_argument("--units", help="units of --record: g, m/s2, cm/s2")
     reproduce.add_argument("--format", dest="record_format", help="text or at2 (default: by extension)")
     reproduce.add_argument("--out", type=_path, help=f"figures and tables go to OUT/TARGET/ (default {DEFAULT_OUT})")

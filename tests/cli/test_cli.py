@@ -93,6 +93,13 @@ def test_bad_dt_and_unknown_target(tmp_path):
     assert_one_line_error(run("reproduce", "table-9.9"), "target")
 
 
+def test_taft_applies_only_to_the_tendon_tables(tmp_path):
+    record = tmp_path / "taft.at2"
+    record.write_text("header\n")
+    assert_one_line_error(run("reproduce", "table-5.2", "--taft", record), "--taft")
+    assert_one_line_error(run("reproduce", "table-8.1", "--taft", record), "--taft")
+
+
 def test_malformed_config_is_a_one_line_error(tmp_path):
     config = tmp_path / "bad.toml"
     config.write_text(EXAMPLE.read_text().replace("floor = 1 ", "floor = 7 "))

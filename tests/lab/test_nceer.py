@@ -133,3 +133,14 @@ def test_bad_parts_are_refused_naming_the_field(build, field):
     with pytest.raises(InputError) as error:
         build()
     assert error.value.field == field
+
+
+def test_softened_rig_has_its_building_poles_one_percent_lower(rig):
+    """The drift between identification and control tests (L1460): the frame's bare frequencies
+    and the tendons' (as a frequency) 1 % lower move the three building poles by 1 %."""
+    before = np.array(nceer.tendon_poles(rig)["building"])[:, 0]
+    after = np.array(nceer.tendon_poles(rig.softened(0.01))["building"])[:, 0]
+    np.testing.assert_allclose(after / before, 0.99, atol=2e-4)
+    with pytest.raises(InputError) as error:
+        rig.softened(0.7)
+    assert error.value.field == "fraction"

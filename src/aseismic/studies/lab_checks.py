@@ -36,20 +36,23 @@ def design_checks(result: ExperimentResult, design: DesignOutcome, below_hz: flo
 
 def loop_gain_agreement(result: ExperimentResult, design: DesignOutcome, below_hz: float) -> dict:
     """Experimental against analytical (identified model) loop gain: the largest difference below
-    ``below_hz`` over every line and over lines with coherence > 0.9, and each one's last frequency at
-    or above −5 dB."""
+    ``below_hz`` over every line and over lines with coherence > 0.9 (None where there are none), and
+    each one's last frequency at or above −5 dB."""
     test = design.experimental
     frequency = test.frequency_hz
-    analytical = loop_gain(result.identification.reduced, design.controller, frequency)
+    analytical = loop_gain(result.design_model, design.controller, frequency)
     difference = test.experimental.magnitude_db - analytical.magnitude_db
     phase = np.degrees(np.angle(test.experimental.response / analytical.response))
     below = frequency <= below_hz
     coherent = below & (test.coherence > 0.9)
     band = f"below_{below_hz:g}_hz"
+    def largest(values):  # None where no line qualifies
+        return float(np.max(np.abs(values))) if values.size else None
+
     return {
-        f"max_difference_db_{band}": float(np.max(np.abs(difference[below]))),
-        f"max_difference_db_{band}_coherent": float(np.max(np.abs(difference[coherent]))),
-        f"max_phase_difference_deg_{band}_coherent": float(np.max(np.abs(phase[coherent]))),
+        f"max_difference_db_{band}": largest(difference[below]),
+        f"max_difference_db_{band}_coherent": largest(difference[coherent]),
+        f"max_phase_difference_deg_{band}_coherent": largest(phase[coherent]),
         "experimental_last_above_minus_5_db_hz": test.experimental.last_frequency_above(),
         "analytical_last_above_minus_5_db_hz": analytical.last_frequency_above(),
     }

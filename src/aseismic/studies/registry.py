@@ -19,6 +19,7 @@ class Reproducible:
     module: str  # the study's module under aseismic.studies
     table: str | None = None  # one table of a study that computes several (chapter 3)
     takes_record: bool = False  # whether ``reproduce --record`` applies (Options(record=...))
+    takes_taft: bool = False  # whether ``reproduce --taft`` applies (Options(taft=...))
 
     def study(self):
         return importlib.import_module(f"aseismic.studies.{self.module}")
@@ -53,6 +54,14 @@ _ENTRIES = [
                  "figure_7_3"),
     Reproducible("table-4.1", "Active bracing experiment on the virtual laboratory: rms responses to broadband "
                  "excitation (seed ch. 4)", "table_4_1"),
+    *(Reproducible(f"table-{name}", f"Active tendon experiment on the virtual laboratory: {what} (seed ch. 5)",
+                   "chapter_5", table=name, takes_taft=name == "5.4")
+      for name, what in (("5.2", "rms responses to broadband excitation"),
+                         ("5.3", "peak responses to El Centro at 1/4 intensity, 2x speed"),
+                         ("5.4", "peak responses to Taft at 1/2 intensity, 2x speed (--taft FILE)"),
+                         ("5.5", "damping ratios of the controlled structure"))),
+    Reproducible("chapter-5", "Active tendon experiment: Tables 5.2-5.5 from one run (seed ch. 5)", "chapter_5",
+                 takes_taft=True),
     Reproducible("table-6.2", "Active mass driver experiment on the virtual laboratory: rms responses to broadband "
                  "excitation (seed ch. 6)", "chapter_6", table="6.2"),
     Reproducible("table-6.3", "Active mass driver experiment on the virtual laboratory: peak responses to El Centro "

@@ -1,0 +1,220 @@
+"""Seed Tables 5.2–5.5: the active tendon experiment on the virtual laboratory (ch. 5).
+
+The procedure runs on the NCEER rig (:func:`~aseismic.lab.presets.chapter_5_experiment`):
+identification tests 0–50 Hz, the 10-state model, designs A–E of Table 5.1 (A and B on relative
+displacements derived from the model's accelerations), the digital controllers, on the rig softened
+by 1 %: the 0–10 Hz broadband test (Table 5.2), El Centro at ¼ intensity and 2× speed (Table 5.3),
+Taft N21E at ½ and 2× when the user supplies the record (Table 5.4, ``--taft FILE``), the
+controlled structure's damping from its closed-loop transfer functions (Table 5.5) and the
+disconnected-sensor test. One experiment serves every table; a process computes it once.
+
+Only the seed's *Experimental* halves are computed (``section`` "Experimental"); its *Simulation*
+halves are listed with the seed's values only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from aseismic.excitation import GroundMotion
+from aseismic.lab.closed_loop import RigRun
+from aseismic.lab.controlled import controlled_modes, disconnected_sensor_tests
+from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests, run_experiment
+from aseismic.lab.nceer import tendon_poles
+from aseismic.lab.presets import SOURCES, chapter_5_experiment
+from aseismic.provenance import provenance
+from aseismic.studies.chapter_5_seed import DAMPING, ROWS, SUSPECT
+from aseismic.studies.chapter_5_seed import TABLES as SEED
+from aseismic.studies.lab_checks import design_checks
+from aseismic.studies.result import Row, StudyResult, Table
+from aseismic.units import INCH, LBF
+
+__all__ = ["CHANNELS", "COLUMNS", "DESIGNS", "Options", "TABLES", "run", "study_result", "table_runner"]
+
+CHANNELS = ("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "f", "x_a", "u")
+COLUMNS = ["ẍa1 (in/s²)", "ẍa2 (in/s²)", "ẍa3 (in/s²)", "x1 (in)", "x2 (in)", "x3 (in)", "x2-x1 (in)",
+           "x3-x2 (in)", "f (lbf)", "x_a (in)", "u_c (V)"]
+UNIT = {**dict.fromkeys(("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "x_a"), INCH), "f": LBF, "u": 1.0}
+DAMPING_COLUMNS = ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
+DESIGNS = ROWS[1:]
+RULE_HZ = 20.0
+TITLES = {"5.2": "RMS Responses of Controlled System to Broadband Excitation (0–10 Hz)",
+          "5.3": "Peak Responses of Controlled System for Quarter Scale El Centro Excitation",
+          "5.4": "Peak Response of Controlled System to One-Half Scale Taft Earthquake Excitation",
+          "5.5": "Estimated Damping Ratios of Structural Modes"}
+TABLES = tuple(TITLES)
+TAFT_NOT_RUN = ("not run: the Taft N21E record is not in the repository (experiments.md §7.3); supply it with "
+                "`aseismic reproduce table-5.4 --taft FILE` (PEER AT2)")
+SIMULATION_NOTE = "the seed's simulation (its revised model); not computed here"
+
+
+@dataclass(frozen=True)
+class Options:
+    """``taft``: the Taft N21E record (full scale), played at ½ intensity and 2× speed (Table 5.4);
+    without it Table 5.4 says it was not run."""
+
+    taft: GroundMotion | None = None
+
+
+_SHARED: dict = {}
+
+
+def _experiment(progress: Callable | None = None) -> ExperimentResult:
+    """The chapter 5 experiment, run once per process (``progress`` is told the first time)."""
+    if "result" not in _SHARED:
+        _SHARED["result"] = run_experiment(chapter_5_experiment(), progress)
+    return _SHARED["result"]
+
+
+def _extras(result: ExperimentResult) -> dict:
+    """Table 5.5's damping and the disconnected-sensor test of E, computed once per process."""
+    if "extras" not in _SHARED:
+        spec = chapter_5_experiment()
+        frequencies = [f for f, _ in tendon_poles(result.tested)["building"]]
+        modes = {"uncontrolled": controlled_modes(result.tested, None, frequencies)}
+        modes |= {d.spec.name: controlled_modes(result.tested, d.controller, frequencies) for d in result.designs}
+        best = next(d for d in result.designs if d.spec.name == "E")
+        _SHARED["extras"] = {"modes": modes, "disconnected": disconnected_sensor_tests(result.tested, spec, best)}
+    return _SHARED["extras"]
+
+
+def taft_runs(result: ExperimentResult, record: GroundMotion) -> dict[str, RigRun]:
+    """Table 5.4's tests: ``record`` at ½ intensity, 2× speed, uncontrolled and each design."""
+    played = record.duration / 2.0
+    test = EarthquakeTest(record, "a3", None, speed=2.0, amplitude=0.5, period=played + 15.0)
+    spec = dataclasses.replace(chapter_5_experiment(), earthquake=test)
+    runs, _ = earthquake_tests(result.tested, spec, result.designs)
+    return runs
+
+
+def run(options: Options = Options(), progress=None) -> StudyResult:
+    """Every table from one experiment."""
+    result = _experiment(progress)
+    return study_result(result, "chapter-5", taft=None if options.taft is None else taft_runs(result, options.taft))
+
+
+def table_runner(name: str) -> Callable:
+    """``run(options, progress)`` for one table (the experiment is shared within a process)."""
+    def run_one(options: Options = Options(), progress=None) -> StudyResult:
+        result = _experiment(progress)
+        taft = taft_runs(result, options.taft) if name == "5.4" and options.taft is not None else None
+        return study_result(result, f"table-{name}", tables=(name,), taft=taft)
+
+    run_one.__doc__ = f"Seed Table {name}."
+    return run_one
+
+
+def study_result(result: ExperimentResult, name: str, tables=TABLES, taft: dict | None = None) -> StudyResult:
+    """The tables named in ``tables`` and the experiment's checks."""
+    broadband = {"uncontrolled": result.uncontrolled, **{d.spec.name: d.run for d in result.designs if d.run}}
+    earthquake = {("uncontrolled" if label == "Uncontrolled" else label): run
+                  for label, run in (result.earthquake or {}).items()}
+    taft = None if taft is None else {("uncontrolled" if k == "Uncontrolled" else k): v for k, v in taft.items()}
+    built = []
+    for number, runs, statistic in (("5.2", broadband, "rms"), ("5.3", earthquake, "peak"), ("5.4", taft, "peak")):
+        if number in tables:
+            built.append(_response_table(number, runs, statistic))
+    extras = _extras(result) if "5.5" in tables or name == "chapter-5" else None
+    if "5.5" in tables:
+        built.append(_damping_table(extras["modes"]))
+    return StudyResult(
+        name=name, tables=built, data=checks(result, broadband, earthquake, taft, extras),
+        provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale, drift=0.01,
+                              control_weights={d.spec.name: d.control_weight for d in result.designs}))
+
+
+def _values(run: RigRun | None, statistic: str, label: str) -> list[float | None]:
+    if run is None:
+        return [None] * len(CHANNELS)
+    values = getattr(run, statistic)
+    return [None if label == "uncontrolled" and name == "u" else values[name] / UNIT[name] for name in CHANNELS]
+
+
+def _response_table(number: str, runs: dict | None, statistic: str) -> Table:
+    rows = []
+    for label in ROWS:
+        run = None if runs is None else runs.get(label)
+        rows.append(Row(label, _values(run, statistic, label), SEED[(number, "Experimental")][label],
+                        section="Experimental", tolerance=_tolerance(number, label),
+                        note=_note(number, label, runs)))
+    for label in ROWS:
+        rows.append(Row(label, [None] * len(CHANNELS), SEED[(number, "Simulation")][label], section="Simulation",
+                        note=SIMULATION_NOTE))
+    return Table(number, TITLES[number], COLUMNS, rows)
+
+
+def _tolerance(number: str, label: str) -> list[float | None] | None:
+    if number == "5.2" and label in DESIGNS:
+        return [None] * (len(CHANNELS) - 1) + [5.0]  # the authority, calibrated
+    if number == "5.2" and label == "uncontrolled":
+        return [None, None, 1.0] + [None] * (len(CHANNELS) - 3)  # the test's level, calibrated
+    return None
+
+
+def _note(number: str, label: str, runs) -> str:
+    if runs is None:
+        return TAFT_NOT_RUN
+    suspect = SUSPECT.get((number, "Experimental", label))
+    parts = []
+    if number == "5.2":
+        parts.append("ẍa3 calibrated (the test's level)" if label == "uncontrolled" else "u_c calibrated (authority)")
+    if number == "5.3" and label == "uncontrolled":
+        parts.append("El Centro N-S at 1/4 intensity, 2x speed: not calibrated")
+    if suspect:
+        parts.append(f"seed cells {', '.join(suspect)} suspect (experiments.md §3.6)")
+    return "; ".join(parts)
+
+
+def _damping_table(modes: dict) -> Table:
+    rows = [Row(label, [100.0 * z for _, z in modes[label]], DAMPING[label], note=(
+        "from the closed-loop transfer functions of the rig with the continuous controller (DSP delay left out)"
+        if label != "uncontrolled" else "tendons in place, u = 0")) for label in ROWS if label in modes]
+    return Table("5.5", TITLES["5.5"], DAMPING_COLUMNS, rows)
+
+
+def reductions(runs: dict, statistic: str) -> dict[str, list[float]]:
+    """Percent reduction of every response column from uncontrolled, per design (x_a and u have none)."""
+    base = getattr(runs["uncontrolled"], statistic)
+    return {label: [100.0 * (1.0 - getattr(run, statistic)[name] / base[name]) for name in CHANNELS[:9]]
+            for label, run in runs.items() if label != "uncontrolled"}
+
+
+def seed_reductions(number: str) -> dict[str, list[float]]:
+    """The seed's experimental reductions, recomputed from its printed values."""
+    table = SEED[(number, "Experimental")]
+    return {label: [100.0 * (1.0 - v / u) for v, u in zip(table[label][:9], table["uncontrolled"][:9])]
+            for label in DESIGNS}
+
+
+def _poles_json(poles: dict) -> dict:
+    """:func:`tendon_poles` with the actuator pairs as [real, imaginary] (Hz)."""
+    return {**poles, "actuator": [[pole.real, pole.imag] for pole in poles["actuator"]]}
+
+
+def checks(result: ExperimentResult, broadband, earthquake, taft, extras) -> dict:
+    """Sources, calibrations, the identified model, each design's loop gains and stability, the
+    reductions beside the seed's, the damping and the disconnected-sensor test."""
+    data = {
+        "units": "SI unless a key says otherwise",
+        "rig_sources": SOURCES.get(result.rig.name, {}),
+        "tested_rig_poles": _poles_json(tendon_poles(result.tested)),
+        "identified_states": {"full": result.identification.full.nstates,
+                              "reduced": result.identification.reduced.nstates},
+        "broadband_drive_scale": result.drive_scale,
+        "designs": {d.spec.name: design_checks(result, d, RULE_HZ) for d in result.designs},
+        "reductions_percent": {"5.2": reductions(broadband, "rms")},
+        "seed_reductions_percent": {"5.2": seed_reductions("5.2"), "5.3": seed_reductions("5.3")},
+    }
+    if earthquake:
+        data["reductions_percent"]["5.3"] = reductions(earthquake, "peak")
+    if taft:
+        data["reductions_percent"]["5.4"] = reductions(taft, "peak")
+    if extras is not None:
+        data["damping_percent"] = {k: [100.0 * z for _, z in v] for k, v in extras["modes"].items()}
+        data["disconnected_sensor_E"] = {
+            channel: {"reductions_percent": reductions({"uncontrolled": result.uncontrolled, "E": run}, "rms")["E"],
+                      "events": len(run.events), "spectral_radius": run.spectral_radius}
+            for channel, run in extras["disconnected"].items()}
+    return data

@@ -1,0 +1,143 @@
+"""Seed Tables 5.2–5.5 on the virtual laboratory: the chapter 5 procedure once (shared with
+``reproduce``'s cache, about 2 minutes on two cores), and the acceptance of issue 10's chapter 5 part
+checked on it.
+
+What holds: the table layout and registration, the 17 → 10 state model, every authority within 5 % of
+its printed rms command, every design stable on the drifted rig without a shut-off, the
+disconnected-sensor test (E with any one of its five channels reading zero still reduces every rms
+response, less than with all). What misses is a strict xfail with its measured numbers; the common
+cause is the rig's building: the shear building on the three printed poles (the only one of the two
+with Table 5.2's first-mode profile) has a stiff top story, so uncontrolled x3−x2 is 0.020 in against
+0.071 and ẍa1 55 in/s² against 36, and the higher modes, which no design damps much (mode 2 at 0.8–3.4 %
+against the seed's 3.5–6.8 %), carry more of the response than in the seed's building.
+"""
+
+import json
+
+import pytest
+
+from aseismic.studies import chapter_5
+from aseismic.studies.registry import reproducible
+
+
+@pytest.fixture(scope="module")
+def experiment():
+    return chapter_5._experiment()
+
+
+@pytest.fixture(scope="module")
+def result(experiment):
+    return chapter_5.study_result(experiment, "chapter-5")
+
+
+def table(result, number):
+    return next(t for t in result.tables if t.name == number)
+
+
+def row(result, number, label, section="Experimental"):
+    return next(r for r in table(result, number).rows if r.label == label and r.section == section)
+
+
+def column(name):
+    return chapter_5.CHANNELS.index(name)
+
+
+def test_tables_have_the_seeds_layout(result):
+    for number in ("5.2", "5.3", "5.4"):
+        found = table(result, number).to_json()
+        assert found["columns"] == chapter_5.COLUMNS
+        assert [(r["section"], r["label"]) for r in found["rows"]] == [
+            (section, label) for section in ("Experimental", "Simulation") for label in chapter_5_rows()]
+    assert table(result, "5.5").to_json()["columns"] == ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
+    json.dumps(result.data)
+
+
+def chapter_5_rows():
+    return ["uncontrolled", "A", "B", "C", "D", "E"]
+
+
+def test_registered_for_reproduce_and_sharing_one_experiment(experiment):
+    for name in ("table-5.2", "table-5.3", "table-5.4", "table-5.5", "chapter-5"):
+        assert reproducible(name).module == "chapter_5"
+    one = reproducible("table-5.4").run(reproducible("table-5.4").options())
+    assert [t.name for t in one.tables] == ["5.4"]
+    assert all(value is None for value in row(one, "5.4", "E").values)
+    assert "not run" in row(one, "5.4", "E").note
+    assert chapter_5._experiment() is experiment
+
+
+def test_identified_model_17_states_reduced_to_10(result):
+    assert result.data["identified_states"] == {"full": 17, "reduced": 10}
+
+
+def test_each_authority_calibrated_to_its_rms_command_within_5_percent(result):
+    for label in chapter_5.DESIGNS:
+        found = row(result, "5.2", label)
+        assert found.values[column("u")] == pytest.approx(found.seed[column("u")], rel=0.05), label
+
+
+def test_every_design_is_stable_on_the_drifted_rig(result):
+    for label, design in result.data["designs"].items():
+        assert design["passed_rule"] and design["rig_closed_loop_spectral_radius"] < 1.0, label
+        assert design["events"] == [], label
+
+
+@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 4.9 % is below A's 5.0 % (D 6.9 %, E 7.1 % are above A and "
+                                       "B's 3.5 %); at the printed commands C spends its effort on ẍa1 and mode 2")
+def test_acceleration_weighted_designs_damp_mode_1_more_than_displacement_weighted(result):
+    damping = result.data["damping_percent"]
+    assert min(damping[k][0] for k in "CDE") > max(damping[k][0] for k in "AB")
+
+
+@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.1 % against 11.1 % (±3 points): at 0.22 V rms "
+                                       "the rig's tendons add less damping than the seed's")
+def test_e_first_mode_damping_within_3_points_of_11_1(result):
+    assert abs(result.data["damping_percent"]["E"][0] - 11.1) <= 3.0
+
+
+def test_with_any_one_sensor_disconnected_responses_are_reduced_less_than_with_all(result):
+    full = result.data["reductions_percent"]["5.2"]["E"]
+    for channel, found in result.data["disconnected_sensor_E"].items():
+        assert all(value > 0 for value in found["reductions_percent"]), channel
+        assert sum(found["reductions_percent"]) < sum(full), channel
+
+
+@pytest.mark.xfail(strict=True, reason="C reduces the rms ẍa1 by 54 % against E's 43 % (E is best in the other eight "
+                                       "columns): the rig's ẍa1 is mostly modes 2 and 3, which only C weights")
+def test_e_is_best_in_every_rms_response(result):
+    found = result.data["reductions_percent"]["5.2"]
+    for k in range(9):
+        assert found["E"][k] >= max(found[label][k] for label in "ABCD") - 1e-9, chapter_5.COLUMNS[k]
+
+
+@pytest.mark.xfail(strict=True, reason="ẍa1 reduced 6.6/17/54/41/43 % (A-E) against 43/51/61/62/63; the other "
+                                       "columns 0-14 points short (B x1 43 % against 57); C within 10 points in every "
+                                       "column, D and E in all but ẍa1")
+def test_rms_reductions_within_10_points(result):
+    found, seed = result.data["reductions_percent"]["5.2"], result.data["seed_reductions_percent"]["5.2"]
+    misses = {label: [round(f - s, 1) for f, s in zip(found[label], seed[label])] for label in chapter_5.DESIGNS}
+    assert all(abs(value) <= 10.0 for values in misses.values() for value in values), misses
+
+
+@pytest.mark.xfail(strict=True, reason="ẍa3 124.7 in/s² against 158.6 (-21 %), x2 0.510 in against 0.421 (+21 %) and "
+                                       "x3-x2 0.047 in against 0.209 (-78 %, the stiff top story); ẍa1, ẍa2, x1, x3, "
+                                       "x2-x1 and f within 20 %")
+def test_el_centro_uncontrolled_peaks_within_20_percent(result):
+    found = row(result, "5.3", "uncontrolled")
+    for k in range(len(chapter_5.CHANNELS) - 1):
+        if found.seed[k] is not None and chapter_5.CHANNELS[k] != "x_a":
+            assert found.values[k] == pytest.approx(found.seed[k], rel=0.20), chapter_5.COLUMNS[k]
+
+
+@pytest.mark.xfail(strict=True, reason="A's x2-x1 13.2 points short; B's ẍa2, ẍa3, x2-x1, x3-x2 12-15 points short "
+                                       "(ẍa3 25.8 % against 40.4); C, D and E within 12 points in every column "
+                                       "(E's suspect force cell, 19.8 %, left out)")
+def test_el_centro_peak_reductions_within_12_points(result):
+    found, seed = result.data["reductions_percent"]["5.3"], result.data["seed_reductions_percent"]["5.3"]
+    misses = {}
+    for label in chapter_5.DESIGNS:
+        for k in range(9):
+            if label == "E" and chapter_5.CHANNELS[k] == "f":
+                continue  # the suspect cell
+            misses[(label, chapter_5.COLUMNS[k])] = round(found[label][k] - seed[label][k], 1)
+    assert all(abs(value) <= 12.0 for value in misses.values()), misses
