@@ -3,8 +3,9 @@
 checked on it.
 
 What holds: the table layout and registration, the 17 → 10 state model, every authority within 5 % of
-its printed rms command, every design stable on the drifted rig without a shut-off, the
-disconnected-sensor test (E with any one of its five channels reading zero still reduces every rms
+its printed rms command, every design stable on the drifted rig without a shut-off, the simulation
+halves (the revised model) within 10 % of the experimental ones (the seed's "excellent" agreement,
+L1530), the disconnected-sensor test (E with any one of its five channels reading zero still reduces every rms
 response, less than with all). What misses is a strict xfail with its measured numbers; the common
 cause is the rig's building: the shear building on the three printed poles (the only one of the two
 with Table 5.2's first-mode profile) has a stiff top story, so uncontrolled x3−x2 is 0.020 in against
@@ -93,6 +94,21 @@ def test_acceleration_weighted_designs_damp_mode_1_more_than_displacement_weight
                                        "the rig's tendons add less damping than the seed's")
 def test_e_first_mode_damping_within_3_points_of_11_1(result):
     assert abs(result.data["damping_percent"]["E"][0] - 11.1) <= 3.0
+
+
+def test_revised_model_moved_to_the_softened_rigs_frequencies(result):
+    frequencies = result.data["simulation"]["frequencies_hz"]
+    ratios = [new / old for new, old in zip(frequencies["measured_on_softened_rig"], frequencies["identified"])]
+    assert all(0.985 < ratio < 0.995 for ratio in ratios), ratios
+
+
+def test_simulation_agrees_with_the_experiment_within_10_percent(result):
+    for number in ("5.2", "5.3"):
+        for label in chapter_5_rows():
+            experiment, simulation = row(result, number, label), row(result, number, label, "Simulation")
+            for k, (ours, model) in enumerate(zip(experiment.values, simulation.values)):
+                if ours is not None and chapter_5.CHANNELS[k] != "x_a":
+                    assert model == pytest.approx(ours, rel=0.10), (number, label, chapter_5.COLUMNS[k])
 
 
 def test_with_any_one_sensor_disconnected_responses_are_reduced_less_than_with_all(result):

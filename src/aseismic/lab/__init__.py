@@ -7,6 +7,9 @@ everything after it read lab records and real records through the same code.
 - :mod:`~aseismic.lab.testbed`: shake-table tests of a known linear plant (exact periodic response,
   sensor noise, the acquisition chain of :mod:`aseismic.measure`); the CSI bracing plant;
 - :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper (seed section 7.4);
+- :mod:`~aseismic.lab.nceer`: the chapter 5 rig (tendons) and its calibration; :mod:`~aseismic.lab.controlled`:
+  the controlled structure's modes and the disconnected-sensor test; :mod:`~aseismic.lab.revised`: the
+  seed's revised model and its closed-loop simulation;
 - :mod:`~aseismic.lab.damper_rig`: the chapter 9 rig, the MR damper between the table and floor 1;
   :mod:`~aseismic.lab.in_place`: its in-place device tests (seed 9.2.2).
 """

@@ -8,22 +8,29 @@ Taft N21E at ½ and 2× when the user supplies the record (Table 5.4, ``--taft F
 controlled structure's damping from its closed-loop transfer functions (Table 5.5) and the
 disconnected-sensor test. One experiment serves every table; a process computes it once.
 
-Only the seed's *Experimental* halves are computed (``section`` "Experimental"); its *Simulation*
-halves are listed with the seed's values only.
+The *Simulation* halves (``section`` "Simulation") are the seed's revised model: the identified
+model with its three building eigenvalues moved to the frequencies a new ground test measures on the
+softened rig (:mod:`aseismic.lab.revised`), each design's digital controller, the ground
+acceleration the rig's uncontrolled tests measured; f from the printed tendons, k_0 (x_a + cos θ x_1).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from aseismic.excitation import GroundMotion
+from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.controlled import controlled_modes, disconnected_sensor_tests
 from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests, run_experiment
 from aseismic.lab.nceer import tendon_poles
 from aseismic.lab.presets import SOURCES, chapter_5_experiment
+from aseismic.lab.revised import measured_frequencies, model_test, revised_model
 from aseismic.provenance import provenance
 from aseismic.studies.chapter_5_seed import DAMPING, ROWS, SUSPECT
 from aseismic.studies.chapter_5_seed import TABLES as SEED
@@ -47,7 +54,8 @@ TITLES = {"5.2": "RMS Responses of Controlled System to Broadband Excitation (0�
 TABLES = tuple(TITLES)
 TAFT_NOT_RUN = ("not run: the Taft N21E record is not in the repository (experiments.md §7.3); supply it with "
                 "`aseismic reproduce table-5.4 --taft FILE` (PEER AT2)")
-SIMULATION_NOTE = "the seed's simulation (its revised model); not computed here"
+SIMULATION_NOTE = ("the identified model revised to the frequencies measured on the softened rig, the digital "
+                   "controller, the measured ground acceleration; f = k_0 (x_a + cos θ x_1) (printed tendons)")
 
 
 @dataclass(frozen=True)
@@ -78,6 +86,53 @@ def _extras(result: ExperimentResult) -> dict:
         best = next(d for d in result.designs if d.spec.name == "E")
         _SHARED["extras"] = {"modes": modes, "disconnected": disconnected_sensor_tests(result.tested, spec, best)}
     return _SHARED["extras"]
+
+
+def _simulation(result: ExperimentResult) -> dict:
+    """The simulation halves of Tables 5.2 and 5.3 (see the module docstring), computed once per process."""
+    if "simulation" not in _SHARED:
+        plan = chapter_5_experiment().identification
+        identified, _ = modal_properties(result.identification.reduced)
+        old = sorted(float(f) for f in identified)[:3]
+        new = measured_frequencies(result.tested, plan, old, band=(plan.fit_band[0], RULE_HZ))
+        model = revised_model(result.design_model, old, new)
+        broadband = result.uncontrolled
+        period = broadband.period_samples
+        steady = np.tile(broadband.measured["xg_dd"][-period:], 3)
+        quake = result.earthquake["Uncontrolled"].measured["xg_dd"]
+        _SHARED["simulation"] = {
+            "frequencies_hz": {"identified": old, "measured_on_softened_rig": new},
+            "5.2": _simulated(result, model, steady, broadband.fs, "rms", period),
+            "5.3": _simulated(result, model, quake, broadband.fs, "peak", None)}
+    return _SHARED["simulation"]
+
+
+def _simulated(result, model, ground, fs, statistic, last) -> dict[str, list[float | None]]:
+    rig = result.tested
+    gain = {name: sensor.gain for name, sensor in rig.sensors.items()}
+    to_si = {name: 1.0 / gain[name] for name in model.output_labels if name in gain}
+    volts = ground * gain["xg_dd"]
+    table = {}
+    for label, design in (("uncontrolled", None), *((d.spec.name, d) for d in result.designs)):
+        series = model_test(model, volts, fs, to_si, None if design is None else design.digital)
+        series = _with_derived(series, rig)
+        table[label] = [None if label == "uncontrolled" and name == "u" else
+                        _statistic(series[name], statistic, last) / UNIT[name] for name in CHANNELS]
+    return table
+
+
+def _statistic(values: np.ndarray, statistic: str, last: int | None) -> float:
+    """The rms over the ``last`` samples, or the peak over all."""
+    if statistic == "rms":
+        return float(np.sqrt(np.mean(values[-last:] ** 2)))
+    return float(np.max(np.abs(values)))
+
+
+def _with_derived(series: dict, rig) -> dict:
+    """The interstory drifts and the tendons' force k_0 (x_a + cos θ x_1) from the model's outputs."""
+    tendons = rig.tendons
+    force = tendons.stiffness * (series["x_a"] + math.cos(tendons.angle) * series["x1"])
+    return {**series, "d2": series["x2"] - series["x1"], "d3": series["x3"] - series["x2"], "f": force}
 
 
 def taft_runs(result: ExperimentResult, record: GroundMotion) -> dict[str, RigRun]:
@@ -117,10 +172,13 @@ def study_result(result: ExperimentResult, name: str, tables=TABLES, taft: dict 
         if number in tables:
             built.append(_response_table(number, runs, statistic))
     extras = _extras(result) if "5.5" in tables or name == "chapter-5" else None
+    simulation = _simulation(result) if {"5.2", "5.3"} & set(tables) else None
+    built = [_with_simulation(t, simulation) for t in built]
     if "5.5" in tables:
         built.append(_damping_table(extras["modes"]))
     return StudyResult(
-        name=name, tables=built, data=checks(result, broadband, earthquake, taft, extras),
+        name=name, tables=built, data={**checks(result, broadband, earthquake, taft, extras),
+                                       "simulation": simulation},
         provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale, drift=0.01,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}))
 
@@ -141,8 +199,17 @@ def _response_table(number: str, runs: dict | None, statistic: str) -> Table:
                         note=_note(number, label, runs)))
     for label in ROWS:
         rows.append(Row(label, [None] * len(CHANNELS), SEED[(number, "Simulation")][label], section="Simulation",
-                        note=SIMULATION_NOTE))
+                        note=SIMULATION_NOTE if runs is not None else TAFT_NOT_RUN))
     return Table(number, TITLES[number], COLUMNS, rows)
+
+
+def _with_simulation(table: Table, simulation: dict | None) -> Table:
+    """``table`` with its Simulation rows' values, where they were computed."""
+    if simulation is None or table.name not in simulation:
+        return table
+    rows = [dataclasses.replace(r, values=simulation[table.name][r.label]) if r.section == "Simulation" else r
+            for r in table.rows]
+    return dataclasses.replace(table, rows=rows)
 
 
 def _tolerance(number: str, label: str) -> list[float | None] | None:
