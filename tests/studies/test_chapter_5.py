@@ -17,6 +17,7 @@ import json
 
 import pytest
 
+from aseismic.excitation import el_centro
 from aseismic.studies import chapter_5
 from aseismic.studies.registry import reproducible
 
@@ -65,6 +66,15 @@ def test_registered_for_reproduce_and_sharing_one_experiment(experiment):
     assert all(value is None for value in row(one, "5.4", "E").values)
     assert "not run" in row(one, "5.4", "E").note
     assert chapter_5._experiment() is experiment
+
+
+def test_a_supplied_taft_record_fills_table_5_4(experiment):
+    """With a record (here El Centro standing in for Taft N21E) Table 5.4 is run at 1/2 and 2x."""
+    stand_in = el_centro()
+    one = reproducible("table-5.4").run(reproducible("table-5.4").options(taft=stand_in))
+    uncontrolled, controlled = row(one, "5.4", "uncontrolled"), row(one, "5.4", "E")
+    assert all(value is not None for value in uncontrolled.values[:-1]) and uncontrolled.note != chapter_5.TAFT_NOT_RUN
+    assert controlled.values[chapter_5.CHANNELS.index("a3")] < uncontrolled.values[chapter_5.CHANNELS.index("a3")]
 
 
 def test_identified_model_17_states_reduced_to_10(result):

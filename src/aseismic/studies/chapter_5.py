@@ -199,7 +199,7 @@ def _response_table(number: str, runs: dict | None, statistic: str) -> Table:
                         note=_note(number, label, runs)))
     for label in ROWS:
         rows.append(Row(label, [None] * len(CHANNELS), SEED[(number, "Simulation")][label], section="Simulation",
-                        note=SIMULATION_NOTE if runs is not None else TAFT_NOT_RUN))
+                        note=_simulation_note(number, runs)))
     return Table(number, TITLES[number], COLUMNS, rows)
 
 
@@ -210,6 +210,12 @@ def _with_simulation(table: Table, simulation: dict | None) -> Table:
     rows = [dataclasses.replace(r, values=simulation[table.name][r.label]) if r.section == "Simulation" else r
             for r in table.rows]
     return dataclasses.replace(table, rows=rows)
+
+
+def _simulation_note(number: str, runs) -> str:
+    if number in ("5.2", "5.3"):
+        return SIMULATION_NOTE
+    return TAFT_NOT_RUN if runs is None else "not computed: the simulation halves are computed for Tables 5.2 and 5.3"
 
 
 def _tolerance(number: str, label: str) -> list[float | None] | None:
