@@ -26,11 +26,14 @@ from aseismic.lab.experiment import (
     RollOff,
     calibrate_rig,
 )
+from aseismic.lab.nceer import FIXED as _TENDON_FIXED
+from aseismic.lab.nceer import PINNED as _TENDON_PINNED
+from aseismic.lab.nceer import nceer_tendon
 from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
-__all__ = ["PRESETS", "SOURCES", "chapter_9_identification", "notre_dame_damper", "preset"]
+__all__ = ["PRESETS", "SOURCES", "chapter_9_identification", "nceer_tendon", "notre_dame_damper", "preset"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
 _CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
@@ -180,6 +183,40 @@ SOURCES = {
                            "through a 2nd-order high-pass (the seed names the technique, not the filter, L1853)"),
         "design.authority": "calibrated: each controller's rms command of Table 6.2 (0.057 V, 0.055 V)",
     },
+    "nceer-tendon": {
+        "frame.masses": "printed: 6,250 lb distributed evenly among the three floors (L1329), 945 kg each",
+        "frame.shapes": ("assumed: a shear building (Chung et al.'s model is one, Example 1, L894); its three "
+                         "story stiffnesses set the bare frequencies"),
+        "frame.frequencies_hz": f"calibrated: {_TENDON_PINNED['frame.frequencies_hz']}",
+        "frame.damping": f"calibrated: {_TENDON_PINNED['frame.damping']}",
+        "frame": ("the stories are calibrated with the frequencies; of the two shear buildings with these poles, "
+                          "the one whose first mode has Table 5.2's uncontrolled profile (x1/x3 = 0.29: 0.36, the "
+                          "other 0.08). Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does not describe it"),
+        "torsion": "assumed: none (participation 0; the seed reports no torsional mode for this building)",
+        "tendons.stiffness": "printed: k_0 = 8496 lb/in, 4 × 2124 (Example 2, L981: the same tendons)",
+        "tendons.angle": "printed: 36° (Example 2, L981)",
+        "tendons.damping": "printed: c_0 = 0 (Example 2, L981)",
+        "tendons.frame_mass": (f"calibrated: {_TENDON_PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
+                               "gives no pair near 40 Hz with this stroke)"),
+        "actuator.force_gain": "assumed: chapter 3's 12,500 lb/V (eq. 3.22)",
+        "actuator.sensor_gain": ("computed: 1/g_x = the stroke per volt Table 5.2 implies for controller A, "
+                                 "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a prediction"),
+        "actuator.position_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.pressure_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.valve_bandwidth_hz": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.differentiator_hz": "calibrated: the real pole at −140 Hz (L1396)",
+        "actuator.time_constant": f"assumed: {_TENDON_FIXED['actuator.time_constant']} s (see lab.nceer.FIXED)",
+        "actuator.velocity_ratio": f"assumed: {_TENDON_FIXED['actuator.velocity_ratio']} s (see lab.nceer.FIXED)",
+        "actuator.velocity_gain": f"assumed: {_TENDON_FIXED['actuator.velocity_gain']} s (see lab.nceer.FIXED)",
+        "actuator": ("the two actuator pairs decay at nearly one rate with one frame coordinate; the fit gives "
+                          "40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, 43.26; −2.01, −3.03)"),
+        "table": ("assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 100 Hz, 0.7; "
+                  "at 40 Hz controller E, which measures ẍg, destabilizes the loop through the table (the actuator "
+                  "reacts on it) at 41 Hz, where the seed found all 21 designs stable (L1460)"),
+        "sensors": ("assumed: accelerometers ±20 m/s², the tendons' force sum ±20 kN, the LVDT its loop's ±10 V; "
+                    "noise 75 dB below span (L297)"),
+        "drift": "printed: about a 1 % decrease of the first three frequencies before the control tests (L1460)",
+    },
     "notre-dame-damper": {
         "frame.masses": "printed: the chapter 4 frame, 227 kg in total (L1142; the same building, L2527)",
         "frame.frequencies_hz": "printed: 5.88, 17.5, 28.3 Hz, damper disconnected (L2554)",
@@ -205,7 +242,7 @@ SOURCES = {
     },
 }
 
-PRESETS = {"notre-dame-bracing": notre_dame_bracing, "notre-dame-amd": notre_dame_amd}
+PRESETS = {"notre-dame-bracing": notre_dame_bracing, "notre-dame-amd": notre_dame_amd, "nceer-tendon": nceer_tendon}
 
 
 def preset(name: str) -> Rig:
@@ -264,6 +301,53 @@ def chapter_9_identification() -> IdentificationPlan:
                               force_column=True)
 
 
+TENDON_STROKE_WEIGHT = 0.1
+"""The "small weighting on the actuator displacement" of designs A and B (Table 5.1), per metre of
+stroke against one per metre of floor displacement (not printed: assumed)."""
+TENDON_ROLLOFF = RollOff(15.0, 30.0)
+"""Every chapter 5 design rolls its effort off toward 20 Hz, where the model stops (L1392–1394: "the
+techniques used to roll-off the control effort were discussed in Chapter 2"); the filter is not
+printed: the effort costs 1 + 30² times more above 15 Hz (assumed; chapter 6's B's 35 Hz, 10 lets
+the rule above 20 Hz stop A, B and D at about 0.10 V, short of their printed commands)."""
+
+
+def chapter_5_experiment() -> ExperimentSpec:
+    """The chapter 5 experiment on :func:`nceer_tendon` (seed 5.2–5.4, Tables 5.1–5.5): the 0–50 Hz
+    identification of both columns, 6 + 11 states reduced to 10; designs A–E of Table 5.1, each
+    measuring x_a and ẍa1–ẍa3 (E also ẍg), a Kanai–Tajimi ground filter, each authority calibrated to
+    its rms command of Table 5.2; A and B weight relative displacements derived from the model's
+    accelerations; the −5 dB rule above 20 Hz, where the model stops (L1392); the 0–10 Hz broadband
+    test at Table 5.2's uncontrolled ẍa3 (53.0 in/s²); El Centro at 2× speed and ¼ of its recorded
+    amplitude (not calibrated). Uncontrolled is the tendons in place with u = 0 (L1478); the tests
+    run on the rig softened by 1 % (L1460). The authority search runs the test itself (its drive and
+    length): the uncontrolled level is set by a 1 %-damped peak, which a different line spacing
+    samples differently (a 15 s search for a 30 s test left every command 8 % short)."""
+    rig = nceer_tendon()
+    mm = 1000.0  # displacements weighted per mm, so the authority search's range of r fits both kinds
+    stroke = mm * TENDON_STROKE_WEIGHT / rig.sensors["x_a"].gain  # the model's x_a is in volts
+    measured = ("x_a", "a1", "a2", "a3")
+    ground = (2.0 * 15.6, 0.6)
+    targets = {"A": 0.162, "B": 0.125, "C": 0.168, "D": 0.210, "E": 0.220}
+    weights = {
+        "A": {"x1": mm, "x2": mm, "x3": mm, "x_a": stroke},
+        "B": {"x1": mm, "d2": {"x2": mm, "x1": -mm}, "d3": {"x3": mm, "x2": -mm}, "x_a": stroke},
+        "C": {"a1": 1.0, "a2": 1.0, "a3": 1.0},
+        "D": {"a3": 1.0},
+        "E": {"a3": 1.0},
+    }
+    designs = tuple(DesignSpec(name, weights[name], (*measured, GROUND_ACCELERATION) if name == "E" else measured,
+                               target=("u", targets[name]), ground_filter=ground, rolloff=TENDON_ROLLOFF)
+                    for name in targets)
+    identification = IdentificationPlan(fs=128.0, duration=800.0, band=(0.0, 50.0), command_rms=0.1,
+                                        poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
+                                        csi=False)
+    return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
+                          test=BroadbandTest(rms=53.0 * INCH, band=(0.0, 10.0), channel="a3", period=20.0, settle=8.0,
+                                             search_period=20.0, search_settle=8.0, search_tolerance=0.02),
+                          earthquake=EarthquakeTest(el_centro(), "a3", None, speed=2.0, amplitude=0.25, period=50.0),
+                          uncontrolled="zeroed", drift=0.01, relative_displacements=True)
+
+
 def with_parameters(rig: Rig, parameters: dict) -> Rig:
     """``rig`` with ``parameters`` (dotted names as in :data:`SOURCES`, e.g. ``"table.mass"``, or
     ``"sensors.<channel>.span"``/``".noise"``) replaced; a vector parameter takes a list. Errors name
@@ -274,7 +358,7 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
         if part == "sensors":
             rig = _with_sensor(rig, key, value, field)
             continue
-        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table") else None
+        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table", "tendons") else None
         if component is None or key not in {f.name for f in dataclasses.fields(component)}:
             known = sorted(k for k in SOURCES.get(rig.name, {}) if "." in k)
             raise InputError(f"unknown rig parameter; known: {known}", field=field)
