@@ -93,14 +93,14 @@ def test_every_design_is_stable_on_the_drifted_rig(result):
         assert design["events"] == [], label
 
 
-@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 4.9 % is below A's 5.0 % (D 6.9 %, E 7.1 % are above A and "
+@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 4.8 % is below A's 5.0 % (D 6.9 %, E 7.2 % are above A and "
                                        "B's 3.5 %); at the printed commands C spends its effort on ẍa1 and mode 2")
 def test_acceleration_weighted_designs_damp_mode_1_more_than_displacement_weighted(result):
     damping = result.data["damping_percent"]
     assert min(damping[k][0] for k in "CDE") > max(damping[k][0] for k in "AB")
 
 
-@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.1 % against 11.1 % (±3 points): at 0.22 V rms "
+@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.2 % against 11.1 % (±3 points): at 0.22 V rms "
                                        "the rig's tendons add less damping than the seed's")
 def test_e_first_mode_damping_within_3_points_of_11_1(result):
     assert abs(result.data["damping_percent"]["E"][0] - 11.1) <= 3.0
