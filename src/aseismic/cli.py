@@ -278,7 +278,10 @@ def _reproduce(args) -> None:
             raise InputError(f"is too short: {len(record)} sample(s); a record needs at least 2", field="--record")
         values["record"] = record
     if args.taft is not None:
-        values["taft"] = load_record(args.taft)
+        try:
+            values["taft"] = load_record(args.taft)
+        except InputError as exc:  # the file's own fault, named by the option that gave it
+            raise exc.with_field("--taft") from None
     options = entry.options(**values)
     try:
         with _progress(5) as progress:

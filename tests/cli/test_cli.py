@@ -100,6 +100,13 @@ def test_taft_applies_only_to_the_tendon_tables(tmp_path):
     assert_one_line_error(run("reproduce", "table-8.1", "--taft", record), "--taft")
 
 
+def test_a_malformed_taft_record_is_one_line_before_the_experiment_runs(tmp_path):
+    record = tmp_path / "taft.at2"
+    record.write_text("header\n")
+    assert_one_line_error(run("reproduce", "table-5.4", "--taft", record, "--out", tmp_path / "out"), "--taft")
+    assert not (tmp_path / "out").exists()
+
+
 def test_malformed_config_is_a_one_line_error(tmp_path):
     config = tmp_path / "bad.toml"
     config.write_text(EXAMPLE.read_text().replace("floor = 1 ", "floor = 7 "))
