@@ -22,6 +22,7 @@ from aseismic.design import lqg_controller
 from aseismic.devices.models import DamperModel
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion
+from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import LinearIdentification
 from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
 from aseismic.semiactive import ClippedOptimal
@@ -55,12 +56,11 @@ def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
     b = np.asarray(model.B, float)[:, columns] * into
     c = np.asarray(model.C, float)[rows] * out
     d = np.asarray(model.D, float)[np.ix_(rows, columns)] * into * out
-    velocity = c[0] @ a
-    relative = [np.linalg.solve(a.T, np.linalg.solve(a.T, c[k])) for k in (2, 3)]  # C A^-2: x from ẍa - ẍg
-    c = np.vstack([c, velocity, *relative])
-    d = np.vstack([d, np.zeros((3, 2))])
-    return ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE],
-                 outputs=["x_d", "a1", "a2", "a3", "v_d", "x2", "x3"], name="chapter-9-design-model")
+    c = np.vstack([c, c[0] @ a])  # v_d
+    d = np.vstack([d, np.zeros((1, 2))])
+    model = ct.ss(a, b, c, d, inputs=[GROUND_ACCELERATION, FORCE], outputs=["x_d", "a1", "a2", "a3", "v_d"],
+                  name="chapter-9-design-model")
+    return relative_displacements(model, {"x2": ("a2", 1.0), "x3": ("a3", 1.0)})
 
 
 def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspControl, table_acceleration,
