@@ -8,6 +8,7 @@ numbers), *assumed* (not in the seed: a stated choice) and *calibrated* (not in 
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 import scipy.linalg
@@ -106,7 +107,9 @@ def notre_dame_amd() -> Rig:
     return dataclasses.replace(rig, table=_chapter_4_table())
 
 
+@functools.cache
 def _chapter_4_table() -> ShakeTable:
+    """The table as chapter 4's calibration leaves it (computed once: a frozen value, ~1 s to find)."""
     calibrated, _ = calibrate_rig(chapter_4_experiment())
     return calibrated.table
 
