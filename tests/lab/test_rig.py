@@ -164,10 +164,12 @@ def test_the_mass_drivers_acceleration_is_floor_3s_plus_its_stroke(mass_driver_r
     np.testing.assert_allclose(a_m, a3 + (2j * np.pi * frequency) ** 2 * x_a, rtol=1e-9)
 
 
-def test_the_mass_driver_pushes_its_mass_and_the_reaction_moves_the_frame_the_other_way(mass_driver_rig):
-    """At a low frequency (quasi-static for the light mass) a positive stroke pushes floor 3 back:
-    the momentum of the moving mass and the frame's inertial reaction have opposite signs."""
-    a3, x_a, f = mass_driver_rig.frequency_response(["a3", "x_a", "f"], "u", [0.5], )[:, 0]
-    assert x_a.real > 0 and f.real < 0  # below its loop's bandwidth the mass follows; the force decelerates it
+def test_below_its_loop_bandwidth_the_mass_follows_the_command_and_the_force_is_its_inertia(mass_driver_rig):
+    """At 0.5 Hz (far below the position loop's pole) the stroke follows a positive command in phase,
+    and the actuator's force is the moving mass's inertia, −m ω² x_a: in antiphase."""
+    x_a, f = mass_driver_rig.frequency_response(["x_a", "f"], "u", [0.5])[:, 0]
+    assert x_a.real > 0 and f.real < 0
+    assert f.real == pytest.approx(-mass_driver_rig.mass_driver.moving_mass * (2 * np.pi * 0.5) ** 2 * x_a.real,
+                                   rel=0.05)
     plant = mass_driver_rig.plant(attached=True, table_locked=True)
     assert "x_a" in plant.state_labels and "f" in plant.state_labels
