@@ -144,3 +144,17 @@ def test_softened_rig_has_its_building_poles_one_percent_lower(rig):
     with pytest.raises(InputError) as error:
         rig.softened(0.7)
     assert error.value.field == "fraction"
+
+
+def test_building_shapes_give_table_5_2s_uncontrolled_profile(rig):
+    """The three directions the poles leave free are pinned by Table 5.2's uncontrolled rms x1, x2 and
+    ẍa1 against ẍa3; the fitted stiffness is a physical frame: symmetric, positive definite, adjacent
+    floors coupled negatively, floors 1 and 3 positively (bending: a shear building has zero there)."""
+    profile = nceer.uncontrolled_profile(rig)
+    reference, level = nceer.PROFILE_REFERENCE
+    for name, printed in nceer.PROFILE.items():
+        assert profile[name] / profile[reference] * level == pytest.approx(printed, rel=1e-6), name
+    _, _, k = rig.frame.matrices()
+    assert np.all(np.linalg.eigvalsh(k) > 0)
+    assert k[0, 1] < 0 and k[1, 2] < 0 and k[0, 2] > 0
+

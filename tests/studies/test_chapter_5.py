@@ -7,11 +7,12 @@ What holds: the table layout and registration, the 17 → 10 state model, every 
 its printed rms command, every design stable on the drifted rig without a shut-off, the simulation
 halves (the revised model) within 10 % of the experimental ones (the seed's "excellent" agreement,
 L1530), the disconnected-sensor test (E with any one of its five channels reading zero still reduces every rms
-response, less than with all). What misses is a strict xfail with its measured numbers; the common
-cause is the rig's building: the shear building on the three printed poles (the only one of the two
-with Table 5.2's first-mode profile) has a stiff top story, so uncontrolled x3−x2 is 0.020 in against
-0.071 and ẍa1 55 in/s² against 36, and the higher modes, which no design damps much (mode 2 at 0.8–3.4 %
-against the seed's 3.5–6.8 %), carry more of the response than in the seed's building.
+response, less than with all), E best of all designs in every rms response, the El Centro
+uncontrolled peaks within 20 % (the record as recorded: within 14 %). With the building's shapes set
+to Table 5.2's uncontrolled profile (lab.nceer) the rest of that row is predicted within 5 % (x3−x2
+−9 %). What misses is a strict xfail with its measured numbers; the common cause is the second
+mode, which no design damps much (0.8–3.1 % against the seed's 3.5–6.8 %): the displacement-weighted
+A and B hardly reduce the floor accelerations.
 """
 
 import json
@@ -96,15 +97,15 @@ def test_every_design_is_stable_on_the_drifted_rig(result):
         assert design["events"] == [], label
 
 
-@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 4.8 % is below A's 5.0 % (D 6.9 %, E 7.2 % are above A and "
-                                       "B's 3.5 %); at the printed commands C spends its effort on ẍa1 and mode 2")
+@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 5.2 % is below A's 5.3 % (D 7.0 %, E 7.9 % are above A and "
+                                       "B's 3.8 %); at the printed commands C spends its effort on mode 2 (3.0 %)")
 def test_acceleration_weighted_designs_damp_mode_1_more_than_displacement_weighted(result):
     damping = result.data["damping_percent"]
     assert min(damping[k][0] for k in "CDE") > max(damping[k][0] for k in "AB")
 
 
-@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.2 % against 11.1 % (±3 points): at 0.22 V rms "
-                                       "the rig's tendons add less damping than the seed's")
+@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.9 % against 11.1 % (±3 points, 3.2 short): at "
+                                       "0.22 V rms the rig's tendons add less damping than the seed's")
 def test_e_first_mode_damping_within_3_points_of_11_1(result):
     assert abs(result.data["damping_percent"]["E"][0] - 11.1) <= 3.0
 
@@ -131,26 +132,21 @@ def test_with_any_one_sensor_disconnected_responses_are_reduced_less_than_with_a
         assert sum(found["reductions_percent"]) < sum(full), channel
 
 
-@pytest.mark.xfail(strict=True, reason="C reduces the rms ẍa1 by 54 % against E's 43 % (E is best in the other eight "
-                                       "columns): the rig's ẍa1 is mostly modes 2 and 3, which only C weights")
 def test_e_is_best_in_every_rms_response(result):
     found = result.data["reductions_percent"]["5.2"]
     for k in range(9):
         assert found["E"][k] >= max(found[label][k] for label in "ABCD") - 1e-9, chapter_5.COLUMNS[k]
 
 
-@pytest.mark.xfail(strict=True, reason="ẍa1 reduced 6.6/17/54/41/43 % (A-E) against 43/51/61/62/63; the other "
-                                       "columns 0-14 points short (B x1 43 % against 57); C within 10 points in every "
-                                       "column, D and E in all but ẍa1")
+@pytest.mark.xfail(strict=True, reason="ẍa1 reduced 7.3/15/51/50/53 % (A-E) against 43/51/61/62/63; A's and B's ẍa2, "
+                                       "ẍa3 and x3-x2 12-20 points short, B's x1 11.7; E within 10 points in every "
+                                       "column, C and D in all but ẍa1 (10.02, 12.1 short)")
 def test_rms_reductions_within_10_points(result):
     found, seed = result.data["reductions_percent"]["5.2"], result.data["seed_reductions_percent"]["5.2"]
     misses = {label: [round(f - s, 1) for f, s in zip(found[label], seed[label])] for label in chapter_5.DESIGNS}
     assert all(abs(value) <= 10.0 for values in misses.values() for value in values), misses
 
 
-@pytest.mark.xfail(strict=True, reason="ẍa3 124.7 in/s² against 158.6 (-21 %), x2 0.510 in against 0.421 (+21 %) and "
-                                       "x3-x2 0.047 in against 0.209 (-78 %, the stiff top story); ẍa1, ẍa2, x1, x3, "
-                                       "x2-x1 and f within 20 %")
 def test_el_centro_uncontrolled_peaks_within_20_percent(result):
     found = row(result, "5.3", "uncontrolled")
     for k in range(len(chapter_5.CHANNELS) - 1):
@@ -158,9 +154,9 @@ def test_el_centro_uncontrolled_peaks_within_20_percent(result):
             assert found.values[k] == pytest.approx(found.seed[k], rel=0.20), chapter_5.COLUMNS[k]
 
 
-@pytest.mark.xfail(strict=True, reason="A's x2-x1 13.2 points short; B's ẍa2, ẍa3, x2-x1, x3-x2 12-15 points short "
-                                       "(ẍa3 25.8 % against 40.4); C, D and E within 12 points in every column "
-                                       "(E's suspect force cell, 19.8 %, left out)")
+@pytest.mark.xfail(strict=True, reason="A's ẍa1 and ẍa2 16 and 32 points short, B's ẍa1, ẍa2, ẍa3 and x3-x2 12-29, "
+                                       "D's ẍa2 12.6; C and E within 12 points in every column (E's suspect force "
+                                       "cell, 19.8 %, left out)")
 def test_el_centro_peak_reductions_within_12_points(result):
     found, seed = result.data["reductions_percent"]["5.3"], result.data["seed_reductions_percent"]["5.3"]
     misses = {}

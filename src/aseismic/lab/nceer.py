@@ -1,15 +1,22 @@
 """The chapter 5 rig: the NCEER 1:4 three-story building with active tendons (seed 5.1), calibrated
 where the seed is silent to what it prints.
 
-The building is a shear building of three 945 kg floors (6,250 lb, L1329; Chung et al.'s model is
-one, chapter 3's Example 1); the tendons are chapter 3's Example 2 (k_0 = 8496 lb/in, θ = 36°,
+The building is three 945 kg floors (6,250 lb, L1329) in modal form (Chung et al.'s model, chapter 3's
+Example 1, is not printed); the tendons are chapter 3's Example 2 (k_0 = 8496 lb/in, θ = 36°,
 L981); the actuator moves the frame that holds them, stabilized by position, velocity (an analog
 differentiator of the LVDT) and pressure feedback (L1331, eqs. 3.17–3.20). Chung et al.'s matrices
 and the actuator's gains are not printed; :func:`calibrate_tendon_rig` sets them, each group to the
 printed numbers that pin it (see :data:`PINNED`):
 
-- the three story stiffnesses and bare damping ratios: the building's poles *with tendons and
-  actuator* (2.33, 7.37, 12.24 Hz, L1396) and Table 5.5's uncontrolled damping (1.0, 0.7, 0.4 %);
+- the building's stiffness matrix (six numbers: the bare frequencies and the orientation of the mode
+  shapes, fitted from a shear building) and bare damping ratios: the building's poles
+  *with tendons and actuator* (2.33, 7.37, 12.24 Hz, L1396), Table 5.5's uncontrolled damping (1.0,
+  0.7, 0.4 %) and, for the three directions the poles leave free (the mode shapes), Table 5.2's
+  uncontrolled profile: rms x1, x2 and ẍa1 against ẍa3 (0.065 in, 0.161 in, 36.1 in/s² at
+  53.0 in/s², :data:`PROFILE`), in the broadband test on the rig itself. A shear building, whose
+  three story stiffnesses the poles alone fix, puts a stiff top story on this building (x3 − x2
+  0.020 in against the printed 0.071) and too much of the higher modes in ẍa1 (56.6 in/s²); the
+  fitted matrix couples floors 1 and 3 (a frame that also bends), the rest of the row is predicted;
 - the frame mass and the loop's gains and lags (:data:`START`): the two actuator pairs (−2.01 ±
   39.22j and −3.03 ± 43.26j Hz), the real pole at −140 Hz and the stroke per tendon force of Table
   5.2's uncontrolled row (0.002 in per 444 lbf), by least squares in log. With one frame coordinate
@@ -29,6 +36,7 @@ import numpy as np
 import scipy.linalg
 import scipy.optimize
 
+from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import Calibration
 from aseismic.lab.rig import FULL_SCALE_V, Frame, Rig, Sensor, ServoActuator, ShakeTable, Tendons, TorsionalMode
@@ -36,7 +44,8 @@ from aseismic.structures import story_stiffness
 from aseismic.units import INCH, LBF
 
 __all__ = ["BUILDING_POLES_HZ", "ACTUATOR_POLES_HZ", "FIXED", "PINNED", "REAL_POLE_HZ", "START", "STROKE_PER_FORCE",
-           "UNCONTROLLED_DAMPING", "calibrate_tendon_rig", "nceer_tendon", "shear_frame", "tendon_poles"]
+           "PROFILE", "UNCONTROLLED_DAMPING", "calibrate_tendon_rig", "nceer_tendon", "stiffness_frame",
+           "tendon_poles", "uncontrolled_profile"]
 
 G = 9.80665
 FLOOR_MASS = 6250.0 / 3 * LBF / G  # kg
@@ -46,8 +55,14 @@ ACTUATOR_POLES_HZ = (complex(-2.01, 39.22), complex(-3.03, 43.26))  # L1396
 REAL_POLE_HZ = -140.0  # L1396
 STROKE_PER_FORCE = 0.002 * INCH / (444.0 * LBF)  # m/N: Table 5.2's uncontrolled x_a over f
 STORIES_START = np.array([3e5, 7e5, 2.5e6])
-"""N/m: the start that selects, of the two shear buildings with these poles, the one whose first mode
-has Table 5.2's uncontrolled profile (x1/x3 = 0.29: this one 0.36, the other 0.08)."""
+"""N/m: the shear building the stiffness fit starts from (of the two with these poles, the one whose
+first mode is nearer Table 5.2's uncontrolled profile, x1/x3 = 0.29: this one 0.36, the other 0.08)."""
+TEST_BAND_HZ = (0.0, 10.0)  # Table 5.2's broadband test (L1470)
+TEST_PERIOD_S = 20.0  # its drive's period: the lines the profile is computed on
+TEST_DRIFT = 0.01  # the control tests ran on the building softened by about 1 % (L1460)
+PROFILE_REFERENCE = ("a3", 53.0 * INCH)  # Table 5.2's uncontrolled rms ẍa3, m/s²
+PROFILE = {"x1": 0.065 * INCH, "x2": 0.161 * INCH, "a1": 36.1 * INCH}
+"""Table 5.2's uncontrolled rms x1, x2 (m) and ẍa1 (m/s²), each taken against :data:`PROFILE_REFERENCE`."""
 TORSION_HZ = 100.0  # where the (unexcited) torsional mode is kept out of the way
 
 LVDT_GAIN = 0.162 / (0.008 * INCH)
@@ -71,6 +86,8 @@ and more of it couples the two pairs into one frequency: at 1e-4 s both sit at 4
 
 PINNED = {
     "frame.frequencies_hz": "the building's poles with tendons and actuator, 2.33, 7.37, 12.24 Hz (L1396)",
+    "frame.shapes": ("Table 5.2's uncontrolled rms x1, x2 and ẍa1 against its ẍa3: 0.065 in, 0.161 in, 36.1 in/s² "
+                     "at 53.0 in/s² (the three directions of the stiffness matrix the poles leave free)"),
     "frame.damping": "Table 5.5's uncontrolled damping, 1.0, 0.7, 0.4 % (the identified poles' 0.21, 0.41, "
                      "0.41 % disagree, experiments.md §8)",
     "actuator": "the actuator pairs −2.01 ± 39.22j and −3.03 ± 43.26j Hz, the real pole −140 Hz (L1396) and "
@@ -78,11 +95,16 @@ PINNED = {
 }
 
 
-def shear_frame(stories, damping) -> Frame:
-    """Three floors of :data:`FLOOR_MASS` joined by ``stories`` (N/m, from the ground up), with
-    bare modal ``damping`` ratios."""
+def stiffness_frame(stiffness, damping) -> Frame:
+    """Three floors of :data:`FLOOR_MASS` with the stiffness matrix ``stiffness`` (N/m, symmetric,
+    positive definite) and bare modal ``damping`` ratios."""
+    matrix = _validate.finite_array(stiffness, "stiffness", ndim=2)
+    if matrix.shape != (3, 3) or not np.allclose(matrix, matrix.T):
+        raise InputError(f"must be a symmetric 3x3 matrix, got shape {matrix.shape}", field="stiffness")
     mass = np.diag([FLOOR_MASS] * 3)
-    omega_squared, shapes = scipy.linalg.eigh(story_stiffness(stories), mass)
+    omega_squared, shapes = scipy.linalg.eigh(matrix, mass)
+    if omega_squared[0] <= 0:
+        raise InputError("must be positive definite", field="stiffness")
     return Frame(masses=(FLOOR_MASS,) * 3, frequencies_hz=tuple(float(w) for w in np.sqrt(omega_squared) / (2 * np.pi)),
                  damping=tuple(float(z) for z in damping), shapes=tuple(tuple(float(v) for v in row) for row in shapes))
 
@@ -118,12 +140,27 @@ def _with(rig: Rig, values: dict) -> Rig:
                                        for part, changes in parts.items()})
 
 
+def uncontrolled_profile(rig: Rig) -> dict[str, float]:
+    """The rms of x1, x2, ẍa1 and ẍa3 in Table 5.2's broadband test on ``rig`` softened by
+    :data:`TEST_DRIFT` (tendons in place, u = 0), per unit of the flat table acceleration its drive
+    asks of the bare table (:meth:`Rig.drive`), on the drive's lines (:data:`TEST_BAND_HZ`,
+    :data:`TEST_PERIOD_S`: the softening moves the 1 %-damped first mode by half a line)."""
+    rig = rig.softened(TEST_DRIFT)
+    lines = np.arange(1, round(TEST_BAND_HZ[1] * TEST_PERIOD_S) + 1) / TEST_PERIOD_S
+    names = [*PROFILE, PROFILE_REFERENCE[0]]
+    response = rig.frequency_response(names, "drive", lines) / rig.table.bare_response(lines)
+    return dict(zip(names, np.sqrt(np.sum(np.abs(response) ** 2, axis=1))))
+
+
 def _building_miss(rig: Rig) -> np.ndarray:
     found = tendon_poles(rig)["building"]
     if len(found) < 3:
-        return np.full(6, 5.0)
+        return np.full(9, 5.0)
     frequency, damping = np.array(found).T
-    return np.r_[np.log(frequency / BUILDING_POLES_HZ), np.log(damping / UNCONTROLLED_DAMPING)]
+    profile = uncontrolled_profile(rig)
+    reference, level = PROFILE_REFERENCE
+    shape = [math.log(profile[name] / profile[reference] * level / value) for name, value in PROFILE.items()]
+    return np.r_[np.log(frequency / BUILDING_POLES_HZ), np.log(damping / UNCONTROLLED_DAMPING), shape]
 
 
 def _actuator_miss(rig: Rig) -> np.ndarray:
@@ -148,28 +185,43 @@ def _fit(rig: Rig, names, start, miss) -> Rig:
 
 
 def calibrate_tendon_rig(rig: Rig, rounds: int = 3) -> tuple[Rig, list[Calibration]]:
-    """``rig`` with its building (story stiffnesses through the bare frequencies, bare damping) and its
-    actuator and frame set to the printed poles (see the module docstring), alternately, ``rounds``
-    times; the calibrations, one per printed number."""
+    """``rig`` with its building (stiffness matrix through the poles and the uncontrolled profile, bare
+    damping) and its actuator and frame set to the printed poles (see the module docstring),
+    alternately, ``rounds`` times; the calibrations, one per printed number."""
     if rig.tendons is None:
         raise InputError("must be a rig with tendons", field="rig.tendons")
     names = list(START)
-    stories = STORIES_START
     for _ in range(rounds):
-        rig, stories = _fit_building(rig, stories)
+        rig = _fit_building(rig)
         rig = _fit(rig, names, [_value(rig, name) for name in names], _actuator_miss)
     return rig, _calibrations(rig)
 
 
-def _fit_building(rig: Rig, stories) -> tuple[Rig, np.ndarray]:
-    """``rig`` with the shear building whose poles with the tendons are the printed ones, from ``stories``."""
-    def with_building(log_values):
-        values = np.exp(log_values)
-        return dataclasses.replace(rig, frame=shear_frame(values[:3], values[3:]))
+def _fit_building(rig: Rig) -> Rig:
+    """``rig`` with the building whose poles with the tendons and uncontrolled profile are the
+    printed ones, from its present one: the bare frequencies, a rotation of the (mass-normalized)
+    mode shapes and the bare damping ratios."""
+    frame = rig.frame
+    root_mass = np.sqrt(np.asarray(frame.masses))
+    shapes = np.asarray(frame.shapes) * root_mass[:, None]
+    orthonormal = shapes / np.linalg.norm(shapes, axis=0)
 
-    fit = scipy.optimize.least_squares(lambda p: _building_miss(with_building(p)),
-                                       np.log(np.r_[stories, rig.frame.damping]), xtol=1e-12, ftol=1e-12)
-    return with_building(fit.x), np.exp(fit.x[:3])
+    def with_building(parameters):
+        rotated = scipy.linalg.expm(_skew(parameters[3:6])) @ orthonormal / root_mass[:, None]
+        return dataclasses.replace(rig, frame=dataclasses.replace(
+            frame, frequencies_hz=tuple(np.exp(parameters[:3])), damping=tuple(np.exp(parameters[6:])),
+            shapes=tuple(tuple(float(v) for v in row) for row in rotated)))
+
+    start = np.r_[np.log(frame.frequencies_hz), np.zeros(3), np.log(frame.damping)]
+    fit = scipy.optimize.least_squares(lambda p: _building_miss(with_building(p)), start, method="lm",
+                                       xtol=1e-12, ftol=1e-12)
+    return with_building(fit.x)
+
+
+def _skew(vector) -> np.ndarray:
+    """The skew-symmetric matrix whose exponential rotates about ``vector`` by its length."""
+    x, y, z = vector
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 def _value(rig: Rig, name: str) -> float:
@@ -186,6 +238,12 @@ def _calibrations(rig: Rig) -> list[Calibration]:
                                  f"pole {k + 1} with tendons (Hz)", printed, frequency))
         found.append(Calibration(f"frame.damping[{k}]", rig.frame.damping[k], "", f"mode {k + 1} damping (Table 5.5)",
                                  ratio, damping))
+    profile = uncontrolled_profile(rig)
+    reference, level = PROFILE_REFERENCE
+    for name, printed in PROFILE.items():
+        unit = "in/s²" if name.startswith("a") else "in"
+        found.append(Calibration("frame.shapes", 0.0, "", f"Table 5.2 uncontrolled rms {name} at ẍa3 53.0 in/s² "
+                                 f"({unit})", printed / INCH, profile[name] / profile[reference] * level / INCH))
     for k, (pole, printed) in enumerate(zip(poles["actuator"], ACTUATOR_POLES_HZ)):
         found.append(Calibration("actuator", 0.0, "", f"actuator pair {k + 1} frequency (Hz)", printed.imag, pole.imag))
         found.append(Calibration("actuator", 0.0, "", f"actuator pair {k + 1} real part (Hz)", printed.real, pole.real))
@@ -209,7 +267,7 @@ def _uncalibrated() -> Rig:
                              velocity_gain=values["actuator.velocity_gain"],
                              differentiator_hz=values["actuator.differentiator_hz"],
                              pressure_gain=values["actuator.pressure_gain"])
-    return Rig(name="nceer-tendon", frame=shear_frame(STORIES_START, UNCONTROLLED_DAMPING),
+    return Rig(name="nceer-tendon", frame=stiffness_frame(story_stiffness(STORIES_START), UNCONTROLLED_DAMPING),
                torsion=TorsionalMode(frequency_hz=TORSION_HZ, damping=0.01, participation=0.0,
                                      sensor_shape=(0.0, 0.0, 0.0)),
                actuator=actuator, table=ShakeTable(mass=4500.0, bandwidth_hz=100.0, damping=0.7), sensors=sensors,

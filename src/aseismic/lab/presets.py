@@ -29,6 +29,9 @@ from aseismic.lab.experiment import (
 )
 from aseismic.lab.nceer import FIXED as _TENDON_FIXED
 from aseismic.lab.nceer import PINNED as _TENDON_PINNED
+from aseismic.lab.nceer import TEST_BAND_HZ as _TENDON_TEST_BAND_HZ
+from aseismic.lab.nceer import TEST_DRIFT as _TENDON_TEST_DRIFT
+from aseismic.lab.nceer import TEST_PERIOD_S as _TENDON_TEST_PERIOD_S
 from aseismic.lab.nceer import nceer_tendon
 from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
 from aseismic.signals import GROUND_ACCELERATION
@@ -188,13 +191,13 @@ SOURCES = {
     },
     "nceer-tendon": {
         "frame.masses": "printed: 6,250 lb distributed evenly among the three floors (L1329), 945 kg each",
-        "frame.shapes": ("assumed: a shear building (Chung et al.'s model is one, Example 1, L894); its three "
-                         "story stiffnesses set the bare frequencies"),
+        "frame.shapes": f"calibrated: {_TENDON_PINNED['frame.shapes']}",
         "frame.frequencies_hz": f"calibrated: {_TENDON_PINNED['frame.frequencies_hz']}",
         "frame.damping": f"calibrated: {_TENDON_PINNED['frame.damping']}",
-        "frame": ("the stories are calibrated with the frequencies; of the two shear buildings with these poles, "
-                          "the one whose first mode has Table 5.2's uncontrolled profile (x1/x3 = 0.29: 0.36, the "
-                          "other 0.08). Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does not describe it"),
+        "frame": ("the stiffness matrix (six entries) is calibrated with the frequencies and the shapes, from a shear "
+                  "building (Chung et al.'s model is one, Example 1, L894), which the poles alone fix but which puts "
+                  "a stiff top story on this building; Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does "
+                  "not describe it"),
         "torsion": "assumed: none (participation 0; the seed reports no torsional mode for this building)",
         "tendons.stiffness": "printed: k_0 = 8496 lb/in, 4 × 2124 (Example 2, L981: the same tendons)",
         "tendons.angle": "printed: 36° (Example 2, L981)",
@@ -345,10 +348,11 @@ def chapter_5_experiment() -> ExperimentSpec:
                                         poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
                                         csi=False)
     return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
-                          test=BroadbandTest(rms=53.0 * INCH, band=(0.0, 10.0), channel="a3", period=20.0, settle=8.0,
+                          test=BroadbandTest(rms=53.0 * INCH, band=_TENDON_TEST_BAND_HZ, channel="a3",
+                                             period=_TENDON_TEST_PERIOD_S, settle=8.0,
                                              search_period=20.0, search_settle=8.0, search_tolerance=0.02),
                           earthquake=EarthquakeTest(el_centro(), "a3", None, speed=2.0, amplitude=0.25, period=50.0),
-                          uncontrolled="zeroed", drift=0.01, relative_displacements=True)
+                          uncontrolled="zeroed", drift=_TENDON_TEST_DRIFT, relative_displacements=True)
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

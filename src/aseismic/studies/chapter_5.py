@@ -28,7 +28,7 @@ from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.controlled import controlled_modes, disconnected_sensor_tests
 from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests, run_experiment
-from aseismic.lab.nceer import tendon_poles
+from aseismic.lab.nceer import PROFILE, tendon_poles
 from aseismic.lab.presets import SOURCES, chapter_5_experiment
 from aseismic.lab.revised import measured_frequencies, model_test, revised_model
 from aseismic.provenance import provenance
@@ -46,6 +46,7 @@ COLUMNS = ["ẍa1 (in/s²)", "ẍa2 (in/s²)", "ẍa3 (in/s²)", "x1 (in)", "x2 
 UNIT = {**dict.fromkeys(("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "x_a"), INCH), "f": LBF, "u": 1.0}
 DAMPING_COLUMNS = ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
 DESIGNS = ROWS[1:]
+CALIBRATED_UNCONTROLLED = ("a3", *PROFILE)
 RULE_HZ = 20.0
 TITLES = {"5.2": "RMS Responses of Controlled System to Broadband Excitation (0–10 Hz)",
           "5.3": "Peak Responses of Controlled System for Quarter Scale El Centro Excitation",
@@ -179,7 +180,8 @@ def study_result(result: ExperimentResult, name: str, tables=TABLES, taft: dict 
     return StudyResult(
         name=name, tables=built, data={**checks(result, broadband, earthquake, taft, extras),
                                        "simulation": simulation},
-        provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale, drift=0.01,
+        provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
+                              drift=chapter_5_experiment().drift,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}))
 
 
@@ -221,8 +223,8 @@ def _simulation_note(number: str, runs) -> str:
 def _tolerance(number: str, label: str) -> list[float | None] | None:
     if number == "5.2" and label in DESIGNS:
         return [None] * (len(CHANNELS) - 1) + [5.0]  # the authority, calibrated
-    if number == "5.2" and label == "uncontrolled":
-        return [None, None, 1.0] + [None] * (len(CHANNELS) - 3)  # the test's level, calibrated
+    if number == "5.2" and label == "uncontrolled":  # the test's level (ẍa3) and the building's shapes, calibrated
+        return [1.0 if name in CALIBRATED_UNCONTROLLED else None for name in CHANNELS]
     return None
 
 
@@ -232,7 +234,8 @@ def _note(number: str, label: str, runs) -> str:
     suspect = SUSPECT.get((number, "Experimental", label))
     parts = []
     if number == "5.2":
-        parts.append("ẍa3 calibrated (the test's level)" if label == "uncontrolled" else "u_c calibrated (authority)")
+        parts.append("ẍa3 calibrated (the test's level); x1, x2, ẍa1 calibrated (the building's shapes, lab.nceer)"
+                     if label == "uncontrolled" else "u_c calibrated (authority)")
     if number == "5.3" and label == "uncontrolled":
         parts.append("El Centro N-S at 1/4 intensity, 2x speed: not calibrated")
     if suspect:
