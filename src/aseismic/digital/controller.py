@@ -187,8 +187,7 @@ class DigitalController:
         self.monitor.observe(k, y)
         v = self.C @ self.state + self.D @ y
         command, saturated = convert_values(v, self._dac_table)
-        for j in np.flatnonzero(saturated):
-            self.monitor.saturated(k, self.outputs[j], v[j], self._dac_table.span[j])
+        self._record_saturations(k, v, saturated)
         if self.monitor.tripped:
             command = np.zeros_like(command)
             self._pipe[:] = 0.0
@@ -241,43 +240,44 @@ class DigitalController:
         the monitor are memoryless, and the state does not depend on the command, so only the state
         recursion is a loop."""
         count = samples.shape[0]
-        start = self.sample
         y, _ = convert_values(samples, self._adc_table)
         v = np.empty((count, len(self.outputs)))
         x, a, b, c, d = self.state, self.A, self.B, self.C, self.D
         for k in range(count):
             v[k] = c @ x + d @ y[k]
             x = a @ x + b @ y[k]
-        self.state = x
         command, saturated = convert_values(v, self._dac_table)
-        breach = self.monitor.breaches(y)
         already = self.monitor.tripped
-        self.monitor.accumulate(y)
-        if already:
-            trip = 0 if count else None
-        else:
-            rows = np.flatnonzero(breach.any(axis=1) | saturated.any(axis=1))
-            trip = int(rows[0]) if rows.size else None
-            if trip is not None:
-                for i in np.flatnonzero(breach[trip]):
-                    self.monitor.exceeded(start + trip, i, y[trip, i])
-                for j in np.flatnonzero(saturated[trip]):
-                    self.monitor.saturated(start + trip, self.outputs[j], v[trip, j], self._dac_table.span[j])
+        rows = np.flatnonzero(self.monitor.breaches(y).any(axis=1) | saturated.any(axis=1))
+        trip = int(rows[0]) if rows.size and not already else None
+        # the pipe's commands, then this block's: row k is issued at sample k, the last delay_samples wait
+        line = np.vstack([np.roll(self._pipe, -self._head, axis=0), command])
+        off = 0 if already and count else trip
+        if off is not None:
+            line[off:] = 0.0  # the latch: zero from the trip on, the pipe cleared
+        self._finish_block(y, v, trip, x, line[count:])
+        return y, line[:count]
+
+    def _finish_block(self, converted, computed, trip, state, pipe) -> None:
+        """Leave the runtime as :meth:`step_values` would after a block of samples run elsewhere (:meth:`_run`):
+        the monitor accounts for the ``converted``
+        inputs (a row per sample) and records the events of row ``trip`` (None: the block did not trip
+        it) from them and the ``computed`` commands (v, before the D/A); the state becomes ``state``,
+        the latency pipe ``pipe`` (the next command to issue first)."""
+        start = self.sample
+        self.monitor.accumulate(converted)
         if trip is not None:
-            command[trip:] = 0.0
-        if self.delay_samples:
-            waiting = np.roll(self._pipe, -self._head, axis=0)
-            line = np.vstack([waiting, command])
-            issued = line[:count].copy()
-            self._pipe = line[count:count + self.delay_samples].copy()
-            self._head = 0
-            if trip is not None:
-                issued[trip:] = 0.0
-                self._pipe[:] = 0.0
-        else:
-            issued = command
-        self.sample = start + count
-        return y, issued
+            self.monitor.record_breaches(start + trip, converted[trip])
+            _, saturated = convert_values(computed[trip], self._dac_table)
+            self._record_saturations(start + trip, computed[trip], saturated)
+        self.state = state
+        self._pipe, self._head = pipe.copy(), 0
+        self.sample = start + converted.shape[0]
+
+    def _record_saturations(self, sample: int, computed: np.ndarray, saturated: np.ndarray) -> None:
+        """Tell the monitor of each command ``computed`` at ``sample`` that ``saturated`` its D/A."""
+        for j in np.flatnonzero(saturated):
+            self.monitor.saturated(sample, self.outputs[j], computed[j], self._dac_table.span[j])
 
     def oversampling(self, analog_fs: float) -> int:
         """``analog_fs / fs`` as an integer (an InputError if it is not one)."""

@@ -78,12 +78,16 @@ class SupervisoryMonitor:
         is then set and the breaches recorded, unless it was set already)."""
         y = np.asarray(values, dtype=float)
         self.accumulate(y[None, :])
+        return self.record_breaches(sample, y)
+
+    def record_breaches(self, sample: int, values) -> bool:
+        """Record each of ``values`` (one per channel, read at ``sample``) beyond its limit (unless the
+        latch was set before); True if one is."""
+        y = np.asarray(values, dtype=float)
         breach = self.breaches(y)
-        if not breach.any():
-            return False
         for k in np.flatnonzero(breach):
             self.exceeded(sample, k, y[k])
-        return True
+        return bool(breach.any())
 
     def breaches(self, values) -> np.ndarray:
         """Where ``values`` (one row per sample, a column per channel) exceed their limits."""
