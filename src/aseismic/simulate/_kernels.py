@@ -39,6 +39,7 @@ import functools
 import numpy as np
 from numba import njit
 
+from aseismic._kernels import matvec_add
 from aseismic.devices._kernels import (
     BINGHAM,
     BOUC_WEN,
@@ -63,15 +64,6 @@ _KIND_BITS = (BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT, MODIFIED_BOUC_WEN_B
 
 
 @njit(cache=True, inline="always")
-def _matvec_add(out, matrix, vector):
-    for i in range(matrix.shape[0]):
-        total = 0.0
-        for j in range(matrix.shape[1]):
-            total += matrix[i, j] * vector[j]
-        out[i] += total
-
-
-@njit(cache=True, inline="always")
 def _zero(vector):
     for i in range(vector.shape[0]):
         vector[i] = 0.0
@@ -80,8 +72,8 @@ def _zero(vector):
 @njit(cache=True, inline="always")
 def _attachment_motion(motion, attach_c, attach_d, s, u):
     _zero(motion)
-    _matvec_add(motion, attach_c, s)
-    _matvec_add(motion, attach_d, u)
+    matvec_add(motion, attach_c, s)
+    matvec_add(motion, attach_d, u)
 
 
 def _device_step(kind: int):
@@ -119,14 +111,14 @@ _generalized_step = _device_step(GENERALIZED)
 def _sample_controller(s, u, y, meas_c, meas_d, noise, k, xc, xc_next, ad, bd, cc, dc, demands):
     for i in range(y.shape[0]):
         y[i] = noise[k, i]
-    _matvec_add(y, meas_c, s)
-    _matvec_add(y, meas_d, u)
+    matvec_add(y, meas_c, s)
+    matvec_add(y, meas_d, u)
     _zero(demands)
-    _matvec_add(demands, cc, xc)
-    _matvec_add(demands, dc, y)
+    matvec_add(demands, cc, xc)
+    matvec_add(demands, dc, y)
     _zero(xc_next)
-    _matvec_add(xc_next, ad, xc)
-    _matvec_add(xc_next, bd, y)
+    matvec_add(xc_next, ad, xc)
+    matvec_add(xc_next, bd, y)
     for i in range(xc.shape[0]):
         xc[i] = xc_next[i]
 
@@ -259,8 +251,8 @@ def loop_kernel(mask: int):
                     u_next[i] = u[i]
                 u_next[0] = excitation[r, j + 1]
                 _zero(s_base)
-                _matvec_add(s_base, phi[r], s)
-                _matvec_add(s_base, gamma0[r], u)
+                matvec_add(s_base, phi[r], s)
+                matvec_add(s_base, gamma0[r], u)
                 # predictor: device forces held over the step
                 for i in range(ns):
                     s_next[i] = s_base[i] + gamma1[r, i, 0] * (u_next[0] - u[0])
@@ -296,7 +288,7 @@ def loop_kernel(mask: int):
                     u[i] = u_next[i]
                 for i in range(ns):
                     s[i] = s_base[i]
-                _matvec_add(s, gamma1[r], du)
+                matvec_add(s, gamma1[r], du)
 
     return kernel
 
