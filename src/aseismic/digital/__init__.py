@@ -13,9 +13,11 @@ from aseismic.digital.converters import (
 )
 from aseismic.digital.emulation import tustin
 from aseismic.digital.export import PRECISIONS, export_c
+from aseismic.digital.loop import ClosedLoopRun, DiscretePlant, run_closed_loop
 from aseismic.digital.loop_gain import LoopGainTest, experimental_loop_gain
 from aseismic.digital.monitor import LIMIT, SATURATION, Event, SupervisoryMonitor
 
-__all__ = ["LIMIT", "PRECISIONS", "SATURATION", "SEED_TOTAL_DELAY_S", "ControllerArrays", "ControllerRun",
-           "Converter", "ConverterTable", "DigitalController", "Event", "LoopGainTest", "SupervisoryMonitor",
-           "convert_values", "experimental_loop_gain", "export_c", "seed_converters", "seed_latency", "tustin"]
+__all__ = ["LIMIT", "PRECISIONS", "SATURATION", "SEED_TOTAL_DELAY_S", "ClosedLoopRun", "ControllerArrays",
+           "ControllerRun", "Converter", "ConverterTable", "DigitalController", "DiscretePlant", "Event",
+           "LoopGainTest", "SupervisoryMonitor", "convert_values", "experimental_loop_gain", "export_c",
+           "run_closed_loop", "seed_converters", "seed_latency", "tustin"]

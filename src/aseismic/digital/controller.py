@@ -259,8 +259,8 @@ class DigitalController:
         return y, line[:count]
 
     def _finish_block(self, converted, computed, trip, state, pipe) -> None:
-        """Leave the runtime as :meth:`step_values` would after a block of samples run elsewhere (:meth:`_run`):
-        the monitor accounts for the ``converted``
+        """Leave the runtime as :meth:`step_values` would after a block of samples run elsewhere (:meth:`_run`,
+        :func:`~aseismic.digital.loop.run_closed_loop`): the monitor accounts for the ``converted``
         inputs (a row per sample) and records the events of row ``trip`` (None: the block did not trip
         it) from them and the ``computed`` commands (v, before the D/A); the state becomes ``state``,
         the latency pipe ``pipe`` (the next command to issue first)."""

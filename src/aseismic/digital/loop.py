@@ -1,0 +1,155 @@
+"""The digital controller closed around a discrete linear plant, one compiled loop (numba).
+
+The plant's state ``z`` advances once per controller sample. At sample k, with ``w_k`` a row of
+exogenous samples (a drive, the ground), ``h_k`` the command issued at the previous sample (0 at
+k = 0) and ``u_k`` the command issued now, in this order::
+
+    y_k     = Cy z_k + Dyw w_k + Dyh h_k             the controller's inputs (SI)
+    u_k     = the DSP's command for gains · y_k       (DigitalController.step_values)
+    out_k   = Co z_k + Dow w_k + Doh h_k + Dou u_k    what is recorded
+    z_{k+1} = A z_k + Bw w_k + Bh h_k + Bu u_k
+
+The DSP's sample is the controller module's (A/D, monitor, v = C x + D y, D/A and its saturation
+shut-off, latch, latency pipe, x ← A x + B y); the loop is compiled in :mod:`aseismic.digital._kernels`.
+The fraction of a period of latency is the plant's: a plant discretized with the hold's timing
+carries it in ``Bh`` and ``Bu`` (the rig test's lifted recursion).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from aseismic import _validate
+from aseismic.digital._kernels import closed_loop
+from aseismic.digital.controller import DigitalController
+from aseismic.digital.converters import ConverterTable
+from aseismic.digital.monitor import Event
+from aseismic.errors import InputError, SimulationError
+
+__all__ = ["ClosedLoopRun", "DiscretePlant", "run_closed_loop"]
+
+_SHAPES = (("a", "states", "states"), ("bw", "states", "exogenous"), ("bh", "states", "commands"),
+           ("bu", "states", "commands"), ("cy", "inputs", "states"), ("dyw", "inputs", "exogenous"),
+           ("dyh", "inputs", "commands"), ("co", "outputs", "states"), ("dow", "outputs", "exogenous"),
+           ("doh", "outputs", "commands"), ("dou", "outputs", "commands"))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class DiscretePlant:
+    """The plant of the module docstring, one step per controller sample: ``a``, ``bw``, ``bh``,
+    ``bu`` advance the state, ``cy``, ``dyw``, ``dyh`` give the controller's inputs, ``co``,
+    ``dow``, ``doh``, ``dou`` the recorded outputs. Each is a finite 2-D array (kept as contiguous
+    float64); their numbers of states, exogenous inputs, commands, controller inputs and recorded
+    outputs must agree."""
+
+    a: np.ndarray
+    bw: np.ndarray
+    bh: np.ndarray
+    bu: np.ndarray
+    cy: np.ndarray
+    dyw: np.ndarray
+    dyh: np.ndarray
+    co: np.ndarray
+    dow: np.ndarray
+    doh: np.ndarray
+    dou: np.ndarray
+
+    def __post_init__(self):
+        sizes = {}
+        for field, rows, columns in _SHAPES:
+            matrix = np.ascontiguousarray(_validate.finite_array(getattr(self, field), field, ndim=2, min_size=0))
+            for axis, size in ((rows, matrix.shape[0]), (columns, matrix.shape[1])):
+                expected = sizes.setdefault(axis, size)
+                if size != expected:
+                    raise InputError(f"must be {rows} × {columns}: has {size} {axis}, the plant {expected}",
+                                     field=field)
+            object.__setattr__(self, field, matrix)
+
+    @property
+    def sizes(self) -> dict[str, int]:
+        """The numbers of states, exogenous inputs, commands, controller inputs and recorded outputs."""
+        return {"states": self.a.shape[0], "exogenous": self.bw.shape[1], "commands": self.bu.shape[1],
+                "inputs": self.cy.shape[0], "outputs": self.co.shape[0]}
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class ClosedLoopRun:
+    """A run of :func:`run_closed_loop`, a row per sample: the ``commands`` issued (a column per
+    controller output), the recorded ``outputs``, the controller's inputs as its A/D converters gave
+    them (``converted``); the monitor's ``events`` and the sample that tripped it (None: never)."""
+
+    commands: np.ndarray
+    outputs: np.ndarray
+    converted: np.ndarray
+    events: tuple[Event, ...]
+    tripped_at: int | None
+
+
+def run_closed_loop(controller: DigitalController | None, plant: DiscretePlant, exogenous,
+                    gains=None) -> ClosedLoopRun:
+    """Run ``controller`` closed around ``plant`` from rest (the controller reset, z = 0, h = 0)
+    over the rows of ``exogenous`` (samples × the plant's exogenous inputs); ``gains`` (one per
+    controller input, default 1) scale y to what the DSP reads. Without a controller the command is
+    0. The controller's runtime is left as :meth:`DigitalController.step_values` would leave it.
+    Raises SimulationError where a command is not finite or beyond ``_kernels.DIVERGED``."""
+    sizes, samples, scale = _checked(controller, plant, exogenous, gains)
+    if controller is not None:
+        controller.reset()
+    count = samples.shape[0]
+    commands, computed = np.zeros((count, sizes["commands"])), np.zeros((count, sizes["commands"]))
+    outputs, converted = np.zeros((count, sizes["outputs"])), np.zeros((count, sizes["inputs"]))
+    a, b, c, d, adc, dac, limits, delay = _dsp_arrays(controller, sizes)
+    state, pipe = np.zeros(a.shape[0]), np.zeros((delay, sizes["commands"]))
+    trip, diverged, head = closed_loop(plant.a, plant.bw, plant.bh, plant.bu, plant.cy, plant.dyw, plant.dyh,
+                                       plant.co, plant.dow, plant.doh, plant.dou, scale, samples, a, b, c, d, adc,
+                                       dac, limits, state, pipe, commands, outputs, converted, computed)
+    if diverged >= 0:
+        raise SimulationError(f"the closed loop diverged at t = {diverged / controller.fs:.3f} s", field="controller")
+    if controller is None:
+        return ClosedLoopRun(commands, outputs, converted, (), None)
+    tripped = None if trip < 0 else int(trip)
+    controller._finish_block(converted, computed, tripped, state, np.roll(pipe, -head, axis=0))
+    return ClosedLoopRun(commands, outputs, converted, tuple(controller.monitor.events), tripped)
+
+
+def _checked(controller, plant, exogenous, gains):
+    """The plant's sizes, checked against the controller's inputs and outputs, and the exogenous
+    samples and the gains as contiguous arrays of the plant's sizes."""
+    if not isinstance(plant, DiscretePlant):
+        raise InputError(f"must be a DiscretePlant, got {type(plant).__name__}", field="plant")
+    sizes = plant.sizes
+    if controller is not None:
+        if not isinstance(controller, DigitalController):
+            raise InputError(f"must be a DigitalController or None, got {type(controller).__name__}",
+                             field="controller")
+        if (len(controller.inputs), len(controller.outputs)) != (sizes["inputs"], sizes["commands"]):
+            raise InputError(f"has {len(controller.inputs)} input(s) and {len(controller.outputs)} output(s); the "
+                             f"plant gives {sizes['inputs']} and takes {sizes['commands']}", field="controller")
+    samples = _validate.finite_array(exogenous, "exogenous", ndim=2, min_size=0)
+    if samples.shape[1] != sizes["exogenous"]:
+        raise InputError(f"must have {sizes['exogenous']} column(s), one per exogenous input, got "
+                         f"{samples.shape[1]}", field="exogenous")
+    scale = np.ones(sizes["inputs"]) if gains is None else _validate.finite_array(gains, "gains", ndim=1, min_size=0)
+    if scale.size != sizes["inputs"]:
+        raise InputError(f"must hold {sizes['inputs']} value(s), one per controller input, got {scale.size}",
+                         field="gains")
+    return sizes, np.ascontiguousarray(samples), np.ascontiguousarray(scale)
+
+
+def _dsp_arrays(controller, sizes):
+    """The kernel's controller: a, b, c, d, the A/D and D/A tables as rows (step, inverse, low,
+    high, span), the limits and the whole-sample delay; without a controller, one that commands 0."""
+    if controller is None:
+        inputs, commands = sizes["inputs"], sizes["commands"]
+        return (np.zeros((0, 0)), np.zeros((0, inputs)), np.zeros((commands, 0)), np.zeros((commands, inputs)),
+                _rows(ConverterTable.of([None] * inputs)), _rows(ConverterTable.of([None] * commands)),
+                np.full(inputs, np.inf), 0)
+    arrays = controller.arrays()
+    return (arrays.a, arrays.b, arrays.c, arrays.d, _rows(arrays.adc), _rows(arrays.dac), arrays.limits,
+            arrays.delay_samples)
+
+
+def _rows(table: ConverterTable) -> np.ndarray:
+    return np.array([table.step, table.inverse, table.low, table.high, table.span])
