@@ -9,8 +9,10 @@ sum of two parts:
   too);
 - the **control part**, the response to the command from rest: the rig and the anti-aliasing
   filters discretized exactly on the fine grid (zero-order hold), the command updated a latency
-  after each sampling instant and held (:meth:`DigitalController.step` issues it, with its A/D and
-  D/A converters, whole-sample delay and supervisory monitor).
+  after each sampling instant and held; the recursion lifted to the DSP's period is the plant the
+  controller is closed around (:func:`~aseismic.digital.run_closed_loop`, compiled: the DSP's
+  sample as :meth:`DigitalController.step` runs it, with its A/D and D/A converters and supervisory
+  monitor).
 
 At each sampling instant the controller reads the two parts' sum, as the DSP's A/D converters
 would. With no controller (uncontrolled, zeroed control) only the drive part exists. The run lasts
@@ -28,8 +30,8 @@ import scipy.linalg
 import scipy.signal
 
 from aseismic import _validate
-from aseismic.digital import DigitalController
-from aseismic.errors import InputError, SimulationError
+from aseismic.digital import DigitalController, DiscretePlant, run_closed_loop
+from aseismic.errors import InputError
 from aseismic.lab.rig import Rig
 from aseismic.lab.testbed import periodic_response, with_sensor_noise
 from aseismic.measure.acquisition import AntiAliasFilter
@@ -143,26 +145,22 @@ def _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt
     lifted, before, after = _lift(step, step_in, ratio, _update_step(controller, ratio))
     radius = _spectral_radius(lifted, before, after, read * gains[:, None], read_u * gains, controller)
     report = np.hstack([c, np.zeros((len(names), step.shape[0] - c.shape[1]))])
+    sampled = _sampled_rig(lifted, before, after, read, read_u, np.vstack([report, read]), np.concatenate([d, read_u]))
     drive_measured = np.column_stack([drive_part[name] for name in inputs]) if inputs else np.zeros((samples, 0))
-    z = np.zeros(step.shape[0])
-    held = 0.0
-    u = np.zeros(samples)
-    truth = np.zeros((samples, len(names)))
-    filtered = np.zeros((samples, len(inputs)))
-    controller.reset()
-    for k in range(samples):
-        sensed = read @ z + read_u * held
-        filtered[k] = sensed
-        truth[k] = report @ z + d * held
-        command = controller.step_values((drive_measured[k] + sensed) * gains)[0]
-        u[k] = command
-        z = lifted @ z + before * held + after * command
-        held = command
-        if not np.isfinite(command) or abs(command) > 1e6:
-            raise SimulationError(f"the closed loop diverged at t = {k / controller.fs:.3f} s", field="controller")
-    control = {name: truth[:, i] for i, name in enumerate(names)}
-    control.update({name: filtered[:, j] for j, name in enumerate(inputs)})
-    return control, u, tuple(controller.monitor.events), radius
+    run = run_closed_loop(controller, sampled, drive_measured, gains)
+    # the rig's outputs, then what the sensors read through their filters (it replaces a measured output's truth)
+    control = dict(zip(names + inputs, run.outputs.T))
+    return control, run.commands[:, 0], run.events, radius
+
+
+def _sampled_rig(lifted, before, after, read, read_u, record, record_u) -> DiscretePlant:
+    """The lifted recursion as the closed loop's plant: the exogenous input is the drive part of what
+    the sensors read (added to the control part's ``read z + read_u h``); ``record z + record_u h``
+    is recorded, h the command held from the previous sample."""
+    size, count = lifted.shape[0], read.shape[0]
+    return DiscretePlant(a=lifted, bw=np.zeros((size, count)), bh=before[:, None], bu=after[:, None], cy=read,
+                         dyw=np.eye(count), dyh=read_u[:, None], co=record, dow=np.zeros((record.shape[0], count)),
+                         doh=record_u[:, None], dou=np.zeros((record.shape[0], 1)))
 
 
 def _filtered_fine_system(column, rows, filt, fine):
