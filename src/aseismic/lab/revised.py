@@ -18,7 +18,7 @@ import numpy as np
 import scipy.linalg
 
 from aseismic import _validate
-from aseismic.digital import DigitalController
+from aseismic.digital import DigitalController, DiscretePlant, run_closed_loop
 from aseismic.errors import InputError
 from aseismic.identify.linear import identify_linear
 from aseismic.identify.realize import modal_properties
@@ -71,7 +71,7 @@ def model_test(model: ct.StateSpace, ground: np.ndarray, fs: float, to_si: dict,
                controller: DigitalController | None = None) -> dict[str, np.ndarray]:
     """``model`` under the ground input ``ground`` (the model's units, sampled at ``fs``) with
     ``controller`` (its inputs: model outputs; at ``fs``) or u = 0; each output times ``to_si``'s
-    factor (1 where absent), and ``u``."""
+    factor (1 where absent), and ``u``. Raises SimulationError if the closed loop diverges."""
     rate = _validate.positive(fs, "fs")
     values = _validate.finite_array(ground, "ground", ndim=1, min_size=2)
     if controller is not None and abs(controller.fs - rate) > 1e-9 * rate:
@@ -81,14 +81,10 @@ def model_test(model: ct.StateSpace, ground: np.ndarray, fs: float, to_si: dict,
     a, b, c, d = (np.asarray(m, float) for m in (discrete.A, discrete.B, discrete.C, discrete.D))
     g, k = inputs.index(GROUND_ACCELERATION), inputs.index("u")
     rows = [] if controller is None else [outputs.index(name) for name in controller.inputs]
-    state, history, commands = np.zeros(a.shape[0]), np.zeros((values.size, len(outputs))), np.zeros(values.size)
-    if controller is not None:
-        controller.reset()
-    for n, ground_n in enumerate(values):
-        free = c @ state + d[:, g] * ground_n
-        command = 0.0 if controller is None else float(controller.step_values(free[rows])[0])
-        history[n] = free + d[:, k] * command
-        commands[n] = command
-        state = a @ state + b[:, g] * ground_n + b[:, k] * command
-    found = {name: history[:, i] * to_si.get(name, 1.0) for i, name in enumerate(outputs)}
-    return {**found, "u": commands}
+    # the command acts at its own sample (no hold from the previous one: bh, dyh, doh are zero)
+    sampled = DiscretePlant(a=a, bw=b[:, [g]], bh=np.zeros((a.shape[0], 1)), bu=b[:, [k]], cy=c[rows],
+                            dyw=d[rows][:, [g]], dyh=np.zeros((len(rows), 1)), co=c, dow=d[:, [g]],
+                            doh=np.zeros((c.shape[0], 1)), dou=d[:, [k]])
+    run = run_closed_loop(controller, sampled, values[:, None])
+    found = {name: run.outputs[:, i] * to_si.get(name, 1.0) for i, name in enumerate(outputs)}
+    return {**found, "u": run.commands[:, 0]}
