@@ -252,9 +252,9 @@ class DigitalController:
         trip = int(rows[0]) if rows.size and not already else None
         # the pipe's commands, then this block's: row k is issued at sample k, the last delay_samples wait
         line = np.vstack([np.roll(self._pipe, -self._head, axis=0), command])
-        off = 0 if already and count else trip
-        if off is not None:
-            line[off:] = 0.0  # the latch: zero from the trip on, the pipe cleared
+        zero_from = 0 if already and count else trip
+        if zero_from is not None:
+            line[zero_from:] = 0.0  # the latch: nothing issued from the trip on, the pipe cleared
         self._finish_block(y, v, trip, x, line[count:])
         return y, line[:count]
 
