@@ -1,6 +1,7 @@
 """``aseismic experiment``: a short run through the command, its outputs, ``aseismic identify`` on
 the records it writes, and bad configs refused with one line and exit 2 before anything runs."""
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -9,6 +10,7 @@ import pytest
 
 from aseismic.cli import main
 from aseismic.errors import InputError
+from aseismic.lab.presets import chapter_5_experiment
 from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
 
@@ -24,14 +26,19 @@ SHORT = {  # a cheaper run than the example's: shorter records and test, a given
 }
 
 
-def config(tmp_path, changes=SHORT, extra=""):
-    text = EXAMPLE.read_text()
+def edited(example, tmp_path, changes, extra=""):
+    """``example`` with each of ``changes`` (old → new, each present) and ``extra`` appended, in ``tmp_path``."""
+    text = example.read_text()
     for old, new in changes.items():
         assert old in text, old
         text = text.replace(old, new)
-    path = tmp_path / "experiment.toml"
+    path = tmp_path / example.name
     path.write_text(text + extra)
     return path
+
+
+def config(tmp_path, changes=SHORT, extra=""):
+    return edited(EXAMPLE, tmp_path, changes, extra)
 
 
 @pytest.fixture(scope="module")
@@ -129,13 +136,7 @@ AMD_SHORT = {  # the chapter 6 config, cheaper: shorter records, tests and earth
 
 
 def amd_config(tmp_path, changes=AMD_SHORT):
-    text = AMD_EXAMPLE.read_text()
-    for old, new in changes.items():
-        assert old in text, old
-        text = text.replace(old, new)
-    path = tmp_path / "chapter-6.toml"
-    path.write_text(text)
-    return path
+    return edited(AMD_EXAMPLE, tmp_path, changes)
 
 
 def test_the_mass_driver_experiment_writes_tables_6_2_and_6_3(tmp_path):
@@ -179,4 +180,66 @@ def test_the_mass_driver_experiment_writes_tables_6_2_and_6_3(tmp_path):
 def test_bad_mass_driver_configs_name_the_key(tmp_path, changes, field):
     with pytest.raises(InputError) as error:
         workflow.load(amd_config(tmp_path, changes))
+    assert error.value.field == field
+
+
+TENDON_EXAMPLE = EXAMPLES / "chapter-5.toml"
+TENDON_SHORT = {  # the chapter 5 config, cheaper: shorter records and tests, given authorities (about the calibrated)
+    "duration = 800.0": "duration = 400.0",
+    "period = 20.0\nsettle = 8.0": "period = 10.0\nsettle = 4.0",
+    "command_rms = 0.162": "control_weight = 220.0",
+    "command_rms = 0.125": "control_weight = 110.0",
+    "command_rms = 0.168": "control_weight = 2.8",
+    "command_rms = 0.21": "control_weight = 0.67",
+    "command_rms = 0.22": "control_weight = 0.61",
+}
+
+
+def tendon_config(tmp_path, changes=TENDON_SHORT):
+    return edited(TENDON_EXAMPLE, tmp_path, changes)
+
+
+def test_the_chapter_5_example_is_the_presets_experiment():
+    loaded, preset = workflow.load(TENDON_EXAMPLE).spec, chapter_5_experiment()
+    for name in ("rig", "identification", "designs", "dsp_fs", "rule", "uncontrolled", "drift",
+                 "relative_displacements"):
+        assert getattr(loaded, name) == getattr(preset, name), name
+    assert loaded.test.rms == pytest.approx(preset.test.rms, rel=1e-12)  # 53.0 in/s² written in m/s²
+    assert dataclasses.replace(loaded.test, rms=preset.test.rms) == preset.test
+    quake, expected = loaded.earthquake, preset.earthquake
+    assert (quake.channel, quake.peak, quake.amplitude, quake.speed, quake.tail, quake.period) == (
+        expected.channel, expected.peak, expected.amplitude, expected.speed, expected.tail, expected.period)
+
+
+def test_the_tendon_experiment_writes_tables_5_2_5_3_and_5_5(tmp_path):
+    main(["experiment", str(tendon_config(tmp_path)), "--out", str(tmp_path / "out")])
+    out = tmp_path / "out"
+    tables = {number: json.loads((out / f"table-{number}.json").read_text()) for number in ("5.2", "5.3", "5.5")}
+    labels = ["uncontrolled", "A", "B", "C", "D", "E"]
+    assert [row["label"] for row in tables["5.2"]["rows"] if row["section"] == "Experimental"] == labels
+    assert [row["label"] for row in tables["5.5"]["rows"]] == labels
+    uncontrolled = tables["5.2"]["rows"][0]["values"]
+    assert uncontrolled[2] == pytest.approx(53.0, rel=1e-3)  # the level: ẍa3 in in/s²
+    for row in tables["5.2"]["rows"][1:6]:
+        assert row["values"][2] < uncontrolled[2], row["label"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["designs"]["E"]["control_weight"] == 0.61
+    assert set(summary["disconnected_sensor_E"]) == {"x_a", "a1", "a2", "a3", "xg_dd"}
+    with h5py.File(out / "tests.h5") as tests:
+        assert {"earthquake-Uncontrolled", "earthquake-E"} <= set(tests["tests"])
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({"amplitude = 0.25": "amplitude = 0.25\ncalibrate = { channel = \"a3\", peak = 4.0 }"}, "earthquake"),
+    ({"amplitude = 0.25": "amplitude = -0.25"}, "earthquake.amplitude"),
+    ({"drift = 0.01": "drift = 0.7"}, "test.drift"),
+    ({"search_tolerance = 0.02": "search_tolerance = -0.02"}, "test.search_tolerance"),
+    ({"relative_displacements = true": 'relative_displacements = "yes"'}, "identification.relative_displacements"),
+    ({"d2 = { x2 = 1000.0, x1 = -1000.0 }": 'd2 = { x2 = 1000.0, x1 = "minus" }'}, "design[1].weights.d2.x1"),
+    ({'measurements = ["x_a", "a1", "a2", "a3", "xg_dd"]': 'measurements = ["x_a", "x_g"]'},
+     "design[4].measurements"),
+])
+def test_bad_tendon_configs_name_the_key(tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(tendon_config(tmp_path, changes))
     assert error.value.field == field

@@ -272,6 +272,7 @@ class ExperimentResult:
     earthquake_scale: float | None = None
     test_rig: Rig | None = None
     model: ct.StateSpace | None = None
+    spec: ExperimentSpec | None = None  # what was run
 
     @property
     def tested(self) -> Rig:
@@ -317,7 +318,7 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
         earthquake, earthquake_scale = earthquake_tests(tested, spec, outcomes)
     return ExperimentResult(rig, tuple(calibrations), records, identified, uncontrolled, zeroed, tuple(outcomes),
                             scale, earthquake, earthquake_scale, tested if spec.drift else None,
-                            None if model is identified.reduced else model)
+                            None if model is identified.reduced else model, spec)
 
 
 def design_model(identified: ct.StateSpace, rig: Rig, spec: ExperimentSpec) -> ct.StateSpace:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -47,7 +48,7 @@ UNIT = {**dict.fromkeys(("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "x_a"),
 DAMPING_COLUMNS = ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
 DESIGNS = ROWS[1:]
 CALIBRATED_UNCONTROLLED = ("a3", *PROFILE)
-RULE_HZ = 20.0
+DISCONNECTED = "E"  # the design whose channels the disconnected-sensor test zeroes in turn
 TITLES = {"5.2": "RMS Responses of Controlled System to Broadband Excitation (0–10 Hz)",
           "5.3": "Peak Responses of Controlled System for Quarter Scale El Centro Excitation",
           "5.4": "Peak Response of Controlled System to One-Half Scale Taft Earthquake Excitation",
@@ -68,6 +69,7 @@ class Options:
 
 
 _SHARED: dict = {}
+_DERIVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _experiment(progress: Callable | None = None) -> ExperimentResult:
@@ -77,35 +79,48 @@ def _experiment(progress: Callable | None = None) -> ExperimentResult:
     return _SHARED["result"]
 
 
+def _derived(result: ExperimentResult, key: str, compute: Callable) -> dict:
+    """``compute(result)``, once per experiment result and ``key``."""
+    found = _DERIVED.setdefault(result, {})
+    if key not in found:
+        found[key] = compute(result)
+    return found[key]
+
+
 def _extras(result: ExperimentResult) -> dict:
-    """Table 5.5's damping and the disconnected-sensor test of E, computed once per process."""
-    if "extras" not in _SHARED:
-        spec = chapter_5_experiment()
-        frequencies = [f for f, _ in tendon_poles(result.tested)["building"]]
-        modes = {"uncontrolled": controlled_modes(result.tested, None, frequencies)}
-        modes |= {d.spec.name: controlled_modes(result.tested, d.controller, frequencies) for d in result.designs}
-        best = next(d for d in result.designs if d.spec.name == "E")
-        _SHARED["extras"] = {"modes": modes, "disconnected": disconnected_sensor_tests(result.tested, spec, best)}
-    return _SHARED["extras"]
+    """Table 5.5's damping and the disconnected-sensor test of E."""
+    return _derived(result, "extras", _computed_extras)
+
+
+def _computed_extras(result: ExperimentResult) -> dict:
+    frequencies = [f for f, _ in tendon_poles(result.tested)["building"]]
+    modes = {"uncontrolled": controlled_modes(result.tested, None, frequencies)}
+    modes |= {d.spec.name: controlled_modes(result.tested, d.controller, frequencies) for d in result.designs}
+    best = next((d for d in result.designs if d.spec.name == DISCONNECTED and d.passed), None)
+    return {"modes": modes,
+            "disconnected": {} if best is None else disconnected_sensor_tests(result.tested, result.spec, best)}
 
 
 def _simulation(result: ExperimentResult) -> dict:
-    """The simulation halves of Tables 5.2 and 5.3 (see the module docstring), computed once per process."""
-    if "simulation" not in _SHARED:
-        plan = chapter_5_experiment().identification
-        identified, _ = modal_properties(result.identification.reduced)
-        old = sorted(float(f) for f in identified)[:3]
-        new = measured_frequencies(result.tested, plan, old, band=(plan.fit_band[0], RULE_HZ))
-        model = revised_model(result.design_model, old, new)
-        broadband = result.uncontrolled
-        period = broadband.period_samples
-        steady = np.tile(broadband.measured["xg_dd"][-period:], 3)
+    """The simulation halves of Tables 5.2 and 5.3 (see the module docstring)."""
+    return _derived(result, "simulation", _computed_simulation)
+
+
+def _computed_simulation(result: ExperimentResult) -> dict:
+    plan = result.spec.identification
+    identified, _ = modal_properties(result.identification.reduced)
+    old = sorted(float(f) for f in identified)[:3]
+    new = measured_frequencies(result.tested, plan, old, band=(plan.fit_band[0], result.spec.rule.above_hz))
+    model = revised_model(result.design_model, old, new)
+    broadband = result.uncontrolled
+    period = broadband.period_samples
+    steady = np.tile(broadband.measured["xg_dd"][-period:], 3)
+    found = {"frequencies_hz": {"identified": old, "measured_on_softened_rig": new},
+             "5.2": _simulated(result, model, steady, broadband.fs, "rms", period)}
+    if result.earthquake:
         quake = result.earthquake["Uncontrolled"].measured["xg_dd"]
-        _SHARED["simulation"] = {
-            "frequencies_hz": {"identified": old, "measured_on_softened_rig": new},
-            "5.2": _simulated(result, model, steady, broadband.fs, "rms", period),
-            "5.3": _simulated(result, model, quake, broadband.fs, "peak", None)}
-    return _SHARED["simulation"]
+        found["5.3"] = _simulated(result, model, quake, broadband.fs, "peak", None)
+    return found
 
 
 def _simulated(result, model, ground, fs, statistic, last) -> dict[str, list[float | None]]:
@@ -140,7 +155,7 @@ def taft_runs(result: ExperimentResult, record: GroundMotion) -> dict[str, RigRu
     """Table 5.4's tests: ``record`` at ½ intensity, 2× speed, uncontrolled and each design."""
     played = record.duration / 2.0
     test = EarthquakeTest(record, "a3", None, speed=2.0, amplitude=0.5, period=played + 15.0)
-    spec = dataclasses.replace(chapter_5_experiment(), earthquake=test)
+    spec = dataclasses.replace(result.spec, earthquake=test)
     runs, _ = earthquake_tests(result.tested, spec, result.designs)
     return runs
 
@@ -181,7 +196,7 @@ def study_result(result: ExperimentResult, name: str, tables=TABLES, taft: dict 
         name=name, tables=built, data={**checks(result, broadband, earthquake, taft, extras),
                                        "simulation": simulation},
         provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
-                              drift=chapter_5_experiment().drift,
+                              drift=result.spec.drift,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}))
 
 
@@ -279,7 +294,7 @@ def checks(result: ExperimentResult, broadband, earthquake, taft, extras) -> dic
         "identified_states": {"full": result.identification.full.nstates,
                               "reduced": result.identification.reduced.nstates},
         "broadband_drive_scale": result.drive_scale,
-        "designs": {d.spec.name: design_checks(result, d, RULE_HZ) for d in result.designs},
+        "designs": {d.spec.name: design_checks(result, d, result.spec.rule.above_hz) for d in result.designs},
         "reductions_percent": {"5.2": reductions(broadband, "rms")},
         "seed_reductions_percent": {"5.2": seed_reductions("5.2"), "5.3": seed_reductions("5.3")},
     }

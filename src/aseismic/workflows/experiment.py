@@ -2,10 +2,11 @@
 
 The config names a rig preset (and any parameters to change), what to calibrate, the
 identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
-``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the chapter 4
-config. The run writes the rms table beside the seed's Table 4.1, the checks (``summary.json``),
-the identification records (``records.h5``, the layout ``aseismic identify`` reads), the
-identified model (``model.h5``), the closed-loop test records (``tests.h5``) and the figures.
+``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the
+chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
+5.3 and 5.5 for the tendons; 6.2 and 6.3 for the mass driver), the checks (``summary.json``), the
+identification records (``records.h5``, the layout ``aseismic identify`` reads), the identified
+model (``model.h5``), the closed-loop test records (``tests.h5``) and the figures.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
+from aseismic import _validate
 from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
@@ -36,7 +38,8 @@ from aseismic.workflows.config import Section, read_toml
 __all__ = ["ExperimentSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/experiment"
-_CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "earthquake.channel": "earthquake.calibrate.channel"}
+_CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift",
+                  "earthquake.channel": "earthquake.calibrate.channel"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,13 +55,16 @@ def load(path) -> ExperimentSetup:
     calibrate = root.section("calibrate", required=False)
     sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, rig.channels)
     calibrate.done()
-    identification = _identification(root.section("identification", required=False))
+    identification_section = root.section("identification", required=False)
+    relative_displacements = identification_section.typed("relative_displacements", bool, False)
+    identification = _identification(identification_section)
     dsp = root.section("dsp", required=False)
     dsp_fs = positive(dsp.get("fs", 1000.0), "dsp.fs")
     dsp.done()
     rule = _rule(root.section("loop_gain", required=False))
     test_section = root.section("test", required=False)
     uncontrolled = test_section.typed("uncontrolled", str, "detached")
+    drift = test_section.number("drift", 0.0)
     test = _test(test_section)
     earthquake = _earthquake(root.section("earthquake", required=False), Path(path).parent)
     designs = _designs(root.get("design", required=True), rig.channels)
@@ -69,7 +75,7 @@ def load(path) -> ExperimentSetup:
     try:
         spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
                               test=test, sensor_gain=sensor_gain, table=table, earthquake=earthquake,
-                              uncontrolled=uncontrolled)
+                              uncontrolled=uncontrolled, drift=drift, relative_displacements=relative_displacements)
     except InputError as exc:
         raise exc.with_field(_CONFIG_FIELDS.get(exc.field, exc.field)) from None
     return ExperimentSetup(spec, directory)
@@ -150,14 +156,22 @@ def _test(section: Section) -> BroadbandTest:
                          channel=section.typed("channel", str, base.channel),
                          period=positive(section.get("period", base.period), "test.period"),
                          settle=non_negative(section.get("settle", base.settle), "test.settle"),
-                         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "test.seed"))
+                         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "test.seed"),
+                         search_period=positive(section.get("search_period", base.search_period),
+                                                "test.search_period"),
+                         search_settle=non_negative(section.get("search_settle", base.search_settle),
+                                                    "test.search_settle"),
+                         search_tolerance=positive(section.get("search_tolerance", base.search_tolerance),
+                                                   "test.search_tolerance"))
     section.done()
     return test
 
 
 def _earthquake(section: Section, base: Path) -> EarthquakeTest | None:
     """``[earthquake]``: ``record`` ("el-centro", the package's, or a file beside the config), the
-    ``speed``, the uncontrolled peak ``{ channel, peak }`` its amplitude is set to, ``tail``, ``period``."""
+    ``speed``, its amplitude either set so the uncontrolled peak ``calibrate = { channel, peak }`` is
+    reached or given as a fraction of the record's (``amplitude``, with the ``channel`` whose peak is
+    reported), ``tail``, ``period``."""
     if not section.table:
         section.done()
         return None
@@ -166,16 +180,28 @@ def _earthquake(section: Section, base: Path) -> EarthquakeTest | None:
         record = el_centro() if source == "el-centro" else load_record(base / source)
     except InputError as exc:
         raise exc.with_field("earthquake.record") from None
-    target = section.section("calibrate")
-    channel, peak = target.typed("channel", str, required=True), target.get("peak", required=True)
-    target.done()
+    channel, peak, amplitude = _earthquake_level(section)
     base_test = EarthquakeTest(record, channel, 1.0)
-    test = EarthquakeTest(record, channel, positive(peak, "earthquake.calibrate.peak"),
+    test = EarthquakeTest(record, channel, peak, amplitude=amplitude,
                           speed=positive(section.get("speed", base_test.speed), "earthquake.speed"),
                           tail=non_negative(section.get("tail", base_test.tail), "earthquake.tail"),
                           period=positive(section.get("period", base_test.period), "earthquake.period"))
     section.done()
     return test
+
+
+def _earthquake_level(section: Section) -> tuple[str, float | None, float | None]:
+    """(channel, calibrated peak or None, amplitude or None) from ``calibrate`` or ``amplitude``."""
+    amplitude = section.get("amplitude")
+    if (amplitude is None) == ("calibrate" not in section.table):
+        raise InputError("give one of calibrate = { channel, peak } and amplitude", field="earthquake")
+    if amplitude is not None:
+        return (section.typed("channel", str, GROUND_ACCELERATION), None,
+                positive(amplitude, "earthquake.amplitude"))
+    target = section.section("calibrate")
+    channel, peak = target.typed("channel", str, required=True), target.get("peak", required=True)
+    target.done()
+    return channel, positive(peak, "earthquake.calibrate.peak"), None
 
 
 def _rolloff(section: Section) -> RollOff | None:
@@ -199,6 +225,21 @@ def _ground_filter(section: Section) -> tuple[float, float] | None:
     return found
 
 
+def _weights(section: Section) -> dict:
+    """A design's ``weights``: output name = number, or a name for a combination of outputs =
+    { output = coefficient, ... } (an interstory drift: ``d2 = { x2 = 1.0, x1 = -1.0 }``)."""
+    table = section.typed("weights", dict, required=True)
+    weights = {}
+    for name, value in table.items():
+        field = f"{section.field('weights')}.{name}"
+        if isinstance(value, dict):
+            weights[name] = {output: _validate.finite_number(coefficient, f"{field}.{output}")
+                             for output, coefficient in value.items()}
+        else:
+            weights[name] = _validate.finite_number(value, field)
+    return weights
+
+
 def _designs(tables, channels) -> tuple[DesignSpec, ...]:
     if not isinstance(tables, list) or not tables:
         raise InputError("must be one or more [[design]] tables", field="design")
@@ -209,8 +250,8 @@ def _designs(tables, channels) -> tuple[DesignSpec, ...]:
         if name in names:
             raise InputError(f"names {name!r} twice", field=f"design[{k}].name")
         names.add(name)
-        weights = section.table_of_numbers("weights", required=True)
-        measurements = section.names("measurements", list(channels), choices=channels)
+        weights = _weights(section)
+        measurements = section.names("measurements", list(channels), choices=(*channels, GROUND_ACCELERATION))
         noise_ratio = positive(section.get("noise_ratio", 50.0), section.field("noise_ratio"))
         weight = section.get("control_weight")
         targets = [(key, channel) for key, channel in (("force_rms", "f"), ("command_rms", "u"))
@@ -231,9 +272,13 @@ def _designs(tables, channels) -> tuple[DesignSpec, ...]:
 
 
 def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyResult]:
-    """The experiment and its table: Table 6.2's (and 6.3's) layout for a mass-driver rig, Table
-    4.1's for the bracing."""
+    """The experiment and its tables: Tables 5.2, 5.3 (with an earthquake) and 5.5's layout for a
+    tendon rig, Table 6.2's (and 6.3's) for a mass-driver rig, Table 4.1's for the bracing."""
     found = run_experiment(setup.spec, progress)
+    if setup.spec.rig.tendons is not None:
+        from aseismic.studies.chapter_5 import study_result
+        tables = ("5.2", "5.3", "5.5") if setup.spec.earthquake is not None else ("5.2", "5.5")
+        return found, study_result(found, "experiment", tables=tables)
     if setup.spec.rig.mass_driver is not None:
         from aseismic.studies.chapter_6 import study_result
     else:
