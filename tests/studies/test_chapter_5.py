@@ -1,7 +1,6 @@
 """Seed Tables 5.2–5.5 on the virtual laboratory: the chapter 5 procedure once (shared with
-``reproduce``'s cache, about 2 minutes on two cores), and the acceptance of issue 10's chapter 5 part
-checked on it. With ``-m slow``: the full table belongs to ``reproduce``; every run checks the
-procedure on short records (test_chapter_5_short.py).
+``reproduce``'s cache, about a minute on two cores), and the acceptance of issue 10's chapter 5 part
+checked on it (the procedure on short records, through a config: tests/workflows/test_experiment.py).
 
 What holds: the table layout and registration, the 17 → 10 state model, every authority within 5 % of
 its printed rms command, every design stable on the drifted rig without a shut-off, the simulation
@@ -22,8 +21,6 @@ import pytest
 from aseismic.excitation import el_centro
 from aseismic.studies import chapter_5
 from aseismic.studies.registry import reproducible
-
-pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
