@@ -29,14 +29,19 @@ tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its line
   the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
   the lab drives it through the *bare* table's compensation (:meth:`Rig.drive`), so the
   acceleration would be flat without a specimen.
+- **Attachment** (:class:`Attachment`, optional): a compliant bracket between the device in the
+  bracing's place and floor 1: its node ``x_n`` (relative to the table) carries ``mass`` (taken
+  from floor 1's) and joins floor 1 through the spring ``stiffness``; the bracing's actuator and the
+  ``floor_force`` input act on the node, and the stroke ``x_p`` reads it (seed ch. 9's damper LVDT
+  reads less than floor 1 in every column of Tables 9.3–9.6).
 
 :meth:`Rig.plant` is the continuous model: inputs ``drive`` (the table's displacement command, m)
 and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), the stroke (``x_p`` or ``x_a``,
 the actuator's position sensor), the floor accelerations ``a1..a3`` (m/s², absolute, with
 the torsional component where the sensors sit), the mass driver's absolute acceleration ``a_m``,
-the actuator force ``f`` (N), and ``x1..x3``, ``d1..d3`` for reporting. With ``attached=False`` the
-actuator is out: the bracing disconnected, the moving mass clamped to its floor, or the tendons and
-their frame removed; f = 0.
+the actuator force ``f`` (N), and ``x1..x3``, ``d1..d3`` (with an attachment ``x_n``) for reporting.
+With ``attached=False`` the actuator is out: the bracing disconnected, the moving mass clamped to its
+floor, or the tendons and their frame removed; f = 0.
 """
 
 from __future__ import annotations
@@ -50,8 +55,8 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.linear_systems import resolvent_response
 
-__all__ = ["FLOORS", "FULL_SCALE_V", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator", "ShakeTable",
-           "Tendons", "TorsionalMode"]
+__all__ = ["FLOORS", "FULL_SCALE_V", "Attachment", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator",
+           "ShakeTable", "Tendons", "TorsionalMode"]
 
 FLOORS = 3
 
@@ -197,6 +202,20 @@ class Tendons:
 
 
 @dataclasses.dataclass(frozen=True)
+class Attachment:
+    """A compliant attachment between the device in the bracing's place and floor 1: a spring of
+    ``stiffness`` (N/m) from floor 1 to a node of ``mass`` (kg, part of floor 1's) that the device
+    pushes."""
+
+    stiffness: float
+    mass: float
+
+    def __post_init__(self):
+        _validate.positive(self.stiffness, "attachment.stiffness")
+        _validate.positive(self.mass, "attachment.mass")
+
+
+@dataclasses.dataclass(frozen=True)
 class ShakeTable:
     """The slip table (``mass``, kg) under displacement control: the bare table's loop is second
     order at ``bandwidth_hz`` with ``damping`` (its servo spring ``mass ω²``, damper ``2 ζ mass ω``)."""
@@ -248,7 +267,8 @@ class Sensor:
 @dataclasses.dataclass(frozen=True)
 class Rig:
     """The frame, its torsional mode, the actuator, the table, the sensors by channel name and what
-    the actuator drives: the bracing (neither part), a mass driver or tendons."""
+    the actuator drives: the bracing (neither part), a mass driver or tendons; optionally the
+    ``attachment`` of the device in the bracing's place to floor 1 (default: rigid)."""
 
     name: str
     frame: Frame
@@ -258,16 +278,30 @@ class Rig:
     sensors: dict[str, Sensor]
     mass_driver: MassDriver | None = None
     tendons: Tendons | None = None
+    attachment: Attachment | None = None
 
     def __post_init__(self):
         if self.mass_driver is not None and self.tendons is not None:
             raise InputError("a rig has a mass driver or tendons, not both", field="rig.tendons")
+        if self.attachment is not None:
+            if not isinstance(self.attachment, Attachment):
+                raise InputError(f"must be an Attachment, got {type(self.attachment).__name__}",
+                                 field="rig.attachment")
+            if self.attachment.mass >= self.frame.masses[0]:
+                raise InputError(f"must be below floor 1's mass {self.frame.masses[0]:g} kg, got "
+                                 f"{self.attachment.mass:g}", field="attachment.mass")
 
     @property
     def stroke(self) -> str:
         """The actuator's stroke channel: ``x_a`` (the mass driver relative to its floor, the tendons'
         frame relative to the table) or ``x_p`` (floor 1 relative to the table, the bracing)."""
         return "x_a" if self.mass_driver is not None or self.tendons is not None else "x_p"
+
+    @property
+    def device_coordinate(self) -> str:
+        """The coordinate the device between the table and floor 1 (the bracing's actuator, the
+        ``floor_force`` input) pushes and its stroke reads: ``x_n`` (the attachment's node) or ``x1``."""
+        return "x1" if self.attachment is None else "x_n"
 
     @property
     def channels(self) -> tuple[str, ...]:
@@ -284,8 +318,8 @@ class Rig:
         (the bracing connected; the mass driver free to move, else its mass is clamped to its floor);
         ``table_locked``: the table held fixed (the seed's command tests, L340): its coordinate is
         removed, the drive does nothing and ``xg_dd`` is zero; ``floor_force``: one more input ``f1``
-        (N), a force between the table and floor 1 pushing floor 1 in +x (a device in the bracing's
-        place; the reaction is on the table)."""
+        (N), a force between the table and floor 1 pushing floor 1 (or the attachment's node) in +x
+        (a device in the bracing's place; the reaction is on the table)."""
         names, mass, damping, stiffness, drive, actuator_force = self._mechanics(attached)
         if table_locked:
             keep = [i for i, name in enumerate(names) if name != "x_t"]
@@ -302,24 +336,26 @@ class Rig:
             a, b, states = self._with_actuator(a, b, force_input, states, names.index(self._stroke_coordinate))
         if floor_force:
             on_floor_1 = np.zeros(a.shape[0])
-            on_floor_1[dof:2 * dof] = inverse[:, names.index("x1")]
+            on_floor_1[dof:2 * dof] = inverse[:, names.index(self.device_coordinate)]
             b = np.column_stack([b, on_floor_1])
         return self._outputs(a, b, states, attached, names)
 
     @property
     def _stroke_coordinate(self) -> str:
-        return "x1" if self.stroke == "x_p" else "x_a"
+        return self.device_coordinate if self.stroke == "x_p" else "x_a"
 
     def _mechanics(self, attached: bool):
         """Coordinates q = [x_1..x_n (relative to the table), (x_a, the mass driver relative to its
-        floor or the tendons' frame relative to the table), x_t (table), theta (torsion)] and M, C, K,
-        the drive's and the actuator's force vectors on them. Each mass enters as ``m T T'`` with T
-        its absolute velocity per q̇."""
+        floor or the tendons' frame relative to the table), (x_n, the attachment's node relative to
+        the table), x_t (table), theta (torsion)] and M, C, K, the drive's and the actuator's force
+        vectors on them. Each mass enters as ``m T T'`` with T its absolute velocity per q̇; the
+        node's mass comes out of floor 1's, the frame's K and C stay."""
         m, c, k = self.frame.matrices()
         n = FLOORS
         driver = self.mass_driver is not None and attached
         tendons = self.tendons if attached else None
-        names = [f"x{i}" for i in range(1, n + 1)] + (["x_a"] if driver or tendons else []) + ["x_t", "theta"]
+        node = [] if self.attachment is None else ["x_n"]
+        names = [f"x{i}" for i in range(1, n + 1)] + (["x_a"] if driver or tendons else []) + node + ["x_t", "theta"]
         size = len(names)
         unit = {name: np.eye(size)[i] for i, name in enumerate(names)}
         mass = np.zeros((size, size))
@@ -327,8 +363,12 @@ class Rig:
         def add(amount, velocity):
             mass[:] += amount * np.outer(velocity, velocity)
 
+        carried = np.diag(m).copy()
+        if self.attachment is not None:
+            carried[0] -= self.attachment.mass
+            add(self.attachment.mass, unit["x_n"] + unit["x_t"])
         for i in range(n):
-            add(m[i, i], unit[f"x{i + 1}"] + unit["x_t"])
+            add(carried[i], unit[f"x{i + 1}"] + unit["x_t"])
         add(self.table.mass, unit["x_t"])
         add(1.0, self.torsion.participation * unit["x_t"] + unit["theta"])
         if self.mass_driver is not None:
@@ -343,13 +383,16 @@ class Rig:
             stretch = tendons.stretch(unit)
             damping += tendons.damping * np.outer(stretch, stretch)
             stiffness += tendons.stiffness * np.outer(stretch, stretch)
+        if self.attachment is not None:
+            spring = unit["x_n"] - unit["x1"]
+            stiffness += self.attachment.stiffness * np.outer(spring, spring)
         table = names.index("x_t")
         damping[table, table], stiffness[table, table] = self.table.damper, self.table.stiffness
         omega_t = 2.0 * np.pi * self.torsion.frequency_hz
         damping[-1, -1], stiffness[-1, -1] = 2.0 * self.torsion.damping * omega_t, omega_t**2
-        # The bracing pushes floor 1 against the table; the mass driver its mass against floor n; the
-        # tendons' actuator their frame against the table.
-        actuator_force = unit["x_a"] if driver or tendons else unit["x1"]
+        # The bracing pushes floor 1 (or the attachment's node) against the table; the mass driver its
+        # mass against floor n; the tendons' actuator their frame against the table.
+        actuator_force = unit["x_a"] if driver or tendons else unit[self.device_coordinate]
         return names, mass, damping, stiffness, self.table.stiffness * unit["x_t"], actuator_force
 
     def _with_actuator(self, a, b, force_input, states, stroke):
@@ -422,6 +465,8 @@ class Rig:
         for i in range(1, n + 1):
             below = state_row(f"x{i - 1}") if i > 1 else 0.0
             rows[f"d{i}"] = (state_row(f"x{i}") - below, none)
+        if self.attachment is not None:
+            rows["x_n"] = (state_row("x_n"), none)
         c = np.array([row for row, _ in rows.values()])
         d = np.array([feed for _, feed in rows.values()])
         detached = (" (mass driver clamped)" if self.mass_driver is not None else
