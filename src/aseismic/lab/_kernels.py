@@ -10,8 +10,8 @@ current driver, ``i' = (i* - i) / tau`` with ``i*`` the commanded current, integ
 each step (the command held), before it reaches the damper's own filter (eq. 7.18) as the current's
 equivalent voltage, held over the step at its midpoint value.
 
-Plant inputs are ``[drive, f1]``; ``f1 = -f``, the damper's force on floor 1 (the damper's force
-resists its own positive velocity, x_d = x_1).
+Plant inputs are ``[drive, f1]``; ``f1 = -f``, the damper's force on its end, floor 1 or the rig's
+attachment node (the damper's force resists its own positive velocity; ``x_row``, ``v_row`` read it).
 
 With a controller (``ratio`` > 0) the commanded current is not given but decided by the DSP every
 ``ratio`` steps: it samples the measurements (plant outputs and the damper force, plus their noise),

@@ -154,14 +154,16 @@ def run_case(rig: DamperRig, drive, case, *, transient: bool, velocity_bound: fl
 
 def _detached(rig: DamperRig, drive: np.ndarray) -> dict[str, np.ndarray]:
     """The frame without the damper (the linear rig, f = 0) from rest: its periodic response to the
-    drive padded with :data:`PAD` s of zeros."""
+    drive padded with :data:`PAD` s of zeros; x_d is the damper's end (floor 1 or the attachment's node)."""
     plant = rig.plant()
     names = [name for name in CHANNELS if name not in ("x_d", "f")]
+    coordinate = rig.rig.device_coordinate
     padded = np.concatenate([drive, np.zeros(int(round(PAD / STEP)))])[::DETACHED_DECIMATION]
     kept = -(-drive.size // DETACHED_DECIMATION)
-    response = periodic_response(plant[names, "drive"], padded, 1.0 / (STEP * DETACHED_DECIMATION))[:, :kept]
-    channels = dict(zip(names, response))
-    channels.update(x_d=channels["x1"], f=np.zeros(kept))
+    outputs = names if coordinate in names else [*names, coordinate]
+    response = periodic_response(plant[outputs, "drive"], padded, 1.0 / (STEP * DETACHED_DECIMATION))[:, :kept]
+    channels = dict(zip(outputs, response))
+    channels.update(x_d=channels[coordinate], f=np.zeros(kept))
     return channels
 
 

@@ -1,12 +1,14 @@
 """The MR damper rig of the seed's chapter 9: the chapter 4 frame on the shake table, its bracing
-removed, and the prototype MR damper between the table and floor 1 (x_d = x_1, L2529).
+removed, and the prototype MR damper between the table and floor 1 (x_d = x_1, L2529), or with
+the rig's optional :class:`~aseismic.lab.rig.Attachment` between the damper and floor 1 (a
+counterfactual: x_d = x_n, the attachment's node).
 
 - **Linear part**: :meth:`Rig.plant` with the bracing detached and a force input on floor 1
   (``floor_force``): frame (bare modes 5.88/17.5/28.3 Hz, L2554), torsional mode, the table under
   displacement control.
 - **Damper** (the rig's truth): the generalized model (eqs. 7.9–7.11, 7.17–7.18) with Table 9.1's
   in-place parameters, nonlinear, its force ``f`` resisting its own positive velocity, so floor 1
-  feels ``-f`` and the table ``+f``.
+  (or the attachment's node) feels ``-f`` and the table ``+f``.
 - **Current driver** (:class:`CurrentDriver`): the coil (4 Ω, 40 mH, L/R = 10 ms) inside a linear
   current driver that makes 0–1 A from 0–3 V (L2025); its current loop makes the coil's current a
   first-order lag, short enough that the damper is at rheological equilibrium in < 6.5 ms.
@@ -112,7 +114,8 @@ class DamperRig:
         _validate.positive(self.v_max, "v_max")
 
     def plant(self):
-        """The linear rig with the damper removed: inputs ``drive`` (m) and ``f1`` (N, on floor 1)."""
+        """The linear rig with the damper removed: inputs ``drive`` (m) and ``f1`` (N, on floor 1 or the
+        attachment's node)."""
         plant = self.rig.plant(attached=False, floor_force=True)
         columns = [list(plant.input_labels).index(name) for name in INPUTS]
         return ct.ss(plant.A, np.asarray(plant.B)[:, columns], plant.C, np.asarray(plant.D)[:, columns],
@@ -120,12 +123,12 @@ class DamperRig:
 
     def rest(self, command: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
         """The plant state, damper state and current at rest under the accumulator's preload with
-        ``command`` (V) held: floor 1 deflected by ``x_s = g k1 x0 / (1 + g k1)``, g its static
-        compliance to a force on it."""
+        ``command`` (V) held: the damper's end (floor 1 or the attachment's node) deflected by
+        ``x_s = g k1 x0 / (1 + g k1)``, g its static compliance to a force on it."""
         plant = self.plant()
         a, b = np.asarray(plant.A, float), np.asarray(plant.B, float)
         per_newton = -np.linalg.solve(a, b[:, 1])
-        compliance = float(per_newton[_state(plant, "x1")])
+        compliance = float(per_newton[_state(plant, self.rig.device_coordinate)])
         k1, x0 = self.damper.k1, self.damper.x0
         displacement = compliance * k1 * x0 / (1.0 + compliance * k1)
         current = float(self.driver.commanded_current(command))
@@ -192,7 +195,8 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Ds
     bound = None if velocity_bound is None else _validate.positive(velocity_bound, "velocity_bound")
     _check_work(rig, table, volts if control is None else np.array([rig.v_max]), h, bound)
     phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
-    x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in ("x1", "v_x1"))
+    coordinate = rig.rig.device_coordinate  # the damper's end: floor 1 or the attachment's node
+    x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in (coordinate, f"v_{coordinate}"))
     s, q, current = rig.rest(float(volts[0]))
     n = table.size
     states, force, amps, filtered = np.empty((n, plant.nstates)), np.empty(n), np.empty(n), np.empty(n)
@@ -207,7 +211,7 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Ds
                               f"above the limit {cap} per step; check its parameters", field="damper")
     if not np.all(np.isfinite(states)):
         raise SimulationError("the run diverged; try a smaller step", field="step")
-    channels = _channels(plant, states, table, force, volts, amps, filtered)
+    channels = _channels(plant, states, table, force, volts, amps, filtered, coordinate)
     if control is not None:
         channels[DESIRED_FORCE] = demand
     return DamperRun(1.0 / h, channels)
@@ -242,7 +246,7 @@ class _Dsp:
             raise InputError(f"reads {unknown}, which the rig does not measure ({sorted(rig.rig.sensors)})",
                              field="control.controller")
         labels = list(plant.output_labels)
-        rows = [labels.index("x1" if name == "x_d" else name) for name in names[:-1]]
+        rows = [labels.index(rig.rig.device_coordinate if name == "x_d" else name) for name in names[:-1]]
         floors = np.array([rig.rig.sensors[name].noise for name in names])
         noise = np.random.default_rng(control.seed).standard_normal((steps // ratio + 1, len(names))) * floors
         discrete = tustin(control.controller, control.fs)
@@ -286,11 +290,12 @@ def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: fl
     check_substeps((drive.size - 1) * per_step, step / per_step, f"the damper rig {rig.name!r}", "drive")
 
 
-def _channels(plant, states, drive, force, volts, amps, filtered) -> dict[str, np.ndarray]:
+def _channels(plant, states, drive, force, volts, amps, filtered, coordinate: str) -> dict[str, np.ndarray]:
     inputs = np.column_stack([drive, -force])
     outputs = states @ np.asarray(plant.C, float).T + inputs @ np.asarray(plant.D, float).T
     labels = list(plant.output_labels)
     channels = {name: outputs[:, labels.index(name)] for name in
                 ["xg_dd", *(f"{p}{i}" for p in "axd" for i in range(1, FLOORS + 1))]}
-    channels.update(x_d=channels["x1"], v_d=states[:, _state(plant, "v_x1")], f=force, v=volts, i=amps, u=filtered)
+    channels.update(x_d=outputs[:, labels.index(coordinate)], v_d=states[:, _state(plant, f"v_{coordinate}")], f=force,
+                    v=volts, i=amps, u=filtered)
     return channels
