@@ -184,13 +184,14 @@ def test_bad_mass_driver_configs_name_the_key(tmp_path, changes, field):
 
 
 TENDON_EXAMPLE = EXAMPLES / "chapter-5.toml"
-TENDON_SHORT = {  # the chapter 5 config, cheaper: shorter records and tests, given authorities (about the calibrated)
+TENDON_DESIGN_C_D = TENDON_EXAMPLE.read_text().split("[[design]]")[3:5]
+TENDON_SHORT = {  # the chapter 5 config, cheaper: shorter records and tests, given authorities (about the
+    # calibrated), designs A, B (displacements, a combination) and E (the ground measured) only
     "duration = 800.0": "duration = 400.0",
     "period = 20.0\nsettle = 8.0": "period = 10.0\nsettle = 4.0",
     "command_rms = 0.162": "control_weight = 220.0",
     "command_rms = 0.125": "control_weight = 110.0",
-    "command_rms = 0.168": "control_weight = 2.8",
-    "command_rms = 0.21": "control_weight = 0.67",
+    "[[design]]" + TENDON_DESIGN_C_D[0] + "[[design]]" + TENDON_DESIGN_C_D[1]: "",
     "command_rms = 0.22": "control_weight = 0.61",
 }
 
@@ -217,11 +218,12 @@ def test_the_tendon_experiment_writes_tables_5_2_5_3_and_5_5(tmp_path):
     tables = {number: json.loads((out / f"table-{number}.json").read_text()) for number in ("5.2", "5.3", "5.5")}
     labels = ["uncontrolled", "A", "B", "C", "D", "E"]
     assert [row["label"] for row in tables["5.2"]["rows"] if row["section"] == "Experimental"] == labels
-    assert [row["label"] for row in tables["5.5"]["rows"]] == labels
+    assert [row["label"] for row in tables["5.5"]["rows"]] == ["uncontrolled", "A", "B", "E"]
     uncontrolled = tables["5.2"]["rows"][0]["values"]
     assert uncontrolled[2] == pytest.approx(53.0, rel=1e-3)  # the level: ẍa3 in in/s²
-    for row in tables["5.2"]["rows"][1:6]:
-        assert row["values"][2] < uncontrolled[2], row["label"]
+    run = {row["label"]: row["values"] for row in tables["5.2"]["rows"][1:6]}
+    assert all(run[label][2] < uncontrolled[2] for label in "ABE")
+    assert all(value is None for value in run["C"] + run["D"])  # not in this config
     summary = json.loads((out / "summary.json").read_text())
     assert summary["designs"]["E"]["control_weight"] == 0.61
     assert set(summary["disconnected_sensor_E"]) == {"x_a", "a1", "a2", "a3", "xg_dd"}

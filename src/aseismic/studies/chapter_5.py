@@ -224,8 +224,9 @@ def _with_simulation(table: Table, simulation: dict | None) -> Table:
     """``table`` with its Simulation rows' values, where they were computed."""
     if simulation is None or table.name not in simulation:
         return table
-    rows = [dataclasses.replace(r, values=simulation[table.name][r.label]) if r.section == "Simulation" else r
-            for r in table.rows]
+    computed = simulation[table.name]
+    rows = [dataclasses.replace(r, values=computed[r.label]) if r.section == "Simulation" and r.label in computed
+            else r for r in table.rows]
     return dataclasses.replace(table, rows=rows)
 
 
@@ -246,6 +247,8 @@ def _tolerance(number: str, label: str) -> list[float | None] | None:
 def _note(number: str, label: str, runs) -> str:
     if runs is None:
         return TAFT_NOT_RUN
+    if label not in runs:
+        return "not run: no such design in this experiment"
     suspect = SUSPECT.get((number, "Experimental", label))
     parts = []
     if number == "5.2":
