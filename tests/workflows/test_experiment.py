@@ -235,6 +235,7 @@ def test_the_tendon_experiment_writes_tables_5_2_5_3_and_5_5(tmp_path):
     ({"amplitude = 0.25": "amplitude = 0.25\ncalibrate = { channel = \"a3\", peak = 4.0 }"}, "earthquake"),
     ({"amplitude = 0.25": "amplitude = -0.25"}, "earthquake.amplitude"),
     ({"drift = 0.01": "drift = 0.7"}, "test.drift"),
+    ({'amplitude = 0.25\nchannel = "a3"': 'amplitude = 0.25\nchannel = "x9"'}, "earthquake.channel"),
     ({"search_tolerance = 0.02": "search_tolerance = -0.02"}, "test.search_tolerance"),
     ({"relative_displacements = true": 'relative_displacements = "yes"'}, "identification.relative_displacements"),
     ({"d2 = { x2 = 1000.0, x1 = -1000.0 }": 'd2 = { x2 = 1000.0, x1 = "minus" }'}, "design[1].weights.d2.x1"),

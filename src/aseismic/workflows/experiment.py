@@ -38,8 +38,7 @@ from aseismic.workflows.config import Section, read_toml
 __all__ = ["ExperimentSetup", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/experiment"
-_CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift",
-                  "earthquake.channel": "earthquake.calibrate.channel"}
+_CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,7 +76,8 @@ def load(path) -> ExperimentSetup:
                               test=test, sensor_gain=sensor_gain, table=table, earthquake=earthquake,
                               uncontrolled=uncontrolled, drift=drift, relative_displacements=relative_displacements)
     except InputError as exc:
-        raise exc.with_field(_CONFIG_FIELDS.get(exc.field, exc.field)) from None
+        fields = {**_CONFIG_FIELDS, "earthquake.channel": _earthquake_channel_key(earthquake)}
+        raise exc.with_field(fields.get(exc.field, exc.field)) from None
     return ExperimentSetup(spec, directory)
 
 
@@ -188,6 +188,11 @@ def _earthquake(section: Section, base: Path) -> EarthquakeTest | None:
                           period=positive(section.get("period", base_test.period), "earthquake.period"))
     section.done()
     return test
+
+
+def _earthquake_channel_key(test: EarthquakeTest | None) -> str:
+    """Where the config named the earthquake's channel: in ``calibrate`` or beside ``amplitude``."""
+    return "earthquake.calibrate.channel" if test is not None and test.peak is not None else "earthquake.channel"
 
 
 def _earthquake_level(section: Section) -> tuple[str, float | None, float | None]:
