@@ -139,19 +139,19 @@ def test_passive_peak_x3_and_drift_within_25_percent(found):
     "74.5/80.4, 73.2/77.9, 77.3/78.5, 77.6/78.7: the uncontrolled peaks are low (the table's interaction) and the "
     "controlled x3 high (0.35–0.39 cm against 0.28–0.34)"))
 def test_controlled_earthquake_reductions_within_10_points(found):
-    for number in ("9.3", "9.4"):
-        for column in CONTROLLED:
-            for name in ("x3", "d"):
-                ours = chapter_9.reduction(found, number, column, name)
-                assert ours == pytest.approx(chapter_9.seed_reduction(number, column, name), abs=10.0)
+    assert_x3_and_drift_reductions_within_10_points(found, ("9.3", "9.4"), CONTROLLED)
 
 
 @pytest.mark.xfail(strict=True, reason=(
     "0.20 g reductions (200 s) of x3: off 46, on 73, A 65, B 60 % against 70, 78, 81, 81: passive-off and the "
     "controllers leave floor 1 moving (x_d 0.08–0.13 cm rms against 0.03–0.07)"))
 def test_random_reductions_within_10_points(found):
-    for number in chapter_9.RANDOM:
-        for column in chapter_9.COLUMNS[1:]:
+    assert_x3_and_drift_reductions_within_10_points(found, chapter_9.RANDOM, chapter_9.COLUMNS[1:])
+
+
+def assert_x3_and_drift_reductions_within_10_points(found, numbers, columns):
+    for number in numbers:
+        for column in columns:
             for name in ("x3", "d"):
                 ours = chapter_9.reduction(found, number, column, name)
                 assert ours == pytest.approx(chapter_9.seed_reduction(number, column, name), abs=10.0)
