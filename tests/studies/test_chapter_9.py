@@ -3,17 +3,17 @@
 
 What holds: the layout, one shared experiment, each design's peak force at 120 % El Centro (its one
 calibrated number), the random spectrum's calibration, the integrated model (identified structure
-and device, controller A) within 2 % of the rig's rms floor responses, and the passive cases' peak
+and device, controller A) within 4.2 % of the rig's rms floor responses, and the passive cases' peak
 ẍa3. What
 misses is a strict xfail with its numbers and cause; two causes carry most of it:
 
-- the chapter 4 table under the 227 kg frame (its interaction damps the first mode as seen from the
-  command, as in chapter 6): uncontrolled El Centro x3 0.904 cm against 1.249 (with a table that
-  follows its command, 300 Hz: 1.316, x1 0.718 against 0.710), so every reduction from uncontrolled
-  is 10–25 points short;
-- the rig's damper (Table 9.1 itself) at 2.25 V nearly locks floor 1 (x1 0.073 cm against 0.126,
-  its force 904 N against 1030): passive-on gives x3 0.265 cm against 0.420, better than every
-  clipped-optimal design (0.35–0.39 cm), and at 0 V it does less than the seed's (x3 0.549
+- the chapter 4 table (its calibrated bandwidth, as in chapter 6) under the 227 kg frame: its
+  interaction damps the first mode as seen from the command: uncontrolled El Centro x3 0.969 cm
+  against 1.249 (with a table that follows its command, 300 Hz: 1.316, x1 0.718 against 0.710), so
+  the reductions from uncontrolled are 10–15 points short;
+- the rig's damper (Table 9.1 itself) at 2.25 V nearly locks floor 1 (x1 0.075 cm against 0.126,
+  its force 910 N against 1030): passive-on gives x3 0.271 cm against 0.420, better than every
+  clipped-optimal design (0.36–0.41 cm), and at 0 V it does less than the seed's (x3 0.580
   against 0.436): the seed's passive columns are not the Table 9.1 device on this frame.
 """
 
@@ -111,8 +111,8 @@ def test_passive_peak_floor_3_acceleration_within_25_percent(found):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "uncontrolled 120 % peaks: x1 0.465/x3 0.904 cm, ẍa1 654, ẍa3 1328 cm/s² against 0.710/1.249, 879, 1500 "
-    "(−35 %, −28 %, −26 %, −11 %): the chapter 4 table's interaction with the frame damps the first mode as seen "
+    "uncontrolled 120 % peaks: x1 0.500/x3 0.969 cm, ẍa1 677, ẍa3 1447 cm/s² against 0.710/1.249, 879, 1500 "
+    "(−30 %, −22 %, −23 %, −3.5 %): the chapter 4 table's interaction with the frame damps the first mode as seen "
     "from the command; with a table that follows its command (300 Hz) x1 0.718 and x3 1.316 cm"))
 def test_uncontrolled_el_centro_peaks_within_15_percent(found):
     for name in chapter_9.ROWS:
@@ -123,9 +123,9 @@ def test_uncontrolled_el_centro_peaks_within_15_percent(found):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "passive x3 and largest drift at 120 %/80 %: off 0.549/0.262 and 0.320/0.149 cm against 0.436/0.236 and "
-    "0.240/0.119; on 0.265/0.130 and 0.176/0.091 against 0.420/0.196 and 0.267/0.132: Table 9.1's damper at "
-    "2.25 V nearly locks floor 1 (x1 0.073 cm against 0.126) and at 0 V does less than the seed's"))
+    "passive x3 and largest drift at 120 %/80 %: off 0.580/0.277 and 0.336/0.157 cm against 0.436/0.236 and "
+    "0.240/0.119; on 0.271/0.132 and 0.180/0.093 against 0.420/0.196 and 0.267/0.132: Table 9.1's damper at "
+    "2.25 V nearly locks floor 1 (x1 0.075 cm against 0.126) and at 0 V does less than the seed's"))
 def test_passive_peak_x3_and_drift_within_25_percent(found):
     for number in ("9.3", "9.4"):
         for column in PASSIVE:
@@ -135,16 +135,16 @@ def test_passive_peak_x3_and_drift_within_25_percent(found):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "120 % reductions of x3/largest drift from uncontrolled: A 62/63, B 57/59, C 59/61, D 59/60 % against "
+    "120 % reductions of x3/largest drift from uncontrolled: A 63/63, B 58/61, C 61/63, D 61/63 % against "
     "74.5/80.4, 73.2/77.9, 77.3/78.5, 77.6/78.7: the uncontrolled peaks are low (the table's interaction) and the "
-    "controlled x3 high (0.35–0.39 cm against 0.28–0.34)"))
+    "controlled x3 high (0.36–0.41 cm against 0.28–0.34)"))
 def test_controlled_earthquake_reductions_within_10_points(found):
     assert_x3_and_drift_reductions_within_10_points(found, ("9.3", "9.4"), CONTROLLED)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "0.20 g reductions (200 s) of x3: off 46, on 73, A 65, B 60 % against 70, 78, 81, 81: passive-off and the "
-    "controllers leave floor 1 moving (x_d 0.08–0.13 cm rms against 0.03–0.07)"))
+    "0.20 g reductions (200 s) of x3: off 53, on 78, A 70, B 66, C and D 68 % against 70, 78, 81, 81, 81, 81: "
+    "passive-off and the controllers leave floor 1 moving (x_d 0.07–0.11 cm rms against 0.03–0.07)"))
 def test_random_reductions_within_10_points(found):
     assert_x3_and_drift_reductions_within_10_points(found, chapter_9.RANDOM, chapter_9.COLUMNS[1:])
 
@@ -158,8 +158,8 @@ def assert_x3_and_drift_reductions_within_10_points(found, numbers, columns):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "at 120 % passive-on gives x3 0.265 cm, the clipped-optimal designs 0.35–0.39: the rig's damper at 2.25 V "
-    "nearly locks floor 1 (the forces hold: 694–752 N against passive-on's 904)"))
+    "at 120 % passive-on gives x3 0.271 cm, the clipped-optimal designs 0.36–0.41: the rig's damper at 2.25 V "
+    "nearly locks floor 1 (the forces hold: 670–766 N against passive-on's 910)"))
 def test_at_120_percent_every_controller_beats_both_passive_cases_with_less_force(found):
     for column in CONTROLLED:
         for passive in PASSIVE:
@@ -169,15 +169,15 @@ def test_at_120_percent_every_controller_beats_both_passive_cases_with_less_forc
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "at 80 % passive-on gives x3 0.176 cm against passive-off's 0.320 (the seed: 0.267 against 0.240): the "
+    "at 80 % passive-on gives x3 0.180 cm against passive-off's 0.336 (the seed: 0.267 against 0.240): the "
     "rig's damper at 0 V does less, and at 2.25 V more, than the seed's"))
 def test_at_80_percent_passive_on_gives_a_larger_x3_than_passive_off(found):
     assert stat(found, "9.4", "Passive-on", "x3") > stat(found, "9.4", "Passive-off", "x3")
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "at 0.06 g (200 s) the largest rms floor accelerations are off 95.8, on 97.8, A–D 92.9–94.1 cm/s²: the "
-    "controllers undercut passive-off by 2–3 %, where the seed's Table 9.7 has them 10–14 % above it (102–105 "
+    "at 0.06 g (200 s) the largest rms floor accelerations are off 86.4, on 92.9, A–D 84.2–86.2 cm/s²: the "
+    "controllers undercut passive-off by 0.2–2.5 %, where the seed's Table 9.7 has them 10–14 % above it (102–105 "
     "against 92.5)"))
 def test_at_low_amplitude_passive_off_has_the_smallest_largest_floor_acceleration(found):
     off = floor_acceleration(found, "9.7", "Passive-off")

@@ -125,7 +125,7 @@ def notre_dame_damper() -> DamperRig:
     sensors = {"xg_dd": bracing.sensors["xg_dd"], **{f"a{i}": bracing.sensors[f"a{i}"] for i in (1, 2, 3)},
                "x_d": _sensor(1.0 * CM), "f": _sensor(3000.0)}
     sensors["x_p"] = sensors["x_d"]  # one LVDT: x_d = x_1, the stroke of the actuator in the damper's place
-    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors)
+    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors, table=_chapter_4_table())
     driver = CurrentDriver(resistance=4.0, inductance=0.040, loop_gain=4.0, max_current=1.0)
     return DamperRig("notre-dame-damper", rig, damper_preset("table-9.1"), driver, v_max=2.25)
 
@@ -229,8 +229,8 @@ SOURCES = {
         "frame.damping": "assumed: chapter 4's 0.33, 0.23, 0.30 % (L1142); chapter 9 prints none",
         "frame.shapes": "assumed: the mode shapes of the chapter 8 model of the same building (eq. 8.5)",
         "torsion": "assumed: chapter 4's torsional mode (47.8 Hz, L1168), the same frame",
-        "table": ("assumed: chapter 4's table preset (150 kg, 25 Hz, 0.7), not calibrated here (the calibration "
-                  "to Table 9.5 belongs to the controlled tests)"),
+        "table": ("the chapter 4 calibration (the same table, its bandwidth set by Table 4.1's uncontrolled ẍa3), "
+                  "not recalibrated: chapter 9's one calibration of the random tests is the spectrum's exponent"),
         "actuator": "unused: the bracing is detached; kept for the structure's force-column test (seed 9.2.1)",
         "damper": "printed: Table 9.1, the generalized model updated in place (L2616–2625), as the rig's truth",
         "damper.x0": ("printed: 14.3 cm, and it acts: Table 9.1 fits it to in-place records that include the "
