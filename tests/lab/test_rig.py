@@ -10,7 +10,8 @@ import scipy.linalg
 
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import attached_peaks, calibrate_sensor_gain, calibrate_table, flat_drive_rms
-from aseismic.lab.presets import notre_dame_bracing, preset
+from aseismic.lab.experiment import calibrate_rig
+from aseismic.lab.presets import chapter_4_experiment, notre_dame_amd, notre_dame_bracing, notre_dame_damper, preset
 from aseismic.lab.records import identification_test
 from aseismic.lab.rig import Frame
 from aseismic.linear_systems import modal_properties
@@ -86,6 +87,13 @@ def test_calibrations_reach_their_targets(rig):
     tuned, found = calibrate_table(tuned, "a3", 2.32, 0.922, lines)
     assert flat_drive_rms(tuned, ["a3"], 0.922, lines)["a3"] == pytest.approx(2.32, rel=1e-8)
     assert "table.bandwidth_hz" in found.line()
+
+
+def test_chapters_6_and_9_run_on_the_table_chapter_4_calibrates():
+    """One Notre Dame table, calibrated once (docs/laboratory.md section 9)."""
+    calibrated, _ = calibrate_rig(chapter_4_experiment())
+    assert calibrated.table.bandwidth_hz != notre_dame_bracing().table.bandwidth_hz
+    assert notre_dame_amd().table == calibrated.table == notre_dame_damper().rig.table
 
 
 def test_an_unreachable_calibration_is_an_input_error(rig):
