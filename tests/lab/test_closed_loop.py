@@ -65,6 +65,27 @@ def test_without_a_controller_the_rms_is_the_periodic_steady_state(quiet_rig):
     assert run.rms["d2"] == pytest.approx(expected["d2"], rel=1e-3)
 
 
+def test_band_rms_splits_the_periods_rms_by_frequency(quiet_rig):
+    run = rig_test(quiet_rig, drive_for(quiet_rig, period=4.0), FINE, fs=FS, attached=False, settle=0.0)
+    bands = [(0.0, 7.0), (7.0, 20.0), (20.0, FS / 2)]
+    parts = [run.band_rms("a3", band) for band in bands]
+    # the frame's first mode (5.7 Hz) carries most of ẍa3; the bands add up to the whole (Parseval)
+    assert parts[0] > parts[1] > 0.0
+    period = run.measured["a3"][-run.period_samples:]
+    assert np.sqrt(np.sum(np.square(parts))) == pytest.approx(np.sqrt(np.mean((period - period.mean()) ** 2)),
+                                                              rel=1e-9)
+    assert run.band_rms("u", (0.0, 10.0)) == 0.0  # no controller
+
+
+@pytest.mark.parametrize("channel, band, field", [("a9", (0.0, 1.0), "channel"), ("a1", (5.0, 5.0), "band"),
+                                                  ("a1", (-1.0, 5.0), "band")])
+def test_band_rms_names_a_bad_input(quiet_rig, channel, band, field):
+    run = rig_test(quiet_rig, drive_for(quiet_rig), FINE, fs=FS, attached=False, settle=0.0)
+    with pytest.raises(InputError) as caught:
+        run.band_rms(channel, band)
+    assert caught.value.field == field
+
+
 def test_a_stabilizing_loop_has_spectral_radius_below_one_and_an_unstable_one_diverges(quiet_rig):
     """No D/A converter here, so nothing shuts the positive feedback off before it diverges."""
     rig = quiet_rig

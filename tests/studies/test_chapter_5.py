@@ -135,6 +135,19 @@ def test_e_is_best_in_every_rms_response(result):
         assert found["E"][k] >= max(found[label][k] for label in "ABCD") - 1e-9, chapter_5.COLUMNS[k]
 
 
+def test_displacement_weighted_designs_leave_the_second_mode_as_it_was(result):
+    """The measured cause of A's and B's ẍa1 misses (docs/laboratory.md section 9): their effort is
+    at the first mode, and the second mode's part of ẍa1 stays within 12 % of uncontrolled, where
+    the acceleration-weighted designs halve it."""
+    runs = result.data["rms_by_mode_band"]["runs"]
+    second = {label: bands["a1"][1] for label, bands in runs.items()}
+    for label in ("A", "B"):
+        assert second[label] > 0.88 * second["uncontrolled"], label
+        assert runs[label]["u"][1] < 0.1 * runs[label]["u"][0], label
+    for label in ("C", "D", "E"):
+        assert second[label] < 0.55 * second["uncontrolled"], label
+
+
 @pytest.mark.xfail(strict=True, reason="ẍa1 reduced 7.3/15/51/50/53 % (A-E) against 43/51/61/62/63; A's and B's ẍa2, "
                                        "ẍa3 and x3-x2 12-20 points short, B's x1 11.7; E within 10 points in every "
                                        "column, C and D in all but ẍa1 (10.02, 12.1 short)")

@@ -58,6 +58,24 @@ class RigRun:
     period_samples: int
     spectral_radius: float | None = None
 
+    def band_rms(self, channel: str, band) -> float:
+        """The rms of ``channel`` (measured where a sensor exists, else truth; ``"u"`` the command)
+        over the last drive period, counting only its spectral lines in ``band`` = (low, high] Hz
+        (exact for a periodic drive: the lines of one period are the drive's)."""
+        signals = {**self.truth, **self.measured, "u": self.u}
+        if channel not in signals:
+            raise InputError(f"unknown channel {channel!r}; the run has {sorted(signals)}", field="channel")
+        low, high = (_validate.non_negative(v, "band") for v in band)
+        if high <= low:
+            raise InputError(f"must be (low, high) with high > low, got {band!r}", field="band")
+        period = np.asarray(signals[channel][-self.period_samples:], dtype=float)
+        lines = np.fft.rfft(period) / period.size
+        frequency = np.fft.rfftfreq(period.size, 1.0 / self.fs)
+        inside = (frequency > low) & (frequency <= high) & (frequency > 0)
+        power = 2.0 * np.abs(lines[inside]) ** 2
+        power[frequency[inside] == self.fs / 2] /= 2.0  # the Nyquist line has no mirror
+        return float(np.sqrt(np.sum(power)))
+
 
 def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attached: bool,
              controller: DigitalController | None = None, settle: float = 10.0, duration: float | None = None,

@@ -275,6 +275,19 @@ def reductions(runs: dict, statistic: str) -> dict[str, list[float]]:
             for label, run in runs.items() if label != "uncontrolled"}
 
 
+MODE_BANDS_HZ = ((0.0, 4.14), (4.14, 9.5), (9.5, 500.0))
+"""Hz: the spectrum split between the printed building poles (2.33/7.37/12.24 Hz) at their geometric
+means, so each band holds one mode (the last up to the 1 kHz DSP's Nyquist)."""
+
+
+def mode_band_rms(runs: dict[str, RigRun]) -> dict[str, dict[str, list[float]]]:
+    """Per run, the rms of ẍa1–ẍa3 (in/s²) and of the command (V) in each of :data:`MODE_BANDS_HZ`:
+    where a design puts its effort, and which modes it leaves as they were."""
+    units = {"a1": INCH, "a2": INCH, "a3": INCH, "u": 1.0}
+    return {label: {name: [run.band_rms(name, band) / unit for band in MODE_BANDS_HZ] for name, unit in units.items()}
+            for label, run in runs.items()}
+
+
 def seed_reductions(number: str) -> dict[str, list[float]]:
     """The seed's experimental reductions, recomputed from its printed values."""
     table = SEED[(number, "Experimental")]
@@ -299,6 +312,7 @@ def checks(result: ExperimentResult, broadband, earthquake, taft, extras) -> dic
         "broadband_drive_scale": result.drive_scale,
         "designs": {d.spec.name: design_checks(result, d, result.spec.rule.above_hz) for d in result.designs},
         "reductions_percent": {"5.2": reductions(broadband, "rms")},
+        "rms_by_mode_band": {"bands_hz": MODE_BANDS_HZ, "runs": mode_band_rms(broadband)},
         "seed_reductions_percent": {"5.2": seed_reductions("5.2"), "5.3": seed_reductions("5.3")},
     }
     if earthquake:
