@@ -117,7 +117,9 @@ def test_both_controllers_reduce_every_floor(result):
 
 
 @pytest.mark.xfail(strict=True, reason="A runs at the rule's limit (0.036 V): its observer resonates at the "
-                                       "identified torsional mode, 47.8 Hz, a narrow loop-gain peak at -5 dB")
+                                       "identified torsional mode, 47.8 Hz, a narrow loop-gain peak at -5 dB (with "
+                                       "the assumed participation 0.3 kg^½; at 0.17 A reaches 0.056 V: "
+                                       "docs/laboratory.md section 9)")
 def test_controller_a_calibrated_to_its_rms_command(result):
     assert row(result, "6.2", "Controller A").values[column("u")] == pytest.approx(0.057, rel=0.05)
 
