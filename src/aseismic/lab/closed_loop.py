@@ -71,7 +71,7 @@ class RigRun:
         period = np.asarray(signals[channel][-self.period_samples:], dtype=float)
         lines = np.fft.rfft(period) / period.size
         frequency = np.fft.rfftfreq(period.size, 1.0 / self.fs)
-        inside = (frequency > low) & (frequency <= high) & (frequency > 0)
+        inside = (frequency > low) & (frequency <= high)  # low ≥ 0: the mean line is never counted
         power = 2.0 * np.abs(lines[inside]) ** 2
         power[frequency[inside] == self.fs / 2] /= 2.0  # the Nyquist line has no mirror
         return float(np.sqrt(np.sum(power)))

@@ -283,8 +283,8 @@ means, so each band holds one mode (the last up to the 1 kHz DSP's Nyquist)."""
 def mode_band_rms(runs: dict[str, RigRun]) -> dict[str, dict[str, list[float]]]:
     """Per run, the rms of ẍa1–ẍa3 (in/s²) and of the command (V) in each of :data:`MODE_BANDS_HZ`:
     where a design puts its effort, and which modes it leaves as they were."""
-    units = {"a1": INCH, "a2": INCH, "a3": INCH, "u": 1.0}
-    return {label: {name: [run.band_rms(name, band) / unit for band in MODE_BANDS_HZ] for name, unit in units.items()}
+    return {label: {name: [run.band_rms(name, band) / UNIT[name] for band in MODE_BANDS_HZ]
+                    for name in ("a1", "a2", "a3", "u")}
             for label, run in runs.items()}
 
 
