@@ -9,15 +9,25 @@ from aseismic.measure.acquisition import (
     multiplex_phase_bias,
     quantize,
 )
-from aseismic.measure.transfer import FrequencyResponse, estimate_transfer, segment_length
+from aseismic.measure.transfer import (
+    HOLDS,
+    FrequencyResponse,
+    estimate_transfer,
+    hold_factor,
+    segment_length,
+    without_hold,
+)
 
 __all__ = [
+    "HOLDS",
     "AntiAliasFilter",
     "FrequencyResponse",
     "acquire",
     "dynamic_range_db",
     "estimate_transfer",
+    "hold_factor",
     "multiplex_phase_bias",
     "quantize",
     "segment_length",
+    "without_hold",
 ]

@@ -18,7 +18,13 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.measured import TestRecord
 
-__all__ = ["FrequencyResponse", "estimate_transfer", "segment_length"]
+__all__ = ["HOLDS", "FrequencyResponse", "estimate_transfer", "hold_factor", "segment_length", "without_hold"]
+
+HOLDS = ("none", "zoh")
+"""How a test's input reached the structure, as its H1 estimate reads it: ``"none"``, a signal
+sampled like the outputs (a transducer's, through the same anti-aliasing filters: the estimate
+reads H); ``"zoh"``, a converter's output held between samples (a D/A converter playing the
+recorded sequence: the estimate reads H times :func:`hold_factor`)."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -27,7 +33,8 @@ class FrequencyResponse:
     ``response[i]`` (complex, SI units of output i per unit input) and ``coherence[i]`` in [0, 1].
     ``window``: the segments' window of an estimate (``"hann"`` for :func:`estimate_transfer`'s),
     whose leakage a fit can model (:mod:`aseismic.identify.leakage`); None for responses known
-    exactly or measured otherwise."""
+    exactly or measured otherwise. ``fs``: the sample rate (Hz) of the record it was estimated
+    from (None for responses known exactly), which an input's hold needs (:func:`without_hold`)."""
 
     input: str
     outputs: tuple[str, ...]
@@ -36,6 +43,7 @@ class FrequencyResponse:
     coherence: np.ndarray
     averages: int = 1
     window: str | None = None
+    fs: float | None = None
 
     def __post_init__(self):
         f = _validate.finite_array(self.frequency, "frequency", ndim=1)
@@ -64,7 +72,7 @@ class FrequencyResponse:
             keep = (self.frequency >= band[0]) & (self.frequency <= band[1])
         return FrequencyResponse(self.input, tuple(self.outputs[r] for r in rows), self.frequency[keep],
                                  self.response[np.ix_(rows, keep)], self.coherence[np.ix_(rows, keep)],
-                                 self.averages, self.window)
+                                 self.averages, self.window, self.fs)
 
 
 def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
@@ -126,7 +134,85 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
     if not np.any(valid[1:]):
         raise InputError("has no power at any frequency", field=f"tests.{record.name}.{record.excited}")
     h, coherence = np.where(valid, h, 0.0), np.where(valid, np.clip(coherence, 0.0, 1.0), 0.0)
-    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count), "hann")
+    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count), "hann", record.fs)
+
+
+def hold_factor(frequency, fs: float) -> np.ndarray:
+    """What a zero-order hold at ``fs`` (Hz) multiplies a transfer function by at ``frequency`` (Hz).
+
+    A system driven by a D/A converter that holds each recorded input sample for ``T = 1/fs``, its
+    outputs sampled at the same instants, has the discrete transfer function of its zero-order-hold
+    equivalent; below the Nyquist frequency, and for a system small at the images ``f ± k fs``, it is
+
+        H_zoh(jw) = H(jw) (1 - exp(-jwT)) / (jwT) = H(jw) exp(-jwT/2) sinc(wT/2),
+
+    a delay of half a sample with a droop of ``sinc`` (-0.03 dB and -10.8° at 60 Hz for 1 kHz).
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequencies (Hz).
+    fs : float
+        The converter's sample rate (Hz).
+
+    Returns
+    -------
+    numpy.ndarray
+        The complex factor at each frequency.
+
+    Raises
+    ------
+    InputError
+        A non-positive ``fs`` or non-finite frequencies.
+
+    Examples
+    --------
+    >>> z = hold_factor([0.0, 60.0], 1000.0)
+    >>> round(float(abs(z[0])), 6), round(float(np.angle(z[1], deg=True)), 2)
+    (1.0, -10.8)
+    """
+    f = _validate.finite_array(frequency, "frequency", ndim=1)
+    period = 1.0 / _validate.positive(fs, "fs")
+    return np.exp(-1j * np.pi * f * period) * np.sinc(f * period)
+
+
+def without_hold(measured: FrequencyResponse, hold: str) -> FrequencyResponse:
+    """``measured`` with its input's ``hold`` (one of :data:`HOLDS`) taken out: the estimate of H.
+
+    Parameters
+    ----------
+    measured : FrequencyResponse
+        An estimate whose ``fs`` is known (``"none"`` needs none).
+    hold : str
+        ``"none"`` (``measured`` as it is) or ``"zoh"`` (divided by :func:`hold_factor` at
+        ``measured.fs``); the coherence is unchanged.
+
+    Returns
+    -------
+    FrequencyResponse
+        The estimate of the transfer functions without the hold.
+
+    Raises
+    ------
+    InputError
+        An unknown ``hold`` (field ``hold``), or ``"zoh"`` on a response without a sample rate.
+
+    Examples
+    --------
+    >>> f = np.array([1.0, 10.0])
+    >>> held = FrequencyResponse("u", ("f",), f, hold_factor(f, 100.0)[None, :], np.ones((1, 2)), fs=100.0)
+    >>> np.allclose(without_hold(held, "zoh").response, 1.0)
+    True
+    """
+    if hold not in HOLDS:
+        raise InputError(f"must be one of {list(HOLDS)}, got {hold!r}", field="hold")
+    if hold == "none":
+        return measured
+    if measured.fs is None:
+        raise InputError(f"needs the sample rate of the {measured.input!r} estimate (FrequencyResponse.fs); "
+                         "it has none", field="hold")
+    factor = hold_factor(measured.frequency, measured.fs)
+    return dataclasses.replace(measured, response=measured.response / factor[None, :])
 
 
 def _spans(exclude, n: int, length: int, name: str) -> list[tuple[int, int]]:
