@@ -21,7 +21,7 @@ from aseismic import _validate
 from aseismic._blas import single_threaded_blas
 from aseismic.errors import InputError
 from aseismic.identify.csi import structure_poles
-from aseismic.identify.rational import ColumnFit, fit_column
+from aseismic.identify.rational import ColumnFit, column_error, fit_column
 from aseismic.identify.realize import (
     balanced_reduction,
     controller_canonical,
@@ -31,9 +31,23 @@ from aseismic.identify.realize import (
 )
 from aseismic.identify.refit import refit as refit_reduced
 from aseismic.identify.refit import weighted_error
-from aseismic.measure.transfer import FrequencyResponse
+from aseismic.measure.transfer import HOLDS, FrequencyResponse, without_hold
 
-__all__ = ["CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
+__all__ = ["HOLD_EVIDENCE", "HOLD_OPTIONS", "CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
+
+HOLD_OPTIONS = ("auto", *HOLDS)
+"""Per input: ``"auto"`` fits the column with each hold of
+:data:`~aseismic.measure.transfer.HOLDS` taken out and keeps the one that fits better (``"none"``
+for a response without a sample rate); ``"none"`` or ``"zoh"`` say which it is."""
+
+HOLD_EVIDENCE = 2.0
+"""``hold="auto"``: a column's data decide its hold where one hold's column fit error is at most
+1/HOLD_EVIDENCE times the other's. Where CSI fixes the force zeros they always do (the error
+changes 8 to 3000 times on the swept tests); where the numerators are free (a ground column) a
+rational fit absorbs half a sample of delay into its zeros, and the errors can differ by a few
+percent either way (0.95 to 1.03 on zero-order-held 4-story tests, 0.99 to 1.9 on analog-sampled
+ones): such a column takes the hold that the deciding columns agree on (one acquisition records
+every test alike), or none."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,7 +66,9 @@ class LinearIdentification:
     """What :func:`identify_linear` found: the measured responses and fits by input, the stacked
     (full) and reduced models, the structure poles used for CSI (rad/s; empty without it), and the
     balanced truncation before the refit (``truncated``; the same model as ``reduced`` without
-    the refit)."""
+    the refit). ``holds``: by input, the hold taken out of its measurement
+    (:func:`~aseismic.measure.transfer.without_hold`); ``measured`` holds the responses without it,
+    the estimates of H that the models were fitted to."""
 
     measured: dict[str, FrequencyResponse]
     fits: dict[str, ColumnFit]
@@ -62,6 +78,7 @@ class LinearIdentification:
     band: tuple[float, float]
     truncated: ct.StateSpace | None = None
     refit: bool = False
+    holds: dict = dataclasses.field(default_factory=dict)
 
     def modes(self) -> list[dict]:
         """Natural frequency (Hz) and damping ratio of each mode of the reduced model."""
@@ -70,7 +87,8 @@ class LinearIdentification:
 
 
 def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict | None = None,
-                    band=None, csi: CsiOption | None = None, refit: bool = True) -> LinearIdentification:
+                    band=None, csi: CsiOption | None = None, refit: bool = True,
+                    hold="auto") -> LinearIdentification:
     """Identify one MIMO model from ``measured`` responses (a list, or a dict by input).
 
     ``poles``: input → number of poles of its column; ``zeros``: input → numerator degree (an int,
@@ -79,15 +97,20 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
     :class:`CsiOption`; ``refit``: fit the truncated model to the measured responses over the band
     with the rational fits' weights, times ``weights`` per input (default; see
     :func:`~aseismic.identify.refit.refit`; the result is then in real modal form), or keep the
-    plain balanced truncation. BLAS runs on one thread throughout (its threads make these small
-    least-squares problems several times slower on a few cores).
+    plain balanced truncation; ``hold``: how each input reached the structure (one of
+    :data:`HOLD_OPTIONS`, or a dict input → option; default ``"auto"``): a D/A converter's
+    zero-order hold makes an H1 estimate read ``H`` delayed by half a sample, which a rational fit
+    cannot represent and absorbs into its poles and zeros, most visibly at the deep command → force
+    notches of CSI (see ``docs/identification.md``). BLAS runs on one thread throughout (its
+    threads make these small least-squares problems several times slower on a few cores).
     """
     with single_threaded_blas():
-        return _identify(measured, poles, order, zeros, weights, band, csi, refit)
+        return _identify(measured, poles, order, zeros, weights, band, csi, refit, hold)
 
 
-def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> LinearIdentification:
+def _identify(measured, poles, order, zeros, weights, band, csi, refit, hold) -> LinearIdentification:
     responses = _by_input(measured)
+    holds = _hold_options(hold, responses)
     outputs = next(iter(responses.values())).outputs
     for name, response in responses.items():
         if response.outputs != outputs:
@@ -95,7 +118,7 @@ def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> Linea
     zeros = zeros if isinstance(zeros, dict) else dict.fromkeys(responses, zeros)
     _check_inputs(poles, responses, "poles")
     _check_inputs(zeros, responses, "zeros")
-    fits, fixed = {}, np.zeros(0, complex)
+    candidates, fixed = {}, np.zeros(0, complex)
     for name, response in responses.items():
         fixed_zeros = None
         if csi is not None and name in csi.inputs:
@@ -103,20 +126,23 @@ def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> Linea
             fixed = structure_poles(response, csi.force, count, band)
             fixed_zeros = {csi.force: fixed}
         try:
-            fits[name] = fit_column(response, poles[name], zeros.get(name), band, fixed_zeros)
+            candidates[name] = _candidate_fits(response, holds[name], poles[name], zeros.get(name), band, fixed_zeros)
         except InputError as exc:
             if fixed_zeros is not None and exc.field == "zeros" and "fixed zeros" in exc.message:
                 raise InputError(f"the {count} structure poles fixed as zeros of {name} -> {csi.force} exceed its "
                                  f"zeros ({exc.message}); lower csi.poles or raise the zeros of {name}",
                                  field="csi.poles") from None
             raise exc.with_field(f"{exc.field}.{name}") from None
+    holds = _choose_holds(holds, candidates)
+    responses = {name: candidates[name][hold][0] for name, hold in holds.items()}
+    fits = {name: candidates[name][hold][1] for name, hold in holds.items()}
     full = stack([controller_canonical(fit) for fit in fits.values()])
     if order > full.nstates:
         raise InputError(f"must not exceed the stacked order {full.nstates}, got {order}", field="order")
     truncated = balanced_reduction(full, order, weights)
     first = next(iter(fits.values()))
     if not refit:
-        return LinearIdentification(responses, fits, full, truncated, fixed, first.band, truncated, False)
+        return LinearIdentification(responses, fits, full, truncated, fixed, first.band, truncated, False, holds)
     # The refit weighs the measurements by their own statistics only: the reduction weights say
     # which states the truncation keeps, and the data then say what those states are. Where the
     # weights are unequal, the truncation with equal weights is refitted too, and the model that
@@ -128,7 +154,50 @@ def _identify(measured, poles, order, zeros, weights, band, csi, refit) -> Linea
         other = refit_reduced(plain, responses, first.band)
         if weighted_error(other, responses, first.band) < weighted_error(reduced, responses, first.band):
             truncated, reduced = plain, other
-    return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, True)
+    return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, True, holds)
+
+
+def _hold_options(hold, responses: dict) -> dict[str, str]:
+    """One of :data:`HOLD_OPTIONS` per input, from one option or a dict input → option."""
+    options = hold if isinstance(hold, dict) else dict.fromkeys(responses, hold)
+    _check_inputs(options, responses, "hold")
+    resolved = {}
+    for name in responses:
+        value = options.get(name, "auto")
+        if value not in HOLD_OPTIONS:
+            raise InputError(f"must be one of {list(HOLD_OPTIONS)}, got {value!r}",
+                             field="hold" if not isinstance(hold, dict) else f"hold.{name}")
+        if value == "zoh" and responses[name].fs is None:
+            raise InputError(f"needs the sample rate of the {name!r} estimate (FrequencyResponse.fs); it has none",
+                             field="hold" if not isinstance(hold, dict) else f"hold.{name}")
+        resolved[name] = value
+    return resolved
+
+
+def _candidate_fits(response: FrequencyResponse, option: str, poles: int, zeros, band,
+                    fixed_zeros) -> dict[str, tuple[FrequencyResponse, ColumnFit, float]]:
+    """By hold (``option``'s, or with ``"auto"`` each of
+    :data:`~aseismic.measure.transfer.HOLDS` where the response has a sample rate): the response
+    without it, its column fit and the fit's error."""
+    holds = (option,) if option != "auto" else HOLDS if response.fs is not None else ("none",)
+    found = {}
+    for hold in holds:
+        data = without_hold(response, hold)
+        column = fit_column(data, poles, zeros, band, fixed_zeros)
+        found[hold] = (data, column, column_error(column, data))
+    return found
+
+
+def _choose_holds(options: dict[str, str], candidates: dict) -> dict[str, str]:
+    """The hold of each input: as given, or with ``"auto"`` as its data decide it, or as the
+    deciding columns (and the given holds) agree, or none (see :data:`HOLD_EVIDENCE`)."""
+    evidence = {name: fits["zoh"][2] / fits["none"][2] for name, fits in candidates.items() if len(fits) == 2}
+    decided = {name: "zoh" if ratio < 1.0 else "none" for name, ratio in evidence.items()
+               if max(ratio, 1.0 / ratio) >= HOLD_EVIDENCE}
+    known = {*decided.values(), *(option for option in options.values() if option != "auto")}
+    agreed = known.pop() if len(known) == 1 else "none"
+    return {name: option if option != "auto" else decided.get(name, agreed if name in evidence else "none")
+            for name, option in options.items()}
 
 
 def _by_input(measured) -> dict[str, FrequencyResponse]:

@@ -27,7 +27,7 @@ from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
 from aseismic.measure.transfer import FrequencyResponse
 
-__all__ = ["ColumnFit", "fit_column", "fit_lines", "line_weights"]
+__all__ = ["ColumnFit", "column_error", "fit_column", "fit_lines", "line_weights"]
 
 MAX_COHERENCE = 0.9999
 """Coherence is capped here in the weights, so that a perfect line does not take all the weight."""
@@ -163,6 +163,43 @@ def line_weights(data: FrequencyResponse, coherence_weighting: bool = True) -> n
     if not np.all(np.isfinite(weights)) or not np.any(weights > 0):
         raise IdentificationError("the weights vanish over the band (coherence zero everywhere?)", field="band")
     return weights
+
+
+def column_error(fit: ColumnFit, measured: FrequencyResponse, coherence_weighting: bool = True) -> float:
+    """The weighted squared error ``sum |w (H - N/D)|^2`` of ``fit`` on the lines of ``fit.band``.
+
+    Parameters
+    ----------
+    fit : ColumnFit
+        A fit of ``measured``'s column (its outputs, in its order).
+    measured : FrequencyResponse
+        The responses fitted.
+    coherence_weighting : bool
+        Weigh each line as :func:`line_weights` does (the fit's own weights).
+
+    Returns
+    -------
+    float
+        The error the fit minimizes (dimensionless: ``w`` scales by ``1/|H|``).
+
+    Raises
+    ------
+    InputError
+        ``measured`` is not the column ``fit`` was made from (field ``measured``).
+
+    Examples
+    --------
+    >>> f = np.linspace(0.5, 10.0, 40)
+    >>> h = 1.0 / (1.0 + 2j * np.pi * f / 20.0)
+    >>> exact = FrequencyResponse("u", ("y",), f, h[None, :], np.full((1, f.size), 0.99))
+    >>> column_error(fit_column(exact, 1, zeros=0), exact) < 1e-20
+    True
+    """
+    if not isinstance(measured, FrequencyResponse) or measured.input != fit.input:
+        raise InputError(f"must be the FrequencyResponse of input {fit.input!r} that was fitted", field="measured")
+    data, _ = fit_lines(measured.select(outputs=fit.outputs), fit.band)
+    residual = line_weights(data, coherence_weighting) * (data.response - fit.response(data.frequency))
+    return float(np.sum(np.abs(residual) ** 2))
 
 
 def _real(matrix: np.ndarray) -> np.ndarray:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
-from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
+from aseismic.identify.linear import HOLD_OPTIONS, CsiOption, LinearIdentification, identify_linear, response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.io.models import write_model
 from aseismic.io.records import read_tests
@@ -54,6 +54,7 @@ class IdentifySetup:
     directory: Path
     refit: bool = True
     faults: str = "exclude"
+    hold: dict = dataclasses.field(default_factory=dict)
 
 
 def load(path) -> IdentifySetup:
@@ -67,6 +68,7 @@ def load(path) -> IdentifySetup:
     band = fit.band("band")
     poles = _per_input(fit, "poles", inputs, required=True, check=_degree)
     zeros = _per_input(fit, "zeros", inputs, required=False, check=_degree)
+    hold = _per_input(fit, "hold", inputs, required=False, check=_hold)
     averages = integer_in(fit.get("averages", required=True), 1, 10**6, "fit.averages")
     overlap = non_negative(fit.get("overlap", 0.0), "fit.overlap")
     if overlap >= 1.0:
@@ -86,7 +88,7 @@ def load(path) -> IdentifySetup:
     root.done()
     data_path = Path(data) if Path(data).is_absolute() else path.parent / data
     return IdentifySetup(data_path, inputs, outputs, band, poles, zeros, averages,
-                         overlap, order, weights, csi, directory, refit, faults)
+                         overlap, order, weights, csi, directory, refit, faults, hold)
 
 
 def _fault_option(root: Section) -> str:
@@ -108,6 +110,13 @@ def _degree(value, field: str):
     if isinstance(value, dict):
         return {name: integer_in(v, 0, 200, f"{field}.{name}") for name, v in value.items()}
     return integer_in(value, 0, 200, field)
+
+
+def _hold(value, field: str) -> str:
+    """How an input reached the structure: one of :data:`~aseismic.identify.linear.HOLD_OPTIONS`."""
+    if value not in HOLD_OPTIONS:
+        raise InputError(f"must be one of {list(HOLD_OPTIONS)}, got {value!r}", field=field)
+    return value
 
 
 def _per_input(section: Section, key: str, inputs, required: bool, check) -> dict:
@@ -199,7 +208,7 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
         progress("rational fits and reduction")
     try:
         found = identify_linear(responses, setup.poles, setup.order, setup.zeros, setup.weights, setup.band,
-                                setup.csi, refit=setup.refit)
+                                setup.csi, refit=setup.refit, hold=setup.hold or "auto")
     except InputError as exc:
         raise exc.with_field(_config_field(exc.field)) from None
     data = summary(setup, found)
@@ -216,8 +225,8 @@ def fault_report(faults) -> list[dict]:
 
 def _config_field(field: str | None) -> str:
     head = (field or "").split(".")[0]
-    return {"poles": "fit.", "zeros": "fit.", "band": "fit.", "order": "reduction.", "weights": "reduction.",
-            "csi": ""}.get(head, "") + (field or "")
+    return {"poles": "fit.", "zeros": "fit.", "band": "fit.", "hold": "fit.", "order": "reduction.",
+            "weights": "reduction.", "csi": ""}.get(head, "") + (field or "")
 
 
 def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
@@ -239,6 +248,7 @@ def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
         "inputs": list(setup.inputs), "outputs": list(setup.outputs), "band_hz": list(band),
         "averages": {name: r.averages for name, r in found.measured.items()},
         "full_order": found.full.nstates, "reduced_order": found.reduced.nstates, "refit": found.refit,
+        "hold": dict(found.holds),
         "modes": found.modes(), "columns": columns,
         "coherence_threshold": COHERENCE_THRESHOLD, "errors": errors,
     }
