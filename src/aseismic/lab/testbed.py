@@ -19,6 +19,7 @@ from dataclasses import replace
 
 import control as ct
 import numpy as np
+import scipy.signal
 
 from aseismic import _validate
 from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_bracing, model_1
@@ -26,10 +27,11 @@ from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.linear_systems import resolvent_response
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
+from aseismic.measure.transfer import HOLDS
 from aseismic.measured import TestRecord
 from aseismic.structures import ShearBuilding
 
-__all__ = ["csi_bracing_plant", "periodic_response", "shake_table_test", "with_sensor_noise"]
+__all__ = ["csi_bracing_plant", "held_response", "periodic_response", "shake_table_test", "with_sensor_noise"]
 
 
 def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float = 1.0e5,
@@ -81,6 +83,55 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     return np.fft.irfft(out, u.size, axis=1)
 
 
+def held_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
+    """Steady-state periodic response, at the samples, of the single-input ``system`` driven through a
+    zero-order hold by the periodic sequence ``signal`` at ``fs`` (Hz): a D/A converter playing it.
+
+    The response at the sampling instants is that of the zero-order-hold equivalent
+    ``x[k+1] = A_d x[k] + B_d u[k]``, ``A_d = exp(A T)``, ``B_d = int_0^T exp(A t) dt B``: each
+    line of ``rfft(signal)`` is multiplied by ``C (z I - A_d)^-1 B_d + D`` at ``z = exp(j w T)``.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A stable continuous system with one input.
+    signal : array_like
+        One period of the held sequence (the input's unit).
+    fs : float
+        The converter's rate (Hz).
+
+    Returns
+    -------
+    numpy.ndarray
+        One row per output, one column per sample.
+
+    Raises
+    ------
+    InputError
+        More than one input, an unstable system, non-finite samples or a non-positive rate.
+
+    Examples
+    --------
+    >>> lag = ct.ss([[-10.0]], [[10.0]], [[1.0]], [[0.0]])
+    >>> round(float(held_response(lag, np.ones(8), 100.0)[0, 3]), 12)  # a constant input: the static gain
+    1.0
+    """
+    if system.ninputs != 1:
+        raise InputError(f"must have one input, has {system.ninputs}", field="system")
+    rate = _validate.positive(fs, "fs")
+    u = _validate.finite_array(signal, "signal", ndim=1, min_size=2)
+    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
+        raise InputError("must be asymptotically stable for a steady-state response", field="system")
+    a_d, b_d, *_ = scipy.signal.cont2discrete((a, b, c, d), 1.0 / rate, method="zoh")
+    spectrum = np.fft.rfft(u)
+    lines = np.flatnonzero(spectrum != 0)
+    z = np.exp(2j * np.pi * np.fft.rfftfreq(u.size, 1.0 / rate)[lines] / rate)
+    out = np.zeros((c.shape[0], spectrum.size), complex)
+    out[:, lines] = resolvent_response(a_d, b_d[:, 0], c, d[:, 0], z) * spectrum[lines]
+    return np.fft.irfft(out, u.size, axis=1)
+
+
 def with_sensor_noise(analog: dict, fine: float, noise: dict, band, seeds) -> dict:
     """``analog`` (name → array at ``fine`` Hz) with band-limited white sensor noise of rms
     ``noise[name]`` over ``band`` added to each channel (channel k drawn from ``seeds[k]``)."""
@@ -97,14 +148,22 @@ def with_sensor_noise(analog: dict, fine: float, noise: dict, band, seeds) -> di
 def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: float, fs: float, rms: float,
                      band: tuple[float, float], seed: int, noise: float = 0.01, bits: int | None = 16,
                      oversample: int = 4, antialias: AntiAliasFilter | None = None, skew: float = 0.0,
-                     name: str | None = None) -> TestRecord:
+                     name: str | None = None, hold: str = "none") -> TestRecord:
     """One test of ``plant``: ``excited`` driven by band-limited white noise of ``rms`` over
     ``band`` (Hz), the other inputs at zero, for ``duration`` s; the input and ``outputs`` are
     recorded at ``fs`` with sensor noise of ``noise`` times each channel's rms (white up to the
     anti-aliasing cutoff), the anti-aliasing filter (default: the XFM82-like elliptic at 0.4 fs),
     ``bits`` quantization and channel ``skew`` (see :func:`~aseismic.measure.acquisition.acquire`).
     The analog signals are computed at ``oversample * fs``. ``seed`` sets every random draw.
+
+    ``hold="zoh"``: the input is a D/A converter's output instead, the recorded sequence (at
+    ``fs``) held between samples, and the outputs are sampled at the converter's instants with no
+    filter (:func:`held_response`; sensor noise white to ``fs/2``; ``oversample``, ``antialias``
+    and ``skew`` do not apply): the H1 estimate then reads the plant times
+    :func:`~aseismic.measure.transfer.hold_factor`.
     """
+    if hold not in HOLDS:
+        raise InputError(f"must be one of {list(HOLDS)}, got {hold!r}", field="hold")
     if excited not in plant.input_labels:
         raise InputError(f"is not an input of the plant ({list(plant.input_labels)})", field="excited")
     names = list(outputs)
@@ -118,11 +177,23 @@ def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: floa
     filt = antialias or AntiAliasFilter(0.4 * rate)
     fine = factor * rate
     seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 2)
+    column = plant[names, excited]
+    if hold == "zoh":
+        return _held_test(column, excited, names, duration, rate, rms, band, level, bits, seeds, name)
     drive = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
     drive = drive[: drive.size - drive.size % factor]  # whole samples at fs
-    column = plant[names, excited]
     analog = {excited: drive, **dict(zip(names, periodic_response(column, drive, fine)))}
     noise = {channel: level * float(np.sqrt(np.mean(values**2))) for channel, values in analog.items()}
     analog = with_sensor_noise(analog, fine, noise, (0.0, min(filt.cutoff, 0.5 * fine)), seeds[1:])
     sampled = acquire(analog, fine, rate, filt, bits=bits, skew=skew)
+    return TestRecord(name or f"{excited}-test", rate, excited, sampled)
+
+
+def _held_test(column, excited, names, duration, rate, rms, band, level, bits, seeds, name) -> TestRecord:
+    """:func:`shake_table_test` with ``hold="zoh"``."""
+    samples = max(int(round(duration * rate)), 2)  # what the converter plays in ``duration`` s
+    drive = band_limited_white_noise((samples - 1) / rate, 1.0 / rate, rms, band, seed=int(seeds[0])).acceleration
+    clean = {excited: drive, **dict(zip(names, held_response(column, drive, rate)))}
+    noise = {channel: level * float(np.sqrt(np.mean(values**2))) for channel, values in clean.items()}
+    sampled = acquire(with_sensor_noise(clean, rate, noise, (0.0, 0.5 * rate), seeds[1:]), rate, rate, bits=bits)
     return TestRecord(name or f"{excited}-test", rate, excited, sampled)
