@@ -29,18 +29,23 @@ def compiled_kernels():
     simulate_prescribed(damper, motion.time, motion.displacement, 1.0, velocity=motion.velocity)
 
 
-def shared_data_dir() -> Path:
-    """``$ASEISMIC_SHARED/data`` if set, else ``<repo>/../shared/data``."""
+def shared_dir() -> Path:
+    """``$ASEISMIC_SHARED`` if set, else ``<repo>/../shared``."""
     if os.environ.get("ASEISMIC_SHARED"):
-        return Path(os.environ["ASEISMIC_SHARED"]) / "data"
-    return (Path(__file__).resolve().parents[1] / ".." / "shared" / "data").resolve()
+        return Path(os.environ["ASEISMIC_SHARED"])
+    return (Path(__file__).resolve().parents[1] / ".." / "shared").resolve()
 
 
-def shared_file(*parts: str) -> Path:
-    """A file of the shared data, or skip the test when it is not there."""
-    path = shared_data_dir().joinpath(*parts)
+def shared_data_dir() -> Path:
+    """The shared data: ``shared/data``."""
+    return shared_dir() / "data"
+
+
+def shared_file(*parts: str, folder: str = "data") -> Path:
+    """A file of the shared folder's ``folder`` (data, or cases), or skip the test when it is not there."""
+    path = shared_dir().joinpath(folder, *parts)
     if not path.is_file():
-        pytest.skip(f"shared data not found: {path}")
+        pytest.skip(f"shared {folder} not found: {path}")
     return path
 
 

@@ -381,6 +381,8 @@ CASES = [
          "device.parameters.A", id="sim-parameter-text"),
     case("identify", edit(IDENTIFY, ("averages = 8", 'averages = "8"')), "fit.averages", id="id-averages-text"),
     case("identify", edit(IDENTIFY, ("overlap = 0.5", 'overlap = "0.5"')), "fit.overlap", id="id-overlap-text"),
+    case("identify", edit(IDENTIFY, ("overlap = 0.5", 'overlap = 0.5\nhold = { u = "foh" }')), "fit.hold.u",
+         id="id-hold-unknown"),
     case("identify", edit(IDENTIFY, ("order = 7", 'order = "7"')), "reduction.order", id="id-order-text"),
     case("identify", edit(IDENTIFY, ("poles = 6", 'poles = "6"')), "csi.poles", id="id-csi-poles-text"),
     case("identify", edit(IDENTIFY, ("[reduction]\n", '[reduction]\nrefit = "no"\n')), "reduction.refit",

@@ -52,23 +52,36 @@ def in_range(plant) -> bool:
     return bool(np.all((damping >= DAMPING_RANGE[0]) & (damping <= DAMPING_RANGE[1])))
 
 
+def draw_building(rng, n, damping, name):
+    """``n`` stories of uneven masses (60-200 kg) and story stiffnesses, scaled to a first mode at
+    2.5-8 Hz, with modal damping ratios log-uniform in ``damping``."""
+    mass = np.diag(rng.uniform(60.0, 200.0, n))
+    k = story_stiffness(rng.uniform(0.4e6, 2.0e6, n))
+    f1 = np.sqrt(np.min(np.linalg.eigvals(np.linalg.solve(mass, k)).real)) / (2 * np.pi)
+    k *= (rng.uniform(2.5, 8.0) / f1) ** 2
+    zeta = np.exp(rng.uniform(np.log(damping[0]), np.log(damping[1]), n))
+    return ShearBuilding(mass, modal_damping(mass, k, zeta), k, name=name)
+
+
+def draw_actuator(rng, building, floor, time_constants):
+    """``building`` with a hydraulic actuator under ``floor``: loop stiffness 3-40 % of the mean
+    story stiffness, a time constant drawn from ``time_constants`` (s) or given as one number, and
+    natural velocity feedback that puts the command -> force notches near the rig's poles."""
+    stiffness = rng.uniform(0.03, 0.4) * np.mean(np.diag(building.stiffness)) / 2
+    tau = rng.uniform(*time_constants) if np.ndim(time_constants) else float(time_constants)
+    return csi_bracing_plant(building, floor=floor, stiffness=stiffness, time_constant=tau,
+                             damping=stiffness * rng.uniform(0.002, 0.02))
+
+
 def random_rig(seed, within_range=True):
     """A rig from ``seed``: the first stable draw of a few (with ``within_range``, the first whose
     modes' damping is also within :data:`DAMPING_RANGE`)."""
     for attempt in range(40):
         rng = np.random.default_rng(1000 * seed + attempt)
         n = int(rng.integers(2, 6))
-        mass = np.diag(rng.uniform(60.0, 200.0, n))
-        k = story_stiffness(rng.uniform(0.4e6, 2.0e6, n))
-        f1 = np.sqrt(np.min(np.linalg.eigvals(np.linalg.solve(mass, k)).real)) / (2 * np.pi)
-        k *= (rng.uniform(2.5, 8.0) / f1) ** 2
-        zeta = np.exp(rng.uniform(np.log(0.002), np.log(0.03), n))
-        building = ShearBuilding(mass, modal_damping(mass, k, zeta), k, name=f"rig-{seed}")
+        building = draw_building(rng, n, DAMPING_RANGE, f"rig-{seed}")
         floor = int(rng.integers(1, n + 1))
-        stiffness = rng.uniform(0.03, 0.4) * np.mean(np.diag(k)) / 2
-        plant = csi_bracing_plant(building, floor=floor, stiffness=stiffness,
-                                  time_constant=rng.uniform(0.002, 0.015),
-                                  damping=stiffness * rng.uniform(0.002, 0.02))
+        plant = draw_actuator(rng, building, floor, (0.002, 0.015))
         if np.max(np.linalg.eigvals(plant.A).real) < 0 and (in_range(plant) or not within_range):
             accelerations = [f"a{i}" for i in range(1, n + 1)]
             if n > 3:

@@ -56,6 +56,7 @@ def test_example_config_writes_the_documented_outputs(data, tmp_path, name):
     assert [m["frequency_hz"] for m in fit["modes"]] == pytest.approx(true, rel=0.005)
     assert fit["errors"]["reduced"]["u"]["f"]["lines"] > 100
     assert len(fit["csi"]["structure_modes"]) == 3
+    assert fit["hold"] == {"xg_dd": "none", "u": "none"}  # analog channels through matched filters
 
 
 @pytest.mark.parametrize("old, new, field", [
@@ -68,6 +69,9 @@ def test_example_config_writes_the_documented_outputs(data, tmp_path, name):
     ("band = [0.5, 40.0]", "band = [0.5]", "fit.band"),
     ("[output]", "colour = 1\n[output]", "csi.colour"),
     ("order = 7", "order = 7\nrefit = 1", "reduction.refit"),
+    ("averages = 12", 'averages = 12\nhold = "foh"', "fit.hold"),
+    ("averages = 12", "averages = 12\nhold = { u = 1 }", "fit.hold.u"),
+    ("averages = 12", 'averages = 12\nhold = { w = "zoh" }', "fit.hold"),
 ])
 def test_malformed_configs_name_the_key(data, old, new, field):
     with pytest.raises(InputError) as error:
