@@ -58,3 +58,9 @@ def peknold_path() -> Path:
 def ranran_csv() -> Path:
     """The measured test of the seed's prototype MR damper."""
     return shared_file("mr-damper", "ranran_50.csv")
+
+
+@pytest.fixture(scope="session")
+def rig_a_script() -> Path:
+    """The disclosed identification case: ``shared/cases/identify_rig_a.py``."""
+    return shared_file("identify_rig_a.py", folder="cases")

@@ -10,15 +10,14 @@ import subprocess
 import sys
 
 import pytest
-from conftest import shared_file
 
 from aseismic.io import write_model
 from aseismic.workflows import identify as workflow
 
 
 @pytest.fixture(scope="module")
-def case(tmp_path_factory):
-    script = shared_file("identify_rig_a.py", folder="cases")
+def case(tmp_path_factory, rig_a_script):
+    script = rig_a_script
     directory = tmp_path_factory.mktemp("rig-a")
     subprocess.run([sys.executable, str(script), str(directory)], check=True)
     return script, directory
