@@ -2,7 +2,9 @@
 
 A test is one experiment: a set of equally sampled channels (one 1-D array each, SI, named in the
 signal vocabulary of :mod:`aseismic.signals`), the sample rate ``fs`` (Hz) and the name of the
-input that was ``excited``. Files of tests are read and written by :mod:`aseismic.io`.
+input that was ``excited``; optionally, per channel, what it holds (``calibration``: its ``unit``
+and where it came from: the sensor's sensitivity, the file's column, its location). Files of tests
+are read and written by :mod:`aseismic.io`, the calibration as each dataset's attributes.
 
 >>> record = TestRecord("ground", 100.0, "xg_dd", {"xg_dd": [0.0, 1.0, 0.0], "a1": [0.0, 0.5, 1.0]})
 >>> len(record), record.time.tolist()
@@ -26,8 +28,11 @@ RESERVED = ("fs", "excited")
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class TestRecord:
-    """One test: ``channels`` (name → 1-D float array of equal length), ``fs`` (Hz), and the name
-    of the ``excited`` input channel (empty when the test has no single excited input)."""
+    """One test: ``channels`` (name → 1-D float array of equal length), ``fs`` (Hz), the name
+    of the ``excited`` input channel (empty when the test has no single excited input) and
+    ``calibration``: for some or all channels a table of text or number attributes (``unit``, the
+    unit the values are in; ``location``, ``column``, ``sensor_unit``, ``sensor_sensitivity``...),
+    written beside each dataset and read back (see :mod:`aseismic.io.channels`)."""
 
     __test__ = False  # not a pytest test class
 
@@ -35,6 +40,7 @@ class TestRecord:
     fs: float
     excited: str
     channels: dict[str, np.ndarray]
+    calibration: dict[str, dict] = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         field = f"tests.{self.name}"
@@ -53,6 +59,7 @@ class TestRecord:
             raise InputError(f"excited channel {self.excited!r} is missing; channels are {sorted(channels)}",
                              field=f"{field}.excited")
         object.__setattr__(self, "channels", channels)
+        object.__setattr__(self, "calibration", _calibration(self.calibration, channels, field))
 
     def __len__(self) -> int:
         return next(iter(self.channels.values())).size
@@ -66,3 +73,19 @@ class TestRecord:
     def time(self) -> np.ndarray:
         """Sample times from 0 (s)."""
         return np.arange(len(self)) / self.fs
+
+
+def _calibration(table, channels, field: str) -> dict[str, dict]:
+    """``table`` checked: channel → {attribute: text or finite number}."""
+    if not isinstance(table, dict):
+        raise InputError(f"must be a table channel → attributes, got {table!r}", field=f"{field}.calibration")
+    checked = {}
+    for key, attributes in table.items():
+        where = f"{field}.calibration.{key}"
+        if key not in channels:
+            raise InputError(f"names no channel; channels are {sorted(channels)}", field=where)
+        if not isinstance(attributes, dict):
+            raise InputError(f"must be a table of attributes, got {attributes!r}", field=where)
+        checked[key] = {name: value if isinstance(value, str) else _validate.finite_number(value, f"{where}.{name}")
+                        for name, value in attributes.items()}
+    return checked
