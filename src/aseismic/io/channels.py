@@ -24,7 +24,7 @@ what the dataset holds, and are applied when it is read without a map.
 
 >>> found = ChannelMap.from_tables([{"name": "a1", "column": "ACC1", "unit": "g", "sensitivity": 0.1,
 ...                                  "offset": 0.01, "polarity": -1}])
->>> values, _ = found.apply({"ACC1": np.array([0.11, -0.09])}, "ground.csv")
+>>> values, _ = found.apply({"ACC1": np.array([0.11, -0.09])})
 >>> np.round(values["a1"], 5).tolist()
 [-9.80665, 9.80665]
 """
@@ -200,34 +200,40 @@ class ChannelMap:
         except InputError as exc:
             raise exc.with_field(exc.field.replace("channel", key, 1)) from None
 
-    def apply(self, columns: dict, where: str) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
-        """The signals (SI) of a file's ``columns`` (column → readings) and their calibration.
+    def apply(self, columns: dict) -> tuple[dict[str, np.ndarray], dict[str, dict]]:
+        """The signals (SI) of a file's ``columns`` (column → readings) and their calibration; a
+        channel whose column the file lacks is left out (a test need not record every channel:
+        :meth:`require` checks that each is found somewhere).
 
         Parameters
         ----------
         columns : dict
             Column name → 1-D readings, as the file holds them.
-        where : str
-            The file (and test) the columns came from, named in the errors.
 
         Returns
         -------
         (dict, dict)
             Signal name → values in SI; signal name → :meth:`Channel.attributes`.
+        """
+        values, calibration = {}, {}
+        for channel in self.channels:
+            if channel.column in columns:
+                values[channel.name] = channel.convert(columns[channel.column])
+                calibration[channel.name] = channel.attributes()
+        return values, calibration
+
+    def require(self, found, where: str, columns=()) -> None:
+        """Every channel is among the signals ``found`` in the files read (``where``).
 
         Raises
         ------
         InputError
-            On ``channel[k].column`` when the file lacks the column.
+            On ``channel[k].column`` for the first channel no file held, with the ``columns`` seen.
         """
-        values, calibration = {}, {}
         for channel in self.channels:
-            if channel.column not in columns:
-                raise InputError(f"column {channel.column!r} is not in {where} (it has {sorted(columns)})",
-                                 field=channel.field + ".column")
-            values[channel.name] = channel.convert(columns[channel.column])
-            calibration[channel.name] = channel.attributes()
-        return values, calibration
+            if channel.name not in found:
+                seen = f" (columns: {sorted(columns)})" if columns else ""
+                raise InputError(f"column {channel.column!r} is not in {where}{seen}", field=channel.field + ".column")
 
     def rename(self, column: str) -> str:
         """The signal name of ``column`` (a file's ``excited`` attribute), or ``column`` itself."""

@@ -78,8 +78,8 @@ def read_tests(path, screen=None, channels: ChannelMap | None = None) -> dict[st
     ------
     InputError
         Every fault of the file (empty, damaged, not the layout above, a channel that is no record)
-        about ``data`` naming the file and what is wrong; a column the channel map names and a test
-        lacks about that channel's key (``channel[2].column``).
+        about ``data`` naming the file and what is wrong; a column the channel map names and no
+        test holds about that channel's key (``channel[2].column``).
 
     Examples
     --------
@@ -110,7 +110,7 @@ def read_tests(path, screen=None, channels: ChannelMap | None = None) -> dict[st
 
 
 def read_test(path, name: str, fs=None, excited=None, channels: ChannelMap | None = None,
-              screen=None) -> TestRecord:
+              screen=None, require: bool = True) -> TestRecord:
     """The one test in ``path``: a table (CSV/TSV with a header row), a .mat file (its variables,
     or the fields of its one struct, are the columns) or an HDF5 file (the group ``/tests/<name>``,
     the only group of ``/tests``, or the datasets at its root).
@@ -130,6 +130,9 @@ def read_test(path, name: str, fs=None, excited=None, channels: ChannelMap | Non
         Maps the columns to signals in SI (see :func:`read_tests`).
     screen : callable, optional
         As for :func:`read_tests`.
+    require : bool
+        Whether every channel of ``channels`` must be in the file (a caller reading several files,
+        each with some of the channels, checks that across them: :meth:`ChannelMap.require`).
 
     Returns
     -------
@@ -169,18 +172,18 @@ def read_test(path, name: str, fs=None, excited=None, channels: ChannelMap | Non
         for key in RESERVED:
             if getattr(raw, key) is None:
                 raise InputError(f"{path} does not say the test's {key}; give {key} with the test", field=key)
-        return _built(path, [raw], channels, screen)[name]
+        return _built(path, [raw], channels, screen, require)[name]
 
-    return _guarded(path, kind, read)
+    return _guarded(path, kind, read, keep=(f"tests.{name}.fs", f"tests.{name}.excited"))
 
 
-def _guarded(path: Path, kind: str, read):
-    """``read()``, its errors about ``data`` naming the file (a channel map's or a test entry's
-    keys kept), a damaged file's exceptions as such."""
+def _guarded(path: Path, kind: str, read, keep=()):
+    """``read()``, its errors about ``data`` naming the file (a channel map's keys, the arguments'
+    and the fields ``keep`` kept), a damaged file's exceptions as such."""
     try:
         return read()
     except InputError as exc:
-        if exc.field in ("data", *RESERVED) or (exc.field or "").startswith("channel"):
+        if exc.field in ("data", *RESERVED, *keep) or (exc.field or "").startswith("channel"):
             raise
         raise InputError(f"{path}: {exc}", field="data") from None
     except Exception as exc:  # a damaged file: h5py, scipy and numpy raise many kinds
@@ -188,13 +191,16 @@ def _guarded(path: Path, kind: str, read):
                          field="data") from None
 
 
-def _built(path: Path, raws, channels: ChannelMap | None, screen) -> dict[str, TestRecord]:
-    """The records of the raw tests: mapped (or converted by their attributes), screened."""
+def _built(path: Path, raws, channels: ChannelMap | None, screen, require: bool = True) -> dict[str, TestRecord]:
+    """The records of the raw tests: mapped (or converted by their attributes), screened; with
+    ``require``, every channel of the map must be found in one of them."""
     tests = {}
+    if channels is not None and require:
+        found = {name for raw in raws for name in channels.apply(raw.columns)[0]}
+        channels.require(found, str(path), {column for raw in raws for column in raw.columns})
     for raw in raws:
-        where = f"{path} (test {raw.name!r})"
         if channels is not None:
-            values, calibration = channels.apply(raw.columns, where)
+            values, calibration = channels.apply(raw.columns)
             excited = channels.rename(_text(raw.excited))
         else:
             values, calibration = calibrated(raw.columns, raw.attributes, f"tests.{raw.name}")
@@ -408,7 +414,10 @@ def _read_folder(path: Path, screen, channels: ChannelMap | None) -> dict[str, T
             fs = float(entry["fs"])
         except ValueError:
             raise InputError(f"{index}: line {number}: fs {entry['fs']!r} is not a number (Hz)", field="data") from None
-        tests[entry["name"]] = read_test(path / entry["file"], entry["name"], fs, entry["excited"], channels, screen)
+        tests[entry["name"]] = read_test(path / entry["file"], entry["name"], fs, entry["excited"], channels, screen,
+                                         require=False)
+    if channels is not None:
+        channels.require({key for record in tests.values() for key in record.channels}, f"the files of {path}")
     return _non_empty(tests, path)
 
 

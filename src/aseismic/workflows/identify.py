@@ -1,6 +1,8 @@
 """``aseismic identify CONFIG.toml``: a control-design model from shake-table tests.
 
-The config names the data file (HDF5 or .mat, one test per excited input), the inputs and outputs,
+The config names the data file (HDF5 or .mat, one test per excited input) or one file per test
+(``[[test]]`` entries, CSV/TSV, .mat or HDF5) and optionally a channel map that turns the lab's
+columns into the package's signals in SI (:mod:`aseismic.workflows.records`), the inputs and outputs,
 the fit, the reduction (with the refit of the reduced model to the measurements, on unless
 ``reduction.refit = false``), the CSI option and the output directory; ``docs/identification.md`` has the
 schema and ``examples/identify/`` an example. The run writes ``model.h5`` and ``model.mat`` (the
@@ -18,7 +20,6 @@ from aseismic.errors import InputError
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear, response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.io.models import write_model
-from aseismic.io.records import read_tests
 from aseismic.measure.faults import Fault, Screen, fault_mask
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.provenance import provenance
@@ -26,6 +27,7 @@ from aseismic.structures import GROUND_INPUT
 from aseismic.studies.bode import bode_figures
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.records import RecordSource, load_source
 
 __all__ = ["IdentifySetup", "load", "run", "write"]
 
@@ -40,7 +42,7 @@ are left out of it; ``"keep"``: they are only reported."""
 class IdentifySetup:
     """Everything a config file says, resolved: paths absolute, defaults filled in."""
 
-    data: Path
+    data: RecordSource
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     band: tuple[float, float] | None
@@ -60,7 +62,7 @@ def load(path) -> IdentifySetup:
     """The setup a config file describes (errors name the offending key)."""
     path = Path(path)
     root = Section(read_toml(path), "")
-    data = root.typed("data", str, required=True)
+    data = load_source(root, path)
     inputs = tuple(_names(root, "inputs"))
     outputs = tuple(_names(root, "outputs"))
     fit = root.section("fit")
@@ -84,8 +86,7 @@ def load(path) -> IdentifySetup:
     output.done()
     faults = _fault_option(root)
     root.done()
-    data_path = Path(data) if Path(data).is_absolute() else path.parent / data
-    return IdentifySetup(data_path, inputs, outputs, band, poles, zeros, averages,
+    return IdentifySetup(data, inputs, outputs, band, poles, zeros, averages,
                          overlap, order, weights, csi, directory, refit, faults)
 
 
@@ -155,7 +156,7 @@ def measure(setup: IdentifySetup, faults: list | None = None) -> dict[str, Frequ
     ``(fault, left_out)``; with ``setup.faults == "exclude"`` those in the excited channel or an
     output are left out of the estimate."""
     screen = Screen()
-    tests = read_tests(setup.data, screen)
+    tests, _ = setup.data.read(lambda: screen)
     by_input = {}
     for record in tests.values():
         if record.excited in setup.inputs:

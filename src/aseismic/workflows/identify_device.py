@@ -2,8 +2,9 @@
 
 The tests are in the HDF5/.mat layout of :mod:`aseismic.io.records` with channels ``x`` (m),
 ``v`` (V), ``f`` (N) and optionally ``xdot`` (m/s), or in the CSV layout of the prototype damper
-tests. Each model named in ``models`` is fitted to the ``fit`` tests (or to the first ``split`` of
-each) and judged on the ``validate`` tests (or the rest of each). The run writes
+tests, or one file per test (``[[test]]`` entries) read through a channel map
+(:mod:`aseismic.workflows.records`). Each model named in ``models`` is fitted to the ``fit`` tests
+(or to the first ``split`` of each) and judged on the ``validate`` tests (or the rest of each). The run writes
 ``parameters-<model>.json`` (a table that ``[device.parameters]`` of ``aseismic simulate``
 accepts), ``norms.json`` (error norms, fit times), ``table-error-norms.*`` (as Table 7.1) and
 force-time, force-displacement and force-velocity overlays per validation test (Figs. 7.13-7.17).
@@ -21,7 +22,6 @@ from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
-from aseismic.io.records import read_tests
 from aseismic.measure.faults import Fault, Screen, clean_spans, fault_mask
 from aseismic.provenance import provenance
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
@@ -29,6 +29,7 @@ from aseismic.units import CM
 from aseismic.workflows.config import Section, read_toml
 from aseismic.workflows.identify import _fault_option as fault_option
 from aseismic.workflows.identify import fault_report
+from aseismic.workflows.records import load_source
 from aseismic.workflows.simulate import MODEL_TYPES
 
 __all__ = ["DeviceSetup", "load", "run", "write"]
@@ -64,13 +65,10 @@ class DeviceSetup:
 def load(path) -> DeviceSetup:
     path = Path(path)
     root = Section(read_toml(path), "")
-    data = root.typed("data", (str, list), required=True)
-    files = [data] if isinstance(data, str) else data
-    if not files or not all(isinstance(item, str) for item in files):
-        raise InputError(f"must be a file name or a non-empty list of file names, got {data!r}", field="data")
+    source = load_source(root, path)
     models = tuple(root.names("models", list(DEFAULT_MODELS), choices=MODEL_TYPES))
     option = fault_option(root)
-    records, faults = _read_files(path, files)
+    records, faults = source.read(lambda: Screen(commands=COMMANDS))
     tests, found = {}, []
     for name, record in records.items():
         test = DamperTest.from_record(record)
@@ -100,22 +98,6 @@ def load(path) -> DeviceSetup:
     root.done()
     return DeviceSetup(tuple(fit_tests), tuple(validation), models, starts, bounds, fixed, evaluations, directory,
                        priors, tuple(found))
-
-
-def _read_files(config: Path, files) -> tuple[dict, dict]:
-    """The tests of every file (names unique across them) and the faults of each test."""
-    records, faults, origin = {}, {}, {}
-    for item in files:
-        file = Path(item) if Path(item).is_absolute() else config.parent / item
-        if not file.is_file():
-            raise InputError(f"no such file: {file}", field="data")
-        screen = Screen(commands=COMMANDS)
-        for name, record in read_tests(file, screen).items():
-            if name in records:
-                raise InputError(f"test {name!r} is in both {origin[name]} and {file}", field="data")
-            records[name], origin[name] = record, file
-            faults[name] = screen.faults.get(name, [])
-    return records, faults
 
 
 def _without_faults(test: DamperTest, faults: list[Fault], fs: float, exclude: bool) -> tuple[list, list]:
