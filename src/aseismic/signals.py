@@ -49,3 +49,34 @@ def indices(names: Sequence[str], available: Sequence[str], field: str) -> list[
 def index(name: str, available: Sequence[str], field: str) -> int:
     """Position of ``name`` in ``available``; see :func:`indices`."""
     return indices([name], available, field)[0]
+
+
+_SI_UNITS = {"xg_dd": "m/s2", "a_m": "m/s2", "x_p": "m", "x_a": "m", "x_n": "m", "x": "m", "xdot": "m/s",
+             "f": "N", "fc": "N"}
+_SI_PREFIXES = (("a", "m/s2"), ("x", "m"), ("d", "m"), ("v", "m/s"), ("f", "N"))
+
+
+def si_unit(name: str) -> str | None:
+    """The SI unit of the signal ``name`` of the vocabulary (see the module docstring), or None
+    where the name does not fix it (a command ``u``, a damper's voltage ``v``, an unknown name).
+
+    Parameters
+    ----------
+    name : str
+        A signal name: ``xg_dd``, ``a3``, ``x_p``, ``d2_dot``, ``f``, ...
+
+    Returns
+    -------
+    str or None
+        ``"m/s2"``, ``"m"``, ``"m/s"`` or ``"N"``.
+
+    Examples
+    --------
+    >>> si_unit("a3"), si_unit("d2_dot"), si_unit("x_p"), si_unit("u")
+    ('m/s2', 'm/s', 'm', None)
+    """
+    if name in _SI_UNITS:
+        return _SI_UNITS[name]
+    if name.startswith("d") and name.endswith("_dot") and name[1:-4].isdigit():
+        return "m/s"
+    return next((unit for prefix, unit in _SI_PREFIXES if name[:1] == prefix and name[1:].isdigit()), None)

@@ -88,6 +88,17 @@ c0 = [100.0, 1e6]
 [output]
 directory = "out"
 """
+LAB_IDENTIFY = IDENTIFY.replace('data = "tests.h5"\n', 'channels = "channels.toml"\n') + """
+[[test]]
+name = "ground"
+file = "ground.csv"
+fs = 256.0
+excited = "xg_dd"
+"""
+LAB_CHANNELS = "".join(f'[[channel]]\nname = "{name}"\ncolumn = "{column}"\nunit = "{unit}"\nsensitivity = 0.5\n'
+                       f'polarity = -1\n\n' for name, column, unit in
+                       (("xg_dd", "TABLE", "g"), ("x1", "LVDT_1", "mm"), ("a1", "ACC1", "g"), ("f", "LOAD", "kN")))
+LAB_CSV = "TIME,TABLE,LVDT_1,ACC1,LOAD\n" + "".join(f"{k / 256},{k % 3},{k % 5},{k % 7},{k % 2}\n" for k in range(64))
 BOUC_WEN = ('preset = "table-7.2"\nfloor = 1\nv_max = 2.25\n',
             'floor = 1\nv_max = 2.25\n[device.parameters]\nmodel = "bouc-wen"\n'
             'alpha = 8.8e4\nc0 = 5.0e3\nk0 = 2.5e3\nx0 = 0.0\n'
@@ -423,6 +434,17 @@ CASES = [
          files={"rec.txt": "0.1\n"}, id="reproduce-one-sample"),
     case("reproduce", None, "--dt", args=("table-8.1", "--record", "rec.txt", "--dt", "1e6", "--units", "g"),
          files={"rec.txt": "0.0 0.1 0.0\n"}, id="reproduce-dt-huge"),
+    case("identify", LAB_IDENTIFY, "channel[2].column", "'ACC9'", "ground.csv",
+         files={"channels.toml": LAB_CHANNELS.replace('"ACC1"', '"ACC9"'), "ground.csv": LAB_CSV},
+         id="channel-map-missing-column"),
+    case("identify", LAB_IDENTIFY, "channel[1].unit", "'furlong'",
+         files={"channels.toml": LAB_CHANNELS.replace('"mm"', '"furlong"'), "ground.csv": LAB_CSV},
+         id="channel-map-unknown-unit"),
+    case("identify", LAB_IDENTIFY, "channel[0].sensitivity", "> 0",
+         files={"channels.toml": LAB_CHANNELS.replace("sensitivity = 0.5", "sensitivity = 0.0", 1),
+                "ground.csv": LAB_CSV}, id="channel-map-zero-sensitivity"),
+    case("identify", LAB_IDENTIFY.replace("fs = 256.0\n", ""), "test[0].fs",
+         files={"channels.toml": LAB_CHANNELS, "ground.csv": LAB_CSV}, id="lab-test-without-fs"),
 ]
 
 EXTRA = set("""

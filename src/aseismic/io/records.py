@@ -321,11 +321,11 @@ def _raw_table(path: Path, name: str) -> _Raw:
 
 
 def _load_mat(path: Path) -> dict:
+    if h5py.is_hdf5(path):  # a v7.3 file: HDF5 behind a 512-byte MATLAB header
+        return _load_mat_73(path)
     try:
         content = scipy.io.loadmat(path, squeeze_me=True, struct_as_record=False)
-    except NotImplementedError:  # a v7.3 file: HDF5 inside
-        return _load_mat_73(path)
-    except (ValueError, OSError) as exc:
+    except (ValueError, OSError, NotImplementedError) as exc:
         raise InputError(f"{path} is not a MATLAB file ({exc})", field="data") from None
     return {key: value for key, value in content.items() if key not in MAT_HEADERS}
 

@@ -16,7 +16,9 @@ The analog signals are the exact periodic response of the rig to the periodic no
 :func:`aseismic.measure.acquire` filters, samples and quantizes them (auto-ranged, as the analyzer's
 input amplifiers are set to fill the converters), each channel through its own filter, matched
 to within 1° as the seed's were (:data:`CUTOFF_SPREAD`). The result is a :class:`~aseismic.measured.TestRecord`
-that ``aseismic identify`` reads like a real one.
+that ``aseismic identify`` reads like a real one; its calibration (:meth:`Rig.calibration`) says that
+each channel holds volts, of which sensor, at which sensitivity and where, and is written beside each
+dataset.
 """
 
 from __future__ import annotations
@@ -71,4 +73,4 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     sampled = {}
     for name, deviation in zip(analog, spread):  # each channel its own filter, matched as the XFM82s are
         sampled |= acquire({name: analog[name]}, fine, rate, AntiAliasFilter(0.4 * rate * (1 + deviation)), bits=bits)
-    return TestRecord(f"{excited}-test", rate, excited, sampled)
+    return TestRecord(f"{excited}-test", rate, excited, sampled, rig.calibration(sampled))

@@ -54,6 +54,7 @@ import numpy as np
 from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.linear_systems import resolvent_response
+from aseismic.signals import si_unit
 
 __all__ = ["FLOORS", "FULL_SCALE_V", "Attachment", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator",
            "ShakeTable", "Tendons", "TorsionalMode"]
@@ -500,6 +501,37 @@ class Rig:
                                                                         stiffness=self.tendons.stiffness * keep**2)
         return dataclasses.replace(self, frame=frame, tendons=tendons)
 
+    def calibration(self, channels) -> dict[str, dict]:
+        """What each of ``channels`` holds when recorded in volts, as the record's calibration
+        (:class:`~aseismic.measured.TestRecord`, written as the datasets' attributes): ``unit`` V,
+        the sensor's ``sensor_unit`` (SI) and ``sensor_sensitivity`` (V per SI unit, ±10 V over
+        its span) and its ``location``; the command ``u`` is V at the servo controller.
+
+        Parameters
+        ----------
+        channels : iterable of str
+            Channel names (those without a sensor, other than ``u``, are left out).
+
+        Returns
+        -------
+        dict
+            Channel → attributes.
+
+        Examples
+        --------
+        >>> from aseismic.lab.presets import notre_dame_bracing
+        >>> notre_dame_bracing().calibration(["a1"])["a1"]["sensor_sensitivity"]
+        0.5
+        """
+        found = {}
+        for name in channels:
+            if name in self.sensors:
+                found[name] = {"unit": "V", "sensor_unit": si_unit(name) or "SI",
+                               "sensor_sensitivity": self.sensors[name].gain, "location": _location(name)}
+            elif name == "u":
+                found[name] = {"unit": "V", "location": "the actuator's command at its servo controller"}
+        return found
+
     def volts(self, signals: dict) -> dict:
         """``signals`` (name → SI values) as their sensors' volts; channels without a sensor as given."""
         return {name: values * self.sensors[name].gain if name in self.sensors else values
@@ -526,3 +558,14 @@ class Rig:
         s = 2j * np.pi * np.asarray(frequency_hz, float)
         a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
         return resolvent_response(a, b[:, column], c[rows], d[rows, column], s)
+
+
+_LOCATIONS = {"xg_dd": "the shake table", "x_p": "floor 1 relative to the table (the bracing's stroke)",
+              "x_a": "the actuator's stroke", "a_m": "the mass driver", "f": "the actuator's load cell"}
+
+
+def _location(name: str) -> str:
+    """Where the sensor of channel ``name`` is."""
+    if name in _LOCATIONS:
+        return _LOCATIONS[name]
+    return f"floor {name[1:]}" if name[:1] == "a" and name[1:].isdigit() else ""

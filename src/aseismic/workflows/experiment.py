@@ -31,7 +31,7 @@ from aseismic.lab.experiment import (
 )
 from aseismic.lab.presets import preset, with_parameters
 from aseismic.measured import TestRecord
-from aseismic.signals import GROUND_ACCELERATION
+from aseismic.signals import GROUND_ACCELERATION, si_unit
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
 
@@ -310,4 +310,9 @@ def _closed_loop_records(found: ExperimentResult) -> list[TestRecord]:
     runs = [("uncontrolled", found.uncontrolled), ("zeroed-control", found.zeroed)]
     runs += [(design.spec.name, design.run) for design in found.designs if design.run is not None]
     runs += [(f"earthquake-{label}", run) for label, run in (found.earthquake or {}).items()]
-    return [TestRecord(name, run.fs, GROUND_ACCELERATION, {**run.measured, "u": run.u}) for name, run in runs]
+    records = []
+    for name, run in runs:
+        channels = {**run.measured, "u": run.u}
+        units = {key: {"unit": "V" if key == "u" else si_unit(key)} for key in channels if key == "u" or si_unit(key)}
+        records.append(TestRecord(name, run.fs, GROUND_ACCELERATION, channels, units))
+    return records
