@@ -130,7 +130,7 @@ def _experiment(args) -> None:
     directory = _output_directory(args.out, setup.directory)
     with _progress(progress_steps(setup.spec), lambda step: step) as progress:
         found, result = workflow.run(setup, progress)
-    paths = workflow.write(found, result, directory)
+    paths = workflow.write(found, result, directory, drives=setup.drives)
     for calibration in found.calibrations:
         print(calibration.line())
     print(to_markdown(result.tables[0]))

@@ -20,7 +20,7 @@ import numpy as np
 from aseismic import _validate
 from aseismic.errors import InputError
 
-__all__ = ["RESERVED", "TestRecord"]
+__all__ = ["RESERVED", "Drive", "TestRecord"]
 
 RESERVED = ("fs", "excited")
 """Attribute names of a test in its files; no channel may take them."""
@@ -89,3 +89,48 @@ def _calibration(table, channels, field: str) -> dict[str, dict]:
         checked[key] = {name: value if isinstance(value, str) else _validate.finite_number(value, f"{where}.{name}")
                         for name, value in attributes.items()}
     return checked
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Drive:
+    """The drive signal of one test, as a table or actuator controller plays it: ``values`` (1-D,
+    in ``unit``) at ``fs`` (Hz), the ``test`` it drives and what the ``signal`` is (``"table
+    displacement command"``, ``"actuator command"``).
+
+    Parameters
+    ----------
+    test, signal, unit : str
+        The test's name, what the values command, their unit (``"m"``, ``"V"``).
+    fs : float
+        Sample rate (Hz), > 0.
+    values : array_like
+        At least two finite values.
+
+    Raises
+    ------
+    InputError
+        On ``drive.<name>`` for an empty name, a rate that is not > 0, values that are not finite.
+
+    Examples
+    --------
+    >>> Drive("ground", "table displacement command", "m", 1000.0, [0.0, 1e-3, 0.0]).duration
+    0.003
+    """
+
+    test: str
+    signal: str
+    unit: str
+    fs: float
+    values: np.ndarray
+
+    def __post_init__(self):
+        for key in ("test", "signal", "unit"):
+            if not isinstance(getattr(self, key), str) or not getattr(self, key).strip():
+                raise InputError(f"must be a non-empty string, got {getattr(self, key)!r}", field=f"drive.{key}")
+        object.__setattr__(self, "fs", _validate.positive(self.fs, "drive.fs"))
+        object.__setattr__(self, "values", _validate.finite_array(self.values, "drive.values", ndim=1, min_size=2))
+
+    @property
+    def duration(self) -> float:
+        """Seconds the drive lasts: samples / fs."""
+        return self.values.size / self.fs

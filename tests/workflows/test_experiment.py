@@ -6,10 +6,12 @@ import json
 from pathlib import Path
 
 import h5py
+import numpy as np
 import pytest
 
 from aseismic.cli import main
 from aseismic.errors import InputError
+from aseismic.io import read_drive
 from aseismic.lab.presets import chapter_5_experiment
 from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
@@ -46,7 +48,7 @@ def written(tmp_path_factory):
     directory = tmp_path_factory.mktemp("experiment")
     second = ('\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\n'
               'control_weight = 1e7\n')
-    text = config(directory).read_text().replace("[output]", second + "\n[output]")
+    text = config(directory).read_text().replace("[output]", second + "\n[output]\ndrives = true")
     (directory / "two.toml").write_text(text)
     main(["experiment", str(directory / "two.toml"), "--out", str(directory / "out")])
     return directory / "out"
@@ -68,6 +70,21 @@ def test_a_short_experiment_writes_its_outputs(written):
     with h5py.File(written / "tests.h5") as tests:
         assert set(tests["tests"]) == {"uncontrolled", "zeroed-control", "Controlled", "Light"}
         assert tests["tests/Controlled"].attrs["fs"] == 1000.0
+
+
+def test_the_drives_are_written_for_a_real_table_controller(written):
+    names = sorted(path.name for path in (written / "drives").iterdir())
+    assert names == ["broadband.txt", "u-test.txt", "xg_dd-test.txt"]
+    broadband, command = (read_drive(written / "drives" / name) for name in ("broadband.txt", "u-test.txt"))
+    assert broadband.unit == "m" and broadband.signal == "table displacement command"
+    assert broadband.duration == pytest.approx(10.0)  # the test's period
+    assert command.unit == "V" and command.fs == 4 * 512.0 and command.duration == pytest.approx(80.0)
+    assert np.std(command.values) == pytest.approx(0.01, rel=0.02)  # the command test's rms
+    with h5py.File(written / "records.h5") as records:  # the records say what they hold
+        assert records["tests/xg_dd-test/a1"].attrs["unit"] == "V"
+        assert records["tests/xg_dd-test/a1"].attrs["sensor_unit"] == "m/s2"
+    with h5py.File(written / "tests.h5") as tests:
+        assert tests["tests/Controlled/a1"].attrs["unit"] == "m/s2" and tests["tests/Controlled/u"].attrs["unit"] == "V"
 
 
 def test_identify_reads_the_records_as_a_real_laboratorys(written, tmp_path):

@@ -45,10 +45,10 @@ from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear
 from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate_table
 from aseismic.lab.closed_loop import RigRun, rig_test
-from aseismic.lab.records import identification_test
+from aseismic.lab.records import identification_drive, identification_test
 from aseismic.lab.rig import FULL_SCALE_V, Rig
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
-from aseismic.measured import TestRecord
+from aseismic.measured import Drive, TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 
 __all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "EarthquakeTest", "ExperimentResult", "ExperimentSpec",
@@ -273,6 +273,9 @@ class ExperimentResult:
     test_rig: Rig | None = None
     model: ct.StateSpace | None = None
     spec: ExperimentSpec | None = None  # what was run
+    drives: dict[str, Drive] = dataclasses.field(default_factory=dict)
+    """Every test's drive signal by test name (the identification tests', ``broadband``,
+    ``earthquake``), as a real table or actuator controller would play it."""
 
     @property
     def tested(self) -> Rig:
@@ -313,12 +316,16 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
         say(f"design {design.name}")
         outcomes.append(_design(tested, model, design, spec, drive, analog_fs, say))
     earthquake, earthquake_scale = None, None
+    drives = {**identification_drives(rig, spec.identification),
+              "broadband": Drive("broadband", "table displacement command", "m", analog_fs, drive)}
     if spec.earthquake is not None:
         say("earthquake tests")
         earthquake, earthquake_scale = earthquake_tests(tested, spec, outcomes)
+        drives["earthquake"] = Drive("earthquake", "table displacement command", "m", analog_fs,
+                                     earthquake_drive(tested, spec) * earthquake_scale)
     return ExperimentResult(rig, tuple(calibrations), records, identified, uncontrolled, zeroed, tuple(outcomes),
                             scale, earthquake, earthquake_scale, tested if spec.drift else None,
-                            None if model is identified.reduced else model, spec)
+                            None if model is identified.reduced else model, spec, drives)
 
 
 def design_model(identified: ct.StateSpace, rig: Rig, spec: ExperimentSpec) -> ct.StateSpace:
@@ -368,6 +375,16 @@ def identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, Test
     force = TestRecord("f-test", command.fs, "f", {name: command[name] for name in ("f", *outputs)})
     return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms, seed=plan.seed,
                                                      outputs=outputs, attached=False, **common), "f": force}
+
+
+def identification_drives(rig: Rig, plan: IdentificationPlan) -> dict[str, Drive]:
+    """What the identification tests of :func:`identification_records` play, by test name: the
+    table's displacement command of the ground test and the actuator's command of the command test
+    (:func:`~aseismic.lab.records.identification_drive`)."""
+    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
+    drives = [identification_drive(rig, GROUND_ACCELERATION, rms=plan.ground_rms, seed=plan.seed, **common),
+              identification_drive(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)]
+    return {drive.test: drive for drive in drives}
 
 
 def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -> LinearIdentification:
@@ -557,8 +574,7 @@ def earthquake_tests(rig: Rig, spec: ExperimentSpec, designs) -> tuple[dict[str,
     test = spec.earthquake
     fine = spec.analog_fs
     played = test.record.time_compressed(test.speed)
-    time = np.arange(int(round(test.period * fine))) / fine
-    drive = rig.drive(played.at(time), fine)
+    drive = earthquake_drive(rig, spec)
     common = dict(fs=spec.dsp_fs, settle=0.0, duration=played.duration + test.tail, seed=spec.test.seed)
     attached = spec.uncontrolled == "zeroed"
     if test.peak is None:
@@ -572,3 +588,12 @@ def earthquake_tests(rig: Rig, spec: ExperimentSpec, designs) -> tuple[dict[str,
         if outcome.passed:
             runs[outcome.spec.name] = rig_test(rig, drive, fine, attached=True, controller=outcome.digital, **common)
     return runs, scale
+
+
+def earthquake_drive(rig: Rig, spec: ExperimentSpec) -> np.ndarray:
+    """The table's displacement command (m, at ``spec.analog_fs``) that plays ``spec.earthquake``'s
+    record at its speed on the bare table, at the record's own amplitude, padded to its period."""
+    test = spec.earthquake
+    fine = spec.analog_fs
+    time = np.arange(int(round(test.period * fine))) / fine
+    return rig.drive(test.record.time_compressed(test.speed).at(time), fine)

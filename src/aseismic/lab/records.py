@@ -31,10 +31,10 @@ from aseismic.excitation import band_limited_white_noise
 from aseismic.lab.rig import Rig
 from aseismic.lab.testbed import periodic_response, with_sensor_noise
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
-from aseismic.measured import TestRecord
+from aseismic.measured import Drive, TestRecord
 from aseismic.signals import GROUND_ACCELERATION
 
-__all__ = ["identification_test"]
+__all__ = ["identification_drive", "identification_test"]
 
 EXCITED = (GROUND_ACCELERATION, "u")
 CUTOFF_SPREAD = 0.0015
@@ -57,8 +57,7 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     fine = factor * rate
     names = [name for name in (rig.channels if outputs is None else outputs) if name != excited]
     seeds = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(len(names) + 3)
-    noise = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=int(seeds[0])).acceleration
-    noise = noise[: noise.size - noise.size % factor]
+    noise = _noise(rms, band, duration, fine, factor, int(seeds[0]))
     if excited == GROUND_ACCELERATION:
         channels = [GROUND_ACCELERATION, *names]
         column = rig.plant(attached=attached)[channels, "drive"]
@@ -74,3 +73,52 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     for name, deviation in zip(analog, spread):  # each channel its own filter, matched as the XFM82s are
         sampled |= acquire({name: analog[name]}, fine, rate, AntiAliasFilter(0.4 * rate * (1 + deviation)), bits=bits)
     return TestRecord(f"{excited}-test", rate, excited, sampled, rig.calibration(sampled))
+
+
+def _noise(rms: float, band, duration: float, fine: float, factor: int, seed: int) -> np.ndarray:
+    """The test's band-limited white noise at ``fine`` Hz, whole samples at ``fine / factor``."""
+    noise = band_limited_white_noise(duration, 1.0 / fine, rms, band, seed=seed).acceleration
+    return noise[: noise.size - noise.size % factor]
+
+
+def identification_drive(rig: Rig, excited: str, *, rms: float, band, duration: float, fs: float, seed: int,
+                         oversample: int = 4) -> Drive:
+    """What :func:`identification_test` plays (same arguments, same seed): for ``xg_dd`` the shake
+    table's displacement command (m) through the bare table's compensation (:meth:`Rig.drive`), for
+    ``u`` the actuator's command (V), at ``oversample · fs``, for a real table or actuator controller.
+
+    Parameters
+    ----------
+    rig : Rig
+        The rig (its table's compensation shapes the table command).
+    excited : str
+        ``"xg_dd"`` or ``"u"``.
+    rms, band, duration, fs, seed, oversample
+        As for :func:`identification_test`: m/s² or V, Hz, s, Hz, the seed, the oversampling.
+
+    Returns
+    -------
+    Drive
+
+    Raises
+    ------
+    InputError
+        Naming the argument, as :func:`identification_test`.
+
+    Examples
+    --------
+    >>> from aseismic.lab.presets import notre_dame_bracing
+    >>> drive = identification_drive(notre_dame_bracing(), "u", rms=0.1, band=(0.0, 50.0), duration=2.0,
+    ...                              fs=250.0, seed=3)
+    >>> drive.fs, drive.unit, drive.values.size
+    (1000.0, 'V', 2000)
+    """
+    if excited not in EXCITED:
+        raise InputError(f"must be one of {list(EXCITED)}, got {excited!r}", field="excited")
+    factor = _validate.integer_in(oversample, 1, 64, "oversample")
+    fine = factor * _validate.positive(fs, "fs")
+    first = np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed")).generate_state(1)
+    noise = _noise(rms, band, duration, fine, factor, int(first[0]))  # the first word of identification_test's
+    if excited == GROUND_ACCELERATION:
+        return Drive(f"{excited}-test", "table displacement command", "m", fine, rig.drive(noise, fine))
+    return Drive(f"{excited}-test", "actuator command", "V", fine, noise)

@@ -43,8 +43,11 @@ _CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift"}
 
 @dataclasses.dataclass(frozen=True)
 class ExperimentSetup:
+    """A resolved config: the experiment, the output directory and whether to write the drives."""
+
     spec: ExperimentSpec
     directory: Path
+    drives: bool = False
 
 
 def load(path) -> ExperimentSetup:
@@ -69,6 +72,7 @@ def load(path) -> ExperimentSetup:
     designs = _designs(root.get("design", required=True), rig.channels)
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    drives = output.typed("drives", bool, False)
     output.done()
     root.done()
     try:
@@ -78,7 +82,7 @@ def load(path) -> ExperimentSetup:
     except InputError as exc:
         fields = {**_CONFIG_FIELDS, "earthquake.channel": _earthquake_channel_key(earthquake)}
         raise exc.with_field(fields.get(exc.field, exc.field)) from None
-    return ExperimentSetup(spec, directory)
+    return ExperimentSetup(spec, directory, drives)
 
 
 def _rig(section: Section):
@@ -291,15 +295,19 @@ def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyR
     return found, study_result(found, "experiment")
 
 
-def write(found: ExperimentResult, result: StudyResult, directory) -> list[Path]:
-    """The study's outputs, with the records and the identified model."""
-    from aseismic.io import write_model, write_tests
+def write(found: ExperimentResult, result: StudyResult, directory, drives: bool = False) -> list[Path]:
+    """The study's outputs, with the records and the identified model; with ``drives`` every
+    test's drive signal as ``drives/<test>.txt`` for a real table controller
+    (:func:`aseismic.io.write_drive`)."""
+    from aseismic.io import write_drive, write_model, write_tests
     from aseismic.report import write_result
 
     def extra(staging: Path) -> list[Path]:
+        signals = [write_drive(staging / "drives" / f"{name}.txt", drive)
+                   for name, drive in found.drives.items()] if drives else []
         return [write_tests(staging / "records.h5", list(found.records.values())),
                 write_model(staging / "model.h5", found.identification.reduced),
-                write_tests(staging / "tests.h5", _closed_loop_records(found))]
+                write_tests(staging / "tests.h5", _closed_loop_records(found)), *signals]
 
     return write_result(result, directory, extra=extra)
 
