@@ -1,6 +1,8 @@
 """Channel maps and a laboratory's record formats (issue 25): CSV/TSV with a header, a folder with
 an index, MATLAB files with one struct per test, HDF5 datasets that say what they hold."""
 
+import re
+
 import h5py
 import numpy as np
 import pytest
@@ -11,9 +13,11 @@ from aseismic.io import (
     Channel,
     ChannelMap,
     read_channel_map,
+    read_frf_table,
     read_table,
     read_test,
     read_tests,
+    write_frf_table,
     write_table,
     write_tests,
 )
@@ -194,3 +198,21 @@ def test_a_record_calibration_must_name_its_channels():
     with pytest.raises(InputError) as error:
         TestRecord("t", 10.0, "", {"a": [0.0, 1.0]}, {"b": {"unit": "V"}})
     assert error.value.field == "tests.t.calibration.b"
+
+
+def test_an_analyzers_frf_table_in_its_three_forms_and_its_faults(tmp_path):
+    path = tmp_path / "frf.tsv"
+    path.write_text("frequency_hz\tA_mag\tA_deg\tA_coh\tB_re\tB_im\tB_coh\n"
+                    "1.0\t2.0\t-90.0\t0.9\t0.5\t0.5\t1.0\n2.0\t1.0\t180.0\t0.8\t0.0\t-1.0\t0.95\n")
+    table = read_frf_table(path)
+    np.testing.assert_allclose(table.responses["A"], [-2j, -1.0], atol=1e-15)
+    np.testing.assert_allclose(table.responses["B"], [0.5 + 0.5j, -1j])
+    back = read_frf_table(write_frf_table(tmp_path / "again.csv", table.frequency, table.responses, table.coherence))
+    np.testing.assert_allclose(back.responses["B"], table.responses["B"], rtol=1e-14)
+    for text, words in [("frequency,A_re,A_im,A_coh\n2.0,1,0,1\n1.0,1,0,1\n", "increasing"),
+                        ("frequency,A_re,A_im,A_coh\n1.0,1,0,1.5\n2.0,1,0,1\n", "within [0, 1]"),
+                        ("frequency,A_re,A_im,A_coh,NOTE\n1.0,1,0,1,3\n2.0,1,0,1,4\n", "['NOTE']"),
+                        ("f,A_re,A_im,A_coh\n1.0,1,0,1\n2.0,1,0,1\n", "no frequency column")]:
+        path.write_text(text.replace(",", "\t"))
+        with pytest.raises(InputError, match=re.escape(words)):
+            read_frf_table(path)

@@ -10,7 +10,8 @@ import pytest
 from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.identify import frequency_response
-from aseismic.io import write_table, write_tests
+from aseismic.io import ChannelMap, write_table, write_tests
+from aseismic.io.frf import write_frf_table
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.lab.damper_tests import section_7_4_tests
 from aseismic.structures import three_story_mr_benchmark
@@ -187,3 +188,40 @@ def test_a_bad_test_entry_names_the_key(building, tmp_path, change, field):
     with pytest.raises(InputError) as error:
         identify.run(identify.load(path))
     assert error.value.field == field
+
+
+def test_an_analyzers_responses_in_volts_give_the_model_the_records_give(building):
+    """The H1 estimates of the SI records, exported as an analyzer would (the lab's column names,
+    V/V, dB and degrees for one input, real and imaginary parts for the other, with coherence),
+    read through the channel map and fitted: the same model."""
+    setup = identify.load(building / "si.toml")
+    measured = identify.measure(setup)
+    lab = ChannelMap.from_tables([{"name": name, "column": column, "unit": unit, "sensitivity": s, "polarity": p}
+                                  for name, (column, unit, s, _, p) in BUILDING.items()])
+    entries = ""
+    for k, (name, response) in enumerate(measured.items()):
+        volts = {lab.channel(o).column: response[o] / lab.response_factor(o, name) for o in response.outputs}
+        coherence = {lab.channel(o).column: response.coherence[response.index(o)] for o in response.outputs}
+        write_frf_table(building / f"frf-{name}.csv", response.frequency, volts, coherence, ("db", "re")[k])
+        entries += (f'\n[[frf]]\ninput = "{name}"\nfile = "frf-{name}.csv"\naverages = {response.averages}\n'
+                    'window = "hann"\n')
+    (building / "frf.toml").write_text('channels = "channels.toml"\n' + FIT + entries)
+    found = {name: identify.run(identify.load(building / f"{name}.toml"))[0] for name in ("si", "frf")}
+    frequencies = np.linspace(0.5, 40.0, 400)
+    si, frf = (frequency_responses(found[name].reduced, frequencies) for name in ("si", "frf"))
+    decibels = np.max(np.abs(20 * np.log10(np.abs(frf) / np.abs(si))))
+    degrees = np.max(np.abs(np.degrees(np.angle(frf / si))))
+    print(f"reduced model, records (SI) vs an analyzer's responses (V/V): {decibels:.2e} dB, {degrees:.2e} deg")
+    assert decibels < 0.01 and degrees < 0.1
+
+
+def test_bad_frf_entries_name_the_key(building, tmp_path):
+    (tmp_path / "frf.csv").write_text("frequency,ACC1_re,ACC1_im\n1.0,1.0,0.0\n2.0,1.0,0.0\n")
+    base = f'channels = "{building / "channels.toml"}"\n' + FIT
+    for entry, field, words in [('input = "xg_dd"\nfile = "frf.csv"\n', "frf[0].file", "no coherence"),
+                                ('input = "xg_dd"\nfile = "frf.csv"\nwindow = "flat"\n', "frf[0].window", "hann"),
+                                ('input = "u"\nfile = "frf.csv"\n', "inputs", "'xg_dd'")]:
+        (tmp_path / "run.toml").write_text(base + "\n[[frf]]\n" + entry)
+        with pytest.raises(InputError) as error:
+            identify.run(identify.load(tmp_path / "run.toml"))
+        assert error.value.field == field and words in error.value.message, error.value

@@ -118,6 +118,11 @@ class Channel:
         factor = unit_factor(self.unit)[0]
         return self.polarity * (np.asarray(readings, dtype=float) - self.offset) * (factor / self.sensitivity)
 
+    @property
+    def gain(self) -> float:
+        """SI per file unit: ``polarity · factor(unit) / sensitivity`` (a response's scale)."""
+        return self.polarity * unit_factor(self.unit)[0] / self.sensitivity
+
     def attributes(self) -> dict:
         """What the converted channel holds and where it came from: the record's calibration."""
         described = {"unit": self.si_unit, "column": self.column, "source_unit": self.unit,
@@ -234,6 +239,37 @@ class ChannelMap:
             if channel.name not in found:
                 seen = f" (columns: {sorted(columns)})" if columns else ""
                 raise InputError(f"column {channel.column!r} is not in {where}{seen}", field=channel.field + ".column")
+
+    def channel(self, name: str, field: str = "channel") -> Channel:
+        """The channel of signal ``name``.
+
+        Raises
+        ------
+        InputError
+            On ``field`` when the map has no such signal.
+        """
+        for channel in self.channels:
+            if channel.name == name:
+                return channel
+        raise InputError(f"the channel map has no signal {name!r} (it maps {list(self.names)})", field=field)
+
+    def response_factor(self, output: str, input: str, field: str = "channel") -> float:
+        """The factor that turns a measured response of ``output`` to ``input`` (signal names), in
+        file units per file unit (V/V), into SI: gain(output) / gain(input) (:attr:`Channel.gain`).
+
+        Raises
+        ------
+        InputError
+            On ``field`` for a signal the map lacks.
+
+        Examples
+        --------
+        >>> found = ChannelMap.from_tables([{"name": "a1", "column": "A", "unit": "g", "sensitivity": 0.1},
+        ...                                 {"name": "xg_dd", "column": "T", "unit": "g", "sensitivity": 0.5}])
+        >>> found.response_factor("a1", "xg_dd")
+        5.0
+        """
+        return self.channel(output, field).gain / self.channel(input, field).gain
 
     def rename(self, column: str) -> str:
         """The signal name of ``column`` (a file's ``excited`` attribute), or ``column`` itself."""

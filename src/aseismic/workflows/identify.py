@@ -1,7 +1,8 @@
 """``aseismic identify CONFIG.toml``: a control-design model from shake-table tests.
 
-The config names the data file (HDF5 or .mat, one test per excited input) or one file per test
-(``[[test]]`` entries, CSV/TSV, .mat or HDF5) and optionally a channel map that turns the lab's
+The config names the data file (HDF5 or .mat, one test per excited input), one file per test
+(``[[test]]`` entries, CSV/TSV, .mat or HDF5) or an analyzer's measured responses (``[[frf]]``
+entries, one CSV/TSV per input, with coherence), and optionally a channel map that turns the lab's
 columns into the package's signals in SI (:mod:`aseismic.workflows.records`), the inputs and outputs,
 the fit, the reduction (with the refit of the reduced model to the measurements, on unless
 ``reduction.refit = false``), the CSI option and the output directory; ``docs/identification.md`` has the
@@ -27,7 +28,7 @@ from aseismic.structures import GROUND_INPUT
 from aseismic.studies.bode import bode_figures
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
-from aseismic.workflows.records import RecordSource, load_source
+from aseismic.workflows.records import FrfSource, RecordSource, load_frfs, load_source
 
 __all__ = ["IdentifySetup", "load", "run", "write"]
 
@@ -42,7 +43,7 @@ are left out of it; ``"keep"``: they are only reported."""
 class IdentifySetup:
     """Everything a config file says, resolved: paths absolute, defaults filled in."""
 
-    data: RecordSource
+    data: RecordSource | FrfSource
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     band: tuple[float, float] | None
@@ -62,7 +63,7 @@ def load(path) -> IdentifySetup:
     """The setup a config file describes (errors name the offending key)."""
     path = Path(path)
     root = Section(read_toml(path), "")
-    data = load_source(root, path)
+    data = load_frfs(root, path) if "frf" in root.table else load_source(root, path)
     inputs = tuple(_names(root, "inputs"))
     outputs = tuple(_names(root, "outputs"))
     fit = root.section("fit")
@@ -155,6 +156,8 @@ def measure(setup: IdentifySetup, faults: list | None = None) -> dict[str, Frequ
     tests used (:mod:`aseismic.measure.faults`) are appended to ``faults`` as
     ``(fault, left_out)``; with ``setup.faults == "exclude"`` those in the excited channel or an
     output are left out of the estimate."""
+    if isinstance(setup.data, FrfSource):
+        return setup.data.responses(setup.inputs, setup.outputs)
     screen = Screen()
     tests, _ = setup.data.read(lambda: screen)
     by_input = {}

@@ -1,6 +1,8 @@
 """Where a config's measured records come from: ``data`` files, or ``[[test]]`` entries with one
 file each, read through a channel map (``channels = "channels.toml"`` or inline ``[[channel]]``
-tables). ``identify`` and ``identify-device`` read their records with this.
+tables). ``identify`` and ``identify-device`` read their records with this; ``identify`` may
+instead take an analyzer's measured responses, one table per input (``[[frf]]`` entries with
+``input``, ``file`` and ``averages``; :mod:`aseismic.io.frf`).
 
 A config gives one of::
 
@@ -19,13 +21,16 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from aseismic._validate import positive
+import numpy as np
+
+from aseismic._validate import integer_in, positive
 from aseismic.errors import InputError
 from aseismic.io.channels import ChannelMap, read_channel_map
+from aseismic.io.frf import read_frf_table
 from aseismic.io.records import read_test, read_tests
 from aseismic.workflows.config import Section
 
-__all__ = ["RecordSource", "TestEntry", "load_source"]
+__all__ = ["FrfEntry", "FrfSource", "RecordSource", "TestEntry", "load_frfs", "load_source"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -173,3 +178,101 @@ def _entries(tables, base: Path) -> tuple[TestEntry, ...]:
         section.done()
         entries.append(entry)
     return tuple(entries)
+
+
+WINDOWS = ("none", "hann")
+
+
+@dataclasses.dataclass(frozen=True)
+class FrfEntry:
+    """One ``[[frf]]`` entry: the excited ``input``, the analyzer's table, its ``averages``, where
+    it was written (``frf[0]``) and the ``window`` of the analyzer's segments (``"hann"``, whose
+    leakage the refit then models, or None)."""
+
+    input: str
+    file: Path
+    averages: int
+    field: str
+    window: str | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class FrfSource:
+    """Measured frequency responses, one table per input (:mod:`aseismic.io.frf`), and the
+    channel map that names their columns and scales them to SI (None: named and scaled as the
+    package's signals)."""
+
+    entries: tuple[FrfEntry, ...]
+    channels: ChannelMap | None = None
+
+    def __str__(self) -> str:
+        return ", ".join(str(entry.file) for entry in self.entries)
+
+    def responses(self, inputs, outputs) -> dict:
+        """The measured responses of ``outputs`` to each of ``inputs``, in SI.
+
+        Returns
+        -------
+        dict
+            Input → :class:`~aseismic.measure.transfer.FrequencyResponse` (no window: measured
+            otherwise than by :func:`~aseismic.measure.transfer.estimate_transfer`).
+
+        Raises
+        ------
+        InputError
+            On ``inputs`` for an input no entry measures, ``frf[k].file`` for a table's faults or an
+            output it lacks, ``frf[k].input`` for an input the channel map lacks.
+        """
+        from aseismic.measure.transfer import FrequencyResponse
+
+        by_input = {entry.input: entry for entry in self.entries}
+        found = {}
+        for name in inputs:
+            if name not in by_input:
+                raise InputError(f"no [[frf]] entry measures input {name!r} (they measure {sorted(by_input)})",
+                                 field="inputs")
+            entry = by_input[name]
+            table = read_frf_table(entry.file, f"{entry.field}.file")
+            rows, coherence = [], []
+            for output in outputs:
+                column = output if self.channels is None else self.channels.channel(output, "outputs").column
+                if column not in table.responses:
+                    raise InputError(f"{entry.file} has no response of {column!r} (it has {sorted(table.responses)})",
+                                     field=f"{entry.field}.file")
+                factor = 1.0 if self.channels is None else self.channels.response_factor(output, name,
+                                                                                         f"{entry.field}.input")
+                rows.append(table.responses[column] * factor)
+                coherence.append(table.coherence[column])
+            found[name] = FrequencyResponse(name, tuple(outputs), table.frequency, np.array(rows), np.array(coherence),
+                                            averages=entry.averages, window=entry.window)
+        return found
+
+
+def load_frfs(root: Section, config: Path) -> FrfSource:
+    """The ``[[frf]]`` entries of a config (``input``, ``file``, ``averages`` default 1,
+    ``window`` ``"hann"`` or ``"none"``, the default) and its channel map.
+
+    Raises
+    ------
+    InputError
+        Naming the key: ``frf`` beside ``data`` or ``[[test]]``, an entry's bad key (``frf[1].input``).
+    """
+    if root.get("data") is not None or root.get("test") is not None:
+        raise InputError("give measured responses ([[frf]]) or records (data, [[test]]), not both", field="frf")
+    tables = root.get("frf")
+    if not isinstance(tables, list) or not tables or not all(isinstance(table, dict) for table in tables):
+        raise InputError("must be one or more [[frf]] tables", field="frf")
+    entries = []
+    for k, table in enumerate(tables):
+        section = Section(table, f"frf[{k}]")
+        name = section.typed("input", str, required=True)
+        if name in {entry.input for entry in entries}:
+            raise InputError(f"measures input {name!r} again", field=section.field("input"))
+        file = _path(config.parent, section.typed("file", str, required=True))
+        averages = integer_in(section.get("averages", 1), 1, 10**6, section.field("averages"))
+        window = section.typed("window", str, "none")
+        if window not in WINDOWS:
+            raise InputError(f"must be one of {list(WINDOWS)}, got {window!r}", field=section.field("window"))
+        section.done()
+        entries.append(FrfEntry(name, file, averages, section.name, None if window == "none" else window))
+    return FrfSource(tuple(entries), _channel_map(root, config.parent))
