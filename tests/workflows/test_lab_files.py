@@ -102,14 +102,24 @@ def frequency_responses(model, frequencies):
     return np.array([frequency_response(model, name, frequencies) for name in model.input_labels])
 
 
+def largest_difference(model, reference) -> tuple[float, float]:
+    """The largest difference (dB, degrees) between two models' responses over the fit band."""
+    frequencies = np.linspace(0.5, 40.0, 400)
+    ours, theirs = (frequency_responses(m, frequencies) for m in (model, reference))
+    return (float(np.max(np.abs(20 * np.log10(np.abs(ours) / np.abs(theirs))))),
+            float(np.max(np.abs(np.degrees(np.angle(ours / theirs))))))
+
+
 def test_si_hdf5_and_lab_csv_in_volts_identify_the_same_model(building):
     found = {name: identify.run(identify.load(building / f"{name}.toml"))[0] for name in ("si", "lab")}
-    frequencies = np.linspace(0.5, 40.0, 400)
-    si, lab = (frequency_responses(found[name].reduced, frequencies) for name in ("si", "lab"))
-    decibels = np.max(np.abs(20 * np.log10(np.abs(lab) / np.abs(si))))
-    degrees = np.max(np.abs(np.degrees(np.angle(lab / si))))
+    decibels, degrees = largest_difference(found["lab"].reduced, found["si"].reduced)
     print(f"reduced model, HDF5 (SI) vs CSV/TSV (volts): {decibels:.2e} dB, {degrees:.2e} deg")
     assert decibels < 0.01 and degrees < 0.1
+    # the stacked full model agrees far closer (5.5e-11 dB measured): the reduced model's spread is
+    # the reduction and refit's own from run to run (two runs on the same SI file differ by ~6e-4 dB)
+    full = largest_difference(found["lab"].full, found["si"].full)
+    print(f"full model: {full[0]:.2e} dB, {full[1]:.2e} deg")
+    assert full[0] < 1e-6 and full[1] < 1e-5
     assert found["lab"].reduced.nstates == found["si"].reduced.nstates == 7
     assert list(found["lab"].reduced.output_labels) == OUTPUTS
 
@@ -207,10 +217,7 @@ def test_an_analyzers_responses_in_volts_give_the_model_the_records_give(buildin
                     'window = "hann"\n')
     (building / "frf.toml").write_text('channels = "channels.toml"\n' + FIT + entries)
     found = {name: identify.run(identify.load(building / f"{name}.toml"))[0] for name in ("si", "frf")}
-    frequencies = np.linspace(0.5, 40.0, 400)
-    si, frf = (frequency_responses(found[name].reduced, frequencies) for name in ("si", "frf"))
-    decibels = np.max(np.abs(20 * np.log10(np.abs(frf) / np.abs(si))))
-    degrees = np.max(np.abs(np.degrees(np.angle(frf / si))))
+    decibels, degrees = largest_difference(found["frf"].reduced, found["si"].reduced)
     print(f"reduced model, records (SI) vs an analyzer's responses (V/V): {decibels:.2e} dB, {degrees:.2e} deg")
     assert decibels < 0.01 and degrees < 0.1
 
