@@ -2,7 +2,9 @@
 lab's CSV/TSV files in volts (its own column names, sensitivities, offsets, flipped polarities),
 read through a channel map, identify the same model and the same damper parameters."""
 
+import importlib.util
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +12,7 @@ import pytest
 from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.identify import frequency_response
-from aseismic.io import ChannelMap, write_table, write_tests
+from aseismic.io import ChannelMap, read_channel_map, read_tests, write_table, write_tests
 from aseismic.io.frf import write_frf_table
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.lab.damper_tests import section_7_4_tests
@@ -136,8 +138,6 @@ def test_a_record_read_through_the_map_is_in_si_and_says_what_it_held(building):
     assert calibration["unit"] == "m/s2" and calibration["column"] == "ACC2"
     assert calibration["source_unit"] == "cm/s2" and calibration["source_polarity"] == -1
     written = write_tests(building / "back.h5", list(records.values()))
-    from aseismic.io import read_tests
-
     back = read_tests(written)  # the calibration attributes say SI: read back unchanged
     np.testing.assert_array_equal(back["ground"]["a2"], records["ground"]["a2"])
     assert back["ground"].calibration["a2"]["location"] == "bench"
@@ -232,3 +232,29 @@ def test_bad_frf_entries_name_the_key(building, tmp_path):
         with pytest.raises(InputError) as error:
             identify.run(identify.load(tmp_path / "run.toml"))
         assert error.value.field == field and words in error.value.message, error.value
+
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "laboratory"
+
+
+def example_config(name: str, data: Path) -> Path:
+    """The example's config ``name`` reading the files in ``data`` (fewer averages: shorter tests)."""
+    text = (EXAMPLE / name).read_text().replace("../../aseismic-out/example-laboratory/", f"{data}/")
+    text = text.replace('channels = "channels.toml"', f'channels = "{EXAMPLE / "channels.toml"}"')
+    path = data / name
+    path.write_text(text.replace("averages = 24", "averages = 8"))
+    return path
+
+
+def test_the_example_laboratorys_files_identify_the_true_modes(tmp_path):
+    spec = importlib.util.spec_from_file_location("make_data", EXAMPLE / "make_data.py")
+    make_data = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(make_data)
+    make_data.main(tmp_path, 120.0)
+    true = [5.7699, 16.378, 23.866]
+    for name in ("identify.toml", "identify-frf.toml"):
+        _, result = identify.run(identify.load(example_config(name, tmp_path)))
+        assert [m["frequency_hz"] for m in result.data["modes"]] == pytest.approx(true, rel=0.005), name
+    folder = read_tests(tmp_path, channels=read_channel_map(EXAMPLE / "channels.toml"))  # index.csv
+    assert sorted(folder) == ["command", "ground"] and folder["command"].excited == "u"
+    assert folder["ground"].calibration["a3"]["location"] == "floor 3"

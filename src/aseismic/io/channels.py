@@ -118,6 +118,19 @@ class Channel:
         factor = unit_factor(self.unit)[0]
         return self.polarity * (np.asarray(readings, dtype=float) - self.offset) * (factor / self.sensitivity)
 
+    def readings(self, values: np.ndarray) -> np.ndarray:
+        """The inverse of :meth:`convert`: what the file holds for ``values`` in SI,
+        ``polarity · value / factor(unit) · sensitivity + offset`` (to write records in a lab's form).
+
+        Examples
+        --------
+        >>> channel = Channel("a1", "ACC1", "g", sensitivity=0.1, offset=0.02, polarity=-1)
+        >>> round(float(channel.readings(np.array([9.80665]))[0]), 12)
+        -0.08
+        """
+        factor = unit_factor(self.unit)[0]
+        return self.polarity * np.asarray(values, dtype=float) * (self.sensitivity / factor) + self.offset
+
     @property
     def gain(self) -> float:
         """SI per file unit: ``polarity · factor(unit) / sensitivity`` (a response's scale)."""
