@@ -165,11 +165,13 @@ def test_hdf5_datasets_are_converted_by_their_own_attributes(tmp_path):
         group.attrs.update({"fs": 100.0, "excited": "xg_dd"})
         group.create_dataset("xg_dd", data=columns["TABLE"]).attrs.update(
             {"unit": "g", "sensitivity": 0.5, "offset": 0.01, "polarity": -1, "location": "table"})
-        group.create_dataset("x1", data=columns["LVDT_1"])  # no attributes: SI as stored
+        group.create_dataset("x1", data=columns["LVDT_1"]).attrs.update(  # no unit: SI as stored
+            {"serial": b"LV-0042", "coefficients": [1.0, 2.0], "checked": True})  # what is no text or number is left
     record = read_tests(tmp_path / "lab.h5")["ground"]
     np.testing.assert_allclose(record["xg_dd"], expected(columns)["xg_dd"])
     np.testing.assert_array_equal(record["x1"], columns["LVDT_1"])
     assert record.calibration["xg_dd"]["unit"] == "m/s2" and record.calibration["xg_dd"]["location"] == "table"
+    assert record.calibration["x1"] == {"serial": "LV-0042"}
     back = read_tests(write_tests(tmp_path / "again.h5", [record]))["ground"]  # written in SI, says so
     np.testing.assert_array_equal(back["xg_dd"], record["xg_dd"])
     with h5py.File(tmp_path / "lab.h5", "a") as file:

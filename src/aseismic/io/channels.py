@@ -340,7 +340,7 @@ def calibrated(columns: dict, attributes: dict, where: str) -> tuple[dict[str, n
     and what each holds afterwards (its other attributes kept)."""
     values, calibration = {}, {}
     for key, readings in columns.items():
-        found = attributes.get(key, {})
+        found = _described(attributes.get(key, {}))
         if "unit" not in found:
             values[key] = readings
             if found:
@@ -355,6 +355,18 @@ def calibrated(columns: dict, attributes: dict, where: str) -> tuple[dict[str, n
             calibration[key] |= {"source_unit": channel.unit, "source_sensitivity": channel.sensitivity,
                                  "source_offset": channel.offset, "source_polarity": channel.polarity}
     return values, calibration
+
+
+def _described(attributes: dict) -> dict:
+    """A dataset's attributes as plain text and numbers; others (arrays, flags) are left out,
+    except the calibration keys, kept as stored for :class:`Channel` to judge."""
+    found = {}
+    for key, value in attributes.items():
+        value = _plain(value)
+        if key in CALIBRATION_KEYS or isinstance(value, str) or (
+                isinstance(value, (int, float)) and not isinstance(value, bool) and np.isfinite(value)):
+            found[key] = value
+    return found
 
 
 def _plain(value):
