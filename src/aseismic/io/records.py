@@ -196,8 +196,9 @@ def _built(path: Path, raws, channels: ChannelMap | None, screen, require: bool 
     ``require``, every channel of the map must be found in one of them."""
     tests = {}
     if channels is not None and require:
-        found = {name for raw in raws for name in channels.apply(raw.columns)[0]}
-        channels.require(found, str(path), {column for raw in raws for column in raw.columns})
+        columns = {column for raw in raws for column in raw.columns}
+        channels.require({channel.name for channel in channels.channels if channel.column in columns}, str(path),
+                         columns)
     for raw in raws:
         if channels is not None:
             values, calibration = channels.apply(raw.columns)
