@@ -121,12 +121,23 @@ def _identify(args) -> None:
     _html(args, directory)
 
 
+def _write_rig(rig, path: Path) -> None:
+    """``--write-rig PATH``: the config's rig (its preset or file, with its parameters) as TOML."""
+    from aseismic.atomic import check_writable_file
+    from aseismic.lab.rig_file import write_rig
+
+    print(f"wrote {write_rig(check_writable_file(path, '--write-rig'), rig)}", file=sys.stderr)
+
+
 def _experiment(args) -> None:
     from aseismic.lab.experiment import progress_steps
     from aseismic.report import to_markdown
     from aseismic.workflows import experiment as workflow
 
     setup = workflow.load(args.config)
+    if args.write_rig is not None:
+        _write_rig(setup.spec.rig, args.write_rig)
+        return
     directory = _output_directory(args.out, setup.directory)
     with _progress(progress_steps(setup.spec), lambda step: step) as progress:
         found, result = workflow.run(setup, progress)
@@ -456,9 +467,11 @@ def build_parser() -> argparse.ArgumentParser:
                    "the README")
     config_command("identify", _identify, "Identify a reduced state-space model from shake-table tests; writes "
                    "model.h5/.mat, fit.json, Bode plots.", "docs/identification.md")
-    config_command("experiment", _experiment, "Run the seed's experimental procedure on a laboratory rig: "
-                   "calibration, identification, designs, loop gains, digital closed-loop tests.",
-                   "docs/laboratory.md")
+    experiment = config_command("experiment", _experiment, "Run the seed's experimental procedure on a laboratory "
+                                "rig: calibration, identification, designs, loop gains, digital closed-loop tests.",
+                                "docs/laboratory.md")
+    experiment.add_argument("--write-rig", type=_path, metavar="PATH", help="write the config's rig (preset or file, "
+                            "with its parameters) as a TOML rig file and stop; [rig] file = PATH reads it")
     config_command("identify-device", _identify_device, "Fit MR damper models to prescribed-motion tests; writes "
                    "parameters-*.json, norms.json, force overlays.", "docs/identification.md")
 

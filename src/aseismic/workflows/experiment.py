@@ -1,6 +1,7 @@
 """``aseismic experiment CONFIG.toml``: the seed's experimental procedure on a rig of the laboratory.
 
-The config names a rig preset (and any parameters to change), what to calibrate, the
+The config names a rig preset or a rig's TOML file (:mod:`aseismic.lab.rig_file`; any preset is
+written as one with ``--write-rig``) and any parameters to change, what to calibrate, the
 identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
 ``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the
 chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
@@ -30,6 +31,7 @@ from aseismic.lab.experiment import (
     run_experiment,
 )
 from aseismic.lab.presets import preset, with_parameters
+from aseismic.lab.rig_file import read_rig
 from aseismic.measured import TestRecord
 from aseismic.signals import GROUND_ACCELERATION, si_unit
 from aseismic.studies.result import StudyResult
@@ -53,7 +55,7 @@ class ExperimentSetup:
 def load(path) -> ExperimentSetup:
     """The experiment a config file describes (errors name the offending key)."""
     root = Section(read_toml(Path(path)), "")
-    rig = _rig(root.section("rig"))
+    rig = _rig(root.section("rig"), Path(path).parent)
     calibrate = root.section("calibrate", required=False)
     sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, rig.channels)
     calibrate.done()
@@ -85,8 +87,14 @@ def load(path) -> ExperimentSetup:
     return ExperimentSetup(spec, directory, drives)
 
 
-def _rig(section: Section):
-    rig = preset(section.typed("preset", str, required=True))
+def _rig(section: Section, base: Path):
+    """``[rig]``: a ``preset`` name or a ``file`` (TOML, :mod:`aseismic.lab.rig_file`, relative to
+    the config), and any ``parameters`` to change."""
+    name, file = section.typed("preset", str), section.typed("file", str)
+    if (name is None) == (file is None):
+        raise InputError("give one of preset (a rig preset's name) and file (a rig's TOML file)", field="rig")
+    rig = preset(name) if file is None else read_rig(Path(file) if Path(file).is_absolute() else base / file,
+                                                       "rig.file")
     parameters = section.typed("parameters", dict, {})
     section.done()
     return with_parameters(rig, parameters)

@@ -1,0 +1,212 @@
+"""A rig as a TOML file: every part of a :class:`~aseismic.lab.rig.Rig` as a table of its
+parameters (SI), so a laboratory describes its rig as data, and every preset can be written out.
+
+::
+
+    name = "notre-dame-bracing"
+    [frame]                    # the three floors' masses (kg), modes (Hz), damping, shapes
+    masses = [227.0, 227.0, 227.0]
+    ...
+    [actuator]                 # the servo-hydraulic actuator and its configuration
+    [table]                    # the shake table
+    [sensors.a1]               # one table per channel: span (±10 V), noise floor (SI)
+    span = 20.0
+    noise = 0.002
+    [mass_driver]              # optional: the active mass driver, [tendons], [attachment]
+
+:func:`write_rig` writes it (``aseismic experiment CONFIG --write-rig PATH``), :func:`read_rig`
+reads it (``[rig] file = "rig.toml"`` in an experiment's config), each part validated by its own
+class; a key a part does not have, a missing one, or a value of the wrong kind is an error naming
+it (``rig.frame.masses``).
+
+>>> import pathlib, tempfile
+>>> from aseismic.lab.presets import notre_dame_bracing
+>>> path = write_rig(pathlib.Path(tempfile.mkdtemp()) / "rig.toml", notre_dame_bracing())
+>>> read_rig(path) == notre_dame_bracing()
+True
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import tomllib
+import types
+import typing
+from pathlib import Path
+
+from aseismic.atomic import write_text
+from aseismic.errors import InputError
+from aseismic.lab.rig import Rig, Sensor
+
+__all__ = ["read_rig", "rig_from_table", "rig_to_toml", "write_rig"]
+
+MAX_RIG_BYTES = 1 << 20
+
+
+def rig_to_toml(rig: Rig) -> str:
+    """``rig`` as TOML text (see the module docstring).
+
+    Parameters
+    ----------
+    rig : Rig
+        Any rig (a preset, or one changed with :func:`~aseismic.lab.presets.with_parameters`).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    InputError
+        On ``rig`` for something that is not a Rig.
+    """
+    if not isinstance(rig, Rig):
+        raise InputError(f"must be a Rig, got {type(rig).__name__}", field="rig")
+    lines = [f"# the rig {rig.name!r}: every parameter in SI (aseismic.lab.rig)", f"name = {json.dumps(rig.name)}"]
+    for field in dataclasses.fields(rig):
+        value = getattr(rig, field.name)
+        if field.name == "sensors":
+            for channel, sensor in value.items():
+                lines += ["", f"[sensors.{channel}]", *_assignments(sensor)]
+        elif dataclasses.is_dataclass(value):
+            lines += ["", f"[{field.name}]", *_assignments(value)]
+    return "\n".join(lines) + "\n"
+
+
+def _assignments(part) -> list[str]:
+    return [f"{field.name} = {_value(getattr(part, field.name))}" for field in dataclasses.fields(part)]
+
+
+def _value(value) -> str:
+    if isinstance(value, (tuple, list)):
+        return "[" + ", ".join(_value(item) for item in value) + "]"
+    if isinstance(value, str):
+        return json.dumps(value)
+    return repr(float(value))
+
+
+def write_rig(path, rig: Rig) -> Path:
+    """Write ``rig`` as TOML to ``path`` (atomically); :func:`read_rig` reads it back equal.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    InputError
+        On ``rig`` for something that is not a Rig, on ``path`` for an unwritable path.
+    """
+    return write_text(Path(path), rig_to_toml(rig), "path")
+
+
+def read_rig(path, field: str = "rig") -> Rig:
+    """The rig a TOML file describes (at most 1 MiB).
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    field : str
+        The config key it came from, named in the errors about the file itself.
+
+    Returns
+    -------
+    Rig
+
+    Raises
+    ------
+    InputError
+        On ``field`` for a missing, oversized or invalid file; naming the key (``rig.frame.masses``)
+        for a part's unknown, missing or bad value, the file in the message.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError(f"no such file: {path}", field=field)
+    if path.stat().st_size > MAX_RIG_BYTES:
+        raise InputError(f"{path} is {path.stat().st_size} bytes; a rig file is at most {MAX_RIG_BYTES}", field=field)
+    try:
+        table = tomllib.loads(path.read_text())
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path} is not valid TOML ({exc})", field=field) from None
+    try:
+        return rig_from_table(table)
+    except InputError as exc:
+        raise InputError(f"{exc.message} (in {path})", field=exc.field) from None
+
+
+def rig_from_table(table: dict, field: str = "rig") -> Rig:
+    """The rig of a TOML table (see the module docstring), each part built and validated by its
+    class; errors name the key under ``field``."""
+    hints = typing.get_type_hints(Rig)
+    if not isinstance(table, dict):
+        raise InputError("must be a table", field=field)
+    _known(table, [f.name for f in dataclasses.fields(Rig)], field)
+    values = {}
+    for part in dataclasses.fields(Rig):
+        where = f"{field}.{part.name}"
+        if part.name not in table:
+            if part.default is dataclasses.MISSING:
+                raise InputError("is required", field=where)
+            continue
+        value = table[part.name]
+        if part.name == "name":
+            if not isinstance(value, str):
+                raise InputError(f"must be a string, got {value!r}", field=where)
+            values["name"] = value
+        elif part.name == "sensors":
+            if not isinstance(value, dict) or not value:
+                raise InputError("must be one table per channel, [sensors.<channel>]", field=where)
+            values["sensors"] = {key: _part(Sensor, item, f"{where}.{key}") for key, item in value.items()}
+        else:
+            values[part.name] = _part(_class(hints[part.name]), value, where)
+    try:
+        return Rig(**values)
+    except InputError as exc:  # the rig's own fields are rig.<part> or <part>.<key>
+        name = exc.field or ""
+        raise exc.with_field(field + name[3:] if name.startswith("rig.") else f"{field}.{name}") from None
+
+
+def _class(hint):
+    """The dataclass of a part's annotation (``MassDriver | None`` → MassDriver)."""
+    if isinstance(hint, types.UnionType) or typing.get_origin(hint) is typing.Union:
+        return next(arg for arg in typing.get_args(hint) if arg is not type(None))
+    return hint
+
+
+def _part(kind, table, where: str):
+    """One part (a dataclass of floats and tuples of floats) from its table."""
+    if not isinstance(table, dict):
+        raise InputError(f"must be a table of {kind.__name__}'s parameters, got {table!r}", field=where)
+    fields = dataclasses.fields(kind)
+    _known(table, [f.name for f in fields], where)
+    values = {}
+    for item in fields:
+        if item.name not in table:
+            if item.default is dataclasses.MISSING and item.default_factory is dataclasses.MISSING:
+                raise InputError("is required", field=f"{where}.{item.name}")
+            continue
+        values[item.name] = _converted(table[item.name], f"{where}.{item.name}")
+    try:
+        return kind(**values)
+    except InputError as exc:  # a part names its own fields <part>.<key>
+        name = exc.field or ""
+        raise exc.with_field(where + ("." + name.split(".", 1)[1] if "." in name else "")) from None
+    except TypeError as exc:
+        raise InputError(f"is not a valid {kind.__name__} ({exc})", field=where) from None
+
+
+def _converted(value, where: str):
+    """A number, or a list (of lists) of numbers as tuples; text and tables are refused."""
+    if isinstance(value, list):
+        return tuple(_converted(item, where) for item in value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"must be a number or a list of numbers, got {value!r}", field=where)
+    return float(value)
+
+
+def _known(table: dict, keys, where: str) -> None:
+    unknown = sorted(set(table) - set(keys))
+    if unknown:
+        raise InputError(f"unknown key; known: {list(keys)}", field=f"{where}.{unknown[0]}")

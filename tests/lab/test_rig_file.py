@@ -1,0 +1,65 @@
+"""Rigs as TOML files (issue 25 §3): every preset written out and read back equal, an experiment's
+config naming a rig file, and bad files refused naming the key."""
+
+import numpy as np
+import pytest
+
+from aseismic.cli import main
+from aseismic.errors import InputError
+from aseismic.lab.presets import PRESETS, with_parameters
+from aseismic.lab.rig_file import read_rig, write_rig
+from aseismic.workflows import experiment
+
+EXAMPLE = """[rig]
+{rig}
+[[design]]
+name = "A"
+weights = {{ a3 = 1.0 }}
+control_weight = 1e6
+"""
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_every_preset_is_written_and_read_back_equal(tmp_path, name):
+    rig = PRESETS[name]()
+    back = read_rig(write_rig(tmp_path / "rig.toml", rig))
+    assert back == rig
+    np.testing.assert_array_equal(back.plant().A, rig.plant().A)
+
+
+def test_a_changed_rig_is_written_as_changed(tmp_path):
+    rig = with_parameters(PRESETS["notre-dame-bracing"](), {"table.mass": 300.0, "sensors.a1.span": 10.0})
+    back = read_rig(write_rig(tmp_path / "rig.toml", rig))
+    assert back.table.mass == 300.0 and back.sensors["a1"].gain == 1.0
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ("mass = 150.0", "mas = 150.0", "rig.table.mas"),
+    ("mass = 150.0", 'mass = "heavy"', "rig.table.mass"),
+    ("mass = 150.0", "mass = -150.0", "rig.table.mass"),
+    ("[sensors.a1]\nspan = 20.0", "[sensors.a1]\nspan = 0.0", "rig.sensors.a1.span"),
+    ("masses = [", "masses = [1.0, ", "rig.frame.frequencies_hz"),
+    ("[torsion]", "[torsionn]", "rig.torsionn"),
+])
+def test_a_bad_rig_file_names_the_key(tmp_path, old, new, field):
+    text = write_rig(tmp_path / "rig.toml", PRESETS["notre-dame-bracing"]()).read_text()
+    assert old in text
+    (tmp_path / "rig.toml").write_text(text.replace(old, new, 1))
+    with pytest.raises(InputError) as error:
+        read_rig(tmp_path / "rig.toml")
+    assert error.value.field == field and "rig.toml" in error.value.message
+
+
+def test_an_experiment_runs_on_a_rig_file_and_writes_its_rig(tmp_path, capsys):
+    preset = tmp_path / "preset.toml"
+    preset.write_text(EXAMPLE.format(rig='preset = "notre-dame-bracing"\nparameters = { "table.mass" = 200.0 }'))
+    main(["experiment", str(preset), "--write-rig", str(tmp_path / "rig.toml")])  # exits nonzero on error
+    assert "rig.toml" in capsys.readouterr().err
+    from_file = tmp_path / "file.toml"
+    from_file.write_text(EXAMPLE.format(rig='file = "rig.toml"'))
+    assert experiment.load(from_file).spec.rig == experiment.load(preset).spec.rig
+    both = tmp_path / "both.toml"
+    both.write_text(EXAMPLE.format(rig='file = "rig.toml"\npreset = "notre-dame-bracing"'))
+    with pytest.raises(InputError) as error:
+        experiment.load(both)
+    assert error.value.field == "rig"
