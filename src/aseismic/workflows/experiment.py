@@ -1,6 +1,7 @@
 """``aseismic experiment CONFIG.toml``: the seed's experimental procedure on a rig of the laboratory.
 
-The config names a rig preset (and any parameters to change), what to calibrate, the
+The config names a rig preset or a rig's TOML file (:mod:`aseismic.lab.rig_file`; any preset is
+written as one with ``--write-rig``) and any parameters to change, what to calibrate, the
 identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
 ``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the
 chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
@@ -30,8 +31,9 @@ from aseismic.lab.experiment import (
     run_experiment,
 )
 from aseismic.lab.presets import preset, with_parameters
+from aseismic.lab.rig_file import read_rig
 from aseismic.measured import TestRecord
-from aseismic.signals import GROUND_ACCELERATION
+from aseismic.signals import GROUND_ACCELERATION, si_unit
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
 
@@ -43,14 +45,17 @@ _CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift"}
 
 @dataclasses.dataclass(frozen=True)
 class ExperimentSetup:
+    """A resolved config: the experiment, the output directory and whether to write the drives."""
+
     spec: ExperimentSpec
     directory: Path
+    drives: bool = False
 
 
 def load(path) -> ExperimentSetup:
     """The experiment a config file describes (errors name the offending key)."""
     root = Section(read_toml(Path(path)), "")
-    rig = _rig(root.section("rig"))
+    rig = _rig(root.section("rig"), Path(path).parent)
     calibrate = root.section("calibrate", required=False)
     sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, rig.channels)
     calibrate.done()
@@ -69,6 +74,7 @@ def load(path) -> ExperimentSetup:
     designs = _designs(root.get("design", required=True), rig.channels)
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    drives = output.typed("drives", bool, False)
     output.done()
     root.done()
     try:
@@ -78,11 +84,17 @@ def load(path) -> ExperimentSetup:
     except InputError as exc:
         fields = {**_CONFIG_FIELDS, "earthquake.channel": _earthquake_channel_key(earthquake)}
         raise exc.with_field(fields.get(exc.field, exc.field)) from None
-    return ExperimentSetup(spec, directory)
+    return ExperimentSetup(spec, directory, drives)
 
 
-def _rig(section: Section):
-    rig = preset(section.typed("preset", str, required=True))
+def _rig(section: Section, base: Path):
+    """``[rig]``: a ``preset`` name or a ``file`` (TOML, :mod:`aseismic.lab.rig_file`, relative to
+    the config), and any ``parameters`` to change."""
+    name, file = section.typed("preset", str), section.typed("file", str)
+    if (name is None) == (file is None):
+        raise InputError("give one of preset (a rig preset's name) and file (a rig's TOML file)", field="rig")
+    rig = preset(name) if file is None else read_rig(Path(file) if Path(file).is_absolute() else base / file,
+                                                       "rig.file")
     parameters = section.typed("parameters", dict, {})
     section.done()
     return with_parameters(rig, parameters)
@@ -291,15 +303,19 @@ def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyR
     return found, study_result(found, "experiment")
 
 
-def write(found: ExperimentResult, result: StudyResult, directory) -> list[Path]:
-    """The study's outputs, with the records and the identified model."""
-    from aseismic.io import write_model, write_tests
+def write(found: ExperimentResult, result: StudyResult, directory, drives: bool = False) -> list[Path]:
+    """The study's outputs, with the records and the identified model; with ``drives`` every
+    test's drive signal as ``drives/<test>.txt`` for a real table controller
+    (:func:`aseismic.io.write_drive`)."""
+    from aseismic.io import write_drive, write_model, write_tests
     from aseismic.report import write_result
 
     def extra(staging: Path) -> list[Path]:
+        signals = [write_drive(staging / "drives" / f"{name}.txt", drive)
+                   for name, drive in found.drives.items()] if drives else []
         return [write_tests(staging / "records.h5", list(found.records.values())),
                 write_model(staging / "model.h5", found.identification.reduced),
-                write_tests(staging / "tests.h5", _closed_loop_records(found))]
+                write_tests(staging / "tests.h5", _closed_loop_records(found)), *signals]
 
     return write_result(result, directory, extra=extra)
 
@@ -310,4 +326,9 @@ def _closed_loop_records(found: ExperimentResult) -> list[TestRecord]:
     runs = [("uncontrolled", found.uncontrolled), ("zeroed-control", found.zeroed)]
     runs += [(design.spec.name, design.run) for design in found.designs if design.run is not None]
     runs += [(f"earthquake-{label}", run) for label, run in (found.earthquake or {}).items()]
-    return [TestRecord(name, run.fs, GROUND_ACCELERATION, {**run.measured, "u": run.u}) for name, run in runs]
+    records = []
+    for name, run in runs:
+        channels = {**run.measured, "u": run.u}
+        units = {key: {"unit": "V" if key == "u" else si_unit(key)} for key in channels if key == "u" or si_unit(key)}
+        records.append(TestRecord(name, run.fs, GROUND_ACCELERATION, channels, units))
+    return records

@@ -1,6 +1,9 @@
 """``aseismic identify CONFIG.toml``: a control-design model from shake-table tests.
 
-The config names the data file (HDF5 or .mat, one test per excited input), the inputs and outputs,
+The config names the data file (HDF5 or .mat, one test per excited input), one file per test
+(``[[test]]`` entries, CSV/TSV, .mat or HDF5) or an analyzer's measured responses (``[[frf]]``
+entries, one CSV/TSV per input, with coherence), and optionally a channel map that turns the lab's
+columns into the package's signals in SI (:mod:`aseismic.workflows.records`), the inputs and outputs,
 the fit, the reduction (with the refit of the reduced model to the measurements, on unless
 ``reduction.refit = false``), the CSI option and the output directory; ``docs/identification.md`` has the
 schema and ``examples/identify/`` an example. The run writes ``model.h5`` and ``model.mat`` (the
@@ -18,7 +21,6 @@ from aseismic.errors import InputError
 from aseismic.identify.linear import HOLD_OPTIONS, CsiOption, LinearIdentification, identify_linear, response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.io.models import write_model
-from aseismic.io.records import read_tests
 from aseismic.measure.faults import Fault, Screen, fault_mask
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.provenance import provenance
@@ -26,6 +28,7 @@ from aseismic.structures import GROUND_INPUT
 from aseismic.studies.bode import bode_figures
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.records import FrfSource, RecordSource, load_frfs, load_source
 
 __all__ = ["IdentifySetup", "load", "run", "write"]
 
@@ -40,7 +43,7 @@ are left out of it; ``"keep"``: they are only reported."""
 class IdentifySetup:
     """Everything a config file says, resolved: paths absolute, defaults filled in."""
 
-    data: Path
+    data: RecordSource | FrfSource
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     band: tuple[float, float] | None
@@ -61,7 +64,7 @@ def load(path) -> IdentifySetup:
     """The setup a config file describes (errors name the offending key)."""
     path = Path(path)
     root = Section(read_toml(path), "")
-    data = root.typed("data", str, required=True)
+    data = load_frfs(root, path) if "frf" in root.table else load_source(root, path)
     inputs = tuple(_names(root, "inputs"))
     outputs = tuple(_names(root, "outputs"))
     fit = root.section("fit")
@@ -86,8 +89,7 @@ def load(path) -> IdentifySetup:
     output.done()
     faults = _fault_option(root)
     root.done()
-    data_path = Path(data) if Path(data).is_absolute() else path.parent / data
-    return IdentifySetup(data_path, inputs, outputs, band, poles, zeros, averages,
+    return IdentifySetup(data, inputs, outputs, band, poles, zeros, averages,
                          overlap, order, weights, csi, directory, refit, faults, hold)
 
 
@@ -163,8 +165,10 @@ def measure(setup: IdentifySetup, faults: list | None = None) -> dict[str, Frequ
     tests used (:mod:`aseismic.measure.faults`) are appended to ``faults`` as
     ``(fault, left_out)``; with ``setup.faults == "exclude"`` those in the excited channel or an
     output are left out of the estimate."""
+    if isinstance(setup.data, FrfSource):
+        return setup.data.responses(setup.inputs, setup.outputs)
     screen = Screen()
-    tests = read_tests(setup.data, screen)
+    tests, _ = setup.data.read(lambda: screen)
     by_input = {}
     for record in tests.values():
         if record.excited in setup.inputs:
