@@ -12,6 +12,7 @@ and a band to 90 Hz. Each is identified with equal weights and with ``u`` weight
 as test_unseen_rigs.py judges (1 dB, 10 degrees, natural frequencies within 0.2 %, damping 15 %).
 """
 
+import dataclasses
 import functools
 
 import numpy as np
@@ -61,10 +62,12 @@ def measured_rig(kind: str, seed: int):
 
 
 def measure_held(plant, outputs, kind: str, seed: int):
+    """The estimates of the two tests, from records that, like the maintainers', do not say how
+    their inputs were recorded (the test bed's statement of the hold is taken off): the data decide."""
     duration, averages = KINDS[kind][4:]
     tests = [shake_table_test(plant, "xg_dd", outputs, duration, FS, 1.0, DRIVE, seed=2 * seed + 1, hold="zoh"),
              shake_table_test(plant, "u", outputs, duration, FS, 1e-3, DRIVE, seed=2 * seed + 2, hold="zoh")]
-    return [estimate_transfer(test, outputs, averages=averages) for test in tests]
+    return [estimate_transfer(dataclasses.replace(test, calibration={}), outputs, averages=averages) for test in tests]
 
 
 def _marks(seed: int) -> list:

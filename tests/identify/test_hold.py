@@ -65,7 +65,9 @@ def tests_of_both_kinds(plant):
         tests = [shake_table_test(plant, excited, outputs, 300.0, FS, rms, (0.5, 100.0), seed=seed, hold=hold,
                                   oversample=1)
                  for excited, rms, seed in (("xg_dd", 1.0, 5), ("u", 1e-3, 6))]
-        made[hold] = [estimate_transfer(test, outputs, averages=20) for test in tests]
+        made[hold] = [estimate_transfer(dataclasses.replace(test, calibration={}), outputs, averages=20)
+                      for test in tests]  # records that do not say their hold: the data decide
+        made[f"{hold}-stated"] = [estimate_transfer(test, outputs, averages=20) for test in tests]
     return made
 
 
@@ -79,6 +81,28 @@ def test_auto_finds_the_hold_the_tests_were_made_with(plant, tests_of_both_kinds
         original = next(r for r in tests_of_both_kinds[hold] if r.input == response.input)
         expected = without_hold(original, hold).response
         np.testing.assert_array_equal(response.response, expected)
+
+
+@pytest.mark.parametrize("hold", ["zoh", "none"])
+def test_a_record_that_states_its_hold_is_taken_at_its_word(plant, tests_of_both_kinds, hold):
+    """The test bed's records say how their input was recorded (the lab's say "none": sampled like
+    the outputs); ``"auto"`` takes that instead of the data's decision, and a stated hold counts."""
+    stated = tests_of_both_kinds[f"{hold}-stated"]
+    assert all(response.hold == hold for response in stated)
+    assert all(response.hold is None for response in tests_of_both_kinds[hold])
+    n = plant.nstates
+    found = identify_linear(stated, {"xg_dd": n, "u": n}, n, band=(1.0, 60.0), csi=CsiOption("f", ("u",)))
+    assert found.holds == {"xg_dd": hold, "u": hold}
+    given = identify_linear(stated, {"xg_dd": n, "u": n}, n, band=(1.0, 60.0), csi=CsiOption("f", ("u",)),
+                            hold="none")  # what the caller says wins over the record
+    assert given.holds == {"xg_dd": "none", "u": "none"}
+
+
+def test_a_record_with_an_unknown_hold_is_refused(plant):
+    test = shake_table_test(plant, "u", ["f"], 10.0, FS, 1e-3, (0.5, 100.0), seed=1, hold="zoh")
+    with pytest.raises(InputError) as caught:
+        estimate_transfer(dataclasses.replace(test, calibration={"u": {"hold": "foh"}}), ["f"], averages=4)
+    assert caught.value.field == "tests.u-test.u.hold"
 
 
 def _candidates(errors: dict) -> dict:

@@ -36,9 +36,9 @@ from aseismic.measure.transfer import HOLDS, FrequencyResponse, without_hold
 __all__ = ["HOLD_EVIDENCE", "HOLD_OPTIONS", "CsiOption", "LinearIdentification", "identify_linear", "response_errors"]
 
 HOLD_OPTIONS = ("auto", *HOLDS)
-"""Per input: ``"auto"`` fits the column with each hold of
-:data:`~aseismic.measure.transfer.HOLDS` taken out and keeps the one that fits better (``"none"``
-for a response without a sample rate); ``"none"`` or ``"zoh"`` say which it is."""
+"""Per input: ``"none"`` or ``"zoh"`` say which it is; ``"auto"`` takes the hold the record states
+(``FrequencyResponse.hold``), or where it states none lets the data decide (see
+:data:`HOLD_EVIDENCE`; ``"none"`` for a response without a sample rate)."""
 
 HOLD_EVIDENCE = 2.0
 """``hold="auto"``: a column's data decide its hold where one hold's column fit error is at most
@@ -110,7 +110,8 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
 
 def _identify(measured, poles, order, zeros, weights, band, csi, refit, hold) -> LinearIdentification:
     responses = _by_input(measured)
-    holds = _hold_options(hold, responses)
+    holds = {name: responses[name].hold or option if option == "auto" else option
+             for name, option in _hold_options(hold, responses).items()}
     outputs = next(iter(responses.values())).outputs
     for name, response in responses.items():
         if response.outputs != outputs:

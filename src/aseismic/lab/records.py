@@ -72,7 +72,9 @@ def identification_test(rig: Rig, excited: str, *, rms: float, band, duration: f
     sampled = {}
     for name, deviation in zip(analog, spread):  # each channel its own filter, matched as the XFM82s are
         sampled |= acquire({name: analog[name]}, fine, rate, AntiAliasFilter(0.4 * rate * (1 + deviation)), bits=bits)
-    return TestRecord(f"{excited}-test", rate, excited, sampled, rig.calibration(sampled))
+    calibration = rig.calibration(sampled)
+    calibration[excited] = calibration.get(excited, {}) | {"hold": "none"}  # sampled like the outputs
+    return TestRecord(f"{excited}-test", rate, excited, sampled, calibration)
 
 
 def _noise(rms: float, band, duration: float, fine: float, factor: int, seed: int) -> np.ndarray:

@@ -156,6 +156,7 @@ def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: floa
     ``bits`` quantization and channel ``skew`` (see :func:`~aseismic.measure.acquisition.acquire`).
     The analog signals are computed at ``oversample * fs``. ``seed`` sets every random draw.
 
+    The record states its input's hold (``calibration[excited]["hold"]``: ``"none"``, or ``"zoh"``).
     ``hold="zoh"``: the input is a D/A converter's output instead, the recorded sequence (at
     ``fs``) held between samples, and the outputs are sampled at the converter's instants with no
     filter (:func:`held_response`; sensor noise white to ``fs/2``; ``oversample``, ``antialias``
@@ -186,7 +187,7 @@ def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: floa
     noise = {channel: level * float(np.sqrt(np.mean(values**2))) for channel, values in analog.items()}
     analog = with_sensor_noise(analog, fine, noise, (0.0, min(filt.cutoff, 0.5 * fine)), seeds[1:])
     sampled = acquire(analog, fine, rate, filt, bits=bits, skew=skew)
-    return TestRecord(name or f"{excited}-test", rate, excited, sampled)
+    return TestRecord(name or f"{excited}-test", rate, excited, sampled, {excited: {"hold": hold}})
 
 
 def _held_test(column, excited, names, duration, rate, rms, band, level, bits, seeds, name) -> TestRecord:
@@ -196,4 +197,4 @@ def _held_test(column, excited, names, duration, rate, rms, band, level, bits, s
     clean = {excited: drive, **dict(zip(names, held_response(column, drive, rate)))}
     noise = {channel: level * float(np.sqrt(np.mean(values**2))) for channel, values in clean.items()}
     sampled = acquire(with_sensor_noise(clean, rate, noise, (0.0, 0.5 * rate), seeds[1:]), rate, rate, bits=bits)
-    return TestRecord(name or f"{excited}-test", rate, excited, sampled)
+    return TestRecord(name or f"{excited}-test", rate, excited, sampled, {excited: {"hold": "zoh"}})

@@ -34,7 +34,9 @@ class FrequencyResponse:
     ``window``: the segments' window of an estimate (``"hann"`` for :func:`estimate_transfer`'s),
     whose leakage a fit can model (:mod:`aseismic.identify.leakage`); None for responses known
     exactly or measured otherwise. ``fs``: the sample rate (Hz) of the record it was estimated
-    from (None for responses known exactly), which an input's hold needs (:func:`without_hold`)."""
+    from (None for responses known exactly), which an input's hold needs (:func:`without_hold`).
+    ``hold``: the hold of the input (one of :data:`HOLDS`) where its record says it (the excited
+    channel's ``hold`` attribute in ``TestRecord.calibration``), None where it does not."""
 
     input: str
     outputs: tuple[str, ...]
@@ -44,6 +46,7 @@ class FrequencyResponse:
     averages: int = 1
     window: str | None = None
     fs: float | None = None
+    hold: str | None = None
 
     def __post_init__(self):
         f = _validate.finite_array(self.frequency, "frequency", ndim=1)
@@ -55,6 +58,8 @@ class FrequencyResponse:
             object.__setattr__(self, key, value)
         object.__setattr__(self, "outputs", tuple(self.outputs))
         object.__setattr__(self, "frequency", f)
+        if self.hold is not None and self.hold not in HOLDS:
+            raise InputError(f"must be one of {list(HOLDS)} or None, got {self.hold!r}", field="hold")
 
     def index(self, output: str) -> int:
         if output not in self.outputs:
@@ -72,7 +77,7 @@ class FrequencyResponse:
             keep = (self.frequency >= band[0]) & (self.frequency <= band[1])
         return FrequencyResponse(self.input, tuple(self.outputs[r] for r in rows), self.frequency[keep],
                                  self.response[np.ix_(rows, keep)], self.coherence[np.ix_(rows, keep)],
-                                 self.averages, self.window, self.fs)
+                                 self.averages, self.window, self.fs, self.hold)
 
 
 def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
@@ -134,7 +139,11 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
     if not np.any(valid[1:]):
         raise InputError("has no power at any frequency", field=f"tests.{record.name}.{record.excited}")
     h, coherence = np.where(valid, h, 0.0), np.where(valid, np.clip(coherence, 0.0, 1.0), 0.0)
-    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count), "hann", record.fs)
+    hold = record.calibration.get(record.excited, {}).get("hold")
+    if hold is not None and hold not in HOLDS:
+        raise InputError(f"must be one of {list(HOLDS)}, got {hold!r}",
+                         field=f"tests.{record.name}.{record.excited}.hold")
+    return FrequencyResponse(record.excited, names, frequency, h, coherence, int(count), "hann", record.fs, hold)
 
 
 def hold_factor(frequency, fs: float) -> np.ndarray:
