@@ -6,6 +6,8 @@ Numba's on-disk cache does not notice an edit of an inlined function in another 
 
 from numba import njit
 
+from aseismic._validate import DIVERGENCE_LIMIT
+
 
 @njit(cache=True, inline="always")
 def matvec_add(out, matrix, vector):
@@ -15,3 +17,19 @@ def matvec_add(out, matrix, vector):
         for j in range(matrix.shape[1]):
             total += matrix[i, j] * vector[j]
         out[i] += total
+
+
+@njit(cache=True, inline="always")
+def is_diverged(value):
+    """Whether ``value`` is not finite or beyond ``DIVERGENCE_LIMIT`` in magnitude (``not |x| <=
+    limit`` is true for nan too)."""
+    return not abs(value) <= DIVERGENCE_LIMIT
+
+
+@njit(cache=True, inline="always")
+def first_diverged(values, start):
+    """The first index ``i >= start`` of ``values`` that :func:`is_diverged`, -1 for none."""
+    for i in range(start, values.shape[0]):
+        if is_diverged(values[i]):
+            return i
+    return -1

@@ -7,7 +7,12 @@ import os
 
 import numpy as np
 
-from aseismic.errors import InputError
+from aseismic.errors import InputError, SimulationError
+
+DIVERGENCE_LIMIT = 1e30
+"""A state or force beyond this magnitude (in its SI unit), far above any physical value and far
+below the float overflow (1.8e308), is a diverged run: the compiled loops check their states and
+forces against it as they go (``aseismic._kernels.first_diverged``) and stop there."""
 
 
 def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) -> np.ndarray:
@@ -95,3 +100,10 @@ def environment_limit(variable: str, default: float) -> float:
     except ValueError:
         raise InputError(f"must be a number, got {text!r}", field=variable) from None
     return positive(value, variable)
+
+
+def diverged(what: str, time: float, field: str, hint: str = "try a smaller step") -> SimulationError:
+    """The error of a run stopped because ``what`` (a device's force, a named state) became
+    non-finite or exceeded :data:`DIVERGENCE_LIMIT` at ``time`` (s), about ``field``."""
+    return SimulationError(f"{what} became non-finite or exceeded {DIVERGENCE_LIMIT:g} at t = {time:.6g} s: "
+                           f"the run diverged; {hint}", field=field)

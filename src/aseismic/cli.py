@@ -6,21 +6,44 @@ line saying so; the traceback with ``--debug`` or ``ASEISMIC_DEBUG=1``). Outputs
 put in place only when complete (:mod:`aseismic.atomic`).
 """
 
-from __future__ import annotations
-
-import argparse
-import json
+import _signal  # the C module: ``signal`` imports enum, a tenth of the start-up before the handler is set
 import os
-import signal
 import sys
-import threading
-import time
-import traceback
-import warnings
-from contextlib import contextmanager
-from pathlib import Path
 
-from aseismic.errors import AseismicError, InputError
+
+def _exit_interrupted(signum, frame) -> None:
+    """SIGINT: end at once with 130. A KeyboardInterrupt raised where the handler happens to run can
+    be inside numba's return path from a compiled loop (its ``_numba_unpickle`` callback), which then
+    crashes (SIGSEGV) instead of unwinding; ending here is safe, and leaves at most a staging
+    directory without a manifest, which is the marker of an incomplete run."""
+    print("aseismic: interrupted", file=sys.stderr, flush=True)
+    os._exit(130)
+
+
+def _catch_interrupts() -> None:
+    """SIGINT ends the command with 130 (:func:`_exit_interrupted`), where the parent has not told
+    the process to ignore it; nothing outside the main thread (where handlers cannot be set)."""
+    if _signal.getsignal(_signal.SIGINT) is _signal.default_int_handler:
+        try:
+            _signal.signal(_signal.SIGINT, _exit_interrupted)
+        except ValueError:  # not the main thread (an embedding application)
+            pass
+
+
+if __name__ == "__main__" or os.path.basename(sys.argv[0]) == "aseismic":
+    _catch_interrupts()  # the command's start-up (the imports below, the parser) ends on Ctrl-C like its run
+
+import argparse  # noqa: E402 (after the handler: an interrupt during these imports is the command's)
+import json  # noqa: E402
+import signal  # noqa: E402
+import threading  # noqa: E402
+import time  # noqa: E402
+import traceback  # noqa: E402
+import warnings  # noqa: E402
+from contextlib import contextmanager  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from aseismic.errors import AseismicError, InputError  # noqa: E402
 
 DEFAULT_OUT = Path("aseismic-out")
 INTERRUPT_GRACE_S = 1.5  # how long a compiled loop may keep an interrupted run alive
@@ -531,8 +554,7 @@ def _interrupt_watchdog() -> None:
     _WAKEUP[:] = [receiver, sender]  # the sockets must outlive this function: a collected sender closes its fd,
     # and the signal's byte would then go to whatever file reuses the number (seen: a segfault in numba)
 
-    if signal.getsignal(signal.SIGINT) is signal.default_int_handler:  # not where the parent ignores Ctrl-C
-        signal.signal(signal.SIGINT, _exit_interrupted)
+    _catch_interrupts()
 
     def watch():
         while True:
@@ -549,24 +571,18 @@ def _interrupt_watchdog() -> None:
     threading.Thread(target=watch, name="aseismic-interrupt", daemon=True).start()
 
 
-def _exit_interrupted(signum, frame) -> None:
-    """SIGINT: end at once with 130. A KeyboardInterrupt raised where the handler happens to run can
-    be inside numba's return path from a compiled loop (its ``_numba_unpickle`` callback), which then
-    crashes (SIGSEGV) instead of unwinding; ending here is safe, and leaves at most a staging
-    directory without a manifest, which is the marker of an incomplete run."""
-    print("aseismic: interrupted", file=sys.stderr, flush=True)
-    os._exit(130)
-
-
 def main(argv: list[str] | None = None) -> None:
     """Entry point: parse, run, and map the outcome to the exit codes of the module docstring."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    _interrupt_watchdog()  # first: an interrupt while the parser is built ends the command like one in the run
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:  # where SIGINT was not the watchdog's to handle (not the main thread)
+        _fail(130, "aseismic: interrupted", False)
     debug = args.debug or os.environ.get("ASEISMIC_DEBUG", "") not in ("", "0")
     if not hasattr(args, "handler"):
         parser.print_help(sys.stderr)
         sys.exit(2)
-    _interrupt_watchdog()
     try:
         with warnings.catch_warnings(record=True) as held:
             warnings.simplefilter("default")  # each distinct warning once

@@ -211,3 +211,32 @@ def test_main_run_again_in_one_process_keeps_one_watchdog_and_no_spinning_thread
     time.sleep(0.5)
     assert time.process_time() - start < 0.2  # nothing spins while the process sleeps
     assert "ResourceWarning" not in capsys.readouterr().err
+
+
+def test_sigint_right_after_the_command_starts_exits_130():
+    """Issue 24: from ``aseismic.cli``'s first lines on (its imports, the parser, the config), Ctrl-C
+    ends the command like one during the run. The signal is raised by the process itself as soon as
+    the module is imported, before ``main`` has run at all."""
+    code = ("import sys; sys.argv[0] = 'aseismic'; import aseismic.cli, os, signal; "
+            "os.kill(os.getpid(), signal.SIGINT); aseismic.cli.main(['reproduce', '--list'])")
+    process = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                             preexec_fn=_default_sigint)
+    assert process.returncode == 130, process.stderr
+    assert process.stderr.strip() == "aseismic: interrupted" and process.stdout == ""
+
+
+def test_sigint_during_start_up_never_leaves_a_traceback_of_aseismic(tmp_path):
+    """Signals at moments through the start-up (interpreter, imports, parser, config) and into the
+    run: exit 130 with one line; only one sent while the interpreter itself starts (before any code
+    of aseismic runs) may kill it, and then no frame of aseismic's modules is on its traceback."""
+    config = simulate_config(1500)
+    for k, delay in enumerate(np.linspace(0.0, 0.4, 21)):
+        process = _start("simulate", config, tmp_path / f"run-{k}")
+        time.sleep(delay)
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=120)
+        if process.returncode == 130:
+            assert stderr.strip().splitlines()[-1] == "aseismic: interrupted", stderr
+        else:
+            assert process.returncode in (-signal.SIGINT, 1) and "aseismic/" not in stderr.replace(
+                str(COMMAND), ""), (delay, process.returncode, stderr)

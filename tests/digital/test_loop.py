@@ -68,7 +68,8 @@ def reference(controller, plant, w, gains):
         converted.append(convert_values(gains * y, adc)[0])
         u = controller.step_values(gains * y)
         if not np.all(np.isfinite(u)) or np.max(np.abs(u)) > 1e6:
-            raise SimulationError(f"the closed loop diverged at t = {len(commands) / FS:.3f} s", field="controller")
+            raise SimulationError(f"the closed loop diverged at t = {len(commands) / FS:.3f} s: a command or the "
+                                  "plant's state became non-finite or too large", field="controller")
         commands.append(u)
         outputs.append(plant.co @ z + plant.dow @ row + plant.doh @ held + plant.dou @ u)
         z = plant.a @ z + plant.bw @ row + plant.bh @ held + plant.bu @ u
@@ -147,6 +148,23 @@ def test_a_diverging_loop_raises_at_the_sample_step_values_diverges():
     with pytest.raises(SimulationError) as found:
         run_closed_loop(random_controller(adc_bits=None, dac_bits=None), plant, w)
     assert found.value.message == expected.value.message and found.value.field == "controller"
+
+
+def test_an_unstable_plant_without_a_controller_raises_at_the_sample_its_state_passes_the_limit():
+    """Its command stays zero, so only the plant's state can tell (issue 24: a run never returns a
+    state of 1e307): the loop stops at the first sample whose state is beyond DIVERGENCE_LIMIT."""
+    from aseismic._validate import DIVERGENCE_LIMIT
+
+    plant, w = random_plant(radius=1.5), exogenous()
+    z, first = np.zeros(STATES), None
+    for k, row in enumerate(w):
+        z = plant.a @ z + plant.bw @ row
+        if first is None and not np.all(np.abs(z) <= DIVERGENCE_LIMIT):
+            first = k + 1
+    assert first is not None and first < SAMPLES
+    with pytest.raises(SimulationError) as error:
+        run_closed_loop(None, plant, w)
+    assert error.value.field == "controller" and f"at sample {first}:" in error.value.message
 
 
 def test_without_a_controller_the_command_is_zero():

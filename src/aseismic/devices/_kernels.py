@@ -24,6 +24,7 @@ array arguments costs more in reference counting than the model's arithmetic.
 import numpy as np
 from numba import njit
 
+from aseismic._kernels import first_diverged, is_diverged
 from aseismic._validate import environment_limit
 from aseismic.errors import InputError
 
@@ -280,11 +281,15 @@ def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states, max_s
     ``time[0]`` and is updated in place; ``states`` has shape (len(time), n_states(kind)).
 
     Returns ``(-1, 0)``, or ``(i, count)`` where interval ``i`` would need ``count`` sub-steps,
-    more than ``max_substeps``: the run stops there (samples after ``i`` are left unset).
+    more than ``max_substeps``, or ``(i, -1)`` where the force or a state at sample ``i + 1`` (``i =
+    -1``: the first) is not finite or beyond ``DIVERGENCE_LIMIT`` (``aseismic._kernels.first_diverged``): the run stops
+    there (samples after ``i``, or ``i + 1``, are left unset).
     """
     m = _N_STATES[kind]
     work = np.zeros(5 * max(m, 1))
     forces[0] = force(kind, p, q, x[0], v[0], command[0])
+    if is_diverged(forces[0]):
+        return -1, -1
     for k in range(m):
         states[0, k] = q[k]
     for i in range(time.shape[0] - 1):
@@ -295,6 +300,8 @@ def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states, max_s
         n_sub = max(1, int(needed))
         advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1], dt, n_sub, work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
+        if is_diverged(forces[i + 1]) or first_diverged(q, 0) >= 0:
+            return i, -1
         for k in range(m):
             states[i + 1, k] = q[k]
     return -1, 0

@@ -194,13 +194,16 @@ def simulate_prescribed(
     states = np.empty((t.size, model.n_states))
     cap = _kernels.max_substeps()
     stopped, needed = _kernels.run_prescribed(kind, params, q, t, x, v, u, h, forces, states, cap)
+    if needed < 0:
+        raise _validate.diverged(f"the force or a state of {type(model).__name__}", float(t[stopped + 1]), "step",
+                                 f"give a smaller step than {h:.3g} s")
     if stopped >= 0:
         values = ", ".join(f"{name}={value:.4g}" for name, value in model.to_dict().items())
         raise SimulationError(f"{type(model).__name__}({values}) needs {needed:.3g} RK4 sub-steps of {h:.3g} s in "
                               f"the sample interval at t = {t[stopped]:g} s, above the limit {cap} per interval: "
                               f"the parameter set is too stiff to integrate; check it, or raise the limit with "
                               f"{_kernels.MAX_SUBSTEPS_VARIABLE}", field="model")
-    _check_converged(model, forces, states, h)
+    _check_converged(model, states, h)
     return PrescribedResult(model, t, x, v, u, forces, states, h)
 
 
@@ -244,12 +247,11 @@ def _initial_state(model, state, x0: float, u0: float) -> np.ndarray:
 _Z_COLUMN = {BoucWenParameters: 0, ModifiedBoucWenParameters: 1, GeneralizedParameters: 1}
 
 
-def _check_converged(model, forces, states, h: float) -> None:
-    """Raise SimulationError when the run diverged: a non-finite force, or a Bouc-Wen z beyond
-    its bound max(|z(0)|, z_max) by more than 5 % (the exact solution never leaves it)."""
+def _check_converged(model, states, h: float) -> None:
+    """Raise SimulationError when the run diverged though its forces stayed finite (the kernel
+    stops at a non-finite one): a Bouc-Wen z beyond its bound max(|z(0)|, z_max) by more than 5 %
+    (the exact solution never leaves it)."""
     message = f"the integration diverged with sub-step {h:g} s; give a smaller step"
-    if not np.all(np.isfinite(forces)):
-        raise SimulationError(message, field="step")
     column = _Z_COLUMN.get(type(model))
     if column is not None and states.shape[0]:
         bound = max(abs(float(states[0, column])), model.z_max)

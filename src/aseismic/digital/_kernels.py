@@ -10,7 +10,7 @@ see ``docs/digital.md``).
 import numpy as np
 from numba import njit
 
-from aseismic._kernels import matvec_add
+from aseismic._kernels import first_diverged, matvec_add
 
 DIVERGED = 1e6
 """A command beyond this magnitude (its own units), or not finite, is a diverged loop."""
@@ -36,7 +36,8 @@ def closed_loop(a, bw, bh, bu, cy, dyw, dyh, co, dow, doh, dou, gains, exogenous
     controller's ``state`` and latency ``pipe`` (next command first; both updated in place). Writes
     each sample's issued command, recorded outputs, converted inputs and computed v (before the D/A;
     ``outputs`` and ``computed`` start at zero). Returns (the sample that tripped the latch, the
-    sample at which the command diverged, stopping there, the pipe's head), -1 for none."""
+    sample at which the command or the plant's state diverged (``DIVERGED``; for the state
+    ``aseismic._kernels.first_diverged``), stopping there, the pipe's head), -1 for none."""
     z, z_next = np.zeros(a.shape[0]), np.zeros(a.shape[0])
     state_next = np.zeros(state.shape[0])
     sensed, held = np.zeros(cy.shape[0]), np.zeros(bu.shape[1])
@@ -86,4 +87,6 @@ def closed_loop(a, bw, bh, bu, cy, dyw, dyh, co, dow, doh, dou, gains, exogenous
         matvec_add(z_next, bu, u)
         z, z_next = z_next, z
         held[:] = u
+        if first_diverged(z, 0) >= 0:
+            return trip, k + 1, head
     return trip, -1, head

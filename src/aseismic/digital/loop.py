@@ -93,7 +93,8 @@ def run_closed_loop(controller: DigitalController | None, plant: DiscretePlant, 
     over the rows of ``exogenous`` (samples × the plant's exogenous inputs); ``gains`` (one per
     controller input, default 1) scale y to what the DSP reads. Without a controller the command is
     0. The controller's runtime is left as :meth:`DigitalController.step_values` would leave it.
-    Raises SimulationError where a command is not finite or beyond ``_kernels.DIVERGED``."""
+    Raises SimulationError where a command is not finite or beyond ``_kernels.DIVERGED``, or a
+    plant state not finite or beyond ``aseismic._validate.DIVERGENCE_LIMIT``."""
     sizes, samples, scale = _checked(controller, plant, exogenous, gains)
     if controller is not None:
         controller.reset()
@@ -106,7 +107,9 @@ def run_closed_loop(controller: DigitalController | None, plant: DiscretePlant, 
                                        plant.co, plant.dow, plant.doh, plant.dou, scale, samples, a, b, c, d, adc,
                                        dac, limits, state, pipe, commands, outputs, converted, computed)
     if diverged >= 0:
-        raise SimulationError(f"the closed loop diverged at t = {diverged / controller.fs:.3f} s", field="controller")
+        when = f"sample {diverged}" if controller is None else f"t = {diverged / controller.fs:.3f} s"
+        raise SimulationError(f"the closed loop diverged at {when}: a command or the plant's state became "
+                              "non-finite or too large", field="controller")
     if controller is None:
         return ClosedLoopRun(commands, outputs, converted, (), None)
     tripped = None if trip < 0 else int(trip)

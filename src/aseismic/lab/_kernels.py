@@ -22,9 +22,10 @@ steps its discrete controller to the desired force ``fc`` and applies the clippe
 import numpy as np
 from numba import njit
 
+from aseismic._kernels import first_diverged, is_diverged
 from aseismic.devices._kernels import GENERALIZED, _force, rate_constants
 from aseismic.semiactive._kernels import command as law_command
-from aseismic.simulate._kernels import OK, TOO_MANY_SUBSTEPS, _generalized_step
+from aseismic.simulate._kernels import DIVERGED, OK, TOO_MANY_SUBSTEPS, _generalized_step
 
 
 @njit(cache=True, inline="always")
@@ -33,6 +34,19 @@ def _dot(row, vector):
     for i in range(row.shape[0]):
         total += row[i] * vector[i]
     return total
+
+
+NONE_DIVERGED = -2
+
+
+@njit(cache=True, inline="always")
+def _diverged(force, s):
+    """-1 where the damper's ``force`` diverged (``is_diverged``), else the first diverged plant
+    state's index, else ``NONE_DIVERGED``."""
+    if is_diverged(force):
+        return -1
+    bad = first_diverged(s, 0)
+    return NONE_DIVERGED if bad < 0 else bad
 
 
 @njit(cache=True, inline="always")
@@ -72,8 +86,10 @@ def run_damper_rig(phi, gamma0, gamma1, drive, target, decay, volts_per_amp, x_r
     ``target`` the commanded current (A) per step, held over it; ``decay = exp(-step / tau)``.
     ``x_row``, ``v_row`` read the damper's displacement and velocity from the plant state. Writes
     every step's plant state, damper force (N), current (A) and the damper's filtered command
-    u (V) into the ``*_out`` arrays; ``status`` is ``(OK, 0, 0)`` or ``(TOO_MANY_SUBSTEPS, step
-    index, sub-steps needed)``, the histories then ending there. ``ratio`` > 0: the DSP of the
+    u (V) into the ``*_out`` arrays; ``status`` is ``(OK, 0, 0)``, ``(TOO_MANY_SUBSTEPS, step
+    index, sub-steps needed)``, or ``(DIVERGED, step index, -1)`` where the damper's force (``(DIVERGED,
+    step index, i)`` where plant state ``i``) is not finite or beyond ``DIVERGENCE_LIMIT``
+    (``aseismic._kernels.first_diverged``), the histories then ending there. ``ratio`` > 0: the DSP of the
     module docstring (``read``, ``feed``: the measured rows; ``noise``: per sample and measurement;
     ``ad``..``dd``: the discrete controller; ``law``, ``v_max``: the command law), writing each
     step's voltage and desired force into ``command_out``, ``demand_out``; ``target`` then unused."""
@@ -118,3 +134,7 @@ def run_damper_rig(phi, gamma0, gamma1, drive, target, decay, volts_per_amp, x_r
         current = following
         x, v = _dot(x_row, s), _dot(v_row, s)
         force = _force(GENERALIZED, p, 0, q, 0, x, v, volts_per_amp * current)
+        bad = _diverged(force, s)
+        if bad > NONE_DIVERGED:
+            status[0], status[1], status[2] = DIVERGED, j + 1, bad
+            return

@@ -206,11 +206,12 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Ds
     _kernels.run_damper_rig(phi, gamma0, gamma1, table, target, math.exp(-h / rig.driver.time_constant),
                             VOLTS_PER_AMP, x_row, v_row, rig.damper.to_array(), q, s, current, h, cap, states,
                             force, amps, filtered, status, *dsp.arguments(), rig.driver.max_current, volts, demand)
+    if status[0] == _kernels.DIVERGED:
+        what = "the damper's force" if status[2] < 0 else f"the rig's state {list(plant.state_labels)[status[2]]!r}"
+        raise _validate.diverged(what, status[1] * h, "step", f"try a smaller step than {h:g} s")
     if status[0] != _kernels.OK:
         raise SimulationError(f"the damper needs {status[2]} RK4 sub-steps in the step at t = {status[1] * h:.6g} s, "
                               f"above the limit {cap} per step; check its parameters", field="damper")
-    if not np.all(np.isfinite(states)):
-        raise SimulationError("the run diverged; try a smaller step", field="step")
     channels = _channels(plant, states, table, force, volts, amps, filtered, coordinate)
     if control is not None:
         channels[DESIRED_FORCE] = demand

@@ -31,7 +31,11 @@ The kernels release the GIL: the engine runs batches on several threads at once 
 ``prange``: OpenMP's workers spin after each parallel region and slowed the Python assembly of the
 next runs by half). A device that would need more than
 ``max_substeps`` RK4 sub-steps in one plant step stops the run: ``status`` then holds
-``(1, step index, sub-steps needed, device)`` and the histories end at that step.
+``(1, step index, sub-steps needed, device)`` and the histories end at that step. A plant input
+(a device's force, a direct input) or a plant state that is not finite or beyond
+``aseismic._kernels.DIVERGENCE_LIMIT`` after a step stops the run too, with ``(2, step index,
+DIVERGED_INPUT or DIVERGED_STATE, its index)``: the inputs are checked first (a device that
+diverges drives the states with it).
 """
 
 import functools
@@ -39,7 +43,7 @@ import functools
 import numpy as np
 from numba import njit
 
-from aseismic._kernels import matvec_add
+from aseismic._kernels import first_diverged, matvec_add
 from aseismic.devices._kernels import (
     BINGHAM,
     BOUC_WEN,
@@ -54,8 +58,9 @@ from aseismic.devices._kernels import (
 )
 from aseismic.semiactive._kernels import command
 
-OK, TOO_MANY_SUBSTEPS = 0, 1
-STATUS_SIZE = 4  # code, step index, sub-steps needed, device
+OK, TOO_MANY_SUBSTEPS, DIVERGED = 0, 1, 2
+STATUS_SIZE = 4  # code, step index, sub-steps needed or what diverged, device or its index
+DIVERGED_STATE, DIVERGED_INPUT = 0, 1  # status[2] of a diverged run: a plant state or a plant input
 # One bit per device model kind (``kinds_mask``): module constants, so the loop's branch on
 # ``mask & BIT`` is pruned before typing.
 BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT = 1 << BINGHAM, 1 << GAMOTA_FILISKO, 1 << BOUC_WEN
@@ -289,6 +294,12 @@ def loop_kernel(mask: int):
                 for i in range(ns):
                     s[i] = s_base[i]
                 matvec_add(s, gamma1[r], du)
+                bad, what = first_diverged(u, 1), DIVERGED_INPUT
+                if bad < 0:
+                    bad, what = first_diverged(s, 0), DIVERGED_STATE
+                if bad >= 0:
+                    status[r, 0], status[r, 1], status[r, 2], status[r, 3] = DIVERGED, j + 1, what, bad
+                    break
 
     return kernel
 

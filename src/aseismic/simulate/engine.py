@@ -22,7 +22,7 @@ import control as ct
 import numpy as np
 
 from aseismic._blas import single_threaded_blas
-from aseismic._validate import environment_limit, non_negative, positive
+from aseismic._validate import diverged, environment_limit, non_negative, positive
 from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
@@ -404,9 +404,28 @@ def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status,
             f"{needed:.3g} RK4 sub-steps in the plant step at t = {step_index * loop.step:.6g} s, above the limit "
             f"{cap} per step: the parameter set is too stiff to integrate; check it, or raise the limit with "
             f"{MAX_SUBSTEPS_VARIABLE}", field=f"devices[{device}].model")
-    if not np.all(np.isfinite(states)):
-        raise SimulationError("the response diverged; try a smaller step", field="step")
+    if status[0] == _kernels.DIVERGED:
+        raise _divergence(loop, int(status[1]), int(status[2]), int(status[3]))
     return response(loop, states, inputs, commands, demand_values)
+
+
+def _divergence(loop: LoopAssembly, step_index: int, what: int, position: int) -> SimulationError:
+    """The error of a run the kernel stopped at ``step_index`` because plant input or state
+    ``position`` (``what``: ``_kernels.DIVERGED_INPUT`` or ``DIVERGED_STATE``) diverged."""
+    time = step_index * loop.step
+    if what == _kernels.DIVERGED_STATE:
+        label = list(loop.plant.state_labels)[position]
+        return diverged(f"the plant state {label!r}", time, "plant",
+                        f"the closed loop is unstable, or the step {loop.step:g} s too long for it")
+    name = loop.layout.input_names[position]
+    if position > loop.layout.n_devices:
+        return diverged(f"the direct input {name!r}", time, "direct",
+                        f"the controller's loop through {name!r} is unstable, or the step {loop.step:g} s too long")
+    device = position - 1
+    model = type(loop.devices[device].model).__name__
+    return diverged(f"the force of device {device} ({name!r}, {model})", time, f"devices[{device}]",
+                    f"the device may be too stiff for the mass it pushes at a step of {loop.step:g} s; try a "
+                    "smaller step")
 
 
 def _shape(loop: LoopAssembly, phi) -> tuple:
@@ -438,7 +457,7 @@ def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
     measurement sizes) share one compiled call; excitations, durations, steps, rates, parameters, devices'
     models and laws, controllers and noise may all differ from loop to loop. Loops of different
     shapes are grouped and run one group after another. The first loop that fails (a device needing
-    more sub-steps than the limit, a diverged response) raises its :class:`SimulationError` after
+    more sub-steps than the limit, a force or state that diverged) raises its :class:`SimulationError` after
     the batch has run; use :func:`simulate_many` for keyword descriptions of the runs.
 
     >>> from aseismic.structures import three_story_mr_benchmark

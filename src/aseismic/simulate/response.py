@@ -22,10 +22,25 @@ class Response:
             raise InputError(f"no channel {name!r}; have {sorted(self.channels)}", field="channel")
         return self.channels[name]
 
+    def finite(self, name: str) -> np.ndarray:
+        """Channel ``name``, checked finite: a nan or inf in it is an InputError naming the channel
+        and the time of its first one (a summary that skipped it would look right and be wrong)."""
+        values = np.asarray(self[name], dtype=float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:
+            when = f" at t = {self.time[bad[0]]:.6g} s" if bad[0] < len(self.time) else ""
+            raise InputError(f"holds {bad.size} non-finite value(s) ({values[bad[0]]} first{when}); its peak and "
+                             "rms are undefined", field=f"channels.{name}")
+        return values
+
     def peaks(self, names=None) -> dict[str, float]:
-        """Largest absolute value of each channel."""
-        return {name: float(np.max(np.abs(self[name]))) for name in (names or self.channels)}
+        """Largest absolute value of each channel; a non-finite value raises (:meth:`finite`).
+
+        >>> Response(np.arange(3.0), {"x": np.array([0.0, -2.0, 1.0])}).peaks()
+        {'x': 2.0}
+        """
+        return {name: float(np.max(np.abs(self.finite(name)))) for name in (names or self.channels)}
 
     def rms(self, names=None) -> dict[str, float]:
-        """Root mean square of each channel over the run."""
-        return {name: float(np.sqrt(np.mean(self[name] ** 2))) for name in (names or self.channels)}
+        """Root mean square of each channel over the run; a non-finite value raises (:meth:`finite`)."""
+        return {name: float(np.sqrt(np.mean(self.finite(name) ** 2))) for name in (names or self.channels)}
