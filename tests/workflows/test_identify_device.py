@@ -156,3 +156,50 @@ def test_data_as_a_list_of_files(tmp_path):
         with pytest.raises(InputError) as error:
             workflow.load(write(tmp_path, DEVICE.format(data=json.dumps(data), extra=extra)))
         assert error.value.field == field, (data, extra)
+
+
+def onset_csv(path, seconds):
+    """The first ``seconds`` of ranran_50.csv with issue 24's fault appended (``conftest.with_fault``:
+    a velocity burst, a displacement step, the displacement flat under a ±2 kN swing, the load cell
+    at its rail), in the CSV layout (cm, cm/s)."""
+    from conftest import with_fault
+
+    from aseismic.io.records import read_tests
+
+    record = read_tests(RANRAN)["ranran_50"]
+    channels = with_fault(record.channels, int(seconds * record.fs))
+    lines = ["t,D,V,Y,F,fs,"]
+    for k in range(channels["x"].size):
+        x, xdot, v, f = (channels[name][k] for name in ("x", "xdot", "v", "f"))
+        values = (k / record.fs, x / 0.01, xdot / 0.01, v, f)
+        lines.append(",".join(f"{value:.7g}" for value in values) + f",{record.fs if k == 0 else ''},")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+@pytest.mark.skipif(not RANRAN.is_file(), reason="shared data not present")
+def test_a_fault_is_left_out_from_its_onset_and_the_norms_are_the_clean_parts(tmp_path):
+    """Issue 24 §1: the burst, step and inconsistent channels before the saturation are flagged from
+    the onset and left out with it; the norm is the clean part's (the record before the onset), and
+    norms.json says where each segment starts and ends."""
+    clean = ranran_csv(tmp_path / "clean.csv", 2.99)
+    faulty = onset_csv(tmp_path / "faulty.csv", 3.0)
+    runs = {}
+    for name, data in [("clean", clean), ("faulty", faulty)]:
+        setup = workflow.load(write(tmp_path, DEVICE.format(data=json.dumps(str(data)), extra="")))
+        fits, result = workflow.run(setup)
+        workflow.write(fits, result, tmp_path / name)
+        runs[name] = (setup, fits["bingham"], json.loads((tmp_path / name / "norms.json").read_text()))
+    setup, fit, norms = runs["faulty"]
+    kinds = {(f["channel"], f["kind"]) for f in norms["faults"]}
+    assert {("xdot", "burst"), ("x", "step"), ("f", "inconsistent"), ("f", "saturated")} <= kinds, kinds
+    assert all(f["left_out"] for f in norms["faults"])
+    first = min(f["start_s"] for f in norms["faults"])
+    assert 2.97 <= first <= 3.0
+    segment = norms["segments"]["faulty"]
+    assert segment["start_s"] == 0.0 and segment["stop_s"] == pytest.approx(first, abs=1e-9)
+    assert segment["samples"] == setup.fit_tests[0].time.size
+    assert runs["clean"][2]["segments"]["clean"]["stop_s"] == pytest.approx(int(2.99 * 3004.8) / 3004.8)
+    e_clean, e_faulty = runs["clean"][1].norms["clean"].E_t, fit.norms["faulty"].E_t
+    assert abs(e_faulty / e_clean - 1) < 0.01  # the clean part is (within 9 ms) the clean record
+    assert norms["models"]["bingham"]["fit"]["faulty"]["E_t"] == e_faulty

@@ -18,6 +18,26 @@ stretch it finds:
   acquisition having stopped), reported once for the test, or a channel shorter than the others
   (see :func:`equal_lengths`).
 
+A fault often begins before anything saturates (the second prototype damper test: the velocity
+jumps to many times its running rms and the displacement steps by more than a centimeter, then the
+displacement stays flat while the force swings by ±2 kN, and only then does the load cell sit at its
+rail). The onset classes are flagged from their first sample, widened by ``GUARD`` s on each side:
+
+- ``burst``: a channel far outside its running level within a few samples: more than ``BURST``
+  running standard deviations (over the ``BURST_WINDOW`` s ending ``RISE`` s before; at least
+  ``BURST_FLOOR`` of the channel's robust spread) from the running mean, reached within ``RISE`` s;
+- with ``motion`` (the displacement, velocity and force channels of a prescribed-motion test), the
+  channels' consistency: ``step``, the displacement changing by more than ``STEP_RANGE`` of its
+  range within ``RISE`` s; ``inconsistent``, a displacement that does not move (``FLAT`` of its
+  range over ``FLAT_WINDOW`` s) while its force swings by ``SWING`` of its range or its velocity by
+  ``SWING`` of its own, or a velocity whose mean over ``DERIVATIVE_WINDOW`` s differs from the
+  displacement's change over that window by more than ``DERIVATIVE`` of the velocity's range.
+
+Ranges here are the 10 % to 90 % quantile spans (:func:`_range`), which a fault of a few percent of
+the record does not move; the measured record ``ranran_50.csv`` stays clean with the burst and step
+thresholds halved and the flat and derivative ones a third as strict
+(``tests/measure/test_fault_onsets.py``).
+
 Channels that are piecewise constant by design (a step command, the velocity of a triangular
 motion: exact repeats cover more than half of the channel) are only checked for NaN.
 
@@ -35,7 +55,7 @@ import scipy.ndimage
 from aseismic import _validate
 from aseismic.errors import InputError
 
-__all__ = ["Fault", "Screen", "clean_spans", "equal_lengths", "fault_mask", "find_faults"]
+__all__ = ["KINDS", "ONSETS", "Fault", "Screen", "clean_spans", "equal_lengths", "fault_mask", "find_faults"]
 
 MIN_RUN = 10
 """Shortest run of identical samples taken as a saturation or a dropout (the prototype damper
@@ -54,7 +74,28 @@ still be compared with clean context)."""
 PIECEWISE_CONSTANT = 0.5
 """A channel whose runs of at least ``MIN_RUN`` repeats cover more than this fraction is
 piecewise constant by design (a step command): it is checked for NaN only."""
-KINDS = ("saturated", "dropout", "spike", "stops early")
+BURST = 10.0
+"""Burst threshold, in running standard deviations (the clean measured velocity reaches 4.4)."""
+BURST_WINDOW = 0.25
+"""Seconds of the running level (mean and standard deviation) a sample is compared with."""
+BURST_FLOOR = 0.5
+"""The running standard deviation taken is at least this fraction of the channel's robust spread
+(1.4826 times its median absolute deviation): a motion that resumes after a quiet stretch is no burst."""
+RISE = 0.005
+"""Seconds within which a burst or a step is reached ("within a few samples")."""
+GUARD = 0.005
+"""Seconds added on each side of a flagged onset stretch."""
+STEP_RANGE = 1.5
+"""A step: the displacement changes by this fraction of its range within ``RISE`` s."""
+FLAT, FLAT_WINDOW, SWING = 0.003, 0.03, 0.5
+"""Inconsistent: over ``FLAT_WINDOW`` s the displacement moves less than ``FLAT`` of its range while
+the force (or the velocity) swings by more than ``SWING`` of its range."""
+DERIVATIVE, DERIVATIVE_WINDOW = 0.25, 0.01
+"""Inconsistent: the velocity's mean over ``DERIVATIVE_WINDOW`` s differs from the displacement's
+change over it, divided by its length, by more than ``DERIVATIVE`` of the velocity's range."""
+KINDS = ("saturated", "dropout", "spike", "stops early", "burst", "step", "inconsistent")
+ONSETS = ("burst", "step", "inconsistent")
+"""The kinds that mark a fault's onset (flagged with the guard band)."""
 _SKIP = -1  # a piecewise-constant channel's tail: not evidence that the record stopped
 
 
@@ -120,17 +161,19 @@ def _true_runs(mask: np.ndarray, gap: int = 0) -> list[tuple[int, int]]:
 
 
 def find_faults(channels: dict, fs: float, test: str = "", min_run: int = MIN_RUN,
-                spike: float = SPIKE, commands=()) -> list[Fault]:
+                spike: float = SPIKE, commands=(), motion=None) -> list[Fault]:
     """The faults in ``channels`` (name → 1-D array, NaN allowed) of test ``test`` sampled at
     ``fs`` (Hz), by channel and time (see the module for the kinds and the thresholds).
     ``commands``: channels that are commands, not sensors (a damper's voltage, clipped at 0 V and
-    at its maximum by design): they are checked for NaN only."""
+    at its maximum by design): they are checked for NaN only. ``motion``: the names of the
+    displacement, velocity and force channels of a prescribed-motion test (each may be None or
+    absent from ``channels``), whose consistency is checked (``step``, ``inconsistent``)."""
     rate = _validate.positive(fs, "fs")
     run = _validate.integer_in(min_run, 2, 10**9, "min_run")
     threshold = _validate.positive(spike, "spike")
     if not isinstance(channels, dict) or not channels:
         raise InputError("must be a non-empty mapping of channel name to samples", field="channels")
-    faults, tails = [], {}
+    faults, tails, usable = [], {}, {}
     for name, raw in channels.items():
         values = np.asarray(raw, float)
         if values.ndim != 1:
@@ -139,8 +182,10 @@ def find_faults(channels: dict, fs: float, test: str = "", min_run: int = MIN_RU
             found, tail = [Fault(test, name, "dropout", a, b, rate) for a, b in _true_runs(np.isnan(values))], _SKIP
         else:
             found, tail = _channel_faults(values, rate, test, name, run, threshold)
+            usable[name] = _filled(values, [f for f in found if f.kind not in ONSETS])  # a step stays a step
         faults += found
         tails[name] = tail
+    faults += _motion_faults(usable, _motion_names(motion, usable), rate, test)
     tails = {name: start for name, start in tails.items() if start != _SKIP}
     if tails and len(channels) > 1 and all(start is not None for start in tails.values()):
         start = max(tails.values())
@@ -176,7 +221,131 @@ def _channel_faults(values, rate, test, name, run, threshold) -> tuple[list[Faul
         if b == values.size:
             tail = a
     faults += _spikes(values, flagged, rate, test, name, threshold)
+    faults += _bursts(_filled(values, faults), rate, test, name)
     return faults, tail
+
+
+def _filled(values: np.ndarray, faults) -> np.ndarray | None:
+    """``values`` with the samples of ``faults`` (and NaN) interpolated from the rest; None where
+    too little is left to judge a channel by."""
+    bad = np.isnan(values)
+    for fault in faults:
+        bad[fault.start:fault.stop] = True
+    good = np.flatnonzero(~bad)
+    if good.size < 2:
+        return None
+    return np.interp(np.arange(values.size), good, values[good])
+
+
+def _range(values: np.ndarray) -> float:
+    """The span of the 10 % to 90 % quantiles: a channel's range, unmoved by a fault that lasts a
+    few percent of the record (the onset, the swing and the saturation of a 3 s test: 5 %)."""
+    low, high = np.quantile(values, [0.1, 0.9])
+    return float(high - low)
+
+
+def _onset(test, name, kind, mask, rate) -> list[Fault]:
+    """One fault of ``kind`` per run of ``mask``, widened by ``GUARD`` s on each side (runs that
+    the widening joins are one)."""
+    guard = int(np.ceil(GUARD * rate))
+    return [Fault(test, name, kind, max(a - guard, 0), min(b + guard, mask.size), rate)
+            for a, b in _true_runs(mask, 2 * guard)]
+
+
+def _running(values: np.ndarray, window: int, lag: int) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and standard deviation of the ``window`` samples ending ``lag`` before each sample
+    (NaN where there are not that many)."""
+    mean, deviation = np.full(values.size, np.nan), np.full(values.size, np.nan)
+    if values.size <= window + lag:
+        return mean, deviation
+    centred = values - np.median(values)  # sums of small numbers: the variance does not cancel
+    sums = np.concatenate([[0.0], np.cumsum(centred)])
+    squares = np.concatenate([[0.0], np.cumsum(centred**2)])
+    end = np.arange(window + lag, values.size) - lag
+    m = (sums[end] - sums[end - window]) / window
+    mean[window + lag:] = m + np.median(values)
+    deviation[window + lag:] = np.sqrt(np.maximum((squares[end] - squares[end - window]) / window - m**2, 0.0))
+    return mean, deviation
+
+
+def _bursts(x, rate, test, name) -> list[Fault]:
+    """``burst`` faults of one channel (``x``: its samples with the faults found interpolated)."""
+    if x is None:
+        return []
+    rise = max(1, int(round(RISE * rate)))
+    mean, deviation = _running(x, max(2, int(round(BURST_WINDOW * rate))), rise)
+    spread = 1.4826 * float(np.median(np.abs(x - np.median(x))))
+    scale = np.maximum(deviation, BURST_FLOOR * spread)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        outside = np.abs(x - mean) > BURST * scale
+        jumped = np.zeros(x.size, bool)
+        jumped[rise:] = np.abs(x[rise:] - x[:-rise]) > BURST * scale[rise:]
+    mask = np.zeros(x.size, bool)
+    for a, b in _true_runs(outside):
+        if jumped[a:b].any():
+            mask[a:b] = True
+    return _onset(test, name, "burst", mask, rate)
+
+
+def _motion_names(motion, usable: dict) -> tuple:
+    """(displacement, velocity, force) names of ``motion`` that are usable channels, else None."""
+    if motion is None:
+        return (None, None, None)
+    names = tuple(motion)
+    if len(names) != 3:
+        raise InputError(f"must name the displacement, velocity and force channels, got {motion!r}", field="motion")
+    return tuple(name if name is not None and usable.get(name) is not None else None for name in names)
+
+
+def _motion_faults(usable: dict, names: tuple, rate: float, test: str) -> list[Fault]:
+    """The ``step`` and ``inconsistent`` faults of a prescribed-motion test's channels."""
+    displacement, velocity, force = names
+    if displacement is None:
+        return []
+    x = usable[displacement]
+    span = _range(x)
+    rise = max(1, int(round(RISE * rate)))
+    step = np.zeros(x.size, bool)
+    step[rise:] = np.abs(x[rise:] - x[:-rise]) > STEP_RANGE * span
+    faults = _onset(test, displacement, "step", step, rate)
+    width = max(2, int(round(FLAT_WINDOW * rate)))
+    flat = _ptp(x, width) < FLAT * span
+    for other in (force, velocity):
+        if other is not None:
+            swings = _ptp(usable[other], width) > SWING * _range(usable[other])
+            inconsistent = _window_samples(flat & swings, FLAT_WINDOW, rate)
+            if other == velocity:
+                inconsistent |= _not_derivative(x, usable[velocity], rate)
+            faults += _onset(test, other, "inconsistent", inconsistent, rate)
+    return faults
+
+
+def _ptp(x: np.ndarray, window: int) -> np.ndarray:
+    """Peak-to-peak of the ``window`` samples centred on each sample."""
+    return scipy.ndimage.maximum_filter1d(x, window, mode="nearest") - \
+        scipy.ndimage.minimum_filter1d(x, window, mode="nearest")
+
+
+def _window_samples(centres: np.ndarray, seconds: float, rate: float) -> np.ndarray:
+    """Every sample of the windows of ``seconds`` centred on the True samples of ``centres``."""
+    width = max(2, int(round(seconds * rate)))
+    return scipy.ndimage.maximum_filter1d(centres.astype(np.uint8), width, mode="constant").astype(bool)
+
+
+def _not_derivative(x: np.ndarray, v: np.ndarray, rate: float) -> np.ndarray:
+    """Samples of the windows of ``DERIVATIVE_WINDOW`` s over which the mean velocity and the
+    displacement's change per second differ by more than ``DERIVATIVE`` of the velocity's range."""
+    width = max(2, int(round(DERIVATIVE_WINDOW * rate)))
+    mask = np.zeros(x.size, bool)
+    if x.size <= width:
+        return mask
+    sums = np.concatenate([[0.0], np.cumsum(v)])
+    mean = (sums[width:] - sums[:-width]) / width  # window [i, i + width)
+    change = (x[width - 1:] - x[: x.size - width + 1]) * rate / (width - 1)
+    miss = np.abs(mean - change) > DERIVATIVE * _range(v)
+    centres = np.zeros(x.size, bool)
+    centres[width // 2: width // 2 + miss.size] = miss
+    return _window_samples(centres, DERIVATIVE_WINDOW, rate)
 
 
 def _spikes(values, flagged, rate, test, name, threshold) -> list[Fault]:

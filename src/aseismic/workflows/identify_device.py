@@ -40,6 +40,8 @@ CHANNELS = ("x", "xdot", "v", "f")
 """The channels of a damper test whose faults are left out of the fits and norms."""
 COMMANDS = ("v",)
 """Command channels: clipped at 0 V and at the driver's maximum by design, checked for NaN only."""
+MOTION = ("x", "xdot", "f")
+"""The displacement, velocity and force whose consistency is checked (a fault's onset)."""
 SHORTEST_PART = 0.1
 """Seconds: a stretch between faults shorter than this is left out with them."""
 
@@ -109,7 +111,7 @@ def _read_files(config: Path, files) -> tuple[dict, dict]:
         file = Path(item) if Path(item).is_absolute() else config.parent / item
         if not file.is_file():
             raise InputError(f"no such file: {file}", field="data")
-        screen = Screen(commands=COMMANDS)
+        screen = Screen(commands=COMMANDS, motion=MOTION)
         for name, record in read_tests(file, screen).items():
             if name in records:
                 raise InputError(f"test {name!r} is in both {origin[name]} and {file}", field="data")
@@ -230,6 +232,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
     data = {
         "units": "SI",
         "faults": fault_report(setup.faults),
+        "segments": segments(setup.fit_tests + setup.validation_tests),
         "fit_tests": [t.name for t in setup.fit_tests],
         "validation_tests": [t.name for t in setup.validation_tests],
         "models": {name: {"parameters": fit.model.to_dict(), "start": fit.start.to_dict(),
@@ -245,6 +248,18 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
                for t in (setup.validation_tests or setup.fit_tests)}
     return fits, StudyResult(name="identify-device", tables=[table], figures=figures, data=data,
                              provenance=provenance())
+
+
+def segments(tests) -> dict:
+    """Where each test or part of one (``name#2``, ``name[0:0.6]``) starts and ends in its record
+    (s from the record's first sample; the end is one sample past the last): the norms are the
+    norms of these stretches, the faults left out between them."""
+    out = {}
+    for test in tests:
+        step = float(test.time[1] - test.time[0])
+        out[test.name] = {"start_s": float(test.time[0]), "stop_s": float(test.time[-1] + step),
+                          "samples": int(test.time.size)}
+    return out
 
 
 def _config_field(field: str | None, model: str) -> str | None:
