@@ -20,15 +20,19 @@ looks complete.
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 import shutil
+import tempfile
 from pathlib import Path
 
 from aseismic.errors import InputError
 
 MANIFEST = "manifest.json"
 INCOMPLETE = ".incomplete-"
+LOCK_SUFFIX = ".lock"
+_LOCKS: dict[Path, int] = {}  # directory → the open file descriptor holding its lock
 
 
 @contextlib.contextmanager
@@ -79,6 +83,59 @@ def check_output_directory(directory, field: str) -> Path:
     if not os.access(parent, os.W_OK):
         raise InputError(f"cannot write into {parent}: permission denied", field=field)
     return directory
+
+
+def lock_directory(directory, field: str) -> Path:
+    """Take the lock of output ``directory`` for this process, until :func:`release_directories` or
+    the process ends: a second run on the same directory at the same time is refused, an InputError
+    on ``field`` naming the directory and the process that holds it. The lock is the kernel's
+    (``flock``) on a file named by the directory's real path in the temporary directory's
+    ``aseismic-locks/``: nothing is written beside the directory (a run refused later leaves no
+    trace), and a killed run leaves no lock behind. Where the platform has no ``flock`` nothing is
+    locked."""
+    try:
+        import fcntl
+    except ImportError:  # not POSIX
+        return Path(directory)
+    directory = _real(Path(directory))
+    if directory in _LOCKS:
+        return directory
+    folder = Path(tempfile.gettempdir()) / "aseismic-locks"
+    lock = folder / f"{hashlib.sha256(str(directory).encode()).hexdigest()[:32]}{LOCK_SUFFIX}"
+    try:
+        folder.mkdir(mode=0o1777, exist_ok=True)
+        descriptor = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+    except OSError as exc:
+        raise InputError(f"cannot make the lock {lock} of {directory}: {exc.strerror or exc}", field=field) from None
+    try:
+        fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        holder = os.pread(descriptor, 32, 0).decode(errors="replace").strip() or "unknown"
+        os.close(descriptor)
+        raise InputError(f"{directory} is in use by another aseismic run (process {holder}); wait for it to "
+                         "finish or choose another directory", field=field) from None
+    os.ftruncate(descriptor, 0)
+    os.pwrite(descriptor, str(os.getpid()).encode(), 0)
+    _LOCKS[directory] = descriptor
+    return directory
+
+
+def _real(path: Path) -> Path:
+    """``path`` absolute, with the symbolic links of its existing part resolved (the rest may not
+    exist yet): one directory has one name however it is written."""
+    path = path.absolute()
+    existing, rest = path, []
+    while not existing.exists() and existing != existing.parent:
+        rest.append(existing.name)
+        existing = existing.parent
+    return existing.resolve().joinpath(*reversed(rest))
+
+
+def release_directories() -> None:
+    """Let go of every lock :func:`lock_directory` took."""
+    while _LOCKS:
+        _, descriptor = _LOCKS.popitem()
+        os.close(descriptor)  # closing the descriptor releases its flock
 
 
 @contextlib.contextmanager

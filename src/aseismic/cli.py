@@ -93,10 +93,14 @@ def _wrote(paths: list[Path]) -> None:
 
 
 def _output_directory(out, configured) -> Path:
-    from aseismic.atomic import check_output_directory
+    """The run's output directory, checked and locked for the rest of the run (two runs at once on
+    one directory: the second is an error naming it)."""
+    from aseismic.atomic import check_output_directory, lock_directory
 
-    return check_output_directory(configured if out is None else out, "--out" if out is not None else
-                                  "output.directory")
+    field = "--out" if out is not None else "output.directory"
+    directory = check_output_directory(configured if out is None else out, field)
+    lock_directory(directory, field)
+    return directory
 
 
 def _html(args, directory: Path) -> None:
@@ -219,11 +223,13 @@ def _runs_progress():
 
 
 def _ensemble(args) -> None:
+    from aseismic.atomic import lock_directory
     from aseismic.report import to_markdown
     from aseismic.workflows import ensemble as workflow
 
     ensemble = workflow.load(args.config, out=args.out)
     directory = _output_directory(args.out, ensemble.directory)
+    lock_directory(ensemble.store, "output.store")  # two ensembles on one store: the second waits for none
     with _runs_progress() as (started, advance):
         result, runs = workflow.run(ensemble, workers=args.workers, scheduler=args.scheduler,
                                     processes=not args.threads, progress=advance, started=started)
@@ -287,9 +293,9 @@ def _reproduce(args) -> None:
         return _reproduce_all(args, out)
     entry = reproducible(args.target)
     _record_options_apply(args, entry)
-    from aseismic.atomic import check_output_directory, check_writable_file, write_text
+    from aseismic.atomic import check_writable_file, write_text
 
-    directory = check_output_directory(out / args.target, "--out")
+    directory = _output_directory(out / args.target, None)
     json_path = check_writable_file(args.json, "--json") if args.json is not None else None
     from aseismic.excitation import load_record
     from aseismic.report import to_markdown, write_result
@@ -330,7 +336,7 @@ def _reproduce(args) -> None:
 def _reproduce_all(args, out: Path) -> None:
     """Every target once (:func:`aseismic.studies.registry.everything`), each into OUT/TARGET/, then
     OUT/index.html and OUT/fidelity.json: the fidelity dashboard."""
-    from aseismic.atomic import check_output_directory, check_writable_file
+    from aseismic.atomic import check_writable_file
     from aseismic.studies.registry import everything
 
     for flag, value in {"--record": args.record, "--dt": args.dt, "--units": args.units,
@@ -340,7 +346,7 @@ def _reproduce_all(args, out: Path) -> None:
     if out.exists() and not out.is_dir():
         raise InputError(f"{out} exists and is not a directory", field="--out")
     entries = everything()
-    directories = {entry.name: check_output_directory(out / entry.name, "--out") for entry in entries}
+    directories = {entry.name: _output_directory(out / entry.name, None) for entry in entries}
     json_path = check_writable_file(args.json, "--json") if args.json is not None else None
     from aseismic.report import write_result
     from aseismic.report.dashboard import write_index
@@ -599,6 +605,9 @@ def main(argv: list[str] | None = None) -> None:
     except Exception as exc:
         _fail(1, f"aseismic: bug: {type(exc).__name__}: {_one_line(exc)} (run with --debug for the traceback)",
               debug)
+    finally:
+        if "aseismic.atomic" in sys.modules:  # the output directories this run locked
+            sys.modules["aseismic.atomic"].release_directories()
 
 
 def _one_line(exc: BaseException) -> str:

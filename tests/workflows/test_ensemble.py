@@ -283,3 +283,52 @@ def test_a_bug_in_a_run_reaches_the_caller(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError, match="a bug"):
         run(tiny(tmp_path))
     assert not list((tmp_path / "out.store" / "runs").iterdir())
+
+
+def test_a_truncated_or_corrupt_run_file_is_reported_moved_aside_and_redone(tmp_path):
+    """Issue 24 §3: a disk fault in the store is never read as a result: on resume each bad file is
+    one CorruptRun warning naming it, it is moved aside, and its run is computed again."""
+    from aseismic.workflows.ensemble_store import CorruptRun
+
+    path = tiny(tmp_path)
+    fresh, _ = run(path)
+    files = sorted((tmp_path / "out.store" / "runs").iterdir())
+    truncated, garbage, wrong = files[1], files[5], files[7]
+    truncated.write_text(truncated.read_text()[:40])
+    garbage.write_bytes(b"\x00\xff" * 30)
+    swapped = json.loads(wrong.read_text())
+    swapped["key"] = "r999-a00-s0000-none"
+    wrong.write_text(json.dumps(swapped))
+    with pytest.warns(CorruptRun) as caught:
+        resumed, runs = run(path)
+    messages = [str(w.message) for w in caught]
+    assert len(messages) == 3 and all(m.startswith("output.store: the stored run ") for m in messages)
+    assert any(str(truncated) in m and "not a JSON run" in m for m in messages)
+    assert any(str(wrong) in m and "not the run its name says" in m for m in messages)
+    assert resumed.data["computed"] == 3 and resumed.data["statistics"] == fresh.data["statistics"]
+    assert all(p.is_file() for p in (truncated, garbage, wrong))  # whole again
+    assert (truncated.parent / f".corrupt-{truncated.name}").is_file()
+    again, _ = run(path)
+    assert again.data["computed"] == 0
+
+
+def test_a_chunk_run_again_after_its_worker_died_redoes_only_the_lost_runs(tmp_path, monkeypatch):
+    """Dask runs a chunk again when its worker dies; the runs that worker stored are taken from
+    the store, not computed (or counted) twice, and the chunk's results are the same."""
+    ensemble = workflow.load(tiny(tmp_path))
+    context, specs = workflow.RunContext.of(ensemble), workflow.plan(ensemble)[:6]
+    store = workflow.RunStore(tmp_path / "out.store")
+    store.create(ensemble.study_digest, {})
+    whole = workflow.compute_chunk(context, specs)
+    for result in whole[:4]:  # what the worker wrote before it was killed
+        store.write(result)
+    computed = []
+    original = workflow.compute_runs
+
+    def counting(context, batch):
+        computed.extend(spec.key for spec in batch)
+        return original(context, batch)
+
+    monkeypatch.setattr(workflow, "compute_runs", counting)
+    assert workflow.compute_chunk(context, specs, str(store.directory)) == whole
+    assert computed == [spec.key for spec in specs[4:]]

@@ -204,17 +204,23 @@ def compute_runs(context: RunContext, specs: list[RunSpec]) -> list[dict]:
 def compute_chunk(context: RunContext, specs: list[RunSpec], store: str | None = None) -> list[dict]:
     """Compute a chunk of runs (one Dask task), ``BATCH`` at a time through the batched engine;
     with ``store``, write each run's result there atomically as soon as its batch is done (a kill
-    loses at most the batch in flight, which no store holds). Returns the results in the order of
-    ``specs``."""
+    loses at most the batch in flight, which no store holds), and take the runs the store already
+    holds whole from it: a chunk that Dask runs again after its worker died redoes only the runs
+    that worker lost. Returns the results in the order of ``specs``."""
     target = RunStore(Path(store)) if store is not None else None
-    results = []
+    done, stored = {}, set() if target is None else target.completed()
+    for spec in specs:  # runs a worker that died wrote before it did
+        result = target.load(spec.key, spec.digest)[0] if spec.file_name in stored else None
+        if result is not None:
+            done[spec.file_name] = result
+    todo = [spec for spec in specs if spec.file_name not in done]
     with single_threaded_blas():
-        for start in range(0, len(specs), BATCH):
-            for result in compute_runs(context, specs[start:start + BATCH]):
+        for start in range(0, len(todo), BATCH):
+            for spec, result in zip(todo[start:start + BATCH], compute_runs(context, todo[start:start + BATCH])):
                 if target is not None:
                     target.write(result)
-                results.append(result)
-    return results
+                done[spec.file_name] = result
+    return [done[spec.file_name] for spec in specs]
 
 
 def default_workers() -> int:
@@ -315,7 +321,7 @@ def run(ensemble: Ensemble, workers: int | None = None, scheduler: str | None = 
         raise InputError(f"must be a whole number >= 1, got {workers!r}", field="--workers")
     store = RunStore.check(ensemble.store, ensemble.study_digest)
     specs = plan(ensemble)
-    stored = store.completed()
+    stored = store.checked(specs)  # a truncated or corrupt run file is reported and computed again
     todo = [spec for spec in specs if spec.file_name not in stored]
     if started:
         started(len(specs) - len(todo), len(specs))
