@@ -102,6 +102,31 @@ def environment_limit(variable: str, default: float) -> float:
     return positive(value, variable)
 
 
+MAX_FILE_VARIABLE, DEFAULT_MAX_FILE_MB = "ASEISMIC_MAX_FILE_MB", 256.0
+"""The largest data file (record, test file, model, its HDF5 datasets) read into memory, MB: a
+10⁶-sample record is about 20 MB; a text file takes several times its size once parsed."""
+MAX_CONFIG_VARIABLE, DEFAULT_MAX_CONFIG_MB = "ASEISMIC_MAX_CONFIG_MB", 16.0
+"""The largest config file read, MB (the examples are a few kB)."""
+MAX_STATES_VARIABLE, DEFAULT_MAX_STATES = "ASEISMIC_MAX_STATES", 1000.0
+"""The most states of a structure's model (two per floor of a shear building): 500 floors; above it
+the checks and the state-space model alone take minutes."""
+
+
+def bounded_size(size: float, what: str, field: str, variable: str = MAX_FILE_VARIABLE,
+                 default: float = DEFAULT_MAX_FILE_MB) -> None:
+    """Refuse ``size`` bytes of ``what`` above the limit in MB (``variable`` raises it) before it is read."""
+    limit = environment_limit(variable, default) * 1e6
+    if size > limit:
+        raise InputError(f"{what} is {size / 1e6:.4g} MB, above the limit {limit / 1e6:.4g} MB; it is not read "
+                         f"(raise the limit with {variable})", field=field)
+
+
+def bounded_file(path, field: str, variable: str = MAX_FILE_VARIABLE, default: float = DEFAULT_MAX_FILE_MB):
+    """``path``, refused by its size on disk (:func:`bounded_size`) before it is loaded."""
+    bounded_size(os.path.getsize(path), str(path), field, variable, default)
+    return path
+
+
 def diverged(what: str, time: float, field: str, hint: str = "try a smaller step") -> SimulationError:
     """The error of a run stopped because ``what`` (a device's force, a named state) became
     non-finite or exceeded :data:`DIVERGENCE_LIMIT` at ``time`` (s), about ``field``."""

@@ -66,7 +66,7 @@ def _existing_file(path) -> Path:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {str(path)!r}", field="record")
-    return path
+    return _validate.bounded_file(path, "record")
 
 
 def _lines(path: Path) -> list[str]:

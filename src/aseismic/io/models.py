@@ -15,6 +15,7 @@ import h5py
 import numpy as np
 import scipy.io
 
+from aseismic import _validate
 from aseismic.atomic import atomic_file
 from aseismic.errors import InputError
 
@@ -52,6 +53,7 @@ def read_model(path) -> ct.StateSpace:
         raise InputError(f"no such file: {path}", field="model")
     if path.stat().st_size == 0:
         raise InputError(f"{path} is empty (0 bytes)", field="model")
+    _validate.bounded_file(path, "model")
     try:
         matrices, names = _read_mat(path) if path.suffix.lower() == ".mat" else _read_hdf5(path)
         a, b, c, d = matrices
@@ -84,6 +86,8 @@ def _read_hdf5(path: Path):
         missing += [key for key in ("inputs", "outputs") if key not in group.attrs]
         if missing:
             raise InputError(f"{path}: /model lacks {missing}", field="model")
+        _validate.bounded_size(sum(group[key].size * group[key].dtype.itemsize for key in "ABCD"),
+                               f"{path}: /model (its matrices, as read)", "model")
         matrices = [np.atleast_2d(group[key][()]).astype(float) for key in "ABCD"]
         names = [[_text(name) for name in group.attrs[key]] for key in ("inputs", "outputs")]
     return matrices, names

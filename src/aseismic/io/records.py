@@ -47,6 +47,7 @@ def read_tests(path, screen=None) -> dict[str, TestRecord]:
         raise InputError(f"unknown format {suffix!r} of {path}; use .h5/.hdf5, .mat or .csv", field="data")
     if path.stat().st_size == 0:
         raise InputError(f"{path} is empty (0 bytes)", field="data")
+    _validate.bounded_file(path, "data")
     try:
         return readers[suffix](path, screen)
     except InputError as exc:
@@ -107,7 +108,10 @@ def _read_hdf5(path: Path, screen=None) -> dict[str, TestRecord]:
             for key in RESERVED:
                 if key not in group.attrs:
                     raise InputError(f"attribute {key!r} is missing", field=field)
-            channels = {key: np.asarray(item[()]) for key, item in group.items() if isinstance(item, h5py.Dataset)}
+            datasets = {key: item for key, item in group.items() if isinstance(item, h5py.Dataset)}
+            _validate.bounded_size(sum(item.size * item.dtype.itemsize for item in datasets.values()),
+                                   f"{path}: /tests/{name} (its datasets, as read)", "data")
+            channels = {key: np.asarray(item[()]) for key, item in datasets.items()}
             fs = _scalar(group.attrs["fs"], f"{field}.fs")
             tests[name] = TestRecord(name, fs, _text(group.attrs["excited"]), _screened(name, fs, channels, screen))
     return _non_empty(tests, path)

@@ -26,6 +26,8 @@ class Response:
         """Channel ``name``, checked finite: a nan or inf in it is an InputError naming the channel
         and the time of its first one (a summary that skipped it would look right and be wrong)."""
         values = np.asarray(self[name], dtype=float)
+        if values.size == 0:
+            raise InputError("is empty; its peak and rms are undefined", field=f"channels.{name}")
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             when = f" at t = {self.time[bad[0]]:.6g} s" if bad[0] < len(self.time) else ""
@@ -43,4 +45,15 @@ class Response:
 
     def rms(self, names=None) -> dict[str, float]:
         """Root mean square of each channel over the run; a non-finite value raises (:meth:`finite`)."""
-        return {name: float(np.sqrt(np.mean(self.finite(name) ** 2))) for name in (names or self.channels)}
+        return {name: _rms(self.finite(name)) for name in (names or self.channels)}
+
+
+def _rms(values: np.ndarray) -> float:
+    """sqrt(mean(values²)); where the squares overflow (|values| near 1e154 and above), the same of
+    values scaled by their peak, times the peak (the plain sum first: it is every result as before)."""
+    with np.errstate(over="ignore"):
+        plain = float(np.sqrt(np.mean(values**2)))
+    if np.isfinite(plain):
+        return plain
+    peak = float(np.max(np.abs(values)))
+    return peak * float(np.sqrt(np.mean((values / peak) ** 2)))

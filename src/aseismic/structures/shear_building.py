@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 import control as ct
 import numpy as np
 
-from aseismic._validate import finite_array, integer_in
+from aseismic._validate import DEFAULT_MAX_STATES, MAX_STATES_VARIABLE, environment_limit, finite_array, integer_in
 from aseismic.errors import InputError
 from aseismic.linear_systems import modal_properties
 from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
@@ -68,6 +68,10 @@ class ShearBuilding:
 
     def __post_init__(self):
         mass = _square_matrix(self.mass, "mass")
+        floors, limit = mass.shape[0], environment_limit(MAX_STATES_VARIABLE, DEFAULT_MAX_STATES)
+        if 2 * floors > limit:  # before the eigenvalue checks, which take minutes for thousands of floors
+            raise InputError(f"has {floors} floors ({2 * floors} states), above the limit of {limit:.0f} states; "
+                             f"raise it with {MAX_STATES_VARIABLE}", field="mass")
         damping = _square_matrix(self.damping, "damping")
         stiffness = _square_matrix(self.stiffness, "stiffness")
         n = mass.shape[0]

@@ -14,6 +14,7 @@ def read_toml(path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="config")
+    _validate.bounded_file(path, "config", _validate.MAX_CONFIG_VARIABLE, _validate.DEFAULT_MAX_CONFIG_MB)
     try:
         return tomllib.loads(path.read_text())
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
