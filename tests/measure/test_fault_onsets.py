@@ -1,9 +1,9 @@
 """A fault is flagged from its onset (issue 24 §1): bursts, steps and channels inconsistent with each
-other, on the measured damper test with the second test's fault appended (``conftest.with_fault``)."""
+other, on the measured damper test with the second test's fault appended (``fault_patterns.with_fault``)."""
 
 import numpy as np
 import pytest
-from conftest import shared_file, with_fault
+from fault_patterns import with_fault
 
 from aseismic.errors import InputError
 from aseismic.io.records import read_tests
@@ -14,8 +14,8 @@ MOTION = ("x", "xdot", "f")
 
 
 @pytest.fixture(scope="module")
-def measured():
-    return read_tests(shared_file("mr-damper", "ranran_50.csv"))["ranran_50"]
+def measured(ranran_csv):
+    return read_tests(ranran_csv)["ranran_50"]
 
 
 def faults_of(channels, fs):

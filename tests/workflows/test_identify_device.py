@@ -159,10 +159,10 @@ def test_data_as_a_list_of_files(tmp_path):
 
 
 def onset_csv(path, seconds):
-    """The first ``seconds`` of ranran_50.csv with issue 24's fault appended (``conftest.with_fault``:
+    """The first ``seconds`` of ranran_50.csv with issue 24's fault appended (``fault_patterns.with_fault``:
     a velocity burst, a displacement step, the displacement flat under a ±2 kN swing, the load cell
     at its rail), in the CSV layout (cm, cm/s)."""
-    from conftest import with_fault
+    from fault_patterns import with_fault
 
     from aseismic.io.records import read_tests
 
