@@ -7,7 +7,12 @@ import os
 
 import numpy as np
 
-from aseismic.errors import InputError
+from aseismic.errors import InputError, SimulationError
+
+DIVERGENCE_LIMIT = 1e30
+"""A state or force beyond this magnitude (in its SI unit), far above any physical value and far
+below the float overflow (1.8e308), is a diverged run: the compiled loops check their states and
+forces against it as they go (``aseismic._kernels.first_diverged``) and stop there."""
 
 
 def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) -> np.ndarray:
@@ -95,3 +100,35 @@ def environment_limit(variable: str, default: float) -> float:
     except ValueError:
         raise InputError(f"must be a number, got {text!r}", field=variable) from None
     return positive(value, variable)
+
+
+MAX_FILE_VARIABLE, DEFAULT_MAX_FILE_MB = "ASEISMIC_MAX_FILE_MB", 256.0
+"""The largest data file (record, test file, model, its HDF5 datasets) read into memory, MB: a
+10⁶-sample record is about 20 MB; a text file takes several times its size once parsed."""
+MAX_CONFIG_VARIABLE, DEFAULT_MAX_CONFIG_MB = "ASEISMIC_MAX_CONFIG_MB", 16.0
+"""The largest config file read, MB (the examples are a few kB)."""
+MAX_STATES_VARIABLE, DEFAULT_MAX_STATES = "ASEISMIC_MAX_STATES", 1000.0
+"""The most states of a structure's model (two per floor of a shear building): 500 floors; above it
+the checks and the state-space model alone take minutes."""
+
+
+def bounded_size(size: float, what: str, field: str, variable: str = MAX_FILE_VARIABLE,
+                 default: float = DEFAULT_MAX_FILE_MB) -> None:
+    """Refuse ``size`` bytes of ``what`` above the limit in MB (``variable`` raises it) before it is read."""
+    limit = environment_limit(variable, default) * 1e6
+    if size > limit:
+        raise InputError(f"{what} is {size / 1e6:.4g} MB, above the limit {limit / 1e6:.4g} MB; it is not read "
+                         f"(raise the limit with {variable})", field=field)
+
+
+def bounded_file(path, field: str, variable: str = MAX_FILE_VARIABLE, default: float = DEFAULT_MAX_FILE_MB):
+    """``path``, refused by its size on disk (:func:`bounded_size`) before it is loaded."""
+    bounded_size(os.path.getsize(path), str(path), field, variable, default)
+    return path
+
+
+def diverged(what: str, time: float, field: str, hint: str = "try a smaller step") -> SimulationError:
+    """The error of a run stopped because ``what`` (a device's force, a named state) became
+    non-finite or exceeded :data:`DIVERGENCE_LIMIT` at ``time`` (s), about ``field``."""
+    return SimulationError(f"{what} became non-finite or exceeded {DIVERGENCE_LIMIT:g} at t = {time:.6g} s: "
+                           f"the run diverged; {hint}", field=field)

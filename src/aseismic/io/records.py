@@ -291,6 +291,8 @@ def _raw_group(name: str, group, require: bool = True) -> _Raw:
         if key not in group.attrs:
             raise InputError(f"attribute {key!r} is missing", field=field)
     datasets = {key: item for key, item in group.items() if isinstance(item, h5py.Dataset)}
+    _validate.bounded_size(sum(item.size * item.dtype.itemsize for item in datasets.values()),
+                           f"/tests/{name} (its datasets, as read)", "data")
     return _Raw(name, group.attrs.get("fs"), group.attrs.get("excited"),
                 {key: np.asarray(item[()]) for key, item in datasets.items()},
                 {key: dict(item.attrs) for key, item in datasets.items() if item.attrs})

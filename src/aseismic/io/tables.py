@@ -4,7 +4,7 @@ A table is UTF-8 text: optional comment lines starting with ``#``, one header ro
 column names, then one row of numbers per sample. ``.csv`` files are comma-separated (a
 semicolon-separated header makes the whole file semicolon-separated), ``.tsv`` and ``.txt`` files
 tab-separated. An empty field is a missing sample (NaN, which the fault screen reports as a
-dropout). Files larger than ``ASEISMIC_MAX_FILE_GB`` (default 2 GiB) are refused before they are
+dropout). Files larger than ``ASEISMIC_MAX_FILE_MB`` (default 256 MB) are refused before they are
 read.
 
 >>> import pathlib, tempfile
@@ -21,32 +21,25 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic._validate import environment_limit
+from aseismic._validate import bounded_file
 from aseismic.atomic import atomic_file
 from aseismic.errors import InputError
 
 __all__ = ["read_table", "write_table", "check_size", "TABLE_SUFFIXES"]
 
 TABLE_SUFFIXES = {".csv": ",", ".tsv": "\t", ".txt": "\t"}
-MAX_FILE_VARIABLE = "ASEISMIC_MAX_FILE_GB"
-DEFAULT_MAX_FILE_GB = 2.0
-
-
 def check_size(path: Path, field: str = "data") -> None:
-    """Refuse an empty file, or one above ``ASEISMIC_MAX_FILE_GB``, before reading it.
+    """Refuse an empty file, or one above the data-file limit (``ASEISMIC_MAX_FILE_MB``,
+    :func:`aseismic._validate.bounded_file`), before reading it.
 
     Raises
     ------
     InputError
         On ``field``, naming the file, its size and the limit's variable.
     """
-    size = path.stat().st_size
-    if size == 0:
+    if path.stat().st_size == 0:
         raise InputError(f"{path} is empty (0 bytes)", field=field)
-    limit = environment_limit(MAX_FILE_VARIABLE, DEFAULT_MAX_FILE_GB) * 2**30
-    if size > limit:
-        raise InputError(f"{path} is {size / 2**30:.3g} GiB, above the limit {limit / 2**30:.3g} GiB "
-                         f"(raise it with {MAX_FILE_VARIABLE})", field=field)
+    bounded_file(path, field)
 
 
 def read_table(path, field: str = "data") -> dict[str, np.ndarray]:

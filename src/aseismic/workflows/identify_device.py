@@ -41,6 +41,8 @@ CHANNELS = ("x", "xdot", "v", "f")
 """The channels of a damper test whose faults are left out of the fits and norms."""
 COMMANDS = ("v",)
 """Command channels: clipped at 0 V and at the driver's maximum by design, checked for NaN only."""
+MOTION = ("x", "xdot", "f")
+"""The displacement, velocity and force whose consistency is checked (a fault's onset)."""
 SHORTEST_PART = 0.1
 """Seconds: a stretch between faults shorter than this is left out with them."""
 
@@ -68,7 +70,7 @@ def load(path) -> DeviceSetup:
     source = load_source(root, path)
     models = tuple(root.names("models", list(DEFAULT_MODELS), choices=MODEL_TYPES))
     option = fault_option(root)
-    records, faults = source.read(lambda: Screen(commands=COMMANDS))
+    records, faults = source.read(lambda: Screen(commands=COMMANDS, motion=MOTION))
     tests, found = {}, []
     for name, record in records.items():
         test = DamperTest.from_record(record)
@@ -212,6 +214,7 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
     data = {
         "units": "SI",
         "faults": fault_report(setup.faults),
+        "segments": segments(setup.fit_tests + setup.validation_tests),
         "fit_tests": [t.name for t in setup.fit_tests],
         "validation_tests": [t.name for t in setup.validation_tests],
         "models": {name: {"parameters": fit.model.to_dict(), "start": fit.start.to_dict(),
@@ -227,6 +230,18 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
                for t in (setup.validation_tests or setup.fit_tests)}
     return fits, StudyResult(name="identify-device", tables=[table], figures=figures, data=data,
                              provenance=provenance())
+
+
+def segments(tests) -> dict:
+    """Where each test or part of one (``name#2``, ``name[0:0.6]``) starts and ends in its record
+    (s from the record's first sample; the end is one sample past the last): the norms are the
+    norms of these stretches, the faults left out between them."""
+    out = {}
+    for test in tests:
+        step = float(test.time[1] - test.time[0])
+        out[test.name] = {"start_s": float(test.time[0]), "stop_s": float(test.time[-1] + step),
+                          "samples": int(test.time.size)}
+    return out
 
 
 def _config_field(field: str | None, model: str) -> str | None:
