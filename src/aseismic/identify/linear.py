@@ -41,13 +41,15 @@ HOLD_OPTIONS = ("auto", *HOLDS)
 :data:`HOLD_EVIDENCE`; ``"none"`` for a response without a sample rate)."""
 
 HOLD_EVIDENCE = 2.0
-"""``hold="auto"``: a column's data decide its hold where one hold's column fit error is at most
-1/HOLD_EVIDENCE times the other's. Where CSI fixes the force zeros they always do (the error
-changes 8 to 3000 times on the swept tests); where the numerators are free (a ground column) a
-rational fit absorbs half a sample of delay into its zeros, and the errors can differ by a few
-percent either way (0.95 to 1.03 on zero-order-held 4-story tests, 0.99 to 1.9 on analog-sampled
-ones): such a column takes the hold that the deciding columns agree on (one acquisition records
-every test alike), or none."""
+"""``hold="auto"`` on a record that does not state its hold: a column's data decide it where one
+hold's column fit error is at most 1/HOLD_EVIDENCE times the other's. Where CSI fixes the force
+zeros they did on every test measured (zoh/none error ratio 0.004-0.03 on zero-order-held tests,
+8.5-3100 on analog-sampled ones); where the numerators are free (a ground column) a rational fit
+absorbs much of half a sample into its zeros (0.80-0.99 on held 4-story tests, 0.99-7.7 on
+analog ones): such a column takes the hold that the deciding columns agree on (one acquisition
+records every test alike), or none. A rig richer than its model can pass its own lag for a hold
+(chapter 4's analog records read 0.21 and 0.077), which is why a stated hold comes first
+(docs/identification.md)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -110,8 +112,9 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
 
 def _identify(measured, poles, order, zeros, weights, band, csi, refit, hold) -> LinearIdentification:
     responses = _by_input(measured)
-    holds = {name: responses[name].hold or option if option == "auto" else option
-             for name, option in _hold_options(hold, responses).items()}
+    holds = _hold_options(hold, responses)
+    holds = {name: responses[name].hold if option == "auto" and responses[name].hold else option
+             for name, option in holds.items()}  # a record's stated hold stands for "auto"
     outputs = next(iter(responses.values())).outputs
     for name, response in responses.items():
         if response.outputs != outputs:
@@ -165,12 +168,12 @@ def _hold_options(hold, responses: dict) -> dict[str, str]:
     resolved = {}
     for name in responses:
         value = options.get(name, "auto")
+        field = f"hold.{name}" if isinstance(hold, dict) else "hold"
         if value not in HOLD_OPTIONS:
-            raise InputError(f"must be one of {list(HOLD_OPTIONS)}, got {value!r}",
-                             field="hold" if not isinstance(hold, dict) else f"hold.{name}")
+            raise InputError(f"must be one of {list(HOLD_OPTIONS)}, got {value!r}", field=field)
         if value == "zoh" and responses[name].fs is None:
             raise InputError(f"needs the sample rate of the {name!r} estimate (FrequencyResponse.fs); it has none",
-                             field="hold" if not isinstance(hold, dict) else f"hold.{name}")
+                             field=field)
         resolved[name] = value
     return resolved
 
