@@ -15,8 +15,8 @@ def compiled_kernels():
     from aseismic.devices import preset, simulate_prescribed, sinusoid
     from aseismic.excitation import el_centro
     from aseismic.semiactive import ConstantVoltage
-    from aseismic.simulate import Attachment, simulate
-    from aseismic.simulate.engine import simulate_many
+    from aseismic.simulation import Attachment, simulate
+    from aseismic.simulation.engine import simulate_many
     from aseismic.structures import three_story_mr_benchmark
 
     plant = three_story_mr_benchmark().state_space({"f": 1})

@@ -14,7 +14,7 @@ from aseismic.devices import preset, simulate_prescribed
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, load_record
 from aseismic.measure.faults import find_faults
-from aseismic.simulate import Response
+from aseismic.simulation import Response
 from aseismic.structures import ShearBuilding
 
 FUZZ = settings(max_examples=150, deadline=None, derandomize=True,

@@ -18,7 +18,7 @@ LAYERS = [
     ["measure"],
     ["identify", "design"],
     ["digital"],
-    ["simulate"],
+    ["simulation"],
     ["lab"],
     ["studies", "report"],
     ["workflows"],

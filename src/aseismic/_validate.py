@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import InputError, InputTypeError, SimulationError
 
 DIVERGENCE_LIMIT = 1e30
 """A state or force beyond this magnitude (in its SI unit), far above any physical value and far
@@ -18,11 +18,11 @@ forces against it as they go (``aseismic._kernels.first_diverged``) and stop the
 def finite_array(value, field: str, ndim: int | None = None, min_size: int = 1) -> np.ndarray:
     """``value`` as a float array: finite, of ``ndim`` dimensions, with at least ``min_size`` elements."""
     if _holds_text(value):
-        raise InputError(f"must be numeric, got text {value!r}", field=field)
+        raise InputTypeError(f"must be numeric, got text {value!r}", field=field)
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise InputError(f"must be numeric ({exc})", field=field) from None
+        raise InputTypeError(f"must be numeric ({exc})", field=field) from None
     if ndim is not None and array.ndim != ndim:
         raise InputError(f"must have {ndim} dimension(s), got shape {array.shape}", field=field)
     if array.size < min_size:
@@ -47,11 +47,11 @@ def _holds_text(value) -> bool:
 def finite_number(value, field: str) -> float:
     """``value`` as a finite float (a bool or a string is not a number)."""
     if isinstance(value, (bool, str, bytes)):
-        raise InputError(f"must be a number, got {value!r}", field=field)
+        raise InputTypeError(f"must be a number, got {value!r}", field=field)
     try:
         number = float(value)
     except (TypeError, ValueError):
-        raise InputError(f"must be a number, got {value!r}", field=field) from None
+        raise InputTypeError(f"must be a number, got {value!r}", field=field) from None
     if not math.isfinite(number):
         raise InputError(f"must be finite, got {number}", field=field)
     return number

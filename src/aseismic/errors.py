@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+__all__ = ["AseismicError", "DesignError", "IdentificationError", "InputError", "InputTypeError", "SimulationError"]
+
 
 class AseismicError(Exception):
     """Base class of every error raised on purpose by aseismic.
@@ -29,13 +31,19 @@ class InputError(AseismicError, ValueError):
     """A value given to a public function or in a configuration file is unusable."""
 
 
-class DesignError(AseismicError):
+class InputTypeError(InputError, TypeError):
+    """A value given to a public function or in a configuration file is of the wrong type (text where
+    a number belongs, a number where a table belongs). It is an :class:`InputError` (and so a
+    ``ValueError``) and also a ``TypeError``, so either ``except`` catches it."""
+
+
+class DesignError(AseismicError, RuntimeError):
     """A controller could not be designed (Riccati failure, unstabilizable plant, unstable loop, ...)."""
 
 
-class IdentificationError(AseismicError):
+class IdentificationError(AseismicError, RuntimeError):
     """A model could not be identified from the data given."""
 
 
-class SimulationError(AseismicError):
+class SimulationError(AseismicError, RuntimeError):
     """A simulation could not be run or diverged."""

@@ -18,7 +18,7 @@ import dataclasses
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
 __all__ = ["RESERVED", "Drive", "TestRecord"]
 
@@ -78,14 +78,14 @@ class TestRecord:
 def _calibration(table, channels, field: str) -> dict[str, dict]:
     """``table`` checked: channel → {attribute: text or finite number}."""
     if not isinstance(table, dict):
-        raise InputError(f"must be a table channel → attributes, got {table!r}", field=f"{field}.calibration")
+        raise InputTypeError(f"must be a table channel → attributes, got {table!r}", field=f"{field}.calibration")
     checked = {}
     for key, attributes in table.items():
         where = f"{field}.calibration.{key}"
         if key not in channels:
             raise InputError(f"names no channel; channels are {sorted(channels)}", field=where)
         if not isinstance(attributes, dict):
-            raise InputError(f"must be a table of attributes, got {attributes!r}", field=where)
+            raise InputTypeError(f"must be a table of attributes, got {attributes!r}", field=where)
         checked[key] = {name: value if isinstance(value, str) else _validate.finite_number(value, f"{where}.{name}")
                         for name, value in attributes.items()}
     return checked

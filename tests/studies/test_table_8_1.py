@@ -9,7 +9,7 @@ recorded in the README and the closing note rather than tuned away.
 import pytest
 
 from aseismic.excitation import load_record
-from aseismic.simulate.strategies import STRATEGIES, run_strategies
+from aseismic.simulation.strategies import STRATEGIES, run_strategies
 from aseismic.studies import table_8_1
 from aseismic.units import CM
 

@@ -7,7 +7,7 @@ import pytest
 
 from aseismic.errors import InputError
 from aseismic.report import write_result
-from aseismic.simulate.strategies import run_strategies
+from aseismic.simulation.strategies import run_strategies
 from aseismic.studies import table_8_1
 from aseismic.workflows import simulate as workflow
 

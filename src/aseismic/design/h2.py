@@ -28,7 +28,7 @@ import numpy as np
 
 from aseismic._validate import finite_array, non_negative, positive
 from aseismic.design.riccati import stabilizing_solution
-from aseismic.errors import DesignError, InputError
+from aseismic.errors import DesignError, InputError, InputTypeError
 from aseismic.signals import indices
 
 
@@ -177,7 +177,7 @@ def _disturbance_filter(problem: H2Problem):
     if f is None:
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[k]]), ["w"]
     if not isinstance(f, ct.StateSpace) or f.noutputs != 1:
-        raise InputError("must be a StateSpace with one output (the disturbance)", field="disturbance_filter")
+        raise InputTypeError("must be a StateSpace with one output (the disturbance)", field="disturbance_filter")
     a_f, b_f, c_f, d_f = _matrices(f)
     _require_stable(a_f, "disturbance_filter")
     return a_f, b_f, k * c_f, k * d_f, list(f.input_labels)
@@ -210,7 +210,7 @@ def _output_weighting(problem: H2Problem, names: list[str]):
         n = len(names)
         return np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n)
     if not isinstance(w, ct.StateSpace) or list(w.input_labels) != names:
-        raise InputError(f"must be a StateSpace whose inputs are the regulated outputs {names}",
+        raise InputTypeError(f"must be a StateSpace whose inputs are the regulated outputs {names}",
                          field="output_weighting")
     _require_stable(_matrices(w)[0], "output_weighting")
     return _matrices(w)

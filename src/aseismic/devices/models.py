@@ -21,7 +21,7 @@ import numpy as np
 
 from aseismic import _validate
 from aseismic.devices import _kernels
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
 __all__ = [
     "BinghamParameters",
@@ -84,7 +84,7 @@ class _Parameters:
     def from_dict(cls, data):
         """Build from a mapping of field name to SI value; unknown or missing keys are errors."""
         if not isinstance(data, Mapping):
-            raise InputError(f"must be a dict of parameters, got {type(data).__name__}", field=cls.__name__)
+            raise InputTypeError(f"must be a dict of parameters, got {type(data).__name__}", field=cls.__name__)
         names = [f.name for f in dataclasses.fields(cls)]
         for key in data:
             if key not in names:

@@ -20,7 +20,7 @@ from types import MappingProxyType
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import AseismicError, InputError
+from aseismic.errors import AseismicError, InputError, InputTypeError
 from aseismic.units import G
 
 
@@ -69,7 +69,7 @@ class GroundMotion:
             raise InputError(f"must be a non-empty string, got {self.name!r}", field="name")
         if not isinstance(self.provenance, Mapping):
             kind = type(self.provenance).__name__
-            raise InputError(f"must be a mapping, got {kind}", field="provenance")
+            raise InputTypeError(f"must be a mapping, got {kind}", field="provenance")
         samples = _validate.finite_array(self.acceleration, "acceleration", ndim=1).copy()
         samples.setflags(write=False)
         object.__setattr__(self, "dt", _validate.positive(self.dt, "dt"))

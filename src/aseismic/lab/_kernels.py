@@ -1,7 +1,7 @@
 """The compiled loop of the MR damper rig (numba): the linear rig with the damper and its current
 driver closed around it, under an open-loop table drive and voltage command.
 
-It is the closed-loop engine's scheme (:mod:`aseismic.simulate._kernels`) for one device, whose
+It is the closed-loop engine's scheme (:mod:`aseismic.simulation._kernels`) for one device, whose
 step it calls (``_generalized_step``): the linear rig propagated exactly over each step
 (``first_order_hold``), the damper's states advanced by their RK4 kernel on as many sub-steps as
 their stiffness needs, predictor–corrector on the force. What the engine has no place for is here:
@@ -25,7 +25,7 @@ from numba import njit
 from aseismic._kernels import first_diverged, is_diverged
 from aseismic.devices._kernels import GENERALIZED, _force, rate_constants
 from aseismic.semiactive._kernels import command as law_command
-from aseismic.simulate._kernels import DIVERGED, OK, TOO_MANY_SUBSTEPS, _generalized_step
+from aseismic.simulation._kernels import DIVERGED, OK, TOO_MANY_SUBSTEPS, _generalized_step
 
 
 @njit(cache=True, inline="always")

@@ -27,8 +27,8 @@ from aseismic.identify.linear import LinearIdentification
 from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
 from aseismic.semiactive import ClippedOptimal
 from aseismic.signals import FORCE, GROUND_ACCELERATION
-from aseismic.simulate.engine import Attachment, Controller, simulate
-from aseismic.simulate.response import Response
+from aseismic.simulation.engine import Attachment, Controller, simulate
+from aseismic.simulation.response import Response
 
 __all__ = ["MEASUREMENTS", "clipped_optimal", "design_model", "integrated_response"]
 
@@ -68,7 +68,7 @@ def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspC
     """The integrated model (seed Fig. 9.9): the design ``model`` with the identified ``device``
     between the ground and floor 1 under ``control``'s controller and law (clipped-optimal at
     ``v_max`` by default), driven by a measured ``table_acceleration`` (m/s², at ``fs`` Hz), from
-    rest; the closed-loop engine (:func:`aseismic.simulate.simulate`) at 10 kHz, histories at ``fs``."""
+    rest; the closed-loop engine (:func:`aseismic.simulation.simulate`) at 10 kHz, histories at ``fs``."""
     if not isinstance(control, DspControl):
         raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
     rate = _validate.positive(fs, "fs")

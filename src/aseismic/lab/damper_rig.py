@@ -45,7 +45,7 @@ from aseismic.lab import _kernels
 from aseismic.lab.rig import FLOORS, Rig
 from aseismic.semiactive import ClippedOptimal, CommandLaw
 from aseismic.signals import DESIRED_FORCE, FORCE
-from aseismic.simulate.discretize import first_order_hold
+from aseismic.simulation.discretize import first_order_hold
 
 __all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "DspControl", "simulate"]
 

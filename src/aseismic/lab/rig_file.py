@@ -36,7 +36,7 @@ import typing
 from pathlib import Path
 
 from aseismic.atomic import write_text
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.lab.rig import Rig, Sensor
 
 __all__ = ["read_rig", "rig_from_table", "rig_to_toml", "write_rig"]
@@ -141,7 +141,7 @@ def rig_from_table(table: dict, field: str = "rig") -> Rig:
     class; errors name the key under ``field``."""
     hints = typing.get_type_hints(Rig)
     if not isinstance(table, dict):
-        raise InputError("must be a table", field=field)
+        raise InputTypeError("must be a table", field=field)
     _known(table, [f.name for f in dataclasses.fields(Rig)], field)
     values = {}
     for part in dataclasses.fields(Rig):
@@ -153,7 +153,7 @@ def rig_from_table(table: dict, field: str = "rig") -> Rig:
         value = table[part.name]
         if part.name == "name":
             if not isinstance(value, str):
-                raise InputError(f"must be a string, got {value!r}", field=where)
+                raise InputTypeError(f"must be a string, got {value!r}", field=where)
             values["name"] = value
         elif part.name == "sensors":
             if not isinstance(value, dict) or not value:
@@ -178,7 +178,7 @@ def _class(hint):
 def _part(kind, table, where: str):
     """One part (a dataclass of floats and tuples of floats) from its table."""
     if not isinstance(table, dict):
-        raise InputError(f"must be a table of {kind.__name__}'s parameters, got {table!r}", field=where)
+        raise InputTypeError(f"must be a table of {kind.__name__}'s parameters, got {table!r}", field=where)
     fields = dataclasses.fields(kind)
     _known(table, [f.name for f in fields], where)
     values = {}
@@ -202,7 +202,7 @@ def _converted(value, where: str):
     if isinstance(value, list):
         return tuple(_converted(item, where) for item in value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InputError(f"must be a number or a list of numbers, got {value!r}", field=where)
+        raise InputTypeError(f"must be a number or a list of numbers, got {value!r}", field=where)
     return float(value)
 
 

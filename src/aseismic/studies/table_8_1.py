@@ -12,8 +12,8 @@ from dataclasses import dataclass
 from aseismic.devices.presets import preset
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.provenance import provenance
-from aseismic.simulate import DEFAULT_STEP
-from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
+from aseismic.simulation import DEFAULT_STEP
+from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import three_story_mr_benchmark
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM

@@ -12,9 +12,9 @@ from aseismic._blas import single_threaded_blas
 from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulate import Controller
-from aseismic.simulate.engine import simulate_many
-from aseismic.simulate.strategies import StrategyRunner
+from aseismic.simulation import Controller
+from aseismic.simulation.engine import simulate_many
+from aseismic.simulation.strategies import StrategyRunner
 from aseismic.studies import chapter_3, table_8_1
 from aseismic.studies.chapter_3_examples import bracing
 

@@ -7,7 +7,7 @@ import tomllib
 from pathlib import Path
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
 
 def read_toml(path) -> dict:
@@ -28,7 +28,7 @@ class Section:
         if table is None and not required:
             table = {}
         if not isinstance(table, dict):
-            raise InputError("must be a table", field=name)
+            raise InputTypeError("must be a table", field=name)
         self.table, self.name, self.used = table, name, set()
 
     def field(self, key: str) -> str:
@@ -59,7 +59,7 @@ class Section:
             return None
         field = self.field(key)
         if not isinstance(value, list) or not all(isinstance(name, str) for name in value):
-            raise InputError(f"must be a list of names, e.g. [\"a\", \"b\"], got {value!r}", field=field)
+            raise InputTypeError(f"must be a list of names, e.g. [\"a\", \"b\"], got {value!r}", field=field)
         if not value and not allow_empty:
             raise InputError("must name at least one", field=field)
         repeated = sorted({name for name in value if value.count(name) > 1})
@@ -76,7 +76,7 @@ class Section:
         if value is None:
             return None
         if not isinstance(value, dict):
-            raise InputError(f"must be a table of name = number, e.g. {{ a3 = 1.0 }}, got {value!r}",
+            raise InputTypeError(f"must be a table of name = number, e.g. {{ a3 = 1.0 }}, got {value!r}",
                              field=self.field(key))
         return {name: _validate.finite_number(number, f"{self.field(key)}.{name}") for name, number in value.items()}
 

@@ -30,8 +30,8 @@ import numpy as np
 
 from aseismic._blas import single_threaded_blas
 from aseismic.errors import AseismicError, InputError
-from aseismic.simulate.engine import simulate_many
-from aseismic.simulate.strategies import SemiActiveSetup, StrategyRun, StrategyRunner, run_strategies, summarize
+from aseismic.simulation.engine import simulate_many
+from aseismic.simulation.strategies import SemiActiveSetup, StrategyRun, StrategyRunner, run_strategies, summarize
 from aseismic.structures import ShearBuilding
 from aseismic.workflows.ensemble_config import Ensemble, load
 from aseismic.workflows.ensemble_stats import result_of, write

@@ -17,7 +17,7 @@ import numpy as np
 from aseismic._validate import finite_number, integer_in, one_of, positive
 from aseismic.errors import AseismicError, InputError
 from aseismic.excitation import GroundMotion, band_limited_white_noise, el_centro, load_record
-from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup
+from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup
 from aseismic.units import G
 from aseismic.workflows import simulate
 from aseismic.workflows.config import Section, read_toml

@@ -12,7 +12,7 @@ import numpy as np
 
 from aseismic.provenance import provenance
 from aseismic.report import write_result
-from aseismic.simulate.strategies import summary_channels
+from aseismic.simulation.strategies import summary_channels
 from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.workflows.ensemble_config import Ensemble
 

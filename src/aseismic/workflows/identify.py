@@ -17,7 +17,7 @@ import dataclasses
 from pathlib import Path
 
 from aseismic._validate import integer_in, non_negative, positive
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.identify.linear import HOLD_OPTIONS, CsiOption, LinearIdentification, identify_linear, response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.io.models import write_model
@@ -103,7 +103,7 @@ def _fault_option(root: Section) -> str:
 def _names(section: Section, key: str) -> list[str]:
     names = section.typed(key, list, required=True)
     if not names or not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
-        raise InputError(f"must be a list of distinct channel names, got {names!r}", field=section.field(key))
+        raise InputTypeError(f"must be a list of distinct channel names, got {names!r}", field=section.field(key))
     return names
 
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from aseismic._validate import finite_number, integer_in
 from aseismic.devices import preset
-from aseismic.errors import IdentificationError, InputError
+from aseismic.errors import IdentificationError, InputError, InputTypeError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.measure.faults import Fault, Screen, clean_spans, fault_mask
 from aseismic.provenance import provenance
@@ -171,7 +171,7 @@ def _start(value, field: str):
 
 def _table(value, field: str) -> dict:
     if not isinstance(value, dict):
-        raise InputError(f"must be a table of name = [low, high], got {value!r}", field=field)
+        raise InputTypeError(f"must be a table of name = [low, high], got {value!r}", field=field)
     bounds = {}
     for name, pair in value.items():
         where = f"{field}.{name}"
@@ -187,7 +187,7 @@ def _table(value, field: str) -> dict:
 
 def _strings(value, field: str) -> list[str]:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-        raise InputError(f"must be a list of parameter names, got {value!r}", field=field)
+        raise InputTypeError(f"must be a list of parameter names, got {value!r}", field=field)
     return value
 
 

@@ -16,8 +16,8 @@ from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro, load_record
 from aseismic.provenance import provenance
 from aseismic.semiactive import ConstantVoltage
-from aseismic.simulate.engine import MIN_CONTROLLER_SAMPLES, assemble
-from aseismic.simulate.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
+from aseismic.simulation.engine import MIN_CONTROLLER_SAMPLES, assemble
+from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
@@ -158,7 +158,7 @@ def _check_device_stiffness(setup: SemiActiveSetup, field: str) -> None:
 def _check_work(setup: SemiActiveSetup, device: Section, strategies, dt_given: bool) -> None:
     """The engine's limits on steps and device sub-steps, checked while loading: a run that would
     take minutes or terabytes is refused with the config key behind it."""
-    from aseismic.simulate.strategies import StrategyRunner
+    from aseismic.simulation.strategies import StrategyRunner
 
     field = device.field("parameters" if "parameters" in device.table else "preset")
     duration = setup.excitation.duration

@@ -9,8 +9,8 @@ import pytest
 
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro
-from aseismic.simulate import Controller, simulate, step_for_rate
-from aseismic.simulate.strategies import StrategyRunner, summary_channels
+from aseismic.simulation import Controller, simulate, step_for_rate
+from aseismic.simulation.strategies import StrategyRunner, summary_channels
 from aseismic.studies import table_8_1
 
 

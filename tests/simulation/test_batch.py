@@ -10,9 +10,9 @@ import pytest
 from aseismic.devices._kernels import DEFAULT_MAX_SUBSTEPS, MAX_SUBSTEPS_VARIABLE
 from aseismic.errors import InputError, SimulationError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulate import Controller, simulate
-from aseismic.simulate.engine import assemble, simulate_batch, simulate_many
-from aseismic.simulate.strategies import StrategyRunner
+from aseismic.simulation import Controller, simulate
+from aseismic.simulation.engine import assemble, simulate_batch, simulate_many
+from aseismic.simulation.strategies import StrategyRunner
 from aseismic.studies import table_8_1
 
 

@@ -9,9 +9,9 @@ from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulate import DEFAULT_STEP, Attachment, Controller, simulate
-from aseismic.simulate.reference import simulate_reference
-from aseismic.simulate.strategies import StrategyRunner
+from aseismic.simulation import DEFAULT_STEP, Attachment, Controller, simulate
+from aseismic.simulation.reference import simulate_reference
+from aseismic.simulation.strategies import StrategyRunner
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
 from aseismic.studies import table_8_1
 

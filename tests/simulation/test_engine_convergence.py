@@ -6,7 +6,7 @@ import pytest
 from aseismic.devices import preset
 from aseismic.excitation import el_centro
 from aseismic.semiactive import ConstantVoltage
-from aseismic.simulate import Attachment, simulate
+from aseismic.simulation import Attachment, simulate
 from aseismic.structures import three_story_mr_benchmark
 
 

@@ -24,13 +24,13 @@ import numpy as np
 from aseismic._blas import single_threaded_blas
 from aseismic._validate import diverged, environment_limit, non_negative, positive
 from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import InputError, InputTypeError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
 from aseismic.signals import GROUND_ACCELERATION, index, indices
-from aseismic.simulate import _kernels
-from aseismic.simulate.discretize import first_order_hold
-from aseismic.simulate.response import Response
+from aseismic.simulation import _kernels
+from aseismic.simulation.discretize import first_order_hold
+from aseismic.simulation.response import Response
 
 if TYPE_CHECKING:
     from aseismic.devices.models import DamperModel
@@ -308,7 +308,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     devices, direct = list(devices), dict(direct or {})
     for device in devices:
         if not isinstance(device, Attachment):
-            raise InputError(f"must be a list of Attachment, got {type(device).__name__}", field="devices")
+            raise InputTypeError(f"must be a list of Attachment, got {type(device).__name__}", field="devices")
     if controller is not None and not isinstance(controller, Controller):
         raise InputError(f"must be a Controller, got {type(controller).__name__}", field="controller")
     step = positive(step, "step")
@@ -471,7 +471,7 @@ def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
     loops = list(loops)
     for position, loop in enumerate(loops):
         if not isinstance(loop, LoopAssembly):
-            raise InputError(f"must be a list of LoopAssembly (simulate.assemble), got {type(loop).__name__} at "
+            raise InputTypeError(f"must be a list of LoopAssembly (simulate.assemble), got {type(loop).__name__} at "
                              f"position {position}", field="loops")
     size = max(1, -(-len(loops) // _WORKERS))
     parts = [loops[i : i + size] for i in range(0, len(loops), size)]
@@ -545,7 +545,7 @@ def simulate_many(runs, **common) -> list[Response]:
     runs = list(runs)
     for position, run in enumerate(runs):
         if not isinstance(run, dict):
-            raise InputError(f"must be a list of dicts of simulate's arguments, got {type(run).__name__} at "
+            raise InputTypeError(f"must be a list of dicts of simulate's arguments, got {type(run).__name__} at "
                              f"position {position}", field="runs")
         missing = [name for name in ("plant", "excitation") if name not in {**common, **run}]
         if missing:

@@ -14,8 +14,8 @@ from aseismic.devices.models import BinghamParameters
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ConstantVoltage
-from aseismic.simulate import Response
-from aseismic.simulate.engine import Attachment, assemble, simulate, simulate_batch
+from aseismic.simulation import Response
+from aseismic.simulation.engine import Attachment, assemble, simulate, simulate_batch
 from aseismic.structures import ShearBuilding
 from aseismic.structures.shear_building import story_stiffness
 

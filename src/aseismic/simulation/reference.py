@@ -1,7 +1,7 @@
 """The slow, obvious path through the same closed loop: ``scipy.integrate.solve_ivp`` between
 controller samples. Tests compare the compiled engine with it.
 
-Same semantics as :func:`aseismic.simulate.simulate`: the excitation linear between samples, the
+Same semantics as :func:`aseismic.simulation.simulate`: the excitation linear between samples, the
 controller sampled with zero-order hold, commands held between samples. Only the integration
 differs: an adaptive, error-controlled solver on the whole state (plant and device states)
 instead of exact plant propagation with predictor–corrector coupling.
@@ -16,8 +16,8 @@ from aseismic.devices import _kernels as device_kernels
 from aseismic.errors import SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import _kernels as law_kernels
-from aseismic.simulate.engine import LoopAssembly, assemble, response
-from aseismic.simulate.response import Response
+from aseismic.simulation.engine import LoopAssembly, assemble, response
+from aseismic.simulation.response import Response
 
 
 class _Plant:
@@ -62,7 +62,7 @@ class _Plant:
 
 def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, atol: float = 1e-12,
                        method: str = "LSODA", **options) -> Response:
-    """Simulate like :func:`aseismic.simulate.simulate` with ``solve_ivp`` (slow; for checks)."""
+    """Simulate like :func:`aseismic.simulation.simulate` with ``solve_ivp`` (slow; for checks)."""
     loop = assemble(plant, excitation, **options)
     rhs = _Plant(loop, excitation)
     controller, devices = loop.controller, loop.device_arrays

@@ -22,8 +22,8 @@ from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.signals import DESIRED_FORCE, FORCE, GROUND_ACCELERATION, floor_names
-from aseismic.simulate.engine import DEFAULT_OUTPUT_RATE, Attachment, Controller, simulate, step_for_rate
-from aseismic.simulate.response import Response
+from aseismic.simulation.engine import DEFAULT_OUTPUT_RATE, Attachment, Controller, simulate, step_for_rate
+from aseismic.simulation.response import Response
 from aseismic.structures import ShearBuilding
 
 STRATEGIES = ("none", "passive-off", "passive-on", "clipped-optimal", "ideal-active")

@@ -1,6 +1,0 @@
-"""The closed-loop simulator."""
-
-from aseismic.simulate.engine import DEFAULT_STEP, Attachment, Controller, simulate, step_for_rate
-from aseismic.simulate.response import Response
-
-__all__ = ["DEFAULT_STEP", "Attachment", "Controller", "Response", "simulate", "step_for_rate"]
