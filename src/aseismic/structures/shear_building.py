@@ -103,6 +103,29 @@ class ShearBuilding:
             location[floor - 2] = 1.0
         return location
 
+    def linear_structure(self):
+        """The building as a :class:`~aseismic.structures.LinearStructure` on its floor DOFs.
+
+        Returns
+        -------
+        LinearStructure
+            DOFs named ``"1" … "n"`` (outputs ``x_1``, ``v_1``, ``a_1``, …), drifts ``d1 … dn``
+            (story ``i`` between floors ``i`` and ``i − 1``, the ground for ``i = 1``), every floor
+            moved by the ground (``r = 1``); the same dynamics as :meth:`state_space`.
+
+        Examples
+        --------
+        >>> b = ShearBuilding(mass=[100.0, 100.0], damping=np.zeros((2, 2)), stiffness=story_stiffness([2e5, 1e5]))
+        >>> s = b.linear_structure()
+        >>> bool(np.allclose(s.natural_frequencies_hz(), b.natural_frequencies_hz()))
+        True
+        """
+        from aseismic.structures.linear import LinearStructure
+
+        drifts = {f"d{i}": (i - 1, i - 2 if i > 1 else None) for i in range(1, self.n + 1)}
+        dofs = {str(i): i - 1 for i in range(1, self.n + 1)}
+        return LinearStructure(self.mass, self.stiffness, self.damping, dofs=dofs, drifts=drifts, name=self.name)
+
     def _state_matrix(self) -> np.ndarray:
         minv = np.linalg.inv(self.mass)
         zero, eye = np.zeros((self.n, self.n)), np.eye(self.n)
