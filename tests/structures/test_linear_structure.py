@@ -97,7 +97,7 @@ def _newmark_modal_roof(structure, motion, substeps=20):
 def test_uncontrolled_roof_peak_matches_modal_superposition(frame):
     structure = _structure(frame)
     motion = el_centro()
-    ours = modal_response(structure.state_space(), motion, ["x_roof"]).outputs["x_roof"]
+    ours = modal_response(structure.state_space(), motion, ["x_roof"])["x_roof"]
     reference = _newmark_modal_roof(structure, motion)
     assert np.max(np.abs(ours)) == pytest.approx(np.max(np.abs(reference)), rel=5e-3)
     assert np.max(np.abs(ours - reference)) < 5e-3 * np.max(np.abs(reference))
@@ -118,7 +118,7 @@ def test_viscous_dampers_between_named_dofs_match_the_state_space_reference(fram
     _, reference, _ = scipy.signal.lsim(dense, motion.acceleration, times, interp=True)
     for column, name in enumerate(("x_roof", "f_d1")):
         peak = np.max(np.abs(reference[:, column]))
-        assert ours.peak(name) == pytest.approx(peak, rel=5e-3)
+        assert ours.peaks([name])[name] == pytest.approx(peak, rel=5e-3)
     def first_mode_damping(structure):
         modes = modal_properties(np.linalg.eigvals(structure.state_space().A))
         return modes.damping_ratio[np.argmin(modes.frequency_hz)]
@@ -129,8 +129,8 @@ def test_viscous_dampers_between_named_dofs_match_the_state_space_reference(fram
 def test_modal_truncation_keeps_the_roof_response(frame):
     structure = _structure(frame)
     motion = el_centro()
-    full = modal_response(structure.state_space(), motion, ["x_roof"]).peak("x_roof")
-    reduced = modal_response(structure.reduced(12).state_space(), motion, ["x_roof"]).peak("x_roof")
+    full = modal_response(structure.state_space(), motion, ["x_roof"]).peaks(["x_roof"])["x_roof"]
+    reduced = modal_response(structure.reduced(12).state_space(), motion, ["x_roof"]).peaks(["x_roof"])["x_roof"]
     assert reduced == pytest.approx(full, rel=1e-2)
 
 

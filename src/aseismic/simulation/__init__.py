@@ -1,8 +1,8 @@
 """The closed-loop simulator."""
 
 from aseismic.simulation.engine import DEFAULT_STEP, Attachment, Controller, simulate, step_for_rate
-from aseismic.simulation.modal import LinearResponse, modal_response
+from aseismic.simulation.modal import modal_response
 from aseismic.simulation.response import Response
 
-__all__ = ["DEFAULT_STEP", "Attachment", "Controller", "LinearResponse", "Response", "modal_response", "simulate",
+__all__ = ["DEFAULT_STEP", "Attachment", "Controller", "Response", "modal_response", "simulate",
            "step_for_rate"]

@@ -14,15 +14,14 @@ milliseconds per record, at the record's own step, with no sub-steps and no trun
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from aseismic._blas import single_threaded_blas
 from aseismic.errors import InputError, SimulationError
 from aseismic.signals import GROUND_ACCELERATION, indices
+from aseismic.simulation.response import Response
 
-__all__ = ["LinearResponse", "modal_response"]
+__all__ = ["modal_response"]
 
 DIAGONALIZATION_TOLERANCE = 1e-8
 """Largest relative error ``‖V Λ V⁻¹ − A‖ / ‖A‖`` accepted: beyond it the modes are nearly
@@ -30,55 +29,7 @@ defective (repeated eigenvalues with too little damping to separate them) and th
 recursion would not be exact."""
 
 
-@dataclass(frozen=True)
-class LinearResponse:
-    """Outputs of a linear structure at the record's samples.
-
-    Parameters
-    ----------
-    time : numpy.ndarray
-        Sample times (s), ``k · dt``.
-    outputs : dict of str to numpy.ndarray
-        Each output of the structure's ``StateSpace`` (SI units of the output).
-
-    Examples
-    --------
-    >>> r = LinearResponse(np.array([0.0, 0.01]), {"x_roof": np.array([0.0, 0.002])})
-    >>> r.peak("x_roof")
-    0.002
-    """
-
-    time: np.ndarray
-    outputs: dict[str, np.ndarray]
-
-    def peak(self, name: str) -> float:
-        """Largest absolute value of output ``name`` (its SI unit).
-
-        Parameters
-        ----------
-        name : str
-            An output name.
-
-        Returns
-        -------
-        float
-
-        Raises
-        ------
-        InputError
-            An unknown output (field ``name``).
-
-        Examples
-        --------
-        >>> LinearResponse(np.zeros(2), {"a_1": np.array([1.0, -3.0])}).peak("a_1")
-        3.0
-        """
-        if name not in self.outputs:
-            raise InputError(f"unknown output {name!r}; available: {sorted(self.outputs)}", field="name")
-        return float(np.max(np.abs(self.outputs[name])))
-
-
-def modal_response(system, excitation, outputs=None) -> LinearResponse:
+def modal_response(system, excitation, outputs=None) -> Response:
     """The exact response of a linear ``StateSpace`` (a structure) to a ground motion.
 
     Parameters
@@ -93,8 +44,8 @@ def modal_response(system, excitation, outputs=None) -> LinearResponse:
 
     Returns
     -------
-    LinearResponse
-        The outputs at the record's samples, from rest.
+    Response
+        The outputs at the record's samples, from rest (channels named as the outputs).
 
     Raises
     ------
@@ -113,7 +64,7 @@ def modal_response(system, excitation, outputs=None) -> LinearResponse:
     >>> oscillator = ct.ss([[0, 1], [-w**2, -2 * 0.5 * w]], [[0], [-1]], [[1, 0]], [[0]],
     ...                    inputs=["xg_dd"], outputs=["x"])
     >>> r = modal_response(oscillator, GroundMotion("step", 0.01, np.ones(1000)))
-    >>> round(float(r.outputs["x"][-1]) * w**2, 6)
+    >>> round(float(r["x"][-1]) * w**2, 6)
     -1.0
     """
     from scipy.signal import lfilter
@@ -136,7 +87,7 @@ def modal_response(system, excitation, outputs=None) -> LinearResponse:
         coordinate = lfilter([drive[mode] * gamma1[mode], drive[mode] * gamma0[mode]], [1.0, -lam], record)
         values += np.real(np.outer(projected[:, mode], coordinate))
     values += np.outer(d, record)
-    return LinearResponse(h * np.arange(record.size), dict(zip(names, values)))
+    return Response(h * np.arange(record.size), dict(zip(names, values)), provenance={"method": "modal, exact"})
 
 
 def _diagonalized(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
