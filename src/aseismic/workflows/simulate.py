@@ -1,4 +1,5 @@
-"""``aseismic simulate CONFIG.toml``: a semi-active or passive study on any shear building.
+"""``aseismic simulate CONFIG.toml``: a semi-active or passive study on any shear building, or
+(:mod:`aseismic.workflows.structure`) any structure's matrices with any number of devices.
 
 The schema is documented in the README; ``examples/mr-benchmark.toml`` is the seed's setup.
 """
@@ -21,6 +22,7 @@ from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_stra
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.workflows import structure as structure_workflow
 from aseismic.workflows.config import Section, read_toml
 
 MODEL_TYPES = {
@@ -73,7 +75,9 @@ def _excitation(section: Section, base: Path):
     return motion.scaled(amplitude).time_compressed(time_scale)
 
 
-def _damper(section: Section):
+def damper_model(section: Section):
+    """The MR damper model of a ``[device]`` table: its ``preset`` or ``parameters``, with the offset
+    removed when ``remove_offset = true``."""
     kind = section.typed("type", str, required=True)
     if kind != "mr-damper":
         raise InputError(f"unknown device type {kind!r}; only 'mr-damper'", field=section.field("type"))
@@ -107,12 +111,15 @@ def _explicit_parameters(section: Section):
 def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     """The setup, strategies and output directory a config file describes."""
     path = Path(path)
-    root = Section(read_toml(path), "")
+    table = read_toml(path)
+    if structure_workflow.is_structure_config(table):
+        return structure_workflow.load(table, path.parent, _excitation)
+    root = Section(table, "")
     building = _building(root.section("structure"))
     excitation_section = root.section("excitation")
     excitation = _excitation(excitation_section, path.parent)
     device = root.section("device")
-    damper = _damper(device)
+    damper = damper_model(device)
     floor, v_max = device.typed("floor", int, 1), device.number("v_max", 2.25)
     device.done()
     control = root.section("control")
@@ -184,6 +191,8 @@ def _check_work(setup: SemiActiveSetup, device: Section, strategies, dt_given: b
 
 def run(setup: SemiActiveSetup, strategies: list[str], progress=None) -> StudyResult:
     """Run the strategies; the result's data is the ``summary.json`` content."""
+    if isinstance(setup, structure_workflow.StructureSetup):
+        return structure_workflow.run(setup, strategies, progress)
     runs = run_strategies(setup, strategies, progress)
     n = setup.building.n
     cases = {name: summarize(run, n) for name, run in runs.items()}

@@ -1,0 +1,288 @@
+"""``aseismic simulate`` on any structure: an FE model's matrices and any number of devices.
+
+Chosen by ``aseismic simulate`` when the config's ``[structure]`` reads matrices from files or
+names DOFs, or when it lists devices as ``[[device]]``::
+
+    [structure]
+    mass = "M.txt"             # a matrix file (aseismic.io.read_matrix) or an inline matrix / list
+    stiffness = "K.txt"
+    damping = "C.txt"          # or rayleigh = { modes = [1, 6], ratio = 0.02 }, or modal = 0.02
+    ground_dofs = [2, 7, 10]   # 1-based rows moved by the ground; or ground_influence = "r.txt"
+    modes = 20                 # optional: keep this many modes for the runs with nonlinear devices
+    [structure.dofs]           # outputs x_NAME, v_NAME, a_NAME (absolute)
+    roof = 64
+    [structure.drifts]         # NAME, NAME_dot: [upper, lower], 0 = the ground
+    d1 = [7, 0]
+    [[device]]
+    type = "viscous"           # or "mr-damper" (preset or parameters, voltage, v_max, count)
+    name = "brace-1"           # optional, default device1, device2, …: its force is f_NAME
+    coefficient = 5.0e6        # N·s/m
+    between = [7, 0]           # 1-based DOFs, 0 = the ground
+
+DOFs are 1-based here, as an FE program numbers its rows; the Python API is 0-based. Viscous
+dampers are linear and go into the damping matrix, so a structure with only those is solved
+exactly, mode by mode, at the record's step (:func:`aseismic.simulation.modal_response`). MR
+dampers run in the compiled loop on the structure (or its ``modes`` lowest modes). Strategies:
+``none`` (every device passive at its ``voltage``, default 0 V), ``passive-off`` (0 V) and
+``passive-on`` (``v_max``); without a ``[control]`` section the run is ``none``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aseismic._validate import non_negative
+from aseismic.errors import InputError
+from aseismic.io.matrices import read_matrix
+from aseismic.provenance import provenance
+from aseismic.semiactive import ConstantVoltage
+from aseismic.simulation import Attachment, modal_response, simulate
+from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
+from aseismic.studies.result import StudyResult
+from aseismic.workflows.config import Section
+
+STRATEGIES = ("none", "passive-off", "passive-on")
+DEVICE_TYPES = ("viscous", "mr-damper")
+STRUCTURE_KEYS = {"ground_dofs", "ground_influence", "dofs", "drifts", "rayleigh", "modal", "modes"}
+
+
+def is_structure_config(table: dict) -> bool:
+    """Whether a config describes a structure by its matrices and DOFs (this module) rather than a
+    shear building with one device (:mod:`aseismic.workflows.simulate`)."""
+    structure = table.get("structure")
+    if isinstance(table.get("device"), list):
+        return True
+    if not isinstance(structure, dict):
+        return False
+    return bool(STRUCTURE_KEYS & set(structure)) or any(isinstance(structure.get(key), str)
+                                                        for key in ("mass", "stiffness", "damping"))
+
+
+@dataclass(frozen=True)
+class MrDevice:
+    """An MR damper entry: ``count`` identical dampers in parallel between two DOFs."""
+
+    name: str
+    model: object
+    between: tuple
+    count: int
+    voltage: float
+    v_max: float
+
+
+@dataclass(frozen=True)
+class StructureSetup:
+    """What a structure config describes: the structure with its viscous dampers folded in, its MR
+    dampers, the record, the strategies and the structure used for the nonlinear runs."""
+
+    structure: LinearStructure
+    nonlinear_structure: LinearStructure
+    dampers: tuple[MrDevice, ...]
+    excitation: object
+    strategies: tuple[str, ...]
+
+
+def _matrix(section: Section, key: str, base: Path, required: bool = True):
+    value = section.get(key, required=required)
+    if isinstance(value, str):
+        return read_matrix(value, base=base, field=section.field(key))
+    return value
+
+
+def _one_based(value, field: str, allow_ground: bool = False) -> int | None:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(f"must be a 1-based DOF number, got {value!r}", field=field)
+    if value == 0 and allow_ground:
+        return None
+    if value < 1:
+        raise InputError(f"must be a DOF number >= 1{' (0: the ground)' if allow_ground else ''}, got {value}",
+                         field=field)
+    return value - 1
+
+
+def _pair(value, field: str) -> tuple:
+    if not isinstance(value, list) or len(value) != 2:
+        raise InputError(f"must be [upper, lower] DOF numbers (0: the ground), got {value!r}", field=field)
+    return tuple(_one_based(dof, field, allow_ground=True) for dof in value)
+
+
+def _damping_options(section: Section, base: Path) -> dict:
+    rayleigh = section.get("rayleigh")
+    if rayleigh is not None:
+        table = Section(rayleigh, section.field("rayleigh"))
+        modes = table.get("modes", required=True)
+        ratio = table.number("ratio", required=True)
+        table.done()
+        if not isinstance(modes, list) or len(modes) != 2:
+            raise InputError(f"must be two mode numbers, e.g. [1, 6], got {modes!r}", field=table.field("modes"))
+        rayleigh = RayleighDamping(tuple(modes), ratio)
+    return {"damping": _matrix(section, "damping", base, required=False), "rayleigh": rayleigh,
+            "modal_damping": section.get("modal")}
+
+
+def _structure(section: Section, base: Path) -> tuple[LinearStructure, int | None]:
+    mass, stiffness = _matrix(section, "mass", base), _matrix(section, "stiffness", base)
+    damping = _damping_options(section, base)
+    ground = {"ground_influence": _matrix(section, "ground_influence", base, required=False)}
+    dofs_given = section.get("ground_dofs")
+    dofs = Section(section.get("dofs", {}), section.field("dofs"))
+    drifts = Section(section.get("drifts", {}), section.field("drifts"))
+    modes = section.typed("modes", int)
+    section.done()
+    named = {key: _one_based(value, dofs.field(key)) for key, value in dofs.table.items()}
+    named_drifts = {key: _pair(value, drifts.field(key)) for key, value in drifts.table.items()}
+    try:
+        if dofs_given is not None:
+            if ground["ground_influence"] is not None:
+                raise InputError("give one of ground_dofs and ground_influence", field=section.field("ground_dofs"))
+            rows = [_one_based(dof, f"{section.field('ground_dofs')}[{k}]") for k, dof in enumerate(dofs_given)]
+            ground["ground_influence"] = ground_influence(len(mass), rows)
+        structure = LinearStructure(mass, stiffness, **damping, **ground, dofs=named, drifts=named_drifts)
+    except InputError as exc:
+        raise _within(exc, section.name) from None
+    return structure, modes
+
+
+def _within(exc: InputError, prefix: str) -> InputError:
+    """A structure's own field (``mass``, ``dofs.roof``) as the config key ``structure.…``."""
+    return exc if (exc.field or "").startswith(prefix) else exc.within(prefix)
+
+
+def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice]]:
+    from aseismic.workflows.simulate import damper_model  # the shear-building config's MR damper tables
+
+    if isinstance(entries, dict):
+        entries = [entries]
+    viscous, dampers = {}, []
+    for number, entry in enumerate(entries or [], start=1):
+        section = Section(entry, f"device[{number}]")
+        kind = section.typed("type", str, required=True)
+        if kind not in DEVICE_TYPES:
+            raise InputError(f"unknown device type {kind!r}; choose from {list(DEVICE_TYPES)}",
+                             field=section.field("type"))
+        between = _pair(section.get("between", required=True), section.field("between"))
+        structure.force_location(between, section.field("between"))  # in range, both ends with mass
+        count = section.typed("count", int, 1)
+        if count < 1:
+            raise InputError(f"must be >= 1, got {count}", field=section.field("count"))
+        name = section.typed("name", str, f"device{number}")
+        if name in viscous or name in {damper.name for damper in dampers}:
+            raise InputError(f"names another device too: {name!r}", field=section.field("name"))
+        if kind == "viscous":
+            coefficient = non_negative(section.number("coefficient", required=True), section.field("coefficient"))
+            viscous[name] = (between, count * coefficient)
+        else:
+            model = damper_model(section)
+            dampers.append(MrDevice(name, model, between, count, section.number("voltage", 0.0),
+                                    section.number("v_max", 2.25)))
+        section.done()
+    return viscous, dampers
+
+
+def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, list[str], Path]:
+    """The setup, strategies and output directory of a structure config (see the module docstring).
+
+    Parameters
+    ----------
+    table : dict
+        The config file's content.
+    base : pathlib.Path
+        The config's folder: relative matrix and record paths are taken from it.
+    section_excitation : callable
+        Reads the ``[excitation]`` section into a ground motion (shared with the shear-building
+        config).
+
+    Returns
+    -------
+    tuple
+        The :class:`StructureSetup`, the strategy names and the output directory.
+
+    Raises
+    ------
+    InputError
+        Any bad key, named as written (``structure.dofs.roof``, ``device[2].between``, …).
+    """
+    from aseismic.workflows.simulate import DEFAULT_OUTPUT
+
+    root = Section(table, "")
+    structure, modes = _structure(root.section("structure"), base)
+    excitation = section_excitation(root.section("excitation"), base)
+    viscous, dampers = _devices(root.get("device", []), structure)
+    structure = structure.with_viscous_dampers(viscous)
+    try:
+        nonlinear = structure.reduced(modes) if modes else structure
+    except InputError as exc:
+        raise exc.within("structure") from None
+    control = root.section("control", required=False)
+    strategies = control.names("strategies", ["none"], choices=STRATEGIES)
+    control.done()
+    output = root.section("output", required=False)
+    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    output.done()
+    root.done()
+    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies))
+    return setup, list(strategies), directory
+
+
+def _voltage(damper: MrDevice, strategy: str) -> float:
+    return {"none": damper.voltage, "passive-off": 0.0, "passive-on": damper.v_max}[strategy]
+
+
+def _run_one(setup: StructureSetup, strategy: str):
+    if not setup.dampers:
+        return modal_response(setup.structure.state_space(), setup.excitation)
+    inputs = {f"f_{damper.name}": damper.between for damper in setup.dampers}
+    plant = setup.nonlinear_structure.state_space(inputs)
+    devices = [Attachment(damper.model, force_input=force, displacement=f"stroke_{force}",
+                          velocity=f"stroke_{force}_dot", law=ConstantVoltage(_voltage(damper, strategy)))
+               for damper, force in zip(setup.dampers, inputs)]
+    return simulate(_in_parallel(plant, setup.dampers), setup.excitation, devices=devices)
+
+
+def _in_parallel(plant, dampers):
+    """The plant with each damper's force input multiplied by its ``count``: ``count`` identical
+    dampers between the same DOFs move alike and carry one force each, so the structure feels
+    ``count·f`` while the device channel reports one damper's ``f``."""
+    import control as ct
+
+    gains = np.ones(len(plant.input_labels))
+    gains[len(gains) - len(dampers):] = [damper.count for damper in dampers]
+    return ct.ss(plant.A, np.asarray(plant.B) * gains, plant.C, np.asarray(plant.D) * gains,
+                 inputs=plant.input_labels, outputs=plant.output_labels, states=plant.state_labels, name=plant.name)
+
+
+def run(setup: StructureSetup, strategies: list[str], progress=None) -> StudyResult:
+    """Run the strategies; the result's data is the ``summary.json`` content: each strategy's peaks
+    and rms of every named output and device force (SI).
+
+    Parameters
+    ----------
+    setup : StructureSetup
+        From :func:`load`.
+    strategies : list of str
+        Names from ``STRATEGIES``.
+    progress : callable, optional
+        Called with each strategy's name as it starts.
+
+    Returns
+    -------
+    StudyResult
+        ``data = {"units": "SI", "cases": {strategy: {"peaks": …, "rms": …}}, "provenance": …}``.
+    """
+    cases = {}
+    for strategy in strategies:
+        if progress is not None:
+            progress(strategy)
+        response = _run_one(setup, strategy)
+        names = [name for name in response.channels if not name.endswith("_command")]
+        cases[strategy] = {"peaks": response.peaks(names), "rms": response.rms(names)}
+    details = provenance(setup.excitation, structure=setup.structure.name, dofs=setup.structure.n_dofs,
+                         coordinates=setup.structure.n_coordinates,
+                         nonlinear_coordinates=setup.nonlinear_structure.n_coordinates,
+                         viscous_dampers={k: v[1] for k, v in setup.structure.viscous_dampers.items()},
+                         mr_dampers=[d.name for d in setup.dampers], strategies=list(strategies))
+    return StudyResult(name="simulate", data={"units": "SI", "cases": cases, "provenance": details},
+                       provenance=details)

@@ -1,0 +1,148 @@
+"""``aseismic simulate`` on an FE model's matrices with any number of devices."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fe_frames import plane_frame
+
+from aseismic.errors import InputError
+from aseismic.excitation import el_centro
+from aseismic.simulation import modal_response
+from aseismic.structures import LinearStructure, ground_influence, story_stiffness
+from aseismic.workflows import simulate as workflow
+
+COMMAND = Path(sys.executable).with_name("aseismic")
+
+
+@pytest.fixture(scope="module")
+def frame_files(tmp_path_factory):
+    """A 20-story, 300-DOF frame written as MATLAB's dlmwrite would (one row per line)."""
+    folder = tmp_path_factory.mktemp("frame")
+    frame = plane_frame()
+    np.savetxt(folder / "M.txt", frame.mass)
+    np.savetxt(folder / "K.txt", frame.stiffness, delimiter=",")
+    return folder, frame
+
+
+def _frame_config(folder, frame, devices=""):
+    ground = ", ".join(str(dof + 1) for dof in frame.horizontal)
+    text = f"""
+[structure]
+mass = "M.txt"
+stiffness = "K.txt"
+rayleigh = {{ modes = [1, 3], ratio = 0.02 }}
+ground_dofs = [{ground}]
+[structure.dofs]
+roof = {frame.roof + 1}
+[structure.drifts]
+d1 = [{frame.floors[0] + 1}, 0]
+[excitation]
+record = "el-centro"
+{devices}
+[output]
+directory = "out"
+"""
+    path = folder / "run.toml"
+    path.write_text(text)
+    return path
+
+
+def test_a_frame_from_text_matrices_runs_exactly(frame_files):
+    folder, frame = frame_files
+    devices = f"""
+[[device]]
+type = "viscous"
+name = "base"
+coefficient = 1.0e7
+count = 2
+between = [{frame.floors[0] + 1}, 0]
+"""
+    setup, strategies, _ = workflow.load(_frame_config(folder, frame, devices))
+    assert strategies == ["none"]
+    result = workflow.run(setup, strategies)
+    peaks = result.data["cases"]["none"]["peaks"]
+    n = frame.mass.shape[0]
+    reference = LinearStructure(frame.mass, frame.stiffness, rayleigh=((1, 3), 0.02),
+                                ground_influence=ground_influence(n, frame.horizontal), dofs={"roof": frame.roof},
+                                ).with_viscous_dampers({"base": ((frame.floors[0], None), 2.0e7)})
+    expected = modal_response(reference.state_space(), el_centro(), ["x_roof", "f_base"])
+    assert peaks["x_roof"] == pytest.approx(expected.peaks(["x_roof"])["x_roof"], rel=1e-9)
+    assert peaks["f_base"] == pytest.approx(expected.peaks(["f_base"])["f_base"], rel=1e-9)
+    assert {"d1", "d1_dot", "a_roof", "v_roof"} <= set(peaks)
+
+
+def test_the_command_writes_the_summary(frame_files):
+    folder, frame = frame_files
+    config = _frame_config(folder, frame)
+    completed = subprocess.run([str(COMMAND), "simulate", str(config)], cwd=folder, capture_output=True, text=True)
+    assert completed.returncode == 0, completed.stderr
+    assert "x_roof" in completed.stdout
+    assert (folder / "out" / "summary.json").is_file()
+
+
+def _shear_matrices():
+    mass = [98.3] * 3
+    stiffness = story_stiffness([5.16e5, 6.84e5, 6.84e5])
+    damping = [[175.0, -50.0, 0.0], [-50.0, 100.0, -50.0], [0.0, -50.0, 50.0]]
+    return mass, stiffness, damping
+
+
+def _matrix_text(matrix):
+    return "[" + ", ".join("[" + ", ".join(f"{v:.17g}" for v in row) + "]" for row in np.atleast_2d(matrix)) + "]"
+
+
+def test_an_mr_damper_on_matrices_runs_as_on_the_shear_building(tmp_path):
+    """One passive-on damper under floor 1 of a 3-DOF structure given by its matrices gives the
+    shear-building workflow's peaks (same dynamics, same loop); two in parallel hold the first
+    story more (its stroke; the roof may move more, as a stiffer first story passes more motion up)."""
+    mass, stiffness, damping = _shear_matrices()
+    matrices = (f"mass = {_matrix_text(np.diag(mass))}\nstiffness = {_matrix_text(stiffness)}\n"
+                f"damping = {_matrix_text(damping)}\n")
+    common = ('[excitation]\nrecord = "el-centro"\ntime_scale = 5.0\n'
+              '[control]\nstrategies = ["passive-off", "passive-on"]\n')
+    damper = 'type = "mr-damper"\npreset = "table-7.2"\nremove_offset = true\nv_max = 2.25\n'
+
+    def cases(text):
+        config = tmp_path / "run.toml"
+        config.write_text(text)
+        return workflow.run(*workflow.load(config)[:2]).data["cases"]
+
+    on_matrices = cases(f"[structure]\n{matrices}ground_dofs = [1, 2, 3]\n[structure.dofs]\ntop = 3\n{common}"
+                        f"[[device]]\n{damper}between = [1, 0]\n")
+    shear = cases(f"[structure]\n{matrices}{common}[device]\n{damper}floor = 1\n")
+    for strategy in ("passive-off", "passive-on"):
+        assert on_matrices[strategy]["peaks"]["x_top"] == pytest.approx(shear[strategy]["peaks"]["x3"], rel=1e-6)
+        assert on_matrices[strategy]["peaks"]["f_device1"] == pytest.approx(shear[strategy]["peaks"]["f"], rel=1e-6)
+    doubled = cases(f"[structure]\n{matrices}ground_dofs = [1, 2, 3]\n[structure.dofs]\ntop = 3\n{common}"
+                    f"[[device]]\n{damper}between = [1, 0]\ncount = 2\n")
+    stroke = "stroke_f_device1"
+    assert doubled["passive-on"]["peaks"][stroke] < 0.8 * on_matrices["passive-on"]["peaks"][stroke]
+
+
+@pytest.mark.parametrize(("edit", "field"), [
+    ('between = [{floor}, 0]', "device[1].between"),
+    ('type = "actuator"', "device[1].type"),
+    ('coefficient = -1.0', "device[1].coefficient"),
+])
+def test_bad_device_keys_name_the_key(frame_files, edit, field):
+    folder, frame = frame_files
+    entry = {"between": f"between = [{frame.floors[0] + 1}, 0]", "type": 'type = "viscous"',
+             "coefficient": "coefficient = 1.0e6"}
+    key = edit.split(" =")[0]
+    entry[key] = edit.format(floor=frame.mass.shape[0] + 5)
+    devices = "[[device]]\nname = \"base\"\n" + "\n".join(entry.values())
+    with pytest.raises(InputError) as error:
+        workflow.load(_frame_config(folder, frame, devices))
+    assert error.value.field == field
+
+
+def test_a_dof_out_of_range_names_its_key(frame_files):
+    folder, frame = frame_files
+    path = _frame_config(folder, frame)
+    path.write_text(path.read_text().replace(f"roof = {frame.roof + 1}", "roof = 9999"))
+    with pytest.raises(InputError) as error:
+        workflow.load(path)
+    assert error.value.field == "structure.dofs.roof"
