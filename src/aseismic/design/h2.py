@@ -106,15 +106,18 @@ class H2Design:
     estimator_poles: np.ndarray
     matrices: DesignPlant = field(repr=False)
 
-    def observer(self, output: str | None = None, name: str = "lqg-observer") -> ct.StateSpace:
+    def observer(self, output: str | Sequence[str] | None = None, name: str = "lqg-observer") -> ct.StateSpace:
         """The same estimator driven by the *actual* command instead of its own (eq. 8.9): inputs
-        ``[measurements…, controls…]``, B̂ = [L, B − L D_y], output ``−K x̂`` (named ``output``, one
-        control only, or the control names)."""
+        ``[measurements…, controls…]``, B̂ = [L, B − L D_y], outputs ``−K x̂`` (named ``output``: one
+        name for one control, a list of names, one per control; default the control names)."""
         m = self.matrices
         gain = self.estimator_gain
         b_hat = np.hstack([gain, m.b - gain @ m.d_yu])
         controls = self.problem.controls()
-        outputs = [output] if output else controls
+        outputs = [output] if isinstance(output, str) else list(output or controls)
+        if len(outputs) != len(controls):
+            raise InputError(f"must name one output per control input ({len(controls)}), got {outputs}",
+                             field="output")
         return ct.ss(m.a - gain @ m.c_y, b_hat, -self.state_gain, np.zeros((len(outputs), b_hat.shape[1])),
                      inputs=self.problem.measured() + controls, outputs=outputs, name=name)
 

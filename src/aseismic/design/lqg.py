@@ -21,7 +21,7 @@ import numpy as np
 from aseismic._validate import positive
 from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.errors import InputError
-from aseismic.signals import DESIRED_FORCE, index, indices
+from aseismic.signals import DESIRED_FORCE, indices
 
 
 @dataclass(frozen=True)
@@ -40,25 +40,37 @@ class LQGDesign:
     estimator_riccati: np.ndarray  # S of eq. 8.13
 
 
-def _state_rows(plant: ct.StateSpace, weights: dict[str, float], control: str) -> dict:
-    """Each weighted output as the combination √q (y − D_yu u): its state part only."""
+def _state_rows(plant: ct.StateSpace, weights: dict[str, float], controls: list[str]) -> dict:
+    """Each weighted output as the combination √q (y − Σ_j D_yu_j u_j): its state part only."""
     if not weights:
         raise InputError("needs at least one weighted output", field="weights")
     rows = indices(list(weights), plant.output_labels, "weights")
-    column = index(control, plant.input_labels, "control")
+    columns = indices(controls, plant.input_labels, "control")
     regulated = {}
     for (name, value), row in zip(weights.items(), rows):
         scale = math.sqrt(positive(value, f"weights.{name}"))
-        feedthrough = float(np.asarray(plant.D)[row, column])
-        regulated[name] = {name: scale, control: -scale * feedthrough}
+        regulated[name] = {name: scale, **{control: -scale * float(np.asarray(plant.D)[row, column])
+                                           for control, column in zip(controls, columns)}}
     return regulated
 
 
-def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: str, disturbance: str,
+def demand_names(controls: list[str]) -> list[str]:
+    """The controller's outputs: ``fc`` for one control input, ``fc_<input>`` for each of several.
+
+    >>> demand_names(["f"]), demand_names(["f1", "f2"])
+    (['fc'], ['fc_f1', 'fc_f2'])
+    """
+    return [DESIRED_FORCE] if len(controls) == 1 else [f"{DESIRED_FORCE}_{control}" for control in controls]
+
+
+def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: str | list[str], disturbance: str,
                    weights: dict[str, float], control_weight: float, noise_ratio: float) -> LQGDesign:
     """Design the H2/LQG controller of eqs. 8.8–8.13.
 
     ``control``, ``disturbance`` and ``measurements`` name plant signals as in :class:`H2Problem`;
+    ``control`` is one input or a list of them (several devices; the controller then has one
+    desired-force output ``fc_<input>`` per input, :func:`demand_names`, and the control weight r
+    weights each alike);
     ``weights`` maps plant output names to diagonal entries of Q, ``control_weight`` is r (it
     weights the control force), ``noise_ratio`` is γ = S_ẍgẍg / S_vv.
     """
@@ -66,12 +78,15 @@ def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: st
         raise InputError("must be a control.StateSpace", field="plant")
     if isinstance(measurements, str):
         measurements = [measurements]
-    problem = H2Problem(plant, control=control, disturbance=disturbance, measurements=list(measurements),
-                        regulated=_state_rows(plant, weights, control),
+    controls = [control] if isinstance(control, str) else list(control)
+    if not controls:
+        raise InputError("must name at least one control input", field="control")
+    problem = H2Problem(plant, control=controls if len(controls) > 1 else controls[0], disturbance=disturbance,
+                        measurements=list(measurements), regulated=_state_rows(plant, weights, controls),
                         control_weight=positive(control_weight, "control_weight"),
                         relative_weight=math.sqrt(positive(noise_ratio, "noise_ratio")))
     design = h2_design(problem)
-    controller = design.observer(DESIRED_FORCE, name="lqg")
+    controller = design.observer(demand_names(controls), name="lqg")
     return LQGDesign(controller, design.state_gain, design.estimator_gain, dict(weights), control_weight,
                      noise_ratio, design.regulator_poles, design.estimator_poles, design.regulator_riccati,
                      design.estimator_riccati)
