@@ -27,7 +27,7 @@ _PUBLIC = {
                          "simulate_prescribed", "sinusoid", "stable_step"],
     "aseismic.actuators": ["ClosedLoopActuator", "ForceLaw", "HydraulicActuator", "MassDriver", "Mechanism",
                            "Tendon", "active_bracing", "building_alone", "csi_models", "dc_force_gain"],
-    "aseismic.semiactive": ["ClippedOptimal", "CommandLaw", "ConstantVoltage"],
+    "aseismic.semiactive": ["ClippedOptimal", "CommandLaw", "ConstantVoltage", "DissipativeSwitch"],
     "aseismic.design": ["AuthorityMatch", "DesignPlant", "H2Design", "H2Problem", "LQGDesign", "LoopGain", "Modes",
                         "ResponseHistory", "close_loop", "covariance", "evaluation_criteria", "h2_design", "is_stable",
                         "loop_gain", "lqg_controller", "match_authority", "max_real_pole", "modal_properties",

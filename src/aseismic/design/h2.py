@@ -106,19 +106,22 @@ class H2Design:
     estimator_poles: np.ndarray
     matrices: DesignPlant = field(repr=False)
 
-    def observer(self, output: str | Sequence[str] | None = None, name: str = "lqg-observer") -> ct.StateSpace:
+    def observer(self, output: str | Sequence[str] | None = None, name: str = "lqg-observer",
+                 gain: np.ndarray | None = None) -> ct.StateSpace:
         """The same estimator driven by the *actual* command instead of its own (eq. 8.9): inputs
         ``[measurements…, controls…]``, B̂ = [L, B − L D_y], outputs ``−K x̂`` (named ``output``: one
-        name for one control, a list of names, one per control; default the control names)."""
+        name for one control, a list of names, one per control; default the control names), or
+        ``−G x̂`` for another ``gain`` G with one row per output (a switching law's signals)."""
         m = self.matrices
-        gain = self.estimator_gain
-        b_hat = np.hstack([gain, m.b - gain @ m.d_yu])
+        estimator = self.estimator_gain
+        b_hat = np.hstack([estimator, m.b - estimator @ m.d_yu])
         controls = self.problem.controls()
         outputs = [output] if isinstance(output, str) else list(output or controls)
-        if len(outputs) != len(controls):
-            raise InputError(f"must name one output per control input ({len(controls)}), got {outputs}",
+        state_gain = self.state_gain if gain is None else np.atleast_2d(gain)
+        if len(outputs) != state_gain.shape[0]:
+            raise InputError(f"must name one output per row of the gain ({state_gain.shape[0]}), got {outputs}",
                              field="output")
-        return ct.ss(m.a - gain @ m.c_y, b_hat, -self.state_gain, np.zeros((len(outputs), b_hat.shape[1])),
+        return ct.ss(m.a - estimator @ m.c_y, b_hat, -state_gain, np.zeros((len(outputs), b_hat.shape[1])),
                      inputs=self.problem.measured() + controls, outputs=outputs, name=name)
 
 

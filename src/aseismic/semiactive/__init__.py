@@ -1,5 +1,6 @@
-"""Command laws for semi-active devices (clipped-optimal first)."""
+"""Command laws for semi-active devices: passive, clipped-optimal, and the switching laws that turn a
+device on while it removes energy (Lyapunov, maximum energy dissipation, decentralized bang-bang)."""
 
-from aseismic.semiactive.laws import ClippedOptimal, CommandLaw, ConstantVoltage
+from aseismic.semiactive.laws import ClippedOptimal, CommandLaw, ConstantVoltage, DissipativeSwitch
 
-__all__ = ["ClippedOptimal", "CommandLaw", "ConstantVoltage"]
+__all__ = ["ClippedOptimal", "CommandLaw", "ConstantVoltage", "DissipativeSwitch"]

@@ -63,3 +63,48 @@ class ClippedOptimal(CommandLaw):
     @property
     def parameter(self) -> float:
         return self.v_max
+
+
+@dataclass(frozen=True)
+class DissipativeSwitch(CommandLaw):
+    """Full voltage while the device removes energy: ``v = V_max · H(s f)``, H(0) = 0.
+
+    ``s`` is the controller output named ``demand``: the signal whose product with the measured
+    force ``f`` is the device's term in the derivative of a Lyapunov function, so the law turns the
+    device on exactly when that term is negative. The laws of the literature differ in ``s``
+    (:mod:`aseismic.design.switching` builds each): the Lyapunov law, ``s = −B_iᵀ P ẑ``
+    (Leitmann 1994); maximum energy dissipation, ``s`` the device's stroke rate; decentralized
+    bang-bang, ``s`` the absolute velocity across the device (McClamroch and Gavin 1995); all as
+    compared by Jansen and Dyke (2000).
+
+    Parameters
+    ----------
+    v_max : float
+        The voltage when on (V, > 0).
+    demand : str
+        The controller output holding ``s``.
+
+    Raises
+    ------
+    InputError
+        ``v_max`` not positive (field ``v_max``).
+
+    Examples
+    --------
+    >>> from aseismic.semiactive import _kernels
+    >>> law = DissipativeSwitch(2.25, demand="s_f1")
+    >>> [_kernels.command(law.kind, law.parameter, s, f) for s, f in [(0.1, 50.0), (-0.1, 50.0), (0.0, 50.0)]]
+    [2.25, 0.0, 0.0]
+    """
+
+    v_max: float
+    demand: str
+
+    kind = _kernels.DISSIPATIVE
+
+    def __post_init__(self):
+        object.__setattr__(self, "v_max", positive(self.v_max, "v_max"))
+
+    @property
+    def parameter(self) -> float:
+        return self.v_max

@@ -396,8 +396,9 @@ class LinearStructure:
         control.StateSpace
             Inputs: the ground accelerations (``xg_dd`` by default, m/s²), then the device forces
             (N). Outputs: ``x_NAME``, ``v_NAME``, ``a_NAME`` for each named DOF, ``NAME`` and
-            ``NAME_dot`` for each named drift, the devices' strokes, then the force ``f_NAME`` (N)
-            of each viscous damper (:meth:`with_viscous_dampers`).
+            ``NAME_dot`` for each named drift, the devices' strokes, the force ``f_NAME`` (N) of
+            each viscous damper (:meth:`with_viscous_dampers`), then each ground acceleration as a
+            ground accelerometer reads it, ``a_xg_dd`` (m/s²).
 
         Raises
         ------
@@ -409,7 +410,7 @@ class LinearStructure:
         >>> s = LinearStructure(mass=[1.0], stiffness=[[4.0]], dofs={"top": 0})
         >>> sys = s.state_space({"f": (0, None)})
         >>> sys.input_labels, sys.output_labels
-        (['xg_dd', 'f'], ['x_top', 'v_top', 'a_top', 'stroke_f', 'stroke_f_dot'])
+        (['xg_dd', 'f'], ['x_top', 'v_top', 'a_top', 'stroke_f', 'stroke_f_dot', 'a_xg_dd'])
         >>> float(sys.dcgain()[0, 1])  # a static force f pushes the DOF by −f/k
         -0.25
         """
@@ -445,6 +446,10 @@ class LinearStructure:
             rows.append(np.concatenate([np.zeros(n), coefficient * self.relative_rows(pair)]))
             d_rows.append(np.zeros(b.shape[1]))
             names.append(f"f_{key}")
+        for column, key in enumerate(self.ground):  # what a ground accelerometer reads
+            rows.append(np.zeros(2 * n))
+            d_rows.append(np.eye(b.shape[1])[column])
+            names.append(f"a_{key}")
         c = np.array(rows).reshape(len(rows), 2 * n)
         d = np.array(d_rows).reshape(len(rows), b.shape[1])
         states = [f"q{i}" for i in range(1, n + 1)] + [f"q{i}_dot" for i in range(1, n + 1)]
@@ -493,6 +498,41 @@ class LinearStructure:
             damped.damping += coefficient * np.outer(row, row)
             damped.viscous_dampers[str(key)] = (self._between(pair, f"dampers.{key}.between"), coefficient)
         return damped
+
+    def ground_gain(self, between: Between, ground: str = GROUND_ACCELERATION) -> float:
+        """How much of the ground's motion moves across a device: ``r[upper] − r[lower]`` (``r`` of
+        the ground input ``ground``; an end on the ground counts 0, the ground is not a DOF).
+
+        The absolute velocity across the device is its stroke rate plus this times the ground
+        velocity (what the decentralized bang-bang law reads).
+
+        Parameters
+        ----------
+        between : (int or None, int or None)
+            0-based DOFs ``(upper, lower)``; ``None`` is the ground.
+        ground : str
+            A ground input's name.
+
+        Returns
+        -------
+        float
+
+        Raises
+        ------
+        InputError
+            An unknown ground input (field ``ground``), a bad ``between``.
+
+        Examples
+        --------
+        >>> s = LinearStructure(mass=[1.0, 1.0], stiffness=[[2.0, -1.0], [-1.0, 1.0]])
+        >>> s.ground_gain((0, None)), s.ground_gain((1, 0))
+        (1.0, 0.0)
+        """
+        if ground not in self.ground:
+            raise InputError(f"unknown ground input {ground!r}; have {list(self.ground)}", field="ground")
+        upper, lower = self._between(between, "between")
+        r = self.ground[ground]
+        return float((r[upper] if upper is not None else 0.0) - (r[lower] if lower is not None else 0.0))
 
     def reduced(self, n_modes: int) -> LinearStructure:
         """The structure in its first ``n_modes`` modal coordinates (modal truncation).
