@@ -111,6 +111,17 @@ def _condensation(mass: np.ndarray, stiffness: np.ndarray) -> np.ndarray:
     return recovery
 
 
+def _rounded_off(row: np.ndarray, n_ground: int) -> np.ndarray:
+    """``row`` with the round-off of ``M⁻¹ (M r)`` in its ``n_ground`` ground columns set to zero:
+    where the ground moves a DOF rigidly, its absolute acceleration has no direct term from the
+    ground (the relative acceleration's ``−r ẍg`` cancels ``+r ẍg``), and an H2 design needs that
+    exact zero. The ground columns are dimensionless, so 1e-12 is round-off at any scale."""
+    cleaned = row.copy()
+    ground = cleaned[:n_ground]
+    ground[np.abs(ground) < 1e-12] = 0.0
+    return cleaned
+
+
 @dataclass(frozen=True)
 class RayleighDamping:
     """Rayleigh damping ``C = α M + β K`` with ratio ``ratio`` at two modes.
@@ -434,7 +445,8 @@ class LinearStructure:
             shape = self.recovery[dof]
             direct = np.concatenate([absolute, np.zeros(len(devices))])
             rows += [np.concatenate([shape, np.zeros(n)]), np.concatenate([np.zeros(n), shape]), shape @ a[n:]]
-            d_rows += [np.zeros(b.shape[1]), np.zeros(b.shape[1]), shape @ b[n:] + direct]
+            acceleration = _rounded_off(shape @ b[n:] + direct, len(self.ground))
+            d_rows += [np.zeros(b.shape[1]), np.zeros(b.shape[1]), acceleration]
             names += [f"x_{key}", f"v_{key}", f"a_{key}"]
         strokes = {**self.drifts, **{f"stroke_{key}": pair for key, pair in devices.items()}}
         for key, pair in strokes.items():

@@ -23,8 +23,11 @@ DOFs are 1-based here, as an FE program numbers its rows; the Python API is 0-ba
 dampers are linear and go into the damping matrix, so a structure with only those is solved
 exactly, mode by mode, at the record's step (:func:`aseismic.simulation.modal_response`). MR
 dampers run in the compiled loop on the structure (or its ``modes`` lowest modes). Strategies:
-``none`` (every device passive at its ``voltage``, default 0 V), ``passive-off`` (0 V) and
-``passive-on`` (``v_max``); without a ``[control]`` section the run is ``none``.
+``none`` (every device passive at its ``voltage``, default 0 V), ``passive-off`` (0 V),
+``passive-on`` (``v_max``), and one controller for all the dampers: ``clipped-optimal`` (an LQG
+design with one control input per ``[[device]]`` entry, the ``count`` dampers of an entry sharing
+it), ``lyapunov``, ``maximum-energy`` and ``bang-bang`` (the switching laws of
+:mod:`aseismic.design.switching`). Without a ``[control]`` section the run is ``none``.
 """
 
 from __future__ import annotations
@@ -35,16 +38,22 @@ from pathlib import Path
 import numpy as np
 
 from aseismic._validate import non_negative
+from aseismic.design import lqg_controller
+from aseismic.design.lqg import demand_names
+from aseismic.design.switching import absolute_rate_demands, lyapunov_demands, signal_names, stroke_rate_demands
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
-from aseismic.semiactive import ConstantVoltage
-from aseismic.simulation import Attachment, modal_response, simulate
+from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
+from aseismic.signals import GROUND_ACCELERATION
+from aseismic.simulation import Attachment, Controller, modal_response, simulate
 from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
 from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section
 
-STRATEGIES = ("none", "passive-off", "passive-on")
+PASSIVE = ("none", "passive-off", "passive-on")
+CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang")
+STRATEGIES = PASSIVE + CONTROLLED
 DEVICE_TYPES = ("viscous", "mr-damper")
 STRUCTURE_KEYS = {"ground_dofs", "ground_influence", "dofs", "drifts", "rayleigh", "modal", "modes"}
 
@@ -74,15 +83,34 @@ class MrDevice:
 
 
 @dataclass(frozen=True)
+class ControlSettings:
+    """``[control]``: what the controlled strategies measure and weigh.
+
+    ``measurements`` (default: every named DOF's absolute acceleration), ``weights`` on named
+    outputs (default: the last named DOF's acceleration; Q of the clipped-optimal LQG design and of
+    the Lyapunov law), ``r`` (the LQG control weight, required for clipped-optimal), ``noise_ratio``
+    (γ of the Kalman estimators) and ``sample_rate`` (Hz, the controller's ZOH rate).
+    """
+
+    measurements: tuple[str, ...]
+    weights: dict
+    r: float | None = None
+    noise_ratio: float = 50.0
+    sample_rate: float = 1000.0
+
+
+@dataclass(frozen=True)
 class StructureSetup:
     """What a structure config describes: the structure with its viscous dampers folded in, its MR
-    dampers, the record, the strategies and the structure used for the nonlinear runs."""
+    dampers, the record, the strategies, the structure used for the nonlinear runs and the control
+    settings."""
 
     structure: LinearStructure
     nonlinear_structure: LinearStructure
     dampers: tuple[MrDevice, ...]
     excitation: object
     strategies: tuple[str, ...]
+    control: ControlSettings | None = None
 
 
 def _matrix(section: Section, key: str, base: Path, required: bool = True):
@@ -218,28 +246,74 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
         raise exc.within("structure") from None
     control = root.section("control", required=False)
     strategies = control.names("strategies", ["none"], choices=STRATEGIES)
+    settings = _control_settings(control, structure, strategies, dampers)
     control.done()
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
     root.done()
-    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies))
+    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies), settings)
     return setup, list(strategies), directory
+
+
+def _control_settings(control: Section, structure: LinearStructure, strategies, dampers) -> ControlSettings:
+    controlled = [name for name in strategies if name in CONTROLLED]
+    if controlled and not dampers:
+        raise InputError(f"{controlled} need at least one mr-damper [[device]]", field=control.field("strategies"))
+    dofs = list(structure.dofs)
+    measurements = control.names("measurements", [f"a_{name}" for name in dofs])
+    weights = control.table_of_numbers("weights", {f"a_{dofs[-1]}": 1.0} if dofs else None)
+    r = control.number("r")
+    if "clipped-optimal" in strategies and r is None:
+        raise InputError("is required for clipped-optimal: the LQG control weight (its scale is the structure's)",
+                         field=control.field("r"))
+    if controlled and (not measurements or not weights):
+        raise InputError("name DOFs ([structure.dofs]) or give measurements and weights", field=control.name)
+    return ControlSettings(tuple(measurements), dict(weights or {}), r, control.number("noise_ratio", 50.0),
+                           control.number("sample_rate", 1000.0))
 
 
 def _voltage(damper: MrDevice, strategy: str) -> float:
     return {"none": damper.voltage, "passive-off": 0.0, "passive-on": damper.v_max}[strategy]
 
 
+def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
+    """Each damper's command law and the controller computing their demands, for ``strategy``."""
+    if strategy in PASSIVE:
+        return [ConstantVoltage(_voltage(damper, strategy)) for damper in setup.dampers], None
+    settings = setup.control
+    rates = {force: f"stroke_{force}_dot" for force in forces}
+    if strategy == "clipped-optimal":
+        system = lqg_controller(plant, measurements=list(settings.measurements), control=forces,
+                                disturbance=GROUND_ACCELERATION, weights=settings.weights, control_weight=settings.r,
+                                noise_ratio=settings.noise_ratio).controller
+        demands = demand_names(forces)
+        laws = [ClippedOptimal(damper.v_max, demand) for damper, demand in zip(setup.dampers, demands)]
+        return laws, Controller(system, settings.sample_rate)
+    if strategy == "lyapunov":
+        system = lyapunov_demands(plant, controls=forces, measurements=list(settings.measurements),
+                                  disturbance=GROUND_ACCELERATION, weights=settings.weights,
+                                  noise_ratio=settings.noise_ratio)
+    elif strategy == "maximum-energy":
+        system = stroke_rate_demands(rates)
+    else:  # bang-bang
+        gains = {force: setup.nonlinear_structure.ground_gain(damper.between)
+                 for force, damper in zip(forces, setup.dampers)}
+        system = absolute_rate_demands(rates, gains, f"a_{GROUND_ACCELERATION}")
+    laws = [DissipativeSwitch(damper.v_max, signal) for damper, signal in zip(setup.dampers, signal_names(forces))]
+    return laws, Controller(system, settings.sample_rate)
+
+
 def _run_one(setup: StructureSetup, strategy: str):
     if not setup.dampers:
         return modal_response(setup.structure.state_space(), setup.excitation)
     inputs = {f"f_{damper.name}": damper.between for damper in setup.dampers}
-    plant = setup.nonlinear_structure.state_space(inputs)
+    plant = _in_parallel(setup.nonlinear_structure.state_space(inputs), setup.dampers)
+    laws, controller = _laws(setup, plant, list(inputs), strategy)
     devices = [Attachment(damper.model, force_input=force, displacement=f"stroke_{force}",
-                          velocity=f"stroke_{force}_dot", law=ConstantVoltage(_voltage(damper, strategy)))
-               for damper, force in zip(setup.dampers, inputs)]
-    return simulate(_in_parallel(plant, setup.dampers), setup.excitation, devices=devices)
+                          velocity=f"stroke_{force}_dot", law=law)
+               for damper, force, law in zip(setup.dampers, inputs, laws)]
+    return simulate(plant, setup.excitation, devices=devices, controller=controller)
 
 
 def _in_parallel(plant, dampers):
