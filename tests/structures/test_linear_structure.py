@@ -157,3 +157,16 @@ def test_a_singular_massless_block_is_refused():
     with pytest.raises(InputError, match="massless") as error:
         LinearStructure(mass=[[1.0, 0.0], [0.0, 0.0]], stiffness=[[1.0, 0.0], [0.0, 0.0]])
     assert error.value.field == "stiffness"
+
+
+def test_the_base_shear_is_the_sum_of_the_inertia_forces():
+    """Statically the whole mass follows the ground (V = Σm ẍg); at every instant V = Σ m_i a_i."""
+    mass = [2.0e3, 1.5e3, 1.0e3]
+    structure = LinearStructure(mass=mass, stiffness=story_stiffness([3e6, 2e6, 1e6]), modal_damping=0.02,
+                                dofs={"1": 0, "2": 1, "3": 2}).with_viscous_dampers({"v": ((0, None), 5e4)})
+    system = structure.state_space({"f": (1, 0)})
+    rows = [system.output_labels.index(name) for name in ("base_shear", "a_1", "a_2", "a_3")]
+    assert float(system.dcgain()[rows[0], 0]) == pytest.approx(sum(mass), rel=1e-9)
+    response = modal_response(system, el_centro(), ["base_shear", "a_1", "a_2", "a_3"])
+    inertia = sum(m * response[f"a_{k}"] for k, m in enumerate(mass, start=1))
+    np.testing.assert_allclose(response["base_shear"], inertia, atol=1e-9 * np.max(np.abs(inertia)))

@@ -111,6 +111,11 @@ def _condensation(mass: np.ndarray, stiffness: np.ndarray) -> np.ndarray:
     return recovery
 
 
+def _block(rows, direct, names, n_states: int, n_inputs: int):
+    """Output rows ``C``, ``D`` and names, as arrays even when empty."""
+    return (np.array(rows).reshape(len(rows), n_states), np.array(direct).reshape(len(rows), n_inputs), names)
+
+
 def _rounded_off(row: np.ndarray, n_ground: int) -> np.ndarray:
     """``row`` with the round-off of ``M⁻¹ (M r)`` in its ``n_ground`` ground columns set to zero:
     where the ground moves a DOF rigidly, its absolute acceleration has no direct term from the
@@ -282,6 +287,7 @@ class LinearStructure:
             ground[str(key)] = r
         # the ground's load on the coordinates, −Tᵀ M r ẍg, kept as the participation Tᵀ M r
         self._participation = {key: self.recovery.T @ full_mass @ r for key, r in ground.items()}
+        self._ground_mass = {key: float(r @ full_mass @ r) for key, r in ground.items()}
         return ground
 
     def _modes(self) -> tuple[np.ndarray, np.ndarray]:
@@ -407,9 +413,10 @@ class LinearStructure:
         control.StateSpace
             Inputs: the ground accelerations (``xg_dd`` by default, m/s²), then the device forces
             (N). Outputs: ``x_NAME``, ``v_NAME``, ``a_NAME`` for each named DOF, ``NAME`` and
-            ``NAME_dot`` for each named drift, the devices' strokes, the force ``f_NAME`` (N) of
-            each viscous damper (:meth:`with_viscous_dampers`), then each ground acceleration as a
-            ground accelerometer reads it, ``a_xg_dd`` (m/s²).
+            ``NAME_dot`` for each named drift, the strokes of the devices and of the viscous
+            dampers, the force ``f_NAME`` (N) of each viscous damper (:meth:`with_viscous_dampers`),
+            then each ground acceleration as a ground accelerometer reads it, ``a_xg_dd`` (m/s²),
+            and the base shear ``base_shear`` (N).
 
         Raises
         ------
@@ -421,7 +428,7 @@ class LinearStructure:
         >>> s = LinearStructure(mass=[1.0], stiffness=[[4.0]], dofs={"top": 0})
         >>> sys = s.state_space({"f": (0, None)})
         >>> sys.input_labels, sys.output_labels
-        (['xg_dd', 'f'], ['x_top', 'v_top', 'a_top', 'stroke_f', 'stroke_f_dot', 'a_xg_dd'])
+        (['xg_dd', 'f'], ['x_top', 'v_top', 'a_top', 'stroke_f', 'stroke_f_dot', 'a_xg_dd', 'base_shear'])
         >>> float(sys.dcgain()[0, 1])  # a static force f pushes the DOF by −f/k
         -0.25
         """
@@ -438,34 +445,60 @@ class LinearStructure:
         loads = [-self._participation[key] for key in self.ground]
         loads += [self.force_location(pair, f"devices.{key}") for key, pair in devices.items()]
         b = np.vstack([np.zeros((n, len(loads))), minv @ np.column_stack(loads)])
-        ground_rows = np.array([[r[dof] for r in self.ground.values()] for dof in self.dofs.values()]).reshape(
-            len(self.dofs), len(self.ground))
-        rows, d_rows, names = [], [], []
-        for (key, dof), absolute in zip(self.dofs.items(), ground_rows):
+        blocks = [self._dof_outputs(a, b), self._relative_outputs(devices, b.shape[1]),
+                  self._damper_outputs(b.shape[1]), self._ground_outputs(a, b)]
+        c = np.vstack([rows for rows, _, _ in blocks])
+        d = np.vstack([direct for _, direct, _ in blocks])
+        names = [name for _, _, block_names in blocks for name in block_names]
+        states = [f"q{i}" for i in range(1, n + 1)] + [f"q{i}_dot" for i in range(1, n + 1)]
+        return ct.ss(a, b, c, d, inputs=[*self.ground, *devices], outputs=names, states=states, name=self.name)
+
+    def _dof_outputs(self, a, b):
+        """``x_NAME``, ``v_NAME``, ``a_NAME`` (absolute: ``T q̈ + Σ_g r_g ẍ_g``) of the named DOFs."""
+        n, rows, direct, names = self.n_coordinates, [], [], []
+        for key, dof in self.dofs.items():
             shape = self.recovery[dof]
-            direct = np.concatenate([absolute, np.zeros(len(devices))])
+            ground = np.concatenate([[r[dof] for r in self.ground.values()], np.zeros(b.shape[1] - len(self.ground))])
             rows += [np.concatenate([shape, np.zeros(n)]), np.concatenate([np.zeros(n), shape]), shape @ a[n:]]
-            acceleration = _rounded_off(shape @ b[n:] + direct, len(self.ground))
-            d_rows += [np.zeros(b.shape[1]), np.zeros(b.shape[1]), acceleration]
+            direct += [np.zeros(b.shape[1]), np.zeros(b.shape[1]), _rounded_off(shape @ b[n:] + ground,
+                                                                                len(self.ground))]
             names += [f"x_{key}", f"v_{key}", f"a_{key}"]
-        strokes = {**self.drifts, **{f"stroke_{key}": pair for key, pair in devices.items()}}
+        return _block(rows, direct, names, 2 * n, b.shape[1])
+
+    def _relative_outputs(self, devices, n_inputs):
+        """The named drifts and the devices' strokes (``stroke_NAME``, viscous dampers' too), with
+        their rates ``…_dot``."""
+        n, rows, names = self.n_coordinates, [], []
+        strokes = {**self.drifts, **{f"stroke_{key}": pair for key, pair in devices.items()},
+                   **{f"stroke_{key}": pair for key, (pair, _) in self.viscous_dampers.items()}}
         for key, pair in strokes.items():
             row = self.relative_rows(pair)
             rows += [np.concatenate([row, np.zeros(n)]), np.concatenate([np.zeros(n), row])]
-            d_rows += [np.zeros(b.shape[1])] * 2
             names += [key, f"{key}_dot"]
-        for key, (pair, coefficient) in self.viscous_dampers.items():
-            rows.append(np.concatenate([np.zeros(n), coefficient * self.relative_rows(pair)]))
-            d_rows.append(np.zeros(b.shape[1]))
-            names.append(f"f_{key}")
-        for column, key in enumerate(self.ground):  # what a ground accelerometer reads
-            rows.append(np.zeros(2 * n))
-            d_rows.append(np.eye(b.shape[1])[column])
-            names.append(f"a_{key}")
-        c = np.array(rows).reshape(len(rows), 2 * n)
-        d = np.array(d_rows).reshape(len(rows), b.shape[1])
-        states = [f"q{i}" for i in range(1, n + 1)] + [f"q{i}_dot" for i in range(1, n + 1)]
-        return ct.ss(a, b, c, d, inputs=[*self.ground, *devices], outputs=names, states=states, name=self.name)
+        return _block(rows, [np.zeros(n_inputs)] * len(rows), names, 2 * n, n_inputs)
+
+    def _damper_outputs(self, n_inputs):
+        """``f_NAME = c ẏ`` of each viscous damper (N)."""
+        n = self.n_coordinates
+        rows = [np.concatenate([np.zeros(n), coefficient * self.relative_rows(pair)])
+                for pair, coefficient in self.viscous_dampers.values()]
+        names = [f"f_{key}" for key in self.viscous_dampers]
+        return _block(rows, [np.zeros(n_inputs)] * len(rows), names, 2 * n, n_inputs)
+
+    def _ground_outputs(self, a, b):
+        """Per ground input: what a ground accelerometer reads, ``a_<input>``, and the base shear
+        ``base_shear`` (``base_shear_<input>`` for several): the inertia forces' sum
+        ``rᵀ M ü_abs = (Tᵀ M r)ᵀ q̈ + rᵀ M r ẍ_g`` (N), equal to the force the ground exerts, columns and
+        devices together."""
+        n, rows, direct, names = self.n_coordinates, [], [], []
+        for column, key in enumerate(self.ground):
+            participation = self._participation[key]
+            inertia = participation @ b[n:]
+            inertia[column] += self._ground_mass[key]
+            rows += [np.zeros(2 * n), participation @ a[n:]]
+            direct += [np.eye(b.shape[1])[column], _rounded_off(inertia, len(self.ground))]
+            names += [f"a_{key}", "base_shear" if len(self.ground) == 1 else f"base_shear_{key}"]
+        return _block(rows, direct, names, 2 * n, b.shape[1])
 
     def with_viscous_dampers(self, dampers: Mapping[str, tuple[Between, float]]) -> LinearStructure:
         """The structure with linear viscous dampers between pairs of DOFs, added to its damping.
