@@ -146,3 +146,43 @@ def test_a_dof_out_of_range_names_its_key(frame_files):
     with pytest.raises(InputError) as error:
         workflow.load(path)
     assert error.value.field == "structure.dofs.roof"
+
+
+def test_criteria_are_normalized_by_the_bare_structure(tmp_path):
+    """With [criteria], summary.json carries the benchmark criteria of each strategy; a viscous
+    damper reduces the drift ratio below 1, and the bare structure's own ratios would be 1."""
+    mass, stiffness, damping = _shear_matrices()
+    config = tmp_path / "run.toml"
+    config.write_text(f"""
+[structure]
+mass = {_matrix_text(np.diag(mass))}
+stiffness = {_matrix_text(stiffness)}
+damping = {_matrix_text(damping)}
+ground_dofs = [1, 2, 3]
+[structure.dofs]
+"1" = 1
+"2" = 2
+"3" = 3
+[structure.drifts]
+d1 = [1, 0]
+d2 = [2, 1]
+d3 = [3, 2]
+[criteria]
+story_heights = [0.3, 0.3, 0.3]
+[excitation]
+record = "el-centro"
+time_scale = 5.0
+[[device]]
+type = "viscous"
+coefficient = 2000.0
+between = [1, 0]
+""")
+    result = workflow.run(*workflow.load(config)[:2])
+    criteria = result.data["criteria"]["none"]
+    assert 0.2 < criteria["peak_drift"] < 1.0
+    assert criteria["devices"] == 1.0 and criteria["sensors"] == 0.0
+    weight = 9.80665 * sum(mass)
+    assert criteria["peak_force"] == pytest.approx(result.data["cases"]["none"]["peaks"]["f_device1"] / weight)
+    bare = tmp_path / "bare.toml"
+    bare.write_text(config.read_text().replace("coefficient = 2000.0", "coefficient = 0.0"))
+    assert workflow.run(*workflow.load(bare)[:2]).data["criteria"]["none"]["peak_drift"] == pytest.approx(1.0)

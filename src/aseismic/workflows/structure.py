@@ -37,8 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic._validate import non_negative
-from aseismic.design import lqg_controller
+from aseismic._validate import non_negative, positive
+from aseismic.design import ResponseHistory, evaluation_criteria, lqg_controller
 from aseismic.design.lqg import demand_names
 from aseismic.design.switching import absolute_rate_demands, lyapunov_demands, signal_names, stroke_rate_demands
 from aseismic.errors import InputError
@@ -49,6 +49,7 @@ from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import Attachment, Controller, modal_response, simulate
 from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
 from aseismic.studies.result import StudyResult
+from aseismic.units import G
 from aseismic.workflows.config import Section
 
 PASSIVE = ("none", "passive-off", "passive-on")
@@ -100,6 +101,14 @@ class ControlSettings:
 
 
 @dataclass(frozen=True)
+class CriteriaSettings:
+    """``[criteria]``: each named drift's story height (m) and the seismic weight (N)."""
+
+    story_heights: np.ndarray
+    seismic_weight: float
+
+
+@dataclass(frozen=True)
 class StructureSetup:
     """What a structure config describes: the structure with its viscous dampers folded in, its MR
     dampers, the record, the strategies, the structure used for the nonlinear runs and the control
@@ -111,6 +120,25 @@ class StructureSetup:
     excitation: object
     strategies: tuple[str, ...]
     control: ControlSettings | None = None
+    bare_structure: LinearStructure | None = None
+    criteria: CriteriaSettings | None = None
+    viscous_count: int = 0
+
+
+def _criteria_settings(section: Section, structure: LinearStructure) -> CriteriaSettings | None:
+    """``[criteria]``: ``story_heights`` (m, one per ``[structure.drifts]`` entry, in order) and
+    ``seismic_weight`` (N, default g·rᵀMr, the weight of the mass the ground moves)."""
+    if not section.table:
+        return None
+    heights = section.get("story_heights", required=True)
+    if not isinstance(heights, list) or len(heights) != len(structure.drifts) or not heights:
+        raise InputError(f"must give one height per named drift ({len(structure.drifts)}, [structure.drifts]), "
+                         f"got {heights!r}", field=section.field("story_heights"))
+    heights = np.array([positive(value, f"{section.field('story_heights')}[{k}]") for k, value in enumerate(heights)])
+    default_weight = G * structure._ground_mass[GROUND_ACCELERATION]
+    weight = positive(section.number("seismic_weight", default_weight), section.field("seismic_weight"))
+    section.done()
+    return CriteriaSettings(heights, weight)
 
 
 def _matrix(section: Section, key: str, base: Path, required: bool = True):
@@ -179,12 +207,14 @@ def _within(exc: InputError, prefix: str) -> InputError:
     return exc if (exc.field or "").startswith(prefix) else exc.within(prefix)
 
 
-def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice]]:
+def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice], int]:
+    """The viscous dampers (name → (between, total coefficient)), the MR damper entries, and the
+    number of viscous dampers (their counts summed)."""
     from aseismic.workflows.simulate import damper_model  # the shear-building config's MR damper tables
 
     if isinstance(entries, dict):
         entries = [entries]
-    viscous, dampers = {}, []
+    viscous, dampers, viscous_count = {}, [], 0
     for number, entry in enumerate(entries or [], start=1):
         section = Section(entry, f"device[{number}]")
         kind = section.typed("type", str, required=True)
@@ -202,12 +232,13 @@ def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice]]
         if kind == "viscous":
             coefficient = non_negative(section.number("coefficient", required=True), section.field("coefficient"))
             viscous[name] = (between, count * coefficient)
+            viscous_count += count
         else:
             model = damper_model(section)
             dampers.append(MrDevice(name, model, between, count, section.number("voltage", 0.0),
                                     section.number("v_max", 2.25)))
         section.done()
-    return viscous, dampers
+    return viscous, dampers, viscous_count
 
 
 def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, list[str], Path]:
@@ -237,8 +268,9 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
 
     root = Section(table, "")
     structure, modes = _structure(root.section("structure"), base)
+    bare = structure
     excitation = section_excitation(root.section("excitation"), base)
-    viscous, dampers = _devices(root.get("device", []), structure)
+    viscous, dampers, viscous_count = _devices(root.get("device", []), structure)
     structure = structure.with_viscous_dampers(viscous)
     try:
         nonlinear = structure.reduced(modes) if modes else structure
@@ -248,11 +280,13 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
     strategies = control.names("strategies", ["none"], choices=STRATEGIES)
     settings = _control_settings(control, structure, strategies, dampers)
     control.done()
+    criteria = _criteria_settings(root.section("criteria", required=False), structure)
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
     root.done()
-    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies), settings)
+    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies), settings, bare,
+                           criteria, viscous_count)
     return setup, list(strategies), directory
 
 
@@ -305,15 +339,16 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
 
 
 def _run_one(setup: StructureSetup, strategy: str):
+    """The response under ``strategy`` and its controller (None for a passive one)."""
     if not setup.dampers:
-        return modal_response(setup.structure.state_space(), setup.excitation)
+        return modal_response(setup.structure.state_space(), setup.excitation), None
     inputs = {f"f_{damper.name}": damper.between for damper in setup.dampers}
     plant = _in_parallel(setup.nonlinear_structure.state_space(inputs), setup.dampers)
     laws, controller = _laws(setup, plant, list(inputs), strategy)
     devices = [Attachment(damper.model, force_input=force, displacement=f"stroke_{force}",
                           velocity=f"stroke_{force}_dot", law=law)
                for damper, force, law in zip(setup.dampers, inputs, laws)]
-    return simulate(plant, setup.excitation, devices=devices, controller=controller)
+    return simulate(plant, setup.excitation, devices=devices, controller=controller), controller
 
 
 def _in_parallel(plant, dampers):
@@ -346,17 +381,52 @@ def run(setup: StructureSetup, strategies: list[str], progress=None) -> StudyRes
     StudyResult
         ``data = {"units": "SI", "cases": {strategy: {"peaks": …, "rms": …}}, "provenance": …}``.
     """
-    cases = {}
+    cases, criteria = {}, {}
+    uncontrolled = _history(setup, modal_response(setup.bare_structure.state_space(), setup.excitation), {})
     for strategy in strategies:
         if progress is not None:
             progress(strategy)
-        response = _run_one(setup, strategy)
+        response, controller = _run_one(setup, strategy)
         names = [name for name in response.channels if not name.endswith("_command")]
         cases[strategy] = {"peaks": response.peaks(names), "rms": response.rms(names)}
+        if setup.criteria is not None:
+            criteria[strategy] = _criteria(setup, _history(setup, response, _strokes(setup)), uncontrolled, controller)
     details = provenance(setup.excitation, structure=setup.structure.name, dofs=setup.structure.n_dofs,
                          coordinates=setup.structure.n_coordinates,
                          nonlinear_coordinates=setup.nonlinear_structure.n_coordinates,
                          viscous_dampers={k: v[1] for k, v in setup.structure.viscous_dampers.items()},
                          mr_dampers=[d.name for d in setup.dampers], strategies=list(strategies))
-    return StudyResult(name="simulate", data={"units": "SI", "cases": cases, "provenance": details},
-                       provenance=details)
+    data = {"units": "SI", "cases": cases, **({"criteria": criteria} if criteria else {}), "provenance": details}
+    return StudyResult(name="simulate", data=data, provenance=details)
+
+
+def _strokes(setup: StructureSetup) -> dict[str, str]:
+    """Each device's force channel → its stroke channel."""
+    strokes = {f"f_{name}": f"stroke_{name}" for name in setup.structure.viscous_dampers}
+    strokes.update({f"f_{damper.name}": f"stroke_f_{damper.name}" for damper in setup.dampers})
+    return strokes
+
+
+def _history(setup: StructureSetup, response, strokes: dict[str, str]) -> ResponseHistory | None:
+    """The run's responses as the benchmark criteria read them (None without ``[criteria]``)."""
+    if setup.criteria is None:
+        return None
+    dofs = list(setup.structure.dofs)
+
+    def rows(names):
+        return np.array([response[name] for name in names]).reshape(len(names), len(response.time))
+
+    return ResponseHistory(float(response.time[1] - response.time[0]), drifts=rows(list(setup.structure.drifts)),
+                           accelerations=rows([f"a_{d}" for d in dofs]), displacements=rows([f"x_{d}" for d in dofs]),
+                           velocities=rows([f"v_{d}" for d in dofs]), base_shear=rows(["base_shear"]),
+                           forces=rows(list(strokes)), strokes=rows(list(strokes.values())),
+                           stroke_rates=rows([f"{name}_dot" for name in strokes.values()]))
+
+
+def _criteria(setup: StructureSetup, history, uncontrolled, controller) -> dict[str, float]:
+    devices = setup.viscous_count + sum(damper.count for damper in setup.dampers)
+    sensors = 0 if controller is None else len(controller.system.input_labels)
+    states = 0 if controller is None else controller.system.nstates
+    return evaluation_criteria([history], [uncontrolled], story_heights=setup.criteria.story_heights,
+                               seismic_weight=setup.criteria.seismic_weight, devices=devices, sensors=sensors,
+                               controller_states=states)
