@@ -186,3 +186,23 @@ between = [1, 0]
     bare = tmp_path / "bare.toml"
     bare.write_text(config.read_text().replace("coefficient = 2000.0", "coefficient = 0.0"))
     assert workflow.run(*workflow.load(bare)[:2]).data["criteria"]["none"]["peak_drift"] == pytest.approx(1.0)
+
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "six-story" / "six-story.toml"
+
+
+def test_the_six_story_example_runs_every_law():
+    """Four dampers (two in each of stories 1 and 2) under every law. An MR damper nearly always
+    removes energy (its force opposes its stroke rate but for the hysteretic lag at reversals), so
+    maximum energy dissipation stays within a few per cent of passive-on, as Jansen and Dyke found."""
+    setup, strategies, _ = workflow.load(EXAMPLE)
+    assert set(strategies) == {"passive-off", "passive-on", "clipped-optimal", "lyapunov", "maximum-energy",
+                               "bang-bang"}
+    result = workflow.run(setup, strategies)
+    criteria = result.data["criteria"]
+    for strategy in strategies:
+        assert all(np.isfinite(value) for value in criteria[strategy].values()), strategy
+        assert criteria[strategy]["devices"] == 4.0
+    assert criteria["maximum-energy"]["peak_drift"] == pytest.approx(criteria["passive-on"]["peak_drift"], rel=0.03)
+    assert criteria["clipped-optimal"]["controller_states"] == 12.0
+    assert criteria["bang-bang"]["controller_states"] == 1.0
