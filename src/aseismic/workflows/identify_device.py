@@ -30,7 +30,7 @@ from aseismic.workflows.config import Section, read_toml
 from aseismic.workflows.identify import _fault_option as fault_option
 from aseismic.workflows.identify import fault_report
 from aseismic.workflows.records import load_source
-from aseismic.workflows.simulate import MODEL_TYPES
+from aseismic.workflows.sections import MODEL_TYPES
 
 __all__ = ["DeviceSetup", "load", "run", "write"]
 

@@ -11,10 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aseismic._validate import positive
-from aseismic.devices import MODEL_CLASSES, preset
 from aseismic.errors import InputError, SimulationError
-from aseismic.excitation import el_centro, load_record
 from aseismic.provenance import provenance
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation.engine import MIN_CONTROLLER_SAMPLES, assemble
@@ -22,16 +19,9 @@ from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_stra
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
 from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.workflows import sections
 from aseismic.workflows import structure as structure_workflow
 from aseismic.workflows.config import Section, read_toml
-
-MODEL_TYPES = {
-    "bingham": MODEL_CLASSES[0], "gamota-filisko": MODEL_CLASSES[1], "bouc-wen": MODEL_CLASSES[2],
-    "modified-bouc-wen": MODEL_CLASSES[3], "generalized": MODEL_CLASSES[4],
-}
-DEFAULT_OUTPUT = "aseismic-out/simulate"
-MIN_RECORD_SAMPLES = 2  # a one-sample record holds no motion (every peak would be 0)
-MAX_GROUND_ACCELERATION = 1e4  # m/s², 1000 g: far above any earthquake; above it the response overflows
 
 
 def _building(section: Section) -> ShearBuilding:
@@ -50,76 +40,18 @@ def _building(section: Section) -> ShearBuilding:
         raise exc.within(section.name) from None
 
 
-def _excitation(section: Section, base: Path):
-    record = section.typed("record", str, "el-centro")
-    if record == "el-centro":
-        motion = el_centro()
-    else:
-        path = Path(record) if Path(record).is_absolute() else base / record
-        dt = section.get("dt")
-        try:
-            motion = load_record(path, format=section.typed("format", str),
-                                 dt=None if dt is None else positive(dt, "dt"), units=section.typed("units", str))
-        except InputError as exc:  # load_record's fields are the excitation's keys
-            raise exc.within(section.name) from None
-    time_scale = positive(section.get("time_scale", 1.0), section.field("time_scale"))
-    amplitude = positive(section.get("amplitude", 1.0), section.field("amplitude"))
-    section.done()
-    if len(motion) < MIN_RECORD_SAMPLES:
-        raise InputError(f"is too short: {len(motion)} sample(s); a record needs at least {MIN_RECORD_SAMPLES}",
-                         field=section.field("record"))
-    peak = motion.peak * amplitude
-    if peak > MAX_GROUND_ACCELERATION:
-        raise InputError(f"gives a peak ground acceleration of {peak:.3g} m/s², above {MAX_GROUND_ACCELERATION:g} "
-                         "(a unit slip? amplitude multiplies the record)", field=section.field("amplitude"))
-    return motion.scaled(amplitude).time_compressed(time_scale)
-
-
-def damper_model(section: Section):
-    """The MR damper model of a ``[device]`` table: its ``preset`` or ``parameters``, with the offset
-    removed when ``remove_offset = true``."""
-    kind = section.typed("type", str, required=True)
-    if kind != "mr-damper":
-        raise InputError(f"unknown device type {kind!r}; only 'mr-damper'", field=section.field("type"))
-    name = section.typed("preset", str)
-    parameters = section.get("parameters")
-    if (name is None) == (parameters is None):
-        raise InputError("give exactly one of 'preset' and 'parameters'", field=section.name)
-    if name is not None:
-        try:
-            model = preset(name)
-        except InputError as exc:
-            raise exc.with_field(section.field("preset")) from None
-    else:
-        model = _explicit_parameters(Section(parameters, section.field("parameters")))
-    if section.typed("remove_offset", bool, False):
-        model = model.with_offset_removed()
-    return model
-
-
-def _explicit_parameters(section: Section):
-    model = section.typed("model", str, required=True)
-    if model not in MODEL_TYPES:
-        raise InputError(f"unknown model {model!r}; choose from {sorted(MODEL_TYPES)}", field=section.field("model"))
-    values = {key: value for key, value in section.table.items() if key != "model"}
-    try:
-        return MODEL_TYPES[model].from_dict(values)
-    except InputError as exc:
-        raise exc.within(section.name) from None
-
-
 def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     """The setup, strategies and output directory a config file describes."""
     path = Path(path)
     table = read_toml(path)
     if structure_workflow.is_structure_config(table):
-        return structure_workflow.load(table, path.parent, _excitation)
+        return structure_workflow.load(table, path.parent)
     root = Section(table, "")
     building = _building(root.section("structure"))
     excitation_section = root.section("excitation")
-    excitation = _excitation(excitation_section, path.parent)
+    excitation = sections.excitation(excitation_section, path.parent)
     device = root.section("device")
-    damper = damper_model(device)
+    damper = sections.damper_model(device)
     floor, v_max = device.typed("floor", int, 1), device.number("v_max", 2.25)
     device.done()
     control = root.section("control")
@@ -129,7 +61,7 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
                 "ideal_active_weights": control.table_of_numbers("ideal_active_weights")}
     control.done()
     output = root.section("output", required=False)
-    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    directory = Path(output.typed("directory", str, sections.DEFAULT_OUTPUT))
     output.done()
     root.done()
     given = {key: value for key, value in settings.items() if value is not None}
@@ -151,7 +83,7 @@ def _check_device_stiffness(setup: SemiActiveSetup, field: str) -> None:
     (RK4 is stable for ``h omega < 2.8``); a stiffer set would diverge while its sub-steps grow
     without bound, so it is refused here."""
     model = setup.damper
-    if not isinstance(model, MODEL_TYPES["bouc-wen"]):
+    if not isinstance(model, sections.MODEL_TYPES["bouc-wen"]):
         return
     stiffness = model.k0 + model.alpha * model.A
     mass = float(np.asarray(setup.building.mass)[setup.floor - 1, setup.floor - 1])

@@ -51,6 +51,7 @@ from aseismic.structures import LinearStructure, RayleighDamping, ground_influen
 from aseismic.studies.result import StudyResult
 from aseismic.units import G
 from aseismic.workflows.config import Section
+from aseismic.workflows.sections import DEFAULT_OUTPUT, damper_model, excitation
 
 PASSIVE = ("none", "passive-off", "passive-on")
 CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang")
@@ -210,8 +211,6 @@ def _within(exc: InputError, prefix: str) -> InputError:
 def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice], int]:
     """The viscous dampers (name → (between, total coefficient)), the MR damper entries, and the
     number of viscous dampers (their counts summed)."""
-    from aseismic.workflows.simulate import damper_model  # the shear-building config's MR damper tables
-
     if isinstance(entries, dict):
         entries = [entries]
     viscous, dampers, viscous_count = {}, [], 0
@@ -241,7 +240,7 @@ def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice],
     return viscous, dampers, viscous_count
 
 
-def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, list[str], Path]:
+def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     """The setup, strategies and output directory of a structure config (see the module docstring).
 
     Parameters
@@ -250,9 +249,6 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
         The config file's content.
     base : pathlib.Path
         The config's folder: relative matrix and record paths are taken from it.
-    section_excitation : callable
-        Reads the ``[excitation]`` section into a ground motion (shared with the shear-building
-        config).
 
     Returns
     -------
@@ -264,12 +260,10 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
     InputError
         Any bad key, named as written (``structure.dofs.roof``, ``device[2].between``, …).
     """
-    from aseismic.workflows.simulate import DEFAULT_OUTPUT
-
     root = Section(table, "")
     structure, modes = _structure(root.section("structure"), base)
     bare = structure
-    excitation = section_excitation(root.section("excitation"), base)
+    motion = excitation(root.section("excitation"), base)
     viscous, dampers, viscous_count = _devices(root.get("device", []), structure)
     structure = structure.with_viscous_dampers(viscous)
     try:
@@ -285,7 +279,7 @@ def load(table: dict, base: Path, section_excitation) -> tuple[StructureSetup, l
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
     root.done()
-    setup = StructureSetup(structure, nonlinear, tuple(dampers), excitation, tuple(strategies), settings, bare,
+    setup = StructureSetup(structure, nonlinear, tuple(dampers), motion, tuple(strategies), settings, bare,
                            criteria, viscous_count)
     return setup, list(strategies), directory
 
