@@ -15,13 +15,13 @@ def compiled_kernels():
     from aseismic.devices import preset, simulate_prescribed, sinusoid
     from aseismic.excitation import el_centro
     from aseismic.semiactive import ConstantVoltage
-    from aseismic.simulation import Attachment, simulate
+    from aseismic.simulation import PlacedDevice, simulate
     from aseismic.simulation.engine import simulate_many
     from aseismic.structures import three_story_mr_benchmark
 
     plant = three_story_mr_benchmark().state_space({"f": 1})
     damper = preset("table-7.2").with_offset_removed()
-    attached = Attachment(damper, "f", "d1", "d1_dot", ConstantVoltage(2.25))
+    attached = PlacedDevice(damper, "f", "d1", "d1_dot", ConstantVoltage(2.25))
     record = el_centro().time_compressed(5)
     simulate(plant, record, devices=[attached], duration=0.01)
     simulate_many([dict(duration=0.01), dict(duration=0.02)], plant=plant, excitation=record, devices=[attached])

@@ -18,10 +18,11 @@ from aseismic.actuators import (
     model_3,
     seed_actuator,
     seed_mass_driver,
+    seed_mass_driver_building,
     seed_tendon,
 )
 from aseismic.errors import InputError
-from aseismic.structures import GROUND_INPUT, three_story_mr_benchmark
+from aseismic.structures import GROUND_INPUT, ShearBuilding, three_story_mr_benchmark
 
 
 @pytest.fixture(scope="module")
@@ -31,7 +32,7 @@ def actuator():
 
 def _mechanisms():
     return {"bracing": active_bracing(three_story_mr_benchmark()), "tendon": seed_tendon().mechanism(),
-            "mass-driver": seed_mass_driver().mechanism()}
+            "mass-driver": seed_mass_driver().mechanism(seed_mass_driver_building())}
 
 
 def _assert_same_roots(computed, expected, rtol):
@@ -67,26 +68,26 @@ def test_tendon_model_1_is_eq_3_36_with_its_signs_restored(actuator):
 
 def test_mass_driver_model_1_is_eq_3_46_with_its_signs_restored(actuator):
     """z1 = [x1 x2 ẋ1 ẋ2 f]; eq. 3.45's stroke feedback is A²(ẋ2 − ẋ1), a velocity."""
-    d = seed_mass_driver()
-    big, small, k1, k2, c1, c2 = d.mass, d.driver_mass, d.stiffness, d.driver_stiffness, d.damping, d.driver_damping
+    d, b = seed_mass_driver(), seed_mass_driver_building()
+    big, small, k1, k2, c1, c2 = b.mass[0, 0], d.moving_mass, b.stiffness[0, 0], d.stiffness, b.damping[0, 0], d.damping
     command, position, velocity, leak = _actuator_terms(actuator)
     expected = np.array([
         [0, 0, 1, 0, 0], [0, 0, 0, 1, 0],
         [-(k1 + k2) / big, k2 / big, -(c1 + c2) / big, c2 / big, -1 / big],
         [k2 / small, -k2 / small, c2 / small, -c2 / small, 1 / small],
         [position, -position, velocity, -velocity, -leak]])
-    system = model_1(d.mechanism(), actuator)
+    system = model_1(d.mechanism(b), actuator)
     np.testing.assert_allclose(system.A, expected, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(np.asarray(system.B)[:, 1], [0, 0, 0, 0, command], rtol=1e-12)
 
 
 def test_mass_driver_model_2_is_eq_3_49_and_3_50(actuator):
     """d1 = Aγk_q/k_c and d2 = A²/k_c (per unit stroke at unity feedback) enter as extra stiffness and damping."""
-    d = seed_mass_driver()
-    big, small, k1, k2, c1 = d.mass, d.driver_mass, d.stiffness, d.driver_stiffness, d.damping
+    d, b = seed_mass_driver(), seed_mass_driver_building()
+    big, small, k1, k2, c1 = b.mass[0, 0], d.moving_mass, b.stiffness[0, 0], d.stiffness, b.damping[0, 0]
     d1 = actuator.gain * actuator.force_gain * actuator.position_feedback
     d2 = actuator.velocity_damping
-    system = model_2(d.mechanism(), actuator)
+    system = model_2(d.mechanism(b), actuator)
     expected = np.array([[0, 0, 1, 0], [0, 0, 0, 1],
                          [-(k1 + k2 + d1) / big, (k2 + d1) / big, -(c1 + d2) / big, d2 / big],
                          [(k2 + d1) / small, -(k2 + d1) / small, d2 / small, -d2 / small]])
@@ -124,8 +125,9 @@ def test_structure_poles_are_zeros_of_g_fu_and_cancel_in_g_xu(actuator, name):
 
 def test_an_undamped_structure_takes_no_force_at_its_natural_frequencies(actuator):
     """Section 3.4: "the actuator cannot apply a force at the natural frequencies of an undamped structure"."""
-    driver = replace(seed_mass_driver(), damping=0.0, driver_damping=0.0)
-    mechanism = driver.mechanism()
+    building = seed_mass_driver_building()
+    undamped = ShearBuilding(building.mass, np.zeros((1, 1)), building.stiffness)
+    mechanism = replace(seed_mass_driver(), damping=0.0).mechanism(undamped)
     omega = 2 * np.pi * mechanism.natural_frequencies_hz()
     g_fu = model_1(mechanism, actuator)[FORCE, COMMAND]
     at_resonance = np.abs(g_fu.frequency_response(omega).complex)

@@ -67,9 +67,40 @@ def test_model_2_is_model_1_with_an_incompressible_fluid(actuator):
         np.testing.assert_allclose(full[row, 1], limit[row, 1], rtol=2e-3)
 
 
-@pytest.mark.parametrize("change, field", [(dict(area=-1.0), "area"), (dict(gain=0.0), "gain"),
-                                           (dict(force_feedback=-1.0), "force_feedback")])
+@pytest.mark.parametrize("change, field", [(dict(area=-1.0), "actuator.area"), (dict(gain=0.0), "actuator.gain"),
+                                           (dict(force_feedback=-1.0), "actuator.force_feedback"),
+                                           (dict(valve_bandwidth_hz=-1.0), "actuator.valve_bandwidth_hz")])
 def test_bad_actuator_parameters_are_named(actuator, change, field):
     with pytest.raises(InputError) as error:
         replace(actuator, **change)
     assert error.value.field == field
+
+
+@pytest.mark.parametrize("option", ["valve_bandwidth_hz", "differentiator_hz"])
+def test_a_lagged_actuator_has_no_force_law(actuator, option):
+    """The spool and the differentiator are states: ḟ is no law in (u, x, ẋ, f)."""
+    with pytest.raises(InputError) as error:
+        replace(actuator, velocity_feedback=1.0, **{option: 100.0}).force_rate()
+    assert error.value.field == f"actuator.{option}"
+
+
+def test_a_fast_valve_and_differentiator_approach_the_ideal_model_1(actuator):
+    """Model 1 with the spool lag and the analog differentiator tends to eq. 3.7's as their corners
+    rise: the options add states, not other physics."""
+    mechanism = seed_tendon().mechanism()
+    ideal = replace(actuator, velocity_feedback=2.0)
+    lagged = replace(ideal, valve_bandwidth_hz=1e6, differentiator_hz=1e6)
+    system = model_1(mechanism, lagged)
+    assert system.state_labels[-3:] == ["spool", "f", "z"]
+    omega = 2 * np.pi * np.array([1.0, 5.0, 20.0, 80.0])
+    np.testing.assert_allclose(system.frequency_response(omega, squeeze=False).complex,
+                               model_1(mechanism, ideal).frequency_response(omega, squeeze=False).complex, rtol=1e-3)
+
+
+def test_a_recalibrated_sensor_keeps_the_identified_ratios(actuator):
+    """K_f and τ stay; the loop stiffness K_f γ α and C_a = K_f (A/k_q) α scale with α."""
+    other = actuator.with_sensor_gain(3.0 * actuator.position_feedback)
+    assert other.force_gain == pytest.approx(actuator.force_gain, rel=1e-12)
+    assert other.time_constant == pytest.approx(actuator.time_constant, rel=1e-12)
+    assert other.loop_stiffness == pytest.approx(3.0 * actuator.loop_stiffness, rel=1e-12)
+    assert other.velocity_damping == pytest.approx(3.0 * actuator.velocity_damping, rel=1e-12)

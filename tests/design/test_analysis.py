@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver
+from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver, seed_mass_driver_building
 from aseismic.design import H2Problem, close_loop, h2_design, is_stable, loop_gain, modal_properties, rms_response
 from aseismic.errors import DesignError, InputError
 
@@ -21,7 +21,7 @@ def sdof():
 
 @pytest.fixture(scope="module")
 def driver():
-    plant = model_2(seed_mass_driver().mechanism(), seed_actuator())
+    plant = model_2(seed_mass_driver().mechanism(seed_mass_driver_building()), seed_actuator())
     problem = H2Problem(plant, "u", "xg_dd", ["x1", "xp", "a1", "a2", "f"], {"a1": 1.0}, control_weight=1.0,
                         relative_weight=5.0, noise={"f": 3e4})
     return plant, h2_design(problem).controller
@@ -35,7 +35,7 @@ def test_sdof_rms_is_the_closed_form():
 
 
 def test_closed_loop_rms_is_the_integral_of_the_spectrum():
-    plant = model_1(seed_mass_driver().mechanism(), seed_actuator())
+    plant = model_1(seed_mass_driver().mechanism(seed_mass_driver_building()), seed_actuator())
     problem = H2Problem(plant, "u", "xg_dd", ["x1", "xp", "a1", "a2", "f"], {"a1": 1.0}, control_weight=1.0,
                         relative_weight=5.0, noise={"f": 3e4})
     system = close_loop(plant, h2_design(problem).controller)

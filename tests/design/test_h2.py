@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
-from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver, seed_tendon
+from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver, seed_mass_driver_building, seed_tendon
 from aseismic.design import H2Problem, close_loop, h2_design, is_stable
 from aseismic.errors import DesignError, InputError
 from aseismic.excitation.kanai_tajimi import kanai_tajimi, kanai_tajimi_spectrum
@@ -49,7 +49,8 @@ MASS_DRIVER_NOISE = {"f": (LBF / INCH) ** 2}
 
 
 def _problems():
-    tendon, driver, actuator = seed_tendon().mechanism(), seed_mass_driver().mechanism(), seed_actuator()
+    tendon, actuator = seed_tendon().mechanism(), seed_actuator()
+    driver = seed_mass_driver().mechanism(seed_mass_driver_building())
     return {
         "tendon model 1, displacement": H2Problem(model_1(tendon, actuator), "u", "xg_dd", ["xp", "a1"], {"x1": 1.0},
                                                   control_weight=1e-8, relative_weight=5.0),

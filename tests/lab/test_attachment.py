@@ -12,7 +12,7 @@ from aseismic.errors import InputError
 from aseismic.lab.damper_rig import STEP, DspControl, simulate
 from aseismic.lab.in_place import table_drive
 from aseismic.lab.presets import notre_dame_bracing, notre_dame_damper
-from aseismic.lab.rig import Attachment
+from aseismic.lab.rig import CompliantAttachment
 from aseismic.semiactive import ConstantVoltage
 
 STIFFNESS, MASS = 1.25e6, 2.0
@@ -20,7 +20,7 @@ STIFFNESS, MASS = 1.25e6, 2.0
 
 
 def _attached(rig, stiffness=STIFFNESS, mass=MASS):
-    return dataclasses.replace(rig, attachment=Attachment(stiffness, mass))
+    return dataclasses.replace(rig, attachment=CompliantAttachment(stiffness, mass))
 
 
 @pytest.fixture(scope="module")
@@ -101,9 +101,9 @@ def test_halving_the_step_changes_the_peaks_by_under_0_1_percent(damper_rig, dri
 
 
 @pytest.mark.parametrize("call, field", [
-    (lambda: Attachment(stiffness=0.0, mass=MASS), "attachment.stiffness"),
-    (lambda: Attachment(stiffness=STIFFNESS, mass=-1.0), "attachment.mass"),
-    (lambda: Attachment(stiffness=np.nan, mass=MASS), "attachment.stiffness"),
+    (lambda: CompliantAttachment(stiffness=0.0, mass=MASS), "attachment.stiffness"),
+    (lambda: CompliantAttachment(stiffness=STIFFNESS, mass=-1.0), "attachment.mass"),
+    (lambda: CompliantAttachment(stiffness=np.nan, mass=MASS), "attachment.stiffness"),
     (lambda: _attached(notre_dame_bracing(), mass=1e3), "attachment.mass"),
     (lambda: dataclasses.replace(notre_dame_bracing(), attachment=(STIFFNESS, MASS)), "rig.attachment"),
 ])

@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from aseismic.actuators import HydraulicActuator
 from aseismic.errors import InputError
 from aseismic.lab import nceer
 from aseismic.lab.presets import SOURCES, notre_dame_amd, preset, with_parameters
-from aseismic.lab.rig import ServoActuator, Tendons
+from aseismic.lab.rig import Tendons
 from aseismic.units import INCH, LBF
 
 
@@ -111,22 +112,23 @@ def test_static_stroke_per_volt_with_position_and_pressure_feedback(rig):
     """At 0 Hz (table fixed) c = γ (u − g_x x_a − δ f_a), f_a = K_f c = k x_a: x_a/u =
     K_f γ / (k (1 + K_f γ δ) + K_f γ g_x); without velocity feedback there is no differentiator state."""
     act = rig.actuator
-    plain = dataclasses.replace(rig, actuator=dataclasses.replace(act, velocity_gain=0.0, pressure_gain=0.0))
+    plain = dataclasses.replace(rig, actuator=dataclasses.replace(act, velocity_feedback=0.0, force_feedback=0.0))
     assert "z" not in plain.plant().state_labels and "z" in rig.plant().state_labels
     k = _stiffness_at_the_frame(rig)
     for found in (plain, rig):
         a = found.actuator
         plant = found.plant(attached=True, table_locked=True)
         static = plant(0.0).real[list(plant.output_labels).index("x_a"), 1]
-        gain = a.force_gain * a.position_gain
-        np.testing.assert_allclose(static, gain / (k * (1 + gain * a.pressure_gain) + gain * a.sensor_gain), rtol=1e-8)
+        gain = a.force_gain * a.gain
+        expected = gain / (k * (1 + gain * a.force_feedback) + gain * a.position_feedback)
+        np.testing.assert_allclose(static, expected, rtol=1e-8)
 
 
 @pytest.mark.parametrize("build, field", [
     (lambda: Tendons(1e6, math.radians(95), 100.0), "tendons.angle"),
     (lambda: Tendons(-1.0, 0.5, 100.0), "tendons.stiffness"),
-    (lambda: ServoActuator(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, velocity_gain=1e-3), "actuator.differentiator_hz"),
-    (lambda: ServoActuator(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, pressure_gain=-1.0), "actuator.pressure_gain"),
+    (lambda: HydraulicActuator(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, valve_bandwidth_hz=-1.0), "actuator.valve_bandwidth_hz"),
+    (lambda: HydraulicActuator(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, force_feedback=-1.0), "actuator.force_feedback"),
     (lambda: dataclasses.replace(notre_dame_amd(), tendons=Tendons(1e6, 0.5, 100.0)), "rig.tendons"),
 ])
 def test_bad_parts_are_refused_naming_the_field(build, field):

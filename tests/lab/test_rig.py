@@ -55,7 +55,7 @@ def test_static_force_of_the_position_loop(rig):
     flexibility = np.linalg.inv(k)[0, 0]
     static = plant(0.0)
     outputs = list(plant.output_labels)
-    expected_f = act.force_gain * act.position_gain / (1 + act.loop_stiffness * flexibility)
+    expected_f = act.force_gain * act.gain / (1 + act.loop_stiffness * flexibility)
     np.testing.assert_allclose(static[outputs.index("f"), 1].real, expected_f, rtol=1e-9)
     np.testing.assert_allclose(static[outputs.index("x1"), 1].real, flexibility * expected_f, rtol=1e-9)
     assert static[outputs.index("x1"), 1].real > 0
@@ -81,7 +81,7 @@ def test_the_table_dips_at_the_structures_resonances(rig):
 
 def test_calibrations_reach_their_targets(rig):
     tuned, found = calibrate_sensor_gain(rig, 41.5, 2)
-    assert found.parameter == "actuator.sensor_gain" and found.achieved == pytest.approx(41.5, abs=0.01)
+    assert found.parameter == "actuator.position_feedback" and found.achieved == pytest.approx(41.5, abs=0.01)
     assert attached_peaks(tuned)[2] == pytest.approx(41.5, abs=0.01)
     lines = np.arange(1, 1001) * 0.1
     tuned, found = calibrate_table(tuned, "a3", 2.32, 0.922, lines)
@@ -133,7 +133,7 @@ def test_sensor_gain_scales_to_ten_volts(rig):
 
 
 def test_replacing_a_parameter_rebuilds_the_plant(rig):
-    stiffer = dataclasses.replace(rig, actuator=dataclasses.replace(rig.actuator, sensor_gain=20.0))
+    stiffer = dataclasses.replace(rig, actuator=rig.actuator.with_sensor_gain(20.0))
     assert attached_peaks(stiffer)[0] > attached_peaks(rig)[0]
 
 
@@ -159,7 +159,7 @@ def test_a_clamped_mass_driver_is_mass_on_floor_3(mass_driver_rig):
 def test_the_mass_drivers_position_loop_holds_its_stroke_at_one_over_g_x(mass_driver_rig):
     rig = mass_driver_rig
     stroke = rig.frequency_response(["x_a"], "u", [0.01])[0, 0]
-    assert stroke.real == pytest.approx(1.0 / rig.actuator.sensor_gain, rel=1e-3)
+    assert stroke.real == pytest.approx(1.0 / rig.actuator.position_feedback, rel=1e-3)
     assert rig.stroke == "x_a" and rig.channels == ("a_m", "a1", "a2", "a3")
 
 

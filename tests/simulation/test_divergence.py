@@ -15,7 +15,7 @@ from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation import Response
-from aseismic.simulation.engine import Attachment, assemble, simulate, simulate_batch
+from aseismic.simulation.engine import PlacedDevice, assemble, simulate, simulate_batch
 from aseismic.structures import ShearBuilding
 from aseismic.structures.shear_building import story_stiffness
 
@@ -28,7 +28,7 @@ def light_building(c0: float):
     building = ShearBuilding(mass=[LIGHT] * FLOORS, stiffness=story_stiffness([1e5] * FLOORS),
                              damping=story_stiffness([50.0] * FLOORS))
     plant = building.state_space({f"f{i}": i for i in range(1, 5)})
-    devices = [Attachment(BinghamParameters(f_f=670.0, c0=c0, f0=0.0), f"f{i}", f"d{i}", f"d{i}_dot",
+    devices = [PlacedDevice(BinghamParameters(f_f=670.0, c0=c0, f0=0.0), f"f{i}", f"d{i}", f"d{i}_dot",
                           ConstantVoltage(2.25)) for i in range(1, 5)]
     return plant, devices
 

@@ -9,7 +9,7 @@ from aseismic.devices import preset
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulation import DEFAULT_STEP, Attachment, Controller, simulate
+from aseismic.simulation import DEFAULT_STEP, Controller, PlacedDevice, simulate
 from aseismic.simulation.reference import simulate_reference
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
@@ -130,7 +130,7 @@ def test_every_damper_model_runs_in_the_loop(name):
     building = three_story_mr_benchmark()
     plant = building.state_space({"f": 1})
     record = el_centro().time_compressed(5)
-    damper = Attachment(preset(name), "f", "d1", "d1_dot", ConstantVoltage(1.5))
+    damper = PlacedDevice(preset(name), "f", "d1", "d1_dot", ConstantVoltage(1.5))
     response = simulate(plant, record, devices=[damper], duration=3.0)
     bare = simulate(building.state_space(), record, duration=3.0)
     assert np.all(np.isfinite(response["f"]))
@@ -144,8 +144,8 @@ def test_two_devices_match_the_reference():
     plant = building.state_space({"f1": 1, "f2": 2})
     record = el_centro().time_compressed(5)
     model = preset("table-7.2").with_offset_removed()
-    devices = [Attachment(model, "f1", "d1", "d1_dot", ConstantVoltage(2.25)),
-               Attachment(model, "f2", "d2", "d2_dot", ConstantVoltage(0.5))]
+    devices = [PlacedDevice(model, "f1", "d1", "d1_dot", ConstantVoltage(2.25)),
+               PlacedDevice(model, "f2", "d2", "d2_dot", ConstantVoltage(0.5))]
     fast = simulate(plant, record, devices=devices, duration=0.6)
     slow = simulate_reference(plant, record, devices=devices, duration=0.6)
     for channel in ("x3", "a3", "f1", "f2", "f2_command"):
@@ -154,10 +154,10 @@ def test_two_devices_match_the_reference():
 
 def test_attachments_are_checked():
     with pytest.raises(InputError) as error:
-        Attachment("table-7.2", "f", "d1", "d1_dot")
+        PlacedDevice("table-7.2", "f", "d1", "d1_dot")
     assert error.value.field == "model"
     with pytest.raises(InputError) as error:
-        Attachment(preset("table-7.2"), "f", "d1", "d1_dot", law=2.25)
+        PlacedDevice(preset("table-7.2"), "f", "d1", "d1_dot", law=2.25)
     assert error.value.field == "law"
     with pytest.raises(InputError) as error:
         simulate(three_story_mr_benchmark().state_space({"f": 1}), el_centro(), devices=["damper"])

@@ -6,7 +6,7 @@ import pytest
 from aseismic.devices import preset
 from aseismic.excitation import el_centro
 from aseismic.semiactive import ConstantVoltage
-from aseismic.simulation import Attachment, simulate
+from aseismic.simulation import PlacedDevice, simulate
 from aseismic.structures import three_story_mr_benchmark
 
 
@@ -30,7 +30,7 @@ def test_predictor_corrector_converges_at_second_order(name):
     model = preset(name)
     if name == "table-7.2":
         model = model.with_offset_removed()
-    damper = Attachment(model, "f", "d1", "d1_dot", ConstantVoltage(1.5))
+    damper = PlacedDevice(model, "f", "d1", "d1_dot", ConstantVoltage(1.5))
 
     def run(step):
         response = simulate(plant, record, devices=[damper], step=step, duration=1.0)

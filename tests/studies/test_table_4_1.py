@@ -76,7 +76,7 @@ def test_uncontrolled_accelerations_within_10_percent(result):
 
 def test_calibrations_are_stated_and_reached(result):
     calibrations = {c["parameter"]: c for c in result.data["calibrations"]}
-    assert set(calibrations) == {"actuator.sensor_gain", "table.bandwidth_hz"}
+    assert set(calibrations) == {"actuator.position_feedback", "table.bandwidth_hz"}
     for found in calibrations.values():
         assert found["achieved"] == pytest.approx(found["printed"], rel=1e-6)
     sources = result.data["rig_sources"]

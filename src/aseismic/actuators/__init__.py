@@ -11,9 +11,10 @@ from aseismic.actuators.configurations import MassDriver, Tendon, active_bracing
 from aseismic.actuators.csi import MODELS, csi_models, dc_force_gain, model_1, model_2, model_3
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
 from aseismic.actuators.mechanism import Mechanism
-from aseismic.actuators.presets import seed_actuator, seed_mass_driver, seed_tendon
+from aseismic.actuators.presets import seed_actuator, seed_mass_driver, seed_mass_driver_building, seed_tendon
 from aseismic.signals import COMMAND, FORCE
 
 __all__ = ["COMMAND", "FORCE", "MODELS", "ClosedLoopActuator", "ForceLaw", "HydraulicActuator", "MassDriver",
            "Mechanism", "Tendon", "active_bracing", "building_alone", "csi_models", "dc_force_gain", "model_1",
-           "model_2", "model_3", "seed_actuator", "seed_mass_driver", "seed_tendon"]
+           "model_2", "model_3", "seed_actuator", "seed_mass_driver",
+           "seed_mass_driver_building", "seed_tendon"]

@@ -98,40 +98,85 @@ class Tendon:
 
 @dataclass(frozen=True)
 class MassDriver:
-    """Single-story building with an active mass driver (seed Fig. 3.13), SI units.
+    """An active mass driver (seed Fig. 3.13, ch. 6): the actuator pushes its ``moving_mass`` against
+    the floor it rides on, which carries the driver's ``fixed_mass``; the moving mass rides on a
+    suspension of ``stiffness`` k2 and ``damping`` c2 along the stroke ``xp = x_m − x_floor``
+    (eqs. 3.43–3.44).
 
-    ``mass`` M, ``damping`` c1, ``stiffness`` k1 of the building; ``driver_mass`` m,
-    ``driver_damping`` c2, ``driver_stiffness`` k2 of the moving mass's suspension.
+    Parameters
+    ----------
+    moving_mass : float
+        m (kg): the piston, rod and the mass it moves.
+    fixed_mass : float
+        The cylinder and mounts (kg), carried by the floor; default 0 (counted in the floor's mass).
+    stiffness : float
+        k2 (N/m), default 0.
+    damping : float
+        c2 (N·s/m), default 0.
+
+    Raises
+    ------
+    InputError
+        Naming the field (``mass_driver.moving_mass``, …) for a non-positive moving mass or a
+        negative fixed mass, stiffness or damping.
+
+    Examples
+    --------
+    >>> from aseismic.structures import ShearBuilding
+    >>> driver = MassDriver(moving_mass=5.0, stiffness=2e3)
+    >>> driver.mechanism(ShearBuilding([[250.0]], [[50.0]], [[5e5]])).coordinates
+    ('x1', 'x2')
     """
 
-    mass: float
-    damping: float
-    stiffness: float
-    driver_mass: float
-    driver_damping: float
-    driver_stiffness: float
+    moving_mass: float
+    fixed_mass: float = 0.0
+    stiffness: float = 0.0
+    damping: float = 0.0
 
     def __post_init__(self):
-        for name in ("mass", "stiffness", "driver_mass"):
-            positive(getattr(self, name), name)
-        for name in ("damping", "driver_damping", "driver_stiffness"):
-            non_negative(getattr(self, name), name)
+        positive(self.moving_mass, "mass_driver.moving_mass")
+        for name in ("fixed_mass", "stiffness", "damping"):
+            non_negative(getattr(self, name), f"mass_driver.{name}")
 
-    def mechanism(self) -> Mechanism:
-        """Coordinates (x1, x2): building and moving mass (eqs. 3.43–3.44); extra outputs the stroke
-        ``xp = x2 − x1`` and its rate ``vp``."""
-        stroke = np.array([-1.0, 1.0])
+    def mechanism(self, building: ShearBuilding) -> Mechanism:
+        """The driver on the top floor of ``building`` (eqs. 3.43–3.44 for one story).
+
+        Parameters
+        ----------
+        building : ShearBuilding
+            n floors; the driver's fixed mass is added to floor n.
+
+        Returns
+        -------
+        Mechanism
+            Coordinates ``x1..xn`` (the floors) and ``x<n+1>`` (the moving mass), relative to the
+            ground; the force pushes the moving mass against floor n; extra outputs the stroke
+            ``xp = x<n+1> − xn`` and its rate ``vp``.
+
+        Raises
+        ------
+        InputError
+            On ``building`` for something that is not a ShearBuilding.
+
+        Examples
+        --------
+        >>> from aseismic.actuators import seed_mass_driver, seed_mass_driver_building
+        >>> seed_mass_driver().mechanism(seed_mass_driver_building()).stroke
+        'xp'
+        """
+        if not isinstance(building, ShearBuilding):
+            raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
+        n = building.n
+        stroke = np.zeros(n + 1)
+        stroke[n - 1], stroke[n] = -1.0, 1.0
         spring = np.outer(stroke, stroke)
-        floor = np.diag([1.0, 0.0])
+        mass, damping, stiffness = (np.zeros((n + 1, n + 1)) for _ in range(3))
+        mass[:n, :n], damping[:n, :n], stiffness[:n, :n] = building.mass, building.damping, building.stiffness
+        mass[n - 1, n - 1] += self.fixed_mass
+        mass[n, n] = self.moving_mass
         return Mechanism(
-            "active-mass-driver", ("x1", "x2"), np.diag([self.mass, self.driver_mass]),
-            self.damping * floor + self.driver_damping * spring,
-            self.stiffness * floor + self.driver_stiffness * spring,
+            f"{building.name}-active-mass-driver", tuple(f"x{i}" for i in range(1, n + 2)), mass,
+            damping + self.damping * spring, stiffness + self.stiffness * spring,
             force=stroke, stroke="xp", stroke_rate="vp",
-            outputs={"xp": (stroke, np.zeros(2)), "vp": (np.zeros(2), stroke)},
+            outputs={"xp": (stroke, np.zeros(n + 1)), "vp": (np.zeros(n + 1), stroke)},
         )
-
-    def building_alone(self) -> Mechanism:
-        """The building with the mass driver removed (the seed's uncontrolled case)."""
-        return Mechanism("mass-driver-removed", ("x1",), [[self.mass]], [[self.damping]], [[self.stiffness]],
-                         force=[0.0], stroke="x1", stroke_rate="v1")

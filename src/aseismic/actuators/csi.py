@@ -49,15 +49,17 @@ def _named(system: ct.StateSpace, a, b, c, d, model: int, states) -> ct.StateSpa
 
 
 def model_1(mechanism: Mechanism, actuator: Actuator) -> ct.StateSpace:
-    """Full actuator dynamics and CSI; states: the mechanism's, then the force ``f``."""
+    """Full actuator dynamics and CSI; states: the mechanism's, then the actuator's
+    (:meth:`~aseismic.actuators.hydraulic.HydraulicActuator.close_around`: the force ``f``, and the
+    spool and differentiator states where the actuator has them)."""
     system, a, b_g, b_f, c, d_g, d_f, stroke, rate = _parts(mechanism)
-    law = _check(actuator).force_rate()
-    n = a.shape[0]
-    a1 = np.vstack([np.hstack([a, b_f]), np.r_[_law_row(law, stroke, rate), law.force]])
-    b1 = np.vstack([np.hstack([b_g, np.zeros((n, 1))]), [0.0, law.command]])
-    c1 = np.vstack([np.hstack([c, d_f]), np.r_[np.zeros(n), 1.0]])
+    a1, command, added = _check(actuator).close_around(a, b_f[:, 0], stroke, rate)
+    n, size = a.shape[0], a1.shape[0]
+    force = np.eye(size)[n + added.index(FORCE)]
+    b1 = np.column_stack([np.r_[b_g[:, 0], np.zeros(size - n)], command])
+    c1 = np.vstack([np.hstack([c, np.zeros((c.shape[0], size - n))]) + d_f @ force[None, :], force])
     d1 = np.vstack([np.hstack([d_g, np.zeros_like(d_g)]), [0.0, 0.0]])
-    return _named(system, a1, b1, c1, d1, 1, system.state_labels + [FORCE])
+    return _named(system, a1, b1, c1, d1, 1, system.state_labels + added)
 
 
 def model_2(mechanism: Mechanism, actuator: Actuator) -> ct.StateSpace:

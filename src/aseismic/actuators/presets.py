@@ -23,6 +23,7 @@ import math
 
 from aseismic.actuators.configurations import MassDriver, Tendon
 from aseismic.actuators.hydraulic import HydraulicActuator
+from aseismic.structures import ShearBuilding
 from aseismic.units import INCH, LBF
 
 LB_S2_PER_IN = LBF / INCH  # kg per lb·s²/in
@@ -36,6 +37,7 @@ SERVO_GAIN = 2.5  # γ
 DISPLACEMENT_SENSOR = 1.0 / INCH  # V/m: 1 V/in (chosen, see above)
 PISTON_AREA = math.pi * (0.0381 / 2) ** 2  # m², 3.81 cm bore (chosen)
 BULK_MODULUS = 1.38e9  # Pa (chosen)
+_EXAMPLE_3_MASS = 1.4 * LB_S2_PER_IN  # kg: M of Example 3
 
 
 def seed_actuator() -> HydraulicActuator:
@@ -52,8 +54,13 @@ def seed_tendon() -> Tendon:
                   frame_mass=0.417 * LB_S2_PER_IN)
 
 
+def seed_mass_driver_building() -> ShearBuilding:
+    """Example 3's building: the 7 Hz single-story test structure (M, c1, k1; the driver's fixed
+    parts counted in M)."""
+    return ShearBuilding(mass=[[_EXAMPLE_3_MASS]], damping=[[1.75 * LB_S_PER_IN]], stiffness=[[2850 * LB_PER_IN]],
+                         name="mass-driver-building")
+
+
 def seed_mass_driver() -> MassDriver:
-    """Example 3: the 7 Hz single-story test structure with a 2% mass driver tuned to it, c2 = 0."""
-    mass = 1.4 * LB_S2_PER_IN
-    return MassDriver(mass=mass, damping=1.75 * LB_S_PER_IN, stiffness=2850 * LB_PER_IN,
-                      driver_mass=0.02 * mass, driver_damping=0.0, driver_stiffness=57 * LB_PER_IN)
+    """Example 3's driver: a 2 % moving mass on a suspension tuned to the building, c2 = 0."""
+    return MassDriver(moving_mass=0.02 * _EXAMPLE_3_MASS, stiffness=57 * LB_PER_IN)

@@ -67,7 +67,7 @@ def calibrate_sensor_gain(rig: Rig, peak_hz: float, peak: int, bracket=(1.0, 100
     number = _validate.integer_in(peak, 0, 20, "peak")
 
     def with_gain(gain):
-        return dataclasses.replace(rig, actuator=dataclasses.replace(rig.actuator, sensor_gain=float(gain)))
+        return dataclasses.replace(rig, actuator=rig.actuator.with_sensor_gain(float(gain)))
 
     def miss(log_gain):
         peaks = attached_peaks(with_gain(np.exp(log_gain)))
@@ -78,7 +78,7 @@ def calibrate_sensor_gain(rig: Rig, peak_hz: float, peak: int, bracket=(1.0, 100
 
     gain = float(np.exp(_root(miss, np.log(bracket), "calibrate.peak_hz")))
     found = with_gain(gain)
-    return found, Calibration("actuator.sensor_gain", gain, "V/m", f"attached peak {number + 1} of ẍg → ẍa1 (Hz)",
+    return found, Calibration("actuator.position_feedback", gain, "V/m", f"attached peak {number + 1} of ẍg → ẍa1 (Hz)",
                               target, float(attached_peaks(found)[number]))
 
 

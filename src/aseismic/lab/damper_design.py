@@ -27,7 +27,7 @@ from aseismic.identify.linear import LinearIdentification
 from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
 from aseismic.semiactive import ClippedOptimal
 from aseismic.signals import FORCE, GROUND_ACCELERATION
-from aseismic.simulation.engine import Attachment, Controller, simulate
+from aseismic.simulation.engine import Controller, PlacedDevice, simulate
 from aseismic.simulation.response import Response
 
 __all__ = ["MEASUREMENTS", "clipped_optimal", "design_model", "integrated_response"]
@@ -75,7 +75,7 @@ def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspC
     motion = GroundMotion("table", 1.0 / rate, _validate.finite_array(table_acceleration, "table_acceleration",
                                                                      ndim=1, min_size=2))
     law = control.law or ClippedOptimal(_validate.positive(v_max, "v_max"))
-    return simulate(model, motion, devices=[Attachment(device, FORCE, "x_d", "v_d", law)],
+    return simulate(model, motion, devices=[PlacedDevice(device, FORCE, "x_d", "v_d", law)],
                     controller=Controller(control.controller, control.fs), step=STEP, output_rate=rate)
 
 

@@ -1,6 +1,6 @@
 """The MR damper rig of the seed's chapter 9: the chapter 4 frame on the shake table, its bracing
 removed, and the prototype MR damper between the table and floor 1 (x_d = x_1, L2529), or with
-the rig's optional :class:`~aseismic.lab.rig.Attachment` between the damper and floor 1 (a
+the rig's optional :class:`~aseismic.lab.rig.CompliantAttachment` between the damper and floor 1 (a
 counterfactual: x_d = x_n, the attachment's node).
 
 - **Linear part**: :meth:`Rig.plant` with the bracing detached and a force input on floor 1

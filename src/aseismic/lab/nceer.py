@@ -37,9 +37,11 @@ import scipy.linalg
 import scipy.optimize
 
 from aseismic import _validate
+from aseismic.actuators import HydraulicActuator
+from aseismic.actuators.presets import BULK_MODULUS, PISTON_AREA
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import Calibration
-from aseismic.lab.rig import FULL_SCALE_V, Frame, Rig, Sensor, ServoActuator, ShakeTable, Tendons, TorsionalMode
+from aseismic.lab.rig import FULL_SCALE_V, Frame, Rig, Sensor, ShakeTable, Tendons, TorsionalMode
 from aseismic.structures import story_stiffness
 from aseismic.units import INCH, LBF
 
@@ -70,19 +72,20 @@ LVDT_GAIN = 0.162 / (0.008 * INCH)
 0.048–0.050 in/V too: the position loop's static gain 1/g_x); x_a is then not a prediction."""
 _SEARCH_LOOP_GAIN = 20418.0  # V/m: γ g_x where the global search found the two pairs
 _SEARCH_VELOCITY_FEEDBACK = 9.93e5  # N·s/m: C_a there
-START = {"tendons.frame_mass": 241.5, "actuator.position_gain": _SEARCH_LOOP_GAIN / LVDT_GAIN,
-         "actuator.pressure_gain": 9.8e-5 * 5.19 * LVDT_GAIN / _SEARCH_LOOP_GAIN,
+START = {"tendons.frame_mass": 241.5, "actuator.gain": _SEARCH_LOOP_GAIN / LVDT_GAIN,
+         "actuator.force_feedback": 9.8e-5 * 5.19 * LVDT_GAIN / _SEARCH_LOOP_GAIN,
          "actuator.valve_bandwidth_hz": 5.9, "actuator.differentiator_hz": 140.0}
 """Where the actuator fit starts: a global search (differential evolution) over the frame on its
 tendons with the loop of eqs. 3.17–3.20 found this region, the only one with two light pairs near
 40 Hz: a slow valve stage (the servo amplifier and valve, first order) integrates the loop's error."""
 FIXED = {"actuator.time_constant": 0.040,
-         "actuator.velocity_ratio": _SEARCH_VELOCITY_FEEDBACK / (12500 * LBF * LVDT_GAIN),
-         "actuator.velocity_gain": 1e-5}
+         "actuator.area_over_flow_gain": _SEARCH_VELOCITY_FEEDBACK / (12500 * LBF * LVDT_GAIN),
+         "actuator.velocity_feedback": 1e-5 * LVDT_GAIN}
 """Held, not fitted (the printed numbers leave these directions free): the force lag τ and the natural
 velocity feedback A/k_q (in the LVDT's volts) at the global search's values; the velocity gain η
-small (s), so the differentiator's pole, the seed's real pole, acts (the fit would drive η to zero,
-and more of it couples the two pairs into one frequency: at 1e-4 s both sit at 40.9 Hz)."""
+small (1e-5 V per V/s of the LVDT), so the differentiator's pole, the seed's real pole, acts (the
+fit would drive η to zero, and more of it couples the two pairs into one frequency: at 1e-4 s both
+sit at 40.9 Hz)."""
 
 PINNED = {
     "frame.frequencies_hz": "the building's poles with tendons and actuator, 2.33, 7.37, 12.24 Hz (L1396)",
@@ -250,7 +253,7 @@ def _calibrations(rig: Rig) -> list[Calibration]:
     fast = min(poles["real"], key=lambda p: abs(math.log(abs(p) / -REAL_POLE_HZ)) if p < 0 else math.inf)
     found.append(Calibration("actuator.differentiator_hz", rig.actuator.differentiator_hz, "Hz", "real pole (Hz)",
                              REAL_POLE_HZ, fast))
-    found.append(Calibration("actuator.position_gain", rig.actuator.position_gain, "V/V",
+    found.append(Calibration("actuator.gain", rig.actuator.gain, "V/V",
                              "uncontrolled x_a/f (in/lbf)", 0.002 / 444.0, stroke_per_force(rig) * LBF / INCH))
     return found
 
@@ -260,13 +263,13 @@ def _uncalibrated() -> Rig:
                                                                    for i in (1, 2, 3)},
                "f": Sensor(20000.0, 20000.0 * 10 ** (-75 / 20))}
     values = {**START, **FIXED}
-    actuator = ServoActuator(force_gain=12500 * LBF, position_gain=values["actuator.position_gain"],
-                             time_constant=values["actuator.time_constant"],
-                             velocity_ratio=values["actuator.velocity_ratio"], sensor_gain=LVDT_GAIN,
-                             valve_bandwidth_hz=values["actuator.valve_bandwidth_hz"],
-                             velocity_gain=values["actuator.velocity_gain"],
-                             differentiator_hz=values["actuator.differentiator_hz"],
-                             pressure_gain=values["actuator.pressure_gain"])
+    actuator = HydraulicActuator.from_identified(
+        force_gain=12500 * LBF, time_constant=values["actuator.time_constant"],
+        area_over_flow_gain=values["actuator.area_over_flow_gain"], displacement_gain=LVDT_GAIN,
+        gain=values["actuator.gain"], area=PISTON_AREA, bulk_modulus=BULK_MODULUS,
+        velocity_feedback=values["actuator.velocity_feedback"], force_feedback=values["actuator.force_feedback"],
+        valve_bandwidth_hz=values["actuator.valve_bandwidth_hz"],
+        differentiator_hz=values["actuator.differentiator_hz"])
     return Rig(name="nceer-tendon", frame=stiffness_frame(story_stiffness(STORIES_START), UNCONTROLLED_DAMPING),
                torsion=TorsionalMode(frequency_hz=TORSION_HZ, damping=0.01, participation=0.0,
                                      sensor_shape=(0.0, 0.0, 0.0)),

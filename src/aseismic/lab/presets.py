@@ -13,6 +13,8 @@ import functools
 import numpy as np
 import scipy.linalg
 
+from aseismic.actuators import HydraulicActuator, MassDriver
+from aseismic.actuators.presets import BULK_MODULUS, PISTON_AREA
 from aseismic.devices.presets import preset as damper_preset
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
@@ -33,7 +35,7 @@ from aseismic.lab.nceer import TEST_BAND_HZ as _TENDON_TEST_BAND_HZ
 from aseismic.lab.nceer import TEST_DRIFT as _TENDON_TEST_DRIFT
 from aseismic.lab.nceer import TEST_PERIOD_S as _TENDON_TEST_PERIOD_S
 from aseismic.lab.nceer import nceer_tendon
-from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
+from aseismic.lab.rig import FULL_SCALE_V, Frame, Rig, Sensor, ShakeTable, TorsionalMode
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
@@ -71,8 +73,10 @@ def notre_dame_bracing() -> Rig:
         name="notre-dame-bracing",
         frame=_notre_dame_frame(),
         torsion=_notre_dame_torsion(),
-        actuator=ServoActuator(force_gain=12500.0 * LBF, position_gain=2.5, time_constant=0.015,
-                               velocity_ratio=0.15, sensor_gain=7.0, valve_bandwidth_hz=200.0),
+        actuator=HydraulicActuator.from_identified(force_gain=12500.0 * LBF, time_constant=0.015,
+                                                   area_over_flow_gain=0.15, displacement_gain=7.0, gain=2.5,
+                                                   area=PISTON_AREA, bulk_modulus=BULK_MODULUS,
+                                                   valve_bandwidth_hz=200.0),
         table=ShakeTable(mass=150.0, bandwidth_hz=25.0, damping=0.7),
         sensors=sensors,
     )
@@ -80,29 +84,31 @@ def notre_dame_bracing() -> Rig:
 
 # The mass driver's cylinder (seed L1734–1736): 1.5 in bore; the rod and the oil are assumed.
 _AMD_AREA = np.pi / 4 * (1.5**2 - 0.625**2) * INCH**2  # m², a double-ended 0.625 in rod
-_AMD_OIL_STIFFNESS = 4 * 1.38e9 * _AMD_AREA**2 / (_AMD_AREA * 12 * INCH)  # 4βA²/V, V the 12 in stroke's oil
+_AMD_BULK_MODULUS = 1.38e9  # Pa, mineral oil
+_AMD_OIL_STIFFNESS = 4 * _AMD_BULK_MODULUS * _AMD_AREA**2 / (_AMD_AREA * 12 * INCH)  # 4βA²/V, V the 12 in stroke's oil
 _AMD_FORCE_GAIN = _AMD_AREA * 3000 * LBF / INCH**2  # N/V: the blocked force at 3000 psi per volt of valve command
 _AMD_STROKE_PER_VOLT = 0.0903 * INCH / 0.057  # m/V: Table 6.2, controller A's rms x_a per rms u
 _AMD_LOOP_BANDWIDTH = 2 * np.pi * 45.0 / 2  # rad/s: the position loop's kinematic pole, half the valve's
 
 
-def _amd_actuator() -> ServoActuator:
-    """The mass driver's actuator: its position loop's static gain 1/g_x and kinematic pole
+def _amd_actuator() -> HydraulicActuator:
+    """The mass driver's actuator: its position loop's static gain 1/α and kinematic pole
     γ/(A/k_q), the oil column C_a/τ = 4βA²/V."""
     gain = 2.5
     sensor_gain = 1.0 / _AMD_STROKE_PER_VOLT
     velocity_ratio = gain / _AMD_LOOP_BANDWIDTH
     velocity_feedback = _AMD_FORCE_GAIN * velocity_ratio * sensor_gain
-    return ServoActuator(force_gain=_AMD_FORCE_GAIN, position_gain=gain,
-                         time_constant=velocity_feedback / _AMD_OIL_STIFFNESS, velocity_ratio=velocity_ratio,
-                         sensor_gain=sensor_gain, valve_bandwidth_hz=45.0)
+    return HydraulicActuator.from_identified(
+        force_gain=_AMD_FORCE_GAIN, time_constant=velocity_feedback / _AMD_OIL_STIFFNESS,
+        area_over_flow_gain=velocity_ratio, displacement_gain=sensor_gain, gain=gain, area=_AMD_AREA,
+        bulk_modulus=_AMD_BULK_MODULUS, valve_bandwidth_hz=45.0)
 
 
 def notre_dame_amd() -> Rig:
     """The chapter 6 rig: the chapter 4 frame with the active mass driver on floor 3 (seed 6.1), on
     the same shake table, whose bandwidth is the chapter 4 calibration's."""
     actuator = _amd_actuator()
-    sensors = {"xg_dd": _sensor(10.0), "x_a": _sensor(FULL_SCALE_V / actuator.sensor_gain),
+    sensors = {"xg_dd": _sensor(10.0), "x_a": _sensor(FULL_SCALE_V / actuator.position_feedback),
                **{f"a{i}": _sensor(20.0) for i in (1, 2, 3)}, "a_m": _sensor(100.0)}
     rig = Rig(name="notre-dame-amd", frame=_notre_dame_frame(), torsion=_notre_dame_torsion(), actuator=actuator,
               table=ShakeTable(mass=150.0, bandwidth_hz=25.0, damping=0.7), sensors=sensors,
@@ -136,6 +142,10 @@ _TORSION_PARTICIPATION = (
     "and 13.2 in/s² (Table 6.2, A); it carries 30 cm/s² and 9.9 in/s² of the uncontrolled ẍa3 (at 1.5 kg^½, 93 cm/s² "
     "and 28 in/s²)")
 
+_APPORTION = "(A and β only apportion the identified ratios among k_q, k_c and V)"
+_APPORTIONED_AREA = f"assumed: chapter 3's 3.81 cm (1.5 in) bore {_APPORTION}"
+_APPORTIONED_BULK_MODULUS = f"assumed: 1.38 GPa, mineral oil {_APPORTION}"
+
 SOURCES = {
     "notre-dame-bracing": {
         "frame.masses": "printed: 227 kg in total, evenly distributed (L1142)",
@@ -147,10 +157,12 @@ SOURCES = {
         "torsion.participation": _TORSION_PARTICIPATION,
         "torsion.sensor_shape": "assumed: the accelerometers' offsets from the centerline",
         "actuator.force_gain": f"printed: k_q A/k_c = 12500 lb/V (eq. 3.22, L824) = {12500 * LBF:.0f} N/V",
-        "actuator.position_gain": "printed: γ = 2.5 (L809)",
+        "actuator.gain": "printed: γ = 2.5 (L809)",
         "actuator.time_constant": "printed: V/(2βk_c) = 0.015 s (eq. 3.21)",
-        "actuator.velocity_ratio": "printed: A/k_q = 0.15 (L820), in sensor volts",
-        "actuator.sensor_gain": ("calibrated: the third attached peak of ẍg → ẍa1 at 41.5 Hz, the oil-column "
+        "actuator.area": _APPORTIONED_AREA,
+        "actuator.bulk_modulus": _APPORTIONED_BULK_MODULUS,
+        "actuator.area_over_flow_gain": "printed: A/k_q = 0.15 (L820), in sensor volts",
+        "actuator.position_feedback": ("calibrated: the third attached peak of ẍg → ẍa1 at 41.5 Hz, the oil-column "
                                  "mode (L1168)"),
         "actuator.valve_bandwidth_hz": ("assumed: the servo valve's spool, first order at 200 Hz (the seed's "
                                         "first-order fit below 40 Hz holds the valve)"),
@@ -167,15 +179,17 @@ SOURCES = {
                                    "(L1736) includes the frame's columns, so it does not fix the split"),
         "actuator.force_gain": ("assumed: the blocked force per volt of valve command, the 1.5 in bore with a 0.625 in "
                                 f"rod at 3000 psi: {_AMD_FORCE_GAIN:.0f} N/V"),
-        "actuator.position_gain": "assumed: γ = 2.5, chapter 3's servo setting (L809)",
+        "actuator.gain": "assumed: γ = 2.5, chapter 3's servo setting (L809)",
         "actuator.time_constant": (f"computed: C_a/k_h with the oil column k_h = 4βA²/V = {_AMD_OIL_STIFFNESS:.3g} N/m "
                                    "(β = 1.38 GPa, V the 12 in stroke's oil)"),
-        "actuator.velocity_ratio": ("assumed: the position loop's kinematic pole γ/(A/k_q) at 22.5 Hz, half the "
+        "actuator.area_over_flow_gain": ("assumed: the position loop's kinematic pole γ/(A/k_q) at 22.5 Hz, half the "
                                     "valve's band (a loop damped at 0.7 with the valve)"),
-        "actuator.sensor_gain": ("computed: 1/g_x = the stroke per volt that Table 6.2 implies for controller A, "
+        "actuator.position_feedback": ("computed: 1/g_x = the stroke per volt that Table 6.2 implies for controller A, "
                                  "0.0903 in / 0.057 V (the LVDT's conditioning is not printed); A's x_a is therefore "
                                  "not a prediction"),
         "actuator.valve_bandwidth_hz": "printed: the Dyval valve's operating range 0–45 Hz (L1736), first order",
+        "actuator.area": "computed: the 1.5 in bore (L1734) less a 0.625 in rod (assumed), double-ended",
+        "actuator.bulk_modulus": "assumed: 1.38 GPa, mineral oil",
         "table": ("the chapter 4 calibration (the same table, its bandwidth set by Table 4.1's uncontrolled ẍa3), "
                   "not recalibrated"),
         "sensors": ("assumed as notre-dame-bracing; the mass driver's accelerometer spans ±100 m/s² (its peaks, "
@@ -205,15 +219,19 @@ SOURCES = {
         "tendons.frame_mass": (f"calibrated: {_TENDON_PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
                                "gives no pair near 40 Hz with this stroke)"),
         "actuator.force_gain": "assumed: chapter 3's 12,500 lb/V (eq. 3.22)",
-        "actuator.sensor_gain": ("computed: 1/g_x = the stroke per volt Table 5.2 implies for controller A, "
+        "actuator.position_feedback": ("computed: 1/g_x = the stroke per volt Table 5.2 implies for controller A, "
                                  "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a prediction"),
-        "actuator.position_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
-        "actuator.pressure_gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.gain": f"calibrated: {_TENDON_PINNED['actuator']}",
+        "actuator.force_feedback": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.valve_bandwidth_hz": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.differentiator_hz": "calibrated: the real pole at −140 Hz (L1396)",
         "actuator.time_constant": f"assumed: {_TENDON_FIXED['actuator.time_constant']} s (see lab.nceer.FIXED)",
-        "actuator.velocity_ratio": f"assumed: {_TENDON_FIXED['actuator.velocity_ratio']} s (see lab.nceer.FIXED)",
-        "actuator.velocity_gain": f"assumed: {_TENDON_FIXED['actuator.velocity_gain']} s (see lab.nceer.FIXED)",
+        "actuator.area": _APPORTIONED_AREA,
+        "actuator.bulk_modulus": _APPORTIONED_BULK_MODULUS,
+        "actuator.area_over_flow_gain": (f"assumed: {_TENDON_FIXED['actuator.area_over_flow_gain']} s "
+                                         "(see lab.nceer.FIXED)"),
+        "actuator.velocity_feedback": (f"assumed: {_TENDON_FIXED['actuator.velocity_feedback']:.4g} V·s/m "
+                                       "(see lab.nceer.FIXED)"),
         "actuator": ("the two actuator pairs decay at nearly one rate with one frame coordinate; the fit gives "
                           "40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, 43.26; −2.01, −3.03)"),
         "table": ("assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 100 Hz, 0.7; "

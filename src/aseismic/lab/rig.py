@@ -2,7 +2,7 @@
 
 The rigs of the seed's chapters 4 and 6 (and the frame of chapter 9): a three-story frame on a
 shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (chapter 4), or
-driving a moving mass on the top floor (:class:`MassDriver`, chapter 6), or pulling pretensioned
+driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`, chapter 6), or pulling pretensioned
 tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
@@ -11,15 +11,15 @@ tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its line
 - **Torsional mode** (:class:`TorsionalMode`): a lightly damped mode the uniaxial table excites a
   little (eccentricity) and the accelerometers see, but the centerline actuator does not
   (seed L1269). It stays out of every design model.
-- **Actuator** (:class:`ServoActuator`): eqs. 3.5–3.13 with the servo valve's spool lag:
-  ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve command ``c = γ (u − g_x x_s)`` through a
-  first-order valve, the natural velocity feedback ``C_a = K_f (A/k_q) g_x`` and the position
-  loop through the sensor gain ``g_x`` (V/m), on the stroke x_s: floor 1 relative to the table
-  (``x_p``, the bracing), the moving mass relative to floor 3 (``x_a``, the mass driver) or the
-  tendons' frame relative to the table (``x_a``, the tendons). u (V) is the command into the servo
-  amplifier. Optionally (eqs. 3.17–3.20) the valve command also subtracts the stroke's velocity, from
-  the LVDT's signal through an analog differentiator (one more state), and the pressure across the
-  piston (the force f).
+- **Actuator** (:class:`~aseismic.actuators.HydraulicActuator`, the one servo-hydraulic model):
+  eqs. 3.5–3.13 with the servo valve's spool lag, ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve
+  command ``c`` following ``γ (u − α x_s)`` through a first-order valve, the natural velocity
+  feedback ``C_a = K_f (A/k_q) α`` and the position loop through the sensor gain ``α`` (V/m), on
+  the stroke x_s: floor 1 relative to the table (``x_p``, the bracing), the moving mass relative to
+  floor 3 (``x_a``, the mass driver) or the tendons' frame relative to the table (``x_a``, the
+  tendons). u (V) is the command into the servo amplifier. Optionally (eqs. 3.17–3.20) the valve
+  command also subtracts the stroke's velocity, from the LVDT's signal through an analog
+  differentiator (one more state), and the pressure across the piston (the force f).
 - **Tendons** (:class:`Tendons`, seed ch. 5 and Example 2): the actuator moves a frame of its own
   mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1, stretched by
   ``x_a + cos θ · x_1`` (eq. 3.33's kinematics), so the reported ``f`` is their force above the
@@ -29,7 +29,7 @@ tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its line
   the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
   the lab drives it through the *bare* table's compensation (:meth:`Rig.drive`), so the
   acceleration would be flat without a specimen.
-- **Attachment** (:class:`Attachment`, optional): a compliant bracket between the device in the
+- **Attachment** (:class:`CompliantAttachment`, optional): a compliant bracket between the device in the
   bracing's place and floor 1: its node ``x_n`` (relative to the table) carries ``mass`` (taken
   from floor 1's) and joins floor 1 through the spring ``stiffness``; the bracing's actuator and the
   ``floor_force`` input act on the node, and the stroke ``x_p`` reads it (seed ch. 9's damper LVDT
@@ -52,12 +52,13 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
+from aseismic.actuators import HydraulicActuator, MassDriver
 from aseismic.errors import InputError
 from aseismic.linear_systems import resolvent_response
 from aseismic.signals import si_unit
 
-__all__ = ["FLOORS", "FULL_SCALE_V", "Attachment", "Frame", "MassDriver", "Rig", "Sensor", "ServoActuator",
-           "ShakeTable", "Tendons", "TorsionalMode"]
+__all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "Tendons",
+           "TorsionalMode"]
 
 FLOORS = 3
 
@@ -123,63 +124,6 @@ class TorsionalMode:
 
 
 @dataclasses.dataclass(frozen=True)
-class ServoActuator:
-    """A servo-hydraulic actuator under position feedback (eqs. 3.5–3.13): the bracing's, between
-    the table and floor 1, or the mass driver's, between the top floor and the moving mass.
-
-    ``force_gain`` K_f = A k_q/k_c (N per volt of valve command), ``position_gain`` γ (V/V),
-    ``time_constant`` τ = V/(2βk_c) (s), ``velocity_ratio`` A/k_q (s, in sensor volts),
-    ``sensor_gain`` g_x (V/m) of the position sensor in the loop, ``valve_bandwidth_hz`` the spool's
-    first-order lag; optionally ``velocity_gain`` η (s: volts per V/s of the position signal through
-    an analog differentiator with its corner at ``differentiator_hz``) and ``pressure_gain`` δ (V/N
-    of the force across the piston) in the stabilizing loop (eqs. 3.17–3.20)."""
-
-    force_gain: float
-    position_gain: float
-    time_constant: float
-    velocity_ratio: float
-    sensor_gain: float
-    valve_bandwidth_hz: float
-    velocity_gain: float = 0.0
-    differentiator_hz: float = 0.0
-    pressure_gain: float = 0.0
-
-    def __post_init__(self):
-        for name in ("force_gain", "position_gain", "time_constant", "velocity_ratio", "sensor_gain",
-                     "valve_bandwidth_hz"):
-            _validate.positive(getattr(self, name), f"actuator.{name}")
-        for name in ("velocity_gain", "differentiator_hz", "pressure_gain"):
-            _validate.non_negative(getattr(self, name), f"actuator.{name}")
-        if self.velocity_gain > 0 and self.differentiator_hz <= 0:
-            raise InputError("must be positive with a velocity gain (the analog differentiator's corner)",
-                             field="actuator.differentiator_hz")
-
-    @property
-    def loop_stiffness(self) -> float:
-        """K_f γ g_x (N/m): the static stiffness of the position loop."""
-        return self.force_gain * self.position_gain * self.sensor_gain
-
-    @property
-    def velocity_feedback(self) -> float:
-        """C_a = K_f (A/k_q) g_x = A²/k_c (N·s/m)."""
-        return self.force_gain * self.velocity_ratio * self.sensor_gain
-
-
-@dataclasses.dataclass(frozen=True)
-class MassDriver:
-    """The active mass driver on the top floor (seed ch. 6): the actuator pushes its ``moving_mass``
-    (kg: piston, rod and the steel disks) against the floor, which carries its ``fixed_mass`` (kg:
-    cylinder and mounts). The actuator's position loop acts on the stroke x_a."""
-
-    moving_mass: float
-    fixed_mass: float
-
-    def __post_init__(self):
-        _validate.positive(self.moving_mass, "mass_driver.moving_mass")
-        _validate.non_negative(self.fixed_mass, "mass_driver.fixed_mass")
-
-
-@dataclasses.dataclass(frozen=True)
 class Tendons:
     """The active tendons (seed ch. 5): ``stiffness`` k_0 (N/m, all tendons along their axis) and
     ``damping`` c_0 (N·s/m) at ``angle`` θ (rad) from the frame to floor 1; the frame between the
@@ -203,10 +147,28 @@ class Tendons:
 
 
 @dataclasses.dataclass(frozen=True)
-class Attachment:
+class CompliantAttachment:
     """A compliant attachment between the device in the bracing's place and floor 1: a spring of
     ``stiffness`` (N/m) from floor 1 to a node of ``mass`` (kg, part of floor 1's) that the device
-    pushes."""
+    pushes.
+
+    Parameters
+    ----------
+    stiffness : float
+        The spring (N/m).
+    mass : float
+        The node's mass (kg), taken out of floor 1's.
+
+    Raises
+    ------
+    InputError
+        On ``attachment.stiffness`` or ``attachment.mass`` if not positive.
+
+    Examples
+    --------
+    >>> CompliantAttachment(stiffness=2e6, mass=5.0).mass
+    5.0
+    """
 
     stiffness: float
     mass: float
@@ -274,19 +236,19 @@ class Rig:
     name: str
     frame: Frame
     torsion: TorsionalMode
-    actuator: ServoActuator
+    actuator: HydraulicActuator
     table: ShakeTable
     sensors: dict[str, Sensor]
     mass_driver: MassDriver | None = None
     tendons: Tendons | None = None
-    attachment: Attachment | None = None
+    attachment: CompliantAttachment | None = None
 
     def __post_init__(self):
         if self.mass_driver is not None and self.tendons is not None:
             raise InputError("a rig has a mass driver or tendons, not both", field="rig.tendons")
         if self.attachment is not None:
-            if not isinstance(self.attachment, Attachment):
-                raise InputError(f"must be an Attachment, got {type(self.attachment).__name__}",
+            if not isinstance(self.attachment, CompliantAttachment):
+                raise InputError(f"must be a CompliantAttachment, got {type(self.attachment).__name__}",
                                  field="rig.attachment")
             if self.attachment.mass >= self.frame.masses[0]:
                 raise InputError(f"must be below floor 1's mass {self.frame.masses[0]:g} kg, got "
@@ -384,6 +346,9 @@ class Rig:
             stretch = tendons.stretch(unit)
             damping += tendons.damping * np.outer(stretch, stretch)
             stiffness += tendons.stiffness * np.outer(stretch, stretch)
+        if driver:  # the moving mass's suspension along its stroke
+            damping += self.mass_driver.damping * np.outer(unit["x_a"], unit["x_a"])
+            stiffness += self.mass_driver.stiffness * np.outer(unit["x_a"], unit["x_a"])
         if self.attachment is not None:
             spring = unit["x_n"] - unit["x1"]
             stiffness += self.attachment.stiffness * np.outer(spring, spring)
@@ -397,36 +362,14 @@ class Rig:
         return names, mass, damping, stiffness, self.table.stiffness * unit["x_t"], actuator_force
 
     def _with_actuator(self, a, b, force_input, states, stroke):
-        """Append the valve spool ``c`` and the force ``f`` states (eqs. 3.5–3.13), and with velocity
-        feedback the differentiator's state ``z`` (its output ω_d (g_x x_s − z)); the position and
-        velocity loops and the natural velocity feedback act on the coordinate number ``stroke``."""
-        act = self.actuator
+        """The actuator's states (:meth:`HydraulicActuator.close_around`) appended, its loops and
+        natural velocity feedback acting on the coordinate number ``stroke``."""
         size = a.shape[0]
-        extra = 3 if act.velocity_gain > 0 else 2
-        tau, lag = act.time_constant, 1.0 / (2.0 * np.pi * act.valve_bandwidth_hz)
-        position, velocity = stroke, size // 2 + stroke
-        grown = np.zeros((size + extra, size + extra))
-        grown[:size, :size] = a
-        grown[:size, size + 1] = force_input
-        spool, force = size, size + 1
-        grown[spool, spool] = -1.0 / lag
-        grown[spool, position] = -act.position_gain * act.sensor_gain / lag
-        grown[force, spool] = act.force_gain / tau
-        grown[force, force] = -1.0 / tau
-        grown[force, velocity] = -act.velocity_feedback / tau
-        if act.pressure_gain > 0:
-            grown[spool, force] = -act.position_gain * act.pressure_gain / lag
-        added = ["spool", "f"]
-        if act.velocity_gain > 0:
-            filtered, corner = size + 2, 2.0 * np.pi * act.differentiator_hz
-            grown[filtered, position], grown[filtered, filtered] = corner * act.sensor_gain, -corner
-            feedback = act.position_gain * act.velocity_gain / lag
-            grown[spool, position] -= feedback * corner * act.sensor_gain
-            grown[spool, filtered] = feedback * corner
-            added.append("z")
-        inputs = np.zeros((size + extra, 2))
+        unit = np.eye(size)
+        grown, command, added = self.actuator.close_around(a, force_input, unit[stroke], unit[size // 2 + stroke])
+        inputs = np.zeros((grown.shape[0], b.shape[1]))
         inputs[:size] = b
-        inputs[spool, 1] = act.position_gain / lag
+        inputs[:, 1] = command
         return grown, inputs, [*states, *added]
 
     def _outputs(self, a, b, states, attached: bool, coordinates) -> ct.StateSpace:

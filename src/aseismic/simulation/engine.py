@@ -45,11 +45,34 @@ VELOCITY_WINDOW_S = 1.0  # s; the ground velocity behind the device sub-step est
 
 
 @dataclass(frozen=True)
-class Attachment:
-    """A nonlinear device attached to a plant by signal names.
+class PlacedDevice:
+    """A nonlinear device placed in a plant by signal names.
 
     The device sees the plant outputs ``displacement`` and ``velocity``, pushes the plant input
-    ``force_input`` with its force, and takes its voltage from ``law``.
+    ``force_input`` with its force, and takes its voltage from ``law``: ``f = F(q, x, ẋ, v)``, its
+    states ``q̇`` by the model's equations (:mod:`aseismic.devices`).
+
+    Parameters
+    ----------
+    model : DamperModel
+        The device's parameters (``aseismic.devices``).
+    force_input : str
+        The plant input its force f (N) enters.
+    displacement, velocity : str
+        The plant outputs that are its displacement (m) and velocity (m/s).
+    law : CommandLaw
+        Its voltage (V) per sample; default 0 V.
+
+    Raises
+    ------
+    InputError
+        On ``model`` or ``law`` of the wrong kind.
+
+    Examples
+    --------
+    >>> from aseismic.devices.presets import preset
+    >>> PlacedDevice(preset("table-7.2"), "f", "d1", "d1_dot").command_channel
+    'f_command'
     """
 
     model: DamperModel
@@ -157,7 +180,7 @@ def _check_work(n_steps: int, n_records: int, channels: int, step: float) -> Non
                               f"or raise the limit with {MAX_MEMORY_VARIABLE}", field="duration")
 
 
-def _check_device_work(devices: list[Attachment], excitation: GroundMotion, n_steps: int, step: float) -> None:
+def _check_device_work(devices: list[PlacedDevice], excitation: GroundMotion, n_steps: int, step: float) -> None:
     """Refuse a device whose RK4 sub-steps would explode (a stiff parameter set), before the loop.
 
     The loop takes ``ceil(step rho)`` sub-steps per step with ``rho`` the rate bound at the current
@@ -250,7 +273,7 @@ class DeviceArrays:
     force_channels: np.ndarray
 
 
-def _device_arrays(devices: list[Attachment], demands: list[str], measured: list[str]) -> DeviceArrays:
+def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: list[str]) -> DeviceArrays:
     kinds = np.array([d.model.kind for d in devices], dtype=np.int64)
     vectors = [d.model.to_array() for d in devices]
     params = np.zeros((len(devices), max([len(v) for v in vectors], default=1)))
@@ -296,7 +319,7 @@ class LoopAssembly:
 
 
 def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
-             devices: list[Attachment] = (), controller: Controller | None = None,
+             devices: list[PlacedDevice] = (), controller: Controller | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
              duration: float | None = None) -> LoopAssembly:
@@ -307,8 +330,8 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         raise InputError("must be a GroundMotion", field="excitation")
     devices, direct = list(devices), dict(direct or {})
     for device in devices:
-        if not isinstance(device, Attachment):
-            raise InputTypeError(f"must be a list of Attachment, got {type(device).__name__}", field="devices")
+        if not isinstance(device, PlacedDevice):
+            raise InputTypeError(f"must be a list of PlacedDevice, got {type(device).__name__}", field="devices")
     if controller is not None and not isinstance(controller, Controller):
         raise InputError(f"must be a Controller, got {type(controller).__name__}", field="controller")
     step = positive(step, "step")
@@ -348,14 +371,14 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
 
 
 def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
-             devices: list[Attachment] = (), controller: Controller | None = None,
+             devices: list[PlacedDevice] = (), controller: Controller | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
              duration: float | None = None) -> Response:
     """Simulate the closed loop of ``plant`` under ``excitation``.
 
     ``excitation_input``: the plant input the record drives; ``devices``: the attached
-    :class:`Attachment` s; ``controller``: a :class:`Controller`; ``direct``: plant input →
+    :class:`PlacedDevice` s; ``controller``: a :class:`Controller`; ``direct``: plant input →
     controller output that drives it without a device (an ideal actuator); ``sensor_noise``: rms of
     white noise added to each measured signal at the controller's samples, drawn with ``seed``;
     ``step``: integration step (s); ``output_rate``: Hz at which histories are recorded (a whole

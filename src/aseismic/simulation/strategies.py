@@ -22,7 +22,7 @@ from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.signals import DESIRED_FORCE, FORCE, GROUND_ACCELERATION, floor_names
-from aseismic.simulation.engine import DEFAULT_OUTPUT_RATE, Attachment, Controller, simulate, step_for_rate
+from aseismic.simulation.engine import DEFAULT_OUTPUT_RATE, Controller, PlacedDevice, simulate, step_for_rate
 from aseismic.simulation.response import Response
 from aseismic.structures import ShearBuilding
 
@@ -133,9 +133,9 @@ class StrategyRunner:
         whole = steps >= 1 and abs(steps - round(steps)) < 1e-9 * steps
         return DEFAULT_OUTPUT_RATE if whole else self.setup.sample_rate
 
-    def damper(self, law) -> Attachment:
+    def damper(self, law) -> PlacedDevice:
         floor = self.setup.floor
-        return Attachment(self.setup.damper, FORCE, f"d{floor}", f"d{floor}_dot", law)
+        return PlacedDevice(self.setup.damper, FORCE, f"d{floor}", f"d{floor}_dot", law)
 
     def design(self, weights: dict[str, float], r: float):
         s = self.setup

@@ -21,7 +21,14 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import least_squares
 
-from aseismic.actuators import Mechanism, active_bracing, building_alone, seed_mass_driver, seed_tendon
+from aseismic.actuators import (
+    Mechanism,
+    active_bracing,
+    building_alone,
+    seed_mass_driver,
+    seed_mass_driver_building,
+    seed_tendon,
+)
 from aseismic.design import rms_response
 from aseismic.errors import DesignError
 from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness
@@ -100,8 +107,8 @@ def tendon() -> Example:
 
 
 def mass_driver() -> Example:
-    system = seed_mass_driver()
-    return Example("active-mass-driver", system.mechanism(), system.building_alone(),
+    building = seed_mass_driver_building()
+    return Example("active-mass-driver", seed_mass_driver().mechanism(building), building_alone(building),
                    measurements=("x1", "xp", "a1", "a2", "f"), weights={"A": {"x1": 1.0}, "B": {"a1": 1.0}},
                    spectral_density=SPECTRAL_DENSITY["active-mass-driver"], forces=(27.15, 46.84),
                    channels=("x1", "xp", "a1", "f"),
