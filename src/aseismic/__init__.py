@@ -38,7 +38,7 @@ _PUBLIC = {
     "aseismic.digital": ["ClosedLoopRun", "ControllerRun", "Converter", "ConverterTable", "DigitalController",
                          "DiscretePlant", "Event", "LoopGainTest", "SupervisoryMonitor", "convert_values",
                          "experimental_loop_gain", "export_c", "run_closed_loop", "tustin"],
-    "aseismic.simulation": ["PlacedDevice", "Controller", "Response", "simulate", "step_for_rate"],
+    "aseismic.simulation": ["PlacedDevice", "Response", "simulate", "step_for_rate"],
     "aseismic.excitation": ["GroundMotion", "band_limited_white_noise", "el_centro", "kanai_tajimi",
                             "kanai_tajimi_spectrum", "load_record"],
     "aseismic.measure": ["AntiAliasFilter", "FrequencyResponse", "acquire", "dynamic_range_db", "estimate_transfer",

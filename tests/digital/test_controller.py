@@ -14,6 +14,7 @@ from aseismic.digital import (
     DigitalController,
     SupervisoryMonitor,
     convert_values,
+    matrices_only,
     seed_converters,
     seed_latency,
 )
@@ -206,3 +207,34 @@ def test_inputs_are_validated():
     with pytest.raises(InputError) as error:
         DigitalController(ct.ss(system.A, system.B, system.C, system.D, 0.01), fs=FS)
     assert error.value.field == "fs"
+
+
+def test_zero_order_hold_samples_the_design_exactly():
+    """method="zoh": A = e^{A_c T}, the continuous design kept; the default is Tustin's."""
+    zoh = controller(method="zoh")
+    sampled = ct.c2d(zoh.continuous, 1 / FS, method="zoh")
+    np.testing.assert_array_equal(zoh.A, np.asarray(sampled.A))
+    np.testing.assert_array_equal(zoh.B, np.asarray(sampled.B))
+    assert zoh.A[0, 0] == pytest.approx(np.exp(-2 * np.pi * 20.0 / FS), rel=1e-12)
+    assert controller().method == "tustin" and controller().A[0, 0] != zoh.A[0, 0]
+
+
+@pytest.mark.parametrize("change, field", [(dict(method="euler"), "method"),
+                                           (dict(method="zoh", prewarp_hz=10.0), "prewarp_hz")])
+def test_sampling_methods_are_validated(change, field):
+    with pytest.raises(InputError) as error:
+        controller(**change)
+    assert error.value.field == field
+
+
+@pytest.mark.parametrize("hardware", [dict(latency=1e-4), dict(limits={"f": 10.0}),
+                                      dict(antialias=AntiAliasFilter(100.0)),
+                                      dict(adc=seed_converters({"a1": 10.0}, {})[0])])
+def test_a_loop_of_matrices_only_refuses_a_controller_with_hardware(hardware):
+    assert not controller().has_hardware and matrices_only(controller()).fs == FS
+    with pytest.raises(InputError) as error:
+        matrices_only(controller(**hardware), "control")
+    assert controller(**hardware).has_hardware and error.value.field == "control"
+    with pytest.raises(InputError) as error:
+        matrices_only("not a controller")
+    assert error.value.field == "controller"

@@ -8,8 +8,9 @@ import control as ct
 import numpy as np
 import pytest
 
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
-from aseismic.lab.damper_rig import STEP, DspControl, simulate
+from aseismic.lab.damper_rig import STEP, simulate
 from aseismic.lab.in_place import table_drive
 from aseismic.lab.presets import notre_dame_bracing, notre_dame_damper
 from aseismic.lab.rig import CompliantAttachment
@@ -83,7 +84,8 @@ def test_the_dsp_reads_x_d_on_the_node(damper_rig, drive):
     """A controller whose desired force is x_d itself: at each sample it is the node's displacement
     (to the LVDT's noise floor), not floor 1's."""
     reader = ct.ss([], [], [], [[1.0, 0.0]], inputs=["x_d", "f"], outputs=["fc"])
-    run = simulate(damper_rig, drive[:2000], control=DspControl(reader, law=ConstantVoltage(2.25)))
+    run = simulate(damper_rig, drive[:2000], control=DigitalController(reader, fs=1000.0),
+              law=ConstantVoltage(2.25))
     samples = slice(0, None, 10)
     read, x_d, x1 = (run.channels[name][samples] for name in ("fc", "x_d", "x1"))
     noise = 10 * damper_rig.rig.sensors["x_d"].noise

@@ -5,6 +5,7 @@ import control as ct
 import numpy as np
 import pytest
 
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
@@ -16,7 +17,7 @@ from aseismic.lab.damper_experiment import (
     run_case,
     spectrum_exponent,
 )
-from aseismic.lab.damper_rig import STEP, DspControl, simulate
+from aseismic.lab.damper_rig import STEP, simulate
 from aseismic.lab.damper_structure import identify_structure
 from aseismic.lab.presets import chapter_9_identification, notre_dame_damper
 from aseismic.semiactive import ConstantVoltage
@@ -57,7 +58,7 @@ def test_design_model_has_the_rigs_static_compliance_and_signs(rig, model):
 
 def test_a_controller_that_asks_no_force_keeps_the_damper_off(rig, quake):
     off = simulate(rig, quake[:20000], 0.0)
-    silent_run = simulate(rig, quake[:20000], control=DspControl(silent()))
+    silent_run = simulate(rig, quake[:20000], control=DigitalController(silent(), fs=1000.0))
     assert np.max(silent_run.channels["v"]) == 0.0
     np.testing.assert_allclose(silent_run.channels["x3"], off.channels["x3"], atol=1e-12)
 
@@ -66,13 +67,14 @@ def test_a_constant_law_on_the_dsp_is_the_passive_run(rig, quake):
     # The DSP starts from rest at 0 V and commands V_max from its first sample: one step ahead of an
     # open-loop command stepping to V_max after the first step.
     on = simulate(rig, quake[:20000], np.r_[0.0, np.full(19999, rig.v_max)])
-    held = simulate(rig, quake[:20000], control=DspControl(silent(), law=ConstantVoltage(rig.v_max)))
+    held = simulate(rig, quake[:20000], control=DigitalController(silent(), fs=1000.0),
+                    law=ConstantVoltage(rig.v_max))
     scale = np.max(np.abs(on.channels["x3"] - on.channels["x3"][0]))
     np.testing.assert_allclose(held.channels["x3"], on.channels["x3"], atol=1e-2 * scale)
 
 
 def test_clipped_optimal_commands_only_zero_or_v_max_held_over_a_dsp_period(rig, model, quake):
-    run = simulate(rig, quake[:20000], control=DspControl(clipped_optimal(model, {"a3": 1.0}, 1e-5)))
+    run = simulate(rig, quake[:20000], control=DigitalController(clipped_optimal(model, {"a3": 1.0}, 1e-5), fs=1000.0))
     volts = run.channels["v"]
     assert set(np.unique(volts)) == {0.0, rig.v_max}
     ratio = int(round(1.0 / (1000.0 * STEP)))
@@ -101,17 +103,21 @@ def test_spectrum_exponent_reaches_its_target_and_refuses_the_unreachable(rig):
 
 def test_calibration_reaches_the_peak_force(rig, model, quake):
     weight, _ = calibrate_design(rig, model, DamperDesign("B", {"a3": 1.0}, 668.0), quake)
-    control = DspControl(clipped_optimal(model, {"a3": 1.0}, weight))
+    control = DigitalController(clipped_optimal(model, {"a3": 1.0}, weight), fs=1000.0)
     assert run_case(rig, quake, control, transient=True).peak["f"] == pytest.approx(668.0, rel=0.05)
 
 
 def test_bad_inputs_name_their_fields(rig, model):
     with pytest.raises(InputError) as caught:
-        DspControl(ct.ss([], [], [], [[1.0]], inputs=["f"], outputs=["u"]))
-    assert caught.value.field == "control.controller"
+        simulate(rig, np.zeros(100), control=DigitalController(ct.ss([], [], [], [[1.0]], inputs=["f"], outputs=["u"]),
+                                                               fs=1000.0))
+    assert caught.value.field == "control"
     with pytest.raises(InputError) as caught:
-        simulate(rig, np.zeros(100), control=DspControl(silent(), fs=3000.0))
+        simulate(rig, np.zeros(100), control=DigitalController(silent(), fs=3000.0))
     assert caught.value.field == "control.fs"
+    with pytest.raises(InputError) as caught:
+        simulate(rig, np.zeros(100), control=DigitalController(silent(), fs=1000.0, latency=1e-4))
+    assert caught.value.field == "control"
     with pytest.raises(InputError) as caught:
         DamperDesign("B", {}, 668.0)
     assert caught.value.field == "design.B.weights"

@@ -10,7 +10,7 @@ import pytest
 from aseismic.devices._kernels import DEFAULT_MAX_SUBSTEPS, MAX_SUBSTEPS_VARIABLE
 from aseismic.errors import InputError, SimulationError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulation import Controller, simulate
+from aseismic.simulation import simulate
 from aseismic.simulation.engine import assemble, simulate_batch, simulate_many
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.studies import table_8_1
@@ -24,7 +24,7 @@ def runner():
 @pytest.fixture(scope="module")
 def controller(runner):
     design = runner.design(runner.setup.regulated(), runner.setup.r)
-    return Controller(design.controller, runner.setup.sample_rate)
+    return runner.controller(design)
 
 
 def arguments(runner, **changes):

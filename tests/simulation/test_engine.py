@@ -6,10 +6,11 @@ import pytest
 from scipy.signal import lsim
 
 from aseismic.devices import preset
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulation import DEFAULT_STEP, Controller, PlacedDevice, simulate
+from aseismic.simulation import DEFAULT_STEP, PlacedDevice, simulate
 from aseismic.simulation.reference import simulate_reference
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
@@ -29,7 +30,7 @@ def cases(runner):
     return {
         "passive-on": dict(devices=[runner.damper(ConstantVoltage(2.25))]),
         "clipped-optimal": dict(devices=[runner.damper(ClippedOptimal(2.25))],
-                                controller=Controller(design.controller, 1000.0)),
+                                controller=DigitalController(design.controller, fs=1000.0, method="zoh")),
     }
 
 
@@ -76,8 +77,9 @@ def test_ideal_velocity_feedback_equals_a_linear_damper():
     damped = ShearBuilding(building.mass, building.damping + np.diag([c, 0, 0]), building.stiffness)
     record = el_centro().time_compressed(5)
     gain = ct.ss([], [], [], [[c]], inputs=["d1_dot"], outputs=["fc"])
-    active = simulate(building.state_space({"f": 1}), record, controller=Controller(gain, sample_rate=None),
-                      direct={"f": "fc"}, step=5e-5, duration=3.0)
+    every_step = DigitalController(gain, fs=1 / 5e-5, method="zoh")
+    active = simulate(building.state_space({"f": 1}), record, controller=every_step, direct={"f": "fc"}, step=5e-5,
+                      duration=3.0)
     passive = simulate(damped.state_space(), record, step=5e-5, duration=3.0)
     for channel in ("x1", "x3", "a3"):
         assert active.peaks([channel])[channel] == pytest.approx(passive.peaks([channel])[channel], rel=2e-3)
@@ -96,7 +98,7 @@ def test_sensor_noise_is_seeded(runner, cases):
 @pytest.mark.parametrize("change, field", [
     (dict(sensor_noise={"x3": 0.1}), "sensor_noise"),
     (dict(step=0.0), "step"),
-    (dict(step=3e-4), "sample_rate"),
+    (dict(step=3e-4), "controller.fs"),
     (dict(devices=[], direct={"f": "nothing"}), "direct"),
     (dict(direct={"f": "fc"}), "devices"),  # f is already driven by the damper
     (dict(excitation_input="ground"), "plant inputs"),

@@ -7,9 +7,10 @@ import time
 import numpy as np
 import pytest
 
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro
-from aseismic.simulation import Controller, simulate, step_for_rate
+from aseismic.simulation import simulate, step_for_rate
 from aseismic.simulation.strategies import StrategyRunner, summary_channels
 from aseismic.studies import table_8_1
 
@@ -53,17 +54,17 @@ def loop(table_setup):
 def test_rates_not_a_whole_fraction_of_the_step_are_refused(loop, rate):
     runner, controller = loop
     with pytest.raises(InputError) as error:
-        runner.simulate(controller=Controller(controller, rate), direct={"f": "fc"})
-    assert error.value.field == "sample_rate" and "whole fraction" in error.value.message
+        runner.simulate(controller=DigitalController(controller, fs=rate, method="zoh"), direct={"f": "fc"})
+    assert error.value.field == "controller.fs" and "whole fraction" in error.value.message
 
 
 @pytest.mark.parametrize("rate", [1e-3, 0.1])
 def test_a_controller_that_would_never_sample_is_refused(loop, rate):
     runner, controller = loop
     with pytest.raises(InputError) as error:
-        simulate(runner.plant, runner.setup.excitation, controller=Controller(controller, rate), direct={"f": "fc"},
-                 step=step_for_rate(rate), output_rate=rate)
-    assert error.value.field == "sample_rate" and "sample" in error.value.message
+        simulate(runner.plant, runner.setup.excitation, controller=DigitalController(controller, fs=rate, method="zoh"),
+                 direct={"f": "fc"}, step=step_for_rate(rate), output_rate=rate)
+    assert error.value.field == "controller.fs" and "sample" in error.value.message
 
 
 @pytest.mark.parametrize("rate", [0.0, -5.0, float("nan"), "1000"])

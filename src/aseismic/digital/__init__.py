@@ -2,7 +2,7 @@
 its converters, latency and zero-order hold, the supervisory monitor, the experimental loop gain and
 the C export. See ``docs/digital.md``."""
 
-from aseismic.digital.controller import ControllerArrays, ControllerRun, DigitalController
+from aseismic.digital.controller import ControllerArrays, ControllerRun, DigitalController, matrices_only
 from aseismic.digital.converters import (
     SEED_TOTAL_DELAY_S,
     Converter,
@@ -20,4 +20,4 @@ from aseismic.digital.monitor import LIMIT, SATURATION, Event, SupervisoryMonito
 __all__ = ["LIMIT", "PRECISIONS", "SATURATION", "SEED_TOTAL_DELAY_S", "ClosedLoopRun", "ControllerArrays",
            "ControllerRun", "Converter", "ConverterTable", "DigitalController", "DiscretePlant", "Event",
            "LoopGainTest", "SupervisoryMonitor", "convert_values", "experimental_loop_gain", "export_c",
-           "run_closed_loop", "seed_converters", "seed_latency", "tustin"]
+           "matrices_only", "run_closed_loop", "seed_converters", "seed_latency", "tustin"]

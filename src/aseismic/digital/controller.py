@@ -40,9 +40,21 @@ from aseismic.errors import InputError
 from aseismic.measure import AntiAliasFilter
 from aseismic.measured import TestRecord
 
-__all__ = ["ControllerArrays", "ControllerRun", "DigitalController"]
+__all__ = ["ControllerArrays", "ControllerRun", "DigitalController", "matrices_only"]
 
 _FRACTION_TOLERANCE = 1e-9
+_METHODS = ("tustin", "zoh")
+
+
+def _sampled(system: ct.StateSpace, fs, method: str, prewarp_hz) -> ct.StateSpace:
+    """The continuous ``system`` sampled at ``fs`` by ``method`` (see :class:`DigitalController`)."""
+    if fs is None:
+        raise InputError(f"is continuous: give the loop rate fs to sample it ({method})", field="fs")
+    if method == "tustin":
+        return tustin(system, fs, prewarp_hz)
+    if prewarp_hz is not None:
+        raise InputError("applies only to Tustin's method", field="prewarp_hz")
+    return ct.c2d(system, 1.0 / _validate.positive(fs, "fs"), method="zoh")
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -78,28 +90,68 @@ class ControllerRun:
 
 
 class DigitalController:
-    """A discrete controller with named inputs and outputs, its sample period and its hardware.
+    """A discrete controller with named inputs and outputs, its sample period and its hardware: the
+    one controller type every loop runs.
 
-    ``system``: a discrete ``control.StateSpace`` (its ``dt`` is the period; ``fs``, if given, must
-    agree) or a continuous one, emulated by Tustin at ``fs`` (pre-warped at ``prewarp_hz`` if given;
-    it is kept as :attr:`continuous`). ``adc``/``dac``: input/output name → :class:`Converter`
-    (channels not named have none); ``antialias``: one :class:`~aseismic.measure.AntiAliasFilter`
-    for every input or input name → filter; ``latency`` (s, ≥ 0); ``limits``: input name → maximum
-    ``|value|`` for the :class:`SupervisoryMonitor`. The runtime state (controller state, latency
-    pipe, monitor) starts at rest; :meth:`reset` returns it there.
+    It runs eqs. 2.48–2.49, ``x(k+1) = A x(k) + B y(k)``, ``v(k) = C x(k) + D y(k)``, with the board
+    of the module docstring around them. A continuous design is sampled at ``fs``: by Tustin
+    (``s = (2/T)(z − 1)/(z + 1)``, pre-warped at ``prewarp_hz`` if given) as the DSP emulates it,
+    or by zero-order hold (``A = e^{A_c T}``, exact for inputs held over the period).
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A discrete system (its ``dt`` is the period; ``fs``, if given, must agree) or a continuous
+        one (kept as :attr:`continuous`), inputs the measured signals (SI), outputs the commands.
+    fs : float, optional
+        The loop rate (Hz); required for a continuous ``system``.
+    method : {"tustin", "zoh"}
+        How a continuous ``system`` is sampled; default ``"tustin"``.
+    prewarp_hz : float, optional
+        Tustin's pre-warping frequency (Hz).
+    adc, dac : mapping, optional
+        Input/output name → :class:`Converter` (channels not named have none).
+    antialias : AntiAliasFilter or mapping, optional
+        One filter for every input, or input name → filter.
+    latency : float
+        From sampling to the command's update (s, ≥ 0).
+    limits : mapping, optional
+        Input name → maximum ``|value|`` for the :class:`SupervisoryMonitor`.
+    name : str, optional
+        Default: the system's.
+
+    Raises
+    ------
+    InputError
+        Naming the argument: a system that is not a ``StateSpace`` or is discrete with ``dt=True``,
+        a continuous one without ``fs``, an unknown ``method``, ``prewarp_hz`` with ZOH or a
+        discrete system, an ``fs`` that disagrees with the system's period, unknown channels.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> design = ct.ss([[-10.0]], [[1.0]], [[10.0]], [[0.0]], inputs=["a1"], outputs=["fc"])
+    >>> dsp = DigitalController(design, fs=1000.0, method="zoh")
+    >>> round(float(dsp.A[0, 0]), 6)  # e^{-10 T}, T = 1 ms
+    0.99005
+    >>> dsp.step([1.0]), dsp.step([1.0])[0] > 0
+    (array([0.]), np.True_)
+
+    The runtime state (controller state, latency pipe, monitor) starts at rest; :meth:`reset`
+    returns it there.
     """
 
-    def __init__(self, system: ct.StateSpace, *, fs: float | None = None, prewarp_hz: float | None = None,
-                 adc: Mapping[str, Converter] | None = None, dac: Mapping[str, Converter] | None = None,
-                 antialias=None, latency: float = 0.0, limits: Mapping[str, float] | None = None,
-                 name: str | None = None):
+    def __init__(self, system: ct.StateSpace, *, fs: float | None = None, method: str = "tustin",
+                 prewarp_hz: float | None = None, adc: Mapping[str, Converter] | None = None,
+                 dac: Mapping[str, Converter] | None = None, antialias=None, latency: float = 0.0,
+                 limits: Mapping[str, float] | None = None, name: str | None = None):
         if not isinstance(system, ct.StateSpace):
             raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
+        if method not in _METHODS:
+            raise InputError(f"must be one of {list(_METHODS)}, got {method!r}", field="method")
         if system.dt in (0, None):
-            if fs is None:
-                raise InputError("is continuous: give the loop rate fs to emulate it by Tustin", field="fs")
             self.continuous = system
-            system = tustin(system, fs, prewarp_hz)
+            system = _sampled(system, fs, method, prewarp_hz)
         else:
             if system.dt is True:
                 raise InputError("is discrete with an unspecified period (dt=True); give its dt", field="system")
@@ -108,6 +160,7 @@ class DigitalController:
             if fs is not None and abs(_validate.positive(fs, "fs") * system.dt - 1.0) > 1e-9:
                 raise InputError(f"is {fs:g} Hz but the discrete system's period is {system.dt:g} s", field="fs")
             self.continuous = None
+        self.method = method
         self.system = system
         self.name = str(name or system.name)
         self.period = float(system.dt)
@@ -136,6 +189,13 @@ class DigitalController:
         self._adc_table = ConverterTable.of(self.adc)
         self._dac_table = ConverterTable.of(self.dac)
         self.reset()
+
+    @property
+    def has_hardware(self) -> bool:
+        """Whether anything runs around eqs. 2.48–2.49: a converter, an anti-aliasing filter, a
+        latency or a monitored limit (a loop that runs only the matrices refuses such a controller)."""
+        return (any(item is not None for item in (*self.adc, *self.dac, *self.antialias)) or self.latency > 0
+                or bool(np.isfinite(self.monitor.limit_array).any()))
 
     @staticmethod
     def _per_channel(given, names, field, kind):
@@ -296,3 +356,38 @@ class DigitalController:
     def __repr__(self) -> str:
         return (f"DigitalController({self.name!r}, {self.A.shape[0]} states, inputs {list(self.inputs)}, "
                 f"outputs {list(self.outputs)}, fs {self.fs:g} Hz, latency {self.latency:g} s)")
+
+
+def matrices_only(controller, field: str = "controller") -> DigitalController:
+    """``controller``, checked to be a :class:`DigitalController` with no hardware
+    (:attr:`DigitalController.has_hardware`), for a loop that runs only its eqs. 2.48–2.49 at its
+    period.
+
+    Parameters
+    ----------
+    controller : DigitalController
+    field : str
+        The argument named in the error.
+
+    Returns
+    -------
+    DigitalController
+        ``controller``.
+
+    Raises
+    ------
+    InputError
+        On ``field`` for something that is not a DigitalController, or one with hardware.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> matrices_only(DigitalController(ct.ss([], [], [], [[2.0]]), fs=100.0)).fs
+    100.0
+    """
+    if not isinstance(controller, DigitalController):
+        raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field=field)
+    if controller.has_hardware:
+        raise InputError("has converters, anti-aliasing, latency or limits, which this loop does not run "
+                         "(aseismic.digital.run_closed_loop runs them)", field=field)
+    return controller

@@ -20,14 +20,15 @@ import numpy as np
 from aseismic import _validate
 from aseismic.design import lqg_controller
 from aseismic.devices.models import DamperModel
+from aseismic.digital.controller import DigitalController
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion
 from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import LinearIdentification
-from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
-from aseismic.semiactive import ClippedOptimal
+from aseismic.lab.damper_rig import STEP, DamperRig
+from aseismic.semiactive import ClippedOptimal, CommandLaw
 from aseismic.signals import FORCE, GROUND_ACCELERATION
-from aseismic.simulation.engine import Controller, PlacedDevice, simulate
+from aseismic.simulation.engine import PlacedDevice, simulate
 from aseismic.simulation.response import Response
 
 __all__ = ["MEASUREMENTS", "clipped_optimal", "design_model", "integrated_response"]
@@ -63,20 +64,24 @@ def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
     return relative_displacements(model, {"x2": ("a2", 1.0), "x3": ("a3", 1.0)})
 
 
-def integrated_response(model: ct.StateSpace, device: DamperModel, control: DspControl, table_acceleration,
-                        fs: float, v_max: float) -> Response:
+def integrated_response(model: ct.StateSpace, device: DamperModel, control: DigitalController, table_acceleration,
+                        fs: float, v_max: float, law: CommandLaw | None = None) -> Response:
     """The integrated model (seed Fig. 9.9): the design ``model`` with the identified ``device``
-    between the ground and floor 1 under ``control``'s controller and law (clipped-optimal at
+    between the ground and floor 1 under ``control``'s design and ``law`` (clipped-optimal at
     ``v_max`` by default), driven by a measured ``table_acceleration`` (m/s², at ``fs`` Hz), from
-    rest; the closed-loop engine (:func:`aseismic.simulation.simulate`) at 10 kHz, histories at ``fs``."""
-    if not isinstance(control, DspControl):
-        raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
+    rest; the closed-loop engine (:func:`aseismic.simulation.simulate`) at 10 kHz, histories at ``fs``.
+    A continuous design is sampled by zero-order hold at the controller's rate, as the design
+    side always sampled it (the rig's DSP runs ``control`` as given, Tustin's by default)."""
+    if not isinstance(control, DigitalController):
+        raise InputError(f"must be a DigitalController, got {type(control).__name__}", field="control")
+    if control.continuous is not None:
+        control = DigitalController(control.continuous, fs=control.fs, method="zoh")
     rate = _validate.positive(fs, "fs")
     motion = GroundMotion("table", 1.0 / rate, _validate.finite_array(table_acceleration, "table_acceleration",
                                                                      ndim=1, min_size=2))
-    law = control.law or ClippedOptimal(_validate.positive(v_max, "v_max"))
+    law = law or ClippedOptimal(_validate.positive(v_max, "v_max"))
     return simulate(model, motion, devices=[PlacedDevice(device, FORCE, "x_d", "v_d", law)],
-                    controller=Controller(control.controller, control.fs), step=STEP, output_rate=rate)
+                    controller=control, step=STEP, output_rate=rate)
 
 
 def clipped_optimal(model: ct.StateSpace, weights: dict[str, float], control_weight: float,

@@ -8,7 +8,7 @@ cases (uncontrolled, passive, clipped-optimal) and what a table reports of each 
   (0: flat), at an rms of the bare table's acceleration, faded in and out.
 - **Cases** (:func:`run_case`): ``None`` is uncontrolled, the damper detached (the linear frame);
   a number is a constant voltage (passive-off 0 V, passive-on V_max); a
-  :class:`~aseismic.lab.damper_rig.DspControl` is a clipped-optimal controller on the DSP.
+  a :class:`~aseismic.digital.DigitalController` is a clipped-optimal controller on the DSP.
 - **What a run reports** (:class:`CaseResult`): the floors' displacements x1–x3 and drifts d1–d3
   relative to the ground, the absolute accelerations ẍa1–3, the damper's x_d and force f; the
   motions about the rig's rest (the LVDTs zeroed before the test: the accumulator's preload
@@ -26,10 +26,11 @@ import scipy.optimize
 
 from aseismic import _validate
 from aseismic.design import match_authority
+from aseismic.digital.controller import DigitalController
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, band_limited_white_noise
 from aseismic.lab.damper_design import clipped_optimal, integrated_response
-from aseismic.lab.damper_rig import STEP, DamperRig, DspControl, simulate
+from aseismic.lab.damper_rig import STEP, DamperRig, simulate
 from aseismic.lab.in_place import FADE
 from aseismic.lab.testbed import periodic_response
 
@@ -132,8 +133,9 @@ def spectrum_exponent(rig: DamperRig, *, channel: str, target: float, rms: float
 
 
 def run_case(rig: DamperRig, drive, case, *, transient: bool, velocity_bound: float | None = None) -> CaseResult:
-    """Run ``case`` (None, a voltage, or a :class:`DspControl`) under ``drive``; ``transient``: the
-    rms over the whole run (an earthquake) or after the fade-in and :data:`SETTLE` (a random test);
+    """Run ``case`` (None, a voltage, or a :class:`~aseismic.digital.DigitalController`) under
+    ``drive``; ``transient``: the rms over the whole run (an earthquake) or after the fade-in and
+    :data:`SETTLE` (a random test);
     ``velocity_bound``: see :func:`~aseismic.lab.damper_rig.simulate` (the detached frame's
     :attr:`CaseResult.velocity` under the same drive: a damper, which only dissipates, keeps below it)."""
     _rig(rig)
@@ -141,7 +143,7 @@ def run_case(rig: DamperRig, drive, case, *, transient: bool, velocity_bound: fl
     step = STEP
     if case is None:
         channels, step = _detached(rig, table), STEP * DETACHED_DECIMATION
-    elif isinstance(case, DspControl):
+    elif isinstance(case, DigitalController):
         channels = simulate(rig, table, control=case, velocity_bound=velocity_bound).channels
     else:
         channels = simulate(rig, table, _validate.non_negative(case, "case"), velocity_bound=velocity_bound).channels
@@ -196,7 +198,7 @@ def calibrate_design(rig: DamperRig, model, design: DamperDesign, drive, *, fs: 
         raise InputError(f"must be a DamperDesign, got {type(design).__name__}", field="design")
 
     def peak(weight):
-        control = DspControl(clipped_optimal(model, design.weights, weight), fs=fs)
+        control = DigitalController(clipped_optimal(model, design.weights, weight), fs=fs)
         return run_case(rig, drive, control, transient=True).peak["f"]
 
     found = match_authority(peak, design.peak_force, start=bounds[0], stop=bounds[1], relative_tolerance=0.01)
@@ -212,7 +214,7 @@ VALIDATED = ("x1", "x2", "x3", "a1", "a2", "a3", "f")
 """The floor responses (and the force) the integrated model is compared on."""
 
 
-def integrated_model_check(rig: DamperRig, model, device, control: DspControl, drive, *,
+def integrated_model_check(rig: DamperRig, model, device, control: DigitalController, drive, *,
                            settle: float = 5.0) -> dict[str, dict[str, float]]:
     """The rig under ``control`` and ``drive`` against the integrated model
     (:func:`~aseismic.lab.damper_design.integrated_response`) driven by the rig's table

@@ -39,7 +39,7 @@ from aseismic import _validate
 from aseismic.devices import _kernels as device_kernels
 from aseismic.devices.models import GeneralizedParameters
 from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
-from aseismic.digital.emulation import tustin
+from aseismic.digital.controller import DigitalController, matrices_only
 from aseismic.errors import InputError, SimulationError
 from aseismic.lab import _kernels
 from aseismic.lab.rig import FLOORS, Rig
@@ -47,7 +47,7 @@ from aseismic.semiactive import ClippedOptimal, CommandLaw
 from aseismic.signals import DESIRED_FORCE, FORCE
 from aseismic.simulation.discretize import first_order_hold
 
-__all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "DspControl", "simulate"]
+__all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "simulate"]
 
 STEP = 1e-4
 """s: the integration step. On the in-place tests halving it changes the damper force by about 1e-5
@@ -137,31 +137,6 @@ class DamperRig:
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class DspControl:
-    """The DSP closing the damper's loop: the continuous ``controller`` (inputs: channels the rig
-    measures, SI, the damper force ``f`` last; one output, the desired force ``fc``, N) emulated
-    by Tustin at ``fs`` (Hz, a whole fraction of the integration rate), and the command ``law``
-    (default: clipped-optimal at the rig's V_max) on its desired force and the measured force.
-    Each sample reads every channel with its sensor's noise floor (drawn from ``seed``)."""
-
-    controller: ct.StateSpace
-    fs: float = 1000.0
-    law: CommandLaw | None = None
-    seed: int = 0
-
-    def __post_init__(self):
-        if not isinstance(self.controller, ct.StateSpace) or self.controller.dt not in (0, None):
-            raise InputError("must be a continuous control.StateSpace", field="control.controller")
-        if list(self.controller.output_labels) != [DESIRED_FORCE] or list(self.controller.input_labels)[-1:] != [FORCE]:
-            raise InputError(f"must have the one output {DESIRED_FORCE!r} and the force {FORCE!r} as its last input",
-                             field="control.controller")
-        _validate.positive(self.fs, "control.fs")
-        if self.law is not None and not isinstance(self.law, CommandLaw):
-            raise InputError(f"must be a CommandLaw, got {type(self.law).__name__}", field="control.law")
-        _validate.integer_in(self.seed, 0, 2**63 - 1, "control.seed")
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
 class DamperRun:
     """A run at the integration rate ``fs``: the rig's ``channels`` (SI, truth, no sensor):
     ``xg_dd``, ``a1..a3``, ``x1..x3``, ``d1..d3``, ``x_d``, ``v_d``, the damper force ``f``, the
@@ -175,23 +150,64 @@ class DamperRun:
         return np.arange(next(iter(self.channels.values())).size) / self.fs
 
 
-def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: DspControl | None = None,
-             velocity_bound: float | None = None) -> DamperRun:
-    """Run ``rig`` from rest under the table ``drive`` (m, one value per ``step``) and the voltage
-    ``command`` (V, a number or one value per step, held over each step), or with ``control`` the
-    DSP's command (``command`` then unused; the run's channels add the desired force ``fc``).
-    ``velocity_bound`` (m/s): the largest velocity of floor 1 relative to the table the run can
-    reach, for the work estimate (default: the bare frame's resonant bound, see ``_check_work``)."""
+def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: DigitalController | None = None,
+             law: CommandLaw | None = None, seed: int = 0, velocity_bound: float | None = None) -> DamperRun:
+    """Run ``rig`` from rest under the table ``drive`` and a voltage ``command``, or the DSP's.
+
+    Parameters
+    ----------
+    rig : DamperRig
+    drive : array_like
+        The table's displacement command (m), one value per ``step``.
+    command : float or array_like
+        The damper's voltage (V), held over each step (unused with ``control``).
+    step : float
+        The integration step (s).
+    control : DigitalController, optional
+        The DSP closing the damper's loop: inputs channels the rig measures (SI), the damper force
+        ``f`` last; one output, the desired force ``fc`` (N); its period a whole number of steps;
+        no converters or latency (the loop runs its matrices). Each sample reads every input with
+        its sensor's noise floor.
+    law : CommandLaw, optional
+        The command law on the desired and the measured force; default clipped-optimal at the rig's
+        V_max (eq. 8.4).
+    seed : int
+        The sensor noise's draw.
+    velocity_bound : float, optional
+        The largest velocity of floor 1 relative to the table the run can reach (m/s), for the
+        work estimate (default: the bare frame's resonant bound, see ``_check_work``).
+
+    Returns
+    -------
+    DamperRun
+        With ``control`` the channels add the desired force ``fc``.
+
+    Raises
+    ------
+    InputError
+        Naming the argument (``control`` for a controller that reads what the rig does not measure,
+        has the wrong outputs or hardware, or a rate that does not divide the integration rate).
+    SimulationError
+        When the damper diverges or needs more RK4 sub-steps than the package's limit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from aseismic.lab.presets import notre_dame_damper
+    >>> run = simulate(notre_dame_damper(), np.zeros(200), command=1.0)
+    >>> run.fs, round(float(run.channels["v"][0]), 3)
+    (10000.0, 1.0)
+    """
     if not isinstance(rig, DamperRig):
         raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
-    if control is not None and not isinstance(control, DspControl):
-        raise InputError(f"must be a DspControl, got {type(control).__name__}", field="control")
+    if law is not None and not isinstance(law, CommandLaw):
+        raise InputError(f"must be a CommandLaw, got {type(law).__name__}", field="law")
     h = _validate.positive(step, "step")
     table = np.ascontiguousarray(_validate.finite_array(drive, "drive", ndim=1, min_size=2))
     volts = _command(command if control is None else 0.0, table.size)
     target = np.ascontiguousarray(rig.driver.commanded_current(volts))
     plant = rig.plant()
-    dsp = _Dsp.build(rig, plant, control, h, table.size)
+    dsp = _Dsp.build(rig, plant, control, law, _validate.integer_in(seed, 0, 2**63 - 1, "seed"), h, table.size)
     bound = None if velocity_bound is None else _validate.positive(velocity_bound, "velocity_bound")
     _check_work(rig, table, volts if control is None else np.array([rig.v_max]), h, bound)
     phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
@@ -232,34 +248,42 @@ class _Dsp:
     parameter: float
 
     @classmethod
-    def build(cls, rig: DamperRig, plant, control: DspControl | None, step: float, steps: int) -> "_Dsp":
+    def build(cls, rig: DamperRig, plant, control: DigitalController | None, law: CommandLaw | None, seed: int,
+              step: float, steps: int) -> "_Dsp":
         if control is None:
             empty = np.zeros((0, 0))
             return cls(0, np.zeros((0, plant.nstates)), np.zeros((0, 2)), np.zeros((1, 1)),
                        (empty, np.zeros((0, 1)), np.zeros((1, 0)), np.zeros((1, 1))), 0, 0.0)
-        ratio = int(round(1.0 / (control.fs * step)))
-        if ratio < 1 or abs(ratio * control.fs * step - 1.0) > 1e-9:
+        names = _dsp_inputs(rig, matrices_only(control, "control"))
+        ratio = int(round(control.period / step))
+        if ratio < 1 or abs(ratio * step / control.period - 1.0) > 1e-9:
             raise InputError(f"must divide the integration rate {1.0 / step:g} Hz by a whole number, got "
                              f"{control.fs:g}", field="control.fs")
-        names = list(control.controller.input_labels)
-        unknown = [name for name in names if name not in rig.rig.sensors]
-        if unknown:
-            raise InputError(f"reads {unknown}, which the rig does not measure ({sorted(rig.rig.sensors)})",
-                             field="control.controller")
         labels = list(plant.output_labels)
         rows = [labels.index(rig.rig.device_coordinate if name == "x_d" else name) for name in names[:-1]]
         floors = np.array([rig.rig.sensors[name].noise for name in names])
-        noise = np.random.default_rng(control.seed).standard_normal((steps // ratio + 1, len(names))) * floors
-        discrete = tustin(control.controller, control.fs)
-        law = control.law or ClippedOptimal(rig.v_max)
+        noise = np.random.default_rng(seed).standard_normal((steps // ratio + 1, len(names))) * floors
+        law = law or ClippedOptimal(rig.v_max)
         return cls(ratio, np.ascontiguousarray(np.asarray(plant.C, float)[rows]),
                    np.ascontiguousarray(np.asarray(plant.D, float)[rows]), noise,
-                   tuple(np.ascontiguousarray(np.asarray(m, float)) for m in (discrete.A, discrete.B, discrete.C,
-                                                                            discrete.D)),
-                   law.kind, float(law.parameter))
+                   (control.A, control.B, control.C, control.D), law.kind, float(law.parameter))
 
     def arguments(self) -> tuple:
         return (self.ratio, self.read, self.feed, self.noise, *self.matrices, self.law, self.parameter)
+
+
+def _dsp_inputs(rig: DamperRig, control: DigitalController) -> list[str]:
+    """The DSP's inputs, checked: channels the rig measures, the damper force last; its one output
+    the desired force."""
+    names = list(control.inputs)
+    if list(control.outputs) != [DESIRED_FORCE] or names[-1:] != [FORCE]:
+        raise InputError(f"must have the one output {DESIRED_FORCE!r} and the force {FORCE!r} as its last input",
+                         field="control")
+    unknown = [name for name in names if name not in rig.rig.sensors]
+    if unknown:
+        raise InputError(f"reads {unknown}, which the rig does not measure ({sorted(rig.rig.sensors)})",
+                         field="control")
+    return names
 
 
 def _state(plant, name: str) -> int:

@@ -24,6 +24,7 @@ import numpy as np
 from aseismic._blas import single_threaded_blas
 from aseismic._validate import diverged, environment_limit, non_negative, positive
 from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
+from aseismic.digital.controller import DigitalController, matrices_only
 from aseismic.errors import InputError, InputTypeError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
@@ -95,19 +96,6 @@ class PlacedDevice:
 
 
 @dataclass(frozen=True)
-class Controller:
-    """A linear controller. Its inputs name plant outputs or device force inputs (measured forces);
-    its outputs are demands (e.g. ``fc``) used by command laws or driving plant inputs directly.
-
-    A continuous system is sampled at ``sample_rate`` (Hz) with zero-order hold, or run at every
-    integration step when ``sample_rate`` is None. A discrete system runs at its own dt.
-    """
-
-    system: ct.StateSpace
-    sample_rate: float | None = 1000.0
-
-
-@dataclass(frozen=True)
 class _Layout:
     """Which plant rows and columns the kernel uses, in its input order."""
 
@@ -143,14 +131,33 @@ def _rows(plant, names, layout, field_name):
     return np.array(c_rows, dtype=float).reshape(shape[0]), np.array(d_rows, dtype=float).reshape(shape[1])
 
 
-def step_for_rate(sample_rate: float, largest: float = DEFAULT_STEP) -> float:
-    """The largest integration step, at most ``largest``, that divides the period of ``sample_rate``
-    (Hz) into whole steps, so a controller at that rate samples exactly on steps.
+def step_for_rate(fs: float, largest: float = DEFAULT_STEP) -> float:
+    """The largest integration step, at most ``largest``, that divides the period of a controller
+    at ``fs``, so that it samples exactly on steps: ``T/⌈T/largest⌉`` with ``T = 1/fs``.
 
+    Parameters
+    ----------
+    fs : float
+        The controller's rate (Hz).
+    largest : float
+        The longest step allowed (s).
+
+    Returns
+    -------
+    float
+        The step (s).
+
+    Raises
+    ------
+    InputError
+        On ``fs`` or ``step`` (``largest``) if not positive.
+
+    Examples
+    --------
     >>> step_for_rate(1000.0), step_for_rate(300.0) * 300 * 17
     (0.0002, 1.0)
     """
-    period = 1.0 / positive(sample_rate, "sample_rate")
+    period = 1.0 / positive(fs, "fs")
     return period / math.ceil(period / positive(largest, "step") * (1.0 - 1e-12))
 
 
@@ -229,22 +236,14 @@ class DiscreteController:
         return cls(empty, empty, empty, empty, 1, [], [])
 
 
-def _discrete_controller(controller: Controller | None, step: float) -> DiscreteController:
+def _discrete_controller(controller: DigitalController | None, step: float) -> DiscreteController:
+    """The controller's matrices (eqs. 2.48–2.49) at its period, a whole number of integration steps."""
     if controller is None:
         return DiscreteController.none()
-    system = controller.system
-    if not isinstance(system, ct.StateSpace):
-        raise InputError("must be a control.StateSpace", field="controller.system")
-    if system.isdtime(strict=True):
-        period = system.dt
-    elif controller.sample_rate is None:
-        period = step
-    else:
-        period = 1.0 / positive(controller.sample_rate, "sample_rate")
-    n_sub = _steps_per_period(period, step, "sample_rate")
-    discrete = system if system.isdtime(strict=True) else ct.c2d(system, period, method="zoh")
-    matrices = [np.ascontiguousarray(m, dtype=float) for m in (discrete.A, discrete.B, discrete.C, discrete.D)]
-    return DiscreteController(*matrices, n_sub, list(system.input_labels), list(system.output_labels))
+    controller = matrices_only(controller)
+    n_sub = _steps_per_period(controller.period, step, "controller.fs")
+    return DiscreteController(controller.A, controller.B, controller.C, controller.D, n_sub,
+                              list(controller.inputs), list(controller.outputs))
 
 
 def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, seed: int) -> np.ndarray:
@@ -319,7 +318,7 @@ class LoopAssembly:
 
 
 def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
-             devices: list[PlacedDevice] = (), controller: Controller | None = None,
+             devices: list[PlacedDevice] = (), controller: DigitalController | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
              duration: float | None = None) -> LoopAssembly:
@@ -332,8 +331,6 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     for device in devices:
         if not isinstance(device, PlacedDevice):
             raise InputTypeError(f"must be a list of PlacedDevice, got {type(device).__name__}", field="devices")
-    if controller is not None and not isinstance(controller, Controller):
-        raise InputError(f"must be a Controller, got {type(controller).__name__}", field="controller")
     step = positive(step, "step")
     duration = excitation.duration if duration is None else positive(duration, "duration")
     layout = _layout(plant, excitation_input, devices, direct)
@@ -350,7 +347,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     _check_device_work(devices, excitation, n_steps, step)
     if controller is not None and n_steps // n_sub + 1 < MIN_CONTROLLER_SAMPLES:
         raise InputError(f"the controller would sample {n_steps // n_sub + 1} time(s) in the {duration:g} s run; "
-                         f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="sample_rate")
+                         f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="controller.fs")
     attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
     if np.any(attach_d[:, 1:]):
         raise InputError("a device's displacement or velocity may not depend directly on plant inputs",
@@ -371,14 +368,15 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
 
 
 def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
-             devices: list[PlacedDevice] = (), controller: Controller | None = None,
+             devices: list[PlacedDevice] = (), controller: DigitalController | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
              duration: float | None = None) -> Response:
     """Simulate the closed loop of ``plant`` under ``excitation``.
 
     ``excitation_input``: the plant input the record drives; ``devices``: the attached
-    :class:`PlacedDevice` s; ``controller``: a :class:`Controller`; ``direct``: plant input →
+    :class:`PlacedDevice` s; ``controller``: a :class:`~aseismic.digital.DigitalController` (its
+    matrices at its period, a whole number of steps; no converters or latency); ``direct``: plant input →
     controller output that drives it without a device (an ideal actuator); ``sensor_noise``: rms of
     white noise added to each measured signal at the controller's samples, drawn with ``seed``;
     ``step``: integration step (s); ``output_rate``: Hz at which histories are recorded (a whole

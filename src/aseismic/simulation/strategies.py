@@ -18,11 +18,12 @@ import numpy as np
 from aseismic._validate import integer_in, one_of, positive
 from aseismic.design import lqg_controller, match_authority
 from aseismic.devices.models import DamperModel
+from aseismic.digital.controller import DigitalController
 from aseismic.errors import DesignError, InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.signals import DESIRED_FORCE, FORCE, GROUND_ACCELERATION, floor_names
-from aseismic.simulation.engine import DEFAULT_OUTPUT_RATE, Controller, PlacedDevice, simulate, step_for_rate
+from aseismic.simulation.engine import DEFAULT_OUTPUT_RATE, PlacedDevice, simulate, step_for_rate
 from aseismic.simulation.response import Response
 from aseismic.structures import ShearBuilding
 
@@ -68,6 +69,7 @@ class SemiActiveSetup:
             raise InputError("must be a GroundMotion", field="excitation")
         integer_in(self.floor, 1, self.building.n, "floor")
         positive(self.v_max, "v_max")
+        positive(self.sample_rate, "sample_rate")
         if self.step is None:
             object.__setattr__(self, "step", step_for_rate(self.sample_rate))
         positive(self.step, "step")
@@ -137,6 +139,10 @@ class StrategyRunner:
         floor = self.setup.floor
         return PlacedDevice(self.setup.damper, FORCE, f"d{floor}", f"d{floor}_dot", law)
 
+    def controller(self, design) -> DigitalController:
+        """``design``'s continuous controller sampled by zero-order hold at the setup's rate."""
+        return DigitalController(design.controller, fs=self.setup.sample_rate, method="zoh")
+
     def design(self, weights: dict[str, float], r: float):
         s = self.setup
         return lqg_controller(self.plant, measurements=s.measured(), control=FORCE, disturbance=GROUND_ACCELERATION,
@@ -154,7 +160,7 @@ class StrategyRunner:
 
     def clipped_optimal_arguments(self, design) -> dict:
         return self.arguments(devices=[self.damper(ClippedOptimal(self.setup.v_max, DESIRED_FORCE))],
-                              controller=Controller(design.controller, self.setup.sample_rate))
+                              controller=self.controller(design))
 
     def clipped_optimal(self, design=None) -> StrategyRun:
         """The clipped-optimal run with ``design`` (default: designed on this setup's model)."""
@@ -163,8 +169,7 @@ class StrategyRunner:
 
     def ideal_active(self, r: float) -> StrategyRun:
         design = self.design(self.setup.ideal_active_regulated(), r)
-        response = self.simulate(controller=Controller(design.controller, self.setup.sample_rate),
-                                 direct={FORCE: DESIRED_FORCE})
+        response = self.simulate(controller=self.controller(design), direct={FORCE: DESIRED_FORCE})
         return StrategyRun("ideal-active", response, design)
 
     def ideal_active_matching(self, peak_force: float) -> StrategyRun:

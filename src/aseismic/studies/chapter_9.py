@@ -30,6 +30,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aseismic import _validate
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
@@ -43,7 +44,6 @@ from aseismic.lab.damper_experiment import (
     run_case,
     spectrum_exponent,
 )
-from aseismic.lab.damper_rig import DspControl
 from aseismic.lab.damper_structure import identify_structure
 from aseismic.lab.presets import SOURCES, chapter_9_identification, notre_dame_damper
 from aseismic.provenance import provenance
@@ -178,7 +178,8 @@ def _designed(options: Options, say) -> Chapter9:
     for design in DESIGNS:
         say(f"{design.name}: weight calibrated to its peak force {design.peak_force:g} N at 120 % El Centro")
         weights[design.name], _ = calibrate_design(rig, model, design, drive)
-        controllers[design.name] = DspControl(clipped_optimal(model, design.weights, weights[design.name]))
+        controllers[design.name] = DigitalController(clipped_optimal(model, design.weights, weights[design.name]),
+                                                     fs=1000.0)
     exponent = spectrum_exponent(rig, channel="x3", target=UNCONTROLLED_X3, rms=RANDOM["9.5"] * G, band=BAND)
     say("integrated model (structure + device identified in place) against the rig under controller A")
     _, _, fit, _ = table_9_1.identification(table_9_1.Options())

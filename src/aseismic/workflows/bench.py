@@ -12,7 +12,6 @@ from aseismic._blas import single_threaded_blas
 from aseismic._validate import integer_in
 from aseismic.errors import InputError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulation import Controller
 from aseismic.simulation.engine import simulate_many
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.studies import chapter_3, table_8_1
@@ -25,7 +24,7 @@ def _table_8_1_cases() -> dict[str, Callable[[], object]]:
     runner = StrategyRunner(table_8_1.setup(table_8_1.Options()))
     design = runner.design(runner.setup.regulated(), runner.setup.r)
     clipped = dict(devices=[runner.damper(ClippedOptimal(runner.setup.v_max))],
-                   controller=Controller(design.controller, runner.setup.sample_rate))
+                   controller=runner.controller(design))
     s = runner.setup
     common = dict(plant=runner.plant, step=s.step, sensor_noise=s.sensor_noise, seed=s.seed,
                   output_rate=runner.output_rate(), **clipped)
