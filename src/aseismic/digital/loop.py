@@ -13,6 +13,12 @@ The DSP's sample is the controller module's (A/D, monitor, v = C x + D y, D/A an
 shut-off, latch, latency pipe, x ← A x + B y); the loop is compiled in :mod:`aseismic.digital._kernels`.
 The fraction of a period of latency is the plant's: a plant discretized with the hold's timing
 carries it in ``Bh`` and ``Bu`` (the rig test's lifted recursion).
+
+Why this is not the closed-loop engine (:mod:`aseismic.simulation`): it does no time stepping. A
+linear plant under a held command is exact at the controller's samples once discretized (``A``,
+``Bh``, ``Bu`` above), so one recursion per sample gives the loop with no integration error, the
+latency's fraction included; the engine integrates a continuous plant with nonlinear devices on a
+fixed step, which for a linear plant could only approximate this.
 """
 
 from __future__ import annotations

@@ -19,6 +19,12 @@ would. With no controller (uncontrolled, zeroed control) only the drive part exi
 ``settle`` seconds plus one drive period; rms values are taken over the last period. A transient
 (an earthquake) is run as the first ``duration`` seconds of a drive padded with zeros to a period
 long enough for the rig to come to rest (``settle=0``): from rest, the peaks over the run.
+
+Why this is not the closed-loop engine (:mod:`aseismic.simulation`): neither part is time stepping.
+The rig is linear, so its drive part is its exact periodic steady state (one FFT, no transient to
+wait out) and its control part the exact lifted recursion of :func:`~aseismic.digital.run_closed_loop`
+(the rig discretized under the held, delayed command); the engine's fixed-step integration, built
+for nonlinear devices, would only approximate both.
 """
 
 from __future__ import annotations
