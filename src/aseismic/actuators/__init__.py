@@ -4,7 +4,10 @@ A :class:`HydraulicActuator` (eqs. 3.5–3.20), or a :class:`ClosedLoopActuator`
 closed-loop constants, attached to a :class:`Mechanism` gives the seed's
 Models 1, 2 and 3 (:func:`model_1`, :func:`model_2`, :func:`model_3`) as named ``StateSpace``
 systems with inputs ``xg_dd`` and ``u`` (command). The configurations of section 3.3 are
-:func:`active_bracing`, :class:`Tendon` and :class:`MassDriver`; ``presets`` holds the seed's values.
+:func:`active_bracing`, :class:`Tendon` and :class:`MassDriver` (the device, on any shear building's top
+floor: :meth:`MassDriver.mechanism`); ``presets`` holds the seed's values. The one actuator model
+also takes the lab's options (a servo valve's spool lag, an analog differentiator in the velocity
+loop): the laboratory's rigs are built from it (:mod:`aseismic.lab.rig`).
 """
 
 from aseismic.actuators.configurations import MassDriver, Tendon, active_bracing, building_alone
