@@ -340,18 +340,7 @@ class HydraulicActuator:
         names = (["spool"] if lagged else []) + ["f"] + (["z"] if filtered else [])
         index = {name: n + k for k, name in enumerate(names)}
         grown, command = _grown(a, force_input, len(names), index["f"])
-        if not (lagged or filtered):
-            return _law_closed_around(self.force_rate(), a, force_input, stroke, rate)
-        valve = np.zeros(n + len(names))  # c* per state, over γ
-        valve[:n] = -self.position_feedback * stroke
-        valve[index["f"]] = -self.force_feedback
-        if filtered:
-            corner = 2.0 * np.pi * self.differentiator_hz
-            grown[index["z"], :n], grown[index["z"], index["z"]] = corner * stroke, -corner
-            valve[:n] -= self.velocity_feedback * corner * stroke
-            valve[index["z"]] = self.velocity_feedback * corner
-        else:
-            valve[:n] -= self.velocity_feedback * rate
+        valve = self._valve_command(grown, index, stroke, rate)
         tau = self.time_constant
         grown[index["f"], :n] = -self.velocity_damping / tau * rate
         grown[index["f"], index["f"]] = -1.0 / tau
@@ -365,6 +354,22 @@ class HydraulicActuator:
             grown[index["f"]] += self.force_gain * self.gain / tau * valve
             command[index["f"]] = self.force_gain * self.gain / tau
         return grown, command, names
+
+    def _valve_command(self, grown: np.ndarray, index: dict, stroke: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """The valve command c*/γ as a row over the closed system's states, ``u`` aside: −α x − δ f
+        − η v, with v = ẋ or the differentiator's ω_d (x − z), whose row ``ż`` it fills in ``grown``."""
+        n = stroke.size
+        valve = np.zeros(grown.shape[0])
+        valve[:n] = -self.position_feedback * stroke
+        valve[index["f"]] = -self.force_feedback
+        if "z" in index:
+            corner = 2.0 * np.pi * self.differentiator_hz
+            grown[index["z"], :n], grown[index["z"], index["z"]] = corner * stroke, -corner
+            valve[:n] -= self.velocity_feedback * corner * stroke
+            valve[index["z"]] = self.velocity_feedback * corner
+        else:
+            valve[:n] -= self.velocity_feedback * rate
+        return valve
 
 
 @dataclass(frozen=True)
