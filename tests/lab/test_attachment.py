@@ -8,11 +8,12 @@ import control as ct
 import numpy as np
 import pytest
 
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
-from aseismic.lab.damper_rig import STEP, DspControl, simulate
+from aseismic.lab.damper_rig import STEP, simulate
 from aseismic.lab.in_place import table_drive
 from aseismic.lab.presets import notre_dame_bracing, notre_dame_damper
-from aseismic.lab.rig import Attachment
+from aseismic.lab.rig import CompliantAttachment
 from aseismic.semiactive import ConstantVoltage
 
 STIFFNESS, MASS = 1.25e6, 2.0
@@ -20,7 +21,7 @@ STIFFNESS, MASS = 1.25e6, 2.0
 
 
 def _attached(rig, stiffness=STIFFNESS, mass=MASS):
-    return dataclasses.replace(rig, attachment=Attachment(stiffness, mass))
+    return dataclasses.replace(rig, attachment=CompliantAttachment(stiffness, mass))
 
 
 @pytest.fixture(scope="module")
@@ -83,7 +84,8 @@ def test_the_dsp_reads_x_d_on_the_node(damper_rig, drive):
     """A controller whose desired force is x_d itself: at each sample it is the node's displacement
     (to the LVDT's noise floor), not floor 1's."""
     reader = ct.ss([], [], [], [[1.0, 0.0]], inputs=["x_d", "f"], outputs=["fc"])
-    run = simulate(damper_rig, drive[:2000], control=DspControl(reader, law=ConstantVoltage(2.25)))
+    run = simulate(damper_rig, drive[:2000], control=DigitalController(reader, fs=1000.0),
+              law=ConstantVoltage(2.25))
     samples = slice(0, None, 10)
     read, x_d, x1 = (run.channels[name][samples] for name in ("fc", "x_d", "x1"))
     noise = 10 * damper_rig.rig.sensors["x_d"].noise
@@ -101,9 +103,9 @@ def test_halving_the_step_changes_the_peaks_by_under_0_1_percent(damper_rig, dri
 
 
 @pytest.mark.parametrize("call, field", [
-    (lambda: Attachment(stiffness=0.0, mass=MASS), "attachment.stiffness"),
-    (lambda: Attachment(stiffness=STIFFNESS, mass=-1.0), "attachment.mass"),
-    (lambda: Attachment(stiffness=np.nan, mass=MASS), "attachment.stiffness"),
+    (lambda: CompliantAttachment(stiffness=0.0, mass=MASS), "attachment.stiffness"),
+    (lambda: CompliantAttachment(stiffness=STIFFNESS, mass=-1.0), "attachment.mass"),
+    (lambda: CompliantAttachment(stiffness=np.nan, mass=MASS), "attachment.stiffness"),
     (lambda: _attached(notre_dame_bracing(), mass=1e3), "attachment.mass"),
     (lambda: dataclasses.replace(notre_dame_bracing(), attachment=(STIFFNESS, MASS)), "rig.attachment"),
 ])

@@ -6,7 +6,7 @@ import pytest
 
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ConstantVoltage
-from aseismic.simulation import Attachment, simulate
+from aseismic.simulation import PlacedDevice, simulate
 from aseismic.simulation.energy import energy_balance
 from aseismic.simulation.reference import simulate_reference
 from aseismic.structures import LinearStructure, story_stiffness
@@ -26,7 +26,7 @@ def runs():
     structure = LinearStructure(mass=[98.3] * 3, stiffness=story_stiffness([s.linear_stiffness for s in STORIES]),
                                 modal_damping=0.02, dofs={"1": 0, "2": 1, "3": 2})
     plant = structure.state_space(BETWEEN)
-    devices = [Attachment(story.model(), force_input=name, displacement=f"stroke_{name}",
+    devices = [PlacedDevice(story.model(), force_input=name, displacement=f"stroke_{name}",
                           velocity=f"stroke_{name}_dot", law=ConstantVoltage(0.0))
                for story, name in zip(STORIES, BETWEEN)]
     record = el_centro().scaled(2.0).time_compressed(5.0)

@@ -41,12 +41,13 @@ from aseismic._validate import non_negative, positive
 from aseismic.design import ResponseHistory, evaluation_criteria, lqg_controller
 from aseismic.design.lqg import demand_names
 from aseismic.design.switching import absolute_rate_demands, lyapunov_demands, signal_names, stroke_rate_demands
+from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
 from aseismic.signals import GROUND_ACCELERATION
-from aseismic.simulation import Attachment, Controller, modal_response, simulate
+from aseismic.simulation import PlacedDevice, modal_response, simulate
 from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
 from aseismic.studies.result import StudyResult
 from aseismic.units import G
@@ -317,7 +318,7 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
                                 noise_ratio=settings.noise_ratio).controller
         demands = demand_names(forces)
         laws = [ClippedOptimal(damper.v_max, demand) for damper, demand in zip(setup.dampers, demands)]
-        return laws, Controller(system, settings.sample_rate)
+        return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
     if strategy == "lyapunov":
         system = lyapunov_demands(plant, controls=forces, measurements=list(settings.measurements),
                                   disturbance=GROUND_ACCELERATION, weights=settings.weights,
@@ -329,7 +330,7 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
                  for force, damper in zip(forces, setup.dampers)}
         system = absolute_rate_demands(rates, gains, f"a_{GROUND_ACCELERATION}")
     laws = [DissipativeSwitch(damper.v_max, signal) for damper, signal in zip(setup.dampers, signal_names(forces))]
-    return laws, Controller(system, settings.sample_rate)
+    return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
 
 
 def _run_one(setup: StructureSetup, strategy: str):
@@ -339,7 +340,7 @@ def _run_one(setup: StructureSetup, strategy: str):
     inputs = {f"f_{damper.name}": damper.between for damper in setup.dampers}
     plant = _in_parallel(setup.nonlinear_structure.state_space(inputs), setup.dampers)
     laws, controller = _laws(setup, plant, list(inputs), strategy)
-    devices = [Attachment(damper.model, force_input=force, displacement=f"stroke_{force}",
+    devices = [PlacedDevice(damper.model, force_input=force, displacement=f"stroke_{force}",
                           velocity=f"stroke_{force}_dot", law=law)
                for damper, force, law in zip(setup.dampers, inputs, laws)]
     return simulate(plant, setup.excitation, devices=devices, controller=controller), controller
@@ -419,8 +420,8 @@ def _history(setup: StructureSetup, response, strokes: dict[str, str]) -> Respon
 
 def _criteria(setup: StructureSetup, history, uncontrolled, controller) -> dict[str, float]:
     devices = setup.viscous_count + sum(damper.count for damper in setup.dampers)
-    sensors = 0 if controller is None else len(controller.system.input_labels)
-    states = 0 if controller is None else controller.system.nstates
+    sensors = 0 if controller is None else len(controller.inputs)
+    states = 0 if controller is None else controller.A.shape[0]
     return evaluation_criteria([history], [uncontrolled], story_heights=setup.criteria.story_heights,
                                seismic_weight=setup.criteria.seismic_weight, devices=devices, sensors=sensors,
                                controller_states=states)
