@@ -12,7 +12,8 @@ SOURCE = Path(__file__).resolve().parents[1] / "src" / "aseismic"
 LAYERS = [
     ["aseismic"],
     ["errors"],
-    ["units", "signals", "measured", "_validate", "_blas", "_kernels", "provenance", "atomic", "linear_systems"],
+    ["units", "signals", "measured", "_validate", "_blas", "_kernels", "provenance", "atomic", "linear_systems",
+     "results"],
     ["io", "excitation", "structures", "devices"],
     ["actuators", "semiactive"],
     ["measure"],

@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("svg")
 import aseismic, aseismic.report
 from aseismic.report import draw
-from aseismic.studies.result import Curve, FigureSpec, Panel
+from aseismic.results import Curve, FigureSpec, Panel
 figure = draw(FigureSpec("t", [Panel("y", [Curve("c", [0.0, 1.0], [1.0, 2.0])])]))
 print(matplotlib.get_backend(), "matplotlib.pyplot" in sys.modules, type(figure).__name__)
 """

@@ -14,8 +14,8 @@ from aseismic.errors import InputError
 from aseismic.report import fidelity, write_result
 from aseismic.report.dashboard import dashboard, write_index
 from aseismic.report.html import PAGE, write_html
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.studies.registry import REPRODUCIBLE, everything
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 
 
 def small_result() -> StudyResult:

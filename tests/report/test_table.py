@@ -5,7 +5,7 @@ import csv
 import io
 
 from aseismic.report.table import to_csv, to_markdown
-from aseismic.studies.result import Row, Table
+from aseismic.results import Row, Table
 
 SEEDED = Table("9.9", "A test", ["A", "B"], [
     Row("x (cm)", [1.0, 2.0], [1.1, 2.1], tolerance=10.0),

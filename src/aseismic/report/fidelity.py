@@ -1,6 +1,6 @@
 """How each computed value of a reproduced table compares with the seed's, against its stated tolerance.
 
-Works on the JSON layout of :meth:`aseismic.studies.result.Table.to_json` (what ``table-*.json``
+Works on the JSON layout of :meth:`aseismic.results.Table.to_json` (what ``table-*.json``
 holds), so a finished run's directory is enough: the HTML page and the fidelity dashboard of
 ``reproduce all`` read it back from there.
 

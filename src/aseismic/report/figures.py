@@ -7,7 +7,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from aseismic.studies.result import FigureSpec
+from aseismic.results import FigureSpec
 
 
 def draw(spec: FigureSpec) -> Figure:

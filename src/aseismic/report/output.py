@@ -15,7 +15,7 @@ from pathlib import Path
 from aseismic.atomic import staged_directory
 from aseismic.report.figures import save_figures
 from aseismic.report.table import to_csv, to_json_text, to_markdown
-from aseismic.studies.result import StudyResult
+from aseismic.results import StudyResult
 
 
 def write_result(result: StudyResult, directory, data_name: str = "summary.json",

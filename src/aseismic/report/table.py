@@ -6,7 +6,7 @@ import csv
 import io
 import json
 
-from aseismic.studies.result import Table
+from aseismic.results import Table
 
 
 def percent_difference(value: float | None, seed: float | None) -> float | None:

@@ -39,10 +39,10 @@ from aseismic.design import (
     rms_response,
 )
 from aseismic.provenance import provenance
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.chapter_3_examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.studies.chapter_3_seed import SECTIONS, TABLES, UNCONTROLLED, ZEROED
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM, CM_PER_S2, INCH, LBF
 
 NOISE_RATIO = 25.0

@@ -33,10 +33,10 @@ from aseismic.lab.nceer import PROFILE, tendon_poles
 from aseismic.lab.presets import SOURCES, chapter_5_experiment
 from aseismic.lab.revised import measured_frequencies, model_test, revised_model
 from aseismic.provenance import provenance
+from aseismic.results import Row, StudyResult, Table
 from aseismic.studies.chapter_5_seed import DAMPING, ROWS, SUSPECT
 from aseismic.studies.chapter_5_seed import TABLES as SEED
 from aseismic.studies.lab_checks import design_checks
-from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import INCH, LBF
 
 __all__ = ["CHANNELS", "COLUMNS", "DESIGNS", "Options", "TABLES", "run", "study_result", "table_runner"]

@@ -20,8 +20,8 @@ from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_6_experiment
 from aseismic.provenance import provenance
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import INCH
 
 __all__ = ["COLUMNS", "Options", "TABLES", "run", "study_result", "table_runner"]

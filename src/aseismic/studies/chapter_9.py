@@ -47,8 +47,8 @@ from aseismic.lab.damper_rig import DspControl
 from aseismic.lab.damper_structure import identify_structure
 from aseismic.lab.presets import SOURCES, chapter_9_identification, notre_dame_damper
 from aseismic.provenance import provenance
+from aseismic.results import Row, StudyResult, Table
 from aseismic.studies import table_9_1
-from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import CM, G
 
 __all__ = ["COLUMNS", "DESIGNS", "Options", "ROWS", "TABLES", "experiment", "run", "study_result", "table_runner"]

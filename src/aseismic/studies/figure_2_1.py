@@ -13,7 +13,7 @@ import numpy as np
 
 from aseismic.measure import dynamic_range_db, quantize
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 
 
 @dataclass(frozen=True)

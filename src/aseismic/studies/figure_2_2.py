@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 
 
 @dataclass(frozen=True)

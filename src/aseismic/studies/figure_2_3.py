@@ -14,7 +14,7 @@ import numpy as np
 import scipy.signal
 
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 
 
 @dataclass(frozen=True)

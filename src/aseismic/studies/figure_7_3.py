@@ -12,7 +12,7 @@ import numpy as np
 
 from aseismic.devices import preset, simulate_prescribed, sinusoid
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 from aseismic.units import CM
 
 VOLTAGES = (0.0, 0.75, 1.5, 2.25)

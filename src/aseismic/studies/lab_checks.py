@@ -14,9 +14,9 @@ from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import DesignOutcome, ExperimentResult
 from aseismic.measure.transfer import estimate_transfer
 from aseismic.measured import TestRecord
+from aseismic.report.bode import bode_figures
+from aseismic.results import Curve, FigureSpec, Panel
 from aseismic.signals import GROUND_ACCELERATION
-from aseismic.studies.bode import bode_figures
-from aseismic.studies.result import Curve, FigureSpec, Panel
 
 __all__ = ["design_checks", "identification_figures", "loop_gain_agreement", "loop_gain_figures", "test_frf_figures"]
 

@@ -20,9 +20,9 @@ from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
 from aseismic.provenance import provenance
+from aseismic.results import Row, StudyResult, Table
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
-from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import CM
 
 COLUMNS = ["x_p (cm)", "ẍa1 (cm/s²)", "ẍa2 (cm/s²)", "ẍa3 (cm/s²)", "f (N)"]

@@ -12,10 +12,10 @@ from dataclasses import dataclass
 from aseismic.devices.presets import preset
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.provenance import provenance
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.simulation import DEFAULT_STEP
 from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import three_story_mr_benchmark
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 
 COLUMNS = ["Uncontrolled", "Passive-Off", "Passive-On", "Clipped-Optimal", "Ideal Active"]

@@ -20,7 +20,7 @@ from aseismic.identify.damper import DamperTest, damper_norms, fit_damper
 from aseismic.lab.in_place import in_place_tests
 from aseismic.lab.presets import SOURCES, notre_dame_damper
 from aseismic.provenance import provenance
-from aseismic.studies.result import Row, StudyResult, Table
+from aseismic.results import Row, StudyResult, Table
 from aseismic.units import CM, N_PER_CM, N_S_PER_CM, PER_CM2, G
 
 COLUMNS = ["Identified"]

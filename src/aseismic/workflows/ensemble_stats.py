@@ -12,8 +12,8 @@ import numpy as np
 
 from aseismic.provenance import provenance
 from aseismic.report import write_result
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.simulation.strategies import summary_channels
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.workflows.ensemble_config import Ensemble
 
 PERCENTILES = (16.0, 50.0, 84.0)

@@ -33,8 +33,8 @@ from aseismic.lab.experiment import (
 from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig_file import read_rig
 from aseismic.measured import TestRecord
+from aseismic.results import StudyResult
 from aseismic.signals import GROUND_ACCELERATION, si_unit
-from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
 
 __all__ = ["ExperimentSetup", "load", "run", "write"]

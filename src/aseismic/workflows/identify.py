@@ -24,9 +24,9 @@ from aseismic.io.models import write_model
 from aseismic.measure.faults import Fault, Screen, fault_mask
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.provenance import provenance
+from aseismic.report.bode import bode_figures
+from aseismic.results import StudyResult
 from aseismic.structures import GROUND_INPUT
-from aseismic.studies.bode import bode_figures
-from aseismic.studies.result import StudyResult
 from aseismic.workflows.config import Section, read_toml
 from aseismic.workflows.records import FrfSource, RecordSource, load_frfs, load_source
 

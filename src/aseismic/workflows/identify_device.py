@@ -24,7 +24,7 @@ from aseismic.errors import IdentificationError, InputError, InputTypeError
 from aseismic.identify.damper import PRIOR, DamperFit, DamperTest, damper_norms, fit_damper, predict
 from aseismic.measure.faults import Fault, Screen, clean_spans, fault_mask
 from aseismic.provenance import provenance
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import CM
 from aseismic.workflows.config import Section, read_toml
 from aseismic.workflows.identify import _fault_option as fault_option

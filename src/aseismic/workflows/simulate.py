@@ -15,12 +15,12 @@ from aseismic.devices import MODEL_CLASSES, preset
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro, load_record
 from aseismic.provenance import provenance
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation.engine import MIN_CONTROLLER_SAMPLES, assemble
 from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.workflows.config import Section, read_toml
 
 MODEL_TYPES = {

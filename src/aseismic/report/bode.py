@@ -7,7 +7,7 @@ import numpy as np
 
 from aseismic.identify.linear import LinearIdentification
 from aseismic.identify.realize import frequency_response
-from aseismic.studies.result import Curve, FigureSpec, Panel
+from aseismic.results import Curve, FigureSpec, Panel
 
 __all__ = ["bode_figures"]
 
