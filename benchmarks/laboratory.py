@@ -14,8 +14,9 @@ import statistics
 import sys
 import time
 
+from aseismic.dissertation.chapter_4 import experiment as chapter_4
+from aseismic.dissertation.chapter_6 import experiment as chapter_6
 from aseismic.lab import experiment
-from aseismic.lab.presets import chapter_4_experiment, chapter_6_experiment
 
 CONTROL_WEIGHT = 5.0e5  # about the weight the authority search settles on (the rule's limit)
 MASS_DRIVER_WEIGHT = 70.0  # about controller B's calibrated weight
@@ -32,7 +33,7 @@ def timed(runs, stage):
 
 
 def main(runs: int) -> None:
-    spec = chapter_4_experiment()
+    spec = chapter_4.spec()
     plan = spec.identification
     print(json.dumps({"machine": platform.processor() or platform.machine(), "python": platform.python_version()}))
     (rig, _), line = timed(runs, lambda: experiment.calibrate_rig(spec))
@@ -57,7 +58,7 @@ def main(runs: int) -> None:
 
 
 def mass_driver(runs: int) -> None:
-    spec = chapter_6_experiment()
+    spec = chapter_6.spec()
     plan = spec.identification
     rig = spec.rig
     records = experiment.identification_records(rig, plan)

@@ -21,7 +21,7 @@ LAYERS = [
     ["digital"],
     ["simulation"],
     ["lab"],
-    ["studies", "report"],
+    ["dissertation", "report"],
     ["workflows"],
     ["cli"],
 ]

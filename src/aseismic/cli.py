@@ -289,7 +289,7 @@ def _reproduce_out(args) -> Path:
 
 
 def _reproduce(args) -> None:
-    from aseismic.studies.registry import ALL, REPRODUCIBLE, reproducible
+    from aseismic.dissertation.registry import ALL, REPRODUCIBLE, reproducible
 
     if args.target is None and isinstance(args.html, Path):
         raise InputError(f"takes a directory, got {args.html}: name the target first (reproduce TARGET --html)",
@@ -345,10 +345,10 @@ def _reproduce(args) -> None:
 
 
 def _reproduce_all(args, out: Path) -> None:
-    """Every target once (:func:`aseismic.studies.registry.everything`), each into OUT/TARGET/, then
+    """Every target once (:func:`aseismic.dissertation.registry.everything`), each into OUT/TARGET/, then
     OUT/index.html and OUT/fidelity.json: the fidelity dashboard."""
     from aseismic.atomic import check_writable_file
-    from aseismic.studies.registry import everything
+    from aseismic.dissertation.registry import everything
 
     for flag, value in {"--record": args.record, "--dt": args.dt, "--units": args.units,
                         "--format": args.record_format, "--taft": args.taft}.items():

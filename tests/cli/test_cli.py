@@ -31,7 +31,7 @@ def test_reproduce_list():
 
 
 def test_reproduce_writes_json_and_tables(tmp_path):
-    """The plumbing of ``reproduce`` on a cheap target (Table 8.1's own outputs are tested in tests/studies)."""
+    """The plumbing of ``reproduce`` on a cheap target (Table 8.1's own outputs are tested in tests/dissertation)."""
     result = run("reproduce", "table-3.2", "--json", tmp_path / "t.json", "--out", tmp_path / "out")
     assert result.returncode == 0, result.stderr
     assert "Table 3.2" in result.stdout and "(0.3478," in result.stdout

@@ -5,6 +5,7 @@ import control as ct
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_9.experiment import identification_plan
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
@@ -18,7 +19,7 @@ from aseismic.lab.damper_experiment import (
 )
 from aseismic.lab.damper_rig import STEP, DspControl, simulate
 from aseismic.lab.damper_structure import identify_structure
-from aseismic.lab.presets import chapter_9_identification, notre_dame_damper
+from aseismic.lab.presets import notre_dame_damper
 from aseismic.semiactive import ConstantVoltage
 from aseismic.units import CM, G
 
@@ -30,7 +31,7 @@ def rig():
 
 @pytest.fixture(scope="module")
 def model(rig):
-    return design_model(identify_structure(rig, chapter_9_identification()), rig)
+    return design_model(identify_structure(rig, identification_plan()), rig)
 
 
 @pytest.fixture(scope="module")

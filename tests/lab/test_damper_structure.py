@@ -14,10 +14,11 @@ import dataclasses
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_9.experiment import identification_plan
 from aseismic.errors import InputError
 from aseismic.lab.damper_structure import identify_structure, structure_errors, structure_responses
 from aseismic.lab.experiment import IdentificationPlan
-from aseismic.lab.presets import chapter_9_identification, notre_dame_damper
+from aseismic.lab.presets import notre_dame_damper
 from aseismic.lab.records import identification_test
 
 BAND = (0.5, 35.0)
@@ -30,7 +31,7 @@ def rig():
 
 @pytest.fixture(scope="module")
 def found(rig):
-    return identify_structure(rig, chapter_9_identification())
+    return identify_structure(rig, identification_plan())
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +71,7 @@ def test_ground_column_a2_a3_within_1_db_and_10_degrees_below_35_hz(errors):
 def test_without_the_torsional_mode_every_column_holds(rig):
     torsion = dataclasses.replace(rig.rig.torsion, participation=0.0)
     plain = dataclasses.replace(rig, rig=dataclasses.replace(rig.rig, torsion=torsion))
-    for column in structure_errors(identify_structure(plain, chapter_9_identification()), plain, BAND).values():
+    for column in structure_errors(identify_structure(plain, identification_plan()), plain, BAND).values():
         for output, error in column.items():
             assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, (output, error)
 

@@ -11,7 +11,7 @@ import scipy.linalg
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import attached_peaks, calibrate_sensor_gain, calibrate_table, flat_drive_rms
 from aseismic.lab.experiment import calibrate_rig
-from aseismic.lab.presets import chapter_4_experiment, notre_dame_amd, notre_dame_bracing, notre_dame_damper, preset
+from aseismic.lab.presets import bracing_experiment, notre_dame_amd, notre_dame_bracing, notre_dame_damper, preset
 from aseismic.lab.records import identification_test
 from aseismic.lab.rig import Frame
 from aseismic.linear_systems import modal_properties
@@ -91,7 +91,7 @@ def test_calibrations_reach_their_targets(rig):
 
 def test_chapters_6_and_9_run_on_the_table_chapter_4_calibrates():
     """One Notre Dame table, calibrated once (docs/laboratory.md section 9)."""
-    calibrated, _ = calibrate_rig(chapter_4_experiment())
+    calibrated, _ = calibrate_rig(bracing_experiment())
     assert calibrated.table.bandwidth_hz != notre_dame_bracing().table.bandwidth_hz
     assert notre_dame_amd().table == calibrated.table == notre_dame_damper().rig.table
 

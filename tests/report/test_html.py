@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from aseismic.cli import main
+from aseismic.dissertation.registry import REPRODUCIBLE, everything
 from aseismic.errors import InputError
 from aseismic.report import fidelity, write_result
 from aseismic.report.dashboard import dashboard, write_index
 from aseismic.report.html import PAGE, write_html
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
-from aseismic.studies.registry import REPRODUCIBLE, everything
 
 
 def small_result() -> StudyResult:

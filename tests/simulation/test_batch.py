@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from aseismic.devices._kernels import DEFAULT_MAX_SUBSTEPS, MAX_SUBSTEPS_VARIABLE
+from aseismic.dissertation.chapter_7_8 import table_8_1
 from aseismic.errors import InputError, SimulationError
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulation import Controller, simulate
 from aseismic.simulation.engine import assemble, simulate_batch, simulate_many
 from aseismic.simulation.strategies import StrategyRunner
-from aseismic.studies import table_8_1
 
 
 @pytest.fixture(scope="module")

@@ -6,6 +6,7 @@ import pytest
 from scipy.signal import lsim
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8 import table_8_1
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
@@ -13,7 +14,6 @@ from aseismic.simulation import DEFAULT_STEP, Attachment, Controller, simulate
 from aseismic.simulation.reference import simulate_reference
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.structures import ShearBuilding, three_story_mr_benchmark
-from aseismic.studies import table_8_1
 
 SUMMARY = ["x1", "x2", "x3", "d1", "d2", "d3", "a1", "a2", "a3", "f"]
 

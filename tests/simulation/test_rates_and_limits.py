@@ -7,11 +7,11 @@ import time
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8 import table_8_1
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro
 from aseismic.simulation import Controller, simulate, step_for_rate
 from aseismic.simulation.strategies import StrategyRunner, summary_channels
-from aseismic.studies import table_8_1
 
 
 @pytest.fixture(scope="module")

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from aseismic.cli import main
+from aseismic.dissertation.chapter_5 import experiment as chapter_5
 from aseismic.errors import InputError
 from aseismic.io import read_drive
-from aseismic.lab.presets import chapter_5_experiment
 from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
 
@@ -218,7 +218,7 @@ def tendon_config(tmp_path, changes=TENDON_SHORT):
 
 
 def test_the_chapter_5_example_is_the_presets_experiment():
-    loaded, preset = workflow.load(TENDON_EXAMPLE).spec, chapter_5_experiment()
+    loaded, preset = workflow.load(TENDON_EXAMPLE).spec, chapter_5.spec()
     for name in ("rig", "identification", "designs", "dsp_fs", "rule", "uncontrolled", "drift",
                  "relative_displacements"):
         assert getattr(loaded, name) == getattr(preset, name), name

@@ -5,10 +5,10 @@ from pathlib import Path
 
 import pytest
 
+from aseismic.dissertation.chapter_7_8 import table_8_1
 from aseismic.errors import InputError
 from aseismic.report import write_result
 from aseismic.simulation.strategies import run_strategies
-from aseismic.studies import table_8_1
 from aseismic.workflows import simulate as workflow
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "mr-benchmark.toml"

@@ -15,37 +15,28 @@ import scipy.linalg
 
 from aseismic.devices.presets import preset as damper_preset
 from aseismic.errors import InputError
-from aseismic.excitation import el_centro
 from aseismic.lab.damper_rig import CurrentDriver, DamperRig
 from aseismic.lab.experiment import (
-    BroadbandTest,
     DesignSpec,
-    EarthquakeTest,
     ExperimentSpec,
-    IdentificationPlan,
-    LoopGainRule,
-    RollOff,
     calibrate_rig,
 )
 from aseismic.lab.nceer import FIXED as _TENDON_FIXED
 from aseismic.lab.nceer import PINNED as _TENDON_PINNED
-from aseismic.lab.nceer import TEST_BAND_HZ as _TENDON_TEST_BAND_HZ
-from aseismic.lab.nceer import TEST_DRIFT as _TENDON_TEST_DRIFT
-from aseismic.lab.nceer import TEST_PERIOD_S as _TENDON_TEST_PERIOD_S
 from aseismic.lab.nceer import nceer_tendon
 from aseismic.lab.rig import FULL_SCALE_V, Frame, MassDriver, Rig, Sensor, ServoActuator, ShakeTable, TorsionalMode
-from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import CM, INCH, LBF
 
-__all__ = ["PRESETS", "SOURCES", "chapter_9_identification", "nceer_tendon", "notre_dame_damper", "preset"]
+__all__ = ["PRESETS", "SOURCES", "bracing_experiment", "nceer_tendon", "notre_dame_amd", "notre_dame_bracing",
+           "notre_dame_damper", "preset", "with_parameters"]
 
 # The chapter 8 model of the same building (eq. 8.5): only its mode shapes are used here.
-_CHAPTER_8_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
-_CHAPTER_8_MASS = 98.3
+_MODEL_STIFFNESS = np.array([[12.0, -6.84, 0.0], [-6.84, 13.7, -6.84], [0.0, -6.84, 6.84]]) * 1e5
+_MODEL_MASS = 98.3
 
 
-def _chapter_8_shapes() -> tuple[tuple[float, ...], ...]:
-    _, shapes = scipy.linalg.eigh(_CHAPTER_8_STIFFNESS, _CHAPTER_8_MASS * np.eye(3))
+def _model_shapes() -> tuple[tuple[float, ...], ...]:
+    _, shapes = scipy.linalg.eigh(_MODEL_STIFFNESS, _MODEL_MASS * np.eye(3))
     return tuple(tuple(float(v) for v in row) for row in shapes)
 
 
@@ -56,7 +47,7 @@ def _sensor(span: float) -> Sensor:
 
 def _notre_dame_frame() -> Frame:
     return Frame(masses=(227.0 / 3.0,) * 3, frequencies_hz=(5.7, 17.3, 28.3), damping=(0.0033, 0.0023, 0.0030),
-                 shapes=_chapter_8_shapes())
+                 shapes=_model_shapes())
 
 
 def _notre_dame_torsion() -> TorsionalMode:
@@ -107,13 +98,13 @@ def notre_dame_amd() -> Rig:
     rig = Rig(name="notre-dame-amd", frame=_notre_dame_frame(), torsion=_notre_dame_torsion(), actuator=actuator,
               table=ShakeTable(mass=150.0, bandwidth_hz=25.0, damping=0.7), sensors=sensors,
               mass_driver=MassDriver(moving_mass=5.2, fixed_mass=5.0))
-    return dataclasses.replace(rig, table=_chapter_4_table())
+    return dataclasses.replace(rig, table=_calibrated_table())
 
 
 @functools.cache
-def _chapter_4_table() -> ShakeTable:
-    """The table as chapter 4's calibration leaves it (computed once: a frozen value, ~1 s to find)."""
-    calibrated, _ = calibrate_rig(chapter_4_experiment())
+def _calibrated_table() -> ShakeTable:
+    """The table as the bracing rig's calibration leaves it (computed once: a frozen value, ~1 s to find)."""
+    calibrated, _ = calibrate_rig(bracing_experiment())
     return calibrated.table
 
 
@@ -125,7 +116,8 @@ def notre_dame_damper() -> DamperRig:
     sensors = {"xg_dd": bracing.sensors["xg_dd"], **{f"a{i}": bracing.sensors[f"a{i}"] for i in (1, 2, 3)},
                "x_d": _sensor(1.0 * CM), "f": _sensor(3000.0)}
     sensors["x_p"] = sensors["x_d"]  # one LVDT: x_d = x_1, the stroke of the actuator in the damper's place
-    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors, table=_chapter_4_table())
+    rig = dataclasses.replace(bracing, name="notre-dame-damper", frame=frame, sensors=sensors,
+                              table=_calibrated_table())
     driver = CurrentDriver(resistance=4.0, inductance=0.040, loop_gain=4.0, max_current=1.0)
     return DamperRig("notre-dame-damper", rig, damper_preset("table-9.1"), driver, v_max=2.25)
 
@@ -259,100 +251,27 @@ def preset(name: str) -> Rig:
 
 
 
-def chapter_4_experiment():
-    """The chapter 4 experiment on :func:`notre_dame_bracing` (seed 4.2–4.4, Table 4.1): the attached
-    oil-column peak at 41.5 Hz and the uncontrolled rms ẍa3 of 232.0 cm/s² calibrate the rig; one
-    design with equal weights on ẍa1–ẍa3, measurements x_p, ẍa1–ẍa3 and f, its authority calibrated
-    to the controlled rms force of 167 N."""
-    design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, target=("f", 167.0))
-    return ExperimentSpec(rig=notre_dame_bracing(), designs=(design,), sensor_gain=(41.5, 3),
-                          table=("a3", 232.0 * CM))
+def bracing_experiment(designs: tuple[DesignSpec, ...] = ()) -> ExperimentSpec:
+    """An experiment on :func:`notre_dame_bracing` with the rig's calibration: the attached oil-column
+    peak at 41.5 Hz (the third local maximum) sets the position sensor's gain, the uncontrolled rms
+    ẍa3 of 232.0 cm/s² the shake table (seed 4.2–4.4).
 
+    Parameters
+    ----------
+    designs : tuple of DesignSpec
+        The controllers to design and test; none for the calibration alone.
 
-def chapter_6_experiment() -> ExperimentSpec:
-    """The chapter 6 experiment on :func:`notre_dame_amd` (seed 6.2–6.4, Tables 6.2–6.3): the 0–100 Hz
-    identification, 10 + 14 states reduced to 14; controllers A and B, equal weights on ẍa2 and
-    ẍa3, measurements ẍam and ẍa1–ẍa3, B with the control effort rolled off above 35 Hz, each
-    authority calibrated to its rms command of Table 6.2; the −5 dB rule above 35 Hz; the 0–50 Hz
-    broadband test at the level of Table 6.2's uncontrolled ẍa3 (76.0 in/s²); El Centro at 5× speed
-    at the amplitude of the uncontrolled peak ẍa3 that Table 6.3's percentages imply (274 in/s²).
-    Uncontrolled is the mass driver in place with the command at zero (L1886)."""
-    weights, measurements = {"a2": 1.0, "a3": 1.0}, ("a_m", "a1", "a2", "a3")
-    ground = (5.0 * 15.6, 0.6)
-    designs = (DesignSpec("Controller A", weights, measurements, target=("u", 0.057), ground_filter=ground),
-               DesignSpec("Controller B", weights, measurements, target=("u", 0.055), rolloff=RollOff(35.0, 10.0),
-                          ground_filter=ground))
-    identification = IdentificationPlan(band=(0.0, 100.0), poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
-                                        fit_band=(2.0, 80.0), csi=False)
-    return ExperimentSpec(rig=notre_dame_amd(), identification=identification, designs=designs,
-                          rule=LoopGainRule(above_hz=35.0), test=BroadbandTest(rms=76.0 * INCH, band=(0.0, 50.0),
-                                                                               channel="a3"),
-                          earthquake=EarthquakeTest(el_centro(), "a3", 274.0 * INCH, speed=5.0),
-                          uncontrolled="zeroed")
+    Returns
+    -------
+    ExperimentSpec
+        The experiment, every other step at its default.
 
-
-def chapter_9_identification() -> IdentificationPlan:
-    """The structure identification of seed 9.2 step 1 on :func:`notre_dame_damper`: 0–50 Hz noise,
-    20 averages, each column 6 poles (three modes); the numerators' degrees follow the physics: the
-    force column's accelerations 6 (a force on a floor accelerates it at once: biproper), the
-    ground column's 5 (an absolute acceleration lags the table's through the frame's springs and
-    dampers), x_d's 4 in both (a displacement lags a force or an acceleration by two
-    integrations); 6 + 6 → 6 states. The fit
-    stops at 30 Hz: above the third mode the torsional mode (47.8 Hz), which no 6-state model of the
-    frame holds, shapes ẍa3's antiresonance."""
-    return IdentificationPlan(fs=512.0, duration=200.0, band=(0.0, 50.0), ground_rms=1.0, command_rms=0.01,
-                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6},
-                              zeros={GROUND_ACCELERATION: {"x_p": 4}, "f": {"x_p": 4, "a1": 6, "a2": 6, "a3": 6}},
-                              fit_band=(0.5, 30.0), order=6, csi=False,
-                              force_column=True)
-
-
-TENDON_STROKE_WEIGHT = 0.1
-"""The "small weighting on the actuator displacement" of designs A and B (Table 5.1), per metre of
-stroke against one per metre of floor displacement (not printed: assumed)."""
-TENDON_ROLLOFF = RollOff(15.0, 30.0)
-"""Every chapter 5 design rolls its effort off toward 20 Hz, where the model stops (L1392–1394: "the
-techniques used to roll-off the control effort were discussed in Chapter 2"); the filter is not
-printed: the effort costs 1 + 30² times more above 15 Hz (assumed; chapter 6's B's 35 Hz, 10 lets
-the rule above 20 Hz stop A, B and D at about 0.10 V, short of their printed commands)."""
-
-
-def chapter_5_experiment() -> ExperimentSpec:
-    """The chapter 5 experiment on :func:`nceer_tendon` (seed 5.2–5.4, Tables 5.1–5.5): the 0–50 Hz
-    identification of both columns, 6 + 11 states reduced to 10; designs A–E of Table 5.1, each
-    measuring x_a and ẍa1–ẍa3 (E also ẍg), a Kanai–Tajimi ground filter, each authority calibrated to
-    its rms command of Table 5.2; A and B weight relative displacements derived from the model's
-    accelerations; the −5 dB rule above 20 Hz, where the model stops (L1392); the 0–10 Hz broadband
-    test at Table 5.2's uncontrolled ẍa3 (53.0 in/s²); El Centro at 2× speed and ¼ of its recorded
-    amplitude (not calibrated). Uncontrolled is the tendons in place with u = 0 (L1478); the tests
-    run on the rig softened by 1 % (L1460). The authority search runs the test itself (its drive and
-    length): the uncontrolled level is set by a 1 %-damped peak, which a different line spacing
-    samples differently (a 15 s search for a 30 s test left every command 8 % short)."""
-    rig = nceer_tendon()
-    mm = 1000.0  # displacements weighted per mm, so the authority search's range of r fits both kinds
-    stroke = mm * TENDON_STROKE_WEIGHT / rig.sensors["x_a"].gain  # the model's x_a is in volts
-    measured = ("x_a", "a1", "a2", "a3")
-    ground = (2.0 * 15.6, 0.6)
-    targets = {"A": 0.162, "B": 0.125, "C": 0.168, "D": 0.210, "E": 0.220}
-    weights = {
-        "A": {"x1": mm, "x2": mm, "x3": mm, "x_a": stroke},
-        "B": {"x1": mm, "d2": {"x2": mm, "x1": -mm}, "d3": {"x3": mm, "x2": -mm}, "x_a": stroke},
-        "C": {"a1": 1.0, "a2": 1.0, "a3": 1.0},
-        "D": {"a3": 1.0},
-        "E": {"a3": 1.0},
-    }
-    designs = tuple(DesignSpec(name, weights[name], (*measured, GROUND_ACCELERATION) if name == "E" else measured,
-                               target=("u", targets[name]), ground_filter=ground, rolloff=TENDON_ROLLOFF)
-                    for name in targets)
-    identification = IdentificationPlan(fs=128.0, duration=800.0, band=(0.0, 50.0), command_rms=0.1,
-                                        poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
-                                        csi=False)
-    return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
-                          test=BroadbandTest(rms=53.0 * INCH, band=_TENDON_TEST_BAND_HZ, channel="a3",
-                                             period=_TENDON_TEST_PERIOD_S, settle=8.0,
-                                             search_period=20.0, search_settle=8.0, search_tolerance=0.02),
-                          earthquake=EarthquakeTest(el_centro(), "a3", None, speed=2.0, amplitude=0.25, period=50.0),
-                          uncontrolled="zeroed", drift=_TENDON_TEST_DRIFT, relative_displacements=True)
+    Examples
+    --------
+    >>> bracing_experiment().sensor_gain
+    (41.5, 3)
+    """
+    return ExperimentSpec(rig=notre_dame_bracing(), designs=designs, sensor_gain=(41.5, 3), table=("a3", 232.0 * CM))
 
 
 def with_parameters(rig: Rig, parameters: dict) -> Rig:

@@ -6,65 +6,10 @@ from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Callable
 
-from aseismic._blas import single_threaded_blas
 from aseismic._validate import integer_in
+from aseismic.dissertation.benchmarks import ENSEMBLE_RUNS, cases
 from aseismic.errors import InputError
-from aseismic.semiactive import ClippedOptimal, ConstantVoltage
-from aseismic.simulation import Controller
-from aseismic.simulation.engine import simulate_many
-from aseismic.simulation.strategies import StrategyRunner
-from aseismic.studies import chapter_3, table_8_1
-from aseismic.studies.chapter_3_examples import bracing
-
-ENSEMBLE_RUNS = 64  # clipped-optimal runs per batched call
-
-
-def _table_8_1_cases() -> dict[str, Callable[[], object]]:
-    runner = StrategyRunner(table_8_1.setup(table_8_1.Options()))
-    design = runner.design(runner.setup.regulated(), runner.setup.r)
-    clipped = dict(devices=[runner.damper(ClippedOptimal(runner.setup.v_max))],
-                   controller=Controller(design.controller, runner.setup.sample_rate))
-    s = runner.setup
-    common = dict(plant=runner.plant, step=s.step, sensor_noise=s.sensor_noise, seed=s.seed,
-                  output_rate=runner.output_rate(), **clipped)
-    calls = iter(range(10**9))
-
-    def ensemble():
-        """The El Centro record at amplitudes 1 ± a few per mille, new ones at every call, so each
-        run is assembled and integrated afresh."""
-        call = next(calls)
-        amplitudes = [1.0 + 1e-3 * ((call * ENSEMBLE_RUNS + k) % 97 - 48) / 48 for k in range(ENSEMBLE_RUNS)]
-        return simulate_many([dict(excitation=s.excitation.scaled(a)) for a in amplitudes], **common)
-
-    return {
-        "table-8.1/uncontrolled": lambda: runner.simulate(),
-        "table-8.1/passive-on": lambda: runner.simulate(devices=[runner.damper(ConstantVoltage(runner.setup.v_max))]),
-        "table-8.1/clipped-optimal": lambda: runner.simulate(**clipped),
-        "ensemble/table-8.1-clipped": ensemble,
-    }
-
-
-def _lqg_lyapunov_cases() -> dict[str, Callable[[], object]]:
-    """Controller 1A of Table 3.2: the H2/LQG design on the 7-state active-bracing Model 1 (two
-    Riccati equations) and the rms responses of the 14-state closed loop (one Lyapunov equation),
-    with OpenBLAS's default threads and with one thread (what the authority tuning uses)."""
-    designer = chapter_3.Designer(bracing(), chapter_3.Options())
-    channels = designer.example.channels
-
-    def design_and_rms():
-        return designer.responses(designer.closed_loop(1, "A", 1e-5), channels)
-
-    def single_threaded():
-        with single_threaded_blas():
-            return design_and_rms()
-
-    return {"chapter-3/lqg+lyapunov-14": design_and_rms, "chapter-3/lqg+lyapunov-14/one-blas-thread": single_threaded}
-
-
-def cases() -> dict[str, Callable[[], object]]:
-    return {**_table_8_1_cases(), **_lqg_lyapunov_cases()}
 
 
 def _runs_per_call(name: str) -> int:

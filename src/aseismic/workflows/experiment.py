@@ -32,6 +32,7 @@ from aseismic.lab.experiment import (
 )
 from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig_file import read_rig
+from aseismic.lab.tabulation import tabulate
 from aseismic.measured import TestRecord
 from aseismic.results import StudyResult
 from aseismic.signals import GROUND_ACCELERATION, si_unit
@@ -289,18 +290,12 @@ def _designs(tables, channels) -> tuple[DesignSpec, ...]:
 
 
 def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyResult]:
-    """The experiment and its tables: Tables 5.2, 5.3 (with an earthquake) and 5.5's layout for a
-    tendon rig, Table 6.2's (and 6.3's) for a mass-driver rig, Table 4.1's for the bracing."""
+    """The experiment and the tables registered for its kind of rig (:mod:`aseismic.lab.tabulation`:
+    the seed's layouts, :mod:`aseismic.dissertation.experiments`)."""
+    import aseismic.dissertation.experiments  # noqa: F401  (registers the seed's tables)
+
     found = run_experiment(setup.spec, progress)
-    if setup.spec.rig.tendons is not None:
-        from aseismic.studies.chapter_5 import study_result
-        tables = ("5.2", "5.3", "5.5") if setup.spec.earthquake is not None else ("5.2", "5.5")
-        return found, study_result(found, "experiment", tables=tables)
-    if setup.spec.rig.mass_driver is not None:
-        from aseismic.studies.chapter_6 import study_result
-    else:
-        from aseismic.studies.table_4_1 import study_result
-    return found, study_result(found, "experiment")
+    return found, tabulate(found)
 
 
 def write(found: ExperimentResult, result: StudyResult, directory, drives: bool = False) -> list[Path]:

@@ -21,9 +21,9 @@ import json
 
 import pytest
 
+from aseismic.dissertation.chapter_9 import tables as chapter_9
+from aseismic.dissertation.registry import reproducible
 from aseismic.lab.damper_experiment import PEAK_TOLERANCE, random_drive, run_case
-from aseismic.studies import chapter_9
-from aseismic.studies.registry import reproducible
 from aseismic.units import CM, G
 
 OPTIONS = chapter_9.Options(random_duration=20.0)
@@ -71,7 +71,7 @@ def test_tables_have_the_seeds_layout(result):
 
 def test_registered_for_reproduce_and_sharing_one_experiment(found):
     for name in ("table-9.3", "table-9.4", "table-9.5", "table-9.6", "table-9.7", "chapter-9"):
-        assert reproducible(name).module == "chapter_9"
+        assert reproducible(name).module == "chapter_9.tables"
     one = reproducible("table-9.4").run(OPTIONS)
     assert [t.name for t in one.tables] == ["9.4"]
     assert chapter_9.experiment(OPTIONS) is found

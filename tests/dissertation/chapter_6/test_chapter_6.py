@@ -20,16 +20,17 @@ import json
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_6 import experiment as chapter_6_experiment
+from aseismic.dissertation.chapter_6 import tables as chapter_6
+from aseismic.dissertation.registry import reproducible
 from aseismic.linear_systems import modal_properties
-from aseismic.studies import chapter_6
-from aseismic.studies.registry import reproducible
 
 RMS_POINTS, PEAK_POINTS = 10.0, 12.0
 
 
 @pytest.fixture(scope="module")
 def experiment():
-    return chapter_6._experiment()
+    return chapter_6_experiment.result()
 
 
 @pytest.fixture(scope="module")
@@ -60,10 +61,10 @@ def test_tables_have_the_seeds_layout(result):
 
 def test_registered_for_reproduce_and_sharing_one_experiment(experiment):
     for name in ("table-6.2", "table-6.3", "chapter-6"):
-        assert reproducible(name).module == "chapter_6"
+        assert reproducible(name).module == "chapter_6.tables"
     one = reproducible("table-6.3").run(reproducible("table-6.3").options())
     assert [t.name for t in one.tables] == ["6.3"]
-    assert chapter_6._experiment() is experiment  # computed once within a process
+    assert chapter_6_experiment.result() is experiment  # computed once within a process
 
 
 def test_uncontrolled_broadband_row_predicted_within_10_percent(result):

@@ -23,9 +23,9 @@ from scipy.optimize import least_squares
 
 from aseismic.actuators import Mechanism, active_bracing, building_alone, seed_mass_driver, seed_tendon
 from aseismic.design import rms_response
+from aseismic.dissertation.chapter_3.seed import BRACING_NOMINAL, SPECTRAL_DENSITY, UNCONTROLLED
 from aseismic.errors import DesignError
 from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness
-from aseismic.studies.chapter_3_seed import BRACING_NOMINAL, SPECTRAL_DENSITY, UNCONTROLLED
 from aseismic.units import CM, CM_PER_S2
 
 STAND_IN_FLOOR_MASS = 2924.0 / 3  # kg

@@ -1,7 +1,7 @@
 """Seed Table 4.1: rms responses of the active bracing experiment to broadband excitation (ch. 4).
 
 The whole procedure runs on the Notre Dame rig of :mod:`aseismic.lab.presets`
-(:func:`~aseismic.lab.presets.chapter_4_experiment`): calibration, identification tests, the 14-state
+(:func:`~aseismic.dissertation.chapter_4.experiment.spec`): calibration, identification tests, the 14-state
 identified model, the H2/LQG design with equal weights on ẍa1–ẍa3, the loop-gain check, the digital
 controller, and the uncontrolled, zeroed-control and controlled tests at 92.2 cm/s² rms.
 """
@@ -13,16 +13,17 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from aseismic.dissertation.chapter_4 import experiment
+from aseismic.dissertation.checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
-from aseismic.lab.experiment import ExperimentResult, run_experiment
-from aseismic.lab.presets import SOURCES, chapter_4_experiment
+from aseismic.lab.experiment import ExperimentResult
+from aseismic.lab.presets import SOURCES
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
 from aseismic.signals import GROUND_ACCELERATION
-from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.units import CM
 
 COLUMNS = ["x_p (cm)", "ẍa1 (cm/s²)", "ẍa2 (cm/s²)", "ẍa3 (cm/s²)", "f (N)"]
@@ -50,8 +51,24 @@ class Options:
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
-    result = run_experiment(chapter_4_experiment(), progress)
+    result = experiment.result(progress=progress)
     return study_result(result, "table-4.1")
+
+
+def experiment_tables(found: ExperimentResult) -> StudyResult:
+    """Table 4.1's layout of an experiment on any bracing rig (``aseismic experiment``).
+
+    Parameters
+    ----------
+    found : ExperimentResult
+        The experiment.
+
+    Returns
+    -------
+    StudyResult
+        The table beside the seed's, the figures and the checks.
+    """
+    return study_result(found, "experiment")
 
 
 def study_result(result: ExperimentResult, name: str) -> StudyResult:

@@ -5,8 +5,8 @@ Short records (2 s per test) keep it quick; ``reproduce table-9.1`` runs 4 s."""
 import pytest
 
 from aseismic.devices import preset
-from aseismic.studies import table_9_1
-from aseismic.studies.registry import reproducible
+from aseismic.dissertation.chapter_9 import table_9_1
+from aseismic.dissertation.registry import reproducible
 
 
 @pytest.fixture(scope="module")

@@ -41,7 +41,7 @@ UNSTATED_NOTE = "uncontrolled: no acceptance stated (uncontrolled peaks are 4–
 
 
 def tolerance(strategy: str, channel: str) -> float | None:
-    """The acceptance of a peak, percent of the seed's (tests/studies/test_table_8_1.py): uncontrolled
+    """The acceptance of a peak, percent of the seed's (tests/dissertation/chapter_7_8/test_table_8_1.py): uncontrolled
     displacements 6%; controlled displacements, drifts and force 25%, accelerations 35% (50% for the
     ideal active controller, whose weights the seed does not give); None where none is stated."""
     if strategy == "none":

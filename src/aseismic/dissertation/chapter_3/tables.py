@@ -38,13 +38,16 @@ from aseismic.design import (
     modal_properties,
     rms_response,
 )
+from aseismic.dissertation.chapter_3.examples import EXAMPLES, TABLE_EXAMPLES, Example
+from aseismic.dissertation.chapter_3.seed import SECTIONS, UNCONTROLLED, ZEROED
+from aseismic.dissertation.chapter_3.seed import TABLES as SEED
+from aseismic.dissertation.study import result_name
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.structures import GROUND_INPUT
-from aseismic.studies.chapter_3_examples import EXAMPLES, TABLE_EXAMPLES, Example
-from aseismic.studies.chapter_3_seed import SECTIONS, TABLES, UNCONTROLLED, ZEROED
 from aseismic.units import CM, CM_PER_S2, INCH, LBF
 
+TABLES = tuple(SEED)  # "3.2" … "3.7"
 NOISE_RATIO = 25.0
 FORCE_NOISE_SCALE = (LBF / INCH) ** 2  # force-channel noise intensity over the others', alike in lb and in
 WEIGHT_RANGE = {"A": (1.0, 1e-20), "B": (1e6, 1e-14)}  # control weight r scanned, SI (m or m/s² per V)
@@ -162,7 +165,7 @@ def _in_seed_units(channel: str, value: float | None) -> float | None:
 FORCE_TOLERANCE = 1.0  # percent: every controller that reaches its case delivers the case's rms force
 BRACING = ("deviation: the bracing stand-in (Chung et al.'s matrices are not printed) matches only the uncontrolled "
            "row; its zeroed and controlled rows are indicative (docs/chapter-3.md)")
-# The stated acceptance of the rows of Tables 3.2–3.7 (tests/studies/test_chapter_3.py), percent of the
+# The stated acceptance of the rows of Tables 3.2–3.7 (tests/dissertation/chapter_3/test_chapter_3.py), percent of the
 # seed's value, by (table, label, case) (case 0 for the nominal rows, None for both cases), all columns
 # but the force; rows not listed have none, and their note says why.
 ACCEPTANCE = {("3.2", UNCONTROLLED, 0): 1e-4, ("3.3", UNCONTROLLED, 0): 1e-4,
@@ -211,7 +214,7 @@ def acceptance(name: str, label: str, case: int, columns: int) -> tuple[list[flo
 
 def table(run: ExampleRun, name: str) -> Table:
     """Table ``name`` (3.2 … 3.7) of an example run, the seed's values beside."""
-    seed, kind = TABLES[name], TABLE_EXAMPLES[name][1]
+    seed, kind = SEED[name], TABLE_EXAMPLES[name][1]
     channels = run.example.channels
 
     def values(rms):
@@ -281,8 +284,9 @@ def _provenance(options: Options, runs: list[ExampleRun]) -> dict:
         steps_per_decade=options.steps_per_decade, responses_on="Model 1", weight_range=WEIGHT_RANGE)
 
 
-def run_tables(names, options: Options = Options(), progress=None, figures: bool = False) -> StudyResult:
-    """The tables ``names`` (of "3.2" … "3.7"), each example run once for the types it needs."""
+def run_tables(names, options: Options = Options(), progress=None) -> StudyResult:
+    """The tables ``names`` (of "3.2" … "3.7"), each example run once for the types it needs; with a
+    tendon table, Figs. 3.11–3.12."""
     by_example: dict[str, list[str]] = {}
     for name in names:
         example, kind = TABLE_EXAMPLES[name]
@@ -291,21 +295,12 @@ def run_tables(names, options: Options = Options(), progress=None, figures: bool
         runs = {example: run_example(EXAMPLES[example](), kinds, options, progress)
                 for example, kinds in by_example.items()}
     tables = [table(runs[TABLE_EXAMPLES[name][0]], name) for name in names]
-    label = f"table-{names[0]}" if len(names) == 1 else "chapter-3"
-    return StudyResult(name=label, tables=tables, figures=tendon_figures() if figures else {},
+    figures = tendon_figures() if "active-tendon" in by_example else {}
+    return StudyResult(name=result_name("3", names), tables=tables, figures=figures,
                        data={"units": "SI", "examples": {name: _summary(run) for name, run in runs.items()}},
                        provenance=_provenance(options, list(runs.values())))
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
     """All of chapter 3: Tables 3.2–3.7 and Figs. 3.11–3.12."""
-    return run_tables(list(TABLES), options, progress, figures=True)
-
-
-def table_runner(name: str) -> Callable:
-    """``run(options, progress)`` for one table (the tendon tables carry Figs. 3.11–3.12)."""
-    def run_one(options: Options = Options(), progress=None) -> StudyResult:
-        return run_tables([name], options, progress, figures=TABLE_EXAMPLES[name][0] == "active-tendon")
-
-    run_one.__doc__ = f"Seed Table {name}."
-    return run_one
+    return run_tables(TABLES, options, progress)

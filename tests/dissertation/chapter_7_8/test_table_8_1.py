@@ -8,9 +8,9 @@ recorded in the README and the closing note rather than tuned away.
 
 import pytest
 
+from aseismic.dissertation.chapter_7_8 import table_8_1
 from aseismic.excitation import load_record
 from aseismic.simulation.strategies import STRATEGIES, run_strategies
-from aseismic.studies import table_8_1
 from aseismic.units import CM
 
 DISPLACEMENTS = [f"{p}{i}" for p in "xd" for i in (1, 2, 3)]

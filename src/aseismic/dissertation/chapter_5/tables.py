@@ -1,6 +1,6 @@
 """Seed Tables 5.2–5.5: the active tendon experiment on the virtual laboratory (ch. 5).
 
-The procedure runs on the NCEER rig (:func:`~aseismic.lab.presets.chapter_5_experiment`):
+The procedure runs on the NCEER rig (:func:`~aseismic.dissertation.chapter_5.experiment.spec`):
 identification tests 0–50 Hz, the 10-state model, designs A–E of Table 5.1 (A and B on relative
 displacements derived from the model's accelerations), the digital controllers, on the rig softened
 by 1 %: the 0–10 Hz broadband test (Table 5.2), El Centro at ¼ intensity and 2× speed (Table 5.3),
@@ -24,22 +24,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aseismic.dissertation.chapter_5 import experiment
+from aseismic.dissertation.chapter_5.seed import DAMPING, ROWS, SUSPECT
+from aseismic.dissertation.chapter_5.seed import TABLES as SEED
+from aseismic.dissertation.checks import design_checks
+from aseismic.dissertation.study import result_name
 from aseismic.excitation import GroundMotion
 from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.controlled import controlled_modes, disconnected_sensor_tests
-from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests, run_experiment
+from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests
 from aseismic.lab.nceer import PROFILE, tendon_poles
-from aseismic.lab.presets import SOURCES, chapter_5_experiment
+from aseismic.lab.presets import SOURCES
 from aseismic.lab.revised import measured_frequencies, model_test, revised_model
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
-from aseismic.studies.chapter_5_seed import DAMPING, ROWS, SUSPECT
-from aseismic.studies.chapter_5_seed import TABLES as SEED
-from aseismic.studies.lab_checks import design_checks
 from aseismic.units import INCH, LBF
 
-__all__ = ["CHANNELS", "COLUMNS", "DESIGNS", "Options", "TABLES", "run", "study_result", "table_runner"]
+__all__ = ["CHANNELS", "COLUMNS", "DESIGNS", "Options", "TABLES", "experiment_tables", "run", "run_tables",
+           "study_result"]
 
 CHANNELS = ("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "f", "x_a", "u")
 COLUMNS = ["ẍa1 (in/s²)", "ẍa2 (in/s²)", "ẍa3 (in/s²)", "x1 (in)", "x2 (in)", "x3 (in)", "x2-x1 (in)",
@@ -68,15 +71,7 @@ class Options:
     taft: GroundMotion | None = None
 
 
-_SHARED: dict = {}
 _DERIVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-
-
-def _experiment(progress: Callable | None = None) -> ExperimentResult:
-    """The chapter 5 experiment, run once per process (``progress`` is told the first time)."""
-    if "result" not in _SHARED:
-        _SHARED["result"] = run_experiment(chapter_5_experiment(), progress)
-    return _SHARED["result"]
 
 
 def _derived(result: ExperimentResult, key: str, compute: Callable) -> dict:
@@ -160,21 +155,34 @@ def taft_runs(result: ExperimentResult, record: GroundMotion) -> dict[str, RigRu
     return runs
 
 
+def run_tables(names, options: Options = Options(), progress=None) -> StudyResult:
+    """The tables ``names`` (of :data:`TABLES`) from the one experiment; Table 5.4 with ``options.taft``."""
+    result = experiment.result(progress=progress)
+    taft = taft_runs(result, options.taft) if "5.4" in names and options.taft is not None else None
+    return study_result(result, result_name("5", names), tables=tuple(names), taft=taft)
+
+
 def run(options: Options = Options(), progress=None) -> StudyResult:
     """Every table from one experiment."""
-    result = _experiment(progress)
-    return study_result(result, "chapter-5", taft=None if options.taft is None else taft_runs(result, options.taft))
+    return run_tables(TABLES, options, progress)
 
 
-def table_runner(name: str) -> Callable:
-    """``run(options, progress)`` for one table (the experiment is shared within a process)."""
-    def run_one(options: Options = Options(), progress=None) -> StudyResult:
-        result = _experiment(progress)
-        taft = taft_runs(result, options.taft) if name == "5.4" and options.taft is not None else None
-        return study_result(result, f"table-{name}", tables=(name,), taft=taft)
+def experiment_tables(found: ExperimentResult) -> StudyResult:
+    """Tables 5.2, 5.3 (with an earthquake test) and 5.5 of an experiment on any tendon rig
+    (``aseismic experiment``).
 
-    run_one.__doc__ = f"Seed Table {name}."
-    return run_one
+    Parameters
+    ----------
+    found : ExperimentResult
+        The experiment.
+
+    Returns
+    -------
+    StudyResult
+        The tables beside the seed's, and the checks.
+    """
+    tables = ("5.2", "5.3", "5.5") if found.spec.earthquake is not None else ("5.2", "5.5")
+    return study_result(found, "experiment", tables=tables)
 
 
 def study_result(result: ExperimentResult, name: str, tables=TABLES, taft: dict | None = None) -> StudyResult:

@@ -3,8 +3,8 @@
 import pytest
 
 from aseismic.cli import main
+from aseismic.dissertation.chapter_2 import figure_2_1, figure_2_2, figure_2_3
 from aseismic.report import draw
-from aseismic.studies import figure_2_1, figure_2_2, figure_2_3
 
 
 def test_figure_2_1_quantization():

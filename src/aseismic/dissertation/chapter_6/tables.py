@@ -1,30 +1,31 @@
 """Seed Tables 6.2 and 6.3: the active mass driver experiment on the virtual laboratory (ch. 6).
 
-The procedure runs on the Notre Dame rig with the mass driver (:func:`~aseismic.lab.presets.chapter_6_experiment`):
-identification tests 0–100 Hz, the 14-state model, controllers A and B (B with its effort rolled
-off above 35 Hz), the loop-gain checks, the digital controllers, the 0–50 Hz broadband test
-(Table 6.2) and El Centro at 5× speed (Table 6.3). One experiment serves both tables; a run that
-asks for both computes it once.
+The procedure runs on the Notre Dame rig with the mass driver
+(:func:`~aseismic.dissertation.chapter_6.experiment.spec`): identification tests 0–100 Hz, the 14-state model,
+controllers A and B (B with its effort rolled off above 35 Hz), the loop-gain checks, the digital controllers, the
+0–50 Hz broadband test (Table 6.2) and El Centro at 5× speed (Table 6.3). One experiment serves both tables; a run
+that asks for both computes it once.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from aseismic.dissertation.chapter_6 import experiment
+from aseismic.dissertation.checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
+from aseismic.dissertation.study import result_name
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
-from aseismic.lab.experiment import ExperimentResult, run_experiment
-from aseismic.lab.presets import SOURCES, chapter_6_experiment
+from aseismic.lab.experiment import ExperimentResult
+from aseismic.lab.presets import SOURCES
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
-from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.units import INCH
 
-__all__ = ["COLUMNS", "Options", "TABLES", "run", "study_result", "table_runner"]
+__all__ = ["COLUMNS", "Options", "TABLES", "experiment_tables", "run", "run_tables", "study_result"]
 
 CHANNELS = ("a1", "a2", "a3", "x_a", "a_m", "u")
 COLUMNS = ["ẍa1 (in/s²)", "ẍa2 (in/s²)", "ẍa3 (in/s²)", "x_a (in)", "ẍam (in/s²)", "u (V)"]
@@ -57,28 +58,31 @@ class Options:
     """No options: the chapter 6 preset is the experiment (``aseismic experiment`` runs variations)."""
 
 
-_SHARED: dict[str, ExperimentResult] = {}
-
-
-def _experiment(progress: Callable | None = None) -> ExperimentResult:
-    """The chapter 6 experiment, run once per process (``progress`` is told the first time)."""
-    if "result" not in _SHARED:
-        _SHARED["result"] = run_experiment(chapter_6_experiment(), progress)
-    return _SHARED["result"]
+def run_tables(names, options: Options = Options(), progress=None) -> StudyResult:
+    """The tables ``names`` (of :data:`TABLES`) from the one experiment."""
+    return study_result(experiment.result(progress=progress), result_name("6", names), tables=tuple(names))
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
     """Both tables from one experiment."""
-    return study_result(_experiment(progress), "chapter-6")
+    return run_tables(TABLES, options, progress)
 
 
-def table_runner(name: str) -> Callable:
-    """``run(options, progress)`` for one table (the experiment is shared within a process)."""
-    def run_one(options: Options = Options(), progress=None) -> StudyResult:
-        return study_result(_experiment(progress), f"table-{name}", tables=(name,))
+def experiment_tables(found: ExperimentResult) -> StudyResult:
+    """Tables 6.2 and (with an earthquake test) 6.3 of an experiment on any mass-driver rig
+    (``aseismic experiment``).
 
-    run_one.__doc__ = f"Seed Table {name}."
-    return run_one
+    Parameters
+    ----------
+    found : ExperimentResult
+        The experiment.
+
+    Returns
+    -------
+    StudyResult
+        The tables beside the seed's, the figures and the checks.
+    """
+    return study_result(found, "experiment")
 
 
 def study_result(result: ExperimentResult, name: str, tables=TABLES) -> StudyResult:

@@ -2,9 +2,9 @@
 
 import pytest
 
+from aseismic.dissertation.chapter_7_8 import figure_7_3
 from aseismic.errors import InputError
 from aseismic.report import draw, save_figures
-from aseismic.studies import figure_7_3
 
 
 @pytest.fixture(scope="module")

@@ -30,6 +30,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aseismic import _validate
+from aseismic.dissertation.chapter_9 import table_9_1
+from aseismic.dissertation.chapter_9.experiment import identification_plan
+from aseismic.dissertation.study import result_name, shared
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
@@ -45,13 +48,13 @@ from aseismic.lab.damper_experiment import (
 )
 from aseismic.lab.damper_rig import DspControl
 from aseismic.lab.damper_structure import identify_structure
-from aseismic.lab.presets import SOURCES, chapter_9_identification, notre_dame_damper
+from aseismic.lab.presets import SOURCES, notre_dame_damper
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
-from aseismic.studies import table_9_1
 from aseismic.units import CM, G
 
-__all__ = ["COLUMNS", "DESIGNS", "Options", "ROWS", "TABLES", "experiment", "run", "study_result", "table_runner"]
+__all__ = ["COLUMNS", "DESIGNS", "Options", "ROWS", "TABLES", "experiment", "run", "run_tables",
+           "study_result"]
 
 COLUMNS = ["Uncontrolled", "Passive-off", "Passive-on", "Clipped-opt. A", "Clipped-opt. B", "Clipped-opt. C",
            "Clipped-opt. D"]
@@ -150,28 +153,44 @@ def _say(progress):
     return progress or (lambda message: None)
 
 
-_SHARED: dict[Options, Chapter9] = {}
-
-
 def experiment(options: Options = Options(), progress: Callable | None = None, tables=TABLES) -> Chapter9:
     """The chapter 9 procedure once per options within a process, its runs for ``tables`` done
-    (the identification and designs first; ``progress`` is told each step as it starts)."""
+    (the identification and designs first; ``progress`` is told each step as it starts).
+
+    Parameters
+    ----------
+    options : Options
+        The broadband records' length and draw.
+    progress : callable, optional
+        Told each step as it starts.
+    tables : sequence of str
+        The tables (of :data:`TABLES`) whose runs are done before returning.
+
+    Returns
+    -------
+    Chapter9
+        The same object for equal ``options`` within a process.
+
+    Raises
+    ------
+    InputError
+        ``options`` is not an :class:`Options`.
+    """
     if not isinstance(options, Options):
         raise InputError(f"must be chapter_9.Options, got {type(options).__name__}", field="options")
-    say = _say(progress)
-    if options not in _SHARED:
-        _SHARED[options] = _designed(options, say)
-    found = _SHARED[options]
+    found = _designed(options, progress=progress)
     for number in tables:
-        results(found, number, say)
+        results(found, number, _say(progress))
     return found
 
 
-def _designed(options: Options, say) -> Chapter9:
-    clock = time.perf_counter()
+@shared
+def _designed(options: Options, progress: Callable | None = None) -> Chapter9:
+    """The identification and the designs (no table's runs yet), once per ``options``."""
+    clock, say = time.perf_counter(), _say(progress)
     rig = notre_dame_damper()
     say("structure identification (0-50 Hz, 6 + 6 -> 6 states)")
-    found = identify_structure(rig, chapter_9_identification())
+    found = identify_structure(rig, identification_plan())
     model = design_model(found, rig)
     drive = earthquake_drive(rig, el_centro(), speed=5.0, amplitude=EARTHQUAKES["9.3"])
     weights, controllers = {}, {}
@@ -239,18 +258,15 @@ def _cases(rig, drive, controllers, *, transient: bool, half) -> dict[str, CaseR
     return runs
 
 
+def run_tables(names, options: Options = Options(), progress=None) -> StudyResult:
+    """The tables ``names`` (of :data:`TABLES`) from the one experiment per ``options``."""
+    return study_result(experiment(options, progress, tables=tuple(names)), result_name("9", names),
+                        tables=tuple(names))
+
+
 def run(options: Options = Options(), progress=None) -> StudyResult:
     """Tables 9.3–9.7 from one experiment."""
-    return study_result(experiment(options, progress), "chapter-9")
-
-
-def table_runner(name: str) -> Callable:
-    """``run(options, progress)`` for one table (the experiment is shared within a process)."""
-    def run_one(options: Options = Options(), progress=None) -> StudyResult:
-        return study_result(experiment(options, progress, tables=(name,)), f"table-{name}", tables=(name,))
-
-    run_one.__doc__ = f"Seed Table {name}."
-    return run_one
+    return run_tables(TABLES, options, progress)
 
 
 def study_result(found: Chapter9, name: str, tables=TABLES) -> StudyResult:

@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 
 from aseismic.cli import main
-from aseismic.studies import chapter_3
-from aseismic.studies.chapter_3_examples import EXAMPLES, STAND_IN_FLOOR_MASS, TABLE_EXAMPLES, chung_stand_in
-from aseismic.studies.chapter_3_seed import SECTIONS, TABLES
-from aseismic.studies.registry import REPRODUCIBLE
+from aseismic.dissertation.chapter_3 import tables as chapter_3
+from aseismic.dissertation.chapter_3.examples import EXAMPLES, STAND_IN_FLOOR_MASS, TABLE_EXAMPLES, chung_stand_in
+from aseismic.dissertation.chapter_3.seed import SECTIONS, TABLES
+from aseismic.dissertation.registry import REPRODUCIBLE
 
 
 @pytest.fixture(scope="module")

@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 from c_export_harness import build, run_c
 
+from aseismic.dissertation.chapter_4 import experiment as chapter_4
+from aseismic.dissertation.chapter_4 import table_4_1
+from aseismic.dissertation.registry import reproducible
 from aseismic.linear_systems import modal_properties
-from aseismic.studies import table_4_1
-from aseismic.studies.registry import reproducible
 
 POINTS = 10.0
 
@@ -31,16 +32,14 @@ STEPS_TOLD = []
 @pytest.fixture(scope="module")
 def experiment():
     from aseismic.lab.experiment import run_experiment
-    from aseismic.lab.presets import chapter_4_experiment
 
-    return run_experiment(chapter_4_experiment(), STEPS_TOLD.append)
+    return run_experiment(chapter_4.spec(), STEPS_TOLD.append)
 
 
 def test_progress_is_told_every_counted_step(experiment):
     from aseismic.lab.experiment import progress_steps
-    from aseismic.lab.presets import chapter_4_experiment
 
-    assert len(STEPS_TOLD) == progress_steps(chapter_4_experiment())
+    assert len(STEPS_TOLD) == progress_steps(chapter_4.spec())
 
 
 @pytest.fixture(scope="module")
@@ -202,4 +201,4 @@ def test_c_export_matches_the_python_runtime_on_the_rigs_records(experiment, tmp
 
 
 def test_reproduce_lists_table_4_1():
-    assert reproducible("table-4.1").module == "table_4_1"
+    assert reproducible("table-4.1").module == "chapter_4.table_4_1"

@@ -18,14 +18,15 @@ import json
 
 import pytest
 
+from aseismic.dissertation.chapter_5 import experiment as chapter_5_experiment
+from aseismic.dissertation.chapter_5 import tables as chapter_5
+from aseismic.dissertation.registry import reproducible
 from aseismic.excitation import el_centro
-from aseismic.studies import chapter_5
-from aseismic.studies.registry import reproducible
 
 
 @pytest.fixture(scope="module")
 def experiment():
-    return chapter_5._experiment()
+    return chapter_5_experiment.result()
 
 
 @pytest.fixture(scope="module")
@@ -61,12 +62,12 @@ def chapter_5_rows():
 
 def test_registered_for_reproduce_and_sharing_one_experiment(experiment):
     for name in ("table-5.2", "table-5.3", "table-5.4", "table-5.5", "chapter-5"):
-        assert reproducible(name).module == "chapter_5"
+        assert reproducible(name).module == "chapter_5.tables"
     one = reproducible("table-5.4").run(reproducible("table-5.4").options())
     assert [t.name for t in one.tables] == ["5.4"]
     assert all(value is None for value in row(one, "5.4", "E").values)
     assert "not run" in row(one, "5.4", "E").note
-    assert chapter_5._experiment() is experiment
+    assert chapter_5_experiment.result() is experiment
 
 
 def test_a_supplied_taft_record_fills_table_5_4(experiment):

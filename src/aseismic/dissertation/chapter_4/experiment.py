@@ -1,0 +1,44 @@
+"""The chapter 4 experiment: the active bracing rig's procedure (seed 4.2–4.4, Table 4.1)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from aseismic.dissertation.study import shared
+from aseismic.lab.experiment import DesignSpec, ExperimentResult, ExperimentSpec, run_experiment
+from aseismic.lab.presets import bracing_experiment
+
+__all__ = ["result", "spec"]
+
+
+def spec() -> ExperimentSpec:
+    """The chapter 4 experiment on :func:`~aseismic.lab.presets.notre_dame_bracing` (seed 4.2–4.4,
+    Table 4.1): the rig's calibration (:func:`~aseismic.lab.presets.bracing_experiment`: the attached
+    oil-column peak at 41.5 Hz and the uncontrolled rms ẍa3 of 232.0 cm/s²); one design with equal
+    weights on ẍa1–ẍa3, measurements x_p, ẍa1–ẍa3 and f, its authority calibrated to the controlled
+    rms force of 167 N.
+
+    Returns
+    -------
+    ExperimentSpec
+        The procedure, for :func:`~aseismic.lab.experiment.run_experiment`.
+    """
+    design = DesignSpec("Controlled", weights={"a1": 1.0, "a2": 1.0, "a3": 1.0}, target=("f", 167.0))
+    return bracing_experiment((design,))
+
+
+@shared
+def result(progress: Callable[[str], None] | None = None) -> ExperimentResult:
+    """The chapter 4 experiment (:func:`spec`), run once per process.
+
+    Parameters
+    ----------
+    progress : callable, optional
+        Told each step as it starts, the first time only.
+
+    Returns
+    -------
+    ExperimentResult
+        The same object at every call (``result.cache_clear()`` forgets it).
+    """
+    return run_experiment(spec(), progress)

@@ -1,0 +1,109 @@
+"""The pattern every study of the dissertation follows, stated once.
+
+A study is a module: its ``Options`` (a frozen dataclass of what a user may change, all defaulted)
+and ``run(options, progress) -> StudyResult``. A study that computes several of the seed's tables
+from one experiment (:class:`TableStudy`) also names them (``TABLES``) and computes any of them
+(``run_tables``); its ``run`` is all of them. An experiment that several tables share runs once per
+process (:func:`shared`).
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from aseismic.results import StudyResult
+
+__all__ = ["Study", "TableStudy", "result_name", "shared"]
+
+
+@runtime_checkable
+class Study(Protocol):
+    """A study module: ``Options`` and ``run``.
+
+    Examples
+    --------
+    >>> from aseismic.dissertation.chapter_2 import figure_2_1
+    >>> isinstance(figure_2_1, Study)
+    True
+    """
+
+    Options: type
+
+    def run(self, options, progress: Callable[[str], None] | None = None) -> StudyResult:
+        """The study's result for ``options``; ``progress`` is told each step as it starts."""
+
+
+@runtime_checkable
+class TableStudy(Study, Protocol):
+    """A study of several tables from one experiment: ``TABLES`` (the seed's numbers, e.g. "5.2")
+    and ``run_tables``; ``run(options, progress)`` is ``run_tables(TABLES, options, progress)``."""
+
+    TABLES: Sequence[str]
+
+    def run_tables(self, names: Sequence[str], options, progress: Callable[[str], None] | None = None
+                   ) -> StudyResult:
+        """The tables ``names`` (each one of ``TABLES``), named by :func:`result_name`."""
+
+
+def result_name(chapter: str, names: Sequence[str]) -> str:
+    """What a table study's result is called: ``table-<n>`` for one table, ``chapter-<chapter>`` for
+    several.
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter's number, e.g. ``"5"``.
+    names : sequence of str
+        The tables computed, e.g. ``("5.2",)``.
+
+    Returns
+    -------
+    str
+        The result's (and the ``reproduce`` target's) name.
+
+    Examples
+    --------
+    >>> result_name("5", ["5.2"]), result_name("5", ["5.2", "5.3"])
+    ('table-5.2', 'chapter-5')
+    """
+    return f"table-{names[0]}" if len(names) == 1 else f"chapter-{chapter}"
+
+
+def shared(compute: Callable) -> Callable:
+    """``compute(*key, progress=None)``, run once per process and ``key``: an experiment that several
+    tables (and the tests) share.
+
+    Parameters
+    ----------
+    compute : callable
+        ``compute(*key, progress=None)``; ``key`` must be hashable.
+
+    Returns
+    -------
+    callable
+        The same call, computed the first time for each ``key`` (``progress`` is told only then),
+        and the same object returned after; ``cache_clear()`` forgets every result.
+
+    Examples
+    --------
+    >>> calls = []
+    >>> @shared
+    ... def experiment(progress=None):
+    ...     calls.append(1)
+    ...     return object()
+    >>> experiment() is experiment(progress=print), len(calls)
+    (True, 1)
+    """
+    results: dict = {}
+
+    @functools.wraps(compute)
+    def once(*key, progress: Callable[[str], None] | None = None):
+        if key not in results:
+            results[key] = compute(*key, progress=progress)
+        return results[key]
+
+    once.cache_clear = results.clear
+    return once

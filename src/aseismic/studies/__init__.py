@@ -1,1 +1,0 @@
-"""Studies: one module per seed result, each a ``run(options) -> StudyResult``."""
