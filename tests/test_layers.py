@@ -1,7 +1,10 @@
 """The package's layering (DESIGN.md): a module imports only modules of its own step or below, and
-no imports go round in a circle, between modules or between packages."""
+no imports go round in a circle, between modules or between packages; the toolkit knows nothing of
+the dissertation: only ``aseismic.dissertation`` (and the CLI's list of names) names a chapter, a
+seed table, a figure, a section or a printed seed value."""
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -73,6 +76,12 @@ def test_measure_knows_only_signals():
     assert not {m: t for m, t in offending.items() if t}
 
 
+def test_the_laboratory_knows_no_dissertation():
+    offending = {module: sorted(t for t in targets if _unit(t) == "dissertation")
+                 for module, targets in GRAPH.items() if _unit(module) == "lab"}
+    assert not {m: t for m, t in offending.items() if t}
+
+
 def test_io_only_reads_and_writes():
     offending = {module: sorted(t for t in targets if _unit(t) == "measure")
                  for module, targets in GRAPH.items() if _unit(module) == "io"}
@@ -122,3 +131,56 @@ def test_no_circle_between_packages():
         units.setdefault(_unit(module), set()).update(_unit(t) for t in targets if _unit(t) != _unit(module))
     units.pop("aseismic", None)
     assert _cycle({u: {t for t in ts if t != "aseismic"} for u, ts in units.items()}) is None
+
+
+NUMBERED = re.compile(r"chapter_|table_\d|figure_\d|section_\d|seed_", re.IGNORECASE)
+DISSERTATION = ("aseismic.dissertation", "aseismic.cli")
+# The seed's DSP board, still named so where the files being rewritten for the one loop use it (the
+# laboratory's experiment builds its controllers on it); they move to the dissertation with that work.
+PENDING = {
+    "aseismic.digital": {"SEED_TOTAL_DELAY_S", "seed_converters", "seed_latency"},
+    "aseismic.digital.converters": {"SEED_TOTAL_DELAY_S", "seed_converters", "seed_latency"},
+    "aseismic.lab.experiment": {"seed_converters", "seed_latency"},
+}
+
+
+def _bound(target: ast.expr) -> set[str]:
+    if isinstance(target, ast.Name):
+        return {target.id}
+    if isinstance(target, (ast.Tuple, ast.List)):
+        return set().union(*(_bound(element) for element in target.elts))
+    return set()
+
+
+def _public_names(path: Path) -> set[str]:
+    """The names a module binds at its top level (definitions, assignments, imports), less the private."""
+    names = set()
+    for node in ast.parse(path.read_text()).body:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, ast.Assign):
+            names |= set().union(*(_bound(target) for target in node.targets))
+        elif isinstance(node, ast.AnnAssign):
+            names |= _bound(node.target)
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            names |= {(alias.asname or alias.name).split(".")[0] for alias in node.names}
+    return {name for name in names if not name.startswith("_")}
+
+
+TOOLKIT = {_module_name(path): _public_names(path) for path in sorted(SOURCE.rglob("*.py"))
+           if not _module_name(path).startswith(DISSERTATION)}
+
+
+def test_no_toolkit_module_is_named_for_the_dissertation():
+    assert not sorted(module for module in TOOLKIT if NUMBERED.search(module))
+
+
+def test_no_toolkit_name_is_named_for_the_dissertation():
+    offending = {module: sorted(n for n in names - PENDING.get(module, set()) if NUMBERED.search(n))
+                 for module, names in TOOLKIT.items()}
+    assert not {m: n for m, n in offending.items() if n}
+
+
+def test_the_pending_names_are_still_there():
+    """A pending name that has moved comes off the list (it would hide one that came back)."""
+    assert {module: TOOLKIT.get(module, set()) & names for module, names in PENDING.items()} == PENDING

@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.io import write_tests
-from aseismic.lab.damper_tests import section_7_4_tests
 
 
 def main(directory: Path) -> None:

@@ -16,10 +16,8 @@ from aseismic.actuators import (
     model_1,
     model_2,
     model_3,
-    seed_actuator,
-    seed_mass_driver,
-    seed_tendon,
 )
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_mass_driver, seed_tendon
 from aseismic.errors import InputError
 from aseismic.structures import GROUND_INPUT, three_story_mr_benchmark
 

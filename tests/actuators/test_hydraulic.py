@@ -5,7 +5,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from aseismic.actuators import HydraulicActuator, model_1, model_2, seed_actuator, seed_tendon
+from aseismic.actuators import HydraulicActuator, model_1, model_2
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon
 from aseismic.errors import InputError
 from aseismic.units import INCH, LBF
 

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.io import write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.lab.damper_tests import section_7_4_tests
 from aseismic.structures import three_story_mr_benchmark
 
 COMMAND = Path(sys.executable).with_name("aseismic")

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver
+from aseismic.actuators import model_1, model_2
 from aseismic.design import H2Problem, close_loop, h2_design, is_stable, loop_gain, modal_properties, rms_response
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_mass_driver
 from aseismic.errors import DesignError, InputError
 
 OMEGA, ZETA, S0 = 2 * np.pi * 4.0, 0.02, 3e-4

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
-from aseismic.actuators import model_1, model_2, seed_actuator, seed_mass_driver, seed_tendon
+from aseismic.actuators import model_1, model_2
 from aseismic.design import H2Problem, close_loop, h2_design, is_stable
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_mass_driver, seed_tendon
 from aseismic.errors import DesignError, InputError
 from aseismic.excitation.kanai_tajimi import kanai_tajimi, kanai_tajimi_spectrum
 from aseismic.units import INCH, LBF

@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from aseismic.devices import BinghamParameters, GeneralizedParameters, ModifiedBoucWenParameters, preset
+from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.errors import InputError
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.identify.damper import _bounds, _free, _Problem, substeps
 from aseismic.identify.error_norms import error_norms
-from aseismic.lab.damper_tests import section_7_4_tests
 
 
 @pytest.fixture(scope="module")

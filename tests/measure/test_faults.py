@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.errors import InputError
 from aseismic.io.records import read_tests, write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.lab.damper_tests import section_7_4_tests
 from aseismic.measure import estimate_transfer
 from aseismic.measure.faults import Screen, clean_spans, equal_lengths, fault_mask, find_faults
 from aseismic.structures import three_story_mr_benchmark

@@ -52,7 +52,7 @@ def test_status_against_the_tolerance():
     assert fidelity.status(-1.04, -1.0, 5.0) == fidelity.WITHIN  # relative to |seed|
     assert fidelity.status(3.0, 1.0, None) == fidelity.UNSTATED
     assert fidelity.status(None, 1.0, 5.0) == fidelity.MISSING
-    assert fidelity.status(1.0, None, 5.0) == fidelity.SEED_DASH
+    assert fidelity.status(1.0, None, 5.0) == fidelity.REFERENCE_DASH
     assert fidelity.status(None, None, None) == fidelity.BOTH_DASH
     assert fidelity.difference(1.1, 1.0) == pytest.approx(10.0)
 

@@ -133,8 +133,8 @@ def ensemble_document(_) -> dict:
 
 def device_document(folder: Path) -> dict:
     from aseismic.devices import preset
+    from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
     from aseismic.io import write_tests
-    from aseismic.lab.damper_tests import section_7_4_tests
 
     path = folder / "damper.h5"
     write_tests(path, section_7_4_tests(preset("table-7.2"), duration=0.5))

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.errors import InputError
 from aseismic.io import write_tests
-from aseismic.lab.damper_tests import section_7_4_tests
 from aseismic.workflows import identify_device as workflow
 from aseismic.workflows import simulate
 

@@ -4,16 +4,16 @@ A :class:`HydraulicActuator` (eqs. 3.5–3.20), or a :class:`ClosedLoopActuator`
 closed-loop constants, attached to a :class:`Mechanism` gives the seed's
 Models 1, 2 and 3 (:func:`model_1`, :func:`model_2`, :func:`model_3`) as named ``StateSpace``
 systems with inputs ``xg_dd`` and ``u`` (command). The configurations of section 3.3 are
-:func:`active_bracing`, :class:`Tendon` and :class:`MassDriver`; ``presets`` holds the seed's values.
+:func:`active_bracing`, :class:`Tendon` and :class:`MassDriver` (the seed's examples are
+:mod:`aseismic.dissertation.chapter_3.actuators`).
 """
 
 from aseismic.actuators.configurations import MassDriver, Tendon, active_bracing, building_alone
 from aseismic.actuators.csi import MODELS, csi_models, dc_force_gain, model_1, model_2, model_3
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
 from aseismic.actuators.mechanism import Mechanism
-from aseismic.actuators.presets import seed_actuator, seed_mass_driver, seed_tendon
 from aseismic.signals import COMMAND, FORCE
 
 __all__ = ["COMMAND", "FORCE", "MODELS", "ClosedLoopActuator", "ForceLaw", "HydraulicActuator", "MassDriver",
            "Mechanism", "Tendon", "active_bracing", "building_alone", "csi_models", "dc_force_gain", "model_1",
-           "model_2", "model_3", "seed_actuator", "seed_mass_driver", "seed_tendon"]
+           "model_2", "model_3"]

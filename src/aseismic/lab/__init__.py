@@ -6,7 +6,7 @@ everything after it read lab records and real records through the same code.
 
 - :mod:`~aseismic.lab.testbed`: shake-table tests of a known linear plant (exact periodic response,
   sensor noise, the acquisition chain of :mod:`aseismic.measure`); the CSI bracing plant;
-- :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper (seed section 7.4);
+- :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper;
 - :mod:`~aseismic.lab.nceer`: the chapter 5 rig (tendons) and its calibration; :mod:`~aseismic.lab.controlled`:
   the controlled structure's modes and the disconnected-sensor test; :mod:`~aseismic.lab.revised`: the
   seed's revised model and its closed-loop simulation;
@@ -22,7 +22,6 @@ from aseismic.lab.damper_tests import (
     random_command,
     random_motion,
     scaled_motion,
-    section_7_4_tests,
     triangle_motion,
 )
 from aseismic.lab.testbed import csi_bracing_plant, periodic_response, shake_table_test
@@ -34,7 +33,6 @@ __all__ = [
     "random_command",
     "random_motion",
     "scaled_motion",
-    "section_7_4_tests",
     "shake_table_test",
     "triangle_motion",
 ]

@@ -1,8 +1,6 @@
-"""Simulated prescribed-motion tests of an MR damper, like the seed's section 7.4.
-
-The tests of Table 7.2's fit: 1) a triangular displacement with a step in the command from 0 to
-2.25 V as the piston passes mid-stroke (Fig. 7.12), 2) a random displacement at a constant
-2.25 V (Fig. 7.14), 3) random displacement and random command (Fig. 7.16). A test is a
+"""Simulated prescribed-motion tests of an MR damper: triangular and random displacements, held,
+stepped or random commands (the seed's section 7.4 tests are
+:func:`aseismic.dissertation.chapter_7_8.damper_tests.section_7_4_tests`). A test is a
 :class:`~aseismic.measured.TestRecord` with channels ``x`` (m), ``xdot`` (m/s), ``v`` (V) and
 ``f`` (N): the model's force plus white measurement noise of ``noise`` times its rms.
 """
@@ -17,7 +15,7 @@ from aseismic.devices.models import DamperModel
 from aseismic.excitation import band_limited_white_noise
 from aseismic.measured import TestRecord
 
-__all__ = ["damper_test", "random_command", "random_motion", "scaled_motion", "section_7_4_tests", "triangle_motion"]
+__all__ = ["V_MAX", "damper_test", "random_command", "random_motion", "scaled_motion", "triangle_motion"]
 
 V_MAX = 2.25
 
@@ -68,23 +66,3 @@ def damper_test(model: DamperModel, motion: Motion, voltage, noise: float, seed:
     fs = 1.0 / float(motion.time[1] - motion.time[0])
     command = np.broadcast_to(np.asarray(voltage, float), motion.time.shape).copy()
     return TestRecord(name, fs, "v", {"x": motion.displacement, "xdot": motion.velocity, "v": command, "f": force})
-
-
-def section_7_4_tests(model: DamperModel, noise: float = 0.02, seed: int = 0, duration: float = 4.0,
-                      fs: float = 2000.0) -> dict[str, TestRecord]:
-    """The three tests of the seed's section 7.4 and a fourth, held out (random motion and command
-    drawn with other seeds), each ``duration`` s at ``fs`` Hz."""
-    seeds = [int(s) for s in np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed"))
-             .generate_state(8)]
-    triangle = triangle_motion(0.01, 1.0, duration, fs)
-    step = np.where(triangle.time >= 0.5 * 1.0 + 0.25, V_MAX, 0.0)  # mid-stroke, going down
-    motions = [random_motion(0.005, (0.1, 4.0), duration, fs, seeds[k]) for k in (0, 1, 2)]
-    tests = [
-        damper_test(model, triangle, step, noise, seeds[3], "step"),
-        damper_test(model, motions[0], V_MAX, noise, seeds[4], "random-motion"),
-        damper_test(model, motions[1], random_command(motions[1].time, (0.0, 5.0), seeds[5]), noise, seeds[6],
-                    "random-motion-command"),
-        damper_test(model, motions[2], random_command(motions[2].time, (0.0, 5.0), seeds[7]), noise, seeds[3] + 1,
-                    "held-out"),
-    ]
-    return {test.name: test for test in tests}

@@ -16,7 +16,7 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import asdict, dataclass
 
-WITHIN, OUTSIDE, UNSTATED, MISSING, SEED_DASH, BOTH_DASH = (
+WITHIN, OUTSIDE, UNSTATED, MISSING, REFERENCE_DASH, BOTH_DASH = (
     "within", "outside", "no stated tolerance", "not reproduced", "seed dash", "both dashes")
 # What each status means, for a legend.
 MEANING = {
@@ -24,10 +24,10 @@ MEANING = {
     OUTSIDE: "outside the stated tolerance",
     UNSTATED: "no acceptance stated: a documented deviation or seed misprint (see the note)",
     MISSING: "the seed prints a value, we compute none (an unstable or unreached design)",
-    SEED_DASH: "the seed prints a dash, we compute a value",
+    REFERENCE_DASH: "the seed prints a dash, we compute a value",
     BOTH_DASH: "a dash in both",
 }
-SEED_NUMBER_STATUSES = (WITHIN, OUTSIDE, UNSTATED, MISSING)  # the statuses of a cell where the seed has a number
+REFERENCE_NUMBER_STATUSES = (WITHIN, OUTSIDE, UNSTATED, MISSING)  # the statuses of a cell where the seed has a number
 
 
 @dataclass(frozen=True)
@@ -54,7 +54,7 @@ def status(ours: float | None, seed: float | None, tolerance: float | None) -> s
     """The comparison of one value: within (|ours − seed| ≤ tolerance/100 · |seed|), outside, no stated
     tolerance, not reproduced, or a dash of the seed's."""
     if seed is None:
-        return BOTH_DASH if ours is None else SEED_DASH
+        return BOTH_DASH if ours is None else REFERENCE_DASH
     if ours is None:
         return MISSING
     if tolerance is None:
@@ -85,5 +85,5 @@ def row_cells(table: dict, row: dict, target: str | None = None) -> list[Cell]:
 def counts(found: list[Cell]) -> dict[str, int]:
     """How many cells of each status, and ``seed numbers``: the cells where the seed prints a number."""
     tally = Counter(cell.status for cell in found)
-    return {"seed numbers": sum(tally[s] for s in SEED_NUMBER_STATUSES),
+    return {"seed numbers": sum(tally[s] for s in REFERENCE_NUMBER_STATUSES),
             **{name: tally[name] for name in MEANING}}

@@ -69,7 +69,7 @@ code { font-size: 0.92em; }
 """
 
 STATUS_CLASS = {fidelity.WITHIN: "within", fidelity.OUTSIDE: "outside", fidelity.UNSTATED: "unstated",
-                fidelity.MISSING: "missing", fidelity.SEED_DASH: "dash", fidelity.BOTH_DASH: "dash"}
+                fidelity.MISSING: "missing", fidelity.REFERENCE_DASH: "dash", fidelity.BOTH_DASH: "dash"}
 
 
 def page(title: str, body: str) -> str:
@@ -100,7 +100,7 @@ def tolerance_text(value: float | None) -> str:
 
 
 def legend() -> str:
-    shown = [fidelity.WITHIN, fidelity.OUTSIDE, fidelity.UNSTATED, fidelity.MISSING, fidelity.SEED_DASH]
+    shown = [fidelity.WITHIN, fidelity.OUTSIDE, fidelity.UNSTATED, fidelity.MISSING, fidelity.REFERENCE_DASH]
     spans = "".join(f"<span class=\"{STATUS_CLASS[s]}\" title=\"{escape(fidelity.MEANING[s])}\">{escape(s)}</span>"
                     for s in shown)
     return f"<p class=\"legend\">{spans}</p>"

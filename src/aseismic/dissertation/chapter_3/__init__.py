@@ -1,5 +1,6 @@
-"""Seed chapter 3, control–structure interaction: the three examples (:mod:`.examples`), the seed's
-printed tables (:mod:`.seed`) and the study of Tables 3.2–3.7 and Figs. 3.11–3.12 (:mod:`.tables`)."""
+"""Seed chapter 3, control–structure interaction: its actuator, tendon and mass driver
+(:mod:`.actuators`), the three examples (:mod:`.examples`), the seed's printed tables (:mod:`.seed`)
+and the study of Tables 3.2–3.7 and Figs. 3.11–3.12 (:mod:`.tables`)."""
 
 from aseismic.dissertation.registry import register
 

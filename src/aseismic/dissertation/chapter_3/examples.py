@@ -21,8 +21,9 @@ import numpy as np
 from scipy.linalg import eigh
 from scipy.optimize import least_squares
 
-from aseismic.actuators import Mechanism, active_bracing, building_alone, seed_mass_driver, seed_tendon
+from aseismic.actuators import Mechanism, active_bracing, building_alone
 from aseismic.design import rms_response
+from aseismic.dissertation.chapter_3.actuators import seed_mass_driver, seed_tendon
 from aseismic.dissertation.chapter_3.seed import BRACING_NOMINAL, SPECTRAL_DENSITY, UNCONTROLLED
 from aseismic.errors import DesignError
 from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness

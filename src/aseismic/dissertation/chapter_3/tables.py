@@ -27,7 +27,7 @@ import numpy as np
 
 from aseismic._blas import single_threaded_blas
 from aseismic._validate import integer_in, positive
-from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1, seed_actuator, seed_tendon
+from aseismic.actuators import COMMAND, FORCE, csi_models, dc_force_gain, model_1
 from aseismic.design import (
     AuthorityMatch,
     H2Problem,
@@ -38,6 +38,7 @@ from aseismic.design import (
     modal_properties,
     rms_response,
 )
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon
 from aseismic.dissertation.chapter_3.examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.dissertation.chapter_3.seed import SECTIONS, UNCONTROLLED, ZEROED
 from aseismic.dissertation.chapter_3.seed import TABLES as SEED

@@ -1,5 +1,5 @@
-"""Seed chapters 7 and 8, the MR damper and semi-active control: Fig. 7.3 (:mod:`.figure_7_3`) and
-Table 8.1 (:mod:`.table_8_1`)."""
+"""Seed chapters 7 and 8, the MR damper and semi-active control: the prescribed-motion tests of
+section 7.4 (:mod:`.damper_tests`), Fig. 7.3 (:mod:`.figure_7_3`) and Table 8.1 (:mod:`.table_8_1`)."""
 
 from aseismic.dissertation.registry import register
 

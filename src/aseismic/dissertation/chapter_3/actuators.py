@@ -1,4 +1,4 @@
-"""The seed's numbers for chapter 3, converted to SI.
+"""The seed's actuator, tendon and mass driver of chapter 3 (its Examples 2 and 3), converted to SI.
 
 The actuator is the one identified on the Notre Dame test structure (eqs. 3.21–3.22):
 ``k_q G_h = 25/(0.015 s + 1)`` V/V, i.e. 12,500 lb/V of force per volt of valve input (so the force
@@ -24,6 +24,8 @@ import math
 from aseismic.actuators.configurations import MassDriver, Tendon
 from aseismic.actuators.hydraulic import HydraulicActuator
 from aseismic.units import INCH, LBF
+
+__all__ = ["seed_actuator", "seed_mass_driver", "seed_tendon"]
 
 LB_S2_PER_IN = LBF / INCH  # kg per lb·s²/in
 LB_PER_IN = LBF / INCH  # N/m per lb/in
