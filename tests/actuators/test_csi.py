@@ -16,6 +16,8 @@ from aseismic.actuators import (
     model_1,
     model_2,
     model_3,
+)
+from aseismic.dissertation.chapter_3.actuators import (
     seed_actuator,
     seed_mass_driver,
     seed_mass_driver_building,

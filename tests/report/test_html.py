@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from aseismic.cli import main
+from aseismic.dissertation.registry import REPRODUCIBLE, everything
 from aseismic.errors import InputError
 from aseismic.report import fidelity, write_result
 from aseismic.report.dashboard import dashboard, write_index
 from aseismic.report.html import PAGE, write_html
-from aseismic.studies.registry import REPRODUCIBLE, everything
-from aseismic.studies.result import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 
 
 def small_result() -> StudyResult:
@@ -52,7 +52,7 @@ def test_status_against_the_tolerance():
     assert fidelity.status(-1.04, -1.0, 5.0) == fidelity.WITHIN  # relative to |seed|
     assert fidelity.status(3.0, 1.0, None) == fidelity.UNSTATED
     assert fidelity.status(None, 1.0, 5.0) == fidelity.MISSING
-    assert fidelity.status(1.0, None, 5.0) == fidelity.SEED_DASH
+    assert fidelity.status(1.0, None, 5.0) == fidelity.REFERENCE_DASH
     assert fidelity.status(None, None, None) == fidelity.BOTH_DASH
     assert fidelity.difference(1.1, 1.0) == pytest.approx(10.0)
 

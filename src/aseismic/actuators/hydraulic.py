@@ -24,6 +24,8 @@ import numpy as np
 from aseismic._validate import non_negative, positive
 from aseismic.errors import InputError
 
+MINERAL_OIL_BULK_MODULUS = 1.38e9
+"""Pa: the bulk modulus of a hydraulic mineral oil (200,000 psi), without entrained air."""
 
 def _grown(a, force_input, extra: int, force: int) -> tuple[np.ndarray, np.ndarray]:
     """``a`` with ``extra`` zero states appended, the force state (index ``force``) driving

@@ -38,10 +38,10 @@ import scipy.optimize
 
 from aseismic import _validate
 from aseismic.actuators import HydraulicActuator
-from aseismic.actuators.presets import BULK_MODULUS, PISTON_AREA
+from aseismic.actuators.hydraulic import MINERAL_OIL_BULK_MODULUS
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import Calibration
-from aseismic.lab.rig import FULL_SCALE_V, Frame, Rig, Sensor, ShakeTable, Tendons, TorsionalMode
+from aseismic.lab.rig import FULL_SCALE_V, LAB_PISTON_AREA, Frame, Rig, Sensor, ShakeTable, Tendons, TorsionalMode
 from aseismic.structures import story_stiffness
 from aseismic.units import INCH, LBF
 
@@ -266,7 +266,7 @@ def _uncalibrated() -> Rig:
     actuator = HydraulicActuator.from_identified(
         force_gain=12500 * LBF, time_constant=values["actuator.time_constant"],
         area_over_flow_gain=values["actuator.area_over_flow_gain"], displacement_gain=LVDT_GAIN,
-        gain=values["actuator.gain"], area=PISTON_AREA, bulk_modulus=BULK_MODULUS,
+        gain=values["actuator.gain"], area=LAB_PISTON_AREA, bulk_modulus=MINERAL_OIL_BULK_MODULUS,
         velocity_feedback=values["actuator.velocity_feedback"], force_feedback=values["actuator.force_feedback"],
         valve_bandwidth_hz=values["actuator.valve_bandwidth_hz"],
         differentiator_hz=values["actuator.differentiator_hz"])

@@ -206,6 +206,9 @@ class ShakeTable:
         return s**2 * self.stiffness / (self.mass * s**2 + self.damper * s + self.stiffness)
 
 
+LAB_PISTON_AREA = np.pi * (0.0381 / 2) ** 2
+"""m²: the 3.81 cm (1.5 in) bore of the laboratory's actuator (the rigs of chapters 6 and 7 of the
+experiments this package's laboratory reproduces)."""
 FULL_SCALE_V = 10.0
 """Every sensor's conditioned output spans ±10 V (the DSP's and the analyzer's input range)."""
 

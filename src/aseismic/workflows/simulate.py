@@ -13,12 +13,12 @@ import numpy as np
 
 from aseismic.errors import InputError, SimulationError
 from aseismic.provenance import provenance
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation.engine import MIN_CONTROLLER_SAMPLES, assemble
 from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
 from aseismic.structures import PRESETS as STRUCTURE_PRESETS
 from aseismic.structures import ShearBuilding
-from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 from aseismic.workflows import sections
 from aseismic.workflows import structure as structure_workflow
 from aseismic.workflows.config import Section, read_toml

@@ -45,11 +45,11 @@ from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
+from aseismic.results import StudyResult
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import PlacedDevice, modal_response, simulate
 from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
-from aseismic.studies.result import StudyResult
 from aseismic.units import G
 from aseismic.workflows.config import Section
 from aseismic.workflows.sections import DEFAULT_OUTPUT, damper_model, excitation
