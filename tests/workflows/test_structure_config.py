@@ -90,6 +90,22 @@ def _shear_matrices():
     return mass, stiffness, damping
 
 
+def _three_named_dofs() -> str:
+    """The 3-DOF structure's [structure] table with its floors named "1" … "3", up to its drifts."""
+    mass, stiffness, damping = _shear_matrices()
+    return f"""[structure]
+mass = {_matrix_text(np.diag(mass))}
+stiffness = {_matrix_text(stiffness)}
+damping = {_matrix_text(damping)}
+ground_dofs = [1, 2, 3]
+[structure.dofs]
+"1" = 1
+"2" = 2
+"3" = 3
+[structure.drifts]
+"""
+
+
 def _matrix_text(matrix):
     return "[" + ", ".join("[" + ", ".join(f"{v:.17g}" for v in row) + "]" for row in np.atleast_2d(matrix)) + "]"
 
@@ -151,19 +167,8 @@ def test_a_dof_out_of_range_names_its_key(frame_files):
 def test_criteria_are_normalized_by_the_bare_structure(tmp_path):
     """With [criteria], summary.json carries the benchmark criteria of each strategy; a viscous
     damper reduces the drift ratio below 1, and the bare structure's own ratios would be 1."""
-    mass, stiffness, damping = _shear_matrices()
     config = tmp_path / "run.toml"
-    config.write_text(f"""
-[structure]
-mass = {_matrix_text(np.diag(mass))}
-stiffness = {_matrix_text(stiffness)}
-damping = {_matrix_text(damping)}
-ground_dofs = [1, 2, 3]
-[structure.dofs]
-"1" = 1
-"2" = 2
-"3" = 3
-[structure.drifts]
+    config.write_text(_three_named_dofs() + """
 d1 = [1, 0]
 d2 = [2, 1]
 d3 = [3, 2]
@@ -181,7 +186,7 @@ between = [1, 0]
     criteria = result.data["criteria"]["none"]
     assert 0.2 < criteria["peak_drift"] < 1.0
     assert criteria["devices"] == 1.0 and criteria["sensors"] == 0.0
-    weight = 9.80665 * sum(mass)
+    weight = 9.80665 * sum(_shear_matrices()[0])
     assert criteria["peak_force"] == pytest.approx(result.data["cases"]["none"]["peaks"]["f_device1"] / weight)
     bare = tmp_path / "bare.toml"
     bare.write_text(config.read_text().replace("coefficient = 2000.0", "coefficient = 0.0"))
@@ -206,3 +211,33 @@ def test_the_six_story_example_runs_every_law():
     assert criteria["maximum-energy"]["peak_drift"] == pytest.approx(criteria["passive-on"]["peak_drift"], rel=0.03)
     assert criteria["clipped-optimal"]["controller_states"] == 12.0
     assert criteria["bang-bang"]["controller_states"] == 1.0
+
+
+def test_yielding_stories_run_with_their_loops_and_energy(tmp_path):
+    """Two yielding first stories' worth of hysteresis: the loops as a figure, the energy balanced,
+    and the criteria normalized by the yielding structure without its damper."""
+    config = tmp_path / "run.toml"
+    config.write_text(_three_named_dofs() + """
+d1 = [1, 0]
+[criteria]
+story_heights = [0.3]
+[excitation]
+record = "el-centro"
+time_scale = 5.0
+amplitude = 2.0
+[[story]]
+between = [1, 0]
+stiffness = 5.16e5
+yield_drift = 1.5e-3
+[[device]]
+type = "viscous"
+coefficient = 500.0
+between = [2, 1]
+""")
+    result = workflow.run(*workflow.load(config)[:2])
+    energy = result.data["energy"]["none"]
+    assert abs(energy["balance"]) < 0.01 * energy["input"]
+    assert 0.0 < energy["hysteretic"] < energy["input"]
+    assert result.data["cases"]["none"]["peaks"]["d1"] > 1.5e-3  # it yields
+    assert "hysteretic_energy" in result.data["criteria"]["none"]
+    assert list(result.figures) == ["hysteresis-loops"]

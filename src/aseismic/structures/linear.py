@@ -26,6 +26,7 @@ from aseismic._validate import (
     finite_array,
     integer_in,
     non_negative,
+    positive,
 )
 from aseismic.errors import InputError
 from aseismic.signals import GROUND_ACCELERATION
@@ -578,6 +579,44 @@ class LinearStructure:
         upper, lower = self._between(between, "between")
         r = self.ground[ground]
         return float((r[upper] if upper is not None else 0.0) - (r[lower] if lower is not None else 0.0))
+
+    def with_stiffness_removed(self, between: Between, stiffness: float, field: str = "stiffness") -> LinearStructure:
+        """The structure with a spring ``stiffness`` between two DOFs taken out of its stiffness
+        matrix: ``K − k r rᵀ`` (``r`` of :meth:`relative_rows`), to hand that part of a story to a
+        nonlinear element (a yielding story's hysteretic part).
+
+        Parameters
+        ----------
+        between : (int or None, int or None)
+            0-based DOFs ``(upper, lower)``; ``None`` is the ground.
+        stiffness : float
+            ``k`` (N/m, > 0).
+        field : str
+            The argument's name in error messages.
+
+        Returns
+        -------
+        LinearStructure
+            A new structure; this one is unchanged.
+
+        Raises
+        ------
+        InputError
+            A stiffness that leaves the matrix not positive definite (more than the structure has
+            there), a bad ``between``.
+
+        Examples
+        --------
+        >>> s = LinearStructure(mass=[1.0], stiffness=[[10.0]]).with_stiffness_removed((0, None), 9.0)
+        >>> s.stiffness.tolist()
+        [[1.0]]
+        """
+        row = self.relative_rows(between)
+        softened = object.__new__(LinearStructure)
+        softened.__dict__.update(self.__dict__)
+        softened.stiffness = self.stiffness - positive(stiffness, field) * np.outer(row, row)
+        _definite(softened.stiffness, field, semi=False)
+        return softened
 
     def reduced(self, n_modes: int) -> LinearStructure:
         """The structure in its first ``n_modes`` modal coordinates (modal truncation).

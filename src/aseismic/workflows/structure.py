@@ -18,6 +18,11 @@ names DOFs, or when it lists devices as ``[[device]]``::
     name = "brace-1"           # optional, default device1, device2, …: its force is f_NAME
     coefficient = 5.0e6        # N·s/m
     between = [7, 0]           # 1-based DOFs, 0 = the ground
+    [[story]]                  # a yielding story (Bouc-Wen): its hysteretic part leaves K
+    between = [7, 0]
+    stiffness = 2.0e8          # N/m, the story's initial stiffness inside K
+    yield_drift = 0.01         # m
+    post_yield_ratio = 0.1     # and n = 2, beta_share = 0.5 by default
 
 DOFs are 1-based here, as an FE program numbers its rows; the Python API is 0-based. Viscous
 dampers are linear and go into the damping matrix, so a structure with only those is solved
@@ -27,11 +32,15 @@ dampers run in the compiled loop on the structure (or its ``modes`` lowest modes
 ``passive-on`` (``v_max``), and one controller for all the dampers: ``clipped-optimal`` (an LQG
 design with one control input per ``[[device]]`` entry, the ``count`` dampers of an entry sharing
 it), ``lyapunov``, ``maximum-energy`` and ``bang-bang`` (the switching laws of
-:mod:`aseismic.design.switching`). Without a ``[control]`` section the run is ``none``.
+:mod:`aseismic.design.switching`). Without a ``[control]`` section the run is ``none``. Yielding
+stories run in the compiled loop beside the dampers; the result then holds their hysteresis loops
+(``hysteresis-loops``) and the energy balance of each run (``energy``: input, kinetic, strain,
+damping, devices and stories' work, hysteretic dissipation, balance; J).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,11 +54,12 @@ from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
-from aseismic.results import StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import PlacedDevice, modal_response, simulate
-from aseismic.structures import LinearStructure, RayleighDamping, ground_influence
+from aseismic.simulation.energy import energy_balance
+from aseismic.structures import BoucWenStory, LinearStructure, RayleighDamping, ground_influence, hysteretic_energy
 from aseismic.units import G
 from aseismic.workflows.config import Section
 from aseismic.workflows.sections import DEFAULT_OUTPUT, damper_model, excitation
@@ -83,6 +93,15 @@ class MrDevice:
     count: int
     voltage: float
     v_max: float
+
+
+@dataclass(frozen=True)
+class YieldingStory:
+    """A ``[[story]]`` entry: a Bouc–Wen story between two DOFs (its force channel ``f_NAME``)."""
+
+    name: str
+    between: tuple
+    story: BoucWenStory
 
 
 @dataclass(frozen=True)
@@ -125,6 +144,8 @@ class StructureSetup:
     bare_structure: LinearStructure | None = None
     criteria: CriteriaSettings | None = None
     viscous_count: int = 0
+    stories: tuple[YieldingStory, ...] = ()
+    design_structure: LinearStructure | None = None
 
 
 def _criteria_settings(section: Section, structure: LinearStructure) -> CriteriaSettings | None:
@@ -241,6 +262,39 @@ def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice],
     return viscous, dampers, viscous_count
 
 
+def _stories(entries, structure: LinearStructure) -> list[YieldingStory]:
+    """``[[story]]``: yielding stories, ``type = "bouc-wen"`` with ``between``, ``stiffness`` (N/m,
+    initial), ``yield_drift`` (m), ``post_yield_ratio``, ``n`` and ``beta_share``
+    (:class:`aseismic.structures.BoucWenStory`)."""
+    stories = []
+    for number, entry in enumerate(entries or [], start=1):
+        section = Section(entry, f"story[{number}]")
+        kind = section.typed("type", str, "bouc-wen")
+        if kind != "bouc-wen":
+            raise InputError(f"unknown story type {kind!r}; only 'bouc-wen'", field=section.field("type"))
+        name = section.typed("name", str, f"story{number}")
+        between = _pair(section.get("between", required=True), section.field("between"))
+        structure.force_location(between, section.field("between"))
+        values = {key: section.number(key, required=key in ("stiffness", "yield_drift"))
+                  for key in ("stiffness", "yield_drift", "post_yield_ratio", "n", "beta_share")}
+        try:
+            story = BoucWenStory(**{key: value for key, value in values.items() if value is not None})
+        except InputError as exc:
+            raise exc.within(section.name) from None
+        section.done()
+        stories.append(YieldingStory(name, between, story))
+    return stories
+
+
+def _yielding(structure: LinearStructure, stories: list[YieldingStory]) -> LinearStructure:
+    """The structure with each yielding story's hysteretic part ``(1 − a) k`` taken out of ``K``:
+    the given matrix is the elastic one, and that part now acts through the story's element."""
+    for number, entry in enumerate(stories, start=1):
+        hysteretic = entry.story.stiffness - entry.story.linear_stiffness
+        structure = structure.with_stiffness_removed(entry.between, hysteretic, f"story[{number}].stiffness")
+    return structure
+
+
 def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     """The setup, strategies and output directory of a structure config (see the module docstring).
 
@@ -267,8 +321,11 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     motion = excitation(root.section("excitation"), base)
     viscous, dampers, viscous_count = _devices(root.get("device", []), structure)
     structure = structure.with_viscous_dampers(viscous)
+    stories = _stories(root.get("story", []), structure)
+    elastic, structure = structure, _yielding(structure, stories)
     try:
         nonlinear = structure.reduced(modes) if modes else structure
+        design = elastic.reduced(modes) if modes else elastic
     except InputError as exc:
         raise exc.within("structure") from None
     control = root.section("control", required=False)
@@ -281,7 +338,7 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     output.done()
     root.done()
     setup = StructureSetup(structure, nonlinear, tuple(dampers), motion, tuple(strategies), settings, bare,
-                           criteria, viscous_count)
+                           criteria, viscous_count, tuple(stories), design)
     return setup, list(strategies), directory
 
 
@@ -334,26 +391,30 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
 
 
 def _run_one(setup: StructureSetup, strategy: str):
-    """The response under ``strategy`` and its controller (None for a passive one)."""
-    if not setup.dampers:
+    """The response under ``strategy`` and its controller (None for a passive one). The
+    controllers are designed on the elastic structure (the yielding stories' initial stiffness)."""
+    if not setup.dampers and not setup.stories:
         return modal_response(setup.structure.state_space(), setup.excitation), None
-    inputs = {f"f_{damper.name}": damper.between for damper in setup.dampers}
-    plant = _in_parallel(setup.nonlinear_structure.state_space(inputs), setup.dampers)
-    laws, controller = _laws(setup, plant, list(inputs), strategy)
-    devices = [PlacedDevice(damper.model, force_input=force, displacement=f"stroke_{force}",
-                          velocity=f"stroke_{force}_dot", law=law)
-               for damper, force, law in zip(setup.dampers, inputs, laws)]
+    dampers = {f"f_{damper.name}": damper.between for damper in setup.dampers}
+    stories = {f"f_{entry.name}": entry.between for entry in setup.stories}
+    counts = {f"f_{damper.name}": damper.count for damper in setup.dampers}
+    plant = _in_parallel(setup.nonlinear_structure.state_space({**dampers, **stories}), counts)
+    design_plant = _in_parallel(setup.design_structure.state_space(dampers), counts)
+    laws, controller = _laws(setup, design_plant, list(dampers), strategy)
+    models = [damper.model for damper in setup.dampers] + [entry.story.model() for entry in setup.stories]
+    laws = laws + [ConstantVoltage(0.0)] * len(setup.stories)
+    devices = [PlacedDevice(model, force_input=force, displacement=f"stroke_{force}", velocity=f"stroke_{force}_dot",
+                            law=law) for model, force, law in zip(models, [*dampers, *stories], laws)]
     return simulate(plant, setup.excitation, devices=devices, controller=controller), controller
 
 
-def _in_parallel(plant, dampers):
+def _in_parallel(plant, counts: dict[str, int]):
     """The plant with each damper's force input multiplied by its ``count``: ``count`` identical
     dampers between the same DOFs move alike and carry one force each, so the structure feels
     ``count·f`` while the device channel reports one damper's ``f``."""
     import control as ct
 
-    gains = np.ones(len(plant.input_labels))
-    gains[len(gains) - len(dampers):] = [damper.count for damper in dampers]
+    gains = np.array([counts.get(name, 1) for name in plant.input_labels], dtype=float)
     return ct.ss(plant.A, np.asarray(plant.B) * gains, plant.C, np.asarray(plant.D) * gains,
                  inputs=plant.input_labels, outputs=plant.output_labels, states=plant.state_labels, name=plant.name)
 
@@ -376,23 +437,67 @@ def run(setup: StructureSetup, strategies: list[str], progress=None) -> StudyRes
     StudyResult
         ``data = {"units": "SI", "cases": {strategy: {"peaks": …, "rms": …}}, "provenance": …}``.
     """
-    cases, criteria = {}, {}
-    uncontrolled = _history(setup, modal_response(setup.bare_structure.state_space(), setup.excitation), {})
+    cases, criteria, energy, responses = {}, {}, {}, {}
+    uncontrolled = _history(setup, _uncontrolled(setup), {}) if setup.criteria is not None else None
     for strategy in strategies:
         if progress is not None:
             progress(strategy)
         response, controller = _run_one(setup, strategy)
+        responses[strategy] = response
         names = [name for name in response.channels if not name.endswith("_command")]
         cases[strategy] = {"peaks": response.peaks(names), "rms": response.rms(names)}
         if setup.criteria is not None:
             criteria[strategy] = _criteria(setup, _history(setup, response, _strokes(setup)), uncontrolled, controller)
+        if setup.stories:
+            energy[strategy] = _energy(setup, response)
     details = provenance(setup.excitation, structure=setup.structure.name, dofs=setup.structure.n_dofs,
                          coordinates=setup.structure.n_coordinates,
                          nonlinear_coordinates=setup.nonlinear_structure.n_coordinates,
                          viscous_dampers={k: v[1] for k, v in setup.structure.viscous_dampers.items()},
                          mr_dampers=[d.name for d in setup.dampers], strategies=list(strategies))
-    data = {"units": "SI", "cases": cases, **({"criteria": criteria} if criteria else {}), "provenance": details}
-    return StudyResult(name="simulate", data=data, provenance=details)
+    data = {"units": "SI", "cases": cases, **({"criteria": criteria} if criteria else {}),
+            **({"energy": energy} if energy else {}), "provenance": details}
+    return StudyResult(name="simulate", data=data, figures=_loops(setup, responses), provenance=details)
+
+
+def _uncontrolled(setup: StructureSetup):
+    """The bare structure's response (no device; its yielding stories, if any), the reference of
+    the criteria."""
+    if not setup.stories:
+        return modal_response(setup.bare_structure.state_space(), setup.excitation)
+    bare = _yielding(setup.bare_structure, list(setup.stories))
+    alone = dataclasses.replace(setup, dampers=(), structure=bare, nonlinear_structure=bare, design_structure=bare)
+    return _run_one(alone, "none")[0]
+
+
+def _energy(setup: StructureSetup, response) -> dict[str, float] | None:
+    """The energy balance at the end of the run (J), when every DOF with mass is named; the
+    devices' term holds the MR dampers' and the yielding stories' work (the viscous dampers are in
+    the damping term, being in C), ``hysteretic`` what the stories dissipated by yielding."""
+    elements = [*[damper.name for damper in setup.dampers], *[entry.name for entry in setup.stories]]
+    channels = {f"f_{name}": f"stroke_f_{name}" for name in elements}
+    try:
+        energies = energy_balance(setup.structure, response, setup.excitation, channels)
+    except InputError:
+        return None
+    final = {key: float(values[-1]) for key, values in energies.items()}
+    final["hysteretic"] = sum(hysteretic_energy(entry.story, response[f"stroke_f_{entry.name}"],
+                                                response[f"f_{entry.name}"], response.time)
+                              for entry in setup.stories)
+    return final
+
+
+def _loops(setup: StructureSetup, responses: dict) -> dict[str, FigureSpec]:
+    """Each yielding story's force (its linear and hysteretic parts) against its drift, by strategy."""
+    if not setup.stories:
+        return {}
+    panels = []
+    for entry in setup.stories:
+        force, stroke = f"f_{entry.name}", f"stroke_f_{entry.name}"
+        curves = [Curve(strategy, r[stroke], r[force] + entry.story.linear_stiffness * r[stroke])
+                  for strategy, r in responses.items()]
+        panels.append(Panel(f"{entry.name} force (N)", curves, xlabel="drift (m)"))
+    return {"hysteresis-loops": FigureSpec("Yielding stories: hysteresis loops", panels, share_x=False)}
 
 
 def _strokes(setup: StructureSetup) -> dict[str, str]:
@@ -411,11 +516,14 @@ def _history(setup: StructureSetup, response, strokes: dict[str, str]) -> Respon
     def rows(names):
         return np.array([response[name] for name in names]).reshape(len(names), len(response.time))
 
+    energies = [hysteretic_energy(entry.story, response[f"stroke_f_{entry.name}"], response[f"f_{entry.name}"],
+                                  response.time) for entry in setup.stories] or None
     return ResponseHistory(float(response.time[1] - response.time[0]), drifts=rows(list(setup.structure.drifts)),
                            accelerations=rows([f"a_{d}" for d in dofs]), displacements=rows([f"x_{d}" for d in dofs]),
                            velocities=rows([f"v_{d}" for d in dofs]), base_shear=rows(["base_shear"]),
                            forces=rows(list(strokes)), strokes=rows(list(strokes.values())),
-                           stroke_rates=rows([f"{name}_dot" for name in strokes.values()]))
+                           stroke_rates=rows([f"{name}_dot" for name in strokes.values()]),
+                           hysteretic_energy=energies)
 
 
 def _criteria(setup: StructureSetup, history, uncontrolled, controller) -> dict[str, float]:
