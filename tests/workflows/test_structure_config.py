@@ -241,3 +241,5 @@ between = [2, 1]
     assert result.data["cases"]["none"]["peaks"]["d1"] > 1.5e-3  # it yields
     assert "hysteretic_energy" in result.data["criteria"]["none"]
     assert list(result.figures) == ["hysteresis-loops"]
+    (table,) = result.tables
+    assert table.columns == ["none"] and "peak_drift" in [row.label for row in table.rows]

@@ -47,14 +47,14 @@ from pathlib import Path
 import numpy as np
 
 from aseismic._validate import non_negative, positive
-from aseismic.design import ResponseHistory, evaluation_criteria, lqg_controller
+from aseismic.design import CRITERIA, ResponseHistory, evaluation_criteria, lqg_controller
 from aseismic.design.lqg import demand_names
 from aseismic.design.switching import absolute_rate_demands, lyapunov_demands, signal_names, stroke_rate_demands
 from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
-from aseismic.results import Curve, FigureSpec, Panel, StudyResult
+from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import PlacedDevice, modal_response, simulate
@@ -457,7 +457,17 @@ def run(setup: StructureSetup, strategies: list[str], progress=None) -> StudyRes
                          mr_dampers=[d.name for d in setup.dampers], strategies=list(strategies))
     data = {"units": "SI", "cases": cases, **({"criteria": criteria} if criteria else {}),
             **({"energy": energy} if energy else {}), "provenance": details}
-    return StudyResult(name="simulate", data=data, figures=_loops(setup, responses), provenance=details)
+    tables = [_criteria_table(criteria)] if criteria else []
+    return StudyResult(name="simulate", tables=tables, data=data, figures=_loops(setup, responses),
+                       provenance=details)
+
+
+def _criteria_table(criteria: dict[str, dict[str, float]]) -> Table:
+    """The benchmark criteria by strategy, one row per criterion (``aseismic.design.criteria``)."""
+    strategies = list(criteria)
+    keys = [key for key in CRITERIA if key in criteria[strategies[0]]]
+    rows = [Row(key, [criteria[strategy][key] for strategy in strategies], [None] * len(strategies)) for key in keys]
+    return Table("criteria", "Evaluation criteria (controlled / uncontrolled; counts)", strategies, rows)
 
 
 def _uncontrolled(setup: StructureSetup):
