@@ -62,7 +62,7 @@ def mass_driver(runs: int) -> None:
     rig = spec.rig
     records = experiment.identification_records(rig, plan)
     found, line = timed(runs, lambda: experiment.identify_records(records, plan))
-    print(json.dumps({"stage": f"mass driver: identification ({sum(plan.poles.values())} -> {plan.order} states)",
+    print(json.dumps({"stage": f"mass driver: identification ({sum(plan.n_poles.values())} -> {plan.order} states)",
                       **line}))
     design = spec.designs[1]
     controller, line = timed(runs, lambda: experiment.design_controller(found.reduced, design, MASS_DRIVER_WEIGHT))

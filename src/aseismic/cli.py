@@ -407,7 +407,9 @@ def _export_controller(args) -> None:
     if args.discrete:
         import control as ct
 
-        model = ct.ss(model.A, model.B, model.C, model.D, 1.0 / _positive(args.rate, "--rate"),
+        from aseismic.linear_systems import matrices
+
+        model = ct.ss(*matrices(model), 1.0 / _positive(args.rate, "--rate"),
                       inputs=list(model.input_labels), outputs=list(model.output_labels))
     converters = {"--adc": _converters(args.adc, "--adc", Converter),
                   "--dac": _converters(args.dac, "--dac", Converter)}

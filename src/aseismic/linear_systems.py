@@ -9,7 +9,8 @@ use (it needs numpy only; a system is anything with arrays ``A, B, C, D``, e.g. 
   ``frequencies, damping = modal_properties(system)`` also works);
 - :func:`resolvent`: ``(sI − A)⁻¹ B`` at complex frequencies ``s``, by one batched solve per chunk
   of frequencies;
-- :func:`resolvent_response`: ``C (sI − A)⁻¹ b + d`` of one input column at ``s``.
+- :func:`resolvent_response`: ``C (sI − A)⁻¹ b + d`` of one input column at ``s``;
+- :func:`matrices`: a system's ``A, B, C, D`` as float arrays (the one place they are unpacked).
 """
 
 from __future__ import annotations
@@ -20,10 +21,21 @@ import numpy as np
 
 from aseismic.errors import InputError
 
-__all__ = ["Modes", "modal_properties", "resolvent", "resolvent_response"]
+__all__ = ["Modes", "matrices", "modal_properties", "resolvent", "resolvent_response"]
 
 CHUNK = 16384
 """Frequencies per batched solve: bounds the memory of the (frequencies, n, n) stack."""
+
+
+def matrices(system) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, B, C, D)`` of a state-space system as float arrays (views where the system's already are).
+
+    >>> import control as ct
+    >>> a, b, c, d = matrices(ct.ss([[-1.0]], [[1.0]], [[2.0]], [[0.0]]))
+    >>> a.dtype.name, float(c[0, 0])
+    ('float64', 2.0)
+    """
+    return tuple(np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D))
 
 
 class Modes(NamedTuple):

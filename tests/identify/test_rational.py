@@ -72,7 +72,7 @@ def test_order_above_the_stack_and_too_many_poles_are_errors(plant):
     f = np.linspace(0.2, 40.0, 6)
     with pytest.raises(InputError) as error:
         fit_column(exact(plant, "u", f), 12)
-    assert error.value.field == "poles" and "frequency points" in str(error.value)
+    assert error.value.field == "n_poles" and "frequency points" in str(error.value)
     column = controller_canonical(fit_column(exact(plant, "u", np.linspace(0.2, 40, 300)), 7, zeros=6))
     with pytest.raises(InputError) as error:
         balanced_reduction(stack([column]), 8)

@@ -21,7 +21,8 @@ import numpy as np
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
 from aseismic.actuators.mechanism import Mechanism
 from aseismic.errors import InputError
-from aseismic.signals import COMMAND, FORCE
+from aseismic.linear_systems import matrices
+from aseismic.signals import COMMAND, FORCE, indices
 from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
 
 MODELS = (1, 2, 3)
@@ -32,10 +33,9 @@ def _parts(mechanism: Mechanism):
     if not isinstance(mechanism, Mechanism):
         raise InputError(f"must be a Mechanism, got {type(mechanism).__name__}", field="mechanism")
     system = mechanism.state_space()
-    a, b, c, d = (np.asarray(m) for m in (system.A, system.B, system.C, system.D))
+    a, b, c, d = matrices(system)
     rows = system.output_labels
-    stroke = c[rows.index(mechanism.stroke)]
-    rate = c[rows.index(mechanism.stroke_rate)]
+    stroke, rate = c[indices([mechanism.stroke, mechanism.stroke_rate], rows, "mechanism")]
     return system, a, b[:, [0]], b[:, [1]], c, d[:, [0]], d[:, [1]], stroke, rate
 
 

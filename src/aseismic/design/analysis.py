@@ -16,11 +16,8 @@ from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
 from aseismic._validate import finite_array, positive
 from aseismic.errors import DesignError, InputError
+from aseismic.linear_systems import matrices
 from aseismic.signals import indices
-
-
-def _matrices(system):
-    return tuple(np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
 
 
 def _check_system(system, field_name: str) -> ct.StateSpace:
@@ -43,8 +40,8 @@ def close_loop(plant: ct.StateSpace, controller: ct.StateSpace) -> ct.StateSpace
     measured = indices(controller.input_labels, outputs, "controller inputs")
     commanded = indices(controller.output_labels, inputs, "controller outputs")
     external = [i for i in range(len(inputs)) if i not in commanded]
-    a, b, c, d = _matrices(plant)
-    a_k, b_k, c_k, d_k = _matrices(controller)
+    a, b, c, d = matrices(plant)
+    a_k, b_k, c_k, d_k = matrices(controller)
     c_y, d_ye, d_yu = c[measured], d[measured][:, external], d[measured][:, commanded]
     # u = C_k x_k + D_k (C_y x + D_ye e + D_yu u), solved for u
     loop = np.linalg.inv(np.eye(len(commanded)) - d_k @ d_yu)
@@ -80,7 +77,7 @@ def covariance(system: ct.StateSpace, disturbance: str, spectral_density: float)
     if not is_stable(system):
         raise DesignError(f"is unstable (largest pole real part {max_real_pole(system):.4g}): no stationary rms",
                           field="system")
-    a, b = _matrices(system)[:2]
+    a, b = matrices(system)[:2]
     _, (scale, _) = matrix_balance(a, permute=False, separate=True)
     a_b = a * scale[None, :] / scale[:, None]
     b_b = b[:, [column]] / scale[:, None]
@@ -95,7 +92,7 @@ def rms_response(system: ct.StateSpace, *, disturbance: str, spectral_density: f
     names = list(system.output_labels) if outputs is None else list(outputs)
     rows = indices(names, list(system.output_labels), "outputs")
     (column,) = indices([disturbance], list(system.input_labels), "disturbance")
-    _, _, c, d = _matrices(system)
+    _, _, c, d = matrices(system)
     direct = [names[i] for i, row in enumerate(rows) if d[row, column] != 0]
     if direct:
         raise InputError(f"output(s) {direct} respond directly to the white disturbance: infinite variance",

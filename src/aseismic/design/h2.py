@@ -29,7 +29,8 @@ import numpy as np
 from aseismic._validate import finite_array, non_negative, positive
 from aseismic.design.riccati import stabilizing_solution
 from aseismic.errors import DesignError, InputError, InputTypeError
-from aseismic.signals import indices
+from aseismic.linear_systems import matrices
+from aseismic.signals import index, indices
 
 
 @dataclass(frozen=True)
@@ -166,10 +167,6 @@ def _require_stable(a: np.ndarray, field_name: str) -> None:
         raise InputError("must be stable", field=field_name)
 
 
-def _matrices(system: ct.StateSpace):
-    return tuple(np.asarray(x, dtype=float) for x in (system.A, system.B, system.C, system.D))
-
-
 def _disturbance_filter(problem: H2Problem):
     """(A_F, B_F, C_F, D_F, names of w) of k·F; without F the disturbance is k·w."""
     k = positive(problem.relative_weight, "relative_weight")
@@ -178,7 +175,7 @@ def _disturbance_filter(problem: H2Problem):
         return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.array([[k]]), ["w"]
     if not isinstance(f, ct.StateSpace) or f.noutputs != 1:
         raise InputTypeError("must be a StateSpace with one output (the disturbance)", field="disturbance_filter")
-    a_f, b_f, c_f, d_f = _matrices(f)
+    a_f, b_f, c_f, d_f = matrices(f)
     _require_stable(a_f, "disturbance_filter")
     return a_f, b_f, k * c_f, k * d_f, list(f.input_labels)
 
@@ -195,9 +192,9 @@ def _regulated_rows(problem: H2Problem, outputs: list[str], controls: list[str])
             field_name = f"regulated.{name}"
             value = finite_array(weight, field_name, ndim=0).item()
             if signal in outputs:
-                t_y[row, outputs.index(signal)] += value
+                t_y[row, index(signal, outputs, field_name)] += value
             elif signal in controls:
-                t_u[row, controls.index(signal)] += value
+                t_u[row, index(signal, controls, field_name)] += value
             else:
                 raise InputError(f"unknown signal {signal!r}; regulate plant outputs {outputs} or controls "
                                  f"{controls}", field=field_name)
@@ -212,8 +209,8 @@ def _output_weighting(problem: H2Problem, names: list[str]):
     if not isinstance(w, ct.StateSpace) or list(w.input_labels) != names:
         raise InputTypeError(f"must be a StateSpace whose inputs are the regulated outputs {names}",
                          field="output_weighting")
-    _require_stable(_matrices(w)[0], "output_weighting")
-    return _matrices(w)
+    _require_stable(matrices(w)[0], "output_weighting")
+    return matrices(w)
 
 
 def _control_weight(problem: H2Problem, m: int) -> np.ndarray:
@@ -250,7 +247,7 @@ def _assemble(problem: H2Problem) -> DesignPlant:
     measured_outputs = indices(list(problem.measurements), outputs, "measurements")
     if not measured_outputs:
         raise InputError("needs at least one measurement", field="measurements")
-    a, b, c, dd = _matrices(plant)
+    a, b, c, dd = matrices(plant)
     n = a.shape[0]
     a_f, b_f, c_f, d_f, noises = _disturbance_filter(problem)
     n_f, n_w = a_f.shape[0], d_f.shape[1]

@@ -216,12 +216,6 @@ def _sliding_velocity(kind, p, po, q, qo, x, v, command):
 
 
 @njit(cache=True, inline="always")
-def sliding_velocity(kind, p, q, x, v, command):
-    """Velocity across the Bouc-Wen element: v for the simple model, v − ẏ for the modified ones."""
-    return _sliding_velocity(kind, p, 0, q, 0, x, v, command)
-
-
-@njit(cache=True, inline="always")
 def _advance(kind, p, po, q, qo, x0, v0, x1, v1, command, h, work):
     m = _N_STATES[kind]
     if m == 0:

@@ -90,13 +90,13 @@ class PrescribedResult:
     step: float
 
 
-def sinusoid(frequency: float, amplitude: float, duration: float, sample_rate: float) -> Motion:
-    """``x = amplitude sin(2 pi f t)`` sampled at ``sample_rate`` over ``[0, duration]``, with its
+def sinusoid(frequency: float, amplitude: float, duration: float, fs: float) -> Motion:
+    """``x = amplitude sin(2 pi f t)`` sampled at ``fs`` over ``[0, duration]``, with its
     exact velocity. The seed's Fig. 7.3 test is ``sinusoid(2.5, 0.015, ...)`` (2.5 Hz, 1.5 cm)."""
     f = _validate.positive(frequency, "frequency")
     a = _validate.non_negative(amplitude, "amplitude")
     d = _validate.positive(duration, "duration")
-    fs = _validate.positive(sample_rate, "sample_rate")
+    fs = _validate.positive(fs, "fs")
     n = int(round(d * fs))
     if n < 1:
         raise InputError(f"duration {d:g} s holds no sample interval at {fs:g} Hz", field="duration")

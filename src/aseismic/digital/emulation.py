@@ -18,6 +18,7 @@ import numpy as np
 
 from aseismic import _validate
 from aseismic.errors import InputError
+from aseismic.linear_systems import matrices
 
 __all__ = ["tustin"]
 
@@ -42,7 +43,7 @@ def tustin(system: ct.StateSpace, fs: float, prewarp_hz: float | None = None) ->
                              field="prewarp_hz")
         omega = 2.0 * math.pi * warp
         alpha = omega / math.tan(omega * period / 2.0)
-    a_c, b_c, c_c, d_c = (np.asarray(m, dtype=float) for m in (system.A, system.B, system.C, system.D))
+    a_c, b_c, c_c, d_c = matrices(system)
     n = a_c.shape[0]
     if n:
         _validate.finite_array(a_c, "system.A")

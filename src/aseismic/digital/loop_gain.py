@@ -38,6 +38,7 @@ from aseismic.design import LoopGain, loop_gain
 from aseismic.digital.controller import DigitalController
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import band_limited_white_noise
+from aseismic.linear_systems import matrices
 from aseismic.measure import estimate_transfer
 from aseismic.measured import TestRecord
 from aseismic.signals import index, indices
@@ -68,28 +69,20 @@ class LoopGainTest:
         """Experimental minus analytical magnitude (dB)."""
         return self.experimental.magnitude_db - self.analytical.magnitude_db
 
-    def max_difference_db(self, below_hz: float, above_hz: float = 0.0) -> float:
-        """The largest |difference| (dB) on the grid within (above_hz, below_hz]."""
-        top = _validate.positive(below_hz, "below_hz")
-        band = (self.frequency_hz > _validate.non_negative(above_hz, "above_hz")) & (self.frequency_hz <= top)
-        if not band.any():
-            raise InputError("holds no frequency of the grid", field="below_hz")
-        return float(np.max(np.abs(self.difference_db[band])))
-
 
 def _loop_systems(plant: ct.StateSpace, controller: ct.StateSpace, command: str):
     """The plant with an output for the command where the controller reads it, and the controller
     with its output named after the command: the pair ``design.loop_gain`` connects by name."""
     outputs = list(plant.output_labels)
     column = index(command, list(plant.input_labels), "command")
-    a, b, c, d = (np.asarray(m, dtype=float) for m in (plant.A, plant.B, plant.C, plant.D))
+    a, b, c, d = matrices(plant)
     if command in controller.input_labels and command not in outputs:
         row = np.zeros((1, d.shape[1]))
         row[0, column] = 1.0
         c, d, outputs = np.vstack([c, np.zeros((1, c.shape[1]))]), np.vstack([d, row]), outputs + [command]
     indices(list(controller.input_labels), outputs, "controller inputs")
     extended = ct.ss(a, b, c, d, inputs=list(plant.input_labels), outputs=outputs, name=plant.name)
-    renamed = ct.ss(controller.A, controller.B, controller.C, controller.D, controller.dt,
+    renamed = ct.ss(*matrices(controller), controller.dt,
                     inputs=list(controller.input_labels), outputs=[command], name=controller.name)
     return extended, renamed
 
@@ -146,7 +139,7 @@ def experimental_loop_gain(plant: ct.StateSpace, controller: DigitalController, 
     noise = band_limited_white_noise(duration, fine_dt, rms, band, seed, name="command-noise").acceleration
     noise = noise[: (noise.size // ratio) * ratio]
 
-    a, b, c, d = (np.asarray(m, dtype=float) for m in (extended.A, extended.B, extended.C, extended.D))
+    a, b, c, d = matrices(extended)
     column = index(command, list(extended.input_labels), "command")
     rows = indices(list(controller.inputs), list(extended.output_labels), "controller inputs")
     phi, gamma, *_ = scipy.signal.cont2discrete((a, b[:, [column]], c, d[:, [column]]), fine_dt, method="zoh")

@@ -35,7 +35,7 @@ def force_ratio(command: FrequencyResponse, force: str) -> FrequencyResponse:
     return FrequencyResponse(force, tuple(others), command.frequency, ratio, coherence, command.averages)
 
 
-def structure_poles(command: FrequencyResponse, force: str, poles: int, band=None) -> np.ndarray:
-    """The ``poles`` common poles (rad/s) of the structure's transfer functions from ``force``."""
-    count = _validate.integer_in(poles, 1, 200, "csi.poles")
+def structure_poles(command: FrequencyResponse, force: str, n_poles: int, band=None) -> np.ndarray:
+    """The ``n_poles`` common poles (rad/s) of the structure's transfer functions from ``force``."""
+    count = _validate.integer_in(n_poles, 1, 200, "csi.n_poles")
     return fit_column(force_ratio(command, force), count, zeros=count, band=band).poles

@@ -19,6 +19,7 @@ import numpy as np
 
 from aseismic import _validate
 from aseismic.errors import InputError
+from aseismic.signals import index
 
 __all__ = ["relative_displacements"]
 
@@ -33,13 +34,11 @@ def relative_displacements(model: ct.StateSpace, accelerations: Mapping[str, tup
     outputs = list(model.output_labels)
     rows = []
     for name, (source, per_unit) in accelerations.items():
-        if source not in outputs:
-            raise InputError(f"must be an output of the model {outputs}, got {source!r}",
-                             field=f"accelerations.{name}")
+        row = index(source, outputs, f"accelerations.{name}")
         if name in outputs:
             raise InputError("already an output of the model", field=f"accelerations.{name}")
         scale = _validate.positive(per_unit, f"accelerations.{name}.scale")
-        rows.append(scale * np.linalg.solve(a.T @ a.T, np.asarray(model.C, float)[outputs.index(source)]))
+        rows.append(scale * np.linalg.solve(a.T @ a.T, np.asarray(model.C, float)[row]))
     c = np.vstack([np.asarray(model.C, float), *rows])
     d = np.vstack([np.asarray(model.D, float), np.zeros((len(rows), model.ninputs))])
     return ct.ss(model.A, model.B, c, d, inputs=list(model.input_labels), outputs=outputs + list(accelerations),

@@ -55,12 +55,12 @@ records every test alike), or none. A rig richer than its model can pass its own
 @dataclasses.dataclass(frozen=True)
 class CsiOption:
     """Fix the zeros of command -> ``force`` at the structure's poles, for each input in
-    ``inputs``; the structure has ``poles`` poles (default: the command column's poles minus one,
+    ``inputs``; the structure has ``n_poles`` poles (default: the command column's poles minus one,
     the single actuator state of eq. 3.7)."""
 
     force: str
     inputs: tuple[str, ...]
-    poles: int | None = None
+    n_poles: int | None = None
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -88,13 +88,13 @@ class LinearIdentification:
         return [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)]
 
 
-def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict | None = None,
+def identify_linear(measured, n_poles: dict, order: int, zeros=None, weights: dict | None = None,
                     band=None, csi: CsiOption | None = None, refit: bool = True,
                     hold="auto") -> LinearIdentification:
     """Identify one MIMO model from ``measured`` responses (a list, or a dict by input).
 
-    ``poles``: input → number of poles of its column; ``zeros``: input → numerator degree (an int,
-    or a dict output → int; default poles - 1), or one int for all; ``order``: states of the reduced model;
+    ``n_poles``: input → number of poles of its column; ``zeros``: input → numerator degree (an int,
+    or a dict output → int; default n_poles - 1), or one int for all; ``order``: states of the reduced model;
     ``weights``: input → reduction weight; ``band``: (f_lo, f_hi) Hz of the fit; ``csi``: see
     :class:`CsiOption`; ``refit``: fit the truncated model to the measured responses over the band
     with the rational fits' weights, times ``weights`` per input (default; see
@@ -107,10 +107,10 @@ def identify_linear(measured, poles: dict, order: int, zeros=None, weights: dict
     threads make these small least-squares problems several times slower on a few cores).
     """
     with single_threaded_blas():
-        return _identify(measured, poles, order, zeros, weights, band, csi, refit, hold)
+        return _identify(measured, n_poles, order, zeros, weights, band, csi, refit, hold)
 
 
-def _identify(measured, poles, order, zeros, weights, band, csi, refit, hold) -> LinearIdentification:
+def _identify(measured, n_poles, order, zeros, weights, band, csi, refit, hold) -> LinearIdentification:
     responses = _by_input(measured)
     holds = _hold_options(hold, responses)
     holds = {name: responses[name].hold if option == "auto" and responses[name].hold else option
@@ -120,22 +120,22 @@ def _identify(measured, poles, order, zeros, weights, band, csi, refit, hold) ->
         if response.outputs != outputs:
             raise InputError(f"outputs {list(response.outputs)} differ from {list(outputs)}", field=f"tests.{name}")
     zeros = zeros if isinstance(zeros, dict) else dict.fromkeys(responses, zeros)
-    _check_inputs(poles, responses, "poles")
+    _check_inputs(n_poles, responses, "n_poles")
     _check_inputs(zeros, responses, "zeros")
     candidates, fixed = {}, np.zeros(0, complex)
     for name, response in responses.items():
         fixed_zeros = None
         if csi is not None and name in csi.inputs:
-            count = csi.poles if csi.poles is not None else poles[name] - 1
+            count = csi.n_poles if csi.n_poles is not None else n_poles[name] - 1
             fixed = structure_poles(response, csi.force, count, band)
             fixed_zeros = {csi.force: fixed}
         try:
-            candidates[name] = _candidate_fits(response, holds[name], poles[name], zeros.get(name), band, fixed_zeros)
+            candidates[name] = _candidate_fits(response, holds[name], n_poles[name], zeros.get(name), band, fixed_zeros)
         except InputError as exc:
             if fixed_zeros is not None and exc.field == "zeros" and "fixed zeros" in exc.message:
                 raise InputError(f"the {count} structure poles fixed as zeros of {name} -> {csi.force} exceed its "
-                                 f"zeros ({exc.message}); lower csi.poles or raise the zeros of {name}",
-                                 field="csi.poles") from None
+                                 f"zeros ({exc.message}); lower the structure's poles or raise the zeros of {name}",
+                                 field="csi.n_poles") from None
             raise exc.with_field(f"{exc.field}.{name}") from None
     holds = _choose_holds(holds, candidates)
     responses = {name: candidates[name][hold][0] for name, hold in holds.items()}
@@ -178,7 +178,7 @@ def _hold_options(hold, responses: dict) -> dict[str, str]:
     return resolved
 
 
-def _candidate_fits(response: FrequencyResponse, option: str, poles: int, zeros, band,
+def _candidate_fits(response: FrequencyResponse, option: str, n_poles: int, zeros, band,
                     fixed_zeros) -> dict[str, tuple[FrequencyResponse, ColumnFit, float]]:
     """By hold (``option``'s, or with ``"auto"`` each of
     :data:`~aseismic.measure.transfer.HOLDS` where the response has a sample rate): the response
@@ -187,7 +187,7 @@ def _candidate_fits(response: FrequencyResponse, option: str, poles: int, zeros,
     found = {}
     for hold in holds:
         data = without_hold(response, hold)
-        column = fit_column(data, poles, zeros, band, fixed_zeros)
+        column = fit_column(data, n_poles, zeros, band, fixed_zeros)
         found[hold] = (data, column, column_error(column, data))
     return found
 
@@ -218,7 +218,7 @@ def _check_inputs(table: dict, responses: dict, field: str) -> None:
     unknown = sorted(set(table) - set(responses))
     if unknown:
         raise InputError(f"names inputs {unknown} that no test excites ({sorted(responses)})", field=field)
-    if field == "poles":
+    if field == "n_poles":
         missing = sorted(set(responses) - set(table))
         if missing:
             raise InputError(f"gives no number of poles for input(s) {missing}", field=field)

@@ -26,6 +26,7 @@ import numpy as np
 from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
 from aseismic.measure.transfer import FrequencyResponse
+from aseismic.signals import index
 
 __all__ = ["ColumnFit", "column_error", "fit_column", "fit_lines", "line_weights"]
 
@@ -56,7 +57,7 @@ class ColumnFit:
 
     def zeros(self, output: str) -> np.ndarray:
         """Zeros (rad/s) of the transfer function to ``output``."""
-        return np.roots(np.trim_zeros(self.numerators[self.outputs.index(output)], "f")) * self.scale
+        return np.roots(np.trim_zeros(self.numerators[index(output, self.outputs, "output")], "f")) * self.scale
 
     def response(self, frequency) -> np.ndarray:
         """Complex response (outputs x frequencies) at ``frequency`` (Hz)."""
@@ -65,18 +66,18 @@ class ColumnFit:
         return np.vstack([np.polyval(n, s) / d for n in self.numerators])
 
 
-def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, fixed_zeros=None,
+def fit_column(measured: FrequencyResponse, n_poles: int, zeros=None, band=None, fixed_zeros=None,
                coherence_weighting: bool = True, iterations: int = 40, tolerance: float = 1e-9) -> ColumnFit:
-    """Fit every output of ``measured`` with ``poles`` common poles.
+    """Fit every output of ``measured`` with ``n_poles`` common poles.
 
     ``zeros``: the numerator degree, one int for all outputs or a dict output → int (default
-    ``poles - 1``: strictly proper); ``band``: (f_lo, f_hi) Hz of the lines used (default: all but
+    ``n_poles - 1``: strictly proper); ``band``: (f_lo, f_hi) Hz of the lines used (default: all but
     0 Hz); ``fixed_zeros``: dict output → zeros (rad/s) that the numerator must contain (counted in
     ``zeros``); ``coherence_weighting``: weight each line by its coherence (see the module).
     """
     if not isinstance(measured, FrequencyResponse):
         raise InputError(f"must be a FrequencyResponse, got {type(measured).__name__}", field="measured")
-    n = _validate.integer_in(poles, 1, 200, "poles")
+    n = _validate.integer_in(n_poles, 1, 200, "n_poles")
     degrees = _numerator_degrees(measured.outputs, zeros, n)
     fixed = _fixed_roots(measured.outputs, fixed_zeros or {}, degrees)
     data, (lo, hi) = fit_lines(measured, band)
@@ -84,7 +85,7 @@ def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, f
     unknowns = n + max(degrees[o] - fixed[o].size + 1 for o in data.outputs)
     if 2 * points < unknowns:
         raise InputError(f"{n} poles need at least {(unknowns + 1) // 2} frequency points in the band "
-                         f"({lo:g}-{hi:g} Hz); it has {points}", field="poles")
+                         f"({lo:g}-{hi:g} Hz); it has {points}", field="n_poles")
     if np.any(data.response == 0):
         raise IdentificationError("the measured response is zero at some line of the band", field="band")
     scale = 2.0 * np.pi * data.frequency[-1]
@@ -99,18 +100,18 @@ def fit_column(measured: FrequencyResponse, poles: int, zeros=None, band=None, f
     return ColumnFit(measured.input, data.outputs, denominator, numerators, scale, (lo, hi))
 
 
-def _numerator_degrees(outputs, zeros, poles: int) -> dict[str, int]:
+def _numerator_degrees(outputs, zeros, n_poles: int) -> dict[str, int]:
     if zeros is None:
-        zeros = poles - 1
+        zeros = n_poles - 1
     if isinstance(zeros, dict):
         unknown = sorted(set(zeros) - set(outputs))
         if unknown:
             raise InputError(f"names outputs {unknown} that are not measured ({list(outputs)})", field="zeros")
-        degrees = {o: zeros.get(o, poles - 1) for o in outputs}
+        degrees = {o: zeros.get(o, n_poles - 1) for o in outputs}
     else:
         degrees = dict.fromkeys(outputs, zeros)
     for output, degree in degrees.items():
-        _validate.integer_in(degree, 0, poles, f"zeros.{output}")
+        _validate.integer_in(degree, 0, n_poles, f"zeros.{output}")
     return degrees
 
 

@@ -27,7 +27,8 @@ import scipy.linalg
 from aseismic import _validate
 from aseismic.errors import IdentificationError, InputError
 from aseismic.identify.rational import ColumnFit
-from aseismic.linear_systems import modal_properties, resolvent_response
+from aseismic.linear_systems import matrices, modal_properties, resolvent_response
+from aseismic.signals import index
 
 __all__ = ["balanced_reduction", "controller_canonical", "frequency_response", "modal_properties", "stack"]
 
@@ -95,9 +96,7 @@ def balanced_reduction(system: ct.StateSpace, order: int, weights: dict | None =
     inputs = list(system.input_labels)
     scale = np.ones(len(inputs))
     for name, value in (weights or {}).items():
-        if name not in inputs:
-            raise InputError(f"{name!r} is not an input ({inputs})", field="weights")
-        scale[inputs.index(name)] = _validate.positive(value, f"weights.{name}")
+        scale[index(name, inputs, "weights")] = _validate.positive(value, f"weights.{name}")
     if np.max(np.linalg.eigvals(np.asarray(system.A, float)).real) >= 0:
         raise IdentificationError("the stacked model is not stable; balanced reduction needs a stable model",
                                   field="poles")
@@ -124,8 +123,6 @@ def _hankel_norms(system: ct.StateSpace) -> np.ndarray:
 
 def frequency_response(system: ct.StateSpace, input: str, frequency) -> np.ndarray:
     """Complex responses (outputs x frequencies) of ``system`` from ``input`` at ``frequency`` (Hz)."""
-    if input not in system.input_labels:
-        raise InputError(f"{input!r} is not an input ({list(system.input_labels)})", field="input")
-    j = list(system.input_labels).index(input)
-    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    j = index(input, system.input_labels, "input")
+    a, b, c, d = matrices(system)
     return resolvent_response(a, b[:, j], c, d[:, j], 2j * np.pi * np.asarray(frequency, float))

@@ -43,8 +43,9 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.identify.leakage import hann_pole_basis
 from aseismic.identify.rational import fit_lines, line_weights
-from aseismic.linear_systems import resolvent
+from aseismic.linear_systems import matrices, resolvent
 from aseismic.measure.transfer import FrequencyResponse
+from aseismic.signals import index, indices
 
 __all__ = ["refine_modes", "refit", "refit_residues", "weighted_error"]
 
@@ -96,7 +97,7 @@ def _lines(system: ct.StateSpace, measured, band, weights, coherence_weighting: 
             raise InputError(f"outputs {unknown} are not outputs of the model ({outputs})", field="measured")
         data, _ = fit_lines(item, band)
         length = 1.0 / float(np.min(np.diff(item.frequency))) if item.window == "hann" else None
-        lines.append(_Lines(inputs.index(item.input), [outputs.index(o) for o in data.outputs],
+        lines.append(_Lines(index(item.input, inputs, "measured"), indices(data.outputs, outputs, "measured"),
                             2j * np.pi * data.frequency, data.response,
                             scale[item.input] * line_weights(data, coherence_weighting), length))
     return lines
@@ -132,7 +133,7 @@ def weighted_error(system: ct.StateSpace, measured, band=None, weights: dict | N
     modal = _Modal.of(system) if any(line.length is not None for line in lines) else None
     if modal is not None:
         return float(np.sum(modal.residuals(lines, np.ones(np.shape(system.D), bool)) ** 2))
-    return _error(*(np.asarray(m, float) for m in (system.A, system.B, system.C, system.D)), lines)
+    return _error(*matrices(system), lines)
 
 
 def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
@@ -148,7 +149,7 @@ def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | N
     Alternates the problems for C (with the free D) and for B until the weighted error falls by
     less than the fraction ``tolerance`` in one pass, or ``iterations`` passes.
     """
-    a, b, c, d = (np.array(m, float) for m in (system.A, system.B, system.C, system.D))
+    a, b, c, d = (m.copy() for m in matrices(system))
     lines = _lines(system, measured, band, weights, coherence_weighting)
     free = _feedthrough(system, feedthrough)
     passes = _validate.integer_in(iterations, 1, 10**4, "iterations")
@@ -216,7 +217,7 @@ class _Modal:
 
     @classmethod
     def of(cls, system: ct.StateSpace) -> "_Modal | None":
-        a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+        a, b, c, d = matrices(system)
         poles, vectors = np.linalg.eig(a)
         if np.linalg.cond(vectors) > MAX_EIGENVECTOR_CONDITION:
             return None

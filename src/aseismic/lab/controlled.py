@@ -25,6 +25,8 @@ from aseismic.lab.experiment import (
     digital_controller,
 )
 from aseismic.lab.rig import Rig
+from aseismic.linear_systems import matrices
+from aseismic.signals import index, indices
 
 __all__ = ["controlled_modes", "disconnected_sensor_tests", "without_channel"]
 
@@ -56,7 +58,7 @@ def _closed_loop(rig: Rig, controller):
     plant = rig.plant(attached=True)
     outputs = list(plant.output_labels)
     a_p, b_p, c_p = (np.asarray(m, float) for m in (plant.A, plant.B, plant.C))
-    floors = c_p[[outputs.index(name) for name in FLOORS]]
+    floors = c_p[indices(FLOORS, outputs, "rig")]
     if controller is None:
         return a_p, b_p[:, 0], floors
     names = list(controller.input_labels)
@@ -66,7 +68,7 @@ def _closed_loop(rig: Rig, controller):
     gains = np.array([rig.sensors[name].gain for name in names])[:, None]
     measured = gains * c_p[[outputs.index(name) for name in names]]
     feed = gains[:, 0] * np.asarray(plant.D, float)[[outputs.index(name) for name in names]][:, 0]
-    a_k, b_k, c_k, d_k = (np.asarray(m, float) for m in (controller.A, controller.B, controller.C, controller.D))
+    a_k, b_k, c_k, d_k = matrices(controller)
     b_u = b_p[:, 1:2]
     a = np.block([[a_p + b_u @ d_k @ measured, b_u @ c_k], [b_k @ measured, a_k]])
     b = np.concatenate([b_p[:, 0] + (b_u @ d_k @ feed[:, None])[:, 0], b_k @ feed])
@@ -75,13 +77,12 @@ def _closed_loop(rig: Rig, controller):
 
 def without_channel(controller: ct.StateSpace, channel: str) -> ct.StateSpace:
     """``controller`` reading zero on ``channel`` (its input column removed from B and D)."""
-    names = list(controller.input_labels)
-    if channel not in names:
-        raise InputError(f"must be one of the controller's inputs {names}, got {channel!r}", field="channel")
+    column = index(channel, controller.input_labels, "channel")
     b, d = np.array(controller.B, float), np.array(controller.D, float)
-    b[:, names.index(channel)], d[:, names.index(channel)] = 0.0, 0.0
-    return ct.ss(controller.A, b, controller.C, d, inputs=names, outputs=list(controller.output_labels),
-                 states=list(controller.state_labels), name=f"{controller.name} without {channel}")
+    b[:, column], d[:, column] = 0.0, 0.0
+    return ct.ss(controller.A, b, controller.C, d, inputs=list(controller.input_labels),
+                 outputs=list(controller.output_labels), states=list(controller.state_labels),
+                 name=f"{controller.name} without {channel}")
 
 
 def disconnected_sensor_tests(rig: Rig, spec: ExperimentSpec, design: DesignOutcome) -> dict[str, RigRun]:

@@ -26,7 +26,7 @@ from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import LinearIdentification
 from aseismic.lab.damper_rig import STEP, DamperRig, DspControl
 from aseismic.semiactive import ClippedOptimal
-from aseismic.signals import FORCE, GROUND_ACCELERATION
+from aseismic.signals import FORCE, GROUND_ACCELERATION, indices
 from aseismic.simulation.engine import Attachment, Controller, simulate
 from aseismic.simulation.response import Response
 
@@ -48,9 +48,9 @@ def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
     if sorted(inputs) != sorted([GROUND_ACCELERATION, FORCE]) or not {"x_p", "a1", "a2", "a3"} <= set(outputs):
         raise InputError(f"must map xg_dd and f to x_p, a1..a3 (has {inputs} -> {outputs})", field="identification")
     sensors = rig.rig.sensors
-    columns = [inputs.index(GROUND_ACCELERATION), inputs.index(FORCE)]
+    columns = indices([GROUND_ACCELERATION, FORCE], inputs, "identification")
     into = np.array([sensors[GROUND_ACCELERATION].gain, -sensors[FORCE].gain])  # the ring's force is -f
-    rows = [outputs.index(name) for name in ("x_p", "a1", "a2", "a3")]
+    rows = indices(["x_p", "a1", "a2", "a3"], outputs, "identification")
     out = np.array([1.0 / sensors[name].gain for name in ("x_p", "a1", "a2", "a3")])[:, None]
     a = np.asarray(model.A, float)
     b = np.asarray(model.B, float)[:, columns] * into

@@ -20,8 +20,8 @@ from aseismic.identify.linear import LinearIdentification
 from aseismic.identify.realize import frequency_response
 from aseismic.lab.damper_rig import DamperRig
 from aseismic.lab.experiment import IdentificationPlan, identification_records, identify_records
-from aseismic.linear_systems import resolvent_response
-from aseismic.signals import GROUND_ACCELERATION
+from aseismic.linear_systems import matrices, resolvent_response
+from aseismic.signals import GROUND_ACCELERATION, indices
 
 __all__ = ["identify_structure", "structure_errors", "structure_responses"]
 
@@ -50,8 +50,8 @@ def structure_responses(rig: DamperRig, outputs, frequency_hz) -> dict[str, np.n
     gains = np.array([frame.sensors[name].gain for name in names])[:, None]
     ground = frame.frequency_response([GROUND_ACCELERATION, *names], "drive", frequency, attached=False)
     held = frame.plant(attached=False, table_locked=True, floor_force=True)
-    rows = [list(held.output_labels).index(name) for name in names]
-    a, b, c, d = (np.asarray(x, float) for x in (held.A, held.B, held.C, held.D))
+    rows = indices(names, held.output_labels, "outputs")
+    a, b, c, d = matrices(held)
     force = resolvent_response(a, b[:, -1], c[rows], d[rows, -1], 2j * np.pi * frequency)
     return {GROUND_ACCELERATION: ground[1:] / ground[0] * gains / frame.sensors[GROUND_ACCELERATION].gain,
             "f": force * gains / frame.sensors["f"].gain}

@@ -47,6 +47,7 @@ from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate
 from aseismic.lab.closed_loop import RigRun, rig_test
 from aseismic.lab.records import identification_drive, identification_test
 from aseismic.lab.rig import FULL_SCALE_V, Rig
+from aseismic.linear_systems import matrices
 from aseismic.measure.transfer import FrequencyResponse, estimate_transfer
 from aseismic.measured import Drive, TestRecord
 from aseismic.signals import GROUND_ACCELERATION
@@ -64,8 +65,8 @@ SEARCH_PERIOD_S = 10.0
 class IdentificationPlan:
     """The identification tests and fit: records of ``duration`` s at ``fs``, noise over ``band`` of
     ``ground_rms`` (m/s², the bare table's acceleration) and ``command_rms`` (V); ``averages`` for H1;
-    ``poles`` per input column (``zeros``: numerator degrees as :func:`~aseismic.identify.identify_linear`
-    takes them, default poles − 1), the fit ``fit_band``, the reduced ``order``, the CSI constraint;
+    ``n_poles`` per input column (``zeros``: numerator degrees as :func:`~aseismic.identify.identify_linear`
+    takes them, default n_poles − 1), the fit ``fit_band``, the reduced ``order``, the CSI constraint;
     ``force_column``: the semi-active identification (seed 2.2.2), the ground test with the actuator
     detached (f = 0) and the second column measured from the force ring, f → outputs (the command
     only drives the actuator standing in the device's place; no CSI constraint applies)."""
@@ -76,7 +77,7 @@ class IdentificationPlan:
     ground_rms: float = 1.0
     command_rms: float = 0.01
     averages: int = 20
-    poles: dict = dataclasses.field(default_factory=lambda: {GROUND_ACCELERATION: 10, "u": 12})
+    n_poles: dict = dataclasses.field(default_factory=lambda: {GROUND_ACCELERATION: 10, "u": 12})
     fit_band: tuple[float, float] = (1.0, 60.0)
     order: int = 14
     csi: bool = True
@@ -347,8 +348,10 @@ def design_model(identified: ct.StateSpace, rig: Rig, spec: ExperimentSpec) -> c
     return model
 
 
-def calibrate_rig(spec: ExperimentSpec, say=lambda message: None) -> tuple[Rig, list[Calibration]]:
-    """Step 1: ``spec.rig`` with what ``spec`` calibrates set, and the calibrations."""
+def calibrate_rig(spec: ExperimentSpec, progress: Callable[[str], None] | None = None) -> tuple[Rig, list[Calibration]]:
+    """Step 1: ``spec.rig`` with what ``spec`` calibrates set, and the calibrations; ``progress``
+    is called with a message before each calibration."""
+    say = progress or (lambda message: None)
     rig, found = spec.rig, []
     if spec.sensor_gain is not None:
         say("calibration: position-sensor gain")
@@ -401,7 +404,7 @@ def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -
         # few lines; a measured force is not (it has the structure's notches): fitted as it reads.
         measured["f"] = dataclasses.replace(measured["f"], window=None)
     csi = CsiOption("f", ("u",)) if plan.csi else None
-    return identify_linear(measured, dict(plan.poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi)
+    return identify_linear(measured, dict(plan.n_poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi)
 
 
 def _test_lines(spec: ExperimentSpec) -> np.ndarray:
@@ -437,7 +440,7 @@ def design_controller(model: ct.StateSpace, design: DesignSpec, control_weight: 
     if design.rolloff is not None:
         regulated["u_rolloff"] = {"u": math.sqrt(control_weight)}
         weighting = ct.append(ct.ss([], [], [], np.eye(len(design.weights))), ct.ss(design.rolloff.weighting()))
-        weighting = ct.ss(weighting.A, weighting.B, weighting.C, weighting.D, inputs=list(regulated),
+        weighting = ct.ss(*matrices(weighting), inputs=list(regulated),
                           outputs=list(regulated))
     ground = None if design.ground_filter is None else kanai_tajimi(*design.ground_filter)
     problem = H2Problem(model, control="u", disturbance=GROUND_ACCELERATION, measurements=list(measurements),

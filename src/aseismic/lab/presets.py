@@ -282,7 +282,7 @@ def chapter_6_experiment() -> ExperimentSpec:
     designs = (DesignSpec("Controller A", weights, measurements, target=("u", 0.057), ground_filter=ground),
                DesignSpec("Controller B", weights, measurements, target=("u", 0.055), rolloff=RollOff(35.0, 10.0),
                           ground_filter=ground))
-    identification = IdentificationPlan(band=(0.0, 100.0), poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
+    identification = IdentificationPlan(band=(0.0, 100.0), n_poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
                                         fit_band=(2.0, 80.0), csi=False)
     return ExperimentSpec(rig=notre_dame_amd(), identification=identification, designs=designs,
                           rule=LoopGainRule(above_hz=35.0), test=BroadbandTest(rms=76.0 * INCH, band=(0.0, 50.0),
@@ -301,7 +301,7 @@ def chapter_9_identification() -> IdentificationPlan:
     stops at 30 Hz: above the third mode the torsional mode (47.8 Hz), which no 6-state model of the
     frame holds, shapes ẍa3's antiresonance."""
     return IdentificationPlan(fs=512.0, duration=200.0, band=(0.0, 50.0), ground_rms=1.0, command_rms=0.01,
-                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6},
+                              averages=20, n_poles={GROUND_ACCELERATION: 6, "f": 6},
                               zeros={GROUND_ACCELERATION: {"x_p": 4}, "f": {"x_p": 4, "a1": 6, "a2": 6, "a3": 6}},
                               fit_band=(0.5, 30.0), order=6, csi=False,
                               force_column=True)
@@ -345,7 +345,7 @@ def chapter_5_experiment() -> ExperimentSpec:
                                target=("u", targets[name]), ground_filter=ground, rolloff=TENDON_ROLLOFF)
                     for name in targets)
     identification = IdentificationPlan(fs=128.0, duration=800.0, band=(0.0, 50.0), command_rms=0.1,
-                                        poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
+                                        n_poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
                                         csi=False)
     return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
                           test=BroadbandTest(rms=53.0 * INCH, band=_TENDON_TEST_BAND_HZ, channel="a3",

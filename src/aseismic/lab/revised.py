@@ -24,8 +24,9 @@ from aseismic.identify.linear import identify_linear
 from aseismic.identify.realize import modal_properties
 from aseismic.lab.experiment import IdentificationPlan
 from aseismic.lab.records import identification_test
+from aseismic.linear_systems import matrices
 from aseismic.measure.transfer import estimate_transfer
-from aseismic.signals import GROUND_ACCELERATION
+from aseismic.signals import GROUND_ACCELERATION, indices
 
 __all__ = ["measured_frequencies", "model_test", "revised_model"]
 
@@ -77,10 +78,10 @@ def model_test(model: ct.StateSpace, ground: np.ndarray, fs: float, to_si: dict,
     if controller is not None and abs(controller.fs - rate) > 1e-9 * rate:
         raise InputError(f"runs at {controller.fs:g} Hz, the test at {rate:g} Hz", field="controller")
     inputs, outputs = list(model.input_labels), list(model.output_labels)
-    discrete = ct.c2d(ct.ss(model.A, model.B, model.C, model.D), 1.0 / rate, method="zoh")
-    a, b, c, d = (np.asarray(m, float) for m in (discrete.A, discrete.B, discrete.C, discrete.D))
-    g, k = inputs.index(GROUND_ACCELERATION), inputs.index("u")
-    rows = [] if controller is None else [outputs.index(name) for name in controller.inputs]
+    discrete = ct.c2d(ct.ss(*matrices(model)), 1.0 / rate, method="zoh")
+    a, b, c, d = matrices(discrete)
+    g, k = indices([GROUND_ACCELERATION, "u"], inputs, "model")
+    rows = [] if controller is None else indices(controller.inputs, outputs, "controller")
     # the command acts at its own sample (no hold from the previous one: bh, dyh, doh are zero)
     sampled = DiscretePlant(a=a, bw=b[:, [g]], bh=np.zeros((a.shape[0], 1)), bu=b[:, [k]], cy=c[rows],
                             dyw=d[rows][:, [g]], dyh=np.zeros((len(rows), 1)), co=c, dow=d[:, [g]],

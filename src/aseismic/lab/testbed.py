@@ -25,7 +25,7 @@ from aseismic import _validate
 from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_bracing, model_1
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
-from aseismic.linear_systems import resolvent_response
+from aseismic.linear_systems import matrices, resolvent_response
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.measure.transfer import HOLDS
 from aseismic.measured import TestRecord
@@ -52,7 +52,7 @@ def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float 
     model = model_1(_with_drifts(active_bracing(building, floor), building), actuator)
     outputs = [*building.state_space().output_labels, FORCE]
     plant = model[outputs, :]  # the building's output order
-    return ct.ss(plant.A, plant.B, plant.C, plant.D, inputs=model.input_labels, outputs=outputs,
+    return ct.ss(*matrices(plant), inputs=model.input_labels, outputs=outputs,
                  states=model.state_labels, name=f"{building.name}+actuator")
 
 
@@ -75,7 +75,7 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     spectrum = np.fft.rfft(u)
     omega = 2.0 * np.pi * np.fft.rfftfreq(u.size, 1.0 / rate)
     lines = np.flatnonzero(spectrum != 0)
-    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    a, b, c, d = matrices(system)
     if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
         raise InputError("must be asymptotically stable for a steady-state response", field="system")
     out = np.zeros((c.shape[0], spectrum.size), complex)
@@ -120,7 +120,7 @@ def held_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
         raise InputError(f"must have one input, has {system.ninputs}", field="system")
     rate = _validate.positive(fs, "fs")
     u = _validate.finite_array(signal, "signal", ndim=1, min_size=2)
-    a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+    a, b, c, d = matrices(system)
     if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
         raise InputError("must be asymptotically stable for a steady-state response", field="system")
     a_d, b_d, *_ = scipy.signal.cont2discrete((a, b, c, d), 1.0 / rate, method="zoh")

@@ -17,6 +17,7 @@ import scipy.signal
 from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.measured import TestRecord
+from aseismic.signals import index
 
 __all__ = ["HOLDS", "FrequencyResponse", "estimate_transfer", "hold_factor", "segment_length", "without_hold"]
 
@@ -62,9 +63,7 @@ class FrequencyResponse:
             raise InputError(f"must be one of {list(HOLDS)} or None, got {self.hold!r}", field="hold")
 
     def index(self, output: str) -> int:
-        if output not in self.outputs:
-            raise InputError(f"no output {output!r}; have {list(self.outputs)}", field="outputs")
-        return self.outputs.index(output)
+        return index(output, self.outputs, "outputs")
 
     def __getitem__(self, output: str) -> np.ndarray:
         return self.response[self.index(output)]

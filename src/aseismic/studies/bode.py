@@ -7,6 +7,7 @@ import numpy as np
 
 from aseismic.identify.linear import LinearIdentification
 from aseismic.identify.realize import frequency_response
+from aseismic.signals import index
 from aseismic.studies.result import Curve, FigureSpec, Panel
 
 __all__ = ["bode_figures"]
@@ -21,7 +22,7 @@ def bode_figures(found: LinearIdentification) -> dict[str, FigureSpec]:
         full = frequency_response(found.full, name, f)
         reduced = frequency_response(found.reduced, name, f)
         for i, output in enumerate(data.outputs):
-            row = list(found.full.output_labels).index(output)
+            row = index(output, found.full.output_labels, "outputs")
             curves = [(f"measured (H1, {measured.averages} averages)", data.response[i], "."),
                       (f"full ({found.full.nstates} states)", full[row], "-"),
                       (f"reduced ({found.reduced.nstates} states)", reduced[row], "--")]

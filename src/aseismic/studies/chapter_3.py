@@ -39,6 +39,7 @@ from aseismic.design import (
     rms_response,
 )
 from aseismic.provenance import provenance
+from aseismic.signals import index
 from aseismic.structures import GROUND_INPUT
 from aseismic.studies.chapter_3_examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.studies.chapter_3_seed import SECTIONS, TABLES, UNCONTROLLED, ZEROED
@@ -252,7 +253,7 @@ def tendon_figures(frequency_hz=None) -> dict[str, FigureSpec]:
     outputs = list(response.output_labels)
 
     def transfer(output: str) -> np.ndarray:
-        return np.asarray(response.complex)[outputs.index(output), 1, :]
+        return np.asarray(response.complex)[index(output, outputs, "output"), 1, :]
 
     g_au, g_fu, g_f0u = transfer("xp") / CM, transfer(FORCE), transfer("f0")
 

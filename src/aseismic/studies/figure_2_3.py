@@ -19,30 +19,30 @@ from aseismic.studies.result import Curve, FigureSpec, Panel, StudyResult
 
 @dataclass(frozen=True)
 class Options:
-    """A sinusoid of ``frequency`` Hz sampled at ``sample_rate`` Hz, ``samples`` points."""
+    """A sinusoid of ``frequency`` Hz sampled at ``fs`` Hz, ``samples`` points."""
 
     frequency: float = 2.0
-    sample_rate: float = 32.0
+    fs: float = 32.0
     samples: int = 50
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
     n = options.samples
-    time = np.arange(n) / options.sample_rate
+    time = np.arange(n) / options.fs
     signal = np.sin(2 * math.pi * options.frequency * time)
     windows = {"raw (rectangular)": np.ones(n), "Hanning": scipy.signal.windows.hann(n, sym=True)}
-    frequency = np.fft.rfftfreq(n, 1.0 / options.sample_rate)
+    frequency = np.fft.rfftfreq(n, 1.0 / options.fs)
     spectra = {name: np.abs(np.fft.rfft(signal * w)) / np.sum(w) for name, w in windows.items()}
     leakage = {name: _leaked_fraction(s) for name, s in spectra.items()}
     figure = FigureSpec(f"Fig. 2.3: spectral leakage, {options.frequency:g} Hz, {n} samples at "
-                        f"{options.sample_rate:g} Hz", [
+                        f"{options.fs:g} Hz", [
         Panel("signal", [Curve(name, time, signal * w, "-") for name, w in windows.items()]),
         Panel("|X(f)| (normalized)", [Curve(name, frequency, s, "o-") for name, s in spectra.items()],
               "frequency (Hz)", yscale="log"),
     ], share_x=False)
-    data = {"line_spacing_hz": options.sample_rate / n, "leaked_energy_fraction": leakage}
+    data = {"line_spacing_hz": options.fs / n, "leaked_energy_fraction": leakage}
     return StudyResult(name="figure-2.3", figures={"figure-2.3": figure}, data=data,
-                       provenance=provenance(frequency_hz=options.frequency, samples=n, fs_hz=options.sample_rate))
+                       provenance=provenance(frequency_hz=options.frequency, samples=n, fs_hz=options.fs))
 
 
 def _leaked_fraction(spectrum: np.ndarray) -> float:

@@ -26,12 +26,12 @@ class Options:
     frequency: float = 2.5
     amplitude: float = 1.5 * CM
     cycles: float = 3.0
-    sample_rate: float = 2000.0
+    fs: float = 2000.0
 
 
 def run(options: Options = Options(), progress=None) -> StudyResult:
     model = preset(options.parameters)
-    motion = sinusoid(options.frequency, options.amplitude, options.cycles / options.frequency, options.sample_rate)
+    motion = sinusoid(options.frequency, options.amplitude, options.cycles / options.frequency, options.fs)
     last_cycle = motion.time >= (options.cycles - 1) / options.frequency
     results = {}
     for voltage in VOLTAGES:

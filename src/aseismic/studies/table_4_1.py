@@ -19,8 +19,9 @@ from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult, run_experiment
 from aseismic.lab.presets import SOURCES, chapter_4_experiment
+from aseismic.linear_systems import matrices
 from aseismic.provenance import provenance
-from aseismic.signals import GROUND_ACCELERATION
+from aseismic.signals import GROUND_ACCELERATION, index
 from aseismic.studies.lab_checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.studies.result import Row, StudyResult, Table
 from aseismic.units import CM
@@ -148,7 +149,7 @@ def checks(result: ExperimentResult) -> dict:
 def identified_peaks(model) -> list[float]:
     """Local maxima (Hz) of |ẍg → ẍa1| of the identified model, 1–100 Hz."""
     grid = np.linspace(1.0, 100.0, 9901)
-    magnitude = np.abs(frequency_response(model, GROUND_ACCELERATION, grid)[list(model.output_labels).index("a1")])
+    magnitude = np.abs(frequency_response(model, GROUND_ACCELERATION, grid)[index("a1", model.output_labels, "model")])
     return [float(f) for f in local_maxima(grid, magnitude)]
 
 
@@ -156,6 +157,6 @@ def force_zeros(model) -> list[float]:
     """The lightly damped zeros (Hz) of u → f of the identified model: the CSI check (they should be the
     bare structure's poles, L1172)."""
     column = model["f", "u"]
-    zeros = ct.zeros(ct.ss(column.A, column.B, column.C, column.D))
+    zeros = ct.zeros(ct.ss(*matrices(column)))
     oscillatory = zeros[(zeros.imag > 0) & (np.abs(zeros.real) < 0.2 * np.abs(zeros))]
     return sorted(float(abs(z) / (2 * np.pi)) for z in oscillatory)

@@ -126,7 +126,7 @@ def _table(calibrate: Section, channels):
 
 def _identification(section: Section) -> IdentificationPlan:
     base = IdentificationPlan()
-    poles = section.typed("poles", dict, base.poles)
+    poles = section.typed("poles", dict, base.n_poles)
     if set(poles) != {GROUND_ACCELERATION, "u"}:
         raise InputError(f"needs poles for {GROUND_ACCELERATION!r} and 'u' exactly, got {sorted(poles)}",
                          field="identification.poles")
@@ -137,7 +137,7 @@ def _identification(section: Section) -> IdentificationPlan:
         ground_rms=positive(section.get("ground_rms", base.ground_rms), "identification.ground_rms"),
         command_rms=positive(section.get("command_rms", base.command_rms), "identification.command_rms"),
         averages=integer_in(section.get("averages", base.averages), 1, 10**4, "identification.averages"),
-        poles={name: integer_in(count, 1, 200, f"identification.poles.{name}") for name, count in poles.items()},
+        n_poles={name: integer_in(count, 1, 200, f"identification.poles.{name}") for name, count in poles.items()},
         fit_band=section.band("fit_band", base.fit_band),
         order=integer_in(section.get("order", base.order), 1, 200, "identification.order"),
         csi=section.typed("csi", bool, base.csi),

@@ -47,7 +47,7 @@ class IdentifySetup:
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     band: tuple[float, float] | None
-    poles: dict
+    n_poles: dict
     zeros: dict
     averages: int
     overlap: float
@@ -211,7 +211,7 @@ def run(setup: IdentifySetup, progress=None) -> tuple[LinearIdentification, Stud
     if progress:
         progress("rational fits and reduction")
     try:
-        found = identify_linear(responses, setup.poles, setup.order, setup.zeros, setup.weights, setup.band,
+        found = identify_linear(responses, setup.n_poles, setup.order, setup.zeros, setup.weights, setup.band,
                                 setup.csi, refit=setup.refit, hold=setup.hold or "auto")
     except InputError as exc:
         raise exc.with_field(_config_field(exc.field)) from None
@@ -228,9 +228,10 @@ def fault_report(faults) -> list[dict]:
 
 
 def _config_field(field: str | None) -> str:
-    head = (field or "").split(".")[0]
+    """The config key of an ``identify_linear`` error's field (its ``n_poles`` is the config's ``poles``)."""
+    parts = ["poles" if part == "n_poles" else part for part in (field or "").split(".")]
     return {"poles": "fit.", "zeros": "fit.", "band": "fit.", "hold": "fit.", "order": "reduction.",
-            "weights": "reduction.", "csi": ""}.get(head, "") + (field or "")
+            "weights": "reduction.", "csi": ""}.get(parts[0], "") + ".".join(parts)
 
 
 def summary(setup: IdentifySetup, found: LinearIdentification) -> dict:
