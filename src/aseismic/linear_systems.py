@@ -4,7 +4,7 @@ One definition of each, low enough for ``structures``, ``measure``, ``identify``
 use (it needs numpy only; a system is anything with arrays ``A, B, C, D``, e.g. a
 ``control.StateSpace``):
 
-- :func:`modal_properties`: natural frequencies ``|λ|/2π`` (Hz) and damping ratios ``−Re λ/|λ|``
+- :func:`modal_properties`: natural frequencies ``|λ| / 2π`` (Hz) and damping ratios ``−Re λ / |λ|``
   of the complex pole pairs, by ascending frequency, as :class:`Modes` (a named tuple, so
   ``frequencies, damping = modal_properties(system)`` also works);
 - :func:`resolvent`: ``(sI − A)⁻¹ B`` at complex frequencies ``s``, by one batched solve per chunk
@@ -39,19 +39,55 @@ def matrices(system) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 
 
 class Modes(NamedTuple):
-    """Oscillatory modes (complex pole pairs), by ascending natural frequency."""
+    """Oscillatory modes (complex pole pairs), by ascending natural frequency.
+
+    Parameters
+    ----------
+    frequency_hz : numpy.ndarray
+        The natural frequencies ``|λ| / 2π`` (Hz).
+    damping_ratio : numpy.ndarray
+        The damping ratios ``−Re λ / |λ|``.
+
+    Examples
+    --------
+    >>> frequencies, damping = Modes([1.5], [0.02])
+    >>> frequencies, damping
+    ([1.5], [0.02])
+    """
 
     frequency_hz: np.ndarray
     damping_ratio: np.ndarray
 
 
 def modal_properties(system_or_poles) -> Modes:
-    """Natural frequencies |λ|/2π (Hz) and damping ratios −Re λ/|λ| of the complex pole pairs of a
-    system (the eigenvalues of its ``A``) or of given poles, by ascending frequency.
+    """Natural frequencies ``|λ| / 2π`` (Hz) and damping ratios ``−Re λ / |λ|`` of the complex pole
+    pairs of a system (the eigenvalues of its ``A``) or of given poles, by ascending frequency.
 
     A pole counts as one of a pair when its imaginary part exceeds ``1e-9 max(|λ|, 1)``: the upper
     member of each pair is kept, and real poles (also those rounding leaves with a tiny imaginary
     part) are left out.
+
+    Parameters
+    ----------
+    system_or_poles : control.StateSpace or array_like of complex
+        A system (anything with an array ``A``), or its poles λ (rad/s), one-dimensional.
+
+    Returns
+    -------
+    Modes
+        ``(frequency_hz, damping_ratio)``, one entry per pole pair.
+
+    Raises
+    ------
+    InputError
+        On ``system`` when ``system_or_poles`` is neither a system nor a one-dimensional array of
+        numbers.
+
+    Examples
+    --------
+    >>> modes = modal_properties([-0.2 + 9.998j, -0.2 - 9.998j, -5.0])  # rad/s
+    >>> modes.frequency_hz.round(4).tolist(), modes.damping_ratio.round(4).tolist()
+    ([1.5915], [0.02])
     """
     if hasattr(system_or_poles, "A"):
         poles = np.linalg.eigvals(np.asarray(system_or_poles.A, float))

@@ -32,7 +32,39 @@ class TestRecord:
     of the ``excited`` input channel (empty when the test has no single excited input) and
     ``calibration``: for some or all channels a table of text or number attributes (``unit``, the
     unit the values are in; ``location``, ``column``, ``sensor_unit``, ``sensor_sensitivity``...),
-    written beside each dataset and read back (see :mod:`aseismic.io.channels`)."""
+    written beside each dataset and read back (see :mod:`aseismic.io.channels`).
+
+    Parameters
+    ----------
+    name : str
+        The test's name.
+    fs : float
+        The sampling rate (Hz), positive.
+    excited : str
+        The excited input channel, or ``""``.
+    channels : dict of str to array_like
+        Channel name → its samples, finite, one-dimensional, at least two, all of one length (SI
+        units unless the channel's ``unit`` says otherwise).
+    calibration : dict of str to dict, optional
+        Channel name → its attributes (text or numbers).
+
+    Raises
+    ------
+    InputError
+        On ``tests.<name>.fs`` when not positive, ``tests.<name>`` when there are no channels or
+        their lengths differ, ``tests.<name>.<channel>`` for a reserved name or unusable samples,
+        ``tests.<name>.excited`` when that channel is missing, ``tests.<name>.calibration.<channel>``
+        for a channel the record lacks or an attribute that is neither text nor a finite number.
+    InputTypeError
+        On ``tests.<name>.calibration`` (or one channel's entry) when it is not a table.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> record = TestRecord("sweep", 200.0, "xg_dd", {"xg_dd": np.zeros(400), "a1": np.ones(400)})
+    >>> len(record), record.fs, float(record["a1"][0])
+    (400, 200.0, 1.0)
+    """
 
     __test__ = False  # not a pytest test class
 

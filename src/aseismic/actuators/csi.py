@@ -83,12 +83,59 @@ def model_3(mechanism: Mechanism, actuator: Actuator, force_gain: float | None =
 
 
 def csi_models(mechanism: Mechanism, actuator: Actuator) -> dict[int, ct.StateSpace]:
-    """Models 1, 2 and 3 of one configuration, by number."""
+    """Models 1, 2 and 3 of one configuration, by number (the module says what each keeps).
+
+    Parameters
+    ----------
+    mechanism : Mechanism
+        The structure the actuator pushes, with its stroke and stroke-rate outputs.
+    actuator : HydraulicActuator or ClosedLoopActuator
+        The actuator.
+
+    Returns
+    -------
+    dict of int to control.StateSpace
+        ``{1: model_1, 2: model_2, 3: model_3}``, each with inputs ``xg_dd`` (m/s²) and ``u`` (V, or
+        m for a ClosedLoopActuator) and the mechanism's outputs plus ``f`` (N).
+
+    Raises
+    ------
+    InputError
+        On ``mechanism`` or ``actuator`` when of the wrong kind.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> mechanism = asc.active_bracing(asc.ShearBuilding([1.0], [0.4], [100.0]))  # kg, N·s/m, N/m
+    >>> actuator = asc.ClosedLoopActuator(stiffness=1e3, time_constant=0.01, damping=10.0)  # N/m, s, N·s/m
+    >>> {number: model.nstates for number, model in asc.csi_models(mechanism, actuator).items()}
+    {1: 3, 2: 2, 3: 2}
+    """
     return {1: model_1(mechanism, actuator), 2: model_2(mechanism, actuator), 3: model_3(mechanism, actuator)}
 
 
 def dc_force_gain(model: ct.StateSpace) -> float:
-    """K0: the static gain from the command ``u`` to the force ``f`` (N/V)."""
+    """K0: the static gain ``G_fu(0)`` from the command ``u`` to the force ``f`` (N/V, or N/m for a
+    command in m).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        A system with input ``u`` and output ``f`` (one of :func:`csi_models`).
+
+    Returns
+    -------
+    float
+        K0, the real part of the DC gain.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> mechanism = asc.active_bracing(asc.ShearBuilding([1.0], [0.4], [100.0]))
+    >>> actuator = asc.ClosedLoopActuator(stiffness=1e3, time_constant=0.01, damping=10.0)
+    >>> round(asc.dc_force_gain(asc.csi_models(mechanism, actuator)[1]), 3)  # k_a k / (k_a + k)
+    90.909
+    """
     return float(np.real(model[FORCE, COMMAND].dcgain()))
 
 

@@ -32,6 +32,40 @@ class Mechanism:
     ``outputs`` maps extra output names to (displacement coefficients, velocity coefficients) over
     ``coordinates``; ``stroke`` and ``stroke_rate`` name the outputs the actuator's own
     displacement and velocity are (its feedback signals and its natural velocity feedback).
+
+    Parameters
+    ----------
+    name : str
+        The mechanism's (and its system's) name.
+    coordinates : tuple of str
+        The displacement coordinates q, named ``x…`` (``"x1"``, ``"xp"``).
+    mass : array_like of float, shape (n, n)
+        M (kg), positive definite.
+    damping : array_like of float, shape (n, n)
+        C (N·s/m).
+    stiffness : array_like of float, shape (n, n)
+        K (N/m).
+    force : array_like of float, shape (n,)
+        b, the direction the actuator's force acts along.
+    stroke : str
+        The output that is the actuator's displacement (m).
+    stroke_rate : str
+        The output that is the actuator's velocity (m/s).
+    outputs : mapping of str to tuple, optional
+        Extra output name → (displacement coefficients, velocity coefficients), each of length n.
+
+    Raises
+    ------
+    InputError
+        On the field that is not of the coordinates' size or not finite; on ``coordinates`` for
+        names not like ``x1``; on ``mass`` when not positive definite; on ``stroke`` or
+        ``stroke_rate`` when not an output.
+
+    Examples
+    --------
+    >>> mechanism = Mechanism("spring", ("x1",), [[1.0]], [[0.4]], [[100.0]], [1.0], stroke="x1", stroke_rate="v1")
+    >>> mechanism.output_names(), mechanism.natural_frequencies_hz().round(4).tolist()
+    (['x1', 'v1', 'a1'], [1.5915])
     """
 
     name: str

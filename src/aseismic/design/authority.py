@@ -21,6 +21,26 @@ class AuthorityMatch:
     Otherwise the designs went unstable first: ``weight`` is the last stable weight found before the
     instability and ``value`` what it gave. ``margin`` is the relative distance in weight from
     ``weight`` to the nearest unstable design met (None when none was met).
+
+    Parameters
+    ----------
+    reached : bool
+        Whether a stable design met the target.
+    weight : float
+        The control weight r found (in the unit the caller's ``measure`` takes).
+    value : float
+        What ``measure`` gave at ``weight``.
+    target : float
+        The target sought.
+    margin : float, optional
+        ``weight / r_unstable − 1`` for the nearest unstable weight met; None when none was.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> match = asc.match_authority(lambda r: r ** -0.5, 10.0, start=1.0, stop=1e-4)
+    >>> match.reached, round(match.weight, 4), match.margin
+    (True, 0.01, None)
     """
 
     reached: bool
@@ -43,6 +63,43 @@ def match_authority(measure: Callable[[float], float | None], target: float, *, 
     reported, not skipped (the seed's dashes). Near an instability the rms force grows without
     bound, so any target is "met" in a thin band of weights next to it: a match closer than
     ``boundary_resolution`` (relative, in r) to an unstable design counts as not reached.
+
+    Parameters
+    ----------
+    measure : callable
+        ``measure(r) -> float or None``: the quantity to match at weight r (None: unstable).
+    target : float
+        The value to reach, positive (in ``measure``'s unit).
+    start, stop : float
+        The weights to scan from and down to, positive, ``stop < start``.
+    steps_per_decade : int, optional
+        Scan steps per decade of r, 1 to 100.
+    relative_tolerance : float, optional
+        A match is within ``relative_tolerance · target`` of the target.
+    boundary_resolution : float, optional
+        The relative distance in r from an unstable design below which a match does not count,
+        positive.
+
+    Returns
+    -------
+    AuthorityMatch
+        The weight found and whether it reached the target.
+
+    Raises
+    ------
+    InputError
+        On ``target``, ``start``, ``stop``, ``steps_per_decade`` or ``boundary_resolution`` when out
+        of range.
+    DesignError
+        On ``start`` when the first design is already at or beyond the target or unstable; on
+        ``stop`` when the target is not reached down to ``stop``.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> match = asc.match_authority(lambda r: r ** -0.5, 10.0, start=1.0, stop=1e-4)  # rms ∝ r^-½
+    >>> match.reached, round(match.weight, 4), round(match.value, 3)
+    (True, 0.01, 9.999)
     """
     target = positive(target, "target")
     start, stop = positive(start, "start"), positive(stop, "stop")

@@ -44,6 +44,42 @@ class H2Problem:
     output (the disturbance) and its inputs are the unit white noises. ``noise`` gives measurement
     noise intensities (one value for all, or per measurement; default 1) relative to w's unit
     intensity. ``measure_disturbance`` appends the disturbance to the measurements, under its name.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        The structural plant G, with named inputs and outputs.
+    control : str or sequence of str
+        The command input(s) u of the plant.
+    disturbance : str
+        The disturbance input of the plant (``xg_dd``, m/s²).
+    measurements : sequence of str
+        The measured plant outputs y (at least one).
+    regulated : mapping
+        Regulated output name → weight of that plant output, or → ``{signal: coefficient}`` over
+        plant outputs and control inputs.
+    control_weight : float or numpy.ndarray, optional
+        r (every command alike) or the symmetric positive definite R of ``uᵀ R u``, in 1/(command unit)².
+    output_weighting : control.StateSpace, optional
+        W, stable, one input per regulated output, named alike (default: none).
+    disturbance_filter : control.StateSpace, optional
+        F, stable, one output (the disturbance), inputs the unit white noises (default: w itself).
+    relative_weight : float, optional
+        k, the disturbance's scale on F's output, positive.
+    noise : float or mapping of str to float, optional
+        The measurement-noise intensities relative to w's unit intensity, positive: one for all,
+        or per measurement (the others 1).
+    measure_disturbance : bool, optional
+        Append the disturbance to the measurements.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})  # kg, N·s/m, N/m
+    >>> problem = asc.H2Problem(plant, control="f", disturbance="xg_dd", measurements=["a1"],
+    ...                         regulated={"x1": 100.0}, control_weight=1e-4)
+    >>> problem.controls(), problem.measured()
+    (['f'], ['a1'])
     """
 
     plant: ct.StateSpace
@@ -71,7 +107,31 @@ class DesignPlant:
 
     ``x_p' = a x_p + e w + b u``, ``z = c_z x_p + d_zu u``, ``y = c_y x_p + d_yu u + f_y w + v``,
     with measurement-noise intensities ``noise`` (diagonal). ``states``, ``noises`` (the white
-    inputs w) and ``regulated`` (the z) name the pieces.
+    inputs w) and ``regulated`` (the z) name the pieces. :func:`h2_design` assembles it
+    (:attr:`H2Design.matrices`).
+
+    Parameters
+    ----------
+    a, b, e : numpy.ndarray
+        The state matrix and the input matrices of u and of w.
+    c_z, d_zu : numpy.ndarray
+        The regulated outputs' state and command matrices.
+    c_y, d_yu, f_y : numpy.ndarray
+        The measurements' state, command and white-noise matrices.
+    noise : numpy.ndarray
+        The diagonal measurement-noise intensities.
+    states, noises, regulated : list of str
+        The names of the states, of the white inputs w and of the regulated outputs z.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})
+    >>> design = asc.h2_design(asc.H2Problem(plant, control="f", disturbance="xg_dd", measurements=["a1"],
+    ...                                      regulated={"x1": 100.0}, control_weight=1e-4))
+    >>> m = design.matrices
+    >>> m.a.shape, m.states, m.noises, m.regulated
+    ((2, 2), ['x1', 'v1'], ['w'], ['x1', 'r_f'])
     """
 
     a: np.ndarray
@@ -94,6 +154,35 @@ class H2Design:
 
     ``plant`` is the augmented design plant P with states x_p (structure, F, W), inputs
     ``[w…, v…, u…]`` and outputs ``[z…, y…]``; K and L act on x_p.
+
+    Parameters
+    ----------
+    problem : H2Problem
+        The problem solved.
+    controller : control.StateSpace
+        ``x̂' = (A − B K − L C_y + L D_yu K) x̂ + L y``, ``u = −K x̂``: from the measurements to the
+        commands, named ``"lqg"``.
+    plant : control.StateSpace
+        The augmented design plant P.
+    state_gain : numpy.ndarray
+        K (eq. 2.33), commands × states.
+    estimator_gain : numpy.ndarray
+        L (eq. 2.41), states × measurements.
+    regulator_riccati, estimator_riccati : numpy.ndarray
+        The stabilizing solutions X and S of the regulator and estimator Riccati equations.
+    regulator_poles, estimator_poles : numpy.ndarray
+        The eigenvalues of A − B K and of A − L C_y (rad/s).
+    matrices : DesignPlant
+        The matrices of P.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})
+    >>> design = asc.h2_design(asc.H2Problem(plant, control="f", disturbance="xg_dd", measurements=["a1"],
+    ...                                      regulated={"x1": 100.0}, control_weight=1e-4))
+    >>> design.state_gain.shape, design.plant.input_labels, design.plant.output_labels
+    ((1, 2), ['w', 'v_a1', 'f'], ['x1', 'r_f', 'a1'])
     """
 
     problem: H2Problem
@@ -121,8 +210,46 @@ class H2Design:
 
 
 def h2_design(problem: H2Problem) -> H2Design:
-    """Solve ``problem``; raises DesignError when the plant is not stabilizable or detectable or a
-    Riccati equation fails, InputError for unusable weights or names."""
+    """Solve the H2/LQG problem: minimize ``E[zᵀz]`` (eq. 2.28) with ``u = −K x̂``.
+
+    The regulator gain is ``K = R⁻¹ (Nᵀ + Bᵀ X)`` (eq. 2.33), X the stabilizing solution of the
+    regulator Riccati equation with ``Q = C_zᵀC_z``, ``N = C_zᵀD_zu``, ``R = D_zuᵀD_zu``; the Kalman
+    gain is ``L = (S C_yᵀ + E F_yᵀ) Θ⁻¹`` (eq. 2.41) with ``Θ = V + F_y F_yᵀ`` (eq. 2.46), S the
+    stabilizing solution of the estimator Riccati equation.
+
+    Parameters
+    ----------
+    problem : H2Problem
+        The design problem.
+
+    Returns
+    -------
+    H2Design
+        The controller (measurements → commands) and the gains, Riccati solutions and poles.
+
+    Raises
+    ------
+    InputError
+        On ``problem`` when it is not an H2Problem; on the problem's field (``control``,
+        ``disturbance``, ``measurements``, ``regulated.<name>``, ``control_weight``, ``noise``,
+        ``output_weighting``, ``disturbance_filter``, ``relative_weight``) when it is unusable.
+    InputTypeError
+        On ``output_weighting`` or ``disturbance_filter`` when not a suitable ``StateSpace``.
+    DesignError
+        On ``regulator`` or ``estimator`` when the plant is not stabilizable or detectable or a
+        Riccati equation has no stabilizing solution.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})  # kg, N·s/m, N/m
+    >>> design = asc.h2_design(asc.H2Problem(plant, control="f", disturbance="xg_dd", measurements=["a1"],
+    ...                                      regulated={"x1": 100.0}, control_weight=1e-4))
+    >>> design.controller.input_labels, design.controller.output_labels
+    (['a1'], ['f'])
+    >>> asc.is_stable(asc.close_loop(plant, design.controller))
+    True
+    """
     if not isinstance(problem, H2Problem):
         raise InputError(f"must be an H2Problem, got {type(problem).__name__}", field="problem")
     m = _assemble(problem)

@@ -26,7 +26,36 @@ from aseismic.signals import DESIRED_FORCE, index, indices
 
 @dataclass(frozen=True)
 class LQGDesign:
-    """A designed controller with its gains, for inspection."""
+    """A controller designed by :func:`lqg_controller`, with its gains, for inspection.
+
+    Parameters
+    ----------
+    controller : control.StateSpace
+        From ``[measurements…, control]`` to ``fc`` (the desired force, N), named ``"lqg"``.
+    state_gain : numpy.ndarray
+        K of eq. 8.10.
+    estimator_gain : numpy.ndarray
+        L of eq. 8.12.
+    weights : dict of str to float
+        The output weights (diagonal of Q) designed with.
+    control_weight : float
+        r of eq. 8.8.
+    noise_ratio : float
+        γ, the ground acceleration's intensity relative to each measurement noise's.
+    regulator_poles, estimator_poles : numpy.ndarray
+        The eigenvalues of A − B K and of A − L C (rad/s).
+    regulator_riccati, estimator_riccati : numpy.ndarray
+        P of eq. 8.11 and S of eq. 8.13.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})
+    >>> design = asc.lqg_controller(plant, measurements=["a1"], control="f", disturbance="xg_dd",
+    ...                             weights={"x1": 1e4}, control_weight=1e-4, noise_ratio=50.0)
+    >>> design.state_gain.shape, bool((design.regulator_poles.real < 0).all())
+    ((1, 2), True)
+    """
 
     controller: ct.StateSpace
     state_gain: np.ndarray  # K of eq. 8.10
@@ -60,7 +89,49 @@ def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: st
 
     ``control``, ``disturbance`` and ``measurements`` name plant signals as in :class:`H2Problem`;
     ``weights`` maps plant output names to diagonal entries of Q, ``control_weight`` is r (it
-    weights the control force), ``noise_ratio`` is γ = S_ẍgẍg / S_vv.
+    weights the control force), ``noise_ratio`` is γ = S_ẍgẍg / S_vv. The regulator minimizes
+    ``J = E[(C_w x)ᵀ Q (C_w x) + r f_c²]`` (eq. 8.8), the weighted outputs without their force
+    feedthrough; the estimator sees white ground acceleration of relative weight ``k = √γ``.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        The structural plant, with named inputs and outputs.
+    measurements : list of str
+        The measured plant outputs (one name is taken as a list of one).
+    control : str
+        The force input of the plant (N).
+    disturbance : str
+        The ground-acceleration input of the plant (m/s²).
+    weights : dict of str to float
+        Plant output → its weight in Q, positive (in 1/(output unit)²).
+    control_weight : float
+        r, positive (1/N²).
+    noise_ratio : float
+        γ, positive.
+
+    Returns
+    -------
+    LQGDesign
+        The controller, from ``[measurements…, control]`` (the estimator is driven by the measured
+        force, eq. 8.9) to ``fc = −K x̂``, with its gains and poles.
+
+    Raises
+    ------
+    InputError
+        On ``plant`` when not a ``StateSpace``; on ``weights``, ``weights.<name>``, ``control``,
+        ``control_weight``, ``noise_ratio`` or a name of :class:`H2Problem` when unusable.
+    DesignError
+        As :func:`h2_design`, when the Riccati equations have no stabilizing solution.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})  # kg, N·s/m, N/m
+    >>> design = asc.lqg_controller(plant, measurements=["a1"], control="f", disturbance="xg_dd",
+    ...                             weights={"x1": 1e4}, control_weight=1e-4, noise_ratio=50.0)
+    >>> design.controller.input_labels, design.controller.output_labels
+    (['a1', 'f'], ['fc'])
     """
     if not isinstance(plant, ct.StateSpace):
         raise InputError("must be a control.StateSpace", field="plant")

@@ -132,7 +132,25 @@ class _BoucWenFamily(_Parameters):
 class BinghamParameters(_Parameters):
     """Bingham model, eq. 7.2: ``f = f_f sgn(v) + c0 v + f0``.
 
-    f_f: friction (yield) force, N (>= 0); c0: viscous damping, N·s/m (>= 0); f0: accumulator offset, N.
+    Parameters
+    ----------
+    f_f : float
+        The friction (yield) force (N), >= 0.
+    c0 : float
+        The viscous damping (N·s/m), >= 0.
+    f0 : float
+        The accumulator's force offset (N).
+
+    Raises
+    ------
+    InputError
+        On the field that is not finite or is negative.
+
+    Examples
+    --------
+    >>> model = BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)
+    >>> model.to_array().tolist(), model.n_states
+    ([100.0, 50.0, 0.0], 0)
     """
 
     f_f: float
@@ -154,6 +172,32 @@ class GamotaFiliskoParameters(_Parameters):
     A Bingham element (f_f, c0) from the frame to node x1, the standard solid (k1 parallel c1) from
     x1 to x2, and the spring k2 from x2 to the piston: ``f = k2 (x - x2) + f0``. States: x1, x2 (m).
     c0, c1 > 0 (N·s/m; the kernel divides by them), k1 >= 0, k2 > 0 (N/m), f_f >= 0, f0 (N).
+
+    Parameters
+    ----------
+    f_f : float
+        The Bingham element's friction force (N), >= 0.
+    c0 : float
+        The Bingham element's damping (N·s/m), positive.
+    c1 : float
+        The standard solid's damping (N·s/m), positive.
+    k1 : float
+        The standard solid's stiffness (N/m), >= 0.
+    k2 : float
+        The series spring's stiffness (N/m), positive.
+    f0 : float
+        The accumulator's force offset (N).
+
+    Raises
+    ------
+    InputError
+        On the field out of range (``beta`` when γ + β <= 0).
+
+    Examples
+    --------
+    >>> model = GamotaFiliskoParameters(f_f=100.0, c0=50.0, c1=10.0, k1=1e3, k2=1e4, f0=0.0)
+    >>> model.n_states, model.initial_state(0.01).tolist()
+    (2, [0.01, 0.01])
     """
 
     f_f: float
@@ -184,7 +228,37 @@ class BoucWenParameters(_BoucWenFamily):
     """Bouc-Wen model, eqs. 7.5-7.6: ``f = c0 v + k0 (x - x0) + alpha z``. State: z (m).
 
     c0 (N·s/m), k0 (N/m), alpha (N/m) >= 0; x0 (m); gamma >= 0 and gamma + beta > 0 (1/m^n);
-    A > 0; n >= 1.
+    A > 0; n >= 1. The hysteretic variable follows ``z' = −γ |v| z |z|^(n−1) − β v |z|^n + A v``.
+
+    Parameters
+    ----------
+    c0 : float
+        The viscous damping (N·s/m), >= 0.
+    k0 : float
+        The accumulator's stiffness (N/m), >= 0.
+    x0 : float
+        The accumulator spring's initial deflection (m).
+    alpha : float
+        α, the hysteretic stiffness (N/m), >= 0.
+    gamma : float
+        γ (1/m^n), >= 0 (a dissipative z-loop).
+    beta : float
+        β (1/m^n), with γ + β > 0 (z bounded by ``z_max = (A / (γ + β))^(1/n)``).
+    A : float
+        A, positive (dimensionless).
+    n : float
+        The exponent n, >= 1.
+
+    Raises
+    ------
+    InputError
+        On the field out of range (``beta`` when γ + β <= 0).
+
+    Examples
+    --------
+    >>> model = BoucWenParameters(c0=50.0, k0=0.0, x0=0.0, alpha=1e4, gamma=3e4, beta=3e4, A=1.0, n=2.0)
+    >>> model.n_states, round(model.z_max, 6)  # z_max in m
+    (1, 0.004082)
     """
 
     c0: float
@@ -213,6 +287,41 @@ class ModifiedBoucWenParameters(_BoucWenFamily):
     States: y (m), z (m). c0, k0, k1, alpha >= 0; c1 > 0 (N·s/m; the roll-off dashpot through which
     the force passes); x0 (m) the accumulator spring's initial deflection; gamma >= 0,
     gamma + beta > 0; A > 0; n >= 1.
+
+    Parameters
+    ----------
+    c0 : float
+        The viscous damping at large velocities (N·s/m), >= 0.
+    k0 : float
+        The stiffness at large velocities (N/m), >= 0.
+    c1 : float
+        The roll-off dashpot at low velocities (N·s/m), positive.
+    k1 : float
+        The accumulator's stiffness (N/m), >= 0.
+    x0 : float
+        The accumulator spring's initial deflection (m).
+    alpha : float
+        α, the hysteretic stiffness (N/m), >= 0.
+    gamma : float
+        γ (1/m^n), >= 0 (a dissipative z-loop).
+    beta : float
+        β (1/m^n), with γ + β > 0 (z bounded by ``z_max = (A / (γ + β))^(1/n)``).
+    A : float
+        A, positive (dimensionless).
+    n : float
+        The exponent n, >= 1.
+
+    Raises
+    ------
+    InputError
+        On the field out of range (``beta`` when γ + β <= 0).
+
+    Examples
+    --------
+    >>> model = ModifiedBoucWenParameters(c0=20.0, k0=10.0, c1=300.0, k1=5.0, x0=0.0, alpha=1e4,
+    ...                                   gamma=3e4, beta=3e4, A=120.0, n=2.0)
+    >>> model.n_states, model.initial_state(0.002).tolist()
+    (2, [0.002, 0.0])
     """
 
     c0: float
@@ -250,6 +359,43 @@ class GeneralizedParameters(_BoucWenFamily):
     States: y (m), z (m), u (V, the first-order filtered command, rate eta in 1/s). Coefficients
     ``*_a`` are at 0 V and ``*_b`` per volt; all damping, stiffness and alpha coefficients >= 0,
     c1a > 0; x0 (m); gamma >= 0, gamma + beta > 0 (1/m^n); A > 0; n >= 1; eta > 0.
+
+    Parameters
+    ----------
+    c0a, c0b : float
+        c0 at 0 V (N·s/m) and per volt (N·s/(m·V)), >= 0.
+    k0 : float
+        The stiffness at large velocities (N/m), >= 0.
+    c1a, c1b : float
+        c1 at 0 V (N·s/m, positive) and per volt (N·s/(m·V), >= 0).
+    k1 : float
+        The accumulator's stiffness (N/m), >= 0.
+    x0 : float
+        The accumulator spring's initial deflection (m).
+    alpha_a, alpha_b : float
+        α at 0 V (N/m) and per volt (N/(m·V)), >= 0.
+    gamma : float
+        γ (1/m^n), >= 0 (a dissipative z-loop).
+    beta : float
+        β (1/m^n), with γ + β > 0 (z bounded by ``z_max = (A / (γ + β))^(1/n)``).
+    A : float
+        A, positive (dimensionless).
+    n : float
+        The exponent n, >= 1.
+    eta : float
+        η, the command filter's rate (1/s), positive: ``u' = −η (u − v)``.
+
+    Raises
+    ------
+    InputError
+        On the field out of range (``beta`` when γ + β <= 0).
+
+    Examples
+    --------
+    >>> model = GeneralizedParameters(c0a=20.0, c0b=3.0, k0=10.0, c1a=300.0, c1b=3000.0, k1=5.0, x0=0.0,
+    ...                               alpha_a=1e4, alpha_b=1e4, gamma=3e4, beta=3e4, A=120.0, n=2.0, eta=60.0)
+    >>> model.at_voltage(1.0), model.n_states
+    ((20000.0, 23.0, 3300.0), 3)
     """
 
     c0a: float

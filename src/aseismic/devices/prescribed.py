@@ -65,7 +65,23 @@ STEP_SAFETY = 1.0
 
 
 class Motion(NamedTuple):
-    """A prescribed piston motion: time (s), displacement (m), velocity (m/s)."""
+    """A prescribed piston motion: time (s), displacement (m), velocity (m/s).
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        The sample times (s), increasing.
+    displacement : numpy.ndarray
+        The piston displacement (m) at each time.
+    velocity : numpy.ndarray
+        The piston velocity (m/s) at each time.
+
+    Examples
+    --------
+    >>> motion = sinusoid(1.0, 0.01, 1.0, 100.0)  # 1 Hz, 1 cm, 1 s at 100 Hz
+    >>> len(motion.time), round(float(motion.velocity[0]), 5)  # 2π f a (m/s)
+    (101, 0.06283)
+    """
 
     time: np.ndarray
     displacement: np.ndarray
@@ -78,6 +94,34 @@ class PrescribedResult:
 
     ``voltage`` is the command the model saw (clipped at 0); ``states`` has one row per sample
     (columns as in the model's kernel, none for Bingham); ``step`` is the RK4 sub-step bound used.
+
+    Parameters
+    ----------
+    model : DamperModel
+        The model driven.
+    time : numpy.ndarray
+        The sample times (s).
+    displacement : numpy.ndarray
+        The piston displacement (m).
+    velocity : numpy.ndarray
+        The piston velocity (m/s).
+    voltage : numpy.ndarray
+        The command (V), clipped at 0.
+    force : numpy.ndarray
+        The damper's force (N), positive when it resists a positive velocity.
+    states : numpy.ndarray, shape (samples, model.n_states)
+        The model's internal states.
+    step : float
+        The RK4 sub-step bound used (s).
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> model = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)
+    >>> motion = asc.sinusoid(1.0, 0.01, 1.0, 100.0)
+    >>> result = asc.simulate_prescribed(model, motion.time, motion.displacement, velocity=motion.velocity)
+    >>> result.force[:2].round(3).tolist(), result.states.shape
+    ([103.142, 103.135], (101, 0))
     """
 
     model: DamperModel
@@ -91,8 +135,36 @@ class PrescribedResult:
 
 
 def sinusoid(frequency: float, amplitude: float, duration: float, fs: float) -> Motion:
-    """``x = amplitude sin(2 pi f t)`` sampled at ``fs`` over ``[0, duration]``, with its
-    exact velocity. The seed's Fig. 7.3 test is ``sinusoid(2.5, 0.015, ...)`` (2.5 Hz, 1.5 cm)."""
+    """``x = amplitude sin(2π f t)`` sampled at ``fs`` over ``[0, duration]``, with its exact
+    velocity ``v = 2π f amplitude cos(2π f t)``.
+
+    Parameters
+    ----------
+    frequency : float
+        f (Hz), positive.
+    amplitude : float
+        The displacement amplitude (m), >= 0.
+    duration : float
+        The motion's length (s), positive, at least one sample interval.
+    fs : float
+        The sampling rate (Hz), positive.
+
+    Returns
+    -------
+    Motion
+        ``round(duration fs) + 1`` samples from t = 0.
+
+    Raises
+    ------
+    InputError
+        On the field out of range; on ``duration`` when it holds no sample interval.
+
+    Examples
+    --------
+    >>> motion = sinusoid(2.5, 0.015, 0.4, 100.0)  # 2.5 Hz, 1.5 cm
+    >>> len(motion.time), round(float(motion.displacement.max()), 4)
+    (41, 0.015)
+    """
     f = _validate.positive(frequency, "frequency")
     a = _validate.non_negative(amplitude, "amplitude")
     d = _validate.positive(duration, "duration")
@@ -113,6 +185,34 @@ def stable_step(
 
     ``STEP_SAFETY / rho`` with ``rho`` the bound on the state Jacobian's spectral radius described
     in the module docstring; ``inf`` for the stateless Bingham model.
+
+    Parameters
+    ----------
+    model : DamperModel
+        The damper's parameters.
+    max_velocity : float
+        The largest piston speed ``|v|`` (m/s), >= 0.
+    displacement_range : float, optional
+        The motion's peak-to-peak displacement (m), >= 0.
+    max_voltage : float, optional
+        The largest command (V), >= 0.
+
+    Returns
+    -------
+    float
+        The sub-step (s).
+
+    Raises
+    ------
+    InputError
+        On ``model`` when it is not a damper parameter set; on the other fields when negative.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> model = asc.BoucWenParameters(c0=50.0, k0=0.0, x0=0.0, alpha=1e4, gamma=3e4, beta=3e4, A=1.0, n=2.0)
+    >>> round(asc.stable_step(model, 0.1), 5), asc.stable_step(asc.BinghamParameters(100.0, 50.0, 0.0), 0.1)
+    (0.02041, inf)
     """
     _model_vector(model)
     v = _validate.non_negative(max_velocity, "max_velocity")
@@ -173,6 +273,50 @@ def simulate_prescribed(
     displacement with the first command held (``model.initial_state(x[0], voltage[0])``).
     Pass a :class:`Motion` by name (``m.time, m.displacement, velocity=m.velocity``): unpacked
     positionally its velocity would land in ``voltage``.
+
+    The model's states are integrated by RK4 with sub-steps of at most ``step`` in each sample
+    interval, the motion interpolated linearly within it.
+
+    Parameters
+    ----------
+    model : DamperModel
+        The damper's parameters.
+    time : array_like of float
+        The sample times (s), strictly increasing, at least two.
+    displacement : array_like of float
+        The piston displacement (m), one per time.
+    voltage : float or array_like of float, optional
+        The command (V), one value or one per time.
+    velocity : array_like of float, optional
+        The piston velocity (m/s), one per time.
+    step : float, optional
+        The RK4 sub-step bound (s), positive.
+    initial_state : array_like of float, optional
+        The model's state at ``time[0]``.
+
+    Returns
+    -------
+    PrescribedResult
+        The force (N) and states at every time.
+
+    Raises
+    ------
+    InputError
+        On ``model`` when it is not a parameter set, on ``time``, ``displacement``, ``velocity``,
+        ``voltage``, ``step`` or ``initial_state`` when not finite or not one per sample.
+    SimulationError
+        On ``model`` when it needs more RK4 sub-steps than ``ASEISMIC_MAX_TOTAL_SUBSTEPS`` (or the
+        per-interval limit) allow; on ``step`` when the integration diverges or has not converged
+        at that step.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> model = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # f = f_f sgn(v) + c0 v + f0 (N)
+    >>> motion = asc.sinusoid(1.0, 0.01, 1.0, 100.0)
+    >>> result = asc.simulate_prescribed(model, motion.time, motion.displacement, velocity=motion.velocity)
+    >>> round(float(result.force[0]), 3)  # 100 + 50 · 0.0628
+    103.142
     """
     kind, params = _model_vector(model)
     t = _time_vector(time)

@@ -37,7 +37,27 @@ _MAIN_OUTPUTS, _DAUGHTER_OUTPUTS = 2, 2
 
 @dataclasses.dataclass(frozen=True)
 class Converter:
-    """One A/D or D/A channel: full scale ±``span`` (channel units) and ``bits`` (None: ideal)."""
+    """One A/D or D/A channel: full scale ±``span`` (channel units) and ``bits`` (None: ideal).
+
+    Its step is ``q = 2 span / 2**bits``; the module gives the conversion.
+
+    Parameters
+    ----------
+    span : float
+        The full scale (the channel's unit, e.g. m/s² for an accelerometer's A/D), positive.
+    bits : int, optional
+        The converter's bits, 2 to 32; None: an ideal converter that only clips at ±span.
+
+    Raises
+    ------
+    InputError
+        On ``span`` when not positive, ``bits`` when out of range.
+
+    Examples
+    --------
+    >>> Converter(10.0, bits=12).step  # 2 · 10 / 4096
+    0.0048828125
+    """
 
     span: float
     bits: int | None = None
@@ -57,7 +77,25 @@ class Converter:
 class ConverterTable:
     """Converters of several channels as arrays, what :func:`convert_values` takes: ``step`` (0 for
     an ideal or absent converter), ``inverse`` (1/step, 0 where step is 0), ``low``/``high`` (the
-    code range, as floats), ``span`` (inf where no converter)."""
+    code range, as floats), ``span`` (inf where no converter). :meth:`of` builds it.
+
+    Parameters
+    ----------
+    step : numpy.ndarray
+        The value of one code per channel (channel units).
+    inverse : numpy.ndarray
+        ``1 / step``, 0 where the step is 0.
+    low, high : numpy.ndarray
+        The lowest and highest code per channel.
+    span : numpy.ndarray
+        The full scale per channel (channel units), inf for none.
+
+    Examples
+    --------
+    >>> table = ConverterTable.of([Converter(10.0, 12), None, Converter(1.0)])
+    >>> table.span.tolist(), table.high.tolist()
+    ([10.0, inf, 1.0], [2047.0, 0.0, 0.0])
+    """
 
     step: np.ndarray
     inverse: np.ndarray
@@ -87,7 +125,29 @@ class ConverterTable:
 def convert_values(values, table: ConverterTable) -> tuple[np.ndarray, np.ndarray]:
     """``values`` (one per channel of ``table``) as the converters give them, and which of them
     saturated: quantized channels by code (``floor(x · inverse + ½)`` clipped to [low, high]),
-    ideal ones clipped at ±span."""
+    ideal ones clipped at ±span.
+
+    Parameters
+    ----------
+    values : array_like of float
+        One value per channel of ``table``, in the channels' units.
+    table : ConverterTable
+        The channels' converters.
+
+    Returns
+    -------
+    converted : numpy.ndarray
+        The values the converters give (``code · step``, or clipped).
+    saturated : numpy.ndarray of bool
+        Which channels saturated.
+
+    Examples
+    --------
+    >>> table = ConverterTable.of([Converter(10.0, 12), None, Converter(1.0)])
+    >>> converted, saturated = convert_values([1.0, 50.0, 2.0], table)
+    >>> converted.round(6).tolist(), saturated.tolist()
+    ([1.000977, 50.0, 1.0], [False, False, True])
+    """
     x = np.asarray(values, dtype=float)
     quantized = table.step > 0
     code = np.floor(x * table.inverse + 0.5)

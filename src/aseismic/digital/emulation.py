@@ -26,7 +26,40 @@ __all__ = ["tustin"]
 def tustin(system: ct.StateSpace, fs: float, prewarp_hz: float | None = None) -> ct.StateSpace:
     """The discrete equivalent of the continuous ``system`` at ``fs`` (Hz) by the bilinear
     transform, pre-warped at ``prewarp_hz`` if given (0 < prewarp_hz < fs/2); the signal names are
-    kept and the result has ``dt = 1/fs``."""
+    kept and the result has ``dt = 1/fs``.
+
+    ``s = α (z − 1)/(z + 1)`` with ``α = 2 fs``, or ``α = ω_p / tan(ω_p T / 2)`` pre-warped at
+    ``ω_p = 2π prewarp_hz``: with ``L = I − A/α``, ``A_d = L⁻¹ (I + A/α)``, ``B_d = (2/α) L⁻¹ B``,
+    ``C_d = C L⁻¹``, ``D_d = D + C B_d / 2``.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A continuous system.
+    fs : float
+        The sampling rate (Hz), positive.
+    prewarp_hz : float, optional
+        The frequency (Hz) where the discrete response matches the continuous one exactly.
+
+    Returns
+    -------
+    control.StateSpace
+        The discrete system, named ``"<name>_tustin"``.
+
+    Raises
+    ------
+    InputError
+        On ``system`` when not a continuous ``StateSpace`` or with a pole at ``s = α``; on ``fs``
+        when not positive; on ``prewarp_hz`` when not in (0, fs/2).
+
+    Examples
+    --------
+    >>> import control as ct, aseismic as asc
+    >>> lowpass = ct.ss([[-10.0]], [[10.0]], [[1.0]], [[0.0]], inputs=["a1"], outputs=["u"], name="lowpass")
+    >>> discrete = asc.tustin(lowpass, 100.0)
+    >>> discrete.dt, discrete.name, round(float(discrete.dcgain()), 9)
+    (0.01, 'lowpass_tustin', 1.0)
+    """
     if not isinstance(system, ct.StateSpace):
         raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
     if system.dt not in (0, None):

@@ -290,7 +290,38 @@ int {name}_step({name}_state *s, const {real} y_in[{max(p, 1)}], {real} u[{max(m
 
 def export_c(controller: DigitalController, name: str, directory, precision: str = "double") -> list[Path]:
     """Write ``name.h`` and ``name.c`` for ``controller`` into ``directory`` (made if missing; each
-    file written atomically). ``precision``: ``"double"`` or ``"single"``. Returns the two paths."""
+    file written atomically): dependency-free C99 with the controller's state, step and supervisory
+    limits (``docs/digital.md``).
+
+    Parameters
+    ----------
+    controller : DigitalController
+        The controller to export.
+    name : str
+        The C identifier prefix and the files' stem.
+    directory : str or os.PathLike
+        The folder to write into.
+    precision : {"double", "single"}, optional
+        The C floating-point type.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``[name.h, name.c]``.
+
+    Raises
+    ------
+    InputError
+        On ``controller`` when not a DigitalController, ``name`` when not a C identifier,
+        ``precision`` when unknown, ``directory`` when empty, not a folder or not writable.
+
+    Examples
+    --------
+    >>> import tempfile, control as ct, aseismic as asc
+    >>> gain = asc.DigitalController(ct.ss([], [], [], [[0.5]], inputs=["a1"], outputs=["u"]), fs=1000.0)
+    >>> [path.name for path in asc.export_c(gain, "gain", tempfile.mkdtemp())]
+    ['gain.h', 'gain.c']
+    """
     if not isinstance(controller, DigitalController):
         raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
     name = _check_name(name)

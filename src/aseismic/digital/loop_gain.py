@@ -50,7 +50,35 @@ _MODAL_CONDITION = 1e8  # above this the eigenvectors are too ill-conditioned fo
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class LoopGainTest:
-    """Experimental and analytical loop gains on the estimate's frequency grid (0 < f ≤ band top)."""
+    """Experimental and analytical loop gains on the estimate's frequency grid (0 < f ≤ band top),
+    as :func:`experimental_loop_gain` measures them.
+
+    Parameters
+    ----------
+    command : str
+        The plant input the loop is broken at.
+    experimental : LoopGain
+        The H1 estimate from the command noise to the controller's held output.
+    analytical : LoopGain
+        The continuous controller's loop gain on the same grid (:func:`aseismic.design.loop_gain`).
+    coherence : numpy.ndarray
+        The estimate's coherence, in [0, 1].
+    averages : int
+        The segments averaged.
+    fs : float
+        The controller's sampling rate (Hz).
+    analog_fs : float
+        The fine rate (Hz) that stood for the continuous plant.
+
+    Examples
+    --------
+    >>> import control as ct, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})  # kg, N·s/m, N/m
+    >>> damper = asc.DigitalController(ct.ss([], [], [], [[2.0]], inputs=["d1_dot"], outputs=["f"]), fs=200.0)
+    >>> test = asc.experimental_loop_gain(plant, damper, rms=1.0, duration=20.0, averages=4)
+    >>> test.command, test.fs, test.analog_fs, test.difference_db.shape == test.frequency_hz.shape
+    ('f', 200.0, 2000.0, True)
+    """
 
     command: str
     experimental: LoopGain
@@ -115,6 +143,56 @@ def experimental_loop_gain(plant: ct.StateSpace, controller: DigitalController, 
     for H1; ``seed`` for the noise. A run
     in which the supervisory monitor turns the controller off is a SimulationError (lower ``rms`` or
     widen the converters' spans).
+
+    The plant runs at ``oversample · fs`` (zero-order-hold discretized), the controller at ``fs``
+    with its converters and latency, and the loop is open at the command: the estimate is
+    ``H1 = S_nk / S_nn`` from the injected noise n to the controller's held output k.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A continuous plant, with named inputs and outputs.
+    controller : DigitalController
+        One output, reading plant outputs by name.
+    rms : float
+        The command noise's rms (command units), positive.
+    duration : float
+        The test's length (s), positive.
+    command : str, optional
+        The plant input the controller drives (default: its output's name).
+    band_hz : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the noise (default: 0 to fs/2).
+    oversample : int, optional
+        The fine rate's multiple of fs, 1 to 1000; it must put the latency on the fine grid.
+    averages : int, optional
+        M, the segments for H1.
+    overlap : float, optional
+        The fraction of a segment shared by consecutive segments, in [0, 1).
+    seed : int, optional
+        The noise's seed.
+
+    Returns
+    -------
+    LoopGainTest
+        The experimental and analytical loop gains and the coherence.
+
+    Raises
+    ------
+    InputError
+        On ``plant`` when not continuous, ``controller`` when not a DigitalController of one output,
+        ``command`` when not a plant input, ``oversample`` when out of range or off the latency's
+        grid, and as :func:`band_limited_white_noise` and :func:`estimate_transfer`.
+    SimulationError
+        On ``controller`` when the supervisory monitor turns it off during the test.
+
+    Examples
+    --------
+    >>> import numpy as np, control as ct, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space({"f": 1})
+    >>> damper = asc.DigitalController(ct.ss([], [], [], [[2.0]], inputs=["d1_dot"], outputs=["f"]), fs=200.0)
+    >>> test = asc.experimental_loop_gain(plant, damper, rms=1.0, duration=20.0, averages=4)  # N, s
+    >>> test.averages, float(test.frequency_hz.max())
+    (4, 100.0)
     """
     if not isinstance(plant, ct.StateSpace) or plant.dt not in (0, None):
         raise InputError("must be a continuous control.StateSpace", field="plant")

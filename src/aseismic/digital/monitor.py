@@ -28,7 +28,28 @@ SATURATION = "saturation"
 class Event:
     """One shut-off cause: at ``sample`` (``time`` = sample · T), ``channel`` read or computed
     ``value``; ``reason`` is ``"limit"`` (a measurement beyond its ``limit``) or ``"saturation"``
-    (a command beyond what its D/A converter represents; ``limit`` is the converter's span)."""
+    (a command beyond what its D/A converter represents; ``limit`` is the converter's span).
+
+    Parameters
+    ----------
+    time : float
+        ``sample · T`` (s).
+    sample : int
+        The sample number, from 0.
+    channel : str
+        The measurement or command.
+    value : float
+        What it read or computed (the channel's unit).
+    limit : float
+        The limit it went beyond (the channel's unit).
+    reason : {"limit", "saturation"}
+        Why the controller was turned off.
+
+    Examples
+    --------
+    >>> Event(0.001, 1, "a1", 6.0, 5.0, "limit").reason
+    'limit'
+    """
 
     time: float
     sample: int
@@ -43,6 +64,30 @@ class SupervisoryMonitor:
 
     ``limits`` maps channel names to positive maxima of ``|value|``; ``period`` (s) turns samples
     into times.
+
+    Parameters
+    ----------
+    channels : sequence of str
+        The monitored channels, in the order their values come.
+    limits : dict of str to float, optional
+        Channel → the largest ``|value|`` allowed (the channel's unit), positive; the others have
+        none.
+    period : float, optional
+        The sample period T (s), positive.
+
+    Raises
+    ------
+    InputError
+        On ``limits`` when not a dict or naming a channel not monitored; on ``limits.<name>`` when
+        not positive; on ``period`` when not positive.
+
+    Examples
+    --------
+    >>> monitor = SupervisoryMonitor(["a1", "a2"], limits={"a1": 5.0}, period=0.001)  # m/s², s
+    >>> monitor.observe(0, [1.0, 9.0]), monitor.observe(1, [6.0, 0.0]), monitor.tripped
+    (False, True, True)
+    >>> monitor.events
+    [Event(time=0.001, sample=1, channel='a1', value=6.0, limit=5.0, reason='limit')]
     """
 
     def __init__(self, channels, limits: dict[str, float] | None = None, period: float = 1.0):

@@ -43,6 +43,32 @@ def load_record(path, format=None, dt=None, units=None, name=None) -> GroundMoti
     override a header dt known to be wrong (the override is recorded in the provenance), and
     ``units``, when given, must agree with the header. ``name`` defaults to the file's stem.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The record file, at most ``ASEISMIC_MAX_FILE_MB`` large.
+    format : {"at2", "text"}, optional
+        The file format; None guesses it from the extension.
+    dt : float, optional
+        The sampling interval (s); required for text files.
+    units : {"g", "m/s2", "cm/s2"}, optional
+        The unit of the file's values; required for text files.
+    name : str, optional
+        The record's name (default: the file's stem).
+
+    Returns
+    -------
+    GroundMotion
+        The acceleration in m/s², with the file, format, units and any override in its provenance.
+
+    Raises
+    ------
+    InputError
+        On ``record`` when ``path`` is not a readable file of numbers within the size limit; on
+        ``format``, ``dt`` or ``units`` when missing, out of range or in conflict with the header.
+
+    Examples
+    --------
     >>> import pathlib, tempfile
     >>> file = pathlib.Path(tempfile.mkdtemp()) / "pulse.txt"
     >>> _ = file.write_text("# a pulse, in g\\n0 0.5\\n1 0.5 0\\n")

@@ -21,6 +21,37 @@ def band_limited_white_noise(duration, dt, rms, band, seed, *, name="white-noise
     0 <= f_lo < f_hi <= 1/(2 dt); ``seed`` (an int) is required and recorded in the provenance:
     the same arguments give the same record.
 
+    Parameters
+    ----------
+    duration : float
+        The record's length (s), at least ``dt``.
+    dt : float
+        The sampling interval (s), positive.
+    rms : float
+        The record's root-mean-square acceleration (m/s²), positive.
+    band : tuple of float
+        ``(f_lo, f_hi)`` (Hz), with 0 <= f_lo < f_hi <= 1/(2 dt).
+    seed : int
+        The random generator's seed, 0 <= seed < 2**128.
+    name : str, optional
+        The record's name.
+    flat : bool, optional
+        Give every line in the band the same amplitude (a random-phase multisine).
+
+    Returns
+    -------
+    GroundMotion
+        ``round(duration / dt) + 1`` samples (m/s²); the provenance records the method, seed, band
+        and rms.
+
+    Raises
+    ------
+    InputError
+        On ``duration``, ``dt``, ``rms`` or ``seed`` when out of range; on ``band`` when it is not a
+        pair in range or holds no frequency of the record's grid.
+
+    Examples
+    --------
     >>> noise = band_limited_white_noise(10.0, 0.01, 0.5, (0.5, 20.0), seed=1)
     >>> len(noise), round(float(np.sqrt(np.mean(noise.acceleration**2))), 12)
     (1001, 0.5)

@@ -52,6 +52,28 @@ class GroundMotion:
     (``dict(motion.provenance)`` gives a plain dict), so one instance can be shared safely.
     Two records are equal when name, dt, samples and provenance are equal.
 
+    Parameters
+    ----------
+    name : str
+        The record's name (non-empty), e.g. ``"el-centro"``.
+    dt : float
+        The sampling interval (s), positive.
+    acceleration : array_like of float, shape (n,)
+        The ground acceleration (m/s²), finite.
+    provenance : Mapping, optional
+        Where the record comes from and what was done to it (source, units in the file, scaling,
+        time compression); stored read-only.
+
+    Raises
+    ------
+    InputError
+        On ``name`` when it is empty, ``dt`` when it is not positive, ``acceleration`` when it is not
+        a finite one-dimensional array.
+    InputTypeError
+        On ``provenance`` when it is not a mapping.
+
+    Examples
+    --------
     >>> motion = GroundMotion("pulse", 0.5, [0.0, 2.0, 0.0])
     >>> motion.duration, motion.peak, motion.peak_time
     (1.0, 2.0, 0.5)
@@ -109,12 +131,12 @@ class GroundMotion:
 
     @property
     def peak(self) -> float:
-        """Peak absolute acceleration max|a| (m/s²)."""
+        """Peak absolute acceleration ``max |a|`` (m/s²)."""
         return float(np.max(np.abs(self.acceleration)))
 
     @property
     def peak_time(self) -> float:
-        """Time (s) of the first sample where |a| reaches its peak."""
+        """Time (s) of the first sample where ``|a|`` reaches its peak."""
         return int(np.argmax(np.abs(self.acceleration))) * self.dt
 
     def _derived(self, acceleration, dt, **changes) -> GroundMotion:
@@ -218,6 +240,20 @@ def el_centro() -> GroundMotion:
     copy labels the record dt = 0.02 s; the label is wrong and is corrected here (see
     ``provenance["corrections"]``). The result is cached and immutable, so it is shared.
 
+    Returns
+    -------
+    GroundMotion
+        3995 samples of ground acceleration (m/s², the file's g times 9.80665) at dt = 0.01 s,
+        named ``"el-centro"``.
+
+    Raises
+    ------
+    AseismicError
+        On the data file's name when the shipped file is damaged (a value that is not a number, a
+        sample count or header that does not match).
+
+    Examples
+    --------
     >>> motion = el_centro()
     >>> motion.dt, len(motion), round(motion.peak_time, 2)
     (0.01, 3995, 2.15)

@@ -69,6 +69,8 @@ class Channel:
         +1 or −1.
     location, filter : str
         Descriptions, carried into the record's calibration.
+    field : str
+        Where the channel was written (``channel[2]``), the prefix of its errors' fields.
 
     Raises
     ------

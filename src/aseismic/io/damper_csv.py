@@ -27,7 +27,36 @@ COLUMNS = {"D": ("x", CM), "V": ("xdot", CM), "Y": ("v", 1.0), "F": ("f", 1.0)}
 
 def read_damper_csv(path, screen=None) -> TestRecord:
     """The damper test in ``path``; the test is named after the file (``ranran_50``).
-    ``screen``: as for :func:`aseismic.io.records.read_tests`."""
+    ``screen``: as for :func:`aseismic.io.records.read_tests`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file (the module gives its columns and units).
+    screen : callable, optional
+        ``screen(name, fs, channels) -> channels``, applied to the channels in SI.
+
+    Returns
+    -------
+    TestRecord
+        Channels ``x`` (m), ``xdot`` (m/s), ``v`` (V, the excited input) and ``f`` (N) at the file's
+        ``fs`` (Hz).
+
+    Raises
+    ------
+    InputError
+        On ``data`` naming the file when it is missing, empty, not a CSV table, lacks a column,
+        has fewer than two rows, a value that is not a number or no positive ``fs``.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "sine.csv"
+    >>> _ = path.write_text("t,D,V,Y,F,fs,\\n0.0,0.0,1.0,0.0,10.0,100,\\n0.01,0.01,1.0,0.0,12.0,,\\n")  # cm, cm/s, V, N
+    >>> record = asc.read_damper_csv(path)
+    >>> record.name, record.fs, record.channels["x"].tolist()
+    ('sine', 100.0, [0.0, 0.0001])
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="data")

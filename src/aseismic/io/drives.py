@@ -39,12 +39,22 @@ def write_drive(path, drive: Drive) -> Path:
     Returns
     -------
     Path
+        ``path``.
 
     Raises
     ------
     InputError
         On ``drive`` for something that is not a :class:`~aseismic.measured.Drive`, on ``path`` for
         an unwritable path.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> from aseismic.measured import Drive
+    >>> drive = Drive("ground", "table displacement command", "m", 1000.0, [0.0, 1e-3, 0.0])  # Hz, m
+    >>> path = asc.write_drive(pathlib.Path(tempfile.mkdtemp()) / "ground.txt", drive)
+    >>> path.read_text().splitlines()[1:3]
+    ['# test: ground', '# signal: table displacement command']
     """
     if not isinstance(drive, Drive):
         raise InputError(f"must be a Drive, got {type(drive).__name__}", field="drive")
@@ -65,12 +75,22 @@ def read_drive(path) -> Drive:
     Returns
     -------
     Drive
+        The signal with its test, kind, unit and rate (Hz) from the header.
 
     Raises
     ------
     InputError
         On ``data`` naming the file for a missing header line, a column other than ``value``, or
         the faults :func:`aseismic.io.read_table` finds.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> from aseismic.measured import Drive
+    >>> drive = Drive("ground", "table displacement command", "m", 1000.0, [0.0, 1e-3, 0.0])
+    >>> found = asc.read_drive(asc.write_drive(pathlib.Path(tempfile.mkdtemp()) / "ground.txt", drive))
+    >>> found.test, found.fs, found.values.tolist()
+    ('ground', 1000.0, [0.0, 0.001, 0.0])
     """
     path = Path(path)
     columns = read_table(path)

@@ -33,7 +33,23 @@ FORMS = (("_re", "_im"), ("_db", "_deg"), ("_mag", "_deg"))
 @dataclasses.dataclass(frozen=True)
 class FrfTable:
     """The columns of an FRF table: ``frequency`` (Hz), and per channel (the columns' base name)
-    its complex ``responses`` and its ``coherence``."""
+    its complex ``responses`` and its ``coherence``.
+
+    Parameters
+    ----------
+    frequency : numpy.ndarray
+        The frequencies (Hz), increasing, >= 0.
+    responses : dict of str to numpy.ndarray
+        Channel → its complex response at each frequency (the file's units).
+    coherence : dict of str to numpy.ndarray
+        Channel → its coherence at each frequency, in [0, 1].
+
+    Examples
+    --------
+    >>> table = FrfTable(np.array([1.0, 2.0]), {"a1": np.array([1.0, 1j])}, {"a1": np.array([0.99, 0.98])})
+    >>> sorted(table.responses), table.frequency.tolist()
+    (['a1'], [1.0, 2.0])
+    """
 
     frequency: np.ndarray
     responses: dict[str, np.ndarray]
@@ -61,6 +77,15 @@ def read_frf_table(path, field: str = "data") -> FrfTable:
         On ``field`` naming the file: no frequency column, frequencies that are not increasing and
         ≥ 0, a response without its pair or its coherence, a coherence outside [0, 1], a missing
         value.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> path = asc.write_frf_table(pathlib.Path(tempfile.mkdtemp()) / "frf.csv", [1.0, 2.0], {"a1": [1.0, 1j]},
+    ...                            {"a1": [0.99, 0.98]})
+    >>> table = asc.read_frf_table(path)
+    >>> np.round(table.responses["a1"], 12).tolist(), table.coherence["a1"].tolist()
+    ([(1+0j), 1j], [0.99, 0.98])
     """
     path = Path(path)
     columns = read_table(path, field)
@@ -111,11 +136,20 @@ def write_frf_table(path, frequency, responses: dict, coherence: dict, form: str
     Returns
     -------
     Path
+        ``path``.
 
     Raises
     ------
     InputError
         On ``form`` for another form, on ``path`` for an unwritable path.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> path = asc.write_frf_table(pathlib.Path(tempfile.mkdtemp()) / "frf.csv", [1.0, 2.0], {"a1": [1.0, 1j]},
+    ...                            {"a1": [0.99, 0.98]}, form="re")
+    >>> path.read_text().splitlines()[0]
+    'frequency,a1_re,a1_im,a1_coh'
     """
     if form not in ("db", "re"):
         raise InputError(f"must be 'db' or 're', got {form!r}", field="form")

@@ -23,7 +23,33 @@ __all__ = ["read_model", "write_model"]
 
 
 def write_model(path, system: ct.StateSpace) -> Path:
-    """Write the named ``StateSpace`` to ``path`` (.h5/.hdf5 or .mat)."""
+    """Write the named ``StateSpace`` to ``path`` (.h5/.hdf5 or .mat), atomically: its matrices
+    ``A, B, C, D`` and its input and output names (HDF5: group ``model``, names as attributes).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; its folder is made if missing.
+    system : control.StateSpace
+        The model, with named inputs and outputs.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+
+    Raises
+    ------
+    InputError
+        On ``model`` for a suffix other than .h5, .hdf5 or .mat, or an unwritable path.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, control as ct, aseismic as asc
+    >>> model = ct.ss([[-1.0]], [[1.0]], [[2.0]], [[0.0]], inputs=["u"], outputs=["y"])
+    >>> asc.write_model(pathlib.Path(tempfile.mkdtemp()) / "model.h5", model).name
+    'model.h5'
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     matrices = {key: np.asarray(getattr(system, key), dtype=float) for key in "ABCD"}
@@ -46,8 +72,31 @@ def write_model(path, system: ct.StateSpace) -> Path:
 
 
 def read_model(path) -> ct.StateSpace:
-    """The named ``StateSpace`` stored in ``path`` by :func:`write_model`; a damaged or foreign file is
-    an :class:`~aseismic.errors.InputError` about ``model`` naming the file and what is wrong."""
+    """The named ``StateSpace`` stored in ``path`` by :func:`write_model`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A .h5/.hdf5 or .mat file, at most ``ASEISMIC_MAX_FILE_MB`` large.
+
+    Returns
+    -------
+    control.StateSpace
+        The continuous model with its input and output names.
+
+    Raises
+    ------
+    InputError
+        On ``model`` naming the file when it is missing, empty, too large, damaged or foreign.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, control as ct, aseismic as asc
+    >>> model = ct.ss([[-1.0]], [[1.0]], [[2.0]], [[0.0]], inputs=["u"], outputs=["y"])
+    >>> found = asc.read_model(asc.write_model(pathlib.Path(tempfile.mkdtemp()) / "model.mat", model))
+    >>> found.input_labels, found.output_labels, found.A.tolist()
+    (['u'], ['y'], [[-1.0]])
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"no such file: {path}", field="model")

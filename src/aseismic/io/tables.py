@@ -62,6 +62,13 @@ def read_table(path, field: str = "data") -> dict[str, np.ndarray]:
     InputError
         On ``field``, naming the file and what is wrong: no header, repeated column names, a row of
         another length or a field that is not a number (with its line), fewer than two rows.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> path = asc.write_table(pathlib.Path(tempfile.mkdtemp()) / "test.csv", {"t": [0.0, 0.01], "a1": [0.5, 0.25]})
+    >>> {name: values.tolist() for name, values in asc.read_table(path).items()}
+    {'t': [0.0, 0.01], 'a1': [0.5, 0.25]}
     """
     path = Path(path)
     if not path.is_file():
@@ -133,18 +140,26 @@ def write_table(path, columns: dict, header: list[str] | tuple[str, ...] = (), f
     columns : dict
         Column name → values (full precision, ``%.17g``).
     header : sequence of str
-        Comment lines written first, each prefixed with ``# ``.
+        Comment lines written first, each prefixed with ``#`` and a space.
     field : str
         The input's name in the errors.
 
     Returns
     -------
     Path
+        ``path``.
 
     Raises
     ------
     InputError
         On ``field`` for no columns, unequal lengths or an unwritable path.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile, aseismic as asc
+    >>> path = asc.write_table(pathlib.Path(tempfile.mkdtemp()) / "test.tsv", {"u": [0.0, 1.0]}, header=["rig 1"])
+    >>> path.read_text().splitlines()
+    ['# rig 1', 'u', '0', '1']
     """
     path = Path(path)
     delimiter = TABLE_SUFFIXES.get(path.suffix.lower())

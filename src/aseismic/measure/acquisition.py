@@ -26,8 +26,33 @@ __all__ = ["AntiAliasFilter", "acquire", "dynamic_range_db", "multiplex_phase_bi
 def quantize(signal, full_scale: float, bits: int | None = None, levels: int | None = None) -> np.ndarray:
     """``signal`` rounded to one of ``levels`` (or ``2**bits``) equally spaced values spanning
     ``[-full_scale, full_scale]`` (a mid-rise converter: each value stands for the centre of its
-    step ``2 full_scale / levels``); values outside the range are clipped to the end levels.
+    step ``2 full_scale / levels``); values outside the range are clipped to the end levels:
+    ``q(x) = −F + (clip(floor((x + F) / Δ), 0, L − 1) + ½) Δ`` with ``Δ = 2 F / L``.
 
+    Parameters
+    ----------
+    signal : array_like of float
+        The values, in any unit (that of ``full_scale``).
+    full_scale : float
+        F, the converter's range is ``[-F, F]``, positive.
+    bits : int, optional
+        The converter's bits, 1 to 32: ``L = 2**bits`` levels.
+    levels : int, optional
+        L, 2 to 2**32, instead of ``bits``.
+
+    Returns
+    -------
+    numpy.ndarray
+        The quantized values, shaped like ``signal``.
+
+    Raises
+    ------
+    InputError
+        On ``signal`` when not finite, ``full_scale`` when not positive, ``bits`` when neither or
+        both of ``bits`` and ``levels`` are given or out of range, ``levels`` when out of range.
+
+    Examples
+    --------
     >>> quantize([0.0, 0.26, 0.99, 2.0], 1.0, levels=10).round(3).tolist()
     [0.1, 0.3, 0.9, 0.9]
     """
@@ -43,7 +68,28 @@ def quantize(signal, full_scale: float, bits: int | None = None, levels: int | N
 
 
 def dynamic_range_db(bits: int) -> float:
-    """20 log10(2**bits): 48, 72 and 96 dB for 8, 12 and 16 bits (seed section 2.1.1)."""
+    """A converter's dynamic range ``20 log10(2**bits)`` (dB): 48, 72 and 96 dB for 8, 12 and 16 bits.
+
+    Parameters
+    ----------
+    bits : int
+        The converter's bits, 1 to 64.
+
+    Returns
+    -------
+    float
+        The dynamic range (dB).
+
+    Raises
+    ------
+    InputError
+        On ``bits`` when not an integer from 1 to 64.
+
+    Examples
+    --------
+    >>> round(dynamic_range_db(12), 2), round(dynamic_range_db(16), 2)
+    (72.25, 96.33)
+    """
     return 20.0 * math.log10(2.0 ** _validate.integer_in(bits, 1, 64, "bits"))
 
 
@@ -58,7 +104,31 @@ def multiplex_phase_bias(frequency, delay: float) -> np.ndarray:
 class AntiAliasFilter:
     """An elliptic low-pass with corner ``cutoff`` (Hz): ``order`` poles, ``ripple_db`` pass-band
     ripple and ``attenuation_db`` stop-band attenuation. The defaults follow the XFM82 (0.001 dB,
-    90 dB); order 10 falls by about 90 dB within the first octave above the cutoff."""
+    90 dB); order 10 falls by about 90 dB within the first octave above the cutoff.
+
+    Parameters
+    ----------
+    cutoff : float
+        The corner frequency (Hz), positive (below half the analog rate it is used at).
+    order : int, optional
+        The number of poles, 1 to 20.
+    ripple_db : float, optional
+        The pass-band ripple (dB), positive.
+    attenuation_db : float, optional
+        The stop-band attenuation (dB), above ``ripple_db``.
+
+    Raises
+    ------
+    InputError
+        On the field out of range; on ``cutoff`` (from :meth:`sos`) at or above half ``analog_fs``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> filt = AntiAliasFilter(20.0)
+    >>> np.abs(filt.response([1.0, 40.0], 1000.0)).round(4).tolist()  # at 1 kHz: pass band, stop band
+    [0.9999, 0.0]
+    """
 
     cutoff: float
     order: int = 10
@@ -108,6 +178,43 @@ def acquire(channels: dict, analog_fs: float, fs: float, antialias: AntiAliasFil
     sampling instant (k the channel's position; 0: simultaneous sample-and-hold), and is quantized
     to ``bits`` over ``full_scale[name]`` (default: 1.1 times the channel's peak, as an input
     amplifier set to fill the converter's range). ``bits=None`` skips quantization.
+
+    Parameters
+    ----------
+    channels : dict of str to array_like
+        Channel name → its signal at ``analog_fs`` (any unit), finite, one-dimensional, at least
+        ``analog_fs / fs`` samples.
+    analog_fs : float
+        The fine rate (Hz) that stands for the analog signal, an integer multiple of ``fs``.
+    fs : float
+        The sampling rate (Hz), positive.
+    antialias : AntiAliasFilter, optional
+        The filter before the converter (default: none).
+    bits : int or None, optional
+        The converter's bits (:func:`quantize`); None: no quantization.
+    full_scale : dict of str to float, optional
+        Channel name → the converter's range ``[-F, F]`` in the channel's unit.
+    skew : float, optional
+        The delay (s) between converting consecutive channels, non-negative.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Each channel sampled at ``fs``.
+
+    Raises
+    ------
+    InputError
+        On ``analog_fs`` when not an integer multiple of ``fs``; on ``fs``, ``skew``,
+        ``channels.<name>`` or a filter field when out of range.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(1000) / 1000.0  # s
+    >>> sampled = acquire({"a1": np.sin(2 * np.pi * t)}, analog_fs=1000.0, fs=100.0, bits=12)
+    >>> sampled["a1"].size, sampled["a1"][:3].round(4).tolist()
+    (100, [0.0003, 0.0626, 0.1254])
     """
     fine = _validate.positive(analog_fs, "analog_fs")
     rate = _validate.positive(fs, "fs")

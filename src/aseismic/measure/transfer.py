@@ -37,7 +37,42 @@ class FrequencyResponse:
     exactly or measured otherwise. ``fs``: the sample rate (Hz) of the record it was estimated
     from (None for responses known exactly), which an input's hold needs (:func:`without_hold`).
     ``hold``: the hold of the input (one of :data:`HOLDS`) where its record says it (the excited
-    channel's ``hold`` attribute in ``TestRecord.calibration``), None where it does not."""
+    channel's ``hold`` attribute in ``TestRecord.calibration``), None where it does not.
+
+    Parameters
+    ----------
+    input : str
+        The input's name.
+    outputs : tuple of str
+        The outputs' names.
+    frequency : numpy.ndarray, shape (frequencies,)
+        The frequencies (Hz).
+    response : numpy.ndarray of complex, shape (outputs, frequencies)
+        H, in SI units of each output per unit input.
+    coherence : numpy.ndarray, shape (outputs, frequencies)
+        The coherence, in [0, 1].
+    averages : int, optional
+        The number of segments averaged.
+    window : str, optional
+        The segments' window (``"hann"``), or None.
+    fs : float, optional
+        The sample rate (Hz) of the record estimated from, or None.
+    hold : str, optional
+        The input's hold, one of :data:`HOLDS`, or None.
+
+    Raises
+    ------
+    InputError
+        On ``frequency`` when not finite, ``response`` or ``coherence`` when not (outputs ×
+        frequencies), ``hold`` when unknown.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> h = FrequencyResponse("u", ("y",), np.array([1.0, 2.0]), np.array([[2.0, 1.0j]]), np.ones((1, 2)))
+    >>> h["y"].tolist(), h.select(band=(1.5, 3.0)).frequency.tolist()
+    ([(2+0j), 1j], [2.0])
+    """
 
     input: str
     outputs: tuple[str, ...]
@@ -81,7 +116,32 @@ class FrequencyResponse:
 
 def segment_length(samples: int, averages: int, overlap: float = 0.0) -> int:
     """Samples per segment so that ``averages`` segments overlapping by the fraction ``overlap``
-    cover ``samples``: N = floor(samples / (1 + (M - 1)(1 - overlap)))."""
+    cover ``samples``: ``N = floor(samples / (1 + (M − 1)(1 − overlap)))``.
+
+    Parameters
+    ----------
+    samples : int
+        The record's length (samples).
+    averages : int
+        M, the number of segments, 1 to 10**6.
+    overlap : float, optional
+        The fraction of a segment shared by consecutive segments, in [0, 1).
+
+    Returns
+    -------
+    int
+        N, samples per segment.
+
+    Raises
+    ------
+    InputError
+        On ``averages`` or ``overlap`` when out of range.
+
+    Examples
+    --------
+    >>> segment_length(4096, 8), segment_length(4096, 8, overlap=0.5)
+    (512, 910)
+    """
     m = _validate.integer_in(averages, 1, 10**6, "averages")
     r = _overlap(overlap)
     return int(samples // (1.0 + (m - 1) * (1.0 - r)))
@@ -96,6 +156,48 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
     ``exclude``: boolean mask of samples to leave out (faults, :mod:`aseismic.measure.faults`):
     the segments keep their length, and are laid out anew in each stretch between excluded
     samples, so fewer of them are averaged (the result's ``averages``).
+
+    The estimates are ``H1 = S_uy / S_uu`` and ``γ² = |S_uy|² / (S_uu S_yy)``, from Welch averages of
+    Hann-windowed segments (without detrending); lines where the input or an output has no power
+    read 0.
+
+    Parameters
+    ----------
+    record : TestRecord
+        The test, with its ``excited`` input channel.
+    outputs : sequence of str, optional
+        The output channels (default: every channel but the excited one).
+    averages : int, optional
+        M, the number of segments (give this or ``segment``).
+    segment : int, optional
+        N, samples per segment, at least 8.
+    overlap : float, optional
+        The fraction of a segment shared by consecutive segments, in [0, 1).
+    exclude : array_like of bool, optional
+        The samples to leave out, one per sample of the record.
+
+    Returns
+    -------
+    FrequencyResponse
+        H1 and coherence on the grid ``k fs / N`` (Hz), with the number of segments averaged, the
+        window ``"hann"``, the record's ``fs`` and its input's stated hold.
+
+    Raises
+    ------
+    InputError
+        On ``record`` when not a TestRecord; on ``tests.<name>.excited`` when it names no input; on
+        ``averages`` or ``segment`` when neither or both are given or the record is shorter than a
+        segment; on ``tests.<name>.<channel>`` when the input has no power; on a channel name that
+        the record lacks.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> u = np.random.default_rng(0).standard_normal(4096)
+    >>> record = TestRecord("gain", 100.0, "u", {"u": u, "y": 2.0 * u})  # Hz; y = 2 u
+    >>> h = estimate_transfer(record, averages=8)
+    >>> h.outputs, h.averages, bool(np.allclose(h["y"][1:], 2.0)), float(h.coherence[0, 1:].min().round(6))
+    (('y',), 8, True, 1.0)
     """
     if not isinstance(record, TestRecord):
         raise InputError(f"must be a TestRecord, got {type(record).__name__}", field="record")

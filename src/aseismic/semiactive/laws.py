@@ -17,7 +17,17 @@ from aseismic.signals import DESIRED_FORCE
 
 
 class CommandLaw(ABC):
-    """The voltage a semi-active device receives at each controller sample."""
+    """The voltage a semi-active device receives at each controller sample.
+
+    A subclass sets ``kind`` (its branch in the compiled ``_kernels.command``), ``demand`` (the
+    controller output it reads, or None) and the property ``parameter`` (its one number).
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> [isinstance(law, asc.CommandLaw) for law in (asc.ConstantVoltage(0.0), asc.ClippedOptimal(2.25))]
+    [True, True]
+    """
 
     kind: ClassVar[int]
     demand: str | None
@@ -30,7 +40,24 @@ class CommandLaw(ABC):
 
 @dataclass(frozen=True)
 class ConstantVoltage(CommandLaw):
-    """A passive device: the command is held at ``voltage`` (passive-off: 0 V, passive-on: V_max)."""
+    """A passive device: the command is held at ``voltage``, ``v = V`` (passive-off: 0 V,
+    passive-on: V_max).
+
+    Parameters
+    ----------
+    voltage : float
+        The command (V), >= 0.
+
+    Raises
+    ------
+    InputError
+        On ``voltage`` when negative or not finite.
+
+    Examples
+    --------
+    >>> ConstantVoltage(2.25).parameter, ConstantVoltage(0.0).demand is None
+    (2.25, True)
+    """
 
     voltage: float
 
@@ -47,9 +74,29 @@ class ConstantVoltage(CommandLaw):
 
 @dataclass(frozen=True)
 class ClippedOptimal(CommandLaw):
-    """The clipped-optimal law of eq. 8.4: v = V_max · H((f_c − f) f).
+    """The clipped-optimal law of eq. 8.4: ``v = V_max H((f_c − f) f)``, H the Heaviside step.
 
-    ``demand`` names the controller output holding the desired force f_c.
+    The command is V_max when the desired force ``f_c`` goes beyond the measured force ``f`` in the
+    direction ``f`` acts, ``(f_c − f) f > 0``, and 0 V otherwise (also at f = 0: a damper at rest
+    stays off until it carries force).
+
+    Parameters
+    ----------
+    v_max : float
+        V_max, the largest command (V), positive.
+    demand : str, optional
+        The controller output holding the desired force f_c (N).
+
+    Raises
+    ------
+    InputError
+        On ``v_max`` when not positive.
+
+    Examples
+    --------
+    >>> law = ClippedOptimal(v_max=2.25)
+    >>> law.parameter, law.demand
+    (2.25, 'fc')
     """
 
     v_max: float

@@ -37,6 +37,25 @@ def story_stiffness(stories) -> np.ndarray:
     """The tridiagonal matrix of story elements (stiffnesses, or dampers) between floors, listed
     from the ground up: story ``i`` joins floor ``i - 1`` (the ground for the first) to floor ``i``.
 
+    ``K[i, i] = k_i + k_(i+1)`` (``k_(n+1) = 0``), ``K[i, i+1] = K[i+1, i] = -k_(i+1)``.
+
+    Parameters
+    ----------
+    stories : array_like of float, shape (n,)
+        The story stiffnesses (N/m), or story damping coefficients (N·s/m), from the ground up.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, n)
+        The symmetric stiffness (or damping) matrix, in the unit of ``stories``.
+
+    Raises
+    ------
+    InputError
+        On ``stories`` when it is not a finite one-dimensional array.
+
+    Examples
+    --------
     >>> story_stiffness([3.0, 2.0, 1.0]).tolist()
     [[5.0, -2.0, 0.0], [-2.0, 3.0, -1.0], [0.0, -1.0, 1.0]]
     """
@@ -48,12 +67,35 @@ def story_stiffness(stories) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ShearBuilding:
-    """An n-story shear building, M ẍ + C ẋ + K x = G f − M L ẍg (eq. 8.5).
+    """An n-story shear building, ``M ẍ + C ẋ + K x = G f − M L ẍg`` (eq. 8.5).
 
-    ``x`` are floor displacements relative to the ground. A device under floor ``i`` (1-based)
-    sits between floor i−1 (the ground for i = 1) and floor i: its force ``f`` pushes floor i by −f
-    and floor i−1 by +f, so a positive damper force resists a positive interstory velocity.
+    ``x`` are floor displacements relative to the ground and ``L`` a column of ones. A device under
+    floor ``i`` (1-based) sits between floor i−1 (the ground for i = 1) and floor i: its force ``f``
+    pushes floor i by −f and floor i−1 by +f, so a positive damper force resists a positive
+    interstory velocity (:meth:`device_location` is its column ``G``). :meth:`state_space` gives
+    the building as a named ``control.StateSpace``.
 
+    Parameters
+    ----------
+    mass : array_like of float, shape (n, n) or (n,)
+        The mass matrix M (kg), symmetric positive definite; a list of floor masses is the diagonal.
+    damping : array_like of float, shape (n, n) or (n,)
+        The damping matrix C (N·s/m), symmetric positive semi-definite.
+    stiffness : array_like of float, shape (n, n) or (n,)
+        The stiffness matrix K (N/m), symmetric positive definite (:func:`story_stiffness` builds
+        it from story stiffnesses).
+    name : str, optional
+        The name of the building and of its state-space system.
+
+    Raises
+    ------
+    InputError
+        On ``mass``, ``damping`` or ``stiffness`` when it is not finite, square, symmetric and of
+        the size of ``mass``, or not (semi-)definite; on ``mass`` when ``2 n`` states exceed the
+        limit of ``ASEISMIC_MAX_STATES``.
+
+    Examples
+    --------
     >>> b = ShearBuilding(mass=[98.3] * 3, damping=[[175, -50, 0], [-50, 100, -50], [0, -50, 50]],
     ...                   stiffness=1e5 * np.array([[12, -6.84, 0], [-6.84, 13.7, -6.84], [0, -6.84, 6.84]]))
     >>> [round(float(f), 2) for f in b.natural_frequencies_hz()]
