@@ -391,6 +391,6 @@ class _Problem:
         if not np.all(np.isfinite(columns)):
             raise IdentificationError("the model diverged while differencing; tighten the bounds", field="bounds")
         if self.prior > 0.0:
-            prior = np.diag(self.prior * np.where(self.logarithmic, 1.0 / theta, 1.0))
+            prior = np.diag(self.prior * np.divide(1.0, theta, out=np.ones_like(theta), where=self.logarithmic))
             columns = np.vstack([columns, prior])
         return columns
