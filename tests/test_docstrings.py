@@ -17,21 +17,16 @@ import aseismic as asc
 # servo-hydraulic actuator and mass driver, the laboratory), with the other names of the files they
 # rewrite (actuators/hydraulic.py, actuators/configurations.py, digital/loop.py); the lead closes
 # this set after merging.
-REWRITTEN = {"Attachment", "ClosedLoopRun", "Controller", "ControllerRun", "DigitalController", "HydraulicActuator",
-             "MassDriver", "Response", "run_closed_loop", "simulate", "step_for_rate",
-             "ClosedLoopActuator", "DiscretePlant", "ForceLaw", "Tendon", "active_bracing", "building_alone",
-             *asc._PUBLIC["aseismic.lab"]}
-# Not yet given numpydoc sections (issue 20, section 3): each name here is a missing docstring.
-UNDOCUMENTED = {"ColumnFit", "CsiOption", "DamperFit", "DamperTest", "ErrorNorms", "LinearIdentification",
-                "balanced_reduction", "controller_canonical", "damper_norms", "default_bounds", "error_norms",
-                "fit_column", "fit_damper", "force_ratio", "frequency_response", "identify_linear", "predict",
-                "refit", "response_errors", "stack", "structure_poles", "weighted_error"}
-PENDING = REWRITTEN | UNDOCUMENTED
+PENDING = {"Attachment", "ClosedLoopRun", "Controller", "ControllerRun", "DigitalController", "HydraulicActuator",
+           "MassDriver", "Response", "run_closed_loop", "simulate", "step_for_rate",
+           "ClosedLoopActuator", "DiscretePlant", "ForceLaw", "Tendon", "active_bracing", "building_alone",
+           *asc._PUBLIC["aseismic.lab"]}
 
 INDEX = Path(__file__).parents[1] / "docs" / "api" / "index.rst"
-# classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own
-CALLABLES = sorted(name for name in asc.__all__
-                   if inspect.isclass(getattr(asc, name)) or inspect.isroutine(getattr(asc, name)))
+# classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own; the
+# dissertation's names (``seed_*``) are not the toolkit's
+CALLABLES = sorted(name for name in asc.__all__ if not name.startswith("seed_")
+                   and (inspect.isclass(getattr(asc, name)) or inspect.isroutine(getattr(asc, name))))
 
 
 def _doc(obj):
@@ -60,10 +55,9 @@ def test_the_docstring_has_its_sections_and_names_every_argument(name):
     assert not _problems(name), f"asc.{name}: {'; '.join(_problems(name))}"
 
 
-def test_the_pending_names_are_exported_callables_still_pending():
-    """A name that left ``asc`` must leave PENDING, and a name documented since must leave UNDOCUMENTED."""
+def test_the_pending_names_are_exported():
+    """A name that left ``asc`` must leave PENDING too."""
     assert PENDING <= set(CALLABLES)
-    assert [name for name in sorted(UNDOCUMENTED) if not _problems(name)] == []
 
 
 def test_the_reference_lists_every_exported_name():

@@ -94,7 +94,39 @@ by them (the Gamota-Filisko c0)."""
 @dataclasses.dataclass(frozen=True, eq=False)
 class DamperTest:
     """A prescribed-motion test in SI: time (s), displacement (m), velocity (m/s), command (V, as
-    measured) and force (N)."""
+    measured) and force (N).
+
+    Parameters
+    ----------
+    name : str
+        The test's name (the prefix of its errors' fields).
+    time : array_like of float
+        The sample times (s), strictly increasing, at least three.
+    displacement : array_like of float
+        The piston displacement (m).
+    velocity : array_like of float
+        The piston velocity (m/s).
+    voltage : array_like of float
+        The command as measured (V); the damper sees ``max(voltage, 0)``.
+    force : array_like of float
+        The measured force (N), not constant.
+
+    Raises
+    ------
+    InputError
+        On ``<name>.time`` when not strictly increasing; on ``<name>.<key>`` when not finite or not
+        one per sample; on ``<name>.force`` when constant.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> test.time.size, float(test.command.max())
+    (401, 0.0)
+    """
 
     __test__ = False
 
@@ -149,7 +181,38 @@ class DamperTest:
 class DamperFit:
     """A fitted model, its error norms on each fitting test, the cost (sum of E_t^2 over the tests,
     plus the prior's rows), the number of model runs, the wall time (s) and whether the optimizer
-    reported convergence."""
+    reported convergence.
+
+    Parameters
+    ----------
+    model : DamperModel
+        The fitted parameters.
+    start : DamperModel
+        The start point.
+    norms : dict of str to ErrorNorms
+        By test, the fitted model's error norms.
+    cost : float
+        Σ E_t² over the tests, plus the prior's rows (dimensionless).
+    evaluations : int
+        The model runs.
+    seconds : float
+        The wall time (s).
+    converged : bool
+        Whether the optimizer reported convergence.
+    message : str
+        The optimizer's message.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> fit = asc.fit_damper([test], asc.BinghamParameters, start=asc.BinghamParameters(80.0, 40.0, 0.0), prior=0.0)
+    >>> fit.converged, sorted(fit.norms)
+    (True, ['sine'])
+    """
 
     model: DamperModel
     start: DamperModel
@@ -162,7 +225,38 @@ class DamperFit:
 
 
 def predict(model: DamperModel, test: DamperTest) -> np.ndarray:
-    """The model's force along ``test`` (N), integrated with the automatic stable step."""
+    """The model's force along ``test`` (N), integrated with the automatic stable step
+    (:func:`simulate_prescribed` with the test's motion and command).
+
+    Parameters
+    ----------
+    model : DamperModel
+        The damper's parameters.
+    test : DamperTest
+        The prescribed motion and command.
+
+    Returns
+    -------
+    numpy.ndarray
+        The force (N) at each sample.
+
+    Raises
+    ------
+    InputError
+        As :func:`simulate_prescribed`.
+    SimulationError
+        As :func:`simulate_prescribed`.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> bool(np.allclose(asc.predict(truth, test), test.force))
+    True
+    """
     return simulate_prescribed(model, test.time, test.displacement, test.command, velocity=test.velocity).force
 
 
@@ -180,7 +274,35 @@ def substeps(model: DamperModel, test: DamperTest) -> np.ndarray:
 
 
 def damper_norms(model: DamperModel, test: DamperTest) -> ErrorNorms:
-    """E_t, E_x, E_xdot of ``model`` on ``test``."""
+    """E_t, E_x, E_xdot (eq. 7.12, :func:`error_norms`) of ``model``'s predicted force on ``test``.
+
+    Parameters
+    ----------
+    model : DamperModel
+        The damper's parameters.
+    test : DamperTest
+        The measured test.
+
+    Returns
+    -------
+    ErrorNorms
+        The three normalized errors (dimensionless).
+
+    Raises
+    ------
+    InputError
+        As :func:`predict` and :func:`error_norms`.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> asc.damper_norms(truth, test)
+    ErrorNorms(E_t=0.0, E_x=0.0, E_xdot=0.0)
+    """
     return error_norms(test.time, test.force, predict(model, test), test.displacement, test.velocity)
 
 
@@ -202,7 +324,24 @@ def default_bounds(start: DamperModel) -> dict[str, tuple[float, float]]:
     parts, except the Gamota-Filisko c0 the model divides by), to ``start / SPREAD`` for the others
     (c1, c1a, Gamota-Filisko c0, c1, k2, gamma, beta, A, n, eta). Offsets (x0, f0) and values that
     start at 0: a span of SPREAD times the largest value of the same kind either side (from 0 for
-    coefficients)."""
+    coefficients).
+
+    Parameters
+    ----------
+    start : DamperModel
+        The start point.
+
+    Returns
+    -------
+    dict of str to tuple of float
+        Parameter name → (low, high), in the parameter's unit.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> asc.default_bounds(asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0))
+    {'f_f': (0.0, 2000.0), 'c0': (0.0, 1000.0), 'f0': (-2000.0, 2000.0)}
+    """
     bounds = {}
     for name, value in start.to_dict().items():
         if value > 0 and name not in ("x0", "f0"):
@@ -236,6 +375,55 @@ def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | Non
     ``progress(evaluation, cost)`` is called after each evaluation of the residuals (the cost
     includes the prior's rows);
     ``prior``: weight of the pull toward the start (module docstring; 0 for plain least squares).
+
+    The residuals are ``(F_measured − F_model) / (σ_F √N)`` per test (so their squares sum to E_t²)
+    and the prior's rows; scipy's trust-region reflective ``least_squares`` minimizes them within
+    the bounds, with a finite-difference Jacobian.
+
+    Parameters
+    ----------
+    tests : iterable of DamperTest
+        The fitting tests, at least one.
+    model_type : type, optional
+        The parameter class to fit.
+    start : DamperModel, optional
+        The start point, of ``model_type``.
+    bounds : dict of str to tuple of float, optional
+        Name → (low, high) over :func:`default_bounds`.
+    fixed : iterable of str, optional
+        Names held at their start value.
+    max_evaluations : int, optional
+        The most evaluations of the residuals.
+    progress : callable, optional
+        ``progress(evaluation, cost)`` after each evaluation.
+    prior : float, optional
+        The weight of the pull toward the start, >= 0.
+
+    Returns
+    -------
+    DamperFit
+        The fitted model, its norms, the cost and the optimizer's account.
+
+    Raises
+    ------
+    InputError
+        On ``tests`` when not DamperTests, ``model`` when ``model_type`` is not a damper class,
+        ``start`` when not of it, ``prior`` when negative; on ``fixed`` for a name not the model's
+        or when nothing is left to fit; on ``bounds`` or ``bounds.<name>`` for an unknown name, a
+        malformed pair or one that excludes the start value.
+    IdentificationError
+        On ``bounds`` when the model diverges during the fit.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> fit = asc.fit_damper([test], asc.BinghamParameters, start=asc.BinghamParameters(80.0, 40.0, 0.0), prior=0.0)
+    >>> {name: round(value, 3) for name, value in fit.model.to_dict().items()}
+    {'f_f': 100.0, 'c0': 50.0, 'f0': 0.0}
     """
     tests = list(tests)
     if not tests or not all(isinstance(t, DamperTest) for t in tests):

@@ -25,7 +25,22 @@ __all__ = ["ErrorNorms", "error_norms"]
 
 
 class ErrorNorms(NamedTuple):
-    """The three normalized errors of eq. 7.12."""
+    """The three normalized errors of eq. 7.12 (dimensionless), as :func:`error_norms` computes them.
+
+    Parameters
+    ----------
+    E_t : float
+        The error as a function of time.
+    E_x : float
+        The error as a function of displacement.
+    E_xdot : float
+        The error as a function of velocity.
+
+    Examples
+    --------
+    >>> ErrorNorms(0.1, 0.2, 0.3).E_x
+    0.2
+    """
 
     E_t: float
     E_x: float
@@ -33,7 +48,46 @@ class ErrorNorms(NamedTuple):
 
 
 def error_norms(time, f_measured, f_predicted, displacement, velocity) -> ErrorNorms:
-    """(E_t, E_x, E_xdot) of eq. 7.12 over the whole record given (SI: s, N, N, m, m/s)."""
+    """(E_t, E_x, E_xdot) of eq. 7.12 over the whole record given (SI: s, N, N, m, m/s).
+
+    With ``e = F_measured − F_predicted`` and ``σ_F²`` the measured force's variance over the
+    record of length T, ``E_t² = (1/T) ∫ e² dt / σ_F²``, ``E_x² = (1/T) ∫ e² |dx/dt| dt / σ_F²``
+    and ``E_xdot² = (1/T) ∫ e² |dv/dt| dt / σ_F²`` (trapezoids; the derivatives by central
+    differences).
+
+    Parameters
+    ----------
+    time : array_like of float
+        The sample times (s), strictly increasing.
+    f_measured : array_like of float
+        The measured force (N), not constant.
+    f_predicted : array_like of float
+        The model's force (N).
+    displacement : array_like of float
+        The piston displacement (m).
+    velocity : array_like of float
+        The piston velocity (m/s).
+
+    Returns
+    -------
+    ErrorNorms
+        The three norms.
+
+    Raises
+    ------
+    InputError
+        On ``time`` when not strictly increasing, on the other fields when not finite or not one per
+        time, on ``f_measured`` when constant.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 1.0, 101)
+    >>> f = np.sin(2 * np.pi * t)
+    >>> norms = error_norms(t, f, 0.9 * f, 0.01 * f, 0.01 * np.cos(2 * np.pi * t))
+    >>> round(norms.E_t, 4)  # the prediction is 10 % off everywhere
+    0.1
+    """
     t = _validate.finite_array(time, "time", ndim=1, min_size=2)
     if np.any(np.diff(t) <= 0.0):
         raise InputError("must increase strictly", field="time")

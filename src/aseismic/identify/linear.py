@@ -56,7 +56,23 @@ records every test alike), or none. A rig richer than its model can pass its own
 class CsiOption:
     """Fix the zeros of command -> ``force`` at the structure's poles, for each input in
     ``inputs``; the structure has ``n_poles`` poles (default: the command column's poles minus one,
-    the single actuator state of eq. 3.7)."""
+    the single actuator state of eq. 3.7).
+
+    Parameters
+    ----------
+    force : str
+        The measured force output (N).
+    inputs : tuple of str
+        The command inputs whose columns get the constraint.
+    n_poles : int, optional
+        The structure's number of poles (default: the command column's minus one).
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> asc.CsiOption("f", ("u",)).n_poles is None
+    True
+    """
 
     force: str
     inputs: tuple[str, ...]
@@ -70,7 +86,40 @@ class LinearIdentification:
     balanced truncation before the refit (``truncated``; the same model as ``reduced`` without
     the refit). ``holds``: by input, the hold taken out of its measurement
     (:func:`~aseismic.measure.transfer.without_hold`); ``measured`` holds the responses without it,
-    the estimates of H that the models were fitted to."""
+    the estimates of H that the models were fitted to.
+
+    Parameters
+    ----------
+    measured : dict of str to FrequencyResponse
+        By input, the responses fitted (without their hold).
+    fits : dict of str to ColumnFit
+        By input, its column's rational fit.
+    full : control.StateSpace
+        The stacked model of every column.
+    reduced : control.StateSpace
+        The reduced (and refitted) model.
+    structure_poles : numpy.ndarray
+        The structure poles (rad/s) fixed as CSI zeros; empty without CSI.
+    band : tuple of float
+        ``(f_lo, f_hi)`` (Hz) of the fit.
+    truncated : control.StateSpace, optional
+        The balanced truncation before the refit.
+    refit : bool, optional
+        Whether ``reduced`` was refitted.
+    holds : dict of str to str, optional
+        By input, the hold taken out of its measurement.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> found = asc.identify_linear([measured], {"xg_dd": 2}, 2)
+    >>> found.reduced.nstates, found.holds, round(found.modes()[0]["damping_ratio"], 4)
+    (2, {'xg_dd': 'none'}, 0.02)
+    """
 
     measured: dict[str, FrequencyResponse]
     fits: dict[str, ColumnFit]
@@ -105,6 +154,56 @@ def identify_linear(measured, n_poles: dict, order: int, zeros=None, weights: di
     cannot represent and absorbs into its poles and zeros, most visibly at the deep command → force
     notches of CSI (see ``docs/identification.md``). BLAS runs on one thread throughout (its
     threads make these small least-squares problems several times slower on a few cores).
+
+    The steps are the seed's: a rational fit per input column (:func:`fit_column`), the columns'
+    controller canonical forms stacked (:func:`stack`), balanced truncation to ``order`` states
+    (:func:`balanced_reduction`) and the refit (:func:`refit`).
+
+    Parameters
+    ----------
+    measured : list or dict of FrequencyResponse
+        One response per excited input (a dict by input, or a list).
+    n_poles : dict of str to int
+        Input → the number of poles of its column, 1 to 200.
+    order : int
+        The reduced model's number of states.
+    zeros : int or dict, optional
+        The numerator degrees: one int, or input → an int or a dict output → int.
+    weights : dict of str to float, optional
+        Input → its weight in the reduction and the refit, positive.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the fit.
+    csi : CsiOption, optional
+        The control–structure interaction constraint.
+    refit : bool, optional
+        Refit the truncated model to the measurements.
+    hold : str or dict of str to str, optional
+        One of :data:`HOLD_OPTIONS`, or input → option.
+
+    Returns
+    -------
+    LinearIdentification
+        The fits, the full, truncated and reduced models and the holds taken out.
+
+    Raises
+    ------
+    InputError
+        On ``n_poles``, ``order``, ``zeros``, ``weights``, ``band``, ``hold`` or ``csi.n_poles``
+        (with the input's name appended where one input's value is at fault) when unusable or
+        naming an input no test excites; on ``tests.<input>`` when the inputs' outputs differ.
+    IdentificationError
+        When a column cannot be fitted or the stacked model is not stable.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> found = asc.identify_linear([measured], {"xg_dd": 2}, order=2)
+    >>> asc.modal_properties(found.reduced).frequency_hz.round(4).tolist()
+    [1.5915]
     """
     with single_threaded_blas():
         return _identify(measured, n_poles, order, zeros, weights, band, csi, refit, hold)
@@ -228,7 +327,43 @@ def response_errors(model: ct.StateSpace, reference: FrequencyResponse, band=Non
                     truth: ct.StateSpace | None = None) -> dict[str, dict]:
     """Per output: the largest magnitude (dB) and phase (degrees) differences between ``model`` and
     the measured ``reference`` (or the ``truth`` model's responses, on the same lines) over
-    ``band``, on the lines whose measured coherence exceeds ``threshold``, and how many lines."""
+    ``band``, on the lines whose measured coherence exceeds ``threshold``, and how many lines.
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The identified model.
+    reference : FrequencyResponse
+        The measured responses of one input.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines compared (default: all).
+    threshold : float, optional
+        The coherence a line must exceed.
+    truth : control.StateSpace, optional
+        A model to compare with instead of the measurements.
+
+    Returns
+    -------
+    dict of str to dict
+        Output → ``{"max_magnitude_db", "max_phase_deg", "lines"}``.
+
+    Raises
+    ------
+    InputError
+        On ``threshold`` when not finite; on a name the model lacks.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> found = asc.identify_linear([measured], {"xg_dd": 2}, 2)
+    >>> errors = asc.response_errors(found.reduced, measured)
+    >>> errors["a1"]["lines"], errors["a1"]["max_magnitude_db"] < 1e-6
+    (49, True)
+    """
     limit = _validate.finite_number(threshold, "threshold")
     data = reference.select(band=band) if band is not None else reference
     outputs = list(data.outputs)

@@ -40,6 +40,32 @@ class ColumnFit:
 
     ``denominator``: monic coefficients of D, highest power first (``numpy.poly`` order);
     ``numerators[i]``: coefficients of N_i, highest first, of degree at most that of D.
+
+    Parameters
+    ----------
+    input : str
+        The column's input.
+    outputs : tuple of str
+        The outputs, one numerator each.
+    denominator : numpy.ndarray
+        D's monic coefficients in ``s~``.
+    numerators : tuple of numpy.ndarray
+        N_i's coefficients in ``s~``.
+    scale : float
+        The frequency scale (rad/s) of ``s~ = s / scale``.
+    band : tuple of float
+        ``(f_lo, f_hi)`` (Hz) of the lines fitted.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> fit = asc.fit_column(measured, 2)
+    >>> fit.outputs, asc.modal_properties(fit.poles).damping_ratio.round(4).tolist()
+    (('x1', 'a1'), [0.02])
     """
 
     input: str
@@ -74,6 +100,55 @@ def fit_column(measured: FrequencyResponse, n_poles: int, zeros=None, band=None,
     ``n_poles - 1``: strictly proper); ``band``: (f_lo, f_hi) Hz of the lines used (default: all but
     0 Hz); ``fixed_zeros``: dict output → zeros (rad/s) that the numerator must contain (counted in
     ``zeros``); ``coherence_weighting``: weight each line by its coherence (see the module).
+
+    Each output is ``H_i(s) ≈ N_i(s~) / D(s~)`` with one monic D of degree ``n_poles``, found by
+    the module's Sanathanan–Koerner iteration (at most ``iterations`` passes, until D's coefficients
+    change by less than ``tolerance``, relative), unstable roots reflected into the left half plane,
+    and the numerators then solved for the final poles.
+
+    Parameters
+    ----------
+    measured : FrequencyResponse
+        The column's measured responses.
+    n_poles : int
+        The number of common poles, 1 to 200.
+    zeros : int or dict of str to int, optional
+        The numerator degrees, 0 to ``n_poles`` (default ``n_poles − 1``).
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines fitted.
+    fixed_zeros : dict of str to array_like, optional
+        Output → zeros (rad/s) its numerator must contain.
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+    iterations : int, optional
+        The most passes of the iteration.
+    tolerance : float, optional
+        The relative change of D's coefficients that ends it.
+
+    Returns
+    -------
+    ColumnFit
+        The common denominator and the numerators.
+
+    Raises
+    ------
+    InputError
+        On ``measured`` when not a FrequencyResponse; on ``n_poles`` when out of range or when the
+        band holds too few lines for the unknowns; on ``zeros``/``zeros.<output>``, ``fixed_zeros``
+        or ``band`` when out of range, or when the band holds no line.
+    IdentificationError
+        On ``band`` when the response is zero at a line of it or the weights vanish there.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> fit = asc.fit_column(measured, 2)  # the oscillator's one pole pair
+    >>> asc.modal_properties(fit.poles).frequency_hz.round(4).tolist()
+    [1.5915]
     """
     if not isinstance(measured, FrequencyResponse):
         raise InputError(f"must be a FrequencyResponse, got {type(measured).__name__}", field="measured")

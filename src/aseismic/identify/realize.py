@@ -34,7 +34,33 @@ __all__ = ["balanced_reduction", "controller_canonical", "frequency_response", "
 
 
 def controller_canonical(fit: ColumnFit) -> ct.StateSpace:
-    """The column ``fit`` as a named single-input ``StateSpace`` in controller canonical form."""
+    """The column ``fit`` as a named single-input ``StateSpace`` in controller canonical form.
+
+    With ``D(s~) = s~ⁿ + a_(n−1) s~ⁿ⁻¹ + … + a_0``, A has ones on its superdiagonal and
+    ``−a_0 … −a_(n−1)`` in its last row, ``B = e_n``; C holds each numerator's remainder modulo D and
+    D its quotient; A and B are scaled by ``fit.scale`` to act in s.
+
+    Parameters
+    ----------
+    fit : ColumnFit
+        A column's rational fit.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``fit.input``, outputs ``fit.outputs``, states ``<input>.q1 …``.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> column = asc.controller_canonical(asc.fit_column(measured, 2))
+    >>> column.input_labels, column.output_labels, column.state_labels
+    (['xg_dd'], ['x1', 'a1'], ['xg_dd.q1', 'xg_dd.q2'])
+    """
     denominator = np.asarray(fit.denominator, float)
     n = denominator.size - 1
     a = np.zeros((n, n))
@@ -54,7 +80,35 @@ def controller_canonical(fit: ColumnFit) -> ct.StateSpace:
 
 
 def stack(columns) -> ct.StateSpace:
-    """Stack single-input column models with the same outputs into one MIMO model (eqs. 2.13-2.14)."""
+    """Stack single-input column models with the same outputs into one MIMO model (eqs. 2.13-2.14):
+    ``A = diag(A_j)``, ``B = diag(B_j)``, ``C = [C_1 … C_m]``, ``D = [D_1 … D_m]``.
+
+    Parameters
+    ----------
+    columns : iterable of control.StateSpace
+        The column models, each with its own inputs and all with the same outputs.
+
+    Returns
+    -------
+    control.StateSpace
+        The inputs of every column, in order; the common outputs; the columns' states.
+
+    Raises
+    ------
+    InputError
+        On ``columns`` when empty, when the outputs differ or an input repeats.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> model.input_labels, model.nstates
+    (['xg_dd'], 2)
+    """
     columns = list(columns)
     if not columns:
         raise InputError("needs at least one column", field="columns")
@@ -88,7 +142,44 @@ def _block_diagonal(blocks) -> np.ndarray:
 def balanced_reduction(system: ct.StateSpace, order: int, weights: dict | None = None) -> ct.StateSpace:
     """Balanced truncation of the stable ``system`` to ``order`` states, with ``weights`` (input name
     → weight > 0, default 1) on the columns normalized to unit Hankel norm. Returns a named
-    ``StateSpace`` (states ``q1..``)."""
+    ``StateSpace`` (states ``q1..``).
+
+    Each column of B is scaled by its weight over its Hankel norm, the scaled system truncated in
+    balanced coordinates (``control.balred``), and the scaling undone on the reduced B.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A stable model.
+    order : int
+        The reduced model's number of states, 1 to ``system.nstates``.
+    weights : dict of str to float, optional
+        Input → its weight, positive.
+
+    Returns
+    -------
+    control.StateSpace
+        The reduced model, with the system's input and output names.
+
+    Raises
+    ------
+    InputError
+        On ``order`` when out of range; on ``weights`` or ``weights.<name>`` for an unknown input or
+        a weight that is not positive.
+    IdentificationError
+        On ``poles`` when the system is not stable.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> asc.balanced_reduction(model, 2).state_labels
+    ['q1', 'q2']
+    """
     n = system.nstates
     k = _validate.integer_in(order, 1, 10**6, "order")
     if k > n:
@@ -122,7 +213,35 @@ def _hankel_norms(system: ct.StateSpace) -> np.ndarray:
 
 
 def frequency_response(system: ct.StateSpace, input: str, frequency) -> np.ndarray:
-    """Complex responses (outputs x frequencies) of ``system`` from ``input`` at ``frequency`` (Hz)."""
+    """Complex responses (outputs x frequencies) of ``system`` from ``input`` at ``frequency`` (Hz):
+    ``H(j 2π f) = C (j 2π f I − A)⁻¹ b + d``.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A continuous system.
+    input : str
+        The input.
+    frequency : array_like of float
+        The frequencies (Hz).
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (outputs, frequencies)
+        The responses, in each output's unit per unit input.
+
+    Raises
+    ------
+    InputError
+        On ``input`` when not an input of the system.
+
+    Examples
+    --------
+    >>> import aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()
+    >>> round(float(abs(asc.frequency_response(plant, "xg_dd", [0.0])[0, 0])), 6)  # x1 / ẍg at 0 Hz: m / k (s²)
+    0.01
+    """
     j = index(input, system.input_labels, "input")
     a, b, c, d = matrices(system)
     return resolvent_response(a, b[:, j], c, d[:, j], 2j * np.pi * np.asarray(frequency, float))

@@ -128,7 +128,43 @@ def weighted_error(system: ct.StateSpace, measured, band=None, weights: dict | N
                    coherence_weighting: bool = True) -> float:
     """The objective of the refit: the sum over the measured lines in ``band`` of
     ``|w (H_model - H)|^2``, ``w`` the weights of the rational fits times the input's ``weights``,
-    with ``H_model`` as a Hann-windowed estimate reads the model where the measurement is one."""
+    with ``H_model`` as a Hann-windowed estimate reads the model where the measurement is one.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The model, with named inputs and outputs.
+    measured : list or dict of FrequencyResponse
+        One response per excited input, on outputs of the model.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines (default: all but 0 Hz).
+    weights : dict of str to float, optional
+        Input → factor on its residuals, positive.
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+
+    Returns
+    -------
+    float
+        The weighted squared error (dimensionless).
+
+    Raises
+    ------
+    InputError
+        On ``measured`` when not responses of the model's inputs and outputs (one per input); on
+        ``weights`` or ``weights.<name>`` for an unknown input or a weight that is not positive.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> asc.weighted_error(model, [measured]) < 1e-12
+    True
+    """
     lines = _lines(system, measured, band, weights, coherence_weighting)
     modal = _Modal.of(system) if any(line.length is not None for line in lines) else None
     if modal is not None:
@@ -360,6 +396,44 @@ def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | Non
 
 def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
           coherence_weighting: bool = True) -> ct.StateSpace:
-    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result."""
+    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The model to refit (the balanced truncation), stable.
+    measured : list or dict of FrequencyResponse
+        One response per excited input, on outputs of the model.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines (default: all but 0 Hz).
+    weights : dict of str to float, optional
+        Input → factor on its residuals, positive.
+    feedthrough : array_like of bool, optional
+        The (outputs × inputs) entries of D refitted (default: the nonzero ones).
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+
+    Returns
+    -------
+    control.StateSpace
+        The refitted model, in real modal form where stage 2 is kept.
+
+    Raises
+    ------
+    InputError
+        As :func:`weighted_error`; on ``feedthrough`` when not of D's shape.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> refitted = asc.refit(model, [measured])
+    >>> refitted.nstates, asc.weighted_error(refitted, [measured]) < 1e-12
+    (2, True)
+    """
     held = refit_residues(system, measured, band, weights, feedthrough, coherence_weighting)
     return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)
