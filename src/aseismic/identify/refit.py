@@ -43,8 +43,9 @@ from aseismic import _validate
 from aseismic.errors import InputError
 from aseismic.identify.leakage import hann_pole_basis
 from aseismic.identify.rational import fit_lines, line_weights
-from aseismic.linear_systems import resolvent
+from aseismic.linear_systems import matrices, resolvent
 from aseismic.measure.transfer import FrequencyResponse
+from aseismic.signals import index, indices
 
 __all__ = ["refine_modes", "refit", "refit_residues", "weighted_error"]
 
@@ -96,7 +97,7 @@ def _lines(system: ct.StateSpace, measured, band, weights, coherence_weighting: 
             raise InputError(f"outputs {unknown} are not outputs of the model ({outputs})", field="measured")
         data, _ = fit_lines(item, band)
         length = 1.0 / float(np.min(np.diff(item.frequency))) if item.window == "hann" else None
-        lines.append(_Lines(inputs.index(item.input), [outputs.index(o) for o in data.outputs],
+        lines.append(_Lines(index(item.input, inputs, "measured"), indices(data.outputs, outputs, "measured"),
                             2j * np.pi * data.frequency, data.response,
                             scale[item.input] * line_weights(data, coherence_weighting), length))
     return lines
@@ -127,12 +128,48 @@ def weighted_error(system: ct.StateSpace, measured, band=None, weights: dict | N
                    coherence_weighting: bool = True) -> float:
     """The objective of the refit: the sum over the measured lines in ``band`` of
     ``|w (H_model - H)|^2``, ``w`` the weights of the rational fits times the input's ``weights``,
-    with ``H_model`` as a Hann-windowed estimate reads the model where the measurement is one."""
+    with ``H_model`` as a Hann-windowed estimate reads the model where the measurement is one.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The model, with named inputs and outputs.
+    measured : list or dict of FrequencyResponse
+        One response per excited input, on outputs of the model.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines (default: all but 0 Hz).
+    weights : dict of str to float, optional
+        Input → factor on its residuals, positive.
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+
+    Returns
+    -------
+    float
+        The weighted squared error (dimensionless).
+
+    Raises
+    ------
+    InputError
+        On ``measured`` when not responses of the model's inputs and outputs (one per input); on
+        ``weights`` or ``weights.<name>`` for an unknown input or a weight that is not positive.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> asc.weighted_error(model, [measured]) < 1e-12
+    True
+    """
     lines = _lines(system, measured, band, weights, coherence_weighting)
     modal = _Modal.of(system) if any(line.length is not None for line in lines) else None
     if modal is not None:
         return float(np.sum(modal.residuals(lines, np.ones(np.shape(system.D), bool)) ** 2))
-    return _error(*(np.asarray(m, float) for m in (system.A, system.B, system.C, system.D)), lines)
+    return _error(*matrices(system), lines)
 
 
 def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
@@ -148,7 +185,7 @@ def refit_residues(system: ct.StateSpace, measured, band=None, weights: dict | N
     Alternates the problems for C (with the free D) and for B until the weighted error falls by
     less than the fraction ``tolerance`` in one pass, or ``iterations`` passes.
     """
-    a, b, c, d = (np.array(m, float) for m in (system.A, system.B, system.C, system.D))
+    a, b, c, d = (m.copy() for m in matrices(system))
     lines = _lines(system, measured, band, weights, coherence_weighting)
     free = _feedthrough(system, feedthrough)
     passes = _validate.integer_in(iterations, 1, 10**4, "iterations")
@@ -216,7 +253,7 @@ class _Modal:
 
     @classmethod
     def of(cls, system: ct.StateSpace) -> "_Modal | None":
-        a, b, c, d = (np.asarray(m, float) for m in (system.A, system.B, system.C, system.D))
+        a, b, c, d = matrices(system)
         poles, vectors = np.linalg.eig(a)
         if np.linalg.cond(vectors) > MAX_EIGENVECTOR_CONDITION:
             return None
@@ -359,6 +396,44 @@ def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | Non
 
 def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
           coherence_weighting: bool = True) -> ct.StateSpace:
-    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result."""
+    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The model to refit (the balanced truncation), stable.
+    measured : list or dict of FrequencyResponse
+        One response per excited input, on outputs of the model.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines (default: all but 0 Hz).
+    weights : dict of str to float, optional
+        Input → factor on its residuals, positive.
+    feedthrough : array_like of bool, optional
+        The (outputs × inputs) entries of D refitted (default: the nonzero ones).
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+
+    Returns
+    -------
+    control.StateSpace
+        The refitted model, in real modal form where stage 2 is kept.
+
+    Raises
+    ------
+    InputError
+        As :func:`weighted_error`; on ``feedthrough`` when not of D's shape.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> plant = asc.ShearBuilding([1.0], [0.4], [100.0]).state_space()  # 1.59 Hz, ζ = 0.02
+    >>> f = np.linspace(0.2, 5.0, 49)  # Hz
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 4]]  # to x1 (m per m/s²) and a1
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "a1"), f, h, np.ones(h.shape))
+    >>> model = asc.stack([asc.controller_canonical(asc.fit_column(measured, 2))])
+    >>> refitted = asc.refit(model, [measured])
+    >>> refitted.nstates, asc.weighted_error(refitted, [measured]) < 1e-12
+    (2, True)
+    """
     held = refit_residues(system, measured, band, weights, feedthrough, coherence_weighting)
     return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)

@@ -45,6 +45,7 @@ from aseismic.dissertation.chapter_3.seed import TABLES as SEED
 from aseismic.dissertation.study import result_name
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
+from aseismic.signals import index
 from aseismic.structures import GROUND_INPUT
 from aseismic.units import CM, CM_PER_S2, INCH, LBF
 
@@ -256,7 +257,7 @@ def tendon_figures(frequency_hz=None) -> dict[str, FigureSpec]:
     outputs = list(response.output_labels)
 
     def transfer(output: str) -> np.ndarray:
-        return np.asarray(response.complex)[outputs.index(output), 1, :]
+        return np.asarray(response.complex)[index(output, outputs, "output"), 1, :]
 
     g_au, g_fu, g_f0u = transfer("xp") / CM, transfer(FORCE), transfer("f0")
 

@@ -67,7 +67,7 @@ def spec() -> ExperimentSpec:
                                target=("u", targets[name]), ground_filter=ground, rolloff=TENDON_ROLLOFF)
                     for name in targets)
     identification = IdentificationPlan(fs=128.0, duration=800.0, band=(0.0, 50.0), command_rms=0.1,
-                                        poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
+                                        n_poles={GROUND_ACCELERATION: 6, "u": 11}, order=10, fit_band=(0.5, 50.0),
                                         csi=False)
     return ExperimentSpec(rig=rig, identification=identification, designs=designs, rule=LoopGainRule(above_hz=20.0),
                           test=BroadbandTest(rms=53.0 * INCH, band=TEST_BAND_HZ, channel="a3",

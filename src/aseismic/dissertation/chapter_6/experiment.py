@@ -42,7 +42,7 @@ def spec() -> ExperimentSpec:
     designs = (DesignSpec("Controller A", weights, measurements, target=("u", 0.057), ground_filter=ground),
                DesignSpec("Controller B", weights, measurements, target=("u", 0.055), rolloff=RollOff(35.0, 10.0),
                           ground_filter=ground))
-    identification = IdentificationPlan(band=(0.0, 100.0), poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
+    identification = IdentificationPlan(band=(0.0, 100.0), n_poles={GROUND_ACCELERATION: 10, "u": 14}, order=14,
                                         fit_band=(2.0, 80.0), csi=False)
     return ExperimentSpec(rig=notre_dame_amd(), identification=identification, designs=designs,
                           rule=LoopGainRule(above_hz=35.0), test=BroadbandTest(rms=76.0 * INCH, band=(0.0, 50.0),

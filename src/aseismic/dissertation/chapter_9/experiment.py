@@ -22,7 +22,7 @@ def identification_plan() -> IdentificationPlan:
         The plan, for :func:`~aseismic.lab.damper_structure.identify_structure`.
     """
     return IdentificationPlan(fs=512.0, duration=200.0, band=(0.0, 50.0), ground_rms=1.0, command_rms=0.01,
-                              averages=20, poles={GROUND_ACCELERATION: 6, "f": 6},
+                              averages=20, n_poles={GROUND_ACCELERATION: 6, "f": 6},
                               zeros={GROUND_ACCELERATION: {"x_p": 4}, "f": {"x_p": 4, "a1": 6, "a2": 6, "a3": 6}},
                               fit_band=(0.5, 30.0), order=6, csi=False,
                               force_column=True)
