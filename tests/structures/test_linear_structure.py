@@ -99,13 +99,15 @@ def test_uncontrolled_roof_peak_matches_modal_superposition(frame):
     motion = el_centro()
     ours = modal_response(structure.state_space(), motion, ["x_roof"])["x_roof"]
     reference = _newmark_modal_roof(structure, motion)
-    assert np.max(np.abs(ours)) == pytest.approx(np.max(np.abs(reference)), rel=5e-3)
-    assert np.max(np.abs(ours - reference)) < 5e-3 * np.max(np.abs(reference))
+    assert np.max(np.abs(ours)) == pytest.approx(np.max(np.abs(reference)), rel=5e-3)  # the acceptance
+    assert np.max(np.abs(ours - reference)) < 1e-4 * np.max(np.abs(reference))  # measured 1.0e-5: Newmark's step
 
 
 def test_viscous_dampers_between_named_dofs_match_the_state_space_reference(frame):
     """Dampers make the damping non-classical; the complex modes stay exact. Reference: the dense
-    state-space solution (scipy's lsim, first-order hold)."""
+    state-space solution (scipy's lsim, first-order hold). El Centro's first sample is not zero, so
+    this also holds the start from rest (a filter started as if the record stepped up from zero one
+    sample earlier was 0.1 % off)."""
     first, second = frame.floors[0], frame.floors[1]
     structure = _structure(frame).with_viscous_dampers({"d1": ((first, None), 2.0e7), "d2": ((second, first), 2.0e7)})
     system = structure.state_space()
@@ -118,7 +120,8 @@ def test_viscous_dampers_between_named_dofs_match_the_state_space_reference(fram
     _, reference, _ = scipy.signal.lsim(dense, motion.acceleration, times, interp=True)
     for column, name in enumerate(("x_roof", "f_d1")):
         peak = np.max(np.abs(reference[:, column]))
-        assert ours.peaks([name])[name] == pytest.approx(peak, rel=5e-3)
+        assert ours.peaks([name])[name] == pytest.approx(peak, rel=5e-3)  # the acceptance
+        np.testing.assert_allclose(ours[name], reference[:, column], atol=1e-9 * peak)  # both exact: 2e-13 measured
     def first_mode_damping(structure):
         modes = modal_properties(np.linalg.eigvals(structure.state_space().A))
         return modes.damping_ratio[np.argmin(modes.frequency_hz)]

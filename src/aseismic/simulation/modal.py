@@ -84,7 +84,10 @@ def modal_response(system, excitation, outputs=None) -> Response:
     projected = c @ vectors
     values = np.zeros((len(rows), record.size))
     for mode, lam in enumerate(decay):
-        coordinate = lfilter([drive[mode] * gamma1[mode], drive[mode] * gamma0[mode]], [1.0, -lam], record)
+        current, previous = drive[mode] * gamma1[mode], drive[mode] * gamma0[mode]
+        # from rest at the first sample: z[0] = 0 whatever the record's first value (lfilter's own
+        # start would take the record as stepping up from zero one sample before)
+        coordinate, _ = lfilter([current, previous], [1.0, -lam], record, zi=[-current * record[0]])
         values += np.real(np.outer(projected[:, mode], coordinate))
     values += np.outer(d, record)
     return Response(h * np.arange(record.size), dict(zip(names, values)), provenance={"method": "modal, exact"})
