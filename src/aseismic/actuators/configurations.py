@@ -25,7 +25,42 @@ from aseismic.structures import ShearBuilding
 def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
     """A shear building with the actuator braced under ``floor``: to the ground under floor 1
     (eq. 3.23), else to floor ``floor − 1``, which it pushes back; a higher floor's stroke is the
-    extra output ``d<floor>`` (the drift), its rate ``d<floor>_dot``."""
+    extra output ``d<floor>`` (the drift), its rate ``d<floor>_dot``.
+
+    The mechanism is ``M ẍ + C ẋ + K x = b f − M 1 ẍg`` with the building's M, C, K and
+    ``b = e_floor − e_(floor−1)`` (``b = e_1`` under floor 1): the actuator's force f (N) pushes
+    floor ``floor`` in the positive direction and the floor below back, and its stroke ``b'x`` is
+    ``x1`` (m) under floor 1, else the drift ``x_floor − x_(floor−1)``.
+
+    Parameters
+    ----------
+    building : ShearBuilding
+        The n-story building (kg, N·s/m, N/m).
+    floor : int
+        The floor (1-based, 1 ≤ floor ≤ n) the actuator pushes; default 1.
+
+    Returns
+    -------
+    Mechanism
+        Named ``<building.name>-active-bracing``, coordinates ``x1 … xn`` (m, relative to the
+        ground), stroke ``x1`` and rate ``v1`` under floor 1, else the extra outputs ``d<floor>``
+        (m) and ``d<floor>_dot`` (m/s).
+
+    Raises
+    ------
+    InputError
+        On ``building`` when it is not a :class:`~aseismic.structures.ShearBuilding`; on ``floor``
+        when it is not an integer in 1 … n.
+
+    Examples
+    --------
+    >>> from aseismic.structures import ShearBuilding, story_stiffness
+    >>> building = ShearBuilding(mass=[100.0, 100.0], damping=[[0.0, 0.0], [0.0, 0.0]],
+    ...                          stiffness=story_stiffness([2e5, 1e5]))
+    >>> braced = active_bracing(building, floor=2)
+    >>> braced.stroke, braced.force.tolist()  # the drift x2 − x1; f pushes floor 2 and floor 1 back
+    ('d2', [-1.0, 1.0])
+    """
     if not isinstance(building, ShearBuilding):
         raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
     coordinates = tuple(f"x{i}" for i in range(1, building.n + 1))
@@ -40,7 +75,34 @@ def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
 
 
 def building_alone(building: ShearBuilding) -> Mechanism:
-    """The shear building with the bracing removed: nothing pushes it (its ``f`` input is unused)."""
+    """The shear building with the bracing removed: nothing pushes it (its ``f`` input is unused).
+
+    ``M ẍ + C ẋ + K x = −M 1 ẍg``: the mechanism of :func:`active_bracing` under floor 1 with
+    ``b = 0``, its stroke ``x1`` and rate ``v1`` kept so that the models of
+    :mod:`aseismic.actuators` still build (the uncontrolled reference).
+
+    Parameters
+    ----------
+    building : ShearBuilding
+        The n-story building (kg, N·s/m, N/m).
+
+    Returns
+    -------
+    Mechanism
+        Named ``building.name``, coordinates ``x1 … xn`` (m), force direction zero.
+
+    Raises
+    ------
+    InputError
+        On ``building`` when it is not a :class:`~aseismic.structures.ShearBuilding`.
+
+    Examples
+    --------
+    >>> from aseismic.structures import ShearBuilding
+    >>> alone = building_alone(ShearBuilding(mass=[1000.0], damping=[[0.0]], stiffness=[[1.0e6]]))
+    >>> alone.force.tolist(), alone.natural_frequencies_hz().round(3).tolist()  # Hz
+    ([0.0], [5.033])
+    """
     bracing = active_bracing(building)
     return Mechanism(building.name, bracing.coordinates, bracing.mass, bracing.damping, bracing.stiffness,
                      np.zeros(building.n), stroke="x1", stroke_rate="v1")
@@ -52,7 +114,47 @@ class Tendon:
 
     ``mass`` m, ``damping`` c, ``stiffness`` k of the building; ``angle`` θ (rad) of the tendons;
     ``tendon_stiffness`` k0 and ``tendon_damping`` c0 of all tendons together; ``frame_mass`` m0 of
-    the frame and the actuator's rod and piston.
+    the frame and the actuator's rod and piston. The tendons stretch by ``s = xp + x1 cos θ`` and
+    pull with ``f0 = k0 s + c0 ṡ``; :meth:`mechanism` gives eqs. 3.33–3.34,
+
+        m0 ẍp + f0 = f − m0 ẍg,    m ẍ1 + c ẋ1 + k x1 + f0 cos θ = −m ẍg,
+
+    the actuator's force f pushing the frame (stroke xp); :meth:`grounded` the building with the
+    tendons fixed to the ground, ``m ẍ1 + (c + c0 cos²θ) ẋ1 + (k + k0 cos²θ) x1 = −m ẍg``.
+
+    Parameters
+    ----------
+    mass : float
+        m (kg), positive.
+    damping : float
+        c (N·s/m), ≥ 0.
+    stiffness : float
+        k (N/m), positive.
+    angle : float
+        θ (rad), 0 ≤ θ < π/2: the tendons' angle to the horizontal.
+    tendon_stiffness : float
+        k0 (N/m) of all tendons together, positive.
+    tendon_damping : float
+        c0 (N·s/m) of all tendons together, ≥ 0.
+    frame_mass : float
+        m0 (kg): the frame, the actuator's rod and piston, positive.
+
+    Raises
+    ------
+    InputError
+        Naming the field: ``mass``, ``stiffness``, ``tendon_stiffness`` or ``frame_mass`` when not
+        positive, ``damping`` or ``tendon_damping`` when negative, ``angle`` when outside [0, π/2)
+        (an :class:`~aseismic.errors.InputTypeError` where a field is not a number).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> tendon = Tendon(mass=100.0, damping=50.0, stiffness=1e5, angle=np.radians(36.0),
+    ...                 tendon_stiffness=2e5, tendon_damping=0.0, frame_mass=5.0)
+    >>> tendon.mechanism().coordinates, tendon.mechanism().outputs["f0"][0].round(3).tolist()  # N/m per (xp, x1)
+    (('xp', 'x1'), [200000.0, 161803.399])
+    >>> round(float(tendon.grounded().stiffness[0, 0]))  # k + k0 cos²θ (N/m)
+    230902
     """
 
     mass: float

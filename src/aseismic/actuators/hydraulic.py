@@ -48,7 +48,31 @@ def _law_closed_around(law, a, force_input, stroke, rate) -> tuple[np.ndarray, n
 
 
 class ForceLaw(NamedTuple):
-    """Coefficients of a linear law in the command u, stroke x, stroke rate ẋ and force f."""
+    """Coefficients of a linear law in the command u, stroke x, stroke rate ẋ and force f:
+    ``y = command · u + displacement · x + velocity · ẋ + force · f``.
+
+    :meth:`HydraulicActuator.force_rate` and :meth:`ClosedLoopActuator.force_rate` give ``y = ḟ``
+    (eq. 3.7 with the servo loop closed; each coefficient in N/s per unit of its variable);
+    the ``incompressible_force`` methods give ``y = f`` (Model 2, eq. 3.28; ``force`` is then 0).
+    The command u is in V for a :class:`HydraulicActuator`, in m for a :class:`ClosedLoopActuator`.
+
+    Parameters
+    ----------
+    command : float
+        Per unit of u: N/(s·V) or N/V for a hydraulic actuator, N/(s·m) or N/m for a closed-loop one.
+    displacement : float
+        Per unit of the stroke x: N/(s·m) in ḟ, N/m in f.
+    velocity : float
+        Per unit of the stroke rate ẋ: N/m in ḟ, N·s/m in f.
+    force : float
+        Per unit of f: 1/s in ḟ (−1/τ without force feedback), 0 in f.
+
+    Examples
+    --------
+    >>> law = ForceLaw(command=1e8, displacement=-1e8, velocity=0.0, force=-100.0)
+    >>> law.force, law._fields
+    (-100.0, ('command', 'displacement', 'velocity', 'force'))
+    """
 
     command: float
     displacement: float
@@ -377,10 +401,32 @@ class HydraulicActuator:
 @dataclass(frozen=True)
 class ClosedLoopActuator:
     """An actuator under unity position control, by its closed-loop constants (SI units):
-    ``time_constant`` · ḟ = ``stiffness`` · (u − x) − ``damping`` · ẋ − f, the command u in m.
+    ``time_constant`` · ḟ = ``stiffness`` · (u − x) − ``damping`` · ẋ − f, the command u in m
+    (eq. 3.25 divided by 2βk_c/V).
 
     A :class:`HydraulicActuator` with η = δ = 0 and α = 1 V/m is one with stiffness γ k_q A/k_c,
     time constant V/(2βk_c) and damping A²/k_c; here the damping may also be 0.
+
+    Parameters
+    ----------
+    stiffness : float
+        K = γ k_q A/k_c (N/m): the force per metre of command u − x the loop settles to, positive.
+    time_constant : float
+        τ = V/(2βk_c) (s), positive.
+    damping : float
+        C_a = A²/k_c (N·s/m): the natural velocity feedback, ≥ 0.
+
+    Raises
+    ------
+    InputError
+        On ``stiffness`` or ``time_constant`` when not positive, on ``damping`` when negative (an
+        :class:`~aseismic.errors.InputTypeError` where one is not a number).
+
+    Examples
+    --------
+    >>> act = ClosedLoopActuator(stiffness=1e6, time_constant=0.01, damping=2e3)
+    >>> act.force_rate()  # ḟ = (K (u − x) − C_a ẋ − f)/τ
+    ForceLaw(command=100000000.0, displacement=-100000000.0, velocity=-200000.0, force=-100.0)
     """
 
     stiffness: float
