@@ -17,8 +17,7 @@ import aseismic as asc
 # servo-hydraulic actuator and mass driver, the laboratory), with the other names of the files they
 # rewrite (actuators/hydraulic.py, actuators/configurations.py, digital/loop.py); the lead closes
 # this set after merging.
-PENDING = {"ClosedLoopRun", "ControllerRun", "Response", "run_closed_loop", "simulate", "DiscretePlant",
-           *asc._PUBLIC["aseismic.lab"]}
+PENDING = {*asc._PUBLIC["aseismic.lab"]}
 
 INDEX = Path(__file__).parents[1] / "docs" / "api" / "index.rst"
 # classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own; the

@@ -77,9 +77,35 @@ class ControllerArrays:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class ControllerRun:
-    """A run over a record: the ``commands`` issued (output name → array at the loop rate), the
-    ``measurements`` as converted (input name → array), the monitor's ``events``, the sample at which
-    it tripped (None: never) and the rms of each measurement."""
+    """A run over a record (:meth:`DigitalController.run`): the ``commands`` issued (output name →
+    array at the loop rate), the ``measurements`` as converted (input name → array), the monitor's
+    ``events``, the sample at which it tripped (None: never) and the rms of each measurement.
+
+    Parameters
+    ----------
+    fs : float
+        The loop rate (Hz): every array holds one value per sample, 1/fs s apart.
+    commands : dict of str to numpy.ndarray
+        Output name → the commands issued (the output's unit, SI; after the D/A converter and the
+        latency pipe, 0 from the trip on).
+    measurements : dict of str to numpy.ndarray
+        Input name → the measurements as the A/D converters gave them (the input's unit, SI).
+    events : tuple of Event
+        What tripped the supervisory monitor since the controller's reset (empty: nothing).
+    tripped_at : int or None
+        The sample (counted from the reset) of the first event; None: never tripped.
+    rms : dict of str to float
+        Input name → the rms of the converted measurements since the reset (the input's unit).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import control as ct
+    >>> dsp = DigitalController(ct.ss([], [], [], [[-2.0]], inputs=["a1"], outputs=["u"]), fs=100.0)
+    >>> run = dsp.run({"a1": np.array([0.0, 1.0, 0.5])})  # u = −2 a1, a static gain
+    >>> run.fs, run.commands["u"].tolist(), run.tripped_at
+    (100.0, [0.0, -2.0, -1.0], None)
+    """
 
     fs: float
     commands: dict[str, np.ndarray]

@@ -48,7 +48,57 @@ class DiscretePlant:
     ``bu`` advance the state, ``cy``, ``dyw``, ``dyh`` give the controller's inputs, ``co``,
     ``dow``, ``doh``, ``dou`` the recorded outputs. Each is a finite 2-D array (kept as contiguous
     float64); their numbers of states, exogenous inputs, commands, controller inputs and recorded
-    outputs must agree."""
+    outputs must agree.
+
+    At sample k, with ``w_k`` the exogenous samples, ``h_k`` the command issued at the previous
+    sample and ``u_k`` the one issued now::
+
+        y_k     = Cy z_k + Dyw w_k + Dyh h_k
+        out_k   = Co z_k + Dow w_k + Doh h_k + Dou u_k
+        z_{k+1} = A z_k + Bw w_k + Bh h_k + Bu u_k
+
+    Every signal is in its own SI unit (the matrices carry the units between them); a plant with
+    nothing of a kind (no states, no exogenous input) has matrices with zero rows or columns.
+
+    Parameters
+    ----------
+    a : array_like, shape (states, states)
+        A: the state over one controller period.
+    bw : array_like, shape (states, exogenous)
+        Bw: what the exogenous samples w_k (a drive, the ground) add to the next state.
+    bh : array_like, shape (states, commands)
+        Bh: what the previous sample's command h_k adds (a hold's fraction of a period of latency).
+    bu : array_like, shape (states, commands)
+        Bu: what the command u_k issued now adds.
+    cy : array_like, shape (inputs, states)
+        Cy: the controller's inputs y_k from the state.
+    dyw : array_like, shape (inputs, exogenous)
+        Dyw: from the exogenous samples.
+    dyh : array_like, shape (inputs, commands)
+        Dyh: from the previous command.
+    co : array_like, shape (outputs, states)
+        Co: the recorded outputs from the state.
+    dow : array_like, shape (outputs, exogenous)
+        Dow: from the exogenous samples.
+    doh : array_like, shape (outputs, commands)
+        Doh: from the previous command.
+    dou : array_like, shape (outputs, commands)
+        Dou: from the command issued now.
+
+    Raises
+    ------
+    InputError
+        On the matrix (``a``, ``bw``, …) that is not finite and two-dimensional, or whose number of
+        states, exogenous inputs, commands, inputs or outputs differs from the others' (an
+        :class:`~aseismic.errors.InputTypeError` where it is not numeric).
+
+    Examples
+    --------
+    >>> plant = DiscretePlant(a=[[0.5]], bw=[[1.0]], bh=[[0.0]], bu=[[1.0]], cy=[[1.0]], dyw=[[0.0]],
+    ...                       dyh=[[0.0]], co=[[1.0]], dow=[[0.0]], doh=[[0.0]], dou=[[0.0]])
+    >>> plant.sizes
+    {'states': 1, 'exogenous': 1, 'commands': 1, 'inputs': 1, 'outputs': 1}
+    """
 
     a: np.ndarray
     bw: np.ndarray
@@ -84,7 +134,29 @@ class DiscretePlant:
 class ClosedLoopRun:
     """A run of :func:`run_closed_loop`, a row per sample: the ``commands`` issued (a column per
     controller output), the recorded ``outputs``, the controller's inputs as its A/D converters gave
-    them (``converted``); the monitor's ``events`` and the sample that tripped it (None: never)."""
+    them (``converted``); the monitor's ``events`` and the sample that tripped it (None: never).
+
+    Parameters
+    ----------
+    commands : numpy.ndarray, shape (samples, commands)
+        The commands u_k issued at each sample (each in its controller output's unit; 0 from the
+        trip on, and everywhere without a controller).
+    outputs : numpy.ndarray, shape (samples, outputs)
+        The recorded outputs out_k (their SI units).
+    converted : numpy.ndarray, shape (samples, inputs)
+        The controller's inputs, ``gains · y_k`` through the A/D converters (quantized, clipped).
+    events : tuple of Event
+        What tripped the supervisory monitor (empty: nothing, or no controller).
+    tripped_at : int or None
+        The sample (from 0) at which the monitor tripped; None: never.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> run = ClosedLoopRun(np.zeros((2, 1)), np.ones((2, 1)), np.ones((2, 1)), (), None)
+    >>> run.outputs.shape, run.tripped_at
+    ((2, 1), None)
+    """
 
     commands: np.ndarray
     outputs: np.ndarray
@@ -99,8 +171,55 @@ def run_closed_loop(controller: DigitalController | None, plant: DiscretePlant, 
     over the rows of ``exogenous`` (samples × the plant's exogenous inputs); ``gains`` (one per
     controller input, default 1) scale y to what the DSP reads. Without a controller the command is
     0. The controller's runtime is left as :meth:`DigitalController.step_values` would leave it.
-    Raises SimulationError where a command is not finite or beyond ``_kernels.DIVERGED``, or a
-    plant state not finite or beyond ``aseismic._validate.DIVERGENCE_LIMIT``."""
+
+    Each sample is the recursion of the module docstring: ``y_k = Cy z_k + Dyw w_k + Dyh h_k``;
+    the DSP's sample on ``gains · y_k`` (A/D, monitor, ``v = C x + D y`` of eqs. 2.48–2.49, D/A,
+    latch, latency pipe) issues u_k; ``out_k = Co z_k + Dow w_k + Doh h_k + Dou u_k``;
+    ``z_{k+1} = A z_k + Bw w_k + Bh h_k + Bu u_k``; h_{k+1} = u_k. It is exact at the samples for
+    a plant discretized with the controller's hold, so it does no time stepping of its own.
+
+    Parameters
+    ----------
+    controller : DigitalController or None
+        The controller, its inputs and outputs as many as the plant's controller inputs and commands;
+        None: the command is 0 (the plant in open loop).
+    plant : DiscretePlant
+        The plant at the controller's period.
+    exogenous : array_like, shape (samples, exogenous)
+        One row of exogenous samples w_k per controller sample (their SI units).
+    gains : array_like, shape (inputs,), optional
+        What each controller input y is multiplied by before the A/D converter (the DSP's unit per
+        the input's SI unit, e.g. V/(m/s²)); default 1.
+
+    Returns
+    -------
+    ClosedLoopRun
+        The commands, recorded outputs and converted inputs at every sample, and the monitor's events.
+
+    Raises
+    ------
+    InputError
+        On ``plant`` when it is not a :class:`DiscretePlant`; on ``controller`` when it is not a
+        :class:`DigitalController` (or None) or its inputs and outputs do not match the plant's; on
+        ``exogenous`` when not finite, two-dimensional and of the plant's exogenous inputs; on
+        ``gains`` when not one finite value per controller input.
+    SimulationError
+        On ``controller`` where a command is not finite or beyond ``_kernels.DIVERGED`` (1e6 in
+        its unit), or a plant state not finite or beyond ``aseismic._validate.DIVERGENCE_LIMIT``.
+
+    Examples
+    --------
+    A proportional controller u = −2 y around ``z_{k+1} = 0.5 z_k + w_k + u_k``, y = out = z,
+    kicked by w_0 = 1:
+
+    >>> import control as ct
+    >>> plant = DiscretePlant(a=[[0.5]], bw=[[1.0]], bh=[[0.0]], bu=[[1.0]], cy=[[1.0]], dyw=[[0.0]],
+    ...                       dyh=[[0.0]], co=[[1.0]], dow=[[0.0]], doh=[[0.0]], dou=[[0.0]])
+    >>> dsp = DigitalController(ct.ss([], [], [], [[-2.0]], inputs=["y"], outputs=["u"]), fs=100.0)
+    >>> run = run_closed_loop(dsp, plant, [[1.0], [0.0], [0.0]])
+    >>> run.outputs[:, 0].tolist(), run.commands[:, 0].tolist()  # z_{k+1} = (0.5 − 2) z_k
+    ([0.0, 1.0, -1.5], [0.0, -2.0, 3.0])
+    """
     sizes, samples, scale = _checked(controller, plant, exogenous, gains)
     if controller is not None:
         controller.reset()

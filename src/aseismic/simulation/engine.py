@@ -383,6 +383,84 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     number of steps); ``duration``: s, default the record's.
 
     Returns every plant output, each device's force and command, and the controller's demands.
+
+    The plant ``ẋ = A x + B u``, ``y = C x + D u`` is propagated exactly over each step with its
+    inputs varying linearly (first-order hold: ``x(t+h) = Φ x(t) + Γ0 u(t) + Γ1 (u(t+h) − u(t))``),
+    ``u = [ẍg, device forces, direct inputs]``, the record interpolated linearly at the steps. Each
+    device's force ``f = F(q, x, ẋ, v)`` and internal states follow its model
+    (:mod:`aseismic.devices`), advanced by RK4 on as many sub-steps as its stiffness needs, in a
+    predictor–corrector with the plant. The controller samples every ``T/step`` steps, runs
+    eqs. 2.48–2.49, ``x_c(k+1) = A_c x_c(k) + B_c y(k)``, demands ``C_c x_c(k) + D_c y(k)``, on the
+    measurements y (plus the sensor noise), and holds its demands (zero-order hold) to the next
+    sample; each device's command law turns them into its voltage.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A continuous-time system with named inputs and outputs (SI: m, m/s, m/s², N).
+    excitation : GroundMotion
+        The record driving ``excitation_input`` (m/s²).
+    excitation_input : str
+        The plant input the record drives; default ``"xg_dd"``.
+    devices : list of PlacedDevice
+        The nonlinear devices (their forces in N, commands in V), each on its own plant input.
+    controller : DigitalController, optional
+        The controller (its inputs plant outputs or device-force inputs, its outputs the demands);
+        matrices only (:attr:`~aseismic.digital.DigitalController.has_hardware` False), its period a
+        whole number of steps (:func:`step_for_rate`). None: no controller.
+    direct : dict of str to str, optional
+        Plant input → the controller output that drives it directly (an ideal actuator, the demand's
+        unit that of the input, e.g. N).
+    sensor_noise : dict of str to float, optional
+        Controller input → the rms of the Gaussian white noise added to it at each sample (its unit).
+    seed : int
+        Seed of the sensor noise's generator; default 0.
+    step : float
+        The integration step h (s); default 2e-4.
+    output_rate : float
+        The rate the histories are recorded at (Hz, a whole number of steps per record); default 1000.
+    duration : float, optional
+        The run's length (s); default the record's.
+
+    Returns
+    -------
+    Response
+        At ``output_rate`` from t = 0: every plant output, each device's force (its plant input's
+        name, N) and command (``<input>_command``, V), each direct input and the controller's
+        demands; the provenance holds the record's name, the step, the seed and the steps per
+        controller sample.
+
+    Raises
+    ------
+    InputError
+        Naming the field: ``plant`` (not a continuous ``StateSpace``), ``excitation`` (not a
+        ``GroundMotion``), ``devices`` (not a list of :class:`PlacedDevice`, an input driven twice, a
+        displacement or velocity that depends directly on a plant input), ``plant inputs`` or
+        ``controller inputs`` (an unknown signal), ``controller`` (not a matrices-only
+        ``DigitalController``), ``controller.fs`` (a period that is not a whole number of steps, or
+        fewer than 2 samples in the run), ``direct``, ``law.demand`` (an unknown demand),
+        ``sensor_noise``, ``step``, ``output_rate`` and ``duration`` (out of range).
+    SimulationError
+        On ``duration`` for a run beyond the step or memory limit (``ASEISMIC_MAX_STEPS``,
+        ``ASEISMIC_MAX_MEMORY_GB``); on ``devices`` (estimated before the run, beyond
+        ``ASEISMIC_MAX_TOTAL_SUBSTEPS`` in all) or ``devices[i].model`` (beyond
+        ``ASEISMIC_MAX_SUBSTEPS`` in one step) for a device too stiff to integrate; on ``plant``, ``direct`` or
+        ``devices[i]`` for a state or input that diverged.
+
+    Examples
+    --------
+    A 5 Hz single-story building (kg, N·s/m, N/m) under the first 5 s of El Centro, then with a
+    1 kHz controller pushing ``f = 2000 v1`` (N) through an ideal actuator under floor 1:
+
+    >>> import control as ct
+    >>> from aseismic.structures import ShearBuilding
+    >>> from aseismic.excitation import el_centro
+    >>> plant = ShearBuilding(mass=[1000.0], damping=[[2000.0]], stiffness=[[1.0e6]]).state_space({"f": 1})
+    >>> bare = simulate(plant, el_centro(), duration=5.0)
+    >>> dsp = DigitalController(ct.ss([], [], [], [[2000.0]], inputs=["v1"], outputs=["fc"]), fs=1000.0)
+    >>> damped = simulate(plant, el_centro(), controller=dsp, direct={"f": "fc"}, duration=5.0)
+    >>> round(bare.peaks(["x1"])["x1"] * 100, 3), round(damped.peaks(["x1"])["x1"] * 100, 3)  # cm
+    (0.737, 0.575)
     """
     with single_threaded_blas():  # OpenBLAS workers left spinning would slow the integrator below
         loop = assemble(plant, excitation, excitation_input=excitation_input, devices=devices,

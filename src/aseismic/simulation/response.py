@@ -11,7 +11,29 @@ from aseismic.errors import InputError
 
 @dataclass(frozen=True)
 class Response:
-    """Time histories of a simulation: ``time`` (s) and ``channels`` (name → array, SI)."""
+    """Time histories of a simulation: ``time`` (s) and ``channels`` (name → array, SI).
+
+    ``response[name]`` is a channel (an :class:`~aseismic.errors.InputError` on ``channel`` for a
+    name it lacks); :meth:`peaks` gives ``max |x(t)|`` and :meth:`rms` ``sqrt(mean x(t)²)`` of
+    each channel over the samples.
+
+    Parameters
+    ----------
+    time : numpy.ndarray, shape (samples,)
+        The recorded instants (s), from 0.
+    channels : dict of str to numpy.ndarray
+        Channel name → its values at ``time``, each in its SI unit (m, m/s, m/s², N; V for a
+        device's ``<input>_command``).
+    provenance : dict, optional
+        How the run was made (the excitation's name, the step, the seed, …); default empty.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> response = Response(np.arange(3) * 0.01, {"x1": np.array([0.0, -0.02, 0.01])})  # s, m
+    >>> response.peaks(), round(response.rms()["x1"], 6)
+    ({'x1': 0.02}, 0.01291)
+    """
 
     time: np.ndarray
     channels: dict[str, np.ndarray]
