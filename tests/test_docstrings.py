@@ -13,12 +13,6 @@ from numpydoc.docscrape import ClassDoc, FunctionDoc
 
 import aseismic as asc
 
-# Being rewritten by the other parts of issue 20 (the one controller type and the one loop, the
-# servo-hydraulic actuator and mass driver, the laboratory), with the other names of the files they
-# rewrite (actuators/hydraulic.py, actuators/configurations.py, digital/loop.py); the lead closes
-# this set after merging.
-PENDING = {*asc._PUBLIC["aseismic.lab"]}
-
 INDEX = Path(__file__).parents[1] / "docs" / "api" / "index.rst"
 # classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own; the
 # dissertation's names (``seed_*``) are not the toolkit's
@@ -47,14 +41,9 @@ def _problems(name: str) -> list[str]:
     return problems + ([f"Parameters does not name {undocumented}"] if undocumented else [])
 
 
-@pytest.mark.parametrize("name", [name for name in CALLABLES if name not in PENDING])
+@pytest.mark.parametrize("name", CALLABLES)
 def test_the_docstring_has_its_sections_and_names_every_argument(name):
     assert not _problems(name), f"asc.{name}: {'; '.join(_problems(name))}"
-
-
-def test_the_pending_names_are_exported():
-    """A name that left ``asc`` must leave PENDING too."""
-    assert PENDING <= set(CALLABLES)
 
 
 def test_the_reference_lists_every_exported_name():

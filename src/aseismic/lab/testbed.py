@@ -47,6 +47,42 @@ def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float 
 
     Inputs ``xg_dd`` (m/s²) and ``u`` (m); outputs those of ``building.state_space`` (``x_i, v_i,
     d_i, d_i_dot, a_i``) and ``f`` (N); states ``x_i, v_i, f``.
+
+    Parameters
+    ----------
+    building : ShearBuilding
+        The n-story building (kg, N·s/m, N/m).
+    floor : int
+        The floor (1-based) the actuator pushes, from the floor below (the ground for 1); default 1.
+    stiffness : float
+        The closed loop's stiffness ``A k_q γ / k_c`` (N/m), positive; default 1e5.
+    time_constant : float
+        τ (s), positive; default 0.01.
+    damping : float
+        The natural velocity feedback ``A²/k_c`` (N·s/m), ≥ 0; default 1.5e3.
+
+    Returns
+    -------
+    control.StateSpace
+        Model 1 of :mod:`aseismic.actuators` (:func:`~aseismic.actuators.model_1` of
+        :func:`~aseismic.actuators.active_bracing` and a
+        :class:`~aseismic.actuators.ClosedLoopActuator`), named ``<building.name>+actuator``.
+
+    Raises
+    ------
+    InputError
+        On ``building`` when it is not a ShearBuilding, ``floor`` when not an integer in 1 … n,
+        ``stiffness`` or ``time_constant`` when not positive, ``damping`` when negative.
+
+    Examples
+    --------
+    >>> import control as ct
+    >>> from aseismic.structures import ShearBuilding
+    >>> plant = csi_bracing_plant(ShearBuilding(mass=[1000.0], damping=[[2000.0]], stiffness=[[1.0e6]]))
+    >>> plant.input_labels, plant.state_labels
+    (['xg_dd', 'u'], ['x1', 'v1', 'f'])
+    >>> round(float(ct.dcgain(plant[["f"], ["u"]])))  # N/m: the loop's 1e5 in series with the story's 1e6
+    90909
     """
     actuator = ClosedLoopActuator(stiffness, time_constant, damping)
     model = model_1(_with_drifts(active_bracing(building, floor), building), actuator)
@@ -67,7 +103,42 @@ def _with_drifts(mechanism: Mechanism, building: ShearBuilding) -> Mechanism:
 
 def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     """Steady-state periodic response of the single-input ``system`` to the periodic ``signal``
-    sampled at ``fs``: ``irfft(G(j w_k) rfft(signal))``, one row per output."""
+    sampled at ``fs``: ``irfft(G(j w_k) rfft(signal))``, one row per output.
+
+    ``G(jω) = C (jωI − A)⁻¹ B + D`` at each line ``ω_k = 2π k fs/N`` of the N-sample period (the
+    lines where the signal's transform is 0 are skipped): the response the system settles to when
+    the signal repeats forever, with no start-up transient.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A continuous, asymptotically stable system with one input.
+    signal : array_like of float, shape (N,)
+        One period of the input (its unit), at least two samples.
+    fs : float
+        The sampling rate (Hz), positive.
+
+    Returns
+    -------
+    numpy.ndarray, shape (outputs, N)
+        Each output (its unit) at the signal's samples.
+
+    Raises
+    ------
+    InputError
+        On ``system`` when it has more than one input or is not asymptotically stable; on ``signal``
+        when not finite and one-dimensional with two samples or more; on ``fs`` when not positive.
+
+    Examples
+    --------
+    A 1 Hz sine through the lag 10/(s + 10): amplitude ``1/√(1 + (2π/10)²)``.
+
+    >>> import numpy as np
+    >>> lag = ct.ss([[-10.0]], [[10.0]], [[1.0]], [[0.0]])
+    >>> y = periodic_response(lag, np.sin(2 * np.pi * np.arange(100) / 100.0), 100.0)
+    >>> y.shape, round(float(np.abs(y).max()), 3)
+    ((1, 100), 0.847)
+    """
     if system.ninputs != 1:
         raise InputError(f"must have one input, has {system.ninputs}", field="system")
     rate = _validate.positive(fs, "fs")
@@ -162,6 +233,65 @@ def shake_table_test(plant: ct.StateSpace, excited: str, outputs, duration: floa
     filter (:func:`held_response`; sensor noise white to ``fs/2``; ``oversample``, ``antialias``
     and ``skew`` do not apply): the H1 estimate then reads the plant times
     :func:`~aseismic.measure.transfer.hold_factor`.
+
+    The response is exact: the periodic steady state of the noise record (:func:`periodic_response`,
+    each line times G(jω)) or, held, of its zero-order-hold equivalent (:func:`held_response`).
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A stable continuous system with named inputs and outputs (SI).
+    excited : str
+        The input driven (recorded under its own name).
+    outputs : sequence of str
+        The outputs recorded.
+    duration : float
+        The test's length (s).
+    fs : float
+        The recording rate (Hz), positive.
+    rms : float
+        The drive's root mean square (the input's unit, e.g. m/s² or m), positive.
+    band : tuple of float
+        ``(f_lo, f_hi)`` (Hz) of the drive.
+    seed : int
+        Sets every random draw (drive and sensor noise), 0 ≤ seed < 2**63.
+    noise : float
+        Each channel's sensor noise rms as a fraction of the channel's rms, ≥ 0; default 0.01.
+    bits : int or None
+        The converters' bits (None: no quantization); default 16.
+    oversample : int
+        The analog signals' rate in multiples of ``fs``, 1 to 64; default 4.
+    antialias : AntiAliasFilter, optional
+        The filter before the converters; default ``AntiAliasFilter(0.4 * fs)``.
+    skew : float
+        The delay between converting consecutive channels (s), ≥ 0; default 0.
+    name : str, optional
+        The record's name; default ``"<excited>-test"``.
+    hold : {"none", "zoh"}
+        The input's hold; default ``"none"``.
+
+    Returns
+    -------
+    TestRecord
+        At ``fs``: the channel ``excited`` (the excited input) and each of ``outputs``.
+
+    Raises
+    ------
+    InputError
+        On ``hold`` when not one of ``"none"``, ``"zoh"``; on ``excited`` or ``outputs`` for a name
+        the plant lacks; on ``oversample``, ``fs``, ``noise`` or ``seed`` when out of range; from
+        :func:`~aseismic.excitation.band_limited_white_noise` (``duration``, ``rms``, ``band``),
+        :func:`periodic_response` (``system``, not stable) and
+        :func:`~aseismic.measure.acquisition.acquire` (``skew``, the filter's fields).
+
+    Examples
+    --------
+    >>> from aseismic.structures import ShearBuilding
+    >>> plant = csi_bracing_plant(ShearBuilding(mass=[1000.0], damping=[[2000.0]], stiffness=[[1.0e6]]))
+    >>> record = shake_table_test(plant, "xg_dd", ["a1", "f"], duration=4.0, fs=200.0, rms=1.0,
+    ...                           band=(0.5, 50.0), seed=3)
+    >>> record.fs, sorted(record.channels), len(record)  # Hz, 4 s of samples
+    (200.0, ['a1', 'f', 'xg_dd'], 800)
     """
     if hold not in HOLDS:
         raise InputError(f"must be one of {list(HOLDS)}, got {hold!r}", field="hold")
