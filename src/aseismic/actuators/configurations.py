@@ -262,9 +262,11 @@ class MassDriver:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_mass_driver, seed_mass_driver_building
-        >>> seed_mass_driver().mechanism(seed_mass_driver_building()).stroke
-        'xp'
+        >>> from aseismic.structures import ShearBuilding
+        >>> building = ShearBuilding([[250.0]], [[50.0]], [[5e5]])
+        >>> mechanism = MassDriver(moving_mass=5.0, stiffness=2e3).mechanism(building)
+        >>> mechanism.stroke, mechanism.mass.diagonal().tolist()  # kg: the floor, the moving mass
+        ('xp', [250.0, 5.0])
         """
         if not isinstance(building, ShearBuilding):
             raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")

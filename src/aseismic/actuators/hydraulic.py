@@ -127,8 +127,8 @@ class HydraulicActuator:
 
     Examples
     --------
-    >>> from aseismic.actuators import seed_actuator
-    >>> a = seed_actuator()
+    >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+    ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
     >>> round(a.time_constant, 4), round(a.force_gain)  # τ (s) and K_f (N/V) of eqs. 3.21-3.22
     (0.015, 55603)
     """
@@ -227,8 +227,8 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> a = seed_actuator()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
         >>> round(a.with_sensor_gain(2 * a.position_feedback).velocity_damping / a.velocity_damping, 12)
         2.0
         """
@@ -283,8 +283,9 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> law = seed_actuator().force_rate()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
+        >>> law = a.force_rate()
         >>> round(-1.0 / law.force, 4)  # τ (s), no force feedback
         0.015
         """
@@ -316,8 +317,8 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> a = seed_actuator()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
         >>> round(a.incompressible_force().command / (a.force_gain * a.gain), 12)  # f = K_f γ u at rest
         1.0
         """
@@ -353,9 +354,9 @@ class HydraulicActuator:
         Examples
         --------
         >>> import numpy as np
-        >>> from aseismic.actuators import seed_actuator
-        >>> a, b, states = seed_actuator().close_around(np.zeros((2, 2)), np.zeros(2), np.eye(2)[0],
-        ...                                              np.eye(2)[1])
+        >>> actuator = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
+        >>> a, b, states = actuator.close_around(np.zeros((2, 2)), np.zeros(2), np.eye(2)[0], np.eye(2)[1])
         >>> states, a.shape
         (['f'], (3, 3))
         """
