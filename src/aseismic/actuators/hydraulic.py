@@ -48,7 +48,31 @@ def _law_closed_around(law, a, force_input, stroke, rate) -> tuple[np.ndarray, n
 
 
 class ForceLaw(NamedTuple):
-    """Coefficients of a linear law in the command u, stroke x, stroke rate ẋ and force f."""
+    """Coefficients of a linear law in the command u, stroke x, stroke rate ẋ and force f:
+    ``y = command · u + displacement · x + velocity · ẋ + force · f``.
+
+    :meth:`HydraulicActuator.force_rate` and :meth:`ClosedLoopActuator.force_rate` give ``y = ḟ``
+    (eq. 3.7 with the servo loop closed; each coefficient in N/s per unit of its variable);
+    the ``incompressible_force`` methods give ``y = f`` (Model 2, eq. 3.28; ``force`` is then 0).
+    The command u is in V for a :class:`HydraulicActuator`, in m for a :class:`ClosedLoopActuator`.
+
+    Parameters
+    ----------
+    command : float
+        Per unit of u: N/(s·V) or N/V for a hydraulic actuator, N/(s·m) or N/m for a closed-loop one.
+    displacement : float
+        Per unit of the stroke x: N/(s·m) in ḟ, N/m in f.
+    velocity : float
+        Per unit of the stroke rate ẋ: N/m in ḟ, N·s/m in f.
+    force : float
+        Per unit of f: 1/s in ḟ (−1/τ without force feedback), 0 in f.
+
+    Examples
+    --------
+    >>> law = ForceLaw(command=1e8, displacement=-1e8, velocity=0.0, force=-100.0)
+    >>> law.force, law._fields
+    (-100.0, ('command', 'displacement', 'velocity', 'force'))
+    """
 
     command: float
     displacement: float
@@ -103,8 +127,8 @@ class HydraulicActuator:
 
     Examples
     --------
-    >>> from aseismic.actuators import seed_actuator
-    >>> a = seed_actuator()
+    >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+    ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
     >>> round(a.time_constant, 4), round(a.force_gain)  # τ (s) and K_f (N/V) of eqs. 3.21-3.22
     (0.015, 55603)
     """
@@ -203,8 +227,8 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> a = seed_actuator()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
         >>> round(a.with_sensor_gain(2 * a.position_feedback).velocity_damping / a.velocity_damping, 12)
         2.0
         """
@@ -259,8 +283,9 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> law = seed_actuator().force_rate()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
+        >>> law = a.force_rate()
         >>> round(-1.0 / law.force, 4)  # τ (s), no force feedback
         0.015
         """
@@ -292,8 +317,8 @@ class HydraulicActuator:
 
         Examples
         --------
-        >>> from aseismic.actuators import seed_actuator
-        >>> a = seed_actuator()
+        >>> a = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
         >>> round(a.incompressible_force().command / (a.force_gain * a.gain), 12)  # f = K_f γ u at rest
         1.0
         """
@@ -329,9 +354,9 @@ class HydraulicActuator:
         Examples
         --------
         >>> import numpy as np
-        >>> from aseismic.actuators import seed_actuator
-        >>> a, b, states = seed_actuator().close_around(np.zeros((2, 2)), np.zeros(2), np.eye(2)[0],
-        ...                                              np.eye(2)[1])
+        >>> actuator = HydraulicActuator.from_identified(force_gain=55603.0, time_constant=0.015,  # N/V, s
+        ...     area_over_flow_gain=0.15, displacement_gain=39.37, gain=2.5, area=1.14e-3, bulk_modulus=1.38e9)
+        >>> a, b, states = actuator.close_around(np.zeros((2, 2)), np.zeros(2), np.eye(2)[0], np.eye(2)[1])
         >>> states, a.shape
         (['f'], (3, 3))
         """
@@ -377,10 +402,32 @@ class HydraulicActuator:
 @dataclass(frozen=True)
 class ClosedLoopActuator:
     """An actuator under unity position control, by its closed-loop constants (SI units):
-    ``time_constant`` · ḟ = ``stiffness`` · (u − x) − ``damping`` · ẋ − f, the command u in m.
+    ``time_constant`` · ḟ = ``stiffness`` · (u − x) − ``damping`` · ẋ − f, the command u in m
+    (eq. 3.25 divided by 2βk_c/V).
 
     A :class:`HydraulicActuator` with η = δ = 0 and α = 1 V/m is one with stiffness γ k_q A/k_c,
     time constant V/(2βk_c) and damping A²/k_c; here the damping may also be 0.
+
+    Parameters
+    ----------
+    stiffness : float
+        K = γ k_q A/k_c (N/m): the force per metre of command u − x the loop settles to, positive.
+    time_constant : float
+        τ = V/(2βk_c) (s), positive.
+    damping : float
+        C_a = A²/k_c (N·s/m): the natural velocity feedback, ≥ 0.
+
+    Raises
+    ------
+    InputError
+        On ``stiffness`` or ``time_constant`` when not positive, on ``damping`` when negative (an
+        :class:`~aseismic.errors.InputTypeError` where one is not a number).
+
+    Examples
+    --------
+    >>> act = ClosedLoopActuator(stiffness=1e6, time_constant=0.01, damping=2e3)
+    >>> act.force_rate()  # ḟ = (K (u − x) − C_a ẋ − f)/τ
+    ForceLaw(command=100000000.0, displacement=-100000000.0, velocity=-200000.0, force=-100.0)
     """
 
     stiffness: float
