@@ -1,6 +1,9 @@
 """Rigs as TOML files (issue 25 §3): every preset written out and read back equal, an experiment's
 config naming a rig file, and bad files refused naming the key."""
 
+import ast
+import re
+
 import numpy as np
 import pytest
 
@@ -63,3 +66,17 @@ def test_an_experiment_runs_on_a_rig_file_and_writes_its_rig(tmp_path, capsys):
     with pytest.raises(InputError) as error:
         experiment.load(both)
     assert error.value.field == "rig"
+
+
+@pytest.mark.parametrize("preset_name", sorted(PRESETS))
+def test_every_parameter_an_error_offers_can_be_set(preset_name):
+    """The list of known parameters in with_parameters' error holds only what it can set (the
+    identified actuator ratios in SOURCES are derived values, not fields)."""
+    rig = PRESETS[preset_name]()
+    with pytest.raises(InputError) as error:
+        with_parameters(rig, {"actuator.no_such_field": 1.0})
+    known = re.search(r"known: (\[.*\])", str(error.value)).group(1)
+    for name in ast.literal_eval(known):
+        part, _, key = name.partition(".")
+        current = getattr(getattr(rig, part), key)
+        assert with_parameters(rig, {name: list(current) if isinstance(current, tuple) else current}) == rig

@@ -302,9 +302,9 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
         if part == "sensors":
             rig = _with_sensor(rig, key, value, field)
             continue
-        component = getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table", "tendons") else None
+        component = _component(rig, part)
         if component is None or key not in {f.name for f in dataclasses.fields(component)}:
-            known = sorted(k for k in SOURCES.get(rig.name, {}) if "." in k)
+            known = sorted(k for k in SOURCES.get(rig.name, {}) if _settable(rig, k))
             raise InputError(f"unknown rig parameter; known: {known}", field=field)
         current = getattr(component, key)
         if isinstance(current, tuple) != isinstance(value, list):
@@ -316,6 +316,19 @@ def with_parameters(rig: Rig, parameters: dict) -> Rig:
         except InputError as exc:
             raise exc.with_field(field) from None
     return rig
+
+
+def _component(rig: Rig, part: str):
+    """The rig's part ``part`` whose fields a parameter may set (None: not such a part)."""
+    return getattr(rig, part, None) if part in ("frame", "torsion", "actuator", "table", "tendons") else None
+
+
+def _settable(rig: Rig, name: str) -> bool:
+    """Whether :func:`with_parameters` can set ``name``: a field of a part (a SOURCES entry such as
+    the identified ``actuator.force_gain`` is a derived value, not a field)."""
+    part, _, key = name.partition(".")
+    component = _component(rig, part)
+    return component is not None and key in {f.name for f in dataclasses.fields(component)}
 
 
 def _with_sensor(rig: Rig, key: str, value, field: str) -> Rig:
