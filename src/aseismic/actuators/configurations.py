@@ -18,7 +18,7 @@ import numpy as np
 
 from aseismic._validate import finite_number, non_negative, positive
 from aseismic.actuators.mechanism import Mechanism
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.structures import ShearBuilding
 
 
@@ -62,7 +62,7 @@ def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
     ('d2', [-1.0, 1.0])
     """
     if not isinstance(building, ShearBuilding):
-        raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
+        raise InputTypeError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
     coordinates = tuple(f"x{i}" for i in range(1, building.n + 1))
     force = -building.device_location(floor)  # +1 on the floor, −1 on the one below: also the drift
     if floor == 1:
@@ -269,7 +269,7 @@ class MassDriver:
         ('xp', [250.0, 5.0])
         """
         if not isinstance(building, ShearBuilding):
-            raise InputError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
+            raise InputTypeError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
         n = building.n
         stroke = np.zeros(n + 1)
         stroke[n - 1], stroke[n] = -1.0, 1.0

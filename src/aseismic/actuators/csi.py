@@ -20,7 +20,7 @@ import numpy as np
 
 from aseismic.actuators.hydraulic import ClosedLoopActuator, ForceLaw, HydraulicActuator
 from aseismic.actuators.mechanism import Mechanism
-from aseismic.errors import InputError
+from aseismic.errors import InputTypeError
 from aseismic.linear_systems import matrices
 from aseismic.signals import COMMAND, FORCE, indices
 from aseismic.signals import GROUND_ACCELERATION as GROUND_INPUT
@@ -31,7 +31,7 @@ Actuator = HydraulicActuator | ClosedLoopActuator
 
 def _parts(mechanism: Mechanism):
     if not isinstance(mechanism, Mechanism):
-        raise InputError(f"must be a Mechanism, got {type(mechanism).__name__}", field="mechanism")
+        raise InputTypeError(f"must be a Mechanism, got {type(mechanism).__name__}", field="mechanism")
     system = mechanism.state_space()
     a, b, c, d = matrices(system)
     rows = system.output_labels
@@ -143,6 +143,6 @@ def dc_force_gain(model: ct.StateSpace) -> float:
 
 def _check(actuator) -> Actuator:
     if not isinstance(actuator, Actuator):
-        raise InputError(f"must be a HydraulicActuator or ClosedLoopActuator, got {type(actuator).__name__}",
+        raise InputTypeError(f"must be a HydraulicActuator or ClosedLoopActuator, got {type(actuator).__name__}",
                          field="actuator")
     return actuator

@@ -15,14 +15,14 @@ import numpy as np
 from scipy.linalg import matrix_balance, solve_continuous_lyapunov
 
 from aseismic._validate import finite_array, positive
-from aseismic.errors import DesignError, InputError
+from aseismic.errors import DesignError, InputError, InputTypeError
 from aseismic.linear_systems import matrices
 from aseismic.signals import indices
 
 
 def _check_system(system, field_name: str) -> ct.StateSpace:
     if not isinstance(system, ct.StateSpace):
-        raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field=field_name)
+        raise InputTypeError(f"must be a control.StateSpace, got {type(system).__name__}", field=field_name)
     return system
 
 

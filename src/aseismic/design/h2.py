@@ -257,7 +257,7 @@ def h2_design(problem: H2Problem) -> H2Design:
     True
     """
     if not isinstance(problem, H2Problem):
-        raise InputError(f"must be an H2Problem, got {type(problem).__name__}", field="problem")
+        raise InputTypeError(f"must be an H2Problem, got {type(problem).__name__}", field="problem")
     m = _assemble(problem)
     q, n_cross, r = m.c_z.T @ m.c_z, m.c_z.T @ m.d_zu, m.d_zu.T @ m.d_zu
     _require_definite(r, "control_weight", "the control weighting D_z'D_z (eq. 2.37)")
@@ -370,7 +370,7 @@ def _noise(problem: H2Problem, measured: list[str]) -> np.ndarray:
 def _assemble(problem: H2Problem) -> DesignPlant:
     plant = problem.plant
     if not isinstance(plant, ct.StateSpace):
-        raise InputError("must be a control.StateSpace", field="plant")
+        raise InputTypeError("must be a control.StateSpace", field="plant")
     inputs, outputs = list(plant.input_labels), list(plant.output_labels)
     controls = problem.controls()
     u = indices(controls, inputs, "control")

@@ -20,7 +20,7 @@ import numpy as np
 
 from aseismic._validate import positive
 from aseismic.design.h2 import H2Problem, h2_design
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.signals import DESIRED_FORCE, indices
 
 
@@ -146,7 +146,7 @@ def lqg_controller(plant: ct.StateSpace, *, measurements: list[str], control: st
     (['a1', 'f'], ['fc'])
     """
     if not isinstance(plant, ct.StateSpace):
-        raise InputError("must be a control.StateSpace", field="plant")
+        raise InputTypeError("must be a control.StateSpace", field="plant")
     if isinstance(measurements, str):
         measurements = [measurements]
     controls = [control] if isinstance(control, str) else list(control)

@@ -36,7 +36,7 @@ from aseismic import _validate
 from aseismic.digital.converters import Converter, ConverterTable, convert_values
 from aseismic.digital.emulation import tustin
 from aseismic.digital.monitor import Event, SupervisoryMonitor
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.measure import AntiAliasFilter
 from aseismic.measured import TestRecord
 
@@ -172,7 +172,7 @@ class DigitalController:
                  dac: Mapping[str, Converter] | None = None, antialias=None, latency: float = 0.0,
                  limits: Mapping[str, float] | None = None, name: str | None = None):
         if not isinstance(system, ct.StateSpace):
-            raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
+            raise InputTypeError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
         if method not in _METHODS:
             raise InputError(f"must be one of {list(_METHODS)}, got {method!r}", field="method")
         if system.dt in (0, None):
@@ -412,7 +412,7 @@ def matrices_only(controller, field: str = "controller") -> DigitalController:
     100.0
     """
     if not isinstance(controller, DigitalController):
-        raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field=field)
+        raise InputTypeError(f"must be a DigitalController, got {type(controller).__name__}", field=field)
     if controller.has_hardware:
         raise InputError("has converters, anti-aliasing, latency or limits, which this loop does not run "
                          "(aseismic.digital.run_closed_loop runs them)", field=field)

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
 __all__ = ["SEED_TOTAL_DELAY_S", "Converter", "ConverterTable", "convert_values", "seed_converters",
            "seed_latency"]
@@ -111,7 +111,7 @@ class ConverterTable:
             if converter is None:
                 rows.append((0.0, 0.0, 0.0, 0.0, math.inf))
             elif not isinstance(converter, Converter):
-                raise InputError(f"must be a Converter or None, got {type(converter).__name__}",
+                raise InputTypeError(f"must be a Converter or None, got {type(converter).__name__}",
                                  field=f"converters[{k}]")
             elif converter.bits is None:
                 rows.append((0.0, 0.0, 0.0, 0.0, float(converter.span)))

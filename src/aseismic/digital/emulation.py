@@ -17,7 +17,7 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.linear_systems import matrices
 
 __all__ = ["tustin"]
@@ -61,7 +61,7 @@ def tustin(system: ct.StateSpace, fs: float, prewarp_hz: float | None = None) ->
     (0.01, 'lowpass_tustin', 1.0)
     """
     if not isinstance(system, ct.StateSpace):
-        raise InputError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
+        raise InputTypeError(f"must be a control.StateSpace, got {type(system).__name__}", field="system")
     if system.dt not in (0, None):
         raise InputError(f"is already discrete (dt = {system.dt}); Tustin applies to a continuous system",
                          field="system")

@@ -30,7 +30,7 @@ import numpy as np
 from aseismic import __version__
 from aseismic.atomic import write_text
 from aseismic.digital.controller import DigitalController
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
 __all__ = ["PRECISIONS", "export_c"]
 
@@ -323,7 +323,7 @@ def export_c(controller: DigitalController, name: str, directory, precision: str
     ['gain.h', 'gain.c']
     """
     if not isinstance(controller, DigitalController):
-        raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
+        raise InputTypeError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
     name = _check_name(name)
     if precision not in PRECISIONS:
         raise InputError(f"unknown precision {precision!r}; choose from {list(PRECISIONS)}", field="precision")

@@ -32,7 +32,7 @@ from aseismic.digital._kernels import closed_loop
 from aseismic.digital.controller import DigitalController
 from aseismic.digital.converters import ConverterTable
 from aseismic.digital.monitor import Event
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import InputError, InputTypeError, SimulationError
 
 __all__ = ["ClosedLoopRun", "DiscretePlant", "run_closed_loop"]
 
@@ -246,11 +246,11 @@ def _checked(controller, plant, exogenous, gains):
     """The plant's sizes, checked against the controller's inputs and outputs, and the exogenous
     samples and the gains as contiguous arrays of the plant's sizes."""
     if not isinstance(plant, DiscretePlant):
-        raise InputError(f"must be a DiscretePlant, got {type(plant).__name__}", field="plant")
+        raise InputTypeError(f"must be a DiscretePlant, got {type(plant).__name__}", field="plant")
     sizes = plant.sizes
     if controller is not None:
         if not isinstance(controller, DigitalController):
-            raise InputError(f"must be a DigitalController or None, got {type(controller).__name__}",
+            raise InputTypeError(f"must be a DigitalController or None, got {type(controller).__name__}",
                              field="controller")
         if (len(controller.inputs), len(controller.outputs)) != (sizes["inputs"], sizes["commands"]):
             raise InputError(f"has {len(controller.inputs)} input(s) and {len(controller.outputs)} output(s); the "

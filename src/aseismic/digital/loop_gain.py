@@ -36,7 +36,7 @@ import scipy.signal
 from aseismic import _validate
 from aseismic.design import LoopGain, loop_gain
 from aseismic.digital.controller import DigitalController
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import InputError, InputTypeError, SimulationError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.linear_systems import matrices
 from aseismic.measure import estimate_transfer
@@ -197,7 +197,7 @@ def experimental_loop_gain(plant: ct.StateSpace, controller: DigitalController, 
     if not isinstance(plant, ct.StateSpace) or plant.dt not in (0, None):
         raise InputError("must be a continuous control.StateSpace", field="plant")
     if not isinstance(controller, DigitalController):
-        raise InputError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
+        raise InputTypeError(f"must be a DigitalController, got {type(controller).__name__}", field="controller")
     if len(controller.outputs) != 1:
         raise InputError(f"needs one command output, got {list(controller.outputs)}", field="controller")
     command = controller.outputs[0] if command is None else command

@@ -24,7 +24,7 @@ import dataclasses
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import IdentificationError, InputError
+from aseismic.errors import IdentificationError, InputError, InputTypeError
 from aseismic.measure.transfer import FrequencyResponse
 from aseismic.signals import index
 
@@ -151,7 +151,7 @@ def fit_column(measured: FrequencyResponse, n_poles: int, zeros=None, band=None,
     [1.5915]
     """
     if not isinstance(measured, FrequencyResponse):
-        raise InputError(f"must be a FrequencyResponse, got {type(measured).__name__}", field="measured")
+        raise InputTypeError(f"must be a FrequencyResponse, got {type(measured).__name__}", field="measured")
     n = _validate.integer_in(n_poles, 1, 200, "n_poles")
     degrees = _numerator_degrees(measured.outputs, zeros, n)
     fixed = _fixed_roots(measured.outputs, fixed_zeros or {}, degrees)

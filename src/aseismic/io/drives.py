@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.io.tables import read_table, write_table
 from aseismic.measured import Drive
 
@@ -57,7 +57,7 @@ def write_drive(path, drive: Drive) -> Path:
     ['# test: ground', '# signal: table displacement command']
     """
     if not isinstance(drive, Drive):
-        raise InputError(f"must be a Drive, got {type(drive).__name__}", field="drive")
+        raise InputTypeError(f"must be a Drive, got {type(drive).__name__}", field="drive")
     header = ["aseismic drive signal: one value per line at fs", f"test: {drive.test}", f"signal: {drive.signal}",
               f"unit: {drive.unit}", f"fs: {drive.fs!r} Hz", f"samples: {drive.values.size}",
               f"duration: {drive.duration!r} s"]

@@ -21,7 +21,7 @@ from aseismic import _validate
 from aseismic.design import lqg_controller
 from aseismic.devices.models import DamperModel
 from aseismic.digital.controller import DigitalController
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.excitation import GroundMotion
 from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import LinearIdentification
@@ -41,9 +41,9 @@ def design_model(found: LinearIdentification, rig: DamperRig) -> ct.StateSpace:
     """The identified structure of ``found`` (from ``rig``'s records) as the SI design model of the
     module docstring."""
     if not isinstance(found, LinearIdentification):
-        raise InputError(f"must be a LinearIdentification, got {type(found).__name__}", field="identification")
+        raise InputTypeError(f"must be a LinearIdentification, got {type(found).__name__}", field="identification")
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     model = found.reduced
     inputs, outputs = list(model.input_labels), list(model.output_labels)
     if sorted(inputs) != sorted([GROUND_ACCELERATION, FORCE]) or not {"x_p", "a1", "a2", "a3"} <= set(outputs):
@@ -73,7 +73,7 @@ def integrated_response(model: ct.StateSpace, device: DamperModel, control: Digi
     A continuous design is sampled by zero-order hold at the controller's rate, as the design
     side always sampled it (the rig's DSP runs ``control`` as given, Tustin's by default)."""
     if not isinstance(control, DigitalController):
-        raise InputError(f"must be a DigitalController, got {type(control).__name__}", field="control")
+        raise InputTypeError(f"must be a DigitalController, got {type(control).__name__}", field="control")
     if control.continuous is not None:
         control = DigitalController(control.continuous, fs=control.fs, method="zoh")
     rate = _validate.positive(fs, "fs")
@@ -90,7 +90,7 @@ def clipped_optimal(model: ct.StateSpace, weights: dict[str, float], control_wei
     its outputs, r = ``control_weight`` (SI), γ = ``noise_ratio``; inputs ẍa1–3, x_d and the
     measured force ``f``, output ``fc`` (N)."""
     if not isinstance(model, ct.StateSpace):
-        raise InputError(f"must be a control.StateSpace, got {type(model).__name__}", field="model")
+        raise InputTypeError(f"must be a control.StateSpace, got {type(model).__name__}", field="model")
     _validate.positive(control_weight, "control_weight")
     return lqg_controller(model, measurements=list(MEASUREMENTS), control=FORCE, disturbance=GROUND_ACCELERATION,
                           weights=dict(weights), control_weight=control_weight, noise_ratio=noise_ratio).controller

@@ -27,7 +27,7 @@ import scipy.optimize
 from aseismic import _validate
 from aseismic.design import match_authority
 from aseismic.digital.controller import DigitalController
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.excitation import GroundMotion, band_limited_white_noise
 from aseismic.lab.damper_design import clipped_optimal, integrated_response
 from aseismic.lab.damper_rig import STEP, DamperRig, simulate
@@ -68,7 +68,7 @@ def earthquake_drive(rig: DamperRig, record: GroundMotion, *, speed: float, ampl
     faster at ``amplitude`` times its recorded acceleration on the bare table, ``tail`` s after it."""
     _rig(rig)
     if not isinstance(record, GroundMotion):
-        raise InputError(f"must be a GroundMotion, got {type(record).__name__}", field="record")
+        raise InputTypeError(f"must be a GroundMotion, got {type(record).__name__}", field="record")
     played = record.time_compressed(_validate.positive(speed, "speed"))
     level = _validate.positive(amplitude, "amplitude")
     samples = int(round((played.duration + _validate.non_negative(tail, "tail")) / STEP))
@@ -171,7 +171,7 @@ def _detached(rig: DamperRig, drive: np.ndarray) -> dict[str, np.ndarray]:
 
 def _rig(rig) -> None:
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -195,7 +195,7 @@ def calibrate_design(rig: DamperRig, model, design: DamperDesign, drive, *, fs: 
     """The weight r (from ``bounds[0]`` down towards ``bounds[1]``) at which ``design``'s peak
     force under ``drive`` is its ``peak_force``, and the match (:func:`~aseismic.design.match_authority`)."""
     if not isinstance(design, DamperDesign):
-        raise InputError(f"must be a DamperDesign, got {type(design).__name__}", field="design")
+        raise InputTypeError(f"must be a DamperDesign, got {type(design).__name__}", field="design")
 
     def peak(weight):
         control = DigitalController(clipped_optimal(model, design.weights, weight), fs=fs)

@@ -40,7 +40,7 @@ from aseismic.devices import _kernels as device_kernels
 from aseismic.devices.models import GeneralizedParameters
 from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
 from aseismic.digital.controller import DigitalController, matrices_only
-from aseismic.errors import InputError, SimulationError
+from aseismic.errors import InputError, InputTypeError, SimulationError
 from aseismic.lab import _kernels
 from aseismic.lab.rig import FLOORS, Rig
 from aseismic.semiactive import ClippedOptimal, CommandLaw
@@ -106,11 +106,11 @@ class DamperRig:
 
     def __post_init__(self):
         if not isinstance(self.rig, Rig):
-            raise InputError(f"must be a Rig, got {type(self.rig).__name__}", field="rig")
+            raise InputTypeError(f"must be a Rig, got {type(self.rig).__name__}", field="rig")
         if not isinstance(self.damper, GeneralizedParameters):
-            raise InputError(f"must be a GeneralizedParameters, got {type(self.damper).__name__}", field="damper")
+            raise InputTypeError(f"must be a GeneralizedParameters, got {type(self.damper).__name__}", field="damper")
         if not isinstance(self.driver, CurrentDriver):
-            raise InputError(f"must be a CurrentDriver, got {type(self.driver).__name__}", field="driver")
+            raise InputTypeError(f"must be a CurrentDriver, got {type(self.driver).__name__}", field="driver")
         _validate.positive(self.v_max, "v_max")
 
     def plant(self):
@@ -199,9 +199,9 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     (10000.0, 1.0)
     """
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     if law is not None and not isinstance(law, CommandLaw):
-        raise InputError(f"must be a CommandLaw, got {type(law).__name__}", field="law")
+        raise InputTypeError(f"must be a CommandLaw, got {type(law).__name__}", field="law")
     h = _validate.positive(step, "step")
     table = np.ascontiguousarray(_validate.finite_array(drive, "drive", ndim=1, min_size=2))
     volts = _command(command if control is None else 0.0, table.size)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.identify.linear import LinearIdentification
 from aseismic.identify.realize import frequency_response
 from aseismic.lab.damper_rig import DamperRig
@@ -30,7 +30,7 @@ def identify_structure(rig: DamperRig, plan: IdentificationPlan) -> LinearIdenti
     """The identification tests of ``plan`` (which must have ``force_column``) on ``rig``'s frame
     and the model fitted to them."""
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     if not isinstance(plan, IdentificationPlan) or not plan.force_column:
         raise InputError("must be an IdentificationPlan with force_column=True", field="identification")
     return identify_records(identification_records(rig.rig, plan), plan)
@@ -40,7 +40,7 @@ def structure_responses(rig: DamperRig, outputs, frequency_hz) -> dict[str, np.n
     """The rig's true responses (volts per volt, outputs × lines) of ``outputs`` to the measured
     table acceleration (damper detached) and to the measured force (table held), by input."""
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     names = list(outputs)
     unknown = [name for name in names if name not in rig.rig.sensors]
     if unknown:

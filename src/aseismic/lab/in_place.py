@@ -17,7 +17,7 @@ import numpy as np
 import scipy.signal
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.lab.damper_rig import STEP, DamperRig, simulate
 from aseismic.lab.damper_tests import random_command
@@ -48,7 +48,7 @@ def in_place_test(rig: DamperRig, voltage, *, rms: float, band, duration: float,
     ``voltage`` (V: a number, or one value per record sample), recorded at ``fs`` (Hz; a whole
     fraction of the rig's integration rate). ``seed`` draws the drive and the sensor noise."""
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     rate = _validate.positive(fs, "fs")
     ratio = int(round(1.0 / (rate * STEP)))
     if ratio < 2 or abs(ratio * rate * STEP - 1.0) > 1e-9:
@@ -120,7 +120,7 @@ def in_place_tests(rig: DamperRig, *, duration: float = 4.0, fs: float = 2000.0,
     noise of ``rms`` (m/s²), and a held-out test with another seed and excitation (1–15 Hz at 1.5
     ``rms``) under a random command in [0, V_max] (0–5 Hz noise, clipped), each ``duration`` s."""
     if not isinstance(rig, DamperRig):
-        raise InputError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a DamperRig, got {type(rig).__name__}", field="rig")
     seeds = [int(s) for s in np.random.SeedSequence(_validate.integer_in(seed, 0, 2**63 - 1, "seed"))
              .generate_state(5)]
     samples = int(round(_validate.positive(duration, "duration") * _validate.positive(fs, "fs")))

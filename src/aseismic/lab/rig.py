@@ -53,7 +53,7 @@ import numpy as np
 
 from aseismic import _validate
 from aseismic.actuators import HydraulicActuator, MassDriver
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.linear_systems import resolvent_response
 from aseismic.signals import si_unit
 
@@ -251,7 +251,7 @@ class Rig:
             raise InputError("a rig has a mass driver or tendons, not both", field="rig.tendons")
         if self.attachment is not None:
             if not isinstance(self.attachment, CompliantAttachment):
-                raise InputError(f"must be a CompliantAttachment, got {type(self.attachment).__name__}",
+                raise InputTypeError(f"must be a CompliantAttachment, got {type(self.attachment).__name__}",
                                  field="rig.attachment")
             if self.attachment.mass >= self.frame.masses[0]:
                 raise InputError(f"must be below floor 1's mass {self.frame.masses[0]:g} kg, got "

@@ -62,7 +62,7 @@ def rig_to_toml(rig: Rig) -> str:
         On ``rig`` for something that is not a Rig.
     """
     if not isinstance(rig, Rig):
-        raise InputError(f"must be a Rig, got {type(rig).__name__}", field="rig")
+        raise InputTypeError(f"must be a Rig, got {type(rig).__name__}", field="rig")
     lines = [f"# the rig {rig.name!r}: every parameter in SI (aseismic.lab.rig)", f"name = {json.dumps(rig.name)}"]
     for field in dataclasses.fields(rig):
         value = getattr(rig, field.name)

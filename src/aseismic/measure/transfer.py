@@ -15,7 +15,7 @@ import numpy as np
 import scipy.signal
 
 from aseismic import _validate
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.measured import TestRecord
 from aseismic.signals import index
 
@@ -200,7 +200,7 @@ def estimate_transfer(record: TestRecord, outputs=None, averages: int | None = N
     (('y',), 8, True, 1.0)
     """
     if not isinstance(record, TestRecord):
-        raise InputError(f"must be a TestRecord, got {type(record).__name__}", field="record")
+        raise InputTypeError(f"must be a TestRecord, got {type(record).__name__}", field="record")
     if not record.excited:
         raise InputError("names no excited input", field=f"tests.{record.name}.excited")
     names = tuple(outputs) if outputs is not None else tuple(k for k in record.channels if k != record.excited)
