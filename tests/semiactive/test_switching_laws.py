@@ -12,14 +12,14 @@ from aseismic.design.switching import (
     stroke_rate_demands,
 )
 from aseismic.errors import DesignError
-from aseismic.semiactive import DissipativeSwitch, _kernels
+from aseismic.semiactive import DissipativeSwitch, ModulatedFriction, _kernels
 from aseismic.structures import LinearStructure
 
 V_MAX = 2.25
 
 
 def _command(law, signal, force):
-    return _kernels.command(law.kind, law.parameter, signal, force)
+    return _kernels.command(law.kind, law.parameter, signal, force, np.zeros(_kernels.MEMORY_SIZE))
 
 
 @pytest.mark.parametrize(("signal", "force", "volts"), [(0.2, 30.0, V_MAX), (-0.2, 30.0, 0.0), (-0.2, -30.0, V_MAX),
@@ -83,3 +83,16 @@ def test_bang_bang_adds_the_ground_velocity_across_a_device_from_the_ground():
     assert s2 == pytest.approx(-0.5)  # between two floors: the stroke rate alone
     switch = DissipativeSwitch(V_MAX, "s_f1")
     assert (_command(switch, s1, 40.0), _command(switch, s2, 40.0)) == (V_MAX, 0.0)
+
+
+def test_modulated_friction_follows_the_last_extremum_of_the_deformation():
+    """By hand: s = g_n Δ rises to 3, falls to −2, rises again. P[s] is 0 until the first turn, then 3
+    (the top), then −2 (the bottom); the device is on while |f| < |P[s]|."""
+    law = ModulatedFriction(V_MAX, "s_f1")
+    memory = np.zeros(_kernels.MEMORY_SIZE)
+    signals = [0.0, 1.0, 3.0, 2.0, 0.0, -2.0, -1.0, 0.0]
+    forces = [0.0, 2.0, 2.5, 2.9, 3.1, 1.0, 1.5, 2.5]
+    volts = [_kernels.command(law.kind, law.parameter, s, f, memory) for s, f in zip(signals, forces)]
+    #        P:  0    0    0    3      3    3      -2      -2
+    assert volts == [0.0, 0.0, 0.0, V_MAX, 0.0, V_MAX, V_MAX, 0.0]
+    assert memory[2] == -2.0

@@ -202,7 +202,7 @@ def test_the_six_story_example_runs_every_law():
     maximum energy dissipation stays within a few per cent of passive-on, as Jansen and Dyke found."""
     setup, strategies, _ = workflow.load(EXAMPLE)
     assert set(strategies) == {"passive-off", "passive-on", "clipped-optimal", "lyapunov", "maximum-energy",
-                               "bang-bang"}
+                               "bang-bang", "modulated-friction"}
     result = workflow.run(setup, strategies)
     criteria = result.data["criteria"]
     for strategy in strategies:

@@ -11,6 +11,9 @@ signals (Jansen and Dyke 2000, who compare them on a six-story building with MR 
 - **Maximum energy dissipation**: ``V`` the structure's relative vibratory energy
   ``½ uᵀ K u + ½ u̇ᵀ M u̇``, whose device term is ``−ẏ_i f_i`` (``ẏ_i`` the stroke rate, positive
   force resisting positive stroke rate): ``s_i = ẏ_i``, measured directly.
+- **Modulated homogeneous friction** (Inaudi 1997): not a Lyapunov law; the device is on while its
+  force is below ``g_n |P[Δ]|``, ``P[Δ]`` the last extremum of its deformation: ``s_i = g_n Δ_i``
+  (:func:`deformation_demands`, the law :class:`aseismic.semiactive.ModulatedFriction`).
 - **Decentralized bang-bang** (McClamroch and Gavin 1995): ``V`` the total vibratory energy, with
   absolute velocities in the kinetic energy; the device term has the absolute velocity across the
   device, ``s_i = ẏ_i + g_i v_g`` with ``v_g = ∫ ẍ_g dt`` integrated from a ground accelerometer and
@@ -36,7 +39,8 @@ from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.errors import DesignError, InputError
 from aseismic.signals import indices
 
-__all__ = ["absolute_rate_demands", "lyapunov_demands", "lyapunov_matrix", "signal_names", "stroke_rate_demands"]
+__all__ = ["absolute_rate_demands", "deformation_demands", "lyapunov_demands", "lyapunov_matrix", "signal_names",
+           "stroke_rate_demands"]
 
 
 def signal_names(controls: Sequence[str]) -> list[str]:
@@ -182,11 +186,7 @@ def stroke_rate_demands(stroke_rates: Mapping[str, str]) -> ct.StateSpace:
     >>> law.input_labels, law.output_labels, law.D.tolist()
     (['stroke_f1_dot'], ['s_f1'], [[1.0]])
     """
-    if not stroke_rates:
-        raise InputError("needs at least one device", field="stroke_rates")
-    n = len(stroke_rates)
-    return ct.ss(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.eye(n), inputs=list(stroke_rates.values()),
-                 outputs=signal_names(list(stroke_rates)), name="maximum-energy")
+    return _static_gains(stroke_rates, {name: 1.0 for name in stroke_rates}, "stroke_rates", "maximum-energy")
 
 
 def absolute_rate_demands(stroke_rates: Mapping[str, str], ground_gains: Mapping[str, float],
@@ -233,3 +233,47 @@ def absolute_rate_demands(stroke_rates: Mapping[str, str], ground_gains: Mapping
     d = np.hstack([np.zeros((n, 1)), np.eye(n)])
     return ct.ss([[0.0]], b, gains, d, inputs=[ground_sensor, *stroke_rates.values()],
                  outputs=signal_names(list(stroke_rates)), states=["v_g"], name="bang-bang")
+
+
+def deformation_demands(strokes: Mapping[str, str], gains: Mapping[str, float]) -> ct.StateSpace:
+    """Modulated homogeneous friction's signals: ``s_i = g_n,i Δ_i``, each device's deformation times
+    its gain (a static gain; :class:`aseismic.semiactive.ModulatedFriction` keeps the extremum).
+
+    Parameters
+    ----------
+    strokes : mapping of str to str
+        Each device's force input → the plant output of its deformation (m).
+    gains : mapping of str to float
+        Each device's ``g_n`` (N/m, > 0): the friction force asked for per metre of the last
+        excursion.
+
+    Returns
+    -------
+    control.StateSpace
+        No states; inputs the deformations, outputs ``s_<control>`` (N).
+
+    Raises
+    ------
+    InputError
+        No devices, a device without its gain, a gain that is not positive.
+
+    Examples
+    --------
+    >>> law = deformation_demands({"f1": "stroke_f1"}, {"f1": 5e5})
+    >>> law.input_labels, law.output_labels, law.D.tolist()
+    (['stroke_f1'], ['s_f1'], [[500000.0]])
+    """
+    missing = sorted(set(strokes) - set(gains))
+    if missing:
+        raise InputError(f"has no gain for {missing}", field="gains")
+    return _static_gains(strokes, {name: positive(gains[name], f"gains.{name}") for name in strokes}, "strokes",
+                         "modulated-friction")
+
+
+def _static_gains(signals: Mapping[str, str], gains: Mapping[str, float], field: str, name: str) -> ct.StateSpace:
+    """``s_<control> = gain · signal``: a controller without states."""
+    if not signals:
+        raise InputError("needs at least one device", field=field)
+    n = len(signals)
+    return ct.ss(np.zeros((0, 0)), np.zeros((0, n)), np.zeros((n, 0)), np.diag([gains[c] for c in signals]),
+                 inputs=list(signals.values()), outputs=signal_names(list(signals)), name=name)

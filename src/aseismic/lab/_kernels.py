@@ -24,6 +24,7 @@ from numba import njit
 
 from aseismic._kernels import first_diverged, is_diverged
 from aseismic.devices._kernels import GENERALIZED, _force, rate_constants
+from aseismic.semiactive._kernels import MEMORY_SIZE
 from aseismic.semiactive._kernels import command as law_command
 from aseismic.simulation._kernels import DIVERGED, OK, TOO_MANY_SUBSTEPS, _generalized_step
 
@@ -59,7 +60,7 @@ def _propagate(out, phi, gamma0, s, u0, u1):
 
 
 @njit(cache=True)
-def _dsp_sample(k, s, drive, force, read, feed, noise, ad, bd, cd, dd, xc, y, law, v_max):
+def _dsp_sample(k, s, drive, force, read, feed, noise, ad, bd, cd, dd, xc, y, law, v_max, memory):
     """The DSP's sample ``k``: measurements ``read s + feed [drive, -force]`` then the force, plus
     ``noise[k]``; the controller steps; returns (desired force, voltage)."""
     m = read.shape[0]
@@ -74,7 +75,7 @@ def _dsp_sample(k, s, drive, force, read, feed, noise, ad, bd, cd, dd, xc, y, la
     updated = ad @ xc + bd @ y
     for i in range(xc.shape[0]):
         xc[i] = updated[i]
-    return demand, law_command(law, v_max, demand, y[m])
+    return demand, law_command(law, v_max, demand, y[m], memory)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -103,12 +104,13 @@ def run_damper_rig(phi, gamma0, gamma1, drive, target, decay, volts_per_amp, x_r
     x, v = _dot(x_row, s), _dot(v_row, s)
     force = _force(GENERALIZED, p, 0, q, 0, x, v, volts_per_amp * current)
     xc, y = np.zeros(ad.shape[0]), np.zeros(bd.shape[1])
+    memory = np.zeros(MEMORY_SIZE)  # the law's own state
     wanted, volts, demand = 0.0, 0.0, 0.0
     for j in range(drive.shape[0]):
         if ratio > 0:
             if j % ratio == 0:
                 demand, volts = _dsp_sample(j // ratio, s, drive[j], force, read, feed, noise, ad, bd, cd, dd, xc,
-                                            y, law, v_max)
+                                            y, law, v_max, memory)
                 wanted = min(max(volts / volts_per_amp, 0.0), max_current)
             command_out[j], demand_out[j] = volts, demand
         else:

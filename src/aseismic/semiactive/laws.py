@@ -73,7 +73,22 @@ class ConstantVoltage(CommandLaw):
 
 
 @dataclass(frozen=True)
-class ClippedOptimal(CommandLaw):
+class _FullOrNothing(CommandLaw):
+    """A law that sends ``v_max`` or 0 V, reading the controller output ``demand``."""
+
+    v_max: float
+    demand: str
+
+    def __post_init__(self):
+        object.__setattr__(self, "v_max", positive(self.v_max, "v_max"))
+
+    @property
+    def parameter(self) -> float:
+        return self.v_max
+
+
+@dataclass(frozen=True)
+class ClippedOptimal(_FullOrNothing):
     """The clipped-optimal law of eq. 8.4: ``v = V_max H((f_c − f) f)``, H the Heaviside step.
 
     The command is V_max when the desired force ``f_c`` goes beyond the measured force ``f`` in the
@@ -104,16 +119,9 @@ class ClippedOptimal(CommandLaw):
 
     kind = _kernels.CLIPPED_OPTIMAL
 
-    def __post_init__(self):
-        object.__setattr__(self, "v_max", positive(self.v_max, "v_max"))
-
-    @property
-    def parameter(self) -> float:
-        return self.v_max
-
 
 @dataclass(frozen=True)
-class DissipativeSwitch(CommandLaw):
+class DissipativeSwitch(_FullOrNothing):
     """Full voltage while the device removes energy: ``v = V_max · H(s f)``, H(0) = 0.
 
     ``s`` is the controller output named ``demand``: the signal whose product with the measured
@@ -138,20 +146,50 @@ class DissipativeSwitch(CommandLaw):
 
     Examples
     --------
+    >>> import numpy as np
     >>> from aseismic.semiactive import _kernels
-    >>> law = DissipativeSwitch(2.25, demand="s_f1")
-    >>> [_kernels.command(law.kind, law.parameter, s, f) for s, f in [(0.1, 50.0), (-0.1, 50.0), (0.0, 50.0)]]
+    >>> law, memory = DissipativeSwitch(2.25, demand="s_f1"), np.zeros(_kernels.MEMORY_SIZE)
+    >>> [_kernels.command(law.kind, law.parameter, s, f, memory) for s, f in [(0.1, 50.0), (-0.1, 50.0), (0.0, 50.0)]]
     [2.25, 0.0, 0.0]
     """
 
-    v_max: float
-    demand: str
-
     kind = _kernels.DISSIPATIVE
 
-    def __post_init__(self):
-        object.__setattr__(self, "v_max", positive(self.v_max, "v_max"))
 
-    @property
-    def parameter(self) -> float:
-        return self.v_max
+@dataclass(frozen=True)
+class ModulatedFriction(_FullOrNothing):
+    """Modulated homogeneous friction (Inaudi 1997; Jansen and Dyke 2000): the device is on while its
+    force is below a friction force proportional to the last extremum of its deformation,
+    ``v = V_max · H(g_n |P[Δ]| − |f|)``.
+
+    ``P[Δ]`` is the most recent local extremum of the deformation ``Δ`` (zero before the first), so
+    the friction level follows the size of the last excursion, as a friction damper whose normal
+    force tracks it would. The controller output ``demand`` holds ``s = g_n Δ``
+    (:func:`aseismic.design.switching.deformation_demands`); the kernel keeps ``P`` between samples.
+
+    Parameters
+    ----------
+    v_max : float
+        The voltage when on (V, > 0).
+    demand : str
+        The controller output holding ``g_n Δ`` (N).
+
+    Raises
+    ------
+    InputError
+        ``v_max`` not positive (field ``v_max``).
+
+    Examples
+    --------
+    The deformation rises to 2 mm and turns back: from then on the law asks for ``g_n · 2 mm``
+    (here 20 N) and turns the device on while its force is smaller.
+
+    >>> import numpy as np
+    >>> from aseismic.semiactive import _kernels
+    >>> law, memory = ModulatedFriction(2.25, demand="s_f1"), np.zeros(_kernels.MEMORY_SIZE)
+    >>> signals = [0.0, 10.0, 20.0, 15.0, 5.0]  # g_n Δ with g_n = 10 N/mm
+    >>> [_kernels.command(law.kind, law.parameter, s, 12.0, memory) for s in signals]
+    [0.0, 0.0, 0.0, 2.25, 2.25]
+    """
+
+    kind = _kernels.MODULATED_FRICTION

@@ -56,7 +56,7 @@ from aseismic.devices._kernels import (
     _sliding_velocity,
     rate_constants,
 )
-from aseismic.semiactive._kernels import command
+from aseismic.semiactive._kernels import MEMORY_SIZE, command
 
 OK, TOO_MANY_SUBSTEPS, DIVERGED = 0, 1, 2
 STATUS_SIZE = 4  # code, step index, sub-steps needed or what diverged, device or its index
@@ -130,13 +130,13 @@ def _sample_controller(s, u, y, meas_c, meas_d, noise, k, xc, xc_next, ad, bd, c
 
 @njit(cache=True, inline="always")
 def _commands(commands, y, u, demands, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands,
-              n_dev):
+              n_dev, memory):
     """The devices' commands from their laws at a controller sample; the direct inputs' demands into ``u``."""
     for d in range(n_dev):
         channel = law_force_channels[d]
         measured = y[channel] if channel >= 0 else u[1 + d]
         demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
-        commands[d] = command(law_kinds[d], law_parameters[d], demand, measured)
+        commands[d] = command(law_kinds[d], law_parameters[d], demand, measured, memory[d])
     for k in range(direct_demands.shape[0]):
         u[1 + n_dev + k] = demands[direct_demands[k]]
 
@@ -214,6 +214,7 @@ def loop_kernel(mask: int):
             y, demands = np.zeros(meas_c.shape[1]), np.zeros(cc.shape[1])
             xc, xc_next = np.zeros(ad.shape[1]), np.zeros(ad.shape[1])
             commands = np.zeros(n_dev)
+            memory = np.zeros((n_dev, MEMORY_SIZE))  # the laws' own states
             work = np.empty(5 * max(1, n_q))
 
             u[0] = excitation[r, 0]
@@ -239,7 +240,7 @@ def loop_kernel(mask: int):
                                        cc[r], dc[r], demands)
                     sample += 1
                     _commands(commands, y, u, demands, law_kinds[r], law_parameters[r], law_demands[r],
-                              law_force_channels[r], direct_demands[r], n_dev)
+                              law_force_channels[r], direct_demands[r], n_dev, memory)
                 to_sample -= 1
                 if to_record == 0:
                     to_record = record_every[r]

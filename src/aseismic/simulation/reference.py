@@ -69,6 +69,7 @@ def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, a
     n_sub = controller.steps_per_sample
     z = np.concatenate([np.zeros(rhs.ns)] + [devices.initial_states[d, :size] for d, size in enumerate(rhs.sizes)])
     xc = np.zeros(controller.a.shape[0])
+    memory = np.zeros((len(rhs.kinds), law_kernels.MEMORY_SIZE))  # the laws' own states
     n_steps = loop.excitation.shape[0] - 1
     record_steps = np.arange(0, n_steps + 1, loop.record_every)
     rows = {"states": [], "inputs": [], "commands": [], "demands": []}
@@ -82,7 +83,8 @@ def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, a
             channel, demand_index = devices.force_channels[d], devices.law_demands[d]
             measured = y[channel] if channel >= 0 else u[1 + d]
             demand = demands[demand_index] if demand_index >= 0 else 0.0
-            rhs.commands[d] = law_kernels.command(devices.law_kinds[d], devices.law_parameters[d], demand, measured)
+            rhs.commands[d] = law_kernels.command(devices.law_kinds[d], devices.law_parameters[d], demand, measured,
+                                                  memory[d])
         for k, index in enumerate(loop.direct_demands):
             rhs.inputs[1 + len(rhs.kinds) + k] = demands[index]
         stop = min(start + n_sub, n_steps)

@@ -31,7 +31,7 @@ dampers run in the compiled loop on the structure (or its ``modes`` lowest modes
 ``none`` (every device passive at its ``voltage``, default 0 V), ``passive-off`` (0 V),
 ``passive-on`` (``v_max``), and one controller for all the dampers: ``clipped-optimal`` (an LQG
 design with one control input per ``[[device]]`` entry, the ``count`` dampers of an entry sharing
-it), ``lyapunov``, ``maximum-energy`` and ``bang-bang`` (the switching laws of
+it), ``lyapunov``, ``maximum-energy``, ``bang-bang`` and ``modulated-friction`` (the laws of
 :mod:`aseismic.design.switching`). Without a ``[control]`` section the run is ``none``. Yielding
 stories run in the compiled loop beside the dampers; the result then holds their hysteresis loops
 (``hysteresis-loops``) and the energy balance of each run (``energy``: input, kinetic, strain,
@@ -49,13 +49,19 @@ import numpy as np
 from aseismic._validate import non_negative, positive
 from aseismic.design import CRITERIA, ResponseHistory, evaluation_criteria, lqg_controller
 from aseismic.design.lqg import demand_names
-from aseismic.design.switching import absolute_rate_demands, lyapunov_demands, signal_names, stroke_rate_demands
+from aseismic.design.switching import (
+    absolute_rate_demands,
+    deformation_demands,
+    lyapunov_demands,
+    signal_names,
+    stroke_rate_demands,
+)
 from aseismic.digital import DigitalController
 from aseismic.errors import InputError
 from aseismic.io.matrices import read_matrix
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
-from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch
+from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwitch, ModulatedFriction
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import PlacedDevice, modal_response, simulate
 from aseismic.simulation.energy import energy_balance
@@ -65,7 +71,7 @@ from aseismic.workflows.config import Section
 from aseismic.workflows.sections import DEFAULT_OUTPUT, damper_model, excitation
 
 PASSIVE = ("none", "passive-off", "passive-on")
-CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang")
+CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang", "modulated-friction")
 STRATEGIES = PASSIVE + CONTROLLED
 DEVICE_TYPES = ("viscous", "mr-damper")
 STRUCTURE_KEYS = {"ground_dofs", "ground_influence", "dofs", "drifts", "rayleigh", "modal", "modes"}
@@ -111,7 +117,8 @@ class ControlSettings:
     ``measurements`` (default: every named DOF's absolute acceleration), ``weights`` on named
     outputs (default: the last named DOF's acceleration; Q of the clipped-optimal LQG design and of
     the Lyapunov law), ``r`` (the LQG control weight, required for clipped-optimal), ``noise_ratio``
-    (γ of the Kalman estimators) and ``sample_rate`` (Hz, the controller's ZOH rate).
+    (γ of the Kalman estimators), ``sample_rate`` (Hz, the controller's ZOH rate) and
+    ``friction_gain`` (``g_n``, N/m, required for modulated-friction).
     """
 
     measurements: tuple[str, ...]
@@ -119,6 +126,7 @@ class ControlSettings:
     r: float | None = None
     noise_ratio: float = 50.0
     sample_rate: float = 1000.0
+    friction_gain: float | None = None
 
 
 @dataclass(frozen=True)
@@ -353,10 +361,15 @@ def _control_settings(control: Section, structure: LinearStructure, strategies, 
     if "clipped-optimal" in strategies and r is None:
         raise InputError("is required for clipped-optimal: the LQG control weight (its scale is the structure's)",
                          field=control.field("r"))
+    friction_gain = control.number("friction_gain")
+    if "modulated-friction" in strategies and friction_gain is None:
+        raise InputError("is required for modulated-friction: g_n, the friction force per metre of the last excursion "
+                         "(N/m)", field=control.field("friction_gain"))
     if controlled and (not measurements or not weights):
         raise InputError("name DOFs ([structure.dofs]) or give measurements and weights", field=control.name)
     return ControlSettings(tuple(measurements), dict(weights or {}), r, control.number("noise_ratio", 50.0),
-                           control.number("sample_rate", 1000.0))
+                           control.number("sample_rate", 1000.0),
+                           None if friction_gain is None else positive(friction_gain, control.field("friction_gain")))
 
 
 def _voltage(damper: MrDevice, strategy: str) -> float:
@@ -382,6 +395,11 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
                                   noise_ratio=settings.noise_ratio)
     elif strategy == "maximum-energy":
         system = stroke_rate_demands(rates)
+    elif strategy == "modulated-friction":
+        system = deformation_demands({force: f"stroke_{force}" for force in forces},
+                                     {force: settings.friction_gain for force in forces})
+        laws = [ModulatedFriction(damper.v_max, signal) for damper, signal in zip(setup.dampers, signal_names(forces))]
+        return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
     else:  # bang-bang
         gains = {force: setup.nonlinear_structure.ground_gain(damper.between)
                  for force, damper in zip(forces, setup.dampers)}
