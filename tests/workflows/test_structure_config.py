@@ -240,6 +240,7 @@ between = [2, 1]
     assert 0.0 < energy["hysteretic"] < energy["input"]
     assert result.data["cases"]["none"]["peaks"]["d1"] > 1.5e-3  # it yields
     assert "hysteretic_energy" in result.data["criteria"]["none"]
+    assert 0.0 < result.data["criteria"]["none"]["ductility"] < 1.0  # story 2's damper damps story 1 too
     assert list(result.figures) == ["hysteresis-loops"]
     (table,) = result.tables
     assert table.columns == ["none"] and "peak_drift" in [row.label for row in table.rows]

@@ -560,4 +560,14 @@ def _criteria(setup: StructureSetup, history, uncontrolled, controller) -> dict[
     states = 0 if controller is None else controller.A.shape[0]
     return evaluation_criteria([history], [uncontrolled], story_heights=setup.criteria.story_heights,
                                seismic_weight=setup.criteria.seismic_weight, devices=devices, sensors=sensors,
-                               controller_states=states)
+                               controller_states=states, yield_drifts=_yield_drifts(setup))
+
+
+def _yield_drifts(setup: StructureSetup) -> list[float] | None:
+    """Each named drift's yield drift, when every named drift is a yielding story's (the ductility
+    criterion); None otherwise."""
+    yielding = {entry.between: entry.story.yield_drift for entry in setup.stories}
+    drifts = list(setup.structure.drifts.values())
+    if not drifts or any(pair not in yielding for pair in drifts):
+        return None
+    return [yielding[pair] for pair in drifts]
