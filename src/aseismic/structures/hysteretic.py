@@ -134,4 +134,4 @@ def hysteretic_energy(story: BoucWenStory, drift, force, time) -> float:
         raise InputError(f"must match drift and time ({drift.size}, {time.size}), got {force.size}", field="force")
     alpha = story.model().alpha
     work = float(np.sum(0.5 * (force[1:] + force[:-1]) * np.diff(drift)))
-    return work - 0.5 * force[-1] ** 2 / alpha
+    return float(work - 0.5 * force[-1] ** 2 / alpha)
