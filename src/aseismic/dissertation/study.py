@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 if TYPE_CHECKING:
     from aseismic.results import StudyResult
 
-__all__ = ["Study", "TableStudy", "result_name", "shared"]
+__all__ = ["Study", "TableStudy", "result_name", "shared", "shared_experiment"]
 
 
 @runtime_checkable
@@ -107,3 +107,37 @@ def shared(compute: Callable) -> Callable:
 
     once.cache_clear = results.clear
     return once
+
+
+def shared_experiment(spec: Callable) -> Callable:
+    """``result(progress=None)``: the experiment ``spec()`` describes, run once per process
+    (:func:`shared`), the one run every table of its chapter and the tests read.
+
+    Parameters
+    ----------
+    spec : callable
+        ``spec() -> ExperimentSpec``, the chapter's procedure.
+
+    Returns
+    -------
+    callable
+        ``result(progress=None) -> ExperimentResult``: the same object at every call (``progress``,
+        told each step as it starts, only the first time; ``result.cache_clear()`` forgets it).
+
+    Examples
+    --------
+    >>> from aseismic.dissertation.chapter_4 import experiment
+    >>> experiment.result.__name__
+    'result'
+    """
+
+    @shared
+    def result(progress: Callable[[str], None] | None = None):
+        from aseismic.lab.experiment import run_experiment  # not at import: the registry lists studies fast
+
+        return run_experiment(spec(), progress)
+
+    result.__doc__ = f"The experiment of :func:`{spec.__module__}.spec`, run once per process (``progress``: " \
+                     "told each step the first time only; ``result.cache_clear()`` forgets it)."
+    return result
+

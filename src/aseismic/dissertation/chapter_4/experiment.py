@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
-from aseismic.dissertation.study import shared
-from aseismic.lab.experiment import DesignSpec, ExperimentResult, ExperimentSpec, run_experiment
+from aseismic.dissertation.study import shared_experiment
+from aseismic.lab.experiment import DesignSpec, ExperimentSpec
 from aseismic.lab.presets import bracing_experiment
 
 __all__ = ["result", "spec"]
@@ -27,18 +25,4 @@ def spec() -> ExperimentSpec:
     return bracing_experiment((design,))
 
 
-@shared
-def result(progress: Callable[[str], None] | None = None) -> ExperimentResult:
-    """The chapter 4 experiment (:func:`spec`), run once per process.
-
-    Parameters
-    ----------
-    progress : callable, optional
-        Told each step as it starts, the first time only.
-
-    Returns
-    -------
-    ExperimentResult
-        The same object at every call (``result.cache_clear()`` forgets it).
-    """
-    return run_experiment(spec(), progress)
+result = shared_experiment(spec)

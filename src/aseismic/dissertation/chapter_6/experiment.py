@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
-from aseismic.dissertation.study import shared
+from aseismic.dissertation.study import shared_experiment
 from aseismic.excitation import el_centro
 from aseismic.lab.experiment import (
     BroadbandTest,
     DesignSpec,
     EarthquakeTest,
-    ExperimentResult,
     ExperimentSpec,
     IdentificationPlan,
     LoopGainRule,
     RollOff,
-    run_experiment,
 )
 from aseismic.lab.presets import notre_dame_amd
 from aseismic.signals import GROUND_ACCELERATION
@@ -51,18 +47,4 @@ def spec() -> ExperimentSpec:
                           uncontrolled="zeroed")
 
 
-@shared
-def result(progress: Callable[[str], None] | None = None) -> ExperimentResult:
-    """The chapter 6 experiment (:func:`spec`), run once per process.
-
-    Parameters
-    ----------
-    progress : callable, optional
-        Told each step as it starts, the first time only.
-
-    Returns
-    -------
-    ExperimentResult
-        The same object at every call (``result.cache_clear()`` forgets it).
-    """
-    return run_experiment(spec(), progress)
+result = shared_experiment(spec)
