@@ -86,7 +86,7 @@ def energy_balance(structure, response, excitation, devices: Mapping[str, str] |
     q, q_dot = _coordinates(structure, response)
     record_time = np.arange(len(excitation)) * excitation.dt
     ground_acceleration = np.interp(time, record_time, excitation.acceleration)
-    participation = structure._participation[ground]
+    participation = structure.participation[ground]
     energies = {
         "input": _trapezoid(-(participation @ q_dot) * ground_acceleration, time),
         "kinetic": 0.5 * np.einsum("it,ij,jt->t", q_dot, structure.mass, q_dot),

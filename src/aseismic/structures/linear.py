@@ -184,6 +184,21 @@ class LinearStructure:
     name : str
         The system's name.
 
+    Attributes
+    ----------
+    mass, stiffness, damping : numpy.ndarray
+        ``M``, ``K``, ``C`` on the coordinates ``q`` (condensed, or modal after :meth:`reduced`).
+    recovery : numpy.ndarray
+        ``T``, ``u = T q`` (n_dofs × n_coordinates).
+    massless : frozenset of int
+        The condensed DOFs.
+    ground : dict of str to numpy.ndarray
+        Each ground input's influence vector ``r`` over the DOFs.
+    participation : dict of str to numpy.ndarray
+        Each ground input's ``Tᵀ M r`` (kg): its load on the coordinates is ``−Tᵀ M r ẍg``.
+    ground_mass : dict of str to float
+        Each ground input's ``rᵀ M r`` (kg): the mass it moves, the base shear's direct term.
+
     Raises
     ------
     InputError
@@ -225,7 +240,10 @@ class LinearStructure:
         _definite(self.mass, "mass", semi=False)
         _definite(self.stiffness, "stiffness", semi=False)
         self.damping = self._damping(damping, rayleigh, modal_damping)
-        self.ground = self._ground(ground_influence, full_mass)
+        self.ground = self._ground(ground_influence)
+        # the ground's load on the coordinates is −Tᵀ M r ẍg; the base shear's direct term rᵀ M r ẍg
+        self.participation = {key: recovery.T @ full_mass @ r for key, r in self.ground.items()}
+        self.ground_mass = {key: float(r @ full_mass @ r) for key, r in self.ground.items()}
         self.dofs = {str(key): integer_in(dof, 0, n - 1, f"dofs.{key}") for key, dof in (dofs or {}).items()}
         self.drifts = {str(key): self._between(pair, f"drifts.{key}") for key, pair in (drifts or {}).items()}
         self.viscous_dampers: dict[str, tuple[Between, float]] = {}
@@ -247,7 +265,7 @@ class LinearStructure:
             raise InputError(f"give one damping option, got {given}", field=given[1])
         if damping is not None:
             matrix = self.recovery.T @ _symmetric(damping, "damping", self.n_dofs) @ self.recovery
-            _definite(matrix + 1e-300, "damping", semi=True)
+            _definite(matrix, "damping", semi=True)
             return matrix
         if rayleigh is not None:
             return self._rayleigh(rayleigh if isinstance(rayleigh, RayleighDamping) else RayleighDamping(*rayleigh))
@@ -275,7 +293,7 @@ class LinearStructure:
         flux = self.mass @ shapes
         return flux @ np.diag(2 * zeta * omega) @ flux.T
 
-    def _ground(self, influence, full_mass) -> dict[str, np.ndarray]:
+    def _ground(self, influence) -> dict[str, np.ndarray]:
         if influence is None:
             influence = {GROUND_ACCELERATION: np.ones(self.n_dofs)}
         elif not isinstance(influence, Mapping):
@@ -286,9 +304,6 @@ class LinearStructure:
             if r.size != self.n_dofs:
                 raise InputError(f"must have one value per DOF ({self.n_dofs}), got {r.size}", field="ground_influence")
             ground[str(key)] = r
-        # the ground's load on the coordinates, −Tᵀ M r ẍg, kept as the participation Tᵀ M r
-        self._participation = {key: self.recovery.T @ full_mass @ r for key, r in ground.items()}
-        self._ground_mass = {key: float(r @ full_mass @ r) for key, r in ground.items()}
         return ground
 
     def _modes(self) -> tuple[np.ndarray, np.ndarray]:
@@ -357,17 +372,14 @@ class LinearStructure:
         >>> s.force_location((1, 0)).tolist()
         [1.0, -1.0]
         """
-        upper, lower = self._between(between, field)
-        if upper is None and lower is None:
+        pair = self._between(between, field)
+        if pair == (None, None):
             raise InputError("must name at least one DOF", field=field)
-        location = np.zeros(self.n_dofs)
-        for dof, sign in ((upper, -1.0), (lower, 1.0)):
-            if dof is not None:
-                if dof in self.massless:
-                    raise InputError(f"DOF {dof} has no mass (it is condensed); attach devices to DOFs with mass",
-                                     field=field)
-                location[dof] = sign
-        return self.recovery.T @ location
+        for dof in pair:
+            if dof in self.massless:
+                raise InputError(f"DOF {dof} has no mass (it is condensed); attach devices to DOFs with mass",
+                                 field=field)
+        return -self.relative_rows(pair)  # G is −1 on upper, +1 on lower: minus the stroke's row
 
     def relative_rows(self, between: Between) -> np.ndarray:
         """The row ``c`` with ``u_upper − u_lower = c q`` (a drift or a device's stroke).
@@ -443,7 +455,7 @@ class LinearStructure:
         minv = np.linalg.inv(self.mass)
         zero, eye = np.zeros((n, n)), np.eye(n)
         a = np.block([[zero, eye], [-minv @ self.stiffness, -minv @ self.damping]])
-        loads = [-self._participation[key] for key in self.ground]
+        loads = [-self.participation[key] for key in self.ground]
         loads += [self.force_location(pair, f"devices.{key}") for key, pair in devices.items()]
         b = np.vstack([np.zeros((n, len(loads))), minv @ np.column_stack(loads)])
         blocks = [self._dof_outputs(a, b), self._relative_outputs(devices, b.shape[1]),
@@ -493,9 +505,9 @@ class LinearStructure:
         devices together."""
         n, rows, direct, names = self.n_coordinates, [], [], []
         for column, key in enumerate(self.ground):
-            participation = self._participation[key]
+            participation = self.participation[key]
             inertia = participation @ b[n:]
-            inertia[column] += self._ground_mass[key]
+            inertia[column] += self.ground_mass[key]
             rows += [np.zeros(2 * n), participation @ a[n:]]
             direct += [np.eye(b.shape[1])[column], _rounded_off(inertia, len(self.ground))]
             names += [f"a_{key}", "base_shear" if len(self.ground) == 1 else f"base_shear_{key}"]
@@ -531,10 +543,7 @@ class LinearStructure:
         >>> s.damping.tolist()
         [[0.2]]
         """
-        damped = object.__new__(LinearStructure)
-        damped.__dict__.update(self.__dict__)
-        damped.damping = self.damping.copy()
-        damped.viscous_dampers = dict(self.viscous_dampers)
+        damped = self._replaced(damping=self.damping.copy(), viscous_dampers=dict(self.viscous_dampers))
         for key, (pair, coefficient) in dampers.items():
             if key in damped.viscous_dampers:
                 raise InputError("is already a damper of this structure", field=f"dampers.{key}")
@@ -612,11 +621,9 @@ class LinearStructure:
         [[1.0]]
         """
         row = self.relative_rows(between)
-        softened = object.__new__(LinearStructure)
-        softened.__dict__.update(self.__dict__)
-        softened.stiffness = self.stiffness - positive(stiffness, field) * np.outer(row, row)
-        _definite(softened.stiffness, field, semi=False)
-        return softened
+        softened = self.stiffness - positive(stiffness, field) * np.outer(row, row)
+        _definite(softened, field, semi=False)
+        return self._replaced(stiffness=softened)
 
     def reduced(self, n_modes: int) -> LinearStructure:
         """The structure in its first ``n_modes`` modal coordinates (modal truncation).
@@ -651,12 +658,12 @@ class LinearStructure:
         n_modes = integer_in(n_modes, 1, self.n_coordinates, "n_modes")
         omega, shapes = self._modes()
         kept = shapes[:, :n_modes]
-        reduced = object.__new__(LinearStructure)
-        reduced.__dict__.update(self.__dict__)
-        reduced.name = f"{self.name}-{n_modes}-modes"
-        reduced.recovery = self.recovery @ kept
-        reduced.mass = np.eye(n_modes)
-        reduced.stiffness = np.diag(omega[:n_modes] ** 2)
-        reduced.damping = kept.T @ self.damping @ kept
-        reduced._participation = {key: kept.T @ value for key, value in self._participation.items()}
-        return reduced
+        return self._replaced(name=f"{self.name}-{n_modes}-modes", recovery=self.recovery @ kept, mass=np.eye(n_modes),
+                              stiffness=np.diag(omega[:n_modes] ** 2), damping=kept.T @ self.damping @ kept,
+                              participation={key: kept.T @ value for key, value in self.participation.items()})
+
+    def _replaced(self, **attributes) -> LinearStructure:
+        """A copy of this structure with ``attributes`` replaced (the others shared: never mutated)."""
+        copy = object.__new__(LinearStructure)
+        copy.__dict__.update(self.__dict__, **attributes)
+        return copy

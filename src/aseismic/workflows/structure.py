@@ -48,12 +48,10 @@ import numpy as np
 
 from aseismic._validate import non_negative, positive
 from aseismic.design import CRITERIA, ResponseHistory, evaluation_criteria, lqg_controller
-from aseismic.design.lqg import demand_names
 from aseismic.design.switching import (
     absolute_rate_demands,
     deformation_demands,
     lyapunov_demands,
-    signal_names,
     stroke_rate_demands,
 )
 from aseismic.digital import DigitalController
@@ -166,7 +164,7 @@ def _criteria_settings(section: Section, structure: LinearStructure) -> Criteria
         raise InputError(f"must give one height per named drift ({len(structure.drifts)}, [structure.drifts]), "
                          f"got {heights!r}", field=section.field("story_heights"))
     heights = np.array([positive(value, f"{section.field('story_heights')}[{k}]") for k, value in enumerate(heights)])
-    default_weight = G * structure._ground_mass[GROUND_ACCELERATION]
+    default_weight = G * structure.ground_mass[GROUND_ACCELERATION]
     weight = positive(section.number("seismic_weight", default_weight), section.field("seismic_weight"))
     section.done()
     return CriteriaSettings(heights, weight)
@@ -376,36 +374,41 @@ def _voltage(damper: MrDevice, strategy: str) -> float:
     return {"none": damper.voltage, "passive-off": 0.0, "passive-on": damper.v_max}[strategy]
 
 
+LAWS = {"clipped-optimal": ClippedOptimal, "lyapunov": DissipativeSwitch, "maximum-energy": DissipativeSwitch,
+        "bang-bang": DissipativeSwitch, "modulated-friction": ModulatedFriction}
+"""Each controlled strategy's command law; its controller's outputs are the laws' demands."""
+
+
 def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
     """Each damper's command law and the controller computing their demands, for ``strategy``."""
     if strategy in PASSIVE:
         return [ConstantVoltage(_voltage(damper, strategy)) for damper in setup.dampers], None
+    system = _demand_system(setup, plant, forces, strategy)
+    laws = [LAWS[strategy](damper.v_max, demand) for damper, demand in zip(setup.dampers, system.output_labels)]
+    return laws, DigitalController(system, fs=setup.control.sample_rate, method="zoh")
+
+
+def _demand_system(setup: StructureSetup, plant, forces: list[str], strategy: str):
+    """The linear controller whose outputs (one per damper, in ``forces``' order) ``strategy``'s law
+    reads: the LQG desired forces, or a switching law's signals (:mod:`aseismic.design.switching`)."""
     settings = setup.control
     rates = {force: f"stroke_{force}_dot" for force in forces}
     if strategy == "clipped-optimal":
-        system = lqg_controller(plant, measurements=list(settings.measurements), control=forces,
-                                disturbance=GROUND_ACCELERATION, weights=settings.weights, control_weight=settings.r,
-                                noise_ratio=settings.noise_ratio).controller
-        demands = demand_names(forces)
-        laws = [ClippedOptimal(damper.v_max, demand) for damper, demand in zip(setup.dampers, demands)]
-        return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
+        return lqg_controller(plant, measurements=list(settings.measurements), control=forces,
+                              disturbance=GROUND_ACCELERATION, weights=settings.weights, control_weight=settings.r,
+                              noise_ratio=settings.noise_ratio).controller
     if strategy == "lyapunov":
-        system = lyapunov_demands(plant, controls=forces, measurements=list(settings.measurements),
-                                  disturbance=GROUND_ACCELERATION, weights=settings.weights,
-                                  noise_ratio=settings.noise_ratio)
-    elif strategy == "maximum-energy":
-        system = stroke_rate_demands(rates)
-    elif strategy == "modulated-friction":
-        system = deformation_demands({force: f"stroke_{force}" for force in forces},
-                                     {force: settings.friction_gain for force in forces})
-        laws = [ModulatedFriction(damper.v_max, signal) for damper, signal in zip(setup.dampers, signal_names(forces))]
-        return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
-    else:  # bang-bang
-        gains = {force: setup.nonlinear_structure.ground_gain(damper.between)
-                 for force, damper in zip(forces, setup.dampers)}
-        system = absolute_rate_demands(rates, gains, f"a_{GROUND_ACCELERATION}")
-    laws = [DissipativeSwitch(damper.v_max, signal) for damper, signal in zip(setup.dampers, signal_names(forces))]
-    return laws, DigitalController(system, fs=settings.sample_rate, method="zoh")
+        return lyapunov_demands(plant, controls=forces, measurements=list(settings.measurements),
+                                disturbance=GROUND_ACCELERATION, weights=settings.weights,
+                                noise_ratio=settings.noise_ratio)
+    if strategy == "maximum-energy":
+        return stroke_rate_demands(rates)
+    if strategy == "modulated-friction":
+        return deformation_demands({force: f"stroke_{force}" for force in forces},
+                                   {force: settings.friction_gain for force in forces})
+    gains = {force: setup.nonlinear_structure.ground_gain(damper.between)
+             for force, damper in zip(forces, setup.dampers)}
+    return absolute_rate_demands(rates, gains, f"a_{GROUND_ACCELERATION}")  # bang-bang
 
 
 def _run_one(setup: StructureSetup, strategy: str):
