@@ -76,8 +76,8 @@ def modal_response(system, excitation, outputs=None) -> Response:
     rows = indices(names, system.output_labels, "outputs")
     a, b = np.asarray(system.A), np.asarray(system.B)[:, ground]
     c, d = np.asarray(system.C)[rows], np.asarray(system.D)[rows, ground]
-    eigenvalues, vectors = _diagonalized(a)
-    drive = np.linalg.solve(vectors, b.astype(complex))
+    eigenvalues, vectors, inverse = _diagonalized(a)
+    drive = inverse @ b
     h, record = excitation.dt, np.asarray(excitation.acceleration, dtype=float)
     decay = np.exp(eigenvalues * h)
     gamma1, gamma0 = _hold_weights(eigenvalues, decay, h)
@@ -93,17 +93,18 @@ def modal_response(system, excitation, outputs=None) -> Response:
     return Response(h * np.arange(record.size), dict(zip(names, values)), provenance={"method": "modal, exact"})
 
 
-def _diagonalized(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues and eigenvectors of ``a``, on one BLAS thread (on 2 busy cores OpenBLAS's threads
-    made a 400-state eig 30× slower), checked to reproduce ``a``."""
+def _diagonalized(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues, eigenvectors ``V`` and ``V⁻¹`` of ``a``, on one BLAS thread (on 2 busy cores
+    OpenBLAS's threads made a 400-state eig 30× slower), checked to reproduce ``a``."""
     with single_threaded_blas():
         eigenvalues, vectors = np.linalg.eig(a)
+        inverse = np.linalg.inv(vectors)
         scale = max(np.linalg.norm(a), 1e-300)
-        error = np.linalg.norm(vectors @ np.diag(eigenvalues) @ np.linalg.inv(vectors) - a) / scale
+        error = np.linalg.norm(vectors @ np.diag(eigenvalues) @ inverse - a) / scale
     if not np.isfinite(error) or error > DIAGONALIZATION_TOLERANCE:
         raise SimulationError(f"its state matrix is nearly defective (diagonalization error {error:.1e}); "
                               "add damping or reduce the model", field="system")
-    return eigenvalues, vectors
+    return eigenvalues, vectors, inverse
 
 
 def _hold_weights(eigenvalues: np.ndarray, decay: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
