@@ -12,6 +12,7 @@ from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.simulation import modal_response
 from aseismic.structures import LinearStructure, ground_influence, story_stiffness
+from aseismic.units import G
 from aseismic.workflows import simulate as workflow
 
 COMMAND = Path(sys.executable).with_name("aseismic")
@@ -186,7 +187,7 @@ between = [1, 0]
     criteria = result.data["criteria"]["none"]
     assert 0.2 < criteria["peak_drift"] < 1.0
     assert criteria["devices"] == 1.0 and criteria["sensors"] == 0.0
-    weight = 9.80665 * sum(_shear_matrices()[0])
+    weight = G * sum(_shear_matrices()[0])
     assert criteria["peak_force"] == pytest.approx(result.data["cases"]["none"]["peaks"]["f_device1"] / weight)
     bare = tmp_path / "bare.toml"
     bare.write_text(config.read_text().replace("coefficient = 2000.0", "coefficient = 0.0"))
@@ -244,3 +245,31 @@ between = [2, 1]
     assert list(result.figures) == ["hysteresis-loops"]
     (table,) = result.tables
     assert table.columns == ["none"] and "peak_drift" in [row.label for row in table.rows]
+
+
+@pytest.mark.parametrize(("tail", "field"), [
+    ('d1 = [1, 0]\n[criteria]\nstory_heights = [0.3, 0.3]\n', "criteria.story_heights"),
+    ('d1 = [1, 0]\n[[story]]\nbetween = [1, 0]\nstiffness = 5.0e6\nyield_drift = 1e-3\n', "story[1].stiffness"),
+    ('d1 = [1, 0]\n[[story]]\nbetween = [1, 0]\nstiffness = 5.0e5\nyield_drift = -1e-3\n', "story[1].yield_drift"),
+    ('d1 = [1, 0]\n[[device]]\ntype = "mr-damper"\npreset = "table-7.2"\nbetween = [1, 0]\n'
+     '[control]\nstrategies = ["clipped-optimal"]\n', "control.r"),
+    ('d1 = [1, 0]\n[[device]]\ntype = "mr-damper"\npreset = "table-7.2"\nbetween = [1, 0]\n'
+     '[control]\nstrategies = ["modulated-friction"]\n', "control.friction_gain"),
+    ('d1 = [1, 0]\n[control]\nstrategies = ["lyapunov"]\n', "control.strategies"),
+])
+def test_bad_structure_keys_name_the_key(tmp_path, tail, field):
+    """A story stiffer than its K, heights that do not match the drifts, a controlled strategy
+    without its number or without a damper: one error on the key as written."""
+    config = tmp_path / "run.toml"
+    config.write_text(_three_named_dofs() + tail + '[excitation]\nrecord = "el-centro"\n')
+    with pytest.raises(InputError) as error:
+        workflow.load(config)
+    assert error.value.field == field
+
+
+def test_a_bad_structure_config_is_one_line_and_exit_2(tmp_path):
+    config = tmp_path / "run.toml"
+    config.write_text(_three_named_dofs() + 'd1 = [1, 9]\n[excitation]\nrecord = "el-centro"\n')
+    completed = subprocess.run([str(COMMAND), "simulate", str(config)], capture_output=True, text=True)
+    assert completed.returncode == 2
+    assert completed.stderr.count("\n") == 1 and "structure.drifts.d1" in completed.stderr

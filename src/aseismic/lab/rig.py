@@ -207,8 +207,7 @@ class ShakeTable:
 
 
 LAB_PISTON_AREA = np.pi * (0.0381 / 2) ** 2
-"""m²: the 3.81 cm (1.5 in) bore of the laboratory's actuator (the rigs of chapters 6 and 7 of the
-experiments this package's laboratory reproduces)."""
+"""m²: the 3.81 cm (1.5 in) bore of the laboratory's servo-hydraulic actuator."""
 FULL_SCALE_V = 10.0
 """Every sensor's conditioned output spans ±10 V (the DSP's and the analyzer's input range)."""
 
