@@ -41,9 +41,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aseismic._validate import finite_array, integer_in, positive
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 
-__all__ = ["CRITERIA", "ResponseHistory", "evaluation_criteria"]
+__all__ = ["CRITERIA", "RecordMeasures", "ResponseHistory", "evaluation_criteria"]
 
 CRITERIA = ("peak_drift", "peak_acceleration", "peak_base_shear", "normed_drift", "normed_acceleration",
             "normed_base_shear", "ductility", "hysteretic_energy", "peak_force", "peak_stroke", "peak_power",
@@ -123,50 +123,153 @@ class ResponseHistory:
             return np.zeros(self.drifts.shape[1])
         return np.abs(self.forces * self.stroke_rates).sum(axis=0)
 
+    def measures(self) -> "RecordMeasures":
+        """The peaks and norms the criteria read (:class:`RecordMeasures`)."""
+        return _measures_of(self)
+
 
 def _norm(rows: np.ndarray) -> np.ndarray:
     """``‖s‖ = √(1/t_f ∫ s² dt)`` of each row (the mean square over the samples)."""
     return np.sqrt(np.mean(rows**2, axis=1))
 
 
+def _peak(rows: np.ndarray) -> float:
+    return float(np.max(np.abs(rows))) if rows.size else 0.0
+
+
+@dataclass(frozen=True)
+class RecordMeasures:
+    """What the criteria read of one run: its peaks and norms, before any normalization.
+
+    A run's measures depend on its responses alone (not on story heights, weight or the
+    uncontrolled run), so an ensemble stores them per run and forms the criteria afterwards.
+    ``ResponseHistory.measures()`` makes them; :func:`evaluation_criteria` takes either.
+
+    Parameters
+    ----------
+    drift_peaks, drift_norms : tuple of float
+        Each story's ``max_t |d_i|`` and ``‖d_i‖`` (m).
+    acceleration_peaks, acceleration_norms : tuple of float
+        Each floor's ``max_t |a_i|`` and ``‖a_i‖`` (m/s²).
+    base_shear_peak, base_shear_norm : float
+        ``max_t |V|`` and ``‖V‖`` (N).
+    displacement_peak, velocity_peak : float
+        ``max_{t,i} |x_i|`` (m) and ``max_{t,i} |ẋ_i|`` (m/s), relative to the ground.
+    force_peak, stroke_peak : float
+        ``max_{t,l} |f_l|`` (N) and ``max_{t,l} |y_l|`` (m); 0 without devices.
+    power_peak, power_mean : float
+        ``max_t Σ_l |ẏ_l f_l|`` and ``(1/t_f) ∫ Σ_l |ẏ_l f_l| dt`` (W).
+    hysteretic_energy : float or None
+        ``Σ_i E_i`` (J) for a yielding structure, else None.
+
+    Examples
+    --------
+    >>> h = ResponseHistory(0.01, drifts=[[0.0, -0.02]], accelerations=[[0.0, 1.0]], displacements=[[0.0, 0.02]],
+    ...                     velocities=[[0.0, 0.5]], base_shear=[[0.0, 100.0]])
+    >>> m = h.measures()
+    >>> m.drift_peaks, m.base_shear_peak, RecordMeasures.from_dict(m.to_dict()) == m
+    ((0.02,), 100.0, True)
+    """
+
+    drift_peaks: tuple[float, ...]
+    drift_norms: tuple[float, ...]
+    acceleration_peaks: tuple[float, ...]
+    acceleration_norms: tuple[float, ...]
+    base_shear_peak: float
+    base_shear_norm: float
+    displacement_peak: float
+    velocity_peak: float
+    force_peak: float = 0.0
+    stroke_peak: float = 0.0
+    power_peak: float = 0.0
+    power_mean: float = 0.0
+    hysteretic_energy: float | None = None
+
+    def to_dict(self) -> dict:
+        """The measures as plain JSON values (tuples as lists)."""
+        return {name: list(value) if isinstance(value, tuple) else value for name, value in self.__dict__.items()}
+
+    @classmethod
+    def from_dict(cls, values: dict) -> "RecordMeasures":
+        """The measures :meth:`to_dict` wrote.
+
+        Raises
+        ------
+        InputError
+            A missing or unknown key, named.
+        """
+        names = set(cls.__dataclass_fields__)
+        if not isinstance(values, dict) or set(values) - names:
+            raise InputError(f"must be a table of {sorted(names)}, got {values!r}", field="measures")
+        try:
+            return cls(**{name: tuple(value) if isinstance(value, list) else value for name, value in values.items()})
+        except TypeError as exc:
+            raise InputError(f"lacks a measure: {exc}", field="measures") from None
+
+
+def _measures_of(run: "ResponseHistory") -> RecordMeasures:
+    power = run.power()
+    return RecordMeasures(
+        drift_peaks=tuple(float(v) for v in np.max(np.abs(run.drifts), axis=1)),
+        drift_norms=tuple(float(v) for v in _norm(run.drifts)),
+        acceleration_peaks=tuple(float(v) for v in np.max(np.abs(run.accelerations), axis=1)),
+        acceleration_norms=tuple(float(v) for v in _norm(run.accelerations)),
+        base_shear_peak=_peak(run.base_shear), base_shear_norm=float(_norm(run.base_shear).max()),
+        displacement_peak=_peak(run.displacements), velocity_peak=_peak(run.velocities),
+        force_peak=_peak(run.forces), stroke_peak=_peak(run.strokes),
+        power_peak=float(np.max(power)), power_mean=float(np.mean(power)),
+        hysteretic_energy=None if run.hysteretic_energy is None else float(np.sum(run.hysteretic_energy)))
+
+
+def _as_measures(run, index: int) -> RecordMeasures:
+    if isinstance(run, ResponseHistory):
+        return run.measures()
+    if isinstance(run, RecordMeasures):
+        return run
+    raise InputTypeError(f"run {index} must be a ResponseHistory or RecordMeasures, got {type(run).__name__}",
+                         field="controlled")
+
+
 def _ratio(controlled: float, uncontrolled: float) -> float:
     return controlled / uncontrolled if uncontrolled > 0 else float("nan")
 
 
-def _record_criteria(run: ResponseHistory, reference: ResponseHistory, heights: np.ndarray,
+def _record_criteria(run: RecordMeasures, reference: RecordMeasures, heights: np.ndarray,
                      yield_drifts: np.ndarray | None, weight: float) -> dict[str, float]:
-    peak_velocity = np.max(np.abs(reference.velocities))
+    def largest(values, scale) -> float:
+        return float(np.max(np.asarray(values) / scale))
+
     values = {
-        "peak_drift": _ratio(np.max(np.abs(run.drifts) / heights[:, None]),
-                             np.max(np.abs(reference.drifts) / heights[:, None])),
-        "peak_acceleration": _ratio(np.max(np.abs(run.accelerations)), np.max(np.abs(reference.accelerations))),
-        "peak_base_shear": _ratio(np.max(np.abs(run.base_shear)), np.max(np.abs(reference.base_shear))),
-        "normed_drift": _ratio(np.max(_norm(run.drifts) / heights), np.max(_norm(reference.drifts) / heights)),
-        "normed_acceleration": _ratio(np.max(_norm(run.accelerations)), np.max(_norm(reference.accelerations))),
-        "normed_base_shear": _ratio(_norm(run.base_shear).max(), _norm(reference.base_shear).max()),
-        "peak_force": np.max(np.abs(run.forces)) / weight if run.forces.size else 0.0,
-        "peak_stroke": _ratio(np.max(np.abs(run.strokes)) if run.strokes.size else 0.0,
-                              np.max(np.abs(reference.displacements))),
-        "peak_power": _ratio(np.max(run.power()), peak_velocity * weight),
-        "total_power": _ratio(np.mean(run.power()), peak_velocity * weight),
+        "peak_drift": _ratio(largest(run.drift_peaks, heights), largest(reference.drift_peaks, heights)),
+        "peak_acceleration": _ratio(max(run.acceleration_peaks), max(reference.acceleration_peaks)),
+        "peak_base_shear": _ratio(run.base_shear_peak, reference.base_shear_peak),
+        "normed_drift": _ratio(largest(run.drift_norms, heights), largest(reference.drift_norms, heights)),
+        "normed_acceleration": _ratio(max(run.acceleration_norms), max(reference.acceleration_norms)),
+        "normed_base_shear": _ratio(run.base_shear_norm, reference.base_shear_norm),
+        "peak_force": run.force_peak / weight,
+        "peak_stroke": _ratio(run.stroke_peak, reference.displacement_peak),
+        "peak_power": _ratio(run.power_peak, reference.velocity_peak * weight),
+        "total_power": _ratio(run.power_mean, reference.velocity_peak * weight),
     }
     if yield_drifts is not None:
-        values["ductility"] = _ratio(np.max(np.abs(run.drifts) / yield_drifts[:, None]),
-                                     np.max(np.abs(reference.drifts) / yield_drifts[:, None]))
+        values["ductility"] = _ratio(largest(run.drift_peaks, yield_drifts),
+                                     largest(reference.drift_peaks, yield_drifts))
     if run.hysteretic_energy is not None and reference.hysteretic_energy is not None:
-        values["hysteretic_energy"] = _ratio(run.hysteretic_energy.sum(), reference.hysteretic_energy.sum())
+        values["hysteretic_energy"] = _ratio(run.hysteretic_energy, reference.hysteretic_energy)
     return values
 
 
-def evaluation_criteria(controlled: Sequence[ResponseHistory], uncontrolled: Sequence[ResponseHistory], *,
+def evaluation_criteria(controlled: Sequence[ResponseHistory | RecordMeasures],
+                        uncontrolled: Sequence[ResponseHistory | RecordMeasures], *,
                         story_heights, seismic_weight: float, devices: int = 0, sensors: int = 0,
                         controller_states: int = 0, yield_drifts=None) -> dict[str, float]:
     """The benchmark criteria of a control system over a set of records (see the module docstring).
 
     Parameters
     ----------
-    controlled, uncontrolled : sequence of ResponseHistory
-        The controlled and the uncontrolled runs, one of each per record, in the same order.
+    controlled, uncontrolled : sequence of ResponseHistory or RecordMeasures
+        The controlled and the uncontrolled runs, one of each per record, in the same order: their
+        histories, or the measures of them (:meth:`ResponseHistory.measures`).
     story_heights : array_like
         ``h_i`` (m), one per story.
     seismic_weight : float
@@ -208,11 +311,13 @@ def evaluation_criteria(controlled: Sequence[ResponseHistory], uncontrolled: Seq
         raise InputError("must all be > 0", field="story_heights")
     weight = positive(seismic_weight, "seismic_weight")
     yields = None if yield_drifts is None else finite_array(yield_drifts, "yield_drifts", ndim=1)
-    for k, run in enumerate([*controlled, *uncontrolled]):
-        if run.drifts.shape[0] != heights.size:
-            raise InputError(f"run {k} has {run.drifts.shape[0]} stories, story_heights {heights.size}", field="drifts")
+    measures = [_as_measures(run, k) for k, run in enumerate([*controlled, *uncontrolled])]
+    for k, run in enumerate(measures):
+        if len(run.drift_peaks) != heights.size:
+            raise InputError(f"run {k} has {len(run.drift_peaks)} stories, story_heights {heights.size}",
+                             field="drifts")
     per_record = [_record_criteria(run, reference, heights, yields, weight)
-                  for run, reference in zip(controlled, uncontrolled)]
+                  for run, reference in zip(measures[:len(controlled)], measures[len(controlled):])]
     criteria = {key: float(np.max([values[key] for values in per_record])) for key in CRITERIA if key in per_record[0]}
     criteria.update(devices=float(integer_in(devices, 0, 10**6, "devices")),
                     sensors=float(integer_in(sensors, 0, 10**6, "sensors")),

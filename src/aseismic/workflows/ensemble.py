@@ -29,7 +29,9 @@ from pathlib import Path
 import numpy as np
 
 from aseismic._blas import single_threaded_blas
+from aseismic.design import ResponseHistory
 from aseismic.errors import AseismicError, InputError
+from aseismic.signals import FORCE
 from aseismic.simulation.engine import simulate_many
 from aseismic.simulation.strategies import SemiActiveSetup, StrategyRun, StrategyRunner, run_strategies, summarize
 from aseismic.structures import ShearBuilding
@@ -197,8 +199,40 @@ def compute_runs(context: RunContext, specs: list[RunSpec]) -> list[dict]:
         if isinstance(outcome, AseismicError):
             result.update(status="failed", error=str(outcome))
         else:
-            result.update(status="ok", **summarize(outcome, setup.building.n))
+            result.update(status="ok", **summarize(outcome, setup.building.n), measures=_measures(setup, outcome),
+                          counts=_counts(outcome))
     return results
+
+
+def _measures(setup: SemiActiveSetup, run: StrategyRun) -> dict:
+    """What the evaluation criteria read of a run (``design.RecordMeasures``, as JSON): the
+    building's drifts, absolute accelerations, displacements and velocities, the base shear
+    ``V = 1ᵀ M ẍ_abs`` and the device's force, stroke (its story's drift) and stroke rate."""
+    response, n, floor = run.response, setup.building.n, setup.floor
+
+    def rows(*names: str) -> np.ndarray:
+        return np.array([response[name] for name in names]).reshape(len(names), len(response.time))
+
+    def floors(prefix: str) -> np.ndarray:
+        return rows(*(f"{prefix}{i}" for i in range(1, n + 1)))
+
+    accelerations = floors("a")
+    device = FORCE in response.channels
+    history = ResponseHistory(
+        float(response.time[1] - response.time[0]), drifts=floors("d"), accelerations=accelerations,
+        displacements=floors("x"), velocities=floors("v"),
+        base_shear=(setup.building.mass @ accelerations).sum(axis=0)[None, :],
+        forces=rows(FORCE) if device else rows(), strokes=rows(f"d{floor}") if device else rows(),
+        stroke_rates=rows(f"d{floor}_dot") if device else rows())
+    return history.measures().to_dict()
+
+
+def _counts(run: StrategyRun) -> dict[str, int]:
+    """The criteria's counts: devices, sensors (the controller's inputs) and controller states."""
+    controller = getattr(run.design, "controller", None)
+    return {"devices": 0 if run.strategy == "none" else 1,
+            "sensors": 0 if controller is None else int(controller.ninputs),
+            "controller_states": 0 if controller is None else int(controller.nstates)}
 
 
 def compute_chunk(context: RunContext, specs: list[RunSpec], store: str | None = None) -> list[dict]:

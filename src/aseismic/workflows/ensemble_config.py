@@ -21,6 +21,7 @@ from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup
 from aseismic.units import G
 from aseismic.workflows import simulate
 from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.sections import CriteriaSettings, criteria_settings
 
 DEFAULT_OUTPUT = "aseismic-out/ensemble"
 STORE_SUFFIX = ".store"
@@ -78,6 +79,7 @@ class Ensemble:
     store: Path
     study_digest: str
     record_digests: list[str] = field(default_factory=list)
+    criteria: CriteriaSettings | None = None  # [criteria]: the evaluation criteria's story heights and weight
 
     @property
     def samples(self) -> int:
@@ -116,13 +118,15 @@ def load(path, out=None) -> Ensemble:
     records = _records(root.section("records", required=False), base, setup, seed,
                        given="records" in root.table)
     directory, store = _output(root.section("output", required=False), out)
+    criteria = criteria_settings(root.section("criteria", required=False), setup.building.n,
+                                 G * float(setup.building.mass.sum()), "story of the study's building")
     root.done()
     factors = sample_table(uncertain, samples, seed, sampling)
     return Ensemble(config=path, study=study_path, setup=setup, strategies=strategies, records=records,
                     amplitudes=amplitudes, uncertain=uncertain, factors=factors, seed=seed, sampling=sampling,
                     design=design, directory=directory, store=store,
                     study_digest=study_digest(setup, design),
-                    record_digests=[record_digest(record) for record in records])
+                    record_digests=[record_digest(record) for record in records], criteria=criteria)
 
 
 def _relative(text: str, base: Path) -> Path:

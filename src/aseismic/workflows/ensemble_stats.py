@@ -1,6 +1,7 @@
 """Statistics of an ensemble's stored runs: per strategy and response, the median and 16th/84th
 percentiles of the peaks, of the rms and of the peak ratios to the uncontrolled run (same record,
-amplitude and sample); exceedance curves; tables, figures and the per-run CSV."""
+amplitude and sample); with ``[criteria]``, the benchmark evaluation criteria; exceedance curves;
+tables, figures and the per-run CSV."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from aseismic.design import CRITERIA, RecordMeasures, evaluation_criteria
 from aseismic.provenance import provenance
 from aseismic.report import write_result
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
@@ -75,6 +77,50 @@ def statistics(ensemble: Ensemble, results: list[dict]) -> tuple[dict, dict]:
     return stats, ratios
 
 
+def criteria_statistics(ensemble: Ensemble, results: list[dict]) -> dict | None:
+    """The benchmark evaluation criteria (``aseismic.design.evaluation_criteria``) of each
+    controlled strategy: for every amplitude and parameter sample, each run's criteria against the
+    uncontrolled run of its record, maximized over the records (as the benchmarks define them);
+    then their spread over the samples, per amplitude (``{strategy: {amplitude index: {criterion:
+    spread}}}``, each spread's ``count`` the samples). A (record, amplitude, sample) whose
+    uncontrolled or controlled run failed is left out of that sample's maximum; its ``records``
+    says how many records each maximum took. None without ``[criteria]`` or a ``"none"`` strategy."""
+    if ensemble.criteria is None or REFERENCE not in ensemble.strategies:
+        return None
+    ok = [r for r in results if r["status"] == "ok" and "measures" in r]
+    reference = {(r["record_index"], r["amplitude_index"], r["sample"]): RecordMeasures.from_dict(r["measures"])
+                 for r in ok if r["strategy"] == REFERENCE}
+    found = {}
+    for strategy in (s for s in ensemble.strategies if s != REFERENCE):
+        cases: dict[tuple[int, int], list] = {}
+        for r in (r for r in ok if r["strategy"] == strategy):
+            uncontrolled = reference.get((r["record_index"], r["amplitude_index"], r["sample"]))
+            if uncontrolled is not None:
+                cases.setdefault((r["amplitude_index"], r["sample"]), []).append(
+                    (RecordMeasures.from_dict(r["measures"]), uncontrolled, r["counts"]))
+        per_amplitude: dict[int, list[dict]] = {}
+        for (amplitude, _), pairs in sorted(cases.items()):
+            values = evaluation_criteria([c for c, _, _ in pairs], [u for _, u, _ in pairs],
+                                         story_heights=ensemble.criteria.story_heights,
+                                         seismic_weight=ensemble.criteria.seismic_weight, **pairs[0][2])
+            per_amplitude.setdefault(amplitude, []).append({**values, "records": float(len(pairs))})
+        found[strategy] = {amplitude: {key: _spread([v[key] for v in values]) for key in [*CRITERIA, "records"]
+                                       if key in values[0]}
+                           for amplitude, values in per_amplitude.items()}
+    return found
+
+
+def _criteria_table(criteria: dict, amplitudes: list[float]) -> Table:
+    """The criteria's median over the samples, one column per strategy and amplitude."""
+    columns = [(s, a) for s in criteria for a in criteria[s]]
+    keys = list(dict.fromkeys(key for s, a in columns for key in criteria[s][a]))
+    rows = [Row(key, [criteria[s][a][key]["median"] if key in criteria[s][a] else None for s, a in columns],
+                [None] * len(columns)) for key in keys]
+    labels = [f"{s} ×{amplitudes[a]:g}" for s, a in columns]
+    return Table("ensemble-criteria", "evaluation criteria (controlled / uncontrolled, max over records; median over "
+                 "samples)", labels, rows)
+
+
 def _exceedance(sorted_values: list[float]) -> tuple[np.ndarray, np.ndarray]:
     """Values ascending and the fraction of runs at or above each."""
     values = np.asarray(sorted_values, dtype=float)
@@ -84,6 +130,7 @@ def _exceedance(sorted_values: list[float]) -> tuple[np.ndarray, np.ndarray]:
 def result_of(ensemble: Ensemble, results: list[dict], computed: int) -> StudyResult:
     """The ensemble's result; its data is ``summary.json``."""
     stats, ratios = statistics(ensemble, results)
+    criteria = criteria_statistics(ensemble, results)
     controlled = [s for s in ensemble.strategies if s != REFERENCE and REFERENCE in ensemble.strategies]
     n = ensemble.setup.building.n
     exceedance = {s: {f"{kind}_max": _exceedance(ratios[s][f"{kind}_max"])[0].tolist() for kind in MAXIMA}
@@ -104,6 +151,7 @@ def result_of(ensemble: Ensemble, results: list[dict], computed: int) -> StudyRe
         "planned": ensemble.planned,
         "failed": sum(1 for r in results if r["status"] != "ok"),
         "statistics": stats,
+        **({"criteria": {s: {str(a): v for a, v in c.items()} for s, c in criteria.items()}} if criteria else {}),
         "exceedance_peak_ratios": exceedance,
         "sample_table": {u.parameter: ensemble.factors[:, k].tolist() for k, u in enumerate(ensemble.uncertain)},
         "records": [r.name for r in ensemble.records],
@@ -112,6 +160,8 @@ def result_of(ensemble: Ensemble, results: list[dict], computed: int) -> StudyRe
     }
     tables = [_ratio_table(stats, controlled, n)] if controlled else []
     tables.append(_peak_table(stats, ensemble.strategies, n))
+    if criteria and any(criteria.values()):
+        tables.append(_criteria_table(criteria, ensemble.amplitudes))
     figures = _figures(ratios, stats, controlled, n) if controlled else {}
     return StudyResult(name="ensemble", tables=tables, figures=figures, data=data, provenance=details)
 

@@ -1,9 +1,12 @@
-"""Config sections that every ``aseismic simulate`` config shares: the ``[excitation]`` and an MR
-damper's ``[device]`` table (a preset or its parameters)."""
+"""Config sections that several configs share: the ``[excitation]``, an MR damper's ``[device]``
+table (a preset or its parameters) and the evaluation criteria's ``[criteria]``."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from aseismic._validate import positive
 from aseismic.devices import MODEL_CLASSES, preset
@@ -79,3 +82,41 @@ def _explicit_parameters(section: Section):
         return MODEL_TYPES[model].from_dict(values)
     except InputError as exc:
         raise exc.within(section.name) from None
+
+
+@dataclass(frozen=True)
+class CriteriaSettings:
+    """``[criteria]``: each story's height (m) and the seismic weight (N), what the evaluation
+    criteria need beyond the responses (``aseismic.design.evaluation_criteria``).
+
+    Parameters
+    ----------
+    story_heights : numpy.ndarray
+        ``h_i`` (m), one per story (drift).
+    seismic_weight : float
+        ``W`` (N).
+    """
+
+    story_heights: np.ndarray
+    seismic_weight: float
+
+
+def criteria_settings(section: Section, stories: int, default_weight: float, story: str) -> CriteriaSettings | None:
+    """The ``[criteria]`` table: ``story_heights`` (m, one per ``story``, ``stories`` of them, in
+    order) and ``seismic_weight`` (N, default ``default_weight``); None when the table is absent.
+
+    Raises
+    ------
+    InputError
+        A height list of the wrong length or a value that is not positive, named by its key.
+    """
+    if not section.table:
+        return None
+    heights = section.get("story_heights", required=True)
+    if not isinstance(heights, list) or len(heights) != stories or not heights:
+        raise InputError(f"must give one height per {story} ({stories}), got {heights!r}",
+                         field=section.field("story_heights"))
+    heights = np.array([positive(value, f"{section.field('story_heights')}[{k}]") for k, value in enumerate(heights)])
+    weight = positive(section.number("seismic_weight", default_weight), section.field("seismic_weight"))
+    section.done()
+    return CriteriaSettings(heights, weight)

@@ -66,7 +66,7 @@ from aseismic.simulation.energy import energy_balance
 from aseismic.structures import BoucWenStory, LinearStructure, RayleighDamping, ground_influence, hysteretic_energy
 from aseismic.units import G
 from aseismic.workflows.config import Section
-from aseismic.workflows.sections import DEFAULT_OUTPUT, damper_model, excitation
+from aseismic.workflows.sections import DEFAULT_OUTPUT, CriteriaSettings, criteria_settings, damper_model, excitation
 
 PASSIVE = ("none", "passive-off", "passive-on")
 CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang", "modulated-friction")
@@ -128,14 +128,6 @@ class ControlSettings:
 
 
 @dataclass(frozen=True)
-class CriteriaSettings:
-    """``[criteria]``: each named drift's story height (m) and the seismic weight (N)."""
-
-    story_heights: np.ndarray
-    seismic_weight: float
-
-
-@dataclass(frozen=True)
 class StructureSetup:
     """What a structure config describes: the structure with its viscous dampers folded in, its MR
     dampers, the record, the strategies, the structure used for the nonlinear runs and the control
@@ -152,22 +144,6 @@ class StructureSetup:
     viscous_count: int = 0
     stories: tuple[YieldingStory, ...] = ()
     design_structure: LinearStructure | None = None
-
-
-def _criteria_settings(section: Section, structure: LinearStructure) -> CriteriaSettings | None:
-    """``[criteria]``: ``story_heights`` (m, one per ``[structure.drifts]`` entry, in order) and
-    ``seismic_weight`` (N, default g·rᵀMr, the weight of the mass the ground moves)."""
-    if not section.table:
-        return None
-    heights = section.get("story_heights", required=True)
-    if not isinstance(heights, list) or len(heights) != len(structure.drifts) or not heights:
-        raise InputError(f"must give one height per named drift ({len(structure.drifts)}, [structure.drifts]), "
-                         f"got {heights!r}", field=section.field("story_heights"))
-    heights = np.array([positive(value, f"{section.field('story_heights')}[{k}]") for k, value in enumerate(heights)])
-    default_weight = G * structure.ground_mass[GROUND_ACCELERATION]
-    weight = positive(section.number("seismic_weight", default_weight), section.field("seismic_weight"))
-    section.done()
-    return CriteriaSettings(heights, weight)
 
 
 def _matrix(section: Section, key: str, base: Path, required: bool = True):
@@ -338,7 +314,8 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     strategies = control.names("strategies", ["none"], choices=STRATEGIES)
     settings = _control_settings(control, structure, strategies, dampers)
     control.done()
-    criteria = _criteria_settings(root.section("criteria", required=False), structure)
+    criteria = criteria_settings(root.section("criteria", required=False), len(structure.drifts),
+                                 G * structure.ground_mass[GROUND_ACCELERATION], "named drift ([structure.drifts])")
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     output.done()
