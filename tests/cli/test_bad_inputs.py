@@ -2,8 +2,10 @@
 
 Every case must end with exit 2 and exactly one line on stderr, ``aseismic: error: ...``, naming the
 config key or the path as written, with no traceback and no output directory that looks complete.
-Each case fails while loading or validating, before any long work; the cases run concurrently
-(each is a process of its own) so the whole file stays fast.
+Each case fails while loading or validating, before any long work. The cases run through the
+command's entry point (``aseismic.cli.main``) in this process, each in its own directory and
+environment: a process of its own costs ~2 s of CPU for its imports alone. One case per command
+also runs as the installed command in a process of its own, and must print the same line.
 """
 
 from __future__ import annotations
@@ -449,24 +451,6 @@ CASES = [
          files={"channels.toml": LAB_CHANNELS, "ground.csv": LAB_CSV}, id="lab-test-without-fs"),
 ]
 
-EXTRA = set("""
-hdf5-signature-only hdf5-fs-is-an-array hdf5-channel-text mat-garbage csv-header-only csv-ragged-row
-csv-binary data-is-a-directory sim-weights-nested sim-measurements-nested sim-measurement-unknown
-sim-strategies-empty sim-mass-nested sim-output-scalar sim-record-dt-text sim-record-units sim-record-missing
-id-inputs-duplicated id-weights-text id-poles-list id-band-text id-band-nested dev-fit-tests-string
-dev-fit-tests-unknown dev-models-duplicated dev-bound-scalar dev-bound-three dev-start-scalar dev-fixed-string
-sim-max-steps-text dev-max-substeps-negative id-csi-inputs-empty dev-bound-negative-yield sim-floor-text
-sim-v-max-text sim-noise-ratio-text sim-sample-rate-text sim-weight-text sim-amplitude-text
-sim-remove-offset-text id-overlap-text id-order-text id-refit-text dev-evaluations-text dev-split-text
-dev-bound-text dev-split-range sim-mass-tiny reproduce-dt-huge sim-strategies-nested id-weights-nested
-mat-test-not-a-struct hdf5-excited-missing
-""".split())
-"""Further cases of classes already covered above; each process costs ~2 s of CPU for its imports, so
-they run only with ASEISMIC_ALL_BAD_INPUTS=1 (the default set keeps the file near a minute)."""
-if not os.environ.get("ASEISMIC_ALL_BAD_INPUTS"):
-    CASES = [param for param in CASES if param.id not in EXTRA]
-
-
 def _damper_tests() -> list[TestRecord]:
     """Small synthetic prescribed-motion tests (shapes and names only matter here)."""
     fs = 500.0
@@ -512,19 +496,19 @@ def _prepare(root: Path, index: int, param) -> tuple[list[str], dict, Path]:
     return argv, {**environment, **env}, directory
 
 
-@pytest.fixture(scope="module")
-def outcomes(tmp_path_factory):
-    """Every case run at once (they are independent processes); id -> (result, directory)."""
-    root = tmp_path_factory.mktemp("bad-inputs")
-    prepared = {param.id: _prepare(root, k, param) for k, param in enumerate(CASES)}
+def _in_process(argv: list[str], env: dict, directory: Path, monkeypatch, capsys) -> tuple[int, str]:
+    """(exit code, stderr) of ``argv`` run through ``aseismic.cli.main`` in ``directory`` with ``env``."""
+    from aseismic import cli
 
-    def run(item):
-        argv, env, directory = item
-        return subprocess.run(argv, capture_output=True, text=True, cwd=directory, env=env, timeout=120), directory
-
-    with ThreadPoolExecutor(max_workers=max(2, min(8, os.cpu_count() or 2))) as pool:
-        results = dict(zip(prepared, pool.map(run, prepared.values())))
-    return results
+    monkeypatch.chdir(directory)
+    for key in [key for key in os.environ if key.startswith("ASEISMIC_")]:
+        monkeypatch.delenv(key)
+    for key, value in env.items():
+        monkeypatch.setenv(key, value)
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as ended:
+        cli.main(argv[1:])
+    return ended.value.code, capsys.readouterr().err
 
 
 def test_there_are_enough_cases():
@@ -532,16 +516,44 @@ def test_there_are_enough_cases():
     assert len({param.id for param in CASES}) == len(CASES)
 
 
-@pytest.mark.parametrize("command, config, words, files, env, args", CASES)
-def test_bad_input_is_one_clear_line(outcomes, request, command, config, words, files, env, args):
-    result, directory = outcomes[request.node.callspec.id]
-    lines = result.stderr.strip().splitlines()
-    assert result.returncode == 2, result.stderr
-    assert len(lines) == 1, result.stderr
+def _check(code: int, stderr: str, words, directory: Path) -> None:
+    lines = stderr.strip().splitlines()
+    assert code == 2, stderr
+    assert len(lines) == 1, stderr
     assert lines[0].startswith("aseismic: error: "), lines[0]
-    assert "Traceback" not in result.stderr and "Warning" not in result.stderr
+    assert "Traceback" not in stderr and "Warning" not in stderr
     for word in words:
         assert word in lines[0], (word, lines[0])
     out = directory / "out"
     assert not (out / "manifest.json").exists() and not list(out.rglob("manifest.json"))
     assert not [p for p in directory.glob(".*incomplete*") if (p / "manifest.json").exists()]
+
+
+@pytest.mark.parametrize("command, config, words, files, env, args", CASES)
+def test_bad_input_is_one_clear_line(tmp_path, monkeypatch, capsys, request, command, config, words, files, env,
+                                     args):
+    param = next(param for param in CASES if param.id == request.node.callspec.id)
+    argv, _, directory = _prepare(tmp_path, 0, param)
+    code, stderr = _in_process(argv, env, directory, monkeypatch, capsys)
+    _check(code, stderr, words, directory)
+
+
+INSTALLED = ("hdf5-0-byte", "hdf5-garbage", "sim-max-steps", "reproduce-dt-huge")  # each command once
+
+
+def test_the_installed_command_prints_the_same_line(tmp_path, monkeypatch, capsys):
+    cases = {param.id: param for param in CASES}
+    assert {cases[name].values[0] for name in INSTALLED} == {"identify", "identify-device", "simulate", "reproduce"}
+    prepared = {name: _prepare(tmp_path, k, cases[name]) for k, name in enumerate(INSTALLED)}
+
+    def run(item):
+        argv, env, directory = item
+        return subprocess.run(argv, capture_output=True, text=True, cwd=directory, env=env, timeout=120)
+
+    with ThreadPoolExecutor(max_workers=len(prepared)) as pool:
+        results = dict(zip(prepared, pool.map(run, prepared.values())))
+    for name, (argv, _, directory) in prepared.items():
+        result = results[name]
+        _check(result.returncode, result.stderr, cases[name].values[2], directory)
+        env = cases[name].values[4]
+        assert _in_process(argv, env, directory, monkeypatch, capsys) == (result.returncode, result.stderr), name
