@@ -217,13 +217,20 @@ def loop_kernel(mask: int):
             memory = np.zeros((n_dev, MEMORY_SIZE))  # the laws' own states
             work = np.empty(5 * max(1, n_q))
 
-            u[0] = excitation[r, 0]
+            # this run's matrices, sliced once: a view made inside the step loop costs reference counting
+            phi_r, gamma0_r, gamma1_r, excitation_r, h = phi[r], gamma0[r], gamma1[r], excitation[r], step[r]
+            attach_c_r, attach_d_r, meas_c_r, meas_d_r = attach_c[r], attach_d[r], meas_c[r], meas_d[r]
+            noise_r, ad_r, bd_r, cc_r, dc_r = noise[r], ad[r], bd[r], cc[r], dc[r]
+            law_kinds_r, law_parameters_r, law_demands_r = law_kinds[r], law_parameters[r], law_demands[r]
+            law_force_channels_r, direct_demands_r, kinds_r = law_force_channels[r], direct_demands[r], kinds[r]
+            states_r, inputs_r, commands_r, demands_r = states_out[r], inputs_out[r], commands_out[r], demands_out[r]
+            u[0] = excitation_r[0]
             to_sample, to_record, sample, row = 0, 0, 0, 0  # steps until the next sample / record
             for j in range(n_steps[r] + 1):
                 # the devices' forces at the step's start
-                _attachment_motion(motion, attach_c[r], attach_d[r], s, u)
+                _attachment_motion(motion, attach_c_r, attach_d_r, s, u)
                 for d in range(n_dev):
-                    kind, po, qo, x, v, c = kinds[r, d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1], commands[d]
+                    kind, po, qo, x, v, c = kinds_r[d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1], commands[d]
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
                         u[1 + d] = _force(GENERALIZED, p, po, q, qo, x, v, c)
                     elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
@@ -236,18 +243,18 @@ def loop_kernel(mask: int):
                         u[1 + d] = _force(BINGHAM, p, po, q, qo, x, v, c)
                 if to_sample == 0:
                     to_sample = n_sub[r]
-                    _sample_controller(s, u, y, meas_c[r], meas_d[r], noise[r], sample, xc, xc_next, ad[r], bd[r],
-                                       cc[r], dc[r], demands)
+                    _sample_controller(s, u, y, meas_c_r, meas_d_r, noise_r, sample, xc, xc_next, ad_r, bd_r, cc_r,
+                                       dc_r, demands)
                     sample += 1
-                    _commands(commands, y, u, demands, law_kinds[r], law_parameters[r], law_demands[r],
-                              law_force_channels[r], direct_demands[r], n_dev, memory)
+                    _commands(commands, y, u, demands, law_kinds_r, law_parameters_r, law_demands_r,
+                              law_force_channels_r, direct_demands_r, n_dev, memory)
                 to_sample -= 1
                 if to_record == 0:
                     to_record = record_every[r]
-                    _record(states_out[r], row, s)
-                    _record(inputs_out[r], row, u)
-                    _record(commands_out[r], row, commands)
-                    _record(demands_out[r], row, demands)
+                    _record(states_r, row, s)
+                    _record(inputs_r, row, u)
+                    _record(commands_r, row, commands)
+                    _record(demands_r, row, demands)
                     row += 1
                 to_record -= 1
                 if j == n_steps[r]:
@@ -255,30 +262,30 @@ def loop_kernel(mask: int):
 
                 for i in range(nu):
                     u_next[i] = u[i]
-                u_next[0] = excitation[r, j + 1]
+                u_next[0] = excitation_r[j + 1]
                 _zero(s_base)
-                matvec_add(s_base, phi[r], s)
-                matvec_add(s_base, gamma0[r], u)
+                matvec_add(s_base, phi_r, s)
+                matvec_add(s_base, gamma0_r, u)
                 # predictor: device forces held over the step
                 for i in range(ns):
-                    s_next[i] = s_base[i] + gamma1[r, i, 0] * (u_next[0] - u[0])
-                _attachment_motion(motion_next, attach_c[r], attach_d[r], s_next, u_next)
+                    s_next[i] = s_base[i] + gamma1_r[i, 0] * (u_next[0] - u[0])
+                _attachment_motion(motion_next, attach_c_r, attach_d_r, s_next, u_next)
                 # the devices advance along the predicted motion; their forces at its end
                 for d in range(n_dev):
-                    kind, po, qo, c, r0, r1 = kinds[r, d], d * n_p, d * n_q, commands[d], rates[d, 0], rates[d, 1]
+                    kind, po, qo, c, r0, r1 = kinds_r[d], d * n_p, d * n_q, commands[d], rates[d, 0], rates[d, 1]
                     x0, v0, x1, v1 = motion[2 * d], motion[2 * d + 1], motion_next[2 * d], motion_next[2 * d + 1]
                     over = 0.0
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
-                        over, u_next[1 + d] = _generalized_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1,
+                        over, u_next[1 + d] = _generalized_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0, r1,
                                                                 cap, work)
                     elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
-                        over, u_next[1 + d] = _modified_bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0,
+                        over, u_next[1 + d] = _modified_bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0,
                                                                       r1, cap, work)
                     elif mask & BOUC_WEN_BIT and kind == BOUC_WEN:
-                        over, u_next[1 + d] = _bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1, cap,
+                        over, u_next[1 + d] = _bouc_wen_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0, r1, cap,
                                                              work)
                     elif mask & GAMOTA_FILISKO_BIT and kind == GAMOTA_FILISKO:
-                        over, u_next[1 + d] = _gamota_filisko_step(p, po, q, qo, x0, v0, x1, v1, c, step[r], r0, r1,
+                        over, u_next[1 + d] = _gamota_filisko_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0, r1,
                                                                    cap, work)
                     elif mask & BINGHAM_BIT:
                         u_next[1 + d] = _force(BINGHAM, p, po, q, qo, x1, v1, c)  # no states
@@ -294,7 +301,7 @@ def loop_kernel(mask: int):
                     u[i] = u_next[i]
                 for i in range(ns):
                     s[i] = s_base[i]
-                matvec_add(s, gamma1[r], du)
+                matvec_add(s, gamma1_r, du)
                 bad, what = first_diverged(u, 1), DIVERGED_INPUT
                 if bad < 0:
                     bad, what = first_diverged(s, 0), DIVERGED_STATE
@@ -308,14 +315,18 @@ def loop_kernel(mask: int):
 @njit(cache=True, nogil=True)
 def outputs(states, inputs, c, d):
     """``states @ c.T + inputs @ d.T`` row by row, without BLAS: OpenBLAS's worker threads keep
-    spinning after a call and, on a two-core machine, slow the integrator that runs next."""
+    spinning after a call and, on a two-core machine, slow the integrator that runs next. The
+    innermost loop runs over the outputs, contiguous in the result and in the transposed matrices
+    (it vectorizes; the sums are taken in the same order as a dot product per output)."""
+    c_t, d_t = np.ascontiguousarray(c.T), np.ascontiguousarray(d.T)
     result = np.zeros((states.shape[0], c.shape[0]))
     for k in range(states.shape[0]):
-        for i in range(c.shape[0]):
-            total = 0.0
-            for j in range(c.shape[1]):
-                total += c[i, j] * states[k, j]
-            for j in range(d.shape[1]):
-                total += d[i, j] * inputs[k, j]
-            result[k, i] = total
+        for j in range(c_t.shape[0]):
+            x = states[k, j]
+            for i in range(c_t.shape[1]):
+                result[k, i] += c_t[j, i] * x
+        for j in range(d_t.shape[0]):
+            x = inputs[k, j]
+            for i in range(d_t.shape[1]):
+                result[k, i] += d_t[j, i] * x
     return result

@@ -11,6 +11,7 @@ name, a controller at its own rate, command laws between controller and devices,
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import threading
@@ -216,6 +217,20 @@ def _check_device_work(devices: list[PlacedDevice], excitation: GroundMotion, n_
                        f"the record's peak ground velocity {ground_velocity:.3g} m/s)", "devices")
 
 
+def _exact_stride(excitation: GroundMotion, step: float, n_steps: int, periods: list[int]) -> int:
+    """How many steps of a loop with no nonlinear device one exact step may span: the most that
+    divides every one of ``periods`` (steps per record, per controller sample) and the record's
+    sample interval, so that the excitation stays linear over each step (the first-order hold is
+    then exact, and the response the same as at ``step`` up to rounding); 1 where the record's
+    interval is no whole number of steps, or the run goes past the record's end (beyond it the
+    excitation drops to zero within one step)."""
+    samples = excitation.dt / step
+    whole = round(samples)
+    if whole < 1 or abs(samples - whole) > 1e-9 * samples or n_steps * step > excitation.duration * (1 + 1e-12):
+        return 1
+    return math.gcd(whole, *periods)
+
+
 @dataclass(frozen=True)
 class DiscreteController:
     """The controller as the loop runs it: ``x(k+1) = a x(k) + b y(k)``, demands ``c x(k) + d y(k)``,
@@ -294,7 +309,11 @@ def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: li
 @dataclass(frozen=True)
 class LoopAssembly:
     """A closed loop laid out for an integrator: matrices in the kernel's input order
-    ``[excitation, device forces..., direct inputs...]``, device and law arrays, sampled excitation."""
+    ``[excitation, device forces..., direct inputs...]``, device and law arrays, sampled excitation.
+
+    ``step`` is the integrator's: the step asked for, or for a loop without devices a whole
+    multiple of it over which the plant is propagated exactly (``_exact_stride``); ``excitation``,
+    ``record_every`` and ``controller.steps_per_sample`` count in it."""
 
     plant: ct.StateSpace
     layout: _Layout
@@ -348,6 +367,12 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     if controller is not None and n_steps // n_sub + 1 < MIN_CONTROLLER_SAMPLES:
         raise InputError(f"the controller would sample {n_steps // n_sub + 1} time(s) in the {duration:g} s run; "
                          f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="controller.fs")
+    # nothing nonlinear: the plant is propagated exactly over the longest steps the loop allows
+    stride = 1 if devices else _exact_stride(excitation, step, n_steps,
+                                             [record_every] + ([n_sub] if controller is not None else []))
+    exact_step, n_exact = step * stride, n_steps // stride
+    if controller is not None:
+        discrete = dataclasses.replace(discrete, steps_per_sample=n_sub // stride)
     attach_c, attach_d = _rows(plant, [s for d in devices for s in (d.displacement, d.velocity)], layout, "devices")
     if np.any(attach_d[:, 1:]):
         raise InputError("a device's displacement or velocity may not depend directly on plant inputs",
@@ -361,9 +386,9 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
         controller=discrete, device_arrays=_device_arrays(devices, demands, measured),
         direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
-        excitation=excitation.at(np.arange(n_steps + 1) * step),
-        record_every=record_every,
-        step=step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
+        excitation=excitation.at(np.arange(n_exact + 1) * exact_step),
+        record_every=record_every // stride,
+        step=exact_step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
     )
 
 
@@ -536,6 +561,8 @@ def _shape(loop: LoopAssembly, phi) -> tuple:
 
 
 def _stack(arrays, dtype=float) -> np.ndarray:
+    if len(arrays) == 1:  # a single run: a view with a leading axis (np.stack's copy is a tenth of a linear run)
+        return np.ascontiguousarray(arrays[0], dtype=dtype)[np.newaxis]
     return np.ascontiguousarray(np.stack(arrays), dtype=dtype)
 
 

@@ -8,13 +8,16 @@ linearly between its samples (first-order hold)::
     z_i[k+1] = e^{λ_i h} z_i[k] + β_i (γ0_i ẍg[k] + γ1_i ẍg[k+1])
     γ1 = (e^{λh} − 1 − λh) / (λ² h),   γ0 = (e^{λh} − 1) / λ − γ1
 
-run as a digital filter (``scipy.signal.lfilter``). A structure of a few hundred DOFs costs a few
-milliseconds per record, at the record's own step, with no sub-steps and no truncation.
+run as one compiled recursion over every mode, one of each conjugate pair. A structure with
+classical damping (its ``Q = M⁻¹C`` commuting with ``P = M⁻¹K``) takes its modes from ``P`` alone
+(an eighth of the work of the whole state matrix's); any other from the whole state matrix. At the
+record's own step, with no sub-steps and no truncation.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from aseismic._blas import single_threaded_blas
 from aseismic.errors import InputError, SimulationError
@@ -67,8 +70,6 @@ def modal_response(system, excitation, outputs=None) -> Response:
     >>> round(float(r["x"][-1]) * w**2, 6)
     -1.0
     """
-    from scipy.signal import lfilter
-
     if getattr(system, "dt", 0) not in (0, None):
         raise InputError("must be a continuous-time system", field="system")
     ground = indices([GROUND_ACCELERATION], system.input_labels, "system")[0]
@@ -76,21 +77,85 @@ def modal_response(system, excitation, outputs=None) -> Response:
     rows = indices(names, system.output_labels, "outputs")
     a, b = np.asarray(system.A), np.asarray(system.B)[:, ground]
     c, d = np.asarray(system.C)[rows], np.asarray(system.D)[rows, ground]
-    eigenvalues, vectors, inverse = _diagonalized(a)
-    drive = inverse @ b
+    eigenvalues, drive, projected, weights = _second_order_modes(a, b, c) or _modes(a, b, c)
     h, record = excitation.dt, np.asarray(excitation.acceleration, dtype=float)
     decay = np.exp(eigenvalues * h)
     gamma1, gamma0 = _hold_weights(eigenvalues, decay, h)
-    projected = c @ vectors
-    values = np.zeros((len(rows), record.size))
-    for mode, lam in enumerate(decay):
-        current, previous = drive[mode] * gamma1[mode], drive[mode] * gamma0[mode]
-        # from rest at the first sample: z[0] = 0 whatever the record's first value (lfilter's own
-        # start would take the record as stepping up from zero one sample before)
-        coordinate, _ = lfilter([current, previous], [1.0, -lam], record, zi=[-current * record[0]])
-        values += np.real(np.outer(projected[:, mode], coordinate))
+    values = _superposed(decay, drive * gamma1, drive * gamma0, np.ascontiguousarray(projected * weights), record).T
     values += np.outer(d, record)
     return Response(h * np.arange(record.size), dict(zip(names, values)), provenance={"method": "modal, exact"})
+
+
+@njit(cache=True, nogil=True)
+def _superposed(decay, current, previous, projected, record):
+    """``Σ_i Re(projected[:, i] z_i[k])`` at every sample k (rows), each modal coordinate from rest
+    at the first sample, ``z_i[k+1] = decay_i z_i[k] + current_i ẍg[k+1] + previous_i ẍg[k]``."""
+    values = np.zeros((record.shape[0], projected.shape[0]))
+    for mode in range(decay.shape[0]):
+        lam, now, before, value = decay[mode], current[mode], previous[mode], 0j
+        for k in range(1, record.shape[0]):
+            value = lam * value + now * record[k] + before * record[k - 1]
+            for i in range(projected.shape[0]):
+                values[k, i] += (projected[i, mode] * value).real
+    return values
+
+
+def _one_of_each_pair(eigenvalues: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The modes to propagate and their weights: a complex mode of a real system stands for its
+    conjugate too (the input is real, so their coordinates are conjugates: twice the real part),
+    a real mode for itself."""
+    keep = eigenvalues.imag >= 0.0
+    return keep, np.where(eigenvalues[keep].imag > 0.0, 2.0, 1.0)
+
+
+def _modes(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple:
+    """Eigenvalues, ``V⁻¹ b``, ``C V`` and weights of the modes of any state matrix (complex
+    modes of the whole ``a``), one of each conjugate pair."""
+    eigenvalues, vectors, inverse = _diagonalized(a)
+    keep, weights = _one_of_each_pair(eigenvalues)
+    return eigenvalues[keep], (inverse @ b)[keep], (c @ vectors)[:, keep], weights
+
+
+def _second_order_modes(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple | None:
+    """``_modes`` of a structure's ``ẋ = [[0, I], [−P, −Q]] x + B u`` with classical damping
+    (``P = M⁻¹K`` and ``Q = M⁻¹C`` commute, so share the real modes ``P Φ = Φ Ω²``) from the
+    eigenvectors of ``P`` alone, an eighth of the work of the whole ``a``'s; None for any other
+    system (the general path then takes it).
+
+    Mode i with ``Ψ = Φ⁻¹`` and ``c_i = (Ψ Q Φ)_ii`` has the roots ``λ² + c_i λ + ω_i² = 0`` and
+    the state vectors ``[φ_i; λ φ_i]``; for root ``λ_k`` (the other ``λ_o``), the coordinate's
+    drive is ``(ψ_i b_v − λ_o ψ_i b_q) / (λ_k − λ_o)`` and its outputs ``C_q φ_i + λ_k C_v φ_i``.
+    """
+    n = a.shape[0] // 2
+    if 2 * n != a.shape[0] or n == 0 or np.any(a[:n, :n]) or not np.array_equal(a[:n, n:], np.eye(n)):
+        return None
+    stiffness, damping = -a[n:, :n], -a[n:, n:]
+    with single_threaded_blas():
+        scale = max(np.linalg.norm(stiffness) * np.linalg.norm(damping), 1e-300)
+        if np.linalg.norm(stiffness @ damping - damping @ stiffness) > DIAGONALIZATION_TOLERANCE * scale:
+            return None  # non-classical damping: complex modes of the whole system
+        squares, shapes = np.linalg.eig(stiffness)
+        if np.iscomplexobj(squares):
+            return None
+        inverse = np.linalg.inv(shapes)
+        error = np.linalg.norm((shapes * squares) @ inverse - stiffness) / max(np.linalg.norm(stiffness), 1e-300)
+        modal_damping = inverse @ damping @ shapes
+    rates = np.diag(modal_damping).copy()
+    coupling = np.linalg.norm(modal_damping - np.diag(rates)) / max(np.linalg.norm(damping), 1e-300)
+    if not (error <= DIAGONALIZATION_TOLERANCE and coupling <= DIAGONALIZATION_TOLERANCE):
+        return None
+    root = np.sqrt(rates.astype(complex) ** 2 - 4.0 * squares)
+    first, second = 0.5 * (-rates + root), 0.5 * (-rates - root)
+    if np.any(np.abs(first - second) <= 1e-6 * np.maximum(np.abs(first), np.abs(second))):
+        return None  # a critically damped (or undamped rigid-body) mode: defective
+    up, velocity = inverse @ b[:n], inverse @ b[n:]
+    at_q, at_v = c[:, :n] @ shapes, c[:, n:] @ shapes
+    eigenvalues = np.concatenate([first, second])
+    others = np.concatenate([second, first])
+    drive = (np.concatenate([velocity, velocity]) - others * np.concatenate([up, up])) / (eigenvalues - others)
+    projected = np.hstack([at_q, at_q]) + eigenvalues * np.hstack([at_v, at_v])
+    keep, weights = _one_of_each_pair(eigenvalues)
+    return eigenvalues[keep], drive[keep], projected[:, keep], weights
 
 
 def _diagonalized(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -10,6 +10,7 @@ instead of exact plant propagation with predictor–corrector coupling.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from scipy.integrate import solve_ivp
 
 from aseismic.devices import _kernels as device_kernels
@@ -110,3 +111,125 @@ def _integrate(rhs, z, t0, t1, record_times, rows, demands, rtol, atol, method):
         rows["commands"].append(rhs.commands.copy())
         rows["demands"].append(demands.copy())
     return z
+
+
+PLAIN_RK4_STEP = 5e-5  # s; h·rho <= 0.55 for the Table 7.2 damper up to 0.1 m/s at 2.25 V (RK4: 2.785)
+
+
+@njit(cache=True)
+def _plain_inputs(s, q, xg, u, attach_c, kinds, params, n_q, commands):
+    """The plant inputs ``[ẍg, device forces, direct inputs]`` at plant state ``s`` and device states ``q``."""
+    u[0] = xg
+    motion = attach_c @ s
+    for d in range(kinds.shape[0]):
+        u[1 + d] = device_kernels.force(kinds[d], params[d], q[d * n_q:(d + 1) * n_q], motion[2 * d],
+                                        motion[2 * d + 1], commands[d])
+    return motion
+
+
+@njit(cache=True)
+def _plain_rates(s, q, xg, u, a, b, attach_c, kinds, params, n_q, commands):
+    """The closed loop's state derivatives ``(ds, dq)`` with commands and direct inputs held."""
+    motion = _plain_inputs(s, q, xg, u, attach_c, kinds, params, n_q, commands)
+    dq = np.zeros_like(q)
+    for d in range(kinds.shape[0]):
+        rate = np.zeros(n_q)
+        device_kernels.derivatives(kinds[d], params[d], q[d * n_q:(d + 1) * n_q], motion[2 * d], motion[2 * d + 1],
+                                   commands[d], rate)
+        dq[d * n_q:(d + 1) * n_q] = rate
+    return a @ s + b @ u, dq
+
+
+@njit(cache=True)
+def _plain_rk4_loop(a, b, excitation, attach_c, meas_c, meas_d, noise, ad, bd, cc, dc, kinds, params, q0, law_kinds,
+                    law_parameters, law_demands, force_channels, direct_demands, n_sub, record_every, h):
+    ns, n_dev, n_q = a.shape[0], kinds.shape[0], q0.shape[1]
+    n_steps = excitation.shape[0] - 1
+    rows = n_steps // record_every + 1
+    states, inputs = np.zeros((rows, ns)), np.zeros((rows, b.shape[1]))
+    commands_out, demands_out = np.zeros((rows, n_dev)), np.zeros((rows, cc.shape[0]))
+    s, q, xc = np.zeros(ns), q0.copy().reshape(-1), np.zeros(ad.shape[0])
+    u, commands, demands = np.zeros(b.shape[1]), np.zeros(n_dev), np.zeros(cc.shape[0])
+    memory = np.zeros((n_dev, law_kernels.MEMORY_SIZE))
+    for j in range(n_steps + 1):
+        _plain_inputs(s, q, excitation[j], u, attach_c, kinds, params, n_q, commands)
+        if j % n_sub == 0:
+            y = meas_c @ s + meas_d @ u + noise[j // n_sub]
+            demands = cc @ xc + dc @ y
+            xc = ad @ xc + bd @ y
+            for d in range(n_dev):
+                measured = y[force_channels[d]] if force_channels[d] >= 0 else u[1 + d]
+                demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
+                commands[d] = law_kernels.command(law_kinds[d], law_parameters[d], demand, measured, memory[d])
+            for k in range(direct_demands.shape[0]):
+                u[1 + n_dev + k] = demands[direct_demands[k]]
+        if j % record_every == 0:
+            row = j // record_every
+            states[row], inputs[row], commands_out[row], demands_out[row] = s, u, commands, demands
+        if j == n_steps:
+            break
+        xg0, xg1 = excitation[j], excitation[j + 1]
+        xg_mid = 0.5 * (xg0 + xg1)
+        s1, q1 = _plain_rates(s, q, xg0, u, a, b, attach_c, kinds, params, n_q, commands)
+        s2, q2 = _plain_rates(s + 0.5 * h * s1, q + 0.5 * h * q1, xg_mid, u, a, b, attach_c, kinds, params, n_q,
+                              commands)
+        s3, q3 = _plain_rates(s + 0.5 * h * s2, q + 0.5 * h * q2, xg_mid, u, a, b, attach_c, kinds, params, n_q,
+                              commands)
+        s4, q4 = _plain_rates(s + h * s3, q + h * q3, xg1, u, a, b, attach_c, kinds, params, n_q, commands)
+        s = s + h / 6.0 * (s1 + 2.0 * s2 + 2.0 * s3 + s4)
+        q = q + h / 6.0 * (q1 + 2.0 * q2 + 2.0 * q3 + q4)
+    return states, inputs, commands_out, demands_out
+
+
+def simulate_plain_rk4(plant, excitation: GroundMotion, *, step: float = PLAIN_RK4_STEP, **options) -> Response:
+    """The closed loop of :func:`aseismic.simulation.simulate` by the obvious code: one fixed-step
+    classical RK4 on the whole state (plant and device states) at ``step``, array expressions and
+    a call per stage, the controller sampled as the engine samples it. The reference ``aseismic
+    bench`` times the engine against (``reference/plain-rk4-clipped``); its ``step`` must be
+    short enough for the devices' stiffness (the default is, for the Table 7.2 damper under El
+    Centro), else the run diverges.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        As :func:`~aseismic.simulation.simulate`.
+    excitation : GroundMotion
+        The ground acceleration (m/s²).
+    step : float
+        The RK4 step (s); it must divide the controller's period and the output period.
+    **options
+        :func:`~aseismic.simulation.simulate`'s other keywords (``devices``, ``controller``,
+        ``sensor_noise``, ``seed``, ``output_rate``, ``duration``, ...).
+
+    Returns
+    -------
+    Response
+        As :func:`~aseismic.simulation.simulate`.
+
+    Raises
+    ------
+    InputError
+        As :func:`~aseismic.simulation.simulate` for the same arguments.
+
+    Examples
+    --------
+    The Table 7.2 damper at 2.25 V under the first floor of the seed's three-story model:
+
+    >>> from aseismic.devices import preset
+    >>> from aseismic.excitation import el_centro
+    >>> from aseismic.semiactive import ConstantVoltage
+    >>> from aseismic.simulation import PlacedDevice
+    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> plant = three_story_mr_benchmark().state_space({"f": 1})
+    >>> damper = PlacedDevice(preset("table-7.2").with_offset_removed(), "f", "d1", "d1_dot", ConstantVoltage(2.25))
+    >>> response = simulate_plain_rk4(plant, el_centro().time_compressed(5), devices=[damper], duration=2.0)
+    >>> round(response.peaks(["x3"])["x3"] * 100, 3)  # cm
+    0.257
+    """
+    loop = assemble(plant, excitation, step=step, **options)
+    c, d = loop.controller, loop.device_arrays
+    recorded = _plain_rk4_loop(loop.a, loop.b, loop.excitation, loop.attach_c, loop.meas_c, loop.meas_d, loop.noise,
+                               c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states, d.law_kinds,
+                               d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
+                               c.steps_per_sample, loop.record_every, loop.step)
+    return response(loop, *recorded)
