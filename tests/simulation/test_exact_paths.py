@@ -14,7 +14,7 @@ from aseismic.signals import DESIRED_FORCE, FORCE
 from aseismic.simulation import engine, modal, modal_response, simulate
 from aseismic.simulation.reference import simulate_plain_rk4
 from aseismic.simulation.strategies import StrategyRunner
-from aseismic.structures import LinearStructure, ground_influence
+from aseismic.structures import LinearStructure, ground_influence, story_stiffness
 from aseismic.structures.frames import plane_frame
 
 
@@ -60,9 +60,17 @@ def _frame_structure(**options):
                            ground_influence=ground_influence(frame.mass.shape[0], frame.horizontal), **options)
 
 
-def test_classical_modes_from_m_inverse_k_match_the_whole_state_matrix(monkeypatch):
-    plant = _frame_structure(rayleigh=((1, 3), 0.02)).state_space()
+@pytest.mark.parametrize("symmetrized", [True, False])
+def test_classical_modes_from_m_inverse_k_match_the_whole_state_matrix(monkeypatch, symmetrized):
+    """A frame's condensed M⁻¹K is dense (its lumped mass read off the first row and column: the
+    symmetric eigensolver); a shear building's is tridiagonal (the general one)."""
+    structure = _frame_structure(rayleigh=((1, 3), 0.02)) if symmetrized else \
+        LinearStructure(mass=[2.0, 1.5, 1.0], stiffness=story_stiffness([300.0, 200.0, 100.0]), dofs={"top": 2},
+                        rayleigh=((1, 2), 0.03))
+    plant = structure.state_space()
     a, b = np.asarray(plant.A), np.asarray(plant.B)[:, 0]
+    n = a.shape[0] // 2
+    assert (modal._symmetrized_modes(-a[n:, :n]) is not None) == symmetrized
     assert modal._second_order_modes(a, b, np.asarray(plant.C)) is not None
     fast = modal_response(plant, el_centro())
     monkeypatch.setattr(modal, "_second_order_modes", lambda *args: None)

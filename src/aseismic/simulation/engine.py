@@ -536,15 +536,15 @@ def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status,
 def _divergence(loop: LoopAssembly, step_index: int, what: int, position: int) -> SimulationError:
     """The error of a run the kernel stopped at ``step_index`` because plant input or state
     ``position`` (``what``: ``_kernels.DIVERGED_INPUT`` or ``DIVERGED_STATE``) diverged."""
-    time = step_index * loop.step
+    time, step = step_index * loop.step, loop.provenance["step"]  # the step asked for (a linear loop's is exact)
     if what == _kernels.DIVERGED_STATE:
         label = list(loop.plant.state_labels)[position]
         return diverged(f"the plant state {label!r}", time, "plant",
-                        f"the closed loop is unstable, or the step {loop.step:g} s too long for it")
+                        f"the closed loop is unstable, or the step {step:g} s too long for it")
     name = loop.layout.input_names[position]
     if position > loop.layout.n_devices:
         return diverged(f"the direct input {name!r}", time, "direct",
-                        f"the controller's loop through {name!r} is unstable, or the step {loop.step:g} s too long")
+                        f"the controller's loop through {name!r} is unstable, or the step {step:g} s too long")
     device = position - 1
     model = type(loop.devices[device].model).__name__
     return diverged(f"the force of device {device} ({name!r}, {model})", time, f"devices[{device}]",

@@ -131,19 +131,15 @@ def _second_order_modes(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple | 
         return None
     stiffness, damping = -a[n:, :n], -a[n:, n:]
     with single_threaded_blas():
-        scale = max(np.linalg.norm(stiffness) * np.linalg.norm(damping), 1e-300)
-        if np.linalg.norm(stiffness @ damping - damping @ stiffness) > DIAGONALIZATION_TOLERANCE * scale:
-            return None  # non-classical damping: complex modes of the whole system
-        squares, shapes = np.linalg.eig(stiffness)
-        if np.iscomplexobj(squares):
+        found = _real_modes(stiffness)
+        if found is None:
             return None
-        inverse = np.linalg.inv(shapes)
-        error = np.linalg.norm((shapes * squares) @ inverse - stiffness) / max(np.linalg.norm(stiffness), 1e-300)
+        squares, shapes, inverse = found
         modal_damping = inverse @ damping @ shapes
     rates = np.diag(modal_damping).copy()
     coupling = np.linalg.norm(modal_damping - np.diag(rates)) / max(np.linalg.norm(damping), 1e-300)
-    if not (error <= DIAGONALIZATION_TOLERANCE and coupling <= DIAGONALIZATION_TOLERANCE):
-        return None
+    if not coupling <= DIAGONALIZATION_TOLERANCE:
+        return None  # non-classical damping (Q does not commute with P): complex modes of the whole system
     root = np.sqrt(rates.astype(complex) ** 2 - 4.0 * squares)
     first, second = 0.5 * (-rates + root), 0.5 * (-rates - root)
     if np.any(np.abs(first - second) <= 1e-6 * np.maximum(np.abs(first), np.abs(second))):
@@ -156,6 +152,39 @@ def _second_order_modes(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple | 
     projected = np.hstack([at_q, at_q]) + eigenvalues * np.hstack([at_v, at_v])
     keep, weights = _one_of_each_pair(eigenvalues)
     return eigenvalues[keep], drive[keep], projected[:, keep], weights
+
+
+def _real_modes(stiffness: np.ndarray) -> tuple | None:
+    """``Ω²``, ``Φ`` and ``Φ⁻¹`` of ``P = M⁻¹K``, checked to reproduce it, or None where its modes
+    are not real. A diagonal (lumped) mass, the usual FE export, makes ``D P D⁻¹`` symmetric for
+    ``D = M^½``, whose ratios ``m_j / m_0 = P_0j / P_j0`` the first row and column give: then the
+    symmetric eigensolver (``Φ = D⁻¹U``, ``Φ⁻¹ = UᵀD``, a third of the general one's time); else
+    the general one."""
+    scale = max(np.linalg.norm(stiffness), 1e-300)
+    for solve in (_symmetrized_modes, _general_real_modes):
+        found = solve(stiffness)
+        if found is not None:
+            squares, shapes, inverse = found
+            if np.linalg.norm((shapes * squares) @ inverse - stiffness) <= DIAGONALIZATION_TOLERANCE * scale:
+                return found
+    return None
+
+
+def _symmetrized_modes(stiffness: np.ndarray) -> tuple | None:
+    row, column = stiffness[0, 1:], stiffness[1:, 0]
+    if not (np.all(row * column > 0.0) and stiffness[0, 0] != 0.0):
+        return None  # no mass ratio from the first row and column (or not a lumped mass)
+    root_mass = np.sqrt(np.concatenate([[1.0], row / column]))
+    symmetric = root_mass[:, None] * stiffness / root_mass[None, :]
+    squares, orthonormal = np.linalg.eigh(0.5 * (symmetric + symmetric.T))
+    return squares, orthonormal / root_mass[:, None], orthonormal.T * root_mass[None, :]
+
+
+def _general_real_modes(stiffness: np.ndarray) -> tuple | None:
+    squares, shapes = np.linalg.eig(stiffness)
+    if np.iscomplexobj(squares):
+        return None
+    return squares, shapes, np.linalg.inv(shapes)
 
 
 def _diagonalized(a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
