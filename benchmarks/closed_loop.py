@@ -1,7 +1,9 @@
-"""Closed-loop timings: one whole El Centro run of the Table 8.1 model, after compilation.
+"""Timings of ``aseismic bench``: the Table 8.1 runs after compilation, their ensemble, the plain
+RK4 loop they are measured against, a 300-DOF frame and chapter 3's design.
 
 Run: ``python benchmarks/closed_loop.py [RUNS]`` (or ``aseismic bench``). Prints one JSON line per
-case. Figures are reported in the README; nothing here passes or fails on time.
+case. Figures, the work per case and the limits are in docs/performance.md; nothing here passes or
+fails on time.
 """
 
 import json
