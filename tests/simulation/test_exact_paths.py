@@ -7,14 +7,16 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
+from aseismic.devices.models import BinghamParameters
 from aseismic.dissertation.chapter_7_8 import table_8_1
+from aseismic.errors import SimulationError
 from aseismic.excitation import el_centro
-from aseismic.semiactive import ClippedOptimal
+from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.signals import DESIRED_FORCE, FORCE
-from aseismic.simulation import engine, modal, modal_response, simulate
+from aseismic.simulation import PlacedDevice, engine, modal, modal_response, simulate
 from aseismic.simulation.reference import simulate_plain_rk4
 from aseismic.simulation.strategies import StrategyRunner
-from aseismic.structures import LinearStructure, ground_influence, story_stiffness
+from aseismic.structures import LinearStructure, ShearBuilding, ground_influence, story_stiffness
 from aseismic.structures.frames import plane_frame
 
 
@@ -101,3 +103,13 @@ def test_the_plain_rk4_loop_computes_the_engines_closed_loop(runner):
     channels = ["x1", "x2", "x3", "d1", "a1", "a3", "f"]
     for channel in channels:
         assert fast.peaks([channel])[channel] == pytest.approx(plain.peaks([channel])[channel], rel=5e-4), channel
+
+
+def test_the_plain_rk4_loop_at_too_long_a_step_is_an_error_naming_the_step():
+    """Bingham dampers of c0 = 1e5 N·s/m on 22.7 kg floors: h·c0/m = 4.4 at 1 ms, past RK4's 2.785."""
+    building = ShearBuilding(mass=[22.7] * 2, stiffness=story_stiffness([1e5] * 2), damping=story_stiffness([50.0] * 2))
+    damper = PlacedDevice(BinghamParameters(f_f=670.0, c0=1e5, f0=0.0), "f1", "d1", "d1_dot", ConstantVoltage(0.0))
+    with pytest.raises(SimulationError) as error:
+        simulate_plain_rk4(building.state_space({"f1": 1}), el_centro().time_compressed(5), devices=[damper],
+                           step=1e-3, duration=1.0)
+    assert error.value.field == "step" and "at t = " in error.value.message

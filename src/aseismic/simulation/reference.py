@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 from scipy.integrate import solve_ivp
 
+from aseismic._validate import DIVERGENCE_LIMIT, diverged
 from aseismic.devices import _kernels as device_kernels
 from aseismic.errors import SimulationError
 from aseismic.excitation import GroundMotion
@@ -210,6 +211,8 @@ def simulate_plain_rk4(plant, excitation: GroundMotion, *, step: float = PLAIN_R
     ------
     InputError
         As :func:`~aseismic.simulation.simulate` for the same arguments.
+    SimulationError
+        On ``step`` where the run diverged (a step too long for the devices' stiffness).
 
     Examples
     --------
@@ -232,4 +235,8 @@ def simulate_plain_rk4(plant, excitation: GroundMotion, *, step: float = PLAIN_R
                                c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states, d.law_kinds,
                                d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
                                c.steps_per_sample, loop.record_every, loop.step)
+    bad = np.flatnonzero(~np.all(np.isfinite(recorded[0]) & (np.abs(recorded[0]) <= DIVERGENCE_LIMIT), axis=1))
+    if bad.size:
+        raise diverged("the plant states", bad[0] * loop.record_every * loop.step, "step",
+                       f"the fixed step {loop.step:g} s is too long for the devices' stiffness; try a shorter one")
     return response(loop, *recorded)
