@@ -163,6 +163,8 @@ def _experiment(args) -> None:
 
     setup = workflow.load(args.config)
     if args.write_rig is not None:
+        if setup.spec.rig is None:
+            raise InputError("the config has no rig to write: it runs on a laboratory's records", field="--write-rig")
         _write_rig(setup.spec.rig, args.write_rig)
         return
     directory = _output_directory(args.out, setup.directory)

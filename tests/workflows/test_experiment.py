@@ -48,10 +48,78 @@ def written(tmp_path_factory):
     directory = tmp_path_factory.mktemp("experiment")
     second = ('\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\n'
               'control_weight = 1e7\n')
-    text = config(directory).read_text().replace("[output]", second + "\n[output]\ndrives = true")
+    text = config(directory, {**SHORT, "csi = true": "csi = true\nrefit = false"}).read_text()
+    text = text.replace("[output]", second + "\n[output]\ndrives = true")
     (directory / "two.toml").write_text(text)
     main(["experiment", str(directory / "two.toml"), "--out", str(directory / "out")])
     return directory / "out"
+
+
+def on_records(written, path, changes=None):
+    """The ``written`` run's config on its records, not its rig: ``[records]`` for ``[rig]`` and
+    ``[calibrate]``, no drives; then each of ``changes`` (old → new, each present)."""
+    text = (written.parent / "two.toml").read_text()
+    start, end = text.index("[rig]"), text.index("[identification]")
+    records = (f'[records]\nkind = "bracing"\nidentification = {{ data = "{written / "records.h5"}" }}\n'
+               f'closed_loop = {{ data = "{written / "tests.h5"}" }}\n\n')
+    text = (text[:start] + records + text[end:]).replace("drives = true", "")
+    for old, new in (changes or {}).items():
+        assert old in text, old
+        text = text.replace(old, new)
+    path.write_text(text)
+    return path
+
+
+def test_the_experiment_on_the_runs_records_without_its_rig_gives_its_designs_and_table(written, tmp_path, capsys):
+    main(["experiment", str(on_records(written, tmp_path / "records.toml")), "--out", str(tmp_path / "out")])
+    out = tmp_path / "out"
+    exported = sorted(path.name for path in (written / "controllers").iterdir())
+    assert exported == ["controlled.c", "controlled.h", "light.c", "light.h"]
+    assert sorted(path.name for path in (out / "controllers").iterdir()) == exported
+    for name in exported:  # the designs' matrices, to the last digit, as the DSP gets them
+        assert (out / "controllers" / name).read_text() == (written / "controllers" / name).read_text()
+    rig_table, records_table = (json.loads((where / "table-4.1.json").read_text()) for where in (written, out))
+    assert [row["values"] for row in records_table["rows"]] == [row["values"] for row in rig_table["rows"]]
+    with h5py.File(written / "model.h5") as rig_model, h5py.File(out / "model.h5") as records_model:
+        assert all(np.array_equal(rig_model[f"model/{key}"][()], records_model[f"model/{key}"][()]) for key in "ABCD")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["rig"].startswith("none") and summary["calibrations"] == []
+    assert all("needs the rig" in design["note"] for design in summary["designs"].values())
+    assert "loop_gain" not in summary["designs"]["Controlled"]  # no experimental loop gain without the rig
+    assert "experimental loop gain not measured: it needs the rig" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({'kind = "bracing"': 'kind = "tendons"'}, "records.kind"),
+    ({'kind = "bracing"': 'kind = "crane"'}, "records.kind"),
+    ({"[identification]": "[calibrate]\nsensor_gain = { peak_hz = 41.5, peak = 3 }\n\n[identification]"},
+     "calibrate"),
+    ({"control_weight = 1e6": "force_rms = 167.0"}, "design[0].force_rms"),
+    ({"[output]": "[output]\ndrives = true"}, "output.drives"),
+    ({"[records]": "[rig]\npreset = \"notre-dame-bracing\"\n\n[records]"}, "rig"),
+    ({"identification = { data": "identification = { dta"}, "records.identification.dta"),
+    ({"records.h5": "missing.h5"}, "records.identification.data"),
+    ({'measurements = ["a1", "a2", "a3"]': 'measurements = ["a1", "a4"]'}, "design[1].measurements"),
+])
+def test_bad_configs_on_records_name_the_key(written, tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(on_records(written, tmp_path / "records.toml", changes))
+    assert error.value.field == field
+
+
+def test_an_experiment_on_records_without_the_closed_loop_logs_says_which(written, tmp_path):
+    setup = workflow.load(on_records(written, tmp_path / "records.toml", {"tests.h5": "records.h5"}))
+    with pytest.raises(InputError, match="no closed-loop log 'uncontrolled'") as error:
+        workflow.run(setup)
+    assert error.value.field == "records.closed_loop"
+
+
+def test_an_experiment_on_records_has_no_rig_to_write(written, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["experiment", str(on_records(written, tmp_path / "records.toml")), "--write-rig",
+              str(tmp_path / "rig.toml")])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.strip().startswith("aseismic: error: --write-rig:")
 
 
 def test_a_short_experiment_writes_its_outputs(written):

@@ -219,7 +219,8 @@ def write_tests(path, tests) -> Path:
     Parameters
     ----------
     path : path-like
-        ``.h5``/``.hdf5`` (each record's ``calibration`` becomes its datasets' attributes) or ``.mat``.
+        ``.h5``/``.hdf5`` (each record's ``calibration`` becomes its datasets' attributes; the
+        channels are read back in the record's order) or ``.mat``.
     tests : iterable of TestRecord, or dict
         The records (or a name → record mapping).
 
@@ -251,8 +252,8 @@ def write_tests(path, tests) -> Path:
             scipy.io.savemat(temporary, {"tests": content}, do_compression=True)
         else:
             with h5py.File(temporary, "w") as file:
-                for record in records:
-                    _write_group(file.create_group(f"tests/{record.name}"), record)
+                for record in records:  # the channels read back in the record's order
+                    _write_group(file.create_group(f"tests/{record.name}", track_order=True), record)
     return path
 
 

@@ -37,12 +37,13 @@ import scipy.signal
 
 from aseismic import _validate
 from aseismic.digital import DigitalController, DiscretePlant, run_closed_loop
-from aseismic.errors import InputError
+from aseismic.errors import InputError, InputTypeError
 from aseismic.lab.rig import Rig
 from aseismic.lab.testbed import periodic_response, with_sensor_noise
 from aseismic.measure.acquisition import AntiAliasFilter
+from aseismic.measured import TestRecord
 
-__all__ = ["RigRun", "rig_test"]
+__all__ = ["RigRun", "logged_run", "rig_test"]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -129,11 +130,64 @@ def rig_test(rig: Rig, drive: np.ndarray, analog_fs: float, *, fs: float, attach
         control, u, events, radius = _control_part(rig, plant, controller, drive_part, fine, ratio, samples, filt)
     measured = {name: drive_part[name] + control[name] for name in measured_names}
     truth = {name: drive_part[name] + control[name] for name in truth_names}
-    last = slice(max(0, samples - period), samples)
-    every = {**measured, **truth, "u": u}
-    rms = {name: float(np.sqrt(np.mean(series[last] ** 2))) for name, series in every.items()}
-    peak = {name: float(np.max(np.abs(series))) for name, series in every.items()}
+    rms, peak = _statistics({**measured, **truth, "u": u}, period)
     return RigRun(rate, measured, truth, u, events, rms, peak, period, radius)
+
+
+def _statistics(signals: dict[str, np.ndarray], period: int) -> tuple[dict[str, float], dict[str, float]]:
+    """Each signal's rms over its last ``period`` samples (all of it when shorter) and its peak."""
+    rms = {name: float(np.sqrt(np.mean(series[max(0, series.size - period):] ** 2)))
+           for name, series in signals.items()}
+    peak = {name: float(np.max(np.abs(series))) for name, series in signals.items()}
+    return rms, peak
+
+
+def logged_run(record: TestRecord, period_samples: int) -> RigRun:
+    """A closed-loop test as a laboratory logged it: its measured channels (SI) and the command
+    ``u`` (V) at the controller's rate, rms values over the last ``period_samples`` (one drive
+    period; the whole log when it is shorter, as for a transient), peaks over the whole log.
+
+    What only a rig knows is absent: no ``truth`` (what no sensor measured), no monitor events, no
+    spectral radius.
+
+    Parameters
+    ----------
+    record : TestRecord
+        The log: one channel per sensor in SI and the command ``u``, at ``record.fs`` (Hz).
+    period_samples : int
+        Samples of one drive period at ``record.fs``, at least 1.
+
+    Returns
+    -------
+    RigRun
+
+    Raises
+    ------
+    InputTypeError
+        ``record`` is not a TestRecord.
+    InputError
+        On ``tests.<name>`` when the log has no command ``u`` or nothing else; on ``period_samples``
+        when it is not a positive integer.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from aseismic.measured import TestRecord
+    >>> log = TestRecord("controlled", 1000.0, "xg_dd", {"xg_dd": np.ones(6), "a1": [5, 0, 3, -3, 3, -3],
+    ...                                                  "u": np.zeros(6)})
+    >>> run = logged_run(log, 4)
+    >>> run.rms["a1"], run.peak["a1"], run.truth
+    (3.0, 5.0, {})
+    """
+    if not isinstance(record, TestRecord):
+        raise InputTypeError(f"must be a TestRecord, got {type(record).__name__}", field="record")
+    period = _validate.integer_in(period_samples, 1, 2**62, "period_samples")
+    measured = {name: values for name, values in record.channels.items() if name != "u"}
+    if "u" not in record.channels or not measured:
+        raise InputError(f"a closed-loop log needs the command 'u' and the measured channels; it has "
+                         f"{sorted(record.channels)}", field=f"tests.{record.name}")
+    rms, peak = _statistics({**measured, "u": record["u"]}, period)
+    return RigRun(record.fs, measured, {}, record["u"], (), rms, peak, period)
 
 
 def _drive_part(rig, plant, drive, fine, ratio, samples, measured_names, truth_names, filt, seed):

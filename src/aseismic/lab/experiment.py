@@ -39,12 +39,12 @@ from aseismic.design.analysis import LoopGain, loop_gain
 from aseismic.design.authority import AuthorityMatch, match_authority
 from aseismic.design.h2 import H2Problem, h2_design
 from aseismic.digital import DigitalController, LoopGainTest, experimental_loop_gain, seed_converters, seed_latency
-from aseismic.errors import DesignError, InputError, SimulationError
+from aseismic.errors import DesignError, InputError, InputTypeError, SimulationError
 from aseismic.excitation import GroundMotion, band_limited_white_noise, kanai_tajimi
 from aseismic.identify.displacements import relative_displacements
 from aseismic.identify.linear import CsiOption, LinearIdentification, identify_linear
 from aseismic.lab.calibrate import Calibration, calibrate_sensor_gain, calibrate_table
-from aseismic.lab.closed_loop import RigRun, rig_test
+from aseismic.lab.closed_loop import RigRun, logged_run, rig_test
 from aseismic.lab.records import identification_drive, identification_test
 from aseismic.lab.rig import FULL_SCALE_V, Rig
 from aseismic.linear_systems import matrices
@@ -55,7 +55,11 @@ from aseismic.signals import GROUND_ACCELERATION
 __all__ = ["BroadbandTest", "DesignOutcome", "DesignSpec", "EarthquakeTest", "ExperimentResult", "ExperimentSpec",
            "IdentificationPlan", "LoopGainRule", "RollOff", "broadband_drive", "broadband_test", "calibrate_rig",
            "design_controller", "design_model", "digital_controller", "earthquake_tests", "identification_records",
-           "identify_records", "progress_steps", "run_experiment", "rule_limit"]
+           "identify_records", "progress_steps", "run_experiment", "run_on_records", "rule_limit"]
+
+UNCONTROLLED_LOG, ZEROED_LOG, EARTHQUAKE_LOG = "uncontrolled", "zeroed-control", "earthquake-"
+"""The closed-loop tests' log names: the uncontrolled and zeroed-control tests, the prefix of an
+earthquake test's (``earthquake-Uncontrolled``, ``earthquake-<design>``); a design's log is its name."""
 
 SEARCH_PERIOD_S = 10.0
 """The drive period of the authority search's runs (the final test runs the full period)."""
@@ -69,7 +73,9 @@ class IdentificationPlan:
     takes them, default n_poles − 1), the fit ``fit_band``, the reduced ``order``, the CSI constraint;
     ``force_column``: the semi-active identification (seed 2.2.2), the ground test with the actuator
     detached (f = 0) and the second column measured from the force ring, f → outputs (the command
-    only drives the actuator standing in the device's place; no CSI constraint applies)."""
+    only drives the actuator standing in the device's place; no CSI constraint applies); ``refit``:
+    the final nonlinear refit of the reduced model to the measured responses (False: the balanced
+    reduction as it is, a quicker and rougher model)."""
 
     fs: float = 512.0
     duration: float = 200.0
@@ -84,6 +90,7 @@ class IdentificationPlan:
     seed: int = 1
     force_column: bool = False
     zeros: int | dict | None = None
+    refit: bool = True
 
     def __post_init__(self):
         if self.csi and self.force_column:
@@ -202,9 +209,14 @@ class ExperimentSpec:
     the actuator out; ``zeroed``: in place with u = 0), ``drift`` (the fraction by which the rig's
     structure has softened between the identification and the closed-loop tests, see
     :meth:`~aseismic.lab.rig.Rig.softened`) and whether the design model gets the floors' relative
-    displacements ``x1``–``x3`` (``relative_displacements``)."""
+    displacements ``x1``–``x3`` (``relative_displacements``).
 
-    rig: Rig
+    With ``rig`` None the experiment runs on a laboratory's records (:func:`run_on_records`) and
+    ``kind`` names the kind of rig they were taken on (``"bracing"``, ``"tendons"``,
+    ``"mass-driver"``: what picks the tables, :mod:`aseismic.lab.tabulation`); with a rig its kind
+    is the rig's."""
+
+    rig: Rig | None
     identification: IdentificationPlan = IdentificationPlan()
     designs: tuple[DesignSpec, ...] = ()
     dsp_fs: float = 1000.0
@@ -216,12 +228,19 @@ class ExperimentSpec:
     uncontrolled: str = "detached"
     drift: float = 0.0
     relative_displacements: bool = False
+    kind: str | None = None
 
     def __post_init__(self):
         if not 0.0 <= _validate.finite_number(self.drift, "drift") < 0.5:
             raise InputError(f"must be in [0, 0.5), got {self.drift:g}", field="drift")
         if self.uncontrolled not in ("detached", "zeroed"):
             raise InputError(f"must be 'detached' or 'zeroed', got {self.uncontrolled!r}", field="uncontrolled")
+        if (self.rig is None) == (self.kind is None):
+            raise InputError("give a rig, or no rig and the kind of rig the records were taken on", field="kind")
+        if self.rig is None:
+            return
+        if not isinstance(self.rig, Rig):
+            raise InputTypeError(f"must be a Rig or None, got {type(self.rig).__name__}", field="rig")
         measured = sorted(self.rig.sensors)
         if self.test.channel not in measured:
             raise InputError(f"must be a measured channel {measured}, got {self.test.channel!r}", field="test.channel")
@@ -261,14 +280,17 @@ class DesignOutcome:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class ExperimentResult:
-    rig: Rig
+    """What :func:`run_experiment` (on a rig) or :func:`run_on_records` (``rig``, ``drive_scale``
+    None: on a laboratory's records, no calibrations or drives) found."""
+
+    rig: Rig | None
     calibrations: tuple[Calibration, ...]
     records: dict[str, TestRecord]
     identification: LinearIdentification
     uncontrolled: RigRun
     zeroed: RigRun
     designs: tuple[DesignOutcome, ...]
-    drive_scale: float
+    drive_scale: float | None
     earthquake: dict[str, RigRun] | None = None
     earthquake_scale: float | None = None
     test_rig: Rig | None = None
@@ -279,7 +301,20 @@ class ExperimentResult:
     ``earthquake``), as a real table or actuator controller would play it."""
 
     @property
-    def tested(self) -> Rig:
+    def rig_name(self) -> str:
+        """The rig's name, or ``"records"`` for an experiment on a laboratory's records."""
+        return "records" if self.rig is None else self.rig.name
+
+    def closed_loop_runs(self) -> dict[str, RigRun]:
+        """Every closed-loop test by the name its log carries (:data:`UNCONTROLLED_LOG`,
+        :data:`ZEROED_LOG`, each design's name that ran, ``earthquake-<run>``), the names
+        :func:`run_on_records` reads the logs by."""
+        runs = {UNCONTROLLED_LOG: self.uncontrolled, ZEROED_LOG: self.zeroed}
+        runs |= {design.spec.name: design.run for design in self.designs if design.run is not None}
+        return runs | {f"{EARTHQUAKE_LOG}{label}": run for label, run in (self.earthquake or {}).items()}
+
+    @property
+    def tested(self) -> Rig | None:
         """The rig the closed-loop tests ran on (softened by the spec's drift)."""
         return self.test_rig if self.test_rig is not None else self.rig
 
@@ -305,7 +340,7 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
     records = identification_records(rig, spec.identification)
     say("identification: H1, fits, stacking, reduction")
     identified = identify_records(records, spec.identification)
-    model = design_model(identified.reduced, rig, spec)
+    model = design_model(identified.reduced, {name: sensor.gain for name, sensor in rig.sensors.items()}, spec)
     tested = rig.softened(spec.drift) if spec.drift else rig
     say("uncontrolled and zeroed-control tests")
     drive, analog_fs, scale = broadband_drive(tested, spec)
@@ -329,15 +364,142 @@ def run_experiment(spec: ExperimentSpec, progress: Callable[[str], None] | None 
                             None if model is identified.reduced else model, spec, drives)
 
 
-def design_model(identified: ct.StateSpace, rig: Rig, spec: ExperimentSpec) -> ct.StateSpace:
+NEEDS_A_RIG = "experimental loop gain not measured: it needs the rig"
+
+
+def run_on_records(spec: ExperimentSpec, identification: dict[str, TestRecord], logs: dict[str, TestRecord],
+                   progress: Callable[[str], None] | None = None) -> ExperimentResult:
+    """The procedure on a laboratory's records instead of a rig: the identification from its
+    identification tests, the designs (each at its given control weight), their analytical loop
+    gains and digital controllers, and the closed-loop tests from their logs.
+
+    What needs a rig is not done: calibrating it, calibrating an authority to a controlled rms,
+    the experimental loop gain (each design's note says so) and the drives. A design that meets the
+    rule and has no log is reported without a run, its note naming the log it lacks.
+
+    Parameters
+    ----------
+    spec : ExperimentSpec
+        With ``rig`` None and its ``kind``; every design with a ``control_weight``. Its test's
+        ``period`` (s) and the DSP's rate say over how many samples a log's rms is taken.
+    identification : dict of str to TestRecord
+        The identification tests, one per excited input (``xg_dd`` and ``u``; with
+        ``force_column``, ``xg_dd`` and ``f``), by any names; in the units the controller reads
+        (the lab's records: volts). With ``relative_displacements`` each floor accelerometer's
+        calibration gives its ``sensor_sensitivity`` (V per m/s²).
+    logs : dict of str to TestRecord
+        The closed-loop tests by the names of :meth:`ExperimentResult.closed_loop_runs`: the
+        measured channels in SI and the command ``u`` (V), at the DSP's rate.
+    progress : callable, optional
+        Told each step as it starts.
+
+    Returns
+    -------
+    ExperimentResult
+        With ``rig`` and ``drive_scale`` None, no calibrations and no drives.
+
+    Raises
+    ------
+    InputError
+        On ``rig`` when ``spec`` has one; ``design.<name>`` for a design without a control weight;
+        ``records.identification`` for a missing or repeated excited input, or a missing
+        sensitivity; ``records.closed_loop`` for a missing uncontrolled or zeroed-control log, or a
+        log at another rate than the DSP's.
+
+    Examples
+    --------
+    ``docs/laboratory.md`` §7 runs it on the records of a rig's run through ``aseismic experiment``.
+    """
+    if spec.rig is not None:
+        raise InputError("must be None: the experiment runs on records, not on a rig", field="rig")
+    say = progress or (lambda message: None)
+    records = _by_excited(identification, spec.identification)
+    period = spec.period_samples // spec.test.analog_oversample
+    uncontrolled, zeroed = (logged_run(_log(logs, name, spec), period) for name in (UNCONTROLLED_LOG, ZEROED_LOG))
+    say("identification: H1, fits, stacking, reduction")
+    identified = identify_records(records, spec.identification)
+    gains = _sensitivities(records, identified.reduced, spec)
+    model = design_model(identified.reduced, gains, spec)
+    outcomes = []
+    for design in spec.designs:
+        say(f"design {design.name}")
+        outcomes.append(_logged_design(model, design, spec, logs, period))
+    earthquake = None
+    if spec.earthquake is not None:
+        length = int(round(spec.earthquake.period * spec.analog_fs)) // spec.test.analog_oversample
+        names = ["Uncontrolled", *(outcome.spec.name for outcome in outcomes if outcome.run is not None)]
+        earthquake = {name: logged_run(_log(logs, f"{EARTHQUAKE_LOG}{name}", spec), length) for name in names}
+    return ExperimentResult(None, (), records, identified, uncontrolled, zeroed, tuple(outcomes), None, earthquake,
+                            model=None if model is identified.reduced else model, spec=spec)
+
+
+def _by_excited(records: dict[str, TestRecord], plan: IdentificationPlan) -> dict[str, TestRecord]:
+    """The identification tests by their excited input, which must be the plan's two."""
+    expected = [GROUND_ACCELERATION, "f" if plan.force_column else "u"]
+    found: dict[str, TestRecord] = {}
+    for record in records.values():
+        if record.excited in found:
+            raise InputError(f"tests {found[record.excited].name!r} and {record.name!r} both excite "
+                             f"{record.excited!r}; give one per input", field="records.identification")
+        found[record.excited] = record
+    if sorted(found) != sorted(expected):
+        described = {record.name: record.excited for record in records.values()}
+        raise InputError(f"needs one test exciting each of {expected}; the tests excite {described}",
+                         field="records.identification")
+    return {name: found[name] for name in expected}
+
+
+def _sensitivities(records: dict[str, TestRecord], model: ct.StateSpace, spec: ExperimentSpec) -> dict[str, float]:
+    """Each floor accelerometer's sensitivity (V per m/s²) from the records' calibration, where the
+    relative displacements need it."""
+    if not spec.relative_displacements:
+        return {}
+    gains = {}
+    for name in (label for label in model.output_labels if label in ("a1", "a2", "a3")):
+        found = [record.calibration.get(name, {}).get("sensor_sensitivity") for record in records.values()]
+        found = [value for value in found if isinstance(value, (int, float))]
+        if not found:
+            raise InputError(f"relative_displacements needs {name!r}'s sensor_sensitivity (V per m/s²) in the "
+                             "records' calibration", field="records.identification")
+        gains[name] = float(found[0])
+    return gains
+
+
+def _log(logs: dict[str, TestRecord], name: str, spec: ExperimentSpec) -> TestRecord:
+    if name not in logs:
+        raise InputError(f"has no closed-loop log {name!r} (it has {sorted(logs)})", field="records.closed_loop")
+    if abs(logs[name].fs - spec.dsp_fs) > 1e-9 * spec.dsp_fs:
+        raise InputError(f"log {name!r} is at {logs[name].fs:g} Hz, the DSP at {spec.dsp_fs:g} Hz (dsp.fs)",
+                         field="records.closed_loop")
+    return logs[name]
+
+
+def _logged_design(model, design: DesignSpec, spec: ExperimentSpec, logs, period: int) -> DesignOutcome:
+    """A design at its given weight, its run from its log (none when it fails the rule or has none)."""
+    if design.control_weight is None:
+        raise InputError("calibrating the authority to a controlled rms needs the rig; give control_weight",
+                         field=f"design.{design.name}")
+    weight = _validate.positive(design.control_weight, f"design.{design.name}.control_weight")
+    controller, digital, analytical, passed = _designed(model, design, weight, spec)
+    if not passed:
+        return DesignOutcome(design, weight, None, None, controller, digital, analytical, None, False, None,
+                             f"fails the loop-gain rule: not run; {NEEDS_A_RIG}")
+    if design.name not in logs:
+        return DesignOutcome(design, weight, None, None, controller, digital, analytical, None, True, None,
+                             f"no closed-loop log {design.name!r} in the records: not tabulated; {NEEDS_A_RIG}")
+    return DesignOutcome(design, weight, None, None, controller, digital, analytical, None, True,
+                         logged_run(_log(logs, design.name, spec), period), NEEDS_A_RIG)
+
+
+def design_model(identified: ct.StateSpace, gains: dict[str, float], spec: ExperimentSpec) -> ct.StateSpace:
     """The identified model with what the designs need beyond its outputs: with
     ``spec.relative_displacements`` the floors' displacements relative to the ground (m) from its
-    acceleration outputs (in their sensors' volts), and, for a design that measures it, the ground
-    acceleration, the model's own input."""
+    acceleration outputs (in their sensors' volts, ``gains``: V per SI unit by channel), and, for a
+    design that measures it, the ground acceleration, the model's own input."""
     model = identified
     if spec.relative_displacements:
         floors = [name for name in model.output_labels if name in ("a1", "a2", "a3")]
-        model = relative_displacements(model, {f"x{name[1]}": (name, 1.0 / rig.sensors[name].gain) for name in floors})
+        model = relative_displacements(model, {f"x{name[1]}": (name, 1.0 / gains[name]) for name in floors})
     measured = {name for design in spec.designs for name in (design.measurements or ())}
     if GROUND_ACCELERATION in measured and GROUND_ACCELERATION not in model.output_labels:
         ground = np.array(list(model.input_labels)) == GROUND_ACCELERATION
@@ -404,7 +566,8 @@ def identify_records(records: dict[str, TestRecord], plan: IdentificationPlan) -
         # few lines; a measured force is not (it has the structure's notches): fitted as it reads.
         measured["f"] = dataclasses.replace(measured["f"], window=None)
     csi = CsiOption("f", ("u",)) if plan.csi else None
-    return identify_linear(measured, dict(plan.n_poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi)
+    return identify_linear(measured, dict(plan.n_poles), plan.order, zeros=plan.zeros, band=plan.fit_band, csi=csi,
+                           refit=plan.refit)
 
 
 def _test_lines(spec: ExperimentSpec) -> np.ndarray:
@@ -490,10 +653,7 @@ def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_
         limit = rule_limit(model, design, spec)
         say(f"design {design.name}: authority search (rule limit r = {limit:.3g})")
         authority, weight, note = _calibrate_authority(rig, model, design, spec, analog_fs, limit)
-    controller = design_controller(model, design, weight)
-    digital = digital_controller(controller, spec.dsp_fs)
-    analytical = loop_gain(model, controller, _loop_grid(spec))
-    passed = analytical.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
+    controller, digital, analytical, passed = _designed(model, design, weight, spec)
     experimental, unmeasured = _experimental_loop_gain(rig, digital, spec)
     note = "; ".join(part for part in (note, unmeasured) if part)
     if not passed:
@@ -503,6 +663,15 @@ def _design(rig, model, design: DesignSpec, spec: ExperimentSpec, drive, analog_
     run = broadband_test(rig, drive, analog_fs, spec, attached=True, controller=digital)
     return DesignOutcome(design, weight, authority, limit, controller, digital, analytical, experimental, True, run,
                          note)
+
+
+def _designed(model, design: DesignSpec, weight: float, spec: ExperimentSpec):
+    """The controller at ``weight``, its digital form, its analytical loop gain and whether that
+    meets the rule."""
+    controller = design_controller(model, design, weight)
+    analytical = loop_gain(model, controller, _loop_grid(spec))
+    passed = analytical.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
+    return controller, digital_controller(controller, spec.dsp_fs), analytical, passed
 
 
 def _calibrate_authority(rig, model, design, spec, analog_fs, limit):

@@ -7,12 +7,21 @@ identification tests and fit, the DSP rate, the loop-gain rule, the broadband te
 chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
 5.3 and 5.5 for the tendons; 6.2 and 6.3 for the mass driver), the checks (``summary.json``), the
 identification records (``records.h5``, the layout ``aseismic identify`` reads), the identified
-model (``model.h5``), the closed-loop test records (``tests.h5``) and the figures.
+model (``model.h5``), the closed-loop test records (``tests.h5``), each design's digital
+controller as C99 (``controllers/``) and the figures.
+
+Without a rig, ``[records]`` names a laboratory's records instead (``docs/laboratory.md`` §7): the
+``kind`` of rig, ``[records.identification]`` (the identification tests) and
+``[records.closed_loop]`` (the closed-loop tests' logs), each as ``aseismic identify`` takes its
+records. The run identifies, designs at the given control weights, checks the analytical loop gains,
+exports the controllers and tabulates from the logs; what needs a rig (calibrating it or an
+authority, the experimental loop gain, the drives) is refused naming its key, or noted per design.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 
 from aseismic import _validate
@@ -29,36 +38,59 @@ from aseismic.lab.experiment import (
     LoopGainRule,
     RollOff,
     run_experiment,
+    run_on_records,
 )
 from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig_file import read_rig
-from aseismic.lab.tabulation import tabulate
+from aseismic.lab.tabulation import RIG_KINDS, tables_need_rig, tabulate
 from aseismic.measured import TestRecord
 from aseismic.results import StudyResult
 from aseismic.signals import GROUND_ACCELERATION, si_unit
 from aseismic.workflows.config import Section, read_toml
+from aseismic.workflows.records import load_source
 
-__all__ = ["ExperimentSetup", "load", "run", "write"]
+__all__ = ["ExperimentSetup", "LabRecords", "c_names", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/experiment"
 _CONFIG_FIELDS = {"uncontrolled": "test.uncontrolled", "drift": "test.drift"}
 
 
 @dataclasses.dataclass(frozen=True)
+class LabRecords:
+    """A laboratory's records that stand for the rig (``[records]``): the identification tests and
+    the closed-loop tests' logs, each by test name."""
+
+    identification: dict[str, TestRecord]
+    closed_loop: dict[str, TestRecord]
+
+
+@dataclasses.dataclass(frozen=True)
 class ExperimentSetup:
-    """A resolved config: the experiment, the output directory and whether to write the drives."""
+    """A resolved config: the experiment, the output directory, whether to write the drives and,
+    for an experiment without a rig, the laboratory's records."""
 
     spec: ExperimentSpec
     directory: Path
     drives: bool = False
+    records: LabRecords | None = None
 
 
 def load(path) -> ExperimentSetup:
     """The experiment a config file describes (errors name the offending key)."""
     root = Section(read_toml(Path(path)), "")
-    rig = _rig(root.section("rig"), Path(path).parent)
+    if ("rig" in root.table) == ("records" in root.table):
+        raise InputError("give one of [rig] (a rig to run on) and [records] (a laboratory's records)", field="rig")
+    records, kind = None, None
+    if "rig" in root.table:
+        rig = _rig(root.section("rig"), Path(path).parent)
+        channels = rig.channels
+    else:
+        rig, (records, kind) = None, _records(root.section("records"), Path(path))
+        channels = _recorded_outputs(records.identification)
     calibrate = root.section("calibrate", required=False)
-    sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, rig.channels)
+    if rig is None and calibrate.table:
+        raise InputError("calibrating needs the rig; the records were taken on it as it was", field="calibrate")
+    sensor_gain, table = _sensor_gain(calibrate), _table(calibrate, channels)
     calibrate.done()
     identification_section = root.section("identification", required=False)
     relative_displacements = identification_section.typed("relative_displacements", bool, False)
@@ -72,20 +104,74 @@ def load(path) -> ExperimentSetup:
     drift = test_section.number("drift", 0.0)
     test = _test(test_section)
     earthquake = _earthquake(root.section("earthquake", required=False), Path(path).parent)
-    designs = _designs(root.get("design", required=True), rig.channels)
+    designs = _designs(root.get("design", required=True), channels)
+    if rig is None:
+        _given_weights(designs)
     output = root.section("output", required=False)
     directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
     drives = output.typed("drives", bool, False)
+    if rig is None and drives:
+        raise InputError("writing the drives needs the rig (its table's compensation shapes them)",
+                         field="output.drives")
     output.done()
     root.done()
     try:
         spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
                               test=test, sensor_gain=sensor_gain, table=table, earthquake=earthquake,
-                              uncontrolled=uncontrolled, drift=drift, relative_displacements=relative_displacements)
+                              uncontrolled=uncontrolled, drift=drift, relative_displacements=relative_displacements,
+                              kind=kind)
     except InputError as exc:
         fields = {**_CONFIG_FIELDS, "earthquake.channel": _earthquake_channel_key(earthquake)}
         raise exc.with_field(fields.get(exc.field, exc.field)) from None
-    return ExperimentSetup(spec, directory, drives)
+    return ExperimentSetup(spec, directory, drives, records)
+
+
+def _records(section: Section, config: Path) -> tuple[LabRecords, str]:
+    """``[records]``: the ``kind`` of rig they were taken on, ``[records.identification]`` and
+    ``[records.closed_loop]``, each as ``aseismic identify`` takes its records (``data``, or
+    ``[[test]]`` entries; a channel map), read now so that a bad file stops the run before it starts."""
+    import aseismic.dissertation.experiments  # noqa: F401  (registers the seed's tables)
+
+    kind = section.typed("kind", str, required=True)
+    if kind not in RIG_KINDS:
+        raise InputError(f"must be one of {list(RIG_KINDS)}, got {kind!r}", field="records.kind")
+    if tables_need_rig(kind):
+        raise InputError(f"a {kind} rig's tables compute on the rig itself (its poles, further tests); only a "
+                         "bracing rig's come from records alone: give [rig]", field="records.kind")
+    found = {key: _recorded(section.section(key), config) for key in ("identification", "closed_loop")}
+    section.done()
+    return LabRecords(found["identification"], found["closed_loop"]), kind
+
+
+def _recorded(section: Section, config: Path) -> dict[str, TestRecord]:
+    """The records one ``[records.*]`` table names, errors naming its keys."""
+    try:
+        for key in ("data", "test", "channels", "channel"):  # a mistyped key is named before a missing one
+            section.get(key)
+        section.done()
+        source = load_source(section, config)
+        records, _ = source.read(lambda: None)
+    except InputError as exc:
+        if exc.field and not exc.field.startswith(("tests.", section.name)):
+            raise exc.within(section.name) from None
+        raise
+    return records
+
+
+def _recorded_outputs(records: dict[str, TestRecord]) -> tuple[str, ...]:
+    """The outputs the identification tests recorded (every channel but the excited inputs)."""
+    excited = {record.excited for record in records.values()}
+    return tuple(dict.fromkeys(name for record in records.values() for name in record.channels
+                               if name not in excited))
+
+
+def _given_weights(designs) -> None:
+    """Without a rig every design needs its control weight: an authority is calibrated on the rig."""
+    for k, design in enumerate(designs):
+        if design.target is not None:
+            key = "force_rms" if design.target[0] == "f" else "command_rms"
+            raise InputError("calibrating the authority to a controlled rms needs the rig; give control_weight "
+                             "(the rig run's summary.json has the weight it found)", field=f"design[{k}].{key}")
 
 
 def _rig(section: Section, base: Path):
@@ -142,6 +228,7 @@ def _identification(section: Section) -> IdentificationPlan:
         fit_band=section.band("fit_band", base.fit_band),
         order=integer_in(section.get("order", base.order), 1, 200, "identification.order"),
         csi=section.typed("csi", bool, base.csi),
+        refit=section.typed("refit", bool, base.refit),
         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "identification.seed"),
     )
     section.done()
@@ -290,39 +377,74 @@ def _designs(tables, channels) -> tuple[DesignSpec, ...]:
 
 
 def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyResult]:
-    """The experiment and the tables registered for its kind of rig (:mod:`aseismic.lab.tabulation`:
-    the seed's layouts, :mod:`aseismic.dissertation.experiments`)."""
+    """The experiment, on its rig or on its laboratory's records, and the tables registered for its
+    kind of rig (:mod:`aseismic.lab.tabulation`: the seed's layouts, :mod:`aseismic.dissertation.experiments`)."""
     import aseismic.dissertation.experiments  # noqa: F401  (registers the seed's tables)
 
-    found = run_experiment(setup.spec, progress)
+    if setup.records is None:
+        found = run_experiment(setup.spec, progress)
+    else:
+        found = run_on_records(setup.spec, setup.records.identification, setup.records.closed_loop, progress)
     return found, tabulate(found)
 
 
 def write(found: ExperimentResult, result: StudyResult, directory, drives: bool = False) -> list[Path]:
-    """The study's outputs, with the records and the identified model; with ``drives`` every
-    test's drive signal as ``drives/<test>.txt`` for a real table controller
+    """The study's outputs, with the records, the identified model and each design's digital
+    controller as C99 (``controllers/<name>.h`` and ``.c``, :func:`aseismic.digital.export_c`);
+    with ``drives`` every test's drive signal as ``drives/<test>.txt`` for a real table controller
     (:func:`aseismic.io.write_drive`)."""
+    from aseismic.digital import export_c
     from aseismic.io import write_drive, write_model, write_tests
     from aseismic.report import write_result
 
     def extra(staging: Path) -> list[Path]:
         signals = [write_drive(staging / "drives" / f"{name}.txt", drive)
                    for name, drive in found.drives.items()] if drives else []
+        exports = [path for design, name in zip(found.designs, c_names([d.spec.name for d in found.designs]))
+                   for path in export_c(design.digital, name, staging / "controllers")]
         return [write_tests(staging / "records.h5", list(found.records.values())),
                 write_model(staging / "model.h5", found.identification.reduced),
-                write_tests(staging / "tests.h5", _closed_loop_records(found)), *signals]
+                write_tests(staging / "tests.h5", _closed_loop_records(found)), *exports, *signals]
 
     return write_result(result, directory, extra=extra)
 
 
+def c_names(names: list[str]) -> list[str]:
+    """Each design's name as a C identifier for its exported controller: lower case, every other
+    character an underscore, ``design_`` before a leading digit, a number after a repeat.
+
+    Parameters
+    ----------
+    names : list of str
+        The designs' names.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> c_names(["Controller A", "controller-a", "5"])
+    ['controller_a', 'controller_a_2', 'design_5']
+    """
+    found: list[str] = []
+    for name in names:
+        stem = re.sub(r"[^0-9a-z_]", "_", name.lower()) or "design"
+        stem = f"design_{stem}" if stem[0].isdigit() else stem
+        unique, count = stem, 1
+        while unique in found:
+            count += 1
+            unique = f"{stem}_{count}"
+        found.append(unique)
+    return found
+
+
 def _closed_loop_records(found: ExperimentResult) -> list[TestRecord]:
-    """The closed-loop tests as lab records (the earthquake's as ``earthquake-<run>``): the measured
-    channels (SI) and the command, at the DSP rate."""
-    runs = [("uncontrolled", found.uncontrolled), ("zeroed-control", found.zeroed)]
-    runs += [(design.spec.name, design.run) for design in found.designs if design.run is not None]
-    runs += [(f"earthquake-{label}", run) for label, run in (found.earthquake or {}).items()]
+    """The closed-loop tests as lab records, by the names of their logs
+    (:meth:`~aseismic.lab.experiment.ExperimentResult.closed_loop_runs`): the measured channels (SI)
+    and the command, at the DSP rate."""
     records = []
-    for name, run in runs:
+    for name, run in found.closed_loop_runs().items():
         channels = {**run.measured, "u": run.u}
         units = {key: {"unit": "V" if key == "u" else si_unit(key)} for key in channels if key == "u" or si_unit(key)}
         records.append(TestRecord(name, run.fs, GROUND_ACCELERATION, channels, units))

@@ -84,7 +84,7 @@ def study_result(result: ExperimentResult, name: str) -> StudyResult:
                                     left_out={("Uncontrolled", "f")}),
                  **loop_gain_figures(result, "4.17"), **identification_figures(result, 4, 7)},
         data=checks(result),
-        provenance=provenance(None, rig=result.rig.name, drive_scale=result.drive_scale,
+        provenance=provenance(None, rig=result.rig_name, drive_scale=result.drive_scale,
                               control_weights={d.spec.name: d.control_weight for d in result.designs}),
     )
 
@@ -136,7 +136,8 @@ def _reduction_note(label: str) -> str:
 
 def checks(result: ExperimentResult) -> dict:
     """Calibrations, the rig's sources, the identified model against the seed and the rig, and per
-    design its loop-gain checks and its run: the numbers the acceptance names."""
+    design its loop-gain checks and its run: the numbers the acceptance names (on a laboratory's
+    records, no rig: none of the rig's)."""
     found = result.identification
     model = found.reduced
     errors = {name: response_errors(model, measured, band=(found.band[0], 50.0))
@@ -147,8 +148,7 @@ def checks(result: ExperimentResult) -> dict:
     return {
         "units": "SI unless a key says otherwise",
         "calibrations": [c.to_dict() for c in result.calibrations],
-        "rig_sources": SOURCES.get(result.rig.name, {}),
-        "rig_attached_peaks_hz": [float(f) for f in attached_peaks(result.rig)],
+        **_rig_checks(result),
         "identified": {
             "states": model.nstates,
             "modes": [{"frequency_hz": float(f), "damping_ratio": float(z)} for f, z in zip(frequencies, damping)],
@@ -161,6 +161,14 @@ def checks(result: ExperimentResult) -> dict:
         "designs": {design.spec.name: design_checks(result, design, 40.0) for design in result.designs},
         "table_rms_m_s2": {label: run.rms[GROUND_ACCELERATION] for label, run in runs.items()},
     }
+
+
+def _rig_checks(result: ExperimentResult) -> dict:
+    """The rig's sources and attached peaks; on a laboratory's records, that there was no rig."""
+    if result.rig is None:
+        return {"rig": "none: the experiment ran on a laboratory's records"}
+    return {"rig_sources": SOURCES.get(result.rig.name, {}),
+            "rig_attached_peaks_hz": [float(f) for f in attached_peaks(result.rig)]}
 
 
 def identified_peaks(model) -> list[float]:
