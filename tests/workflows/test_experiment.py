@@ -2,6 +2,7 @@
 the records it writes, and bad configs refused with one line and exit 2 before anything runs."""
 
 import dataclasses
+import importlib.util
 import json
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "experiment"
+LABORATORY = EXAMPLES.parent / "laboratory"
 EXAMPLE = EXAMPLES / "chapter-4.toml"
 
 SHORT = {  # a cheaper run than the example's: shorter records and test, a given authority
@@ -55,14 +57,20 @@ def written(tmp_path_factory):
     return directory / "out"
 
 
+def example_laboratory():
+    spec = importlib.util.spec_from_file_location("make_experiment_data", LABORATORY / "make_experiment_data.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def on_records(written, path, changes=None):
     """The ``written`` run's config on its records, not its rig: ``[records]`` for ``[rig]`` and
     ``[calibrate]``, no drives; then each of ``changes`` (old → new, each present)."""
-    text = (written.parent / "two.toml").read_text()
-    start, end = text.index("[rig]"), text.index("[identification]")
     records = (f'[records]\nkind = "bracing"\nidentification = {{ data = "{written / "records.h5"}" }}\n'
-               f'closed_loop = {{ data = "{written / "tests.h5"}" }}\n\n')
-    text = (text[:start] + records + text[end:]).replace("drives = true", "")
+               f'closed_loop = {{ data = "{written / "tests.h5"}" }}\n')
+    text = example_laboratory().records_config((written.parent / "two.toml").read_text(), records,
+                                               str(path.parent / "out"))
     for old, new in (changes or {}).items():
         assert old in text, old
         text = text.replace(old, new)
@@ -87,6 +95,24 @@ def test_the_experiment_on_the_runs_records_without_its_rig_gives_its_designs_an
     assert all("needs the rig" in design["note"] for design in summary["designs"].values())
     assert "loop_gain" not in summary["designs"]["Controlled"]  # no experimental loop gain without the rig
     assert "experimental loop gain not measured: it needs the rig" in capsys.readouterr().err
+
+
+def test_the_example_laboratorys_files_give_the_runs_table_without_the_rig(written, tmp_path):
+    config = example_laboratory().main(written, tmp_path / "lab", written.parent / "two.toml")
+    header = (tmp_path / "lab" / "logs" / "Controlled.csv").read_text().splitlines()[1]
+    assert header == "TIME_S,TABLE_ACC,LVDT_1,ACC1,ACC2,ACC3,LOAD,CMD"  # the lab's columns, in volts
+    setup = workflow.load(config)
+    found, result = workflow.run(setup)
+    rig_table = json.loads((written / "table-4.1.json").read_text())
+    for ours, rigs in zip(result.tables[0].rows, rig_table["rows"], strict=True):
+        assert [value is None for value in ours.values] == [value is None for value in rigs["values"]]
+        assert [v for v in ours.values if v is not None] == pytest.approx([v for v in rigs["values"] if v is not None],
+                                                                          rel=1e-9)
+    assert [design.control_weight for design in found.designs] == [1e6, 1e7]
+
+
+def test_the_example_laboratorys_rig_run_loads():
+    assert workflow.load(LABORATORY / "experiment-rig.toml").spec.designs[0].control_weight == 1e6
 
 
 @pytest.mark.parametrize("changes, field", [

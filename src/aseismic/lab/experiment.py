@@ -408,7 +408,7 @@ def run_on_records(spec: ExperimentSpec, identification: dict[str, TestRecord], 
 
     Examples
     --------
-    ``docs/laboratory.md`` §7 runs it on the records of a rig's run through ``aseismic experiment``.
+    ``docs/laboratory.md`` §4 (*An experiment without a rig*) runs it through ``aseismic experiment``.
     """
     if spec.rig is not None:
         raise InputError("must be None: the experiment runs on records, not on a rig", field="rig")

@@ -76,9 +76,7 @@ def register_tables(kind: str, tables: Callable[[ExperimentResult], StudyResult]
     ...
     aseismic.errors.InputError: kind: must be one of ['bracing', 'tendons', 'mass-driver'], got 'crane'
     """
-    if kind not in RIG_KINDS:
-        raise InputError(f"must be one of {list(RIG_KINDS)}, got {kind!r}", field="kind")
-    _TABULATIONS[kind] = tables
+    _TABULATIONS[_known(kind)] = tables
     (_NEED_RIG.add if needs_rig else _NEED_RIG.discard)(kind)
 
 
@@ -106,9 +104,13 @@ def tables_need_rig(kind: str) -> bool:
     >>> tables_need_rig("bracing"), tables_need_rig("tendons")
     (False, True)
     """
+    return _known(kind) in _NEED_RIG
+
+
+def _known(kind: str) -> str:
     if kind not in RIG_KINDS:
         raise InputError(f"must be one of {list(RIG_KINDS)}, got {kind!r}", field="kind")
-    return kind in _NEED_RIG
+    return kind
 
 
 def tabulate(found: ExperimentResult) -> StudyResult:

@@ -10,7 +10,7 @@ identification records (``records.h5``, the layout ``aseismic identify`` reads),
 model (``model.h5``), the closed-loop test records (``tests.h5``), each design's digital
 controller as C99 (``controllers/``) and the figures.
 
-Without a rig, ``[records]`` names a laboratory's records instead (``docs/laboratory.md`` §7): the
+Without a rig, ``[records]`` names a laboratory's records instead (``docs/laboratory.md`` §4): the
 ``kind`` of rig, ``[records.identification]`` (the identification tests) and
 ``[records.closed_loop]`` (the closed-loop tests' logs), each as ``aseismic identify`` takes its
 records. The run identifies, designs at the given control weights, checks the analytical loop gains,
