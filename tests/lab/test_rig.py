@@ -181,3 +181,61 @@ def test_below_its_loop_bandwidth_the_mass_follows_the_command_and_the_force_is_
                                    rel=0.05)
     plant = mass_driver_rig.plant(attached=True, table_locked=True)
     assert "x_a" in plant.state_labels and "f" in plant.state_labels
+
+
+def shear_building_rig(stiffness: list[float], mass: float):
+    """The chapter 4 rig with its frame replaced by a uniform-mass shear building of the given story
+    stiffnesses (N/m, from the ground up), 1 % damping in every mode, and a sensor per floor."""
+    n = len(stiffness)
+    k = np.zeros((n, n))
+    for story, value in enumerate(stiffness):
+        k[story, story] += value
+        if story:
+            k[story - 1, story - 1] += value
+            k[story - 1, story] -= value
+            k[story, story - 1] -= value
+    omega2, shapes = scipy.linalg.eigh(k, mass * np.eye(n))
+    frame = Frame(masses=(mass,) * n, frequencies_hz=tuple(np.sqrt(omega2) / (2 * np.pi)), damping=(0.01,) * n,
+                  shapes=tuple(map(tuple, shapes)))
+    preset_rig = notre_dame_bracing()
+    sensors = {name: sensor for name, sensor in preset_rig.sensors.items() if not name.startswith("a")}
+    sensors |= {f"a{i}": preset_rig.sensors["a1"] for i in range(1, n + 1)}
+    torsion = dataclasses.replace(preset_rig.torsion, sensor_shape=(0.0,) * n)
+    return dataclasses.replace(preset_rig, name=f"shear-{n}", frame=frame, torsion=torsion, sensors=sensors), k
+
+
+@pytest.mark.parametrize("stiffness", [[3e5, 2e5], [5e5, 4e5, 3e5, 2e5, 1e5]])
+def test_a_rig_of_any_number_of_floors_has_the_shear_buildings_modes(stiffness):
+    rig, k = shear_building_rig(stiffness, 80.0)
+    n = len(stiffness)
+    assert rig.floors == n and rig.channels == ("x_p", *(f"a{i}" for i in range(1, n + 1)), "f")
+    np.testing.assert_allclose(rig.frame.matrices()[2], k, rtol=1e-10, atol=1e-9 * np.max(k))
+    expected = np.sqrt(scipy.linalg.eigh(k, 80.0 * np.eye(n), eigvals_only=True)) / (2 * np.pi)
+    frequencies, damping = modal_properties(rig.plant(attached=False, table_locked=True))
+    frame_modes = np.abs(frequencies - rig.torsion.frequency_hz) > 1e-6  # the torsional mode aside
+    np.testing.assert_allclose(np.sort(frequencies[frame_modes]), expected, rtol=1e-9)
+    np.testing.assert_allclose(damping[frame_modes], 0.01, rtol=1e-9)
+    attached = rig.plant(attached=True)
+    assert {f"a{n}", f"x{n}", f"d{n}", "f"} <= set(attached.output_labels)
+    assert np.all(np.real(np.linalg.eigvals(attached.A)) < 0)
+
+
+def test_a_two_floor_rigs_ground_test_shows_its_modes():
+    rig, k = shear_building_rig([3e5, 2e5], 80.0)
+    expected = np.sqrt(scipy.linalg.eigh(k, 80.0 * np.eye(2), eigvals_only=True)) / (2 * np.pi)
+    record = identification_test(rig, "xg_dd", rms=1.0, band=(0.0, 50.0), duration=64.0, fs=128.0, seed=4,
+                                 attached=False)
+    assert set(record.channels) == {"xg_dd", "x_p", "a1", "a2", "f"}
+    response = estimate_transfer(record, ["a2"], averages=4)
+    magnitude = np.abs(response.response[0])
+    between = response.frequency < np.mean(expected)  # each mode's band: below and above their midpoint
+    peaks = [response.frequency[band][np.argmax(magnitude[band])] for band in (between, ~between)]
+    step = response.frequency[1] - response.frequency[0]
+    assert np.all(np.abs(np.array(peaks) - expected) <= step), (peaks, expected)
+
+
+def test_a_torsion_of_another_number_of_floors_names_the_key():
+    rig, _ = shear_building_rig([3e5, 2e5], 80.0)
+    with pytest.raises(InputError) as error:
+        dataclasses.replace(rig, torsion=notre_dame_bracing().torsion)
+    assert error.value.field == "torsion.sensor_shape"

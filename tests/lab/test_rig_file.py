@@ -6,12 +6,17 @@ import re
 
 import numpy as np
 import pytest
+from test_rig import shear_building_rig
 
 from aseismic.cli import main
 from aseismic.errors import InputError
 from aseismic.lab.presets import PRESETS, with_parameters
 from aseismic.lab.rig_file import read_rig, write_rig
 from aseismic.workflows import experiment
+
+
+def five_floor_rig():
+    return shear_building_rig([5e5, 4e5, 3e5, 2e5, 1e5], 80.0)[0]
 
 EXAMPLE = """[rig]
 {rig}
@@ -30,6 +35,15 @@ def test_every_preset_is_written_and_read_back_equal(tmp_path, name):
     np.testing.assert_array_equal(back.plant().A, rig.plant().A)
 
 
+def test_a_five_floor_rig_is_written_and_read_back_equal(tmp_path):
+    rig = five_floor_rig()
+    text = write_rig(tmp_path / "rig.toml", rig).read_text()
+    assert "[sensors.a5]" in text and "masses = [80.0, 80.0, 80.0, 80.0, 80.0]" in text
+    back = read_rig(tmp_path / "rig.toml")
+    assert back == rig and back.floors == 5
+    np.testing.assert_array_equal(back.plant().A, rig.plant().A)
+
+
 def test_a_changed_rig_is_written_as_changed(tmp_path):
     rig = with_parameters(PRESETS["notre-dame-bracing"](), {"table.mass": 300.0, "sensors.a1.span": 10.0})
     back = read_rig(write_rig(tmp_path / "rig.toml", rig))
@@ -43,6 +57,8 @@ def test_a_changed_rig_is_written_as_changed(tmp_path):
     ("[sensors.a1]\nspan = 20.0", "[sensors.a1]\nspan = 0.0", "rig.sensors.a1.span"),
     ("masses = [", "masses = [1.0, ", "rig.frame.frequencies_hz"),
     ("[torsion]", "[torsionn]", "rig.torsionn"),
+    ("[actuator]", "[[actuator]]", "rig.actuator"),  # one actuator per rig
+    ("sensor_shape = [0.03, 0.06, 0.1]", "sensor_shape = [0.03, 0.06]", "rig.torsion.sensor_shape"),
 ])
 def test_a_bad_rig_file_names_the_key(tmp_path, old, new, field):
     text = write_rig(tmp_path / "rig.toml", PRESETS["notre-dame-bracing"]()).read_text()

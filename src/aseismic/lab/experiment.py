@@ -455,7 +455,7 @@ def _sensitivities(records: dict[str, TestRecord], model: ct.StateSpace, spec: E
     if not spec.relative_displacements:
         return {}
     gains = {}
-    for name in (label for label in model.output_labels if label in ("a1", "a2", "a3")):
+    for name in _floor_accelerations(model):
         found = [record.calibration.get(name, {}).get("sensor_sensitivity") for record in records.values()]
         found = [value for value in found if isinstance(value, (int, float))]
         if not found:
@@ -463,6 +463,11 @@ def _sensitivities(records: dict[str, TestRecord], model: ct.StateSpace, spec: E
                              "records' calibration", field="records.identification")
         gains[name] = float(found[0])
     return gains
+
+
+def _floor_accelerations(model: ct.StateSpace) -> list[str]:
+    """The model's floor accelerations ``a1``, ``a2``, … (not ``a_m``)."""
+    return [name for name in model.output_labels if name[:1] == "a" and name[1:].isdigit()]
 
 
 def _log(logs: dict[str, TestRecord], name: str, spec: ExperimentSpec) -> TestRecord:
@@ -498,8 +503,8 @@ def design_model(identified: ct.StateSpace, gains: dict[str, float], spec: Exper
     design that measures it, the ground acceleration, the model's own input."""
     model = identified
     if spec.relative_displacements:
-        floors = [name for name in model.output_labels if name in ("a1", "a2", "a3")]
-        model = relative_displacements(model, {f"x{name[1]}": (name, 1.0 / gains[name]) for name in floors})
+        floors = _floor_accelerations(model)
+        model = relative_displacements(model, {f"x{name[1:]}": (name, 1.0 / gains[name]) for name in floors})
     measured = {name for design in spec.designs for name in (design.measurements or ())}
     if GROUND_ACCELERATION in measured and GROUND_ACCELERATION not in model.output_labels:
         ground = np.array(list(model.input_labels)) == GROUND_ACCELERATION

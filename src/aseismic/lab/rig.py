@@ -3,7 +3,9 @@
 The rigs of the seed's chapters 4 and 6 (and the frame of chapter 9): a three-story frame on a
 shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (chapter 4), or
 driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`, chapter 6), or pulling pretensioned
-tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). Its linear physics:
+tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). A rig has as many floors
+as its frame has masses (the presets three; the channels ``a1``…``an``, ``x1``…, ``d1``…) and one
+actuator. Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
   give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``. The frame is not a shear
@@ -61,6 +63,8 @@ __all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sen
            "TorsionalMode"]
 
 FLOORS = 3
+"""The floors of the seed's rigs (every preset); a rig itself has as many as its frame's masses
+(:attr:`Rig.floors`)."""
 
 
 def _vector(values, field: str, size: int, check) -> tuple[float, ...]:
@@ -109,7 +113,7 @@ class Frame:
 class TorsionalMode:
     """A mode of unit modal mass at ``frequency_hz`` with ``damping``: the table excites it with
     participation ``participation`` (kg^½) and the floor accelerometers see ``sensor_shape`` (kg^-½)
-    of its acceleration."""
+    of its acceleration, one number per floor."""
 
     frequency_hz: float
     damping: float
@@ -120,7 +124,7 @@ class TorsionalMode:
         _validate.positive(self.frequency_hz, "torsion.frequency_hz")
         _validate.positive(self.damping, "torsion.damping")
         _validate.non_negative(self.participation, "torsion.participation")
-        _vector(self.sensor_shape, "torsion.sensor_shape", FLOORS, _validate.finite_number)
+        _validate.finite_array(self.sensor_shape, "torsion.sensor_shape", ndim=1)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -248,6 +252,9 @@ class Rig:
     def __post_init__(self):
         if self.mass_driver is not None and self.tendons is not None:
             raise InputError("a rig has a mass driver or tendons, not both", field="rig.tendons")
+        if len(self.torsion.sensor_shape) != self.floors:
+            raise InputError(f"must hold one number per floor ({self.floors}), got {len(self.torsion.sensor_shape)}",
+                             field="torsion.sensor_shape")
         if self.attachment is not None:
             if not isinstance(self.attachment, CompliantAttachment):
                 raise InputTypeError(f"must be a CompliantAttachment, got {type(self.attachment).__name__}",
@@ -255,6 +262,11 @@ class Rig:
             if self.attachment.mass >= self.frame.masses[0]:
                 raise InputError(f"must be below floor 1's mass {self.frame.masses[0]:g} kg, got "
                                  f"{self.attachment.mass:g}", field="attachment.mass")
+
+    @property
+    def floors(self) -> int:
+        """The frame's number of floors (its masses)."""
+        return len(self.frame.masses)
 
     @property
     def stroke(self) -> str:
@@ -270,10 +282,10 @@ class Rig:
 
     @property
     def channels(self) -> tuple[str, ...]:
-        """The outputs the identification tests record: the bracing's x_p, ẍa1–ẍa3 and f (seed L1146);
-        the mass driver's ẍam and ẍa1–ẍa3 (L1742: the LVDT only closes the actuator's loop); the
-        tendons' x_a and ẍa1–ẍa3 (L1351)."""
-        floors = tuple(f"a{i}" for i in range(1, FLOORS + 1))
+        """The outputs the identification tests record (ẍa1–ẍan, one per floor): the bracing's x_p,
+        the floors and f (seed L1146); the mass driver's ẍam and the floors (L1742: the LVDT only
+        closes the actuator's loop); the tendons' x_a and the floors (L1351)."""
+        floors = tuple(f"a{i}" for i in range(1, self.floors + 1))
         if self.tendons is not None:
             return ("x_a", *floors)
         return ("a_m", *floors) if self.mass_driver is not None else ("x_p", *floors, "f")
@@ -316,7 +328,7 @@ class Rig:
         vectors on them. Each mass enters as ``m T T'`` with T its absolute velocity per q̇; the
         node's mass comes out of floor 1's, the frame's K and C stay."""
         m, c, k = self.frame.matrices()
-        n = FLOORS
+        n = self.floors
         driver = self.mass_driver is not None and attached
         tendons = self.tendons if attached else None
         node = [] if self.attachment is None else ["x_n"]
@@ -375,7 +387,7 @@ class Rig:
         return grown, inputs, [*states, *added]
 
     def _outputs(self, a, b, states, attached: bool, coordinates) -> ct.StateSpace:
-        n = FLOORS
+        n = self.floors
         size = a.shape[0]
         dof = len(coordinates)
         position = {name: k for k, name in enumerate(states)}

@@ -4,7 +4,7 @@ parameters (SI), so a laboratory describes its rig as data, and every preset can
 ::
 
     name = "notre-dame-bracing"
-    [frame]                    # the three floors' masses (kg), modes (Hz), damping, shapes
+    [frame]                    # the floors' masses (kg), modes (Hz), damping, shapes: any number
     masses = [227.0, 227.0, 227.0]
     ...
     [actuator]                 # the servo-hydraulic actuator and its configuration
@@ -17,7 +17,9 @@ parameters (SI), so a laboratory describes its rig as data, and every preset can
 :func:`write_rig` writes it (``aseismic experiment CONFIG --write-rig PATH``), :func:`read_rig`
 reads it (``[rig] file = "rig.toml"`` in an experiment's config), each part validated by its own
 class; a key a part does not have, a missing one, or a value of the wrong kind is an error naming
-it (``rig.frame.masses``).
+it (``rig.frame.masses``). A rig has as many floors as ``frame.masses`` holds (its torsion's
+``sensor_shape`` one number per floor, its sensors ``a1``…``an``) and one actuator: several
+(``[[actuator]]``) are an error naming ``rig.actuator``.
 
 >>> import pathlib, tempfile
 >>> from aseismic.lab.presets import notre_dame_bracing
@@ -151,6 +153,9 @@ def rig_from_table(table: dict, field: str = "rig") -> Rig:
                 raise InputError("is required", field=where)
             continue
         value = table[part.name]
+        if isinstance(value, list) and part.name != "name":
+            raise InputError(f"a rig has one {part.name}; {len(value)} given ([[{part.name}]]) are not supported",
+                             field=where)
         if part.name == "name":
             if not isinstance(value, str):
                 raise InputTypeError(f"must be a string, got {value!r}", field=where)
