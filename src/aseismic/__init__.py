@@ -50,7 +50,7 @@ _PUBLIC = {
     "aseismic.io": ["Channel", "ChannelMap", "FrfTable", "read_channel_map", "read_damper_csv", "read_drive",
                     "read_frf_table", "read_matrix", "read_model", "read_table", "read_test", "read_tests",
                     "write_drive",
-                    "write_frf_table", "write_model", "write_table", "write_tests"],
+                    "write_frf_table", "write_frf_uff", "write_model", "write_table", "write_tests"],
     "aseismic.lab": ["csi_bracing_plant", "damper_test", "periodic_response", "random_command", "random_motion",
                      "scaled_motion", "shake_table_test", "triangle_motion"],
 }

@@ -14,7 +14,7 @@ from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.errors import InputError
 from aseismic.identify import frequency_response
 from aseismic.io import ChannelMap, read_channel_map, read_tests, write_table, write_tests
-from aseismic.io.frf import write_frf_table
+from aseismic.io.frf import read_frf_table, write_frf_table, write_frf_uff
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.structures import three_story_mr_benchmark
 from aseismic.units import unit_factor
@@ -200,10 +200,14 @@ def test_a_bad_test_entry_names_the_key(building, tmp_path, change, field):
     assert error.value.field == field
 
 
-def test_an_analyzers_responses_in_volts_give_the_model_the_records_give(building):
+@pytest.mark.parametrize("suffix", ["csv", "uff"])
+def test_an_analyzers_responses_in_volts_give_the_model_the_records_give(building, suffix):
     """The H1 estimates of the SI records, exported as an analyzer would (the lab's column names,
-    V/V, dB and degrees for one input, real and imaginary parts for the other, with coherence),
-    read through the channel map and fitted: the same model."""
+    V/V; as a table, dB and degrees for one input, real and imaginary parts for the other; or as a
+    universal file, datasets 58 of the response and the coherence), read through the channel map
+    and fitted: the same model."""
+    if suffix == "uff":
+        pytest.importorskip("pyuff")
     setup = identify.load(building / "si.toml")
     measured = identify.measure(setup)
     lab = ChannelMap.from_tables([{"name": name, "column": column, "unit": unit, "sensitivity": s, "polarity": p}
@@ -212,14 +216,44 @@ def test_an_analyzers_responses_in_volts_give_the_model_the_records_give(buildin
     for k, (name, response) in enumerate(measured.items()):
         volts = {lab.channel(o).column: response[o] / lab.response_factor(o, name) for o in response.outputs}
         coherence = {lab.channel(o).column: response.coherence[response.index(o)] for o in response.outputs}
-        write_frf_table(building / f"frf-{name}.csv", response.frequency, volts, coherence, ("db", "re")[k])
-        entries += (f'\n[[frf]]\ninput = "{name}"\nfile = "frf-{name}.csv"\naverages = {response.averages}\n'
+        file = building / f"frf-{name}.{suffix}"
+        if suffix == "uff":
+            write_frf_uff(file, response.frequency, volts, coherence, lab.channel(name).column)
+        else:
+            write_frf_table(file, response.frequency, volts, coherence, ("db", "re")[k])
+        entries += (f'\n[[frf]]\ninput = "{name}"\nfile = "{file.name}"\naverages = {response.averages}\n'
                     'window = "hann"\n')
-    (building / "frf.toml").write_text('channels = "channels.toml"\n' + FIT + entries)
-    found = {name: identify.run(identify.load(building / f"{name}.toml"))[0] for name in ("si", "frf")}
-    decibels, degrees = largest_difference(found["frf"].reduced, found["si"].reduced)
-    print(f"reduced model, records (SI) vs an analyzer's responses (V/V): {decibels:.2e} dB, {degrees:.2e} deg")
+    (building / f"frf-{suffix}.toml").write_text('channels = "channels.toml"\n' + FIT + entries)
+    found = {name: identify.run(identify.load(building / f"{name}.toml"))[0] for name in ("si", f"frf-{suffix}")}
+    decibels, degrees = largest_difference(found[f"frf-{suffix}"].reduced, found["si"].reduced)
+    print(f"reduced model, records (SI) vs an analyzer's responses (V/V, {suffix}): {decibels:.2e} dB, "
+          f"{degrees:.2e} deg")
     assert decibels < 0.01 and degrees < 0.1
+
+
+def test_a_universal_file_reads_back_what_was_written_and_refuses_what_it_cannot_fit(tmp_path):
+    pytest.importorskip("pyuff")
+    frequency = np.arange(0.0, 10.0, 0.125)
+    response = np.exp(-1j * frequency) / (1.0 + 1j * frequency) * 1.2345678901234
+    path = write_frf_uff(tmp_path / "ground.uff", frequency, {"ACC1": response, "ACC2": 2 * response},
+                         {"ACC1": np.full(frequency.size, 0.99), "ACC2": np.full(frequency.size, 0.5)}, "TABLE_ACC")
+    table = read_frf_table(path)
+    np.testing.assert_array_equal(table.frequency, frequency)
+    np.testing.assert_array_equal(table.responses["ACC2"], 2 * response)  # binary: every number a double
+    assert table.coherence["ACC2"].tolist() == [0.5] * frequency.size
+    command = write_frf_uff(tmp_path / "command.uff", frequency, {"ACC9": response},
+                            {"ACC9": np.full(frequency.size, 0.9)}, "CMD")
+    (tmp_path / "two.uff").write_bytes(path.read_bytes() + command.read_bytes())
+    with pytest.raises(InputError, match="several references") as error:  # one file per excited input
+        read_frf_table(tmp_path / "two.uff", "frf[0].file")
+    assert error.value.field == "frf[0].file"
+    (tmp_path / "times.uff").write_bytes(path.read_bytes().replace(b"ACC1", b"ACC2"))
+    with pytest.raises(InputError, match="'ACC2' has two records"):
+        read_frf_table(tmp_path / "times.uff")
+    (tmp_path / "empty.uff").write_text("    -1\n    58\nnot a dataset\n")
+    with pytest.raises(InputError, match="no frequency response") as error:
+        read_frf_table(tmp_path / "empty.uff", "frf[1].file")
+    assert error.value.field == "frf[1].file"
 
 
 def test_bad_frf_entries_name_the_key(building, tmp_path):
