@@ -158,23 +158,27 @@ def _write_rig(rig, path: Path) -> None:
 
 def _experiment(args) -> None:
     from aseismic.lab.experiment import progress_steps
+    from aseismic.lab.rig import Rig
+    from aseismic.lab.semiactive_experiment import SemiactiveSpec
     from aseismic.report import to_markdown
     from aseismic.workflows import experiment as workflow
 
     setup = workflow.load(args.config)
     if args.write_rig is not None:
-        if setup.spec.rig is None:
-            raise InputError("the config has no rig to write: it runs on a laboratory's records", field="--write-rig")
+        if not isinstance(setup.spec.rig, Rig):
+            raise InputError("the config has no rig file to write: it runs on a laboratory's records or a damper rig",
+                             field="--write-rig")
         _write_rig(setup.spec.rig, args.write_rig)
         return
     directory = _output_directory(args.out, setup.directory)
-    with _progress(progress_steps(setup.spec), lambda step: step) as progress:
+    semiactive = isinstance(setup.spec, SemiactiveSpec)
+    with _progress(None if semiactive else progress_steps(setup.spec), lambda step: step) as progress:
         found, result = workflow.run(setup, progress)
     paths = workflow.write(found, result, directory, drives=setup.drives)
-    for calibration in found.calibrations:
+    for calibration in () if semiactive else found.calibrations:
         print(calibration.line())
     print(to_markdown(result.tables[0]))
-    for design in found.designs:
+    for design in () if semiactive else found.designs:
         if design.note:
             print(f"aseismic: warning: design {design.spec.name}: {design.note}", file=sys.stderr)
     _wrote(paths)

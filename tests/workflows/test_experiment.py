@@ -357,3 +357,63 @@ def test_bad_tendon_configs_name_the_key(tmp_path, changes, field):
     with pytest.raises(InputError) as error:
         workflow.load(tendon_config(tmp_path, changes))
     assert error.value.field == field
+
+
+CH9_EXAMPLE = EXAMPLES / "chapter-9.toml"
+CH9_SHORT = {  # the chapter 9 config, cheaper: a shorter identification, one design at a given weight, one
+    # earthquake amplitude, one short broadband test on a flat spectrum
+    "duration = 200.0\nband = [0.0, 50.0]": "duration = 20.0\nband = [0.0, 50.0]",
+    "averages = 20": "averages = 4",
+    "amplitudes = [1.2, 0.8]": "amplitudes = [0.8]",
+    "levels = [1.96133, 1.2748645, 0.588399]": "levels = [0.588399]",
+    "duration = 200.0\nseed = 9": "duration = 10.0\nseed = 9",
+    'calibrate = { channel = "x3", rms = 0.00467, level = 1.96133 }': "exponent = 1.0",
+    "peak_force = 696.0": "control_weight = 1e-4",
+}
+
+
+def test_the_chapter_9_example_is_the_studys_procedure():
+    from aseismic.dissertation.chapter_9 import tables
+    from aseismic.dissertation.chapter_9.experiment import identification_plan
+
+    spec = workflow.load(CH9_EXAMPLE).spec
+    assert spec.identification == identification_plan()
+    assert [(d.name, d.weights, d.peak_force) for d in spec.designs] == [
+        (d.name, d.weights, d.peak_force) for d in tables.DESIGNS]
+    assert spec.earthquakes == tuple(tables.EARTHQUAKES.values()) and spec.speed == 5.0
+    assert spec.exponent_target == ("x3", pytest.approx(tables.UNCONTROLLED_X3, rel=1e-15),
+                                    pytest.approx(tables.RANDOM["9.5"] * 9.80665, rel=1e-15))
+    assert spec.random_levels == pytest.approx([level * 9.80665 for level in tables.RANDOM.values()])
+
+
+def test_a_short_chapter_9_experiment_writes_its_tables_and_controllers(tmp_path):
+    text = CH9_EXAMPLE.read_text()
+    for old, new in CH9_SHORT.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    start = text.index('[[design]]\nname = "Clipped-opt. B"')
+    path = tmp_path / "chapter-9.toml"
+    path.write_text(text[:start] + text[text.index("[output]"):])
+    main(["experiment", str(path), "--out", str(tmp_path / "out")])
+    table = json.loads((tmp_path / "out" / "table-earthquake-0.8.json").read_text())
+    assert [row["label"] for row in table["rows"]] == ["Uncontrolled", "Passive-off", "Passive-on", "Clipped-opt. A"]
+    x3 = {row["label"]: row["values"][2] for row in table["rows"]}
+    assert x3["Passive-on"] < x3["Uncontrolled"] and x3["Clipped-opt. A"] < x3["Uncontrolled"]  # the damper helps
+    assert sorted(path.name for path in (tmp_path / "out" / "controllers").iterdir()) == [
+        "clipped_opt__a.c", "clipped_opt__a.h"]
+    assert (tmp_path / "out" / "table-random-0.588399.json").is_file()
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({"peak_force = 696.0": "peak_force = 696.0\ncontrol_weight = 1e-4"}, "design[0]"),
+    ({"peak_force = 696.0": "peak_force = -696.0"}, "design[0].peak_force"),
+    ({"poles = { xg_dd = 6, f = 6 }": "poles = { xg_dd = 6, u = 6 }"}, "identification.poles"),
+    ({"amplitudes = [1.2, 0.8]": "amplitudes = [1.2, -0.8]"}, "earthquake.amplitudes"),
+    ({"seed = 9": "seed = 9\nexponent = 1.0"}, "random"),
+    ({"weights = { a3 = 1.0 }\npeak_force = 668.0": "weights = { a3 = \"one\" }\npeak_force = 668.0"},
+     "design[1].weights.a3"),
+])
+def test_bad_chapter_9_configs_name_the_key(tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(edited(CH9_EXAMPLE, tmp_path, changes))
+    assert error.value.field == field

@@ -4,7 +4,8 @@ The config names a rig preset or a rig's TOML file (:mod:`aseismic.lab.rig_file`
 written as one with ``--write-rig``) and any parameters to change, what to calibrate, the
 identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
 ``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the
-chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
+chapter 4, 5 and 6 configs. A damper rig's preset (``chapter-9.toml``) makes it the semi-active
+experiment (:mod:`aseismic.lab.semiactive_experiment`): one table per test, the designs' C export. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
 5.3 and 5.5 for the tendons; 6.2 and 6.3 for the mass driver), the checks (``summary.json``), the
 identification records (``records.h5``, the layout ``aseismic identify`` reads), the identified
 model (``model.h5``), the closed-loop test records (``tests.h5``), each design's digital
@@ -42,6 +43,14 @@ from aseismic.lab.experiment import (
 )
 from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig_file import read_rig
+from aseismic.lab.semiactive_experiment import (
+    DAMPER_PRESETS,
+    SemiactiveDesign,
+    SemiactiveResult,
+    SemiactiveSpec,
+    run_semiactive_experiment,
+    semiactive_tables,
+)
 from aseismic.lab.tabulation import RIG_KINDS, tables_need_rig, tabulate
 from aseismic.measured import TestRecord
 from aseismic.results import StudyResult
@@ -78,6 +87,8 @@ class ExperimentSetup:
 def load(path) -> ExperimentSetup:
     """The experiment a config file describes (errors name the offending key)."""
     root = Section(read_toml(Path(path)), "")
+    if isinstance(root.table.get("rig"), dict) and root.table["rig"].get("preset") in DAMPER_PRESETS:
+        return _semiactive(root, Path(path))
     if ("rig" in root.table) == ("records" in root.table):
         raise InputError("give one of [rig] (a rig to run on) and [records] (a laboratory's records)", field="rig")
     records, kind = None, None
@@ -124,6 +135,87 @@ def load(path) -> ExperimentSetup:
         fields = {**_CONFIG_FIELDS, "earthquake.channel": _earthquake_channel_key(earthquake)}
         raise exc.with_field(fields.get(exc.field, exc.field)) from None
     return ExperimentSetup(spec, directory, drives, records)
+
+
+def _semiactive(root: Section, path: Path) -> ExperimentSetup:
+    """A damper rig's config (``examples/experiment/chapter-9.toml``): ``[rig] preset``,
+    ``[identification]`` (the damper's force as the second input), ``[dsp]``, ``[earthquake]``,
+    ``[random]``, ``[[design]]`` and ``[output]``."""
+    rig_section = root.section("rig")
+    rig = DAMPER_PRESETS[rig_section.typed("preset", str)]()
+    rig_section.done()
+    plan = _identification(root.section("identification", required=False), force_column=True)
+    dsp = root.section("dsp", required=False)
+    dsp_fs = positive(dsp.get("fs", 1000.0), "dsp.fs")
+    dsp.done()
+    earthquake = _damper_earthquake(root.section("earthquake"), path.parent)
+    random = _damper_random(root.section("random", required=False))
+    designs = tuple(_damper_design(Section(table, f"design[{k}]"))
+                    for k, table in enumerate(_design_tables(root.get("design", required=True))))
+    output = root.section("output", required=False)
+    directory = Path(output.typed("directory", str, DEFAULT_OUTPUT))
+    output.done()
+    root.done()
+    return ExperimentSetup(SemiactiveSpec(rig, plan, designs, dsp_fs=dsp_fs, **earthquake, **random), directory)
+
+
+def _damper_earthquake(section: Section, base: Path) -> dict:
+    """``[earthquake]``: ``record``, ``speed``, the ``amplitudes`` tested and the
+    ``calibration_amplitude`` the designs' peak forces are calibrated at."""
+    source = section.typed("record", str, "el-centro")
+    try:
+        record = el_centro() if source == "el-centro" else load_record(base / source)
+    except InputError as exc:
+        raise exc.with_field("earthquake.record") from None
+    amplitudes = section.typed("amplitudes", list, [1.0])
+    found = dict(record=record, speed=positive(section.get("speed", 5.0), "earthquake.speed"),
+                 earthquakes=tuple(positive(value, "earthquake.amplitudes") for value in amplitudes),
+                 calibration_amplitude=positive(section.get("calibration_amplitude", max(amplitudes, default=1.0)),
+                                                "earthquake.calibration_amplitude"))
+    section.done()
+    return found
+
+
+def _damper_random(section: Section) -> dict:
+    """``[random]``: the broadband tests' ``levels`` (m/s² rms), ``band``, ``duration``, ``seed`` and
+    one of the spectrum's ``exponent`` and ``calibrate = { channel, rms, level }``."""
+    levels = section.typed("levels", list, [])
+    exponent, target = section.get("exponent"), section.typed("calibrate", dict)
+    if exponent is not None and target is not None:
+        raise InputError("give one of exponent and calibrate = { channel, rms, level }", field="random")
+    if target is not None:
+        calibrate = Section(target, "random.calibrate")
+        target = (calibrate.typed("channel", str, required=True),
+                  positive(calibrate.get("rms", required=True), "random.calibrate.rms"),
+                  positive(calibrate.get("level", required=True), "random.calibrate.level"))
+        calibrate.done()
+    found = dict(random_levels=tuple(positive(value, "random.levels") for value in levels),
+                 band=section.band("band", (0.0, 20.0)),
+                 random_duration=positive(section.get("duration", 200.0), "random.duration"),
+                 seed=integer_in(section.get("seed", 9), 0, 2**31 - 1, "random.seed"),
+                 exponent=None if target is not None else section.number("exponent", 0.0), exponent_target=target)
+    section.done()
+    return found
+
+
+def _design_tables(tables) -> list:
+    if not isinstance(tables, list) or not tables:
+        raise InputError("must be one or more [[design]] tables", field="design")
+    return tables
+
+
+def _damper_design(section: Section) -> SemiactiveDesign:
+    """A ``[[design]]`` of a damper rig: ``name``, ``weights`` (output = number) and one of
+    ``control_weight`` and ``peak_force`` (N)."""
+    name = section.typed("name", str, required=True)
+    weights = section.table_of_numbers("weights", required=True)
+    weight, peak = (None if section.get(key) is None else positive(section.get(key), section.field(key))
+                    for key in ("control_weight", "peak_force"))
+    section.done()
+    try:
+        return SemiactiveDesign(name, weights, weight, peak)
+    except InputError as exc:
+        raise exc.with_field(section.name + exc.field.removeprefix(f"design.{name}")) from None
 
 
 def _records(section: Section, config: Path) -> tuple[LabRecords, str]:
@@ -211,12 +303,18 @@ def _table(calibrate: Section, channels):
     return output, rms
 
 
-def _identification(section: Section) -> IdentificationPlan:
-    base = IdentificationPlan()
+def _identification(section: Section, force_column: bool = False) -> IdentificationPlan:
+    """``[identification]``; with ``force_column`` (a damper rig) the second input is the damper's
+    force ``f``, there is no CSI constraint and ``zeros`` (numerator degrees: a number, or a table
+    by input of a number or of output = number) may be given."""
+    second = "f" if force_column else "u"
+    base = IdentificationPlan(n_poles={GROUND_ACCELERATION: 10, second: 12}, csi=not force_column,
+                              force_column=force_column)
     poles = section.typed("poles", dict, base.n_poles)
-    if set(poles) != {GROUND_ACCELERATION, "u"}:
-        raise InputError(f"needs poles for {GROUND_ACCELERATION!r} and 'u' exactly, got {sorted(poles)}",
+    if set(poles) != {GROUND_ACCELERATION, second}:
+        raise InputError(f"needs poles for {GROUND_ACCELERATION!r} and {second!r} exactly, got {sorted(poles)}",
                          field="identification.poles")
+    zeros = section.get("zeros") if force_column else None
     plan = IdentificationPlan(
         fs=positive(section.get("fs", base.fs), "identification.fs"),
         duration=positive(section.get("duration", base.duration), "identification.duration"),
@@ -230,12 +328,23 @@ def _identification(section: Section) -> IdentificationPlan:
         csi=section.typed("csi", bool, base.csi),
         refit=section.typed("refit", bool, base.refit),
         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "identification.seed"),
+        force_column=force_column,
+        zeros=None if zeros is None else _zeros(zeros),
     )
     section.done()
     if plan.band[1] >= 0.4 * plan.fs:
         raise InputError(f"must end below the anti-aliasing cutoff 0.4 fs = {0.4 * plan.fs:g} Hz, got {plan.band}",
                          field="identification.band")
     return plan
+
+
+def _zeros(value) -> int | dict:
+    """``identification.zeros``: a degree, or by input a degree or a table of output = degree."""
+    if not isinstance(value, dict):
+        return integer_in(value, 0, 200, "identification.zeros")
+    return {name: integer_in(degree, 0, 200, f"identification.zeros.{name}") if not isinstance(degree, dict) else
+            {output: integer_in(number, 0, 200, f"identification.zeros.{name}.{output}")
+             for output, number in degree.items()} for name, degree in value.items()}
 
 
 def _rule(section: Section) -> LoopGainRule:
@@ -346,10 +455,8 @@ def _weights(section: Section) -> dict:
 
 
 def _designs(tables, channels) -> tuple[DesignSpec, ...]:
-    if not isinstance(tables, list) or not tables:
-        raise InputError("must be one or more [[design]] tables", field="design")
     designs, names = [], set()
-    for k, table in enumerate(tables):
+    for k, table in enumerate(_design_tables(tables)):
         section = Section(table, f"design[{k}]")
         name = section.typed("name", str, required=True)
         if name in names:
@@ -381,6 +488,9 @@ def run(setup: ExperimentSetup, progress=None) -> tuple[ExperimentResult, StudyR
     kind of rig (:mod:`aseismic.lab.tabulation`: the seed's layouts, :mod:`aseismic.dissertation.experiments`)."""
     import aseismic.dissertation.experiments  # noqa: F401  (registers the seed's tables)
 
+    if isinstance(setup.spec, SemiactiveSpec):
+        found = run_semiactive_experiment(setup.spec, progress)
+        return found, semiactive_tables(found)
     if setup.records is None:
         found = run_experiment(setup.spec, progress)
     else:
@@ -398,6 +508,9 @@ def write(found: ExperimentResult, result: StudyResult, directory, drives: bool 
     from aseismic.report import write_result
 
     def extra(staging: Path) -> list[Path]:
+        if isinstance(found, SemiactiveResult):
+            return [path for control, name in zip(found.controllers.values(), c_names(list(found.controllers)))
+                    for path in export_c(control, name, staging / "controllers")]
         signals = [write_drive(staging / "drives" / f"{name}.txt", drive)
                    for name, drive in found.drives.items()] if drives else []
         exports = [path for design, name in zip(found.designs, c_names([d.spec.name for d in found.designs]))
