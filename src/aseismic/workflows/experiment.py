@@ -4,12 +4,14 @@ The config names a rig preset or a rig's TOML file (:mod:`aseismic.lab.rig_file`
 written as one with ``--write-rig``) and any parameters to change, what to calibrate, the
 identification tests and fit, the DSP rate, the loop-gain rule, the broadband test and a list of
 ``[[design]]`` tables; ``docs/laboratory.md`` has the schema and ``examples/experiment/`` the
-chapter 4, 5 and 6 configs. A damper rig's preset (``chapter-9.toml``) makes it the semi-active
-experiment (:mod:`aseismic.lab.semiactive_experiment`): one table per test, the designs' C export. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
+chapter 4, 5 and 6 configs. The run writes the tables beside the seed's (4.1 for the bracing; 5.2,
 5.3 and 5.5 for the tendons; 6.2 and 6.3 for the mass driver), the checks (``summary.json``), the
 identification records (``records.h5``, the layout ``aseismic identify`` reads), the identified
 model (``model.h5``), the closed-loop test records (``tests.h5``), each design's digital
 controller as C99 (``controllers/``) and the figures.
+
+A damper rig's preset (``chapter-9.toml``) makes it the semi-active experiment
+(:mod:`aseismic.lab.semiactive_experiment`): one table per test, the designs' C export.
 
 Without a rig, ``[records]`` names a laboratory's records instead (``docs/laboratory.md`` §4): the
 ``kind`` of rig, ``[records.identification]`` (the identification tests) and
