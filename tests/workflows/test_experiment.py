@@ -2,6 +2,7 @@
 the records it writes, and bad configs refused with one line and exit 2 before anything runs."""
 
 import dataclasses
+import importlib.util
 import json
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "experiment"
+LABORATORY = EXAMPLES.parent / "laboratory"
 EXAMPLE = EXAMPLES / "chapter-4.toml"
 
 SHORT = {  # a cheaper run than the example's: shorter records and test, a given authority
@@ -48,10 +50,102 @@ def written(tmp_path_factory):
     directory = tmp_path_factory.mktemp("experiment")
     second = ('\n[[design]]\nname = "Light"\nweights = { a3 = 1.0 }\nmeasurements = ["a1", "a2", "a3"]\n'
               'control_weight = 1e7\n')
-    text = config(directory).read_text().replace("[output]", second + "\n[output]\ndrives = true")
+    text = config(directory, {**SHORT, "csi = true": "csi = true\nrefit = false"}).read_text()
+    text = text.replace("[output]", second + "\n[output]\ndrives = true")
     (directory / "two.toml").write_text(text)
     main(["experiment", str(directory / "two.toml"), "--out", str(directory / "out")])
     return directory / "out"
+
+
+def example_laboratory():
+    spec = importlib.util.spec_from_file_location("make_experiment_data", LABORATORY / "make_experiment_data.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def on_records(written, path, changes=None):
+    """The ``written`` run's config on its records, not its rig: ``[records]`` for ``[rig]`` and
+    ``[calibrate]``, no drives; then each of ``changes`` (old → new, each present)."""
+    records = (f'[records]\nkind = "bracing"\nidentification = {{ data = "{written / "records.h5"}" }}\n'
+               f'closed_loop = {{ data = "{written / "tests.h5"}" }}\n')
+    text = example_laboratory().records_config((written.parent / "two.toml").read_text(), records,
+                                               str(path.parent / "out"))
+    for old, new in (changes or {}).items():
+        assert old in text, old
+        text = text.replace(old, new)
+    path.write_text(text)
+    return path
+
+
+def test_the_experiment_on_the_runs_records_without_its_rig_gives_its_designs_and_table(written, tmp_path, capsys):
+    main(["experiment", str(on_records(written, tmp_path / "records.toml")), "--out", str(tmp_path / "out")])
+    out = tmp_path / "out"
+    exported = sorted(path.name for path in (written / "controllers").iterdir())
+    assert exported == ["controlled.c", "controlled.h", "light.c", "light.h"]
+    assert sorted(path.name for path in (out / "controllers").iterdir()) == exported
+    for name in exported:  # the designs' matrices, to the last digit, as the DSP gets them
+        assert (out / "controllers" / name).read_text() == (written / "controllers" / name).read_text()
+    rig_table, records_table = (json.loads((where / "table-4.1.json").read_text()) for where in (written, out))
+    assert [row["values"] for row in records_table["rows"]] == [row["values"] for row in rig_table["rows"]]
+    with h5py.File(written / "model.h5") as rig_model, h5py.File(out / "model.h5") as records_model:
+        assert all(np.array_equal(rig_model[f"model/{key}"][()], records_model[f"model/{key}"][()]) for key in "ABCD")
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["rig"].startswith("none") and summary["calibrations"] == []
+    assert all("needs the rig" in design["note"] for design in summary["designs"].values())
+    assert "loop_gain" not in summary["designs"]["Controlled"]  # no experimental loop gain without the rig
+    assert "experimental loop gain not measured: it needs the rig" in capsys.readouterr().err
+
+
+def test_the_example_laboratorys_files_give_the_runs_table_without_the_rig(written, tmp_path):
+    config = example_laboratory().main(written, tmp_path / "lab", written.parent / "two.toml")
+    header = (tmp_path / "lab" / "logs" / "Controlled.csv").read_text().splitlines()[1]
+    assert header == "TIME_S,TABLE_ACC,LVDT_1,ACC1,ACC2,ACC3,LOAD,CMD"  # the lab's columns, in volts
+    setup = workflow.load(config)
+    found, result = workflow.run(setup)
+    rig_table = json.loads((written / "table-4.1.json").read_text())
+    for ours, rigs in zip(result.tables[0].rows, rig_table["rows"], strict=True):
+        assert [value is None for value in ours.values] == [value is None for value in rigs["values"]]
+        assert [v for v in ours.values if v is not None] == pytest.approx([v for v in rigs["values"] if v is not None],
+                                                                          rel=1e-9)
+    assert [design.control_weight for design in found.designs] == [1e6, 1e7]
+
+
+def test_the_example_laboratorys_rig_run_loads():
+    assert workflow.load(LABORATORY / "experiment-rig.toml").spec.designs[0].control_weight == 1e6
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({'kind = "bracing"': 'kind = "tendons"'}, "records.kind"),
+    ({'kind = "bracing"': 'kind = "crane"'}, "records.kind"),
+    ({"[identification]": "[calibrate]\nsensor_gain = { peak_hz = 41.5, peak = 3 }\n\n[identification]"},
+     "calibrate"),
+    ({"control_weight = 1e6": "force_rms = 167.0"}, "design[0].force_rms"),
+    ({"[output]": "[output]\ndrives = true"}, "output.drives"),
+    ({"[records]": "[rig]\npreset = \"notre-dame-bracing\"\n\n[records]"}, "rig"),
+    ({"identification = { data": "identification = { dta"}, "records.identification.dta"),
+    ({"records.h5": "missing.h5"}, "records.identification.data"),
+    ({'measurements = ["a1", "a2", "a3"]': 'measurements = ["a1", "a4"]'}, "design[1].measurements"),
+])
+def test_bad_configs_on_records_name_the_key(written, tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(on_records(written, tmp_path / "records.toml", changes))
+    assert error.value.field == field
+
+
+def test_an_experiment_on_records_without_the_closed_loop_logs_says_which(written, tmp_path):
+    setup = workflow.load(on_records(written, tmp_path / "records.toml", {"tests.h5": "records.h5"}))
+    with pytest.raises(InputError, match="no closed-loop log 'uncontrolled'") as error:
+        workflow.run(setup)
+    assert error.value.field == "records.closed_loop"
+
+
+def test_an_experiment_on_records_has_no_rig_to_write(written, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["experiment", str(on_records(written, tmp_path / "records.toml")), "--write-rig",
+              str(tmp_path / "rig.toml")])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.strip().startswith("aseismic: error: --write-rig:")
 
 
 def test_a_short_experiment_writes_its_outputs(written):
@@ -262,4 +356,64 @@ def test_the_tendon_experiment_writes_tables_5_2_5_3_and_5_5(tmp_path):
 def test_bad_tendon_configs_name_the_key(tmp_path, changes, field):
     with pytest.raises(InputError) as error:
         workflow.load(tendon_config(tmp_path, changes))
+    assert error.value.field == field
+
+
+CH9_EXAMPLE = EXAMPLES / "chapter-9.toml"
+CH9_SHORT = {  # the chapter 9 config, cheaper: a shorter identification, one design at a given weight, one
+    # earthquake amplitude, one short broadband test on a flat spectrum
+    "duration = 200.0\nband = [0.0, 50.0]": "duration = 20.0\nband = [0.0, 50.0]",
+    "averages = 20": "averages = 4",
+    "amplitudes = [1.2, 0.8]": "amplitudes = [0.8]",
+    "levels = [1.96133, 1.2748645, 0.588399]": "levels = [0.588399]",
+    "duration = 200.0\nseed = 9": "duration = 10.0\nseed = 9",
+    'calibrate = { channel = "x3", rms = 0.00467, level = 1.96133 }': "exponent = 1.0",
+    "peak_force = 696.0": "control_weight = 1e-4",
+}
+
+
+def test_the_chapter_9_example_is_the_studys_procedure():
+    from aseismic.dissertation.chapter_9 import tables
+    from aseismic.dissertation.chapter_9.experiment import identification_plan
+
+    spec = workflow.load(CH9_EXAMPLE).spec
+    assert spec.identification == identification_plan()
+    assert [(d.name, d.weights, d.peak_force) for d in spec.designs] == [
+        (d.name, d.weights, d.peak_force) for d in tables.DESIGNS]
+    assert spec.earthquakes == tuple(tables.EARTHQUAKES.values()) and spec.speed == 5.0
+    assert spec.exponent_target == ("x3", pytest.approx(tables.UNCONTROLLED_X3, rel=1e-15),
+                                    pytest.approx(tables.RANDOM["9.5"] * 9.80665, rel=1e-15))
+    assert spec.random_levels == pytest.approx([level * 9.80665 for level in tables.RANDOM.values()])
+
+
+def test_a_short_chapter_9_experiment_writes_its_tables_and_controllers(tmp_path):
+    text = CH9_EXAMPLE.read_text()
+    for old, new in CH9_SHORT.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    start = text.index('[[design]]\nname = "Clipped-opt. B"')
+    path = tmp_path / "chapter-9.toml"
+    path.write_text(text[:start] + text[text.index("[output]"):])
+    main(["experiment", str(path), "--out", str(tmp_path / "out")])
+    table = json.loads((tmp_path / "out" / "table-earthquake-0.8.json").read_text())
+    assert [row["label"] for row in table["rows"]] == ["Uncontrolled", "Passive-off", "Passive-on", "Clipped-opt. A"]
+    x3 = {row["label"]: row["values"][2] for row in table["rows"]}
+    assert x3["Passive-on"] < x3["Uncontrolled"] and x3["Clipped-opt. A"] < x3["Uncontrolled"]  # the damper helps
+    assert sorted(path.name for path in (tmp_path / "out" / "controllers").iterdir()) == [
+        "clipped_opt__a.c", "clipped_opt__a.h"]
+    assert (tmp_path / "out" / "table-random-0.588399.json").is_file()
+
+
+@pytest.mark.parametrize("changes, field", [
+    ({"peak_force = 696.0": "peak_force = 696.0\ncontrol_weight = 1e-4"}, "design[0]"),
+    ({"peak_force = 696.0": "peak_force = -696.0"}, "design[0].peak_force"),
+    ({"poles = { xg_dd = 6, f = 6 }": "poles = { xg_dd = 6, u = 6 }"}, "identification.poles"),
+    ({"amplitudes = [1.2, 0.8]": "amplitudes = [1.2, -0.8]"}, "earthquake.amplitudes"),
+    ({"seed = 9": "seed = 9\nexponent = 1.0"}, "random"),
+    ({"weights = { a3 = 1.0 }\npeak_force = 668.0": "weights = { a3 = \"one\" }\npeak_force = 668.0"},
+     "design[1].weights.a3"),
+])
+def test_bad_chapter_9_configs_name_the_key(tmp_path, changes, field):
+    with pytest.raises(InputError) as error:
+        workflow.load(edited(CH9_EXAMPLE, tmp_path, changes))
     assert error.value.field == field
