@@ -134,6 +134,13 @@ _TORSION_PARTICIPATION = (
     "and 13.2 in/s² (Table 6.2, A); it carries 30 cm/s² and 9.9 in/s² of the uncontrolled ẍa3 (at 1.5 kg^½, 93 cm/s² "
     "and 28 in/s²)")
 
+_CHAPTER_4_TABLE = ("as notre-dame-bracing, the same table, its bandwidth set by Table 4.1's uncontrolled rms ẍa3, "
+                    "232.0 cm/s²")
+_TENDON_SEARCH = (
+    "held at the global search's value (lab.nceer.START), which the search set to the two light actuator pairs, "
+    "−2.01 ± 39.22j and −3.03 ± 43.26j Hz (L1396); the least-squares fit of the others leaves it there "
+    "(lab.nceer.FIXED)")
+
 _APPORTION = "(A and β only apportion the identified ratios among k_q, k_c and V)"
 _APPORTIONED_AREA = f"assumed: chapter 3's 3.81 cm (1.5 in) bore {_APPORTION}"
 _APPORTIONED_BULK_MODULUS = f"assumed: 1.38 GPa, mineral oil {_APPORTION}"
@@ -176,15 +183,14 @@ SOURCES = {
                                    "(β = 1.38 GPa, V the 12 in stroke's oil)"),
         "actuator.area_over_flow_gain": ("assumed: the position loop's kinematic pole γ/(A/k_q) at 22.5 Hz, half the "
                                     "valve's band (a loop damped at 0.7 with the valve)"),
-        "actuator.position_feedback": ("computed: 1/g_x = the stroke per volt that Table 6.2 implies for controller A, "
-                                 "0.0903 in / 0.057 V (the LVDT's conditioning is not printed); A's x_a is therefore "
-                                 "not a prediction"),
+        "actuator.position_feedback": ("calibrated: 1/g_x to controller A's rms x_a per rms u of Table 6.2, "
+                                       "0.0903 in / 0.057 V (the LVDT's conditioning is not printed); A's x_a is "
+                                       "therefore not a prediction"),
         "actuator.valve_bandwidth_hz": "printed: the Dyval valve's operating range 0–45 Hz (L1736), first order",
         "actuator.area": "computed: the 1.5 in bore (L1734) less a 0.625 in rod (assumed), double-ended",
         "actuator.bulk_modulus": "assumed: 1.38 GPa, mineral oil",
-        "table": ("the chapter 4 calibration (the same table, its bandwidth set by Table 4.1's uncontrolled ẍa3), "
-                  "not recalibrated"),
-        "sensors": ("assumed as notre-dame-bracing; the mass driver's accelerometer spans ±100 m/s² (its peaks, "
+        "table": f"calibrated: {_CHAPTER_4_TABLE}, not recalibrated",
+        "sensors": ("assumed: as notre-dame-bracing; the mass driver's accelerometer spans ±100 m/s² (its peaks, "
                     "Table 6.3)"),
         "test.level": "calibrated: the uncontrolled rms ẍa3 of Table 6.2, 76.0 in/s² (the level is not printed)",
         "earthquake.amplitude": ("calibrated: the uncontrolled peak ẍa3 that Table 6.3's percentages imply, 274 in/s² "
@@ -200,7 +206,8 @@ SOURCES = {
         "frame.shapes": f"calibrated: {_TENDON_PINNED['frame.shapes']}",
         "frame.frequencies_hz": f"calibrated: {_TENDON_PINNED['frame.frequencies_hz']}",
         "frame.damping": f"calibrated: {_TENDON_PINNED['frame.damping']}",
-        "frame": ("the stiffness matrix (six entries) is calibrated with the frequencies and the shapes, from a shear "
+        "frame": ("calibrated: the stiffness matrix (six entries) with the frequencies and the shapes (their targets "
+                  "above), from a shear "
                   "building (Chung et al.'s model is one, Example 1, L894), which the poles alone fix but which puts "
                   "a stiff top story on this building; Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does "
                   "not describe it"),
@@ -210,22 +217,28 @@ SOURCES = {
         "tendons.damping": "printed: c_0 = 0 (Example 2, L981)",
         "tendons.frame_mass": (f"calibrated: {_TENDON_PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
                                "gives no pair near 40 Hz with this stroke)"),
-        "actuator.force_gain": "assumed: chapter 3's 12,500 lb/V (eq. 3.22)",
-        "actuator.position_feedback": ("computed: 1/g_x = the stroke per volt Table 5.2 implies for controller A, "
-                                 "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a prediction"),
+        "actuator.force_gain": ("assumed: chapter 3's 12,500 lb/V (eq. 3.22), the identified servo-hydraulic "
+                                "actuator of the same kind; chapter 5 prints none"),
+        "actuator.position_feedback": ("calibrated: 1/g_x to controller A's rms x_a per rms u_c of Table 5.2, "
+                                       "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a "
+                                       "prediction"),
         "actuator.gain": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.force_feedback": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.valve_bandwidth_hz": f"calibrated: {_TENDON_PINNED['actuator']}",
         "actuator.differentiator_hz": "calibrated: the real pole at −140 Hz (L1396)",
-        "actuator.time_constant": f"assumed: {_TENDON_FIXED['actuator.time_constant']} s (see lab.nceer.FIXED)",
+        "actuator.time_constant": (f"calibrated: {_TENDON_FIXED['actuator.time_constant']} s, {_TENDON_SEARCH}"),
         "actuator.area": _APPORTIONED_AREA,
         "actuator.bulk_modulus": _APPORTIONED_BULK_MODULUS,
-        "actuator.area_over_flow_gain": (f"assumed: {_TENDON_FIXED['actuator.area_over_flow_gain']} s "
-                                         "(see lab.nceer.FIXED)"),
-        "actuator.velocity_feedback": (f"assumed: {_TENDON_FIXED['actuator.velocity_feedback']:.4g} V·s/m "
-                                       "(see lab.nceer.FIXED)"),
-        "actuator": ("the two actuator pairs decay at nearly one rate with one frame coordinate; the fit gives "
-                          "40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, 43.26; −2.01, −3.03)"),
+        "actuator.area_over_flow_gain": (f"calibrated: {_TENDON_FIXED['actuator.area_over_flow_gain']:.4g} s "
+                                         f"(in the LVDT's volts), {_TENDON_SEARCH}"),
+        "actuator.velocity_feedback": (f"calibrated: η = {_TENDON_FIXED['actuator.velocity_feedback']:.4g} V·s/m, "
+                                       "held small so that the differentiator's pole is the seed's real pole at "
+                                       "−140 Hz (L1396); larger, it couples the two actuator pairs into one "
+                                       "frequency (see lab.nceer.FIXED)"),
+        "actuator": ("calibrated: tendons.frame_mass, actuator.gain, .force_feedback and .valve_bandwidth_hz "
+                     f"together to {_TENDON_PINNED['actuator']}; the two actuator pairs decay at nearly one rate "
+                     "with one frame coordinate; the fit gives 40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, "
+                     "43.26; −2.01, −3.03)"),
         "table": ("assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 100 Hz, 0.7; "
                   "at 40 Hz controller E, which measures ẍg, destabilizes the loop through the table (the actuator "
                   "reacts on it) at 41 Hz, where the seed found all 21 designs stable (L1460)"),
@@ -239,8 +252,8 @@ SOURCES = {
         "frame.damping": "assumed: chapter 4's 0.33, 0.23, 0.30 % (L1142); chapter 9 prints none",
         "frame.shapes": "assumed: the mode shapes of the chapter 8 model of the same building (eq. 8.5)",
         "torsion": "assumed: chapter 4's torsional mode (47.8 Hz, L1168), the same frame",
-        "table": ("the chapter 4 calibration (the same table, its bandwidth set by Table 4.1's uncontrolled ẍa3), "
-                  "not recalibrated: chapter 9's one calibration of the random tests is the spectrum's exponent"),
+        "table": (f"calibrated: {_CHAPTER_4_TABLE}, not recalibrated: chapter 9's one calibration of the random "
+                  "tests is the spectrum's exponent"),
         "actuator": "unused: the bracing is detached; kept for the structure's force-column test (seed 9.2.1)",
         "damper": "printed: Table 9.1, the generalized model updated in place (L2616–2625), as the rig's truth",
         "damper.x0": ("printed: 14.3 cm, and it acts: Table 9.1 fits it to in-place records that include the "
@@ -252,9 +265,16 @@ SOURCES = {
         "driver.max_current": "printed: 0–1 A for a 0–3 V command (L2025)",
         "v_max": "printed: 2.25 V, where the MR effect saturates (L2063, L2655)",
         "sensors.x_d": "assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025); noise 75 dB below",
-        "sensors.x_p": "the damper's LVDT (x_d = x_1): the stroke of the actuator standing in the damper's place",
+        "sensors.x_p": "as sensors.x_d, the damper's LVDT (x_d = x_1): the stroke of the actuator standing in the "
+                       "damper's place",
         "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
         "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
+        **{f"design.{name}.control_weight": (
+            f"calibrated: clipped-optimal {name}'s weight r ({weighted}), to its peak force at 120 % El Centro, "
+            f"{force} N (Table 9.3)") for name, weighted, force in (
+                ("A", "x3, by ω1⁴", 696), ("B", "ẍa3", 668), ("C", "ẍa3", 769), ("D", "ẍa3", 754))},
+        "random.spectrum_exponent": ("calibrated: the exponent p of the random tests' acceleration density f^p over "
+                                     "0–20 Hz, to Table 9.5's uncontrolled rms x3, 0.467 cm at 0.20 g"),
     },
 }
 
