@@ -82,14 +82,14 @@ def test_the_damper_rests_on_its_node_under_the_preload(damper_rig):
 
 def test_the_dsp_reads_x_d_on_the_node(damper_rig, drive):
     """A controller whose desired force is x_d itself: at each sample it is the node's displacement
-    (to the LVDT's noise floor), not floor 1's."""
+    about its rest (the LVDT zeroed; to its noise floor), not floor 1's."""
     reader = ct.ss([], [], [], [[1.0, 0.0]], inputs=["x_d", "f"], outputs=["fc"])
     run = simulate(damper_rig, drive[:2000], control=DigitalController(reader, fs=1000.0),
               law=ConstantVoltage(2.25))
     samples = slice(0, None, 10)
     read, x_d, x1 = (run.channels[name][samples] for name in ("fc", "x_d", "x1"))
     noise = 10 * damper_rig.rig.sensors["x_d"].noise
-    assert np.max(np.abs(read - x_d)) < noise < np.max(np.abs(x_d - x1))
+    assert np.max(np.abs(read - (x_d - x_d[0]))) < noise < np.max(np.abs(x_d - x1))
 
 
 def test_halving_the_step_changes_the_peaks_by_under_0_1_percent(damper_rig, drive):

@@ -102,10 +102,38 @@ def test_spectrum_exponent_reaches_its_target_and_refuses_the_unreachable(rig):
     assert caught.value.field == "target"
 
 
+def test_a_run_reports_every_channel_about_the_rigs_rest(rig, quake):
+    """The LVDTs are zeroed and the piezoelectric ring reads no static preload: at rest every channel
+    reads 0, and the preload the damper holds (k1·x0, 172 N) is not in the peak force."""
+    assert max(run_case(rig, np.zeros(2000), rig.v_max, transient=True).peak.values()) < 1e-9
+    run = simulate(rig, quake[:20000], 0.0)
+    dynamic = np.max(np.abs(run.channels["f"] - run.channels["f"][0]))
+    assert abs(run.channels["f"][0]) == pytest.approx(rig.damper.k1 * rig.damper.x0, rel=0.02)
+    assert run_case(rig, quake[:20000], 0.0, transient=True).peak["f"] == pytest.approx(dynamic, rel=1e-12)
+
+
+def test_the_dsp_reads_its_sensors_about_the_rest_value(rig):
+    """At rest a controller that asks for what it reads of x_d and of the force ring asks for no more
+    than the sensors' noise: the LVDT is zeroed and the piezoelectric ring reads no static preload."""
+    reads = ct.ss([], [], [], [[0.0, 0.0, 0.0, 1e5, 1.0]], inputs=["a1", "a2", "a3", "x_d", "f"], outputs=["fc"])
+    run = simulate(rig, np.zeros(2000), control=DigitalController(reads, fs=1000.0))
+    noise = 1e5 * rig.rig.sensors["x_d"].noise + rig.rig.sensors["f"].noise
+    assert np.max(np.abs(run.channels["fc"])) < 5 * noise < 0.05 * rig.damper.k1 * rig.damper.x0
+
+
 def test_calibration_reaches_the_peak_force(rig, model, quake):
     weight, _ = calibrate_design(rig, model, DamperDesign("B", {"a3": 1.0}, 668.0), quake)
     control = DigitalController(clipped_optimal(model, {"a3": 1.0}, weight), fs=1000.0)
     assert run_case(rig, quake, control, transient=True).peak["f"] == pytest.approx(668.0, rel=0.05)
+
+
+def test_a_peak_force_beyond_reach_is_the_designs_shortfall(rig, model, quake):
+    """Beyond the damper's force at V_max the law saturates: the design keeps the lowest weight and
+    says it fell short, with the force it reaches."""
+    short = quake[:20000]
+    weight, match = calibrate_design(rig, model, DamperDesign("B", {"a3": 1.0}, 5000.0), short, bounds=(1e-6, 1e-9))
+    on = run_case(rig, short, rig.v_max, transient=True).peak["f"]
+    assert weight == 1e-9 and not match.reached and 0.0 < match.value < on < 5000.0
 
 
 def test_bad_inputs_name_their_fields(rig, model):

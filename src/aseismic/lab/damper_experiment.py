@@ -10,11 +10,13 @@ cases (uncontrolled, passive, clipped-optimal) and what a table reports of each 
   a number is a constant voltage (passive-off 0 V, passive-on V_max); a
   a :class:`~aseismic.digital.DigitalController` is a clipped-optimal controller on the DSP.
 - **What a run reports** (:class:`CaseResult`): the floors' displacements x1–x3 and drifts d1–d3
-  relative to the ground, the absolute accelerations ẍa1–3, the damper's x_d and force f; the
-  motions about the rig's rest (the LVDTs zeroed before the test: the accumulator's preload
-  deflects floor 1 at rest), the force as the ring reads it, preload included (Table 9.1's x0 was
-  fitted to in-place force records, so they held the offset); as peaks, and as rms about the mean
-  over the record after its fade-in.
+  relative to the ground, the absolute accelerations ẍa1–3, the damper's x_d and force f, each
+  about its value at the rig's rest: the LVDTs are zeroed before the test (the accumulator's
+  preload deflects floor 1 at rest) and a piezoelectric force ring reads no static preload (the
+  seed's passive-off peaks, 224 and 258 N, are consistent with its rms forces, 85 and 112 N, only
+  about the rest value: with the 172 N preload inside, the dynamic peaks would be smaller than the
+  rms of tests with 3–7× smaller motion); as peaks, and as rms about the mean over the record
+  after its fade-in.
 """
 
 from __future__ import annotations
@@ -25,9 +27,9 @@ import numpy as np
 import scipy.optimize
 
 from aseismic import _validate
-from aseismic.design import match_authority
+from aseismic.design import AuthorityMatch, match_authority
 from aseismic.digital.controller import DigitalController
-from aseismic.errors import InputError, InputTypeError
+from aseismic.errors import DesignError, InputError, InputTypeError
 from aseismic.excitation import GroundMotion, band_limited_white_noise
 from aseismic.lab.damper_design import clipped_optimal, integrated_response
 from aseismic.lab.damper_rig import STEP, DamperRig, simulate
@@ -148,7 +150,7 @@ def run_case(rig: DamperRig, drive, case, *, transient: bool, velocity_bound: fl
     else:
         channels = simulate(rig, table, _validate.non_negative(case, "case"), velocity_bound=velocity_bound).channels
     start = 0 if transient else int(round((FADE + SETTLE) / step))
-    about = {name: channels[name] - (0.0 if name == "f" else channels[name][0]) for name in CHANNELS}
+    about = {name: channels[name] - channels[name][0] for name in CHANNELS}
     return CaseResult(peak={name: float(np.max(np.abs(values))) for name, values in about.items()},
                       rms={name: float(np.std(values[start:])) for name, values in about.items()},
                       velocity=float(np.max(np.abs(np.gradient(channels["x1"], step)))), duration=table.size * STEP)
@@ -193,7 +195,10 @@ class DamperDesign:
 def calibrate_design(rig: DamperRig, model, design: DamperDesign, drive, *, fs: float = 1000.0,
                      bounds=(1e-2, 1e-9)) -> tuple[float, object]:
     """The weight r (from ``bounds[0]`` down towards ``bounds[1]``) at which ``design``'s peak
-    force under ``drive`` is its ``peak_force``, and the match (:func:`~aseismic.design.match_authority`)."""
+    force under ``drive`` is its ``peak_force``, and the match (:func:`~aseismic.design.match_authority`).
+    A force beyond reach down to ``bounds[1]`` is the design's shortfall, not an error: as r falls the
+    clipped-optimal law turns bang-bang and its force saturates (below the damper's at V_max), so the
+    design keeps ``bounds[1]`` and the match says it did not reach (``reached`` False, its ``value``)."""
     if not isinstance(design, DamperDesign):
         raise InputTypeError(f"must be a DamperDesign, got {type(design).__name__}", field="design")
 
@@ -201,7 +206,12 @@ def calibrate_design(rig: DamperRig, model, design: DamperDesign, drive, *, fs: 
         control = DigitalController(clipped_optimal(model, design.weights, weight), fs=fs)
         return run_case(rig, drive, control, transient=True).peak["f"]
 
-    found = match_authority(peak, design.peak_force, start=bounds[0], stop=bounds[1], relative_tolerance=0.01)
+    try:
+        found = match_authority(peak, design.peak_force, start=bounds[0], stop=bounds[1], relative_tolerance=0.01)
+    except DesignError as error:
+        if error.field != "stop":
+            raise
+        return bounds[1], AuthorityMatch(False, bounds[1], peak(bounds[1]), design.peak_force)
     # A peak force can jump with r (a switching instant of the law moves): the closest weight below
     # the jump is kept when it is within PEAK_TOLERANCE of the target.
     if not found.reached and abs(found.value / design.peak_force - 1.0) > PEAK_TOLERANCE:

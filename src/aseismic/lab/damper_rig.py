@@ -166,8 +166,9 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     control : DigitalController, optional
         The DSP closing the damper's loop: inputs channels the rig measures (SI), the damper force
         ``f`` last; one output, the desired force ``fc`` (N); its period a whole number of steps;
-        no converters or latency (the loop runs its matrices). Each sample reads every input with
-        its sensor's noise floor.
+        no converters or latency (the loop runs its matrices). Each sample reads every input about
+        its value at rest (the LVDT zeroed, the piezoelectric force ring reading no static preload)
+        with its sensor's noise floor.
     law : CommandLaw, optional
         The command law on the desired and the measured force; default clipped-optimal at the rig's
         V_max (eq. 8.4).
@@ -207,13 +208,13 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     volts = _command(command if control is None else 0.0, table.size)
     target = np.ascontiguousarray(rig.driver.commanded_current(volts))
     plant = rig.plant()
-    dsp = _Dsp.build(rig, plant, control, law, _validate.integer_in(seed, 0, 2**63 - 1, "seed"), h, table.size)
+    s, q, current = rig.rest(float(volts[0]))
+    dsp = _Dsp.build(rig, plant, control, law, _validate.integer_in(seed, 0, 2**63 - 1, "seed"), h, table.size, s)
     bound = None if velocity_bound is None else _validate.positive(velocity_bound, "velocity_bound")
     _check_work(rig, table, volts if control is None else np.array([rig.v_max]), h, bound)
     phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
     coordinate = rig.rig.device_coordinate  # the damper's end: floor 1 or the attachment's node
     x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in (coordinate, f"v_{coordinate}"))
-    s, q, current = rig.rest(float(volts[0]))
     n = table.size
     states, force, amps, filtered = np.empty((n, plant.nstates)), np.empty(n), np.empty(n), np.empty(n)
     demand = np.zeros(n)
@@ -236,8 +237,8 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
 
 @dataclasses.dataclass(frozen=True)
 class _Dsp:
-    """The kernel's DSP arguments: steps per sample (0: none), measured rows, noise, the discrete
-    controller, the law."""
+    """The kernel's DSP arguments: steps per sample (0: none), measured rows, noise (less each
+    measurement's value at rest: the kernel adds it to the reading), the discrete controller, the law."""
 
     ratio: int
     read: np.ndarray
@@ -249,7 +250,7 @@ class _Dsp:
 
     @classmethod
     def build(cls, rig: DamperRig, plant, control: DigitalController | None, law: CommandLaw | None, seed: int,
-              step: float, steps: int) -> "_Dsp":
+              step: float, steps: int, rest) -> "_Dsp":
         if control is None:
             empty = np.zeros((0, 0))
             return cls(0, np.zeros((0, plant.nstates)), np.zeros((0, 2)), np.zeros((1, 1)),
@@ -263,9 +264,11 @@ class _Dsp:
         rows = [labels.index(rig.rig.device_coordinate if name == "x_d" else name) for name in names[:-1]]
         floors = np.array([rig.rig.sensors[name].noise for name in names])
         noise = np.random.default_rng(seed).standard_normal((steps // ratio + 1, len(names))) * floors
+        read, feed = np.asarray(plant.C, float)[rows], np.asarray(plant.D, float)[rows]
+        preload = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
+        noise -= np.r_[read @ rest - feed[:, 1] * preload, preload]  # the damper force at rest: k1 (x - x0)
         law = law or ClippedOptimal(rig.v_max)
-        return cls(ratio, np.ascontiguousarray(np.asarray(plant.C, float)[rows]),
-                   np.ascontiguousarray(np.asarray(plant.D, float)[rows]), noise,
+        return cls(ratio, np.ascontiguousarray(read), np.ascontiguousarray(feed), noise,
                    (control.A, control.B, control.C, control.D), law.kind, float(law.parameter))
 
     def arguments(self) -> tuple:

@@ -270,9 +270,11 @@ SOURCES = {
         "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
         "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
         **{f"design.{name}.control_weight": (
-            f"calibrated: clipped-optimal {name}'s weight r ({weighted}), to its peak force at 120 % El Centro, "
-            f"{force} N (Table 9.3)") for name, weighted, force in (
+            f"calibrated: clipped-optimal {name}'s weight r ({weighted}), to its peak force about the rest value at "
+            f"120 % El Centro, {force} N (Table 9.3)") for name, weighted, force in (
                 ("A", "x3, by ω1⁴", 696), ("B", "ẍa3", 668), ("C", "ẍa3", 769), ("D", "ẍa3", 754))},
+        "alternative.damper": ("printed: Table 7.2 (L2258), the damper's section 7.4 model, run in Table 9.1's "
+                               "place for the passive columns' printed alternative (chapter 9's tables)"),
         "random.spectrum_exponent": ("calibrated: the exponent p of the random tests' acceleration density f^p over "
                                      "0–20 Hz, to Table 9.5's uncontrolled rms x3, 0.467 cm at 0.20 g"),
     },

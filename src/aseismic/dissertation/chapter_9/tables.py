@@ -3,11 +3,13 @@
 On the chapter 9 rig (:func:`~aseismic.lab.presets.notre_dame_damper`): the structure identified
 from its records (:func:`~aseismic.lab.damper_structure.identify_structure`, 6 states), the four
 clipped-optimal designs of Table 9.2 on it (:mod:`aseismic.lab.damper_design`; A weights x3,
-B–D ẍa3), each weight r calibrated to its peak force at 120 % El Centro (Table 9.3), run on the
+B–D ẍa3), each weight r calibrated to its peak force (about the rest value: the force ring reads no
+static preload) at 120 % El Centro (Table 9.3), run on the
 rig's compiled loop at the DSP's 1 kHz; El Centro at 5× speed at 80 % and 120 % (Tables 9.3–9.4)
 and broadband 0–20 Hz at 0.06, 0.13 and 0.20 g rms (Tables 9.5–9.7), against uncontrolled (the
 damper detached; run at 50 % and scaled ×2 as the seed did, and at 100 % beside), passive-off
-(0 V) and passive-on (2.25 V).
+(0 V) and passive-on (2.25 V); and, beside the seed's columns, both passive cases with the seed's
+other printed damper, Table 7.2's, in Table 9.1's place (:data:`PRINTED_ALTERNATIVE`).
 
 **The random tests' level.** Table 9.5's uncontrolled x3 (0.467 cm at 0.20 g) is below a flat
 0–20 Hz spectrum's (0.674 cm on this rig, whose table interaction already damps the first mode;
@@ -16,8 +18,9 @@ damper detached; run at 50 % and scaled ×2 as the seed did, and at 100 % beside
 shape small at floor 2), where a flat acceleration spectrum makes the first mode dominate (623 <
 774 < 955 cm/s² here) — more energy near 20 Hz than near 6 Hz, not a wider band (a band beyond
 20 Hz would lower every floor alike). So the table's acceleration density rises as ``f^p`` over
-0–20 Hz, and ``p`` is the one calibrated number, pinned by Table 9.5's uncontrolled x3 (p ≈ 1.2,
-between flat acceleration and flat velocity; it gives ẍa1 598 < ẍa3 746, ẍa2 552 the lowest) and
+0–20 Hz, and ``p`` is the one calibrated number, pinned by Table 9.5's uncontrolled x3 (p ≈ 1.5,
+between flat acceleration and flat velocity; in the 200 s records it gives ẍa1 664 < ẍa3 785, ẍa2 562
+the lowest) and
 kept for every level and case.
 """
 
@@ -30,6 +33,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aseismic import _validate
+from aseismic.devices.presets import preset as damper_preset
 from aseismic.digital import DigitalController
 from aseismic.dissertation.chapter_9 import table_9_1
 from aseismic.dissertation.chapter_9.experiment import identification_plan
@@ -53,11 +57,17 @@ from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
 from aseismic.units import CM, G
 
-__all__ = ["COLUMNS", "DESIGNS", "Options", "ROWS", "TABLES", "experiment", "run", "run_tables",
-           "study_result"]
+__all__ = ["ALTERNATIVE_DAMPER", "COLUMNS", "DESIGNS", "Options", "PRINTED_ALTERNATIVE", "ROWS", "SEED_COLUMNS",
+           "TABLES", "experiment", "run", "run_tables", "study_result"]
 
-COLUMNS = ["Uncontrolled", "Passive-off", "Passive-on", "Clipped-opt. A", "Clipped-opt. B", "Clipped-opt. C",
-           "Clipped-opt. D"]
+SEED_COLUMNS = ["Uncontrolled", "Passive-off", "Passive-on", "Clipped-opt. A", "Clipped-opt. B", "Clipped-opt. C",
+                "Clipped-opt. D"]
+ALTERNATIVE_DAMPER = "table-7.2"
+PRINTED_ALTERNATIVE = {"Passive-off, Table 7.2": "Passive-off", "Passive-on, Table 7.2": "Passive-on"}
+"""The passive cases with the seed's other printed damper, Table 7.2's (section 7.4), in the rig's
+place of Table 9.1's (issue 21, finding 3: the seed's passive columns ask for a stronger 0 V damper
+than Table 9.1 prints), each beside the seed's passive column it stands for."""
+COLUMNS = [*SEED_COLUMNS, *PRINTED_ALTERNATIVE]
 ROWS = {**{f"x{i}": f"x{i} (cm)" for i in (1, 2, 3)}, **{f"d{i}": f"d{i} (cm)" for i in (1, 2, 3)},
         **{f"a{i}": f"ẍa{i} (cm/s²)" for i in (1, 2, 3)}, "x_d": "x_d (cm)", "f": "f (N)"}
 UNIT = {name: (1.0 if name == "f" else CM) for name in ROWS}
@@ -80,7 +90,7 @@ TITLES = {"9.3": "Peak Responses due to the 120% El Centro Earthquake",
           "9.6": "RMS Responses due to the Medium-Amplitude Random Excitation (0.13 g rms)",
           "9.7": "RMS Responses due to the Low-Amplitude Random Excitation (0.06 g rms)"}
 TABLES = tuple(TITLES)
-# The seed's tables (experiments.md §5.8), for comparison only: rows as ROWS, columns as COLUMNS.
+# The seed's tables (experiments.md §5.8), for comparison only: rows as ROWS, columns as SEED_COLUMNS.
 _ = None
 SEED = {
     "9.3": [[0.710, 0.236, 0.126, 0.127, 0.157, 0.153, 0.151], [1.068, 0.362, 0.312, 0.229, 0.264, 0.215, 0.213],
@@ -130,11 +140,13 @@ class Options:
 
 @dataclass(frozen=True, eq=False)
 class Chapter9:
-    """What one run computes: the rig, the identification and design model, each design's
-    calibrated weight and controller, the random spectrum's exponent, the integrated model's check
-    against the rig (:func:`~aseismic.lab.damper_experiment.integrated_model_check`, Figs. 9.10–9.11),
-    every case's results by table
-    (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled per group of tables
+    """What one run computes: the rig (and ``alternative``, the rig with Table 7.2's damper for the
+    :data:`PRINTED_ALTERNATIVE` columns), the identification and design model, each design's
+    calibrated weight and controller (``shortfalls``: the peak force, N, of each design whose printed
+    one is beyond reach, :func:`~aseismic.lab.damper_experiment.calibrate_design`), the random
+    spectrum's exponent, the integrated model's check against the rig
+    (:func:`~aseismic.lab.damper_experiment.integrated_model_check`, Figs. 9.10–9.11), every case's
+    results by table (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled per group of tables
     as they are asked for, :func:`results`) and timings (s)."""
 
     rig: object
@@ -145,6 +157,8 @@ class Chapter9:
     exponent: float
     options: Options
     validation: dict
+    alternative: object
+    shortfalls: dict
     results: dict = dataclasses.field(default_factory=dict)
     seconds: dict = dataclasses.field(default_factory=dict)
 
@@ -193,10 +207,12 @@ def _designed(options: Options, progress: Callable | None = None) -> Chapter9:
     found = identify_structure(rig, identification_plan())
     model = design_model(found, rig)
     drive = earthquake_drive(rig, el_centro(), speed=5.0, amplitude=EARTHQUAKES["9.3"])
-    weights, controllers = {}, {}
+    weights, controllers, shortfalls = {}, {}, {}
     for design in DESIGNS:
         say(f"{design.name}: weight calibrated to its peak force {design.peak_force:g} N at 120 % El Centro")
-        weights[design.name], _ = calibrate_design(rig, model, design, drive)
+        weights[design.name], match = calibrate_design(rig, model, design, drive)
+        if not match.reached:
+            shortfalls[design.name] = match.value
         controllers[design.name] = DigitalController(clipped_optimal(model, design.weights, weights[design.name]),
                                                      fs=1000.0)
     exponent = spectrum_exponent(rig, channel="x3", target=UNCONTROLLED_X3, rms=RANDOM["9.5"] * G, band=BAND)
@@ -204,8 +220,12 @@ def _designed(options: Options, progress: Callable | None = None) -> Chapter9:
     _, _, fit, _ = table_9_1.identification(table_9_1.Options())
     drive = random_drive(rig, rms=RANDOM["9.5"] * G, band=BAND, duration=VALIDATION_S, exponent=exponent,
                          seed=options.seed + 1)
-    validation = integrated_model_check(rig, model, fit.model, controllers["Clipped-opt. A"], drive)
-    return Chapter9(rig, found, model, weights, controllers, exponent, options, validation,
+    # The model's force is the ring's, about the rest value: the identified device without its
+    # accumulator offset (x0 = 0, chapter 8's translation of coordinates, L2432).
+    device = dataclasses.replace(fit.model, x0=0.0)
+    validation = integrated_model_check(rig, model, device, controllers["Clipped-opt. A"], drive)
+    alternative = dataclasses.replace(rig, damper=damper_preset(ALTERNATIVE_DAMPER))
+    return Chapter9(rig, found, model, weights, controllers, exponent, options, validation, alternative, shortfalls,
                     seconds={"identification_and_designs": time.perf_counter() - clock})
 
 
@@ -226,8 +246,8 @@ def _earthquakes(found: Chapter9, say) -> dict:
     runs = {}
     for number, level in EARTHQUAKES.items():
         say(f"Table {number}: El Centro at {100 * level:g} %")
-        runs[number] = _cases(found.rig, earthquake_drive(found.rig, el_centro(), speed=5.0, amplitude=level),
-                              found.controllers, transient=True,
+        runs[number] = _cases(found, earthquake_drive(found.rig, el_centro(), speed=5.0, amplitude=level),
+                              transient=True,
                               half=earthquake_drive(found.rig, el_centro(), speed=5.0, amplitude=level / 2))
     return runs
 
@@ -240,12 +260,13 @@ def _random(found: Chapter9, say) -> dict:
     for number, level in RANDOM.items():
         say(f"Table {number}: broadband 0-20 Hz at {level:g} g rms, {duration:g} s")
         drive = unit * level * G
-        runs[number] = _cases(found.rig, drive, found.controllers, transient=False, half=drive / 2)
+        runs[number] = _cases(found, drive, transient=False, half=drive / 2)
     return runs
 
 
-def _cases(rig, drive, controllers, *, transient: bool, half) -> dict[str, CaseResult]:
+def _cases(found: Chapter9, drive, *, transient: bool, half) -> dict[str, CaseResult]:
     """Every column's run under ``drive``; uncontrolled from the ``half`` drive scaled ×2, and at 100 %."""
+    rig, other = found.rig, found.alternative
     full = run_case(rig, drive, None, transient=transient)
     halved = run_case(rig, half, None, transient=transient)
     bound = full.velocity
@@ -253,8 +274,10 @@ def _cases(rig, drive, controllers, *, transient: bool, half) -> dict[str, CaseR
                                                 rms={k: 2 * v for k, v in halved.rms.items()}),
             "Uncontrolled (100 %)": full,
             "Passive-off": run_case(rig, drive, 0.0, transient=transient, velocity_bound=bound),
-            "Passive-on": run_case(rig, drive, rig.v_max, transient=transient, velocity_bound=bound)}
-    for name, control in controllers.items():
+            "Passive-on": run_case(rig, drive, rig.v_max, transient=transient, velocity_bound=bound),
+            "Passive-off, Table 7.2": run_case(other, drive, 0.0, transient=transient, velocity_bound=bound),
+            "Passive-on, Table 7.2": run_case(other, drive, other.v_max, transient=transient, velocity_bound=bound)}
+    for name, control in found.controllers.items():
         runs[name] = run_case(rig, drive, control, transient=transient, velocity_bound=bound)
     return runs
 
@@ -293,12 +316,18 @@ def values(found: Chapter9, number: str, column: str) -> list[float | None]:
             for name in ROWS]
 
 
+def _seed_column(column: str) -> int:
+    """The seed's column ``column`` stands for (an alternative's: the passive case it runs)."""
+    return SEED_COLUMNS.index(PRINTED_ALTERNATIVE.get(column, column))
+
+
 def _table(found: Chapter9, number: str) -> Table:
     seed = SEED[number]
     rows = []
     for i, (name, label) in enumerate(ROWS.items()):
         ours = [values(found, number, column)[i] for column in COLUMNS]
-        rows.append(Row(label, ours, seed[i], tolerance=_tolerance(number, name), note=_note(number, name)))
+        printed = [seed[i][_seed_column(column)] for column in COLUMNS]
+        rows.append(Row(label, ours, printed, tolerance=_tolerance(number, name), note=_note(found, number, name)))
     return Table(number, TITLES[number], COLUMNS, rows)
 
 
@@ -311,14 +340,16 @@ def _tolerance(number: str, name: str) -> list[float | None] | None:
     uncontrolled = 15.0 if name in ROWS and name not in ("x_d", "f") else None
     passive = 25.0 if name in ("x3", "d1", "d2", "d3", "a3") else None
     designs = 5.0 if number == "9.3" and name == "f" else None
-    return [uncontrolled, passive, passive, *[designs] * 4]
+    return [uncontrolled, passive, passive, *[designs] * 4, passive, passive]
 
 
-def _note(number: str, name: str) -> str | None:
+def _note(found: Chapter9, number: str, name: str) -> str | None:
     if number == "9.5" and name == "x3":
         return "uncontrolled calibrated: the random spectrum's exponent (module docstring)"
     if number == "9.3" and name == "f":
-        return "clipped-optimal columns calibrated: each design's weight r"
+        short = "".join(f"; {name.removeprefix('Clipped-opt. ')} short of it at its most (r = 1e-9, the law "
+                        f"bang-bang): {force:.0f} N" for name, force in found.shortfalls.items())
+        return f"clipped-optimal columns calibrated: each design's weight r, about the rest value{short}"
     return None
 
 
@@ -333,7 +364,7 @@ def reduction(found: Chapter9, number: str, column: str, name: str) -> float:
 
 def seed_reduction(number: str, column: str, name: str) -> float:
     """The seed's :func:`reduction`, from its table."""
-    j = COLUMNS.index(column)
+    j = _seed_column(column)
     rows = list(ROWS)
     pick = (lambda c: max(SEED[number][rows.index(f"d{i}")][c] for i in (1, 2, 3))) if name == "d" else \
         (lambda c: SEED[number][rows.index(name)][c])
@@ -348,6 +379,7 @@ def checks(found: Chapter9, tables=TABLES) -> dict:
         "rig_sources": SOURCES.get(found.rig.name, {}),
         "identified_modes": found.identification.modes(),
         "control_weights": found.weights,
+        "peak_forces_beyond_reach_N": found.shortfalls,
         "random_spectrum_exponent": found.exponent,
         "integrated_model_rms_under_controller_a": found.validation,
         "seconds": found.seconds,
