@@ -23,10 +23,19 @@ def test_what_the_records_determine_is_the_rigs_truth(result):
     """Damping at 0 V, the roll-off dashpot, the hysteresis strength and the preload: within 5 % of
     the rig's damper (Table 9.1), from a start (Table 7.2) up to 2.6 times away."""
     identified, truth = result.data["identified"], result.data["rig_truth"]
-    for name in ("c0a", "c1a", "alpha_a", "alpha_b"):
+    assert table_9_1.DETERMINED == ("c0a", "c1a", "alpha_a", "alpha_b") and table_9_1.DETERMINED_TOLERANCE == 5.0
+    for name in table_9_1.DETERMINED:
         assert identified[name] == pytest.approx(truth[name], rel=0.05), name
     preload = identified["k1"] * identified["x0"]
     assert preload == pytest.approx(truth["k1"] * truth["x0"], rel=0.05)
+
+
+def test_every_seed_number_has_a_tolerance_or_a_note_saying_why_not(result):
+    rows = [row for row in result.tables[0].rows if row.seed != [None]]
+    assert len(rows) == 15
+    stated = {row.label.split(" ")[0] for row in rows if row.tolerances() == [5.0]}
+    assert stated == {*table_9_1.DETERMINED, "k1·x0"}
+    assert all(row.note for row in rows if row.label.split(" ")[0] not in stated)
 
 
 def test_table_rows_are_the_parameters_with_the_seed_beside(result):

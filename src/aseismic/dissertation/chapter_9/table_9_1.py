@@ -27,6 +27,11 @@ COLUMNS = ["Identified"]
 FIT_TESTS = ("passive-off", "passive-on", "step")
 HELD_OUT = "held-out"
 E_T_LIMIT = 0.10
+DETERMINED = ("c0a", "c1a", "alpha_a", "alpha_b")
+"""What the in-place records determine (with the preload k1·x0): predicted within
+:data:`DETERMINED_TOLERANCE` percent of the seed's, which is the rig's damper."""
+DETERMINED_TOLERANCE = 5.0
+_NOT_UNIQUE = "not determined by the in-place records (identified, not unique): no acceptance"
 # The seed's unit of each parameter (SI per seed unit) and its label; the values come from the
 # ``table-9.1`` preset, which is the seed's Table 9.1 (L2616–2625).
 UNITS = {
@@ -36,6 +41,7 @@ UNITS = {
     "gamma": (PER_CM2, "cm⁻²"), "beta": (PER_CM2, "cm⁻²"), "A": (1.0, "–"), "n": (1.0, "–"), "eta": (1.0, "sec⁻¹"),
 }
 NOTES = {
+    **{name: _NOT_UNIQUE for name in ("c0b", "k0", "c1b", "gamma", "beta")},
     "k1": "the records fix k1 (x − x0) with |x| ≪ x0: the preload k1·x0 (row below) more than k1 and x0 apart",
     "x0": "acts on the rig (lab.damper_rig); see k1",
     "A": "held at its start (the Bouc–Wen scaling redundancy)",
@@ -101,9 +107,12 @@ def _table(model, held_out) -> Table:
     seed, values = preset("table-9.1").to_dict(), model.to_dict()
     rows = []
     for name, (unit, label) in UNITS.items():
-        rows.append(Row(f"{name} ({label})", [values[name] / unit], [seed[name] / unit], note=NOTES.get(name)))
+        tolerance = DETERMINED_TOLERANCE if name in DETERMINED else None
+        rows.append(Row(f"{name} ({label})", [values[name] / unit], [seed[name] / unit], tolerance=tolerance,
+                        note=NOTES.get(name)))
         if name == "x0":
             rows.append(Row("k1·x0 (N)", [values["k1"] * values["x0"]], [seed["k1"] * seed["x0"]],
+                            tolerance=DETERMINED_TOLERANCE,
                             note="the accumulator's preload; the seed's: Table 9.1's k1 times its x0"))
     rows.append(Row("E_t, held-out in-place test", [held_out.E_t], [None],
                     note=f"acceptance E_t ≤ {E_T_LIMIT:g} (the seed prints no E_t for Table 9.1)"))
