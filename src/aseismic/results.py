@@ -16,7 +16,9 @@ class Row:
 
     ``tolerance`` is the stated acceptance in percent of the seed's value (|ours − seed| ≤
     tolerance/100 · |seed|), one for the whole row or one per column; None where no acceptance is
-    stated (a documented deviation, a seed misprint: ``note`` says which and why)."""
+    stated (a documented deviation, a seed misprint: ``note`` says which and why).
+    ``tolerance_points`` is one in points, for a row of percentages (a reduction: |ours − seed| ≤
+    points), the same way; a column has one or the other."""
 
     label: str
     values: list[float | None]
@@ -24,12 +26,20 @@ class Row:
     section: str | None = None
     tolerance: float | list[float | None] | None = None
     note: str | None = None
+    tolerance_points: float | list[float | None] | None = None
 
     def tolerances(self) -> list[float | None]:
         """The stated tolerance of each column (percent), None where none is stated."""
-        if isinstance(self.tolerance, (list, tuple)):
-            return list(self.tolerance)
-        return [self.tolerance] * len(self.values)
+        return self._per_column(self.tolerance)
+
+    def points(self) -> list[float | None]:
+        """The stated tolerance of each column in points, None where none is stated so."""
+        return self._per_column(self.tolerance_points)
+
+    def _per_column(self, stated) -> list[float | None]:
+        if isinstance(stated, (list, tuple)):
+            return list(stated)
+        return [stated] * len(self.values)
 
 
 @dataclass(frozen=True)
@@ -49,7 +59,7 @@ class Table:
             "title": self.title,
             "columns": list(self.columns),
             "rows": [{"section": r.section, "label": r.label, "values": list(r.values), "seed": list(r.seed),
-                      "tolerance_percent": r.tolerances(), "note": r.note}
+                      "tolerance_percent": r.tolerances(), "tolerance_points": r.points(), "note": r.note}
                      for r in self.rows],
         }
 

@@ -33,3 +33,26 @@ def test_csv_has_a_tolerance_per_column_and_the_note():
     assert rows[0][-3:] == ["tolerance % A", "tolerance % B", "note"]
     assert rows[1][-3:] == ["10", "10", ""]
     assert rows[2][-3:] == ["15", "", "B: a seed misprint | see README"]
+
+
+REDUCTION = Table("9.7", "Reductions", ["A", "B"], [
+    Row("x (cm)", [1.0, 2.0], [1.1, 2.1], tolerance=10.0),
+    Row("x (% reduction)", [70.0, 50.0], [80.0, 75.0], tolerance_points=[10.0, None], note="±10 points on A"),
+])
+
+
+def test_a_reduction_states_its_tolerance_in_points():
+    lines = to_markdown(REDUCTION, tolerances=True).splitlines()
+    assert lines[5].endswith("| ±10 pts / – | ±10 points on A |")
+    rows = list(csv.reader(io.StringIO(to_csv(REDUCTION))))
+    assert rows[0][-5:] == ["tolerance % A", "tolerance % B", "tolerance pts A", "tolerance pts B", "note"]
+    assert rows[2][-5:] == ["", "", "10", "", "±10 points on A"]
+    assert REDUCTION.to_json()["rows"][1]["tolerance_points"] == [10.0, None]
+
+
+def test_points_judge_the_difference_in_points_not_in_percent_of_the_seed():
+    from aseismic.report import fidelity
+
+    cells = fidelity.cells(REDUCTION.to_json())
+    assert [cell.status for cell in cells[2:]] == [fidelity.WITHIN, fidelity.UNSTATED]  # 10 points: 12.5 % of 80
+    assert fidelity.status(69.0, 80.0, None, 10.0) == fidelity.OUTSIDE

@@ -112,7 +112,7 @@ def _cells_html(cells: list[dict]) -> str:
             f"<td class=\"key\">{escape(cell['column'])}</td>"
             f"<td class=\"num\">{number(cell['ours'])}</td><td class=\"num\">{number(cell['seed'])}</td>"
             f"<td class=\"num\">{percent(cell['difference'])}</td>"
-            f"<td class=\"num\">{escape(tolerance_text(cell['tolerance']))}</td>"
+            f"<td class=\"num\">{escape(tolerance_text(cell['tolerance'], cell.get('points')))}</td>"
             f"<td class=\"{STATUS_CLASS[cell['status']]}\">{escape(verdict)}</td>"
             f"<td><span class=\"note\">{escape(note)}</span></td></tr>")
     return f"<table class=\"fidelity\"><thead>{head}</thead><tbody>{''.join(rows)}</tbody></table>"

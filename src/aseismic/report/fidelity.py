@@ -32,7 +32,8 @@ REFERENCE_NUMBER_STATUSES = (WITHIN, OUTSIDE, UNSTATED, MISSING)  # the statuses
 
 @dataclass(frozen=True)
 class Cell:
-    """One value beside the seed's: ``difference`` in percent of the seed's value, ``tolerance`` in percent."""
+    """One value beside the seed's: ``difference`` in percent of the seed's value, ``tolerance`` in
+    percent of it or ``points`` in points (a reduction's), whichever is stated."""
 
     target: str | None
     table: str
@@ -45,18 +46,21 @@ class Cell:
     tolerance: float | None
     status: str
     note: str | None
+    points: float | None = None
 
     def to_json(self) -> dict:
         return asdict(self)
 
 
-def status(ours: float | None, seed: float | None, tolerance: float | None) -> str:
-    """The comparison of one value: within (|ours − seed| ≤ tolerance/100 · |seed|), outside, no stated
-    tolerance, not reproduced, or a dash of the seed's."""
+def status(ours: float | None, seed: float | None, tolerance: float | None, points: float | None = None) -> str:
+    """The comparison of one value: within (|ours − seed| ≤ tolerance/100 · |seed|, or ≤ ``points``
+    for a tolerance in points), outside, no stated tolerance, not reproduced, or a dash of the seed's."""
     if seed is None:
         return BOTH_DASH if ours is None else REFERENCE_DASH
     if ours is None:
         return MISSING
+    if points is not None:
+        return WITHIN if abs(ours - seed) <= points else OUTSIDE
     if tolerance is None:
         return UNSTATED
     return WITHIN if abs(ours - seed) <= tolerance / 100.0 * abs(seed) else OUTSIDE
@@ -77,9 +81,11 @@ def cells(table: dict, target: str | None = None) -> list[Cell]:
 def row_cells(table: dict, row: dict, target: str | None = None) -> list[Cell]:
     """The cells of one row of a table's JSON, column by column."""
     tolerances = row.get("tolerance_percent") or [None] * len(row["values"])
+    points = row.get("tolerance_points") or [None] * len(row["values"])
     return [Cell(target, table["table"], row.get("section"), row["label"], column, ours, seed,
-                 difference(ours, seed), tolerance, status(ours, seed, tolerance), row.get("note"))
-            for column, ours, seed, tolerance in zip(table["columns"], row["values"], row["seed"], tolerances)]
+                 difference(ours, seed), tolerance, status(ours, seed, tolerance, point), row.get("note"), point)
+            for column, ours, seed, tolerance, point in zip(table["columns"], row["values"], row["seed"], tolerances,
+                                                             points)]
 
 
 def counts(found: list[Cell]) -> dict[str, int]:

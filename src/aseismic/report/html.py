@@ -95,7 +95,10 @@ def percent(value: float | None) -> str:
     return "" if value is None else f"{value:+.1f}%"
 
 
-def tolerance_text(value: float | None) -> str:
+def tolerance_text(value: float | None, points: float | None = None) -> str:
+    """``±10%`` (percent of the seed's value), ``±10 pts`` (points, a reduction's) or none stated."""
+    if points is not None:
+        return f"±{points:g} pts"
     return "none stated" if value is None else f"±{value:g}%"
 
 
@@ -130,14 +133,15 @@ def table_html(table: dict, anchor: str | None = None) -> str:
 
 def _cell_html(cell: fidelity.Cell) -> str:
     klass = STATUS_CLASS[cell.status]
-    tip = f"{cell.status}; tolerance {tolerance_text(cell.tolerance)}"
+    tip = f"{cell.status}; tolerance {tolerance_text(cell.tolerance, cell.points)}"
     if cell.seed is None:
         seed = "<span class=\"seed\">seed –</span>"
     else:
         seed = f"<span class=\"seed\">seed {number(cell.seed)}</span>"
     diff = ""
     if cell.difference is not None:
-        bound = "" if cell.tolerance is None else f" (±{cell.tolerance:g}%)"
+        stated = cell.tolerance is not None or cell.points is not None
+        bound = f" ({tolerance_text(cell.tolerance, cell.points)})" if stated else ""
         diff = f"<span class=\"diff\">{percent(cell.difference)}{escape(bound)}</span>"
     elif cell.status == fidelity.MISSING:
         diff = "<span class=\"diff\">not reproduced</span>"

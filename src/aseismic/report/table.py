@@ -39,28 +39,32 @@ def to_markdown(table: Table, digits: int = 3, tolerances: bool = False) -> str:
             lines.append(f"| **{section}** |" + " |" * (len(table.columns) + len(extra)))
         cells = [_cell(v, s, digits) for v, s in zip(row.values, row.seed)]
         if extra:
-            cells += [_tolerance_text(row.tolerances()), " ".join((row.note or "").split()).replace("|", "\\|")]
+            cells += [_tolerance_text(row), " ".join((row.note or "").split()).replace("|", "\\|")]
         lines.append("| " + " | ".join([row.label, *cells]) + " |")
     return "\n".join(lines)
 
 
-def _tolerance_text(tolerances: list[float | None]) -> str:
-    """``±10%`` for a whole row, ``±10% / – / ±15%`` column by column where they differ; ``–``
-    where none is stated."""
-    texts = ["–" if t is None else f"±{t:g}%" for t in tolerances]
+def _tolerance_text(row) -> str:
+    """``±10%`` (or ``±10 pts``, in points) for a whole row, ``±10% / – / ±15%`` column by column
+    where they differ; ``–`` where none is stated."""
+    texts = [f"±{p:g} pts" if p is not None else "–" if t is None else f"±{t:g}%"
+             for t, p in zip(row.tolerances(), row.points())]
     return texts[0] if len(set(texts)) == 1 else " / ".join(texts)
 
 
 def to_csv(table: Table) -> str:
     """Values, then the seed's, then (where the table has a seed value) each column's stated
-    tolerance in percent and the row's note."""
+    tolerance in percent, in points where a row states one so, and the row's note."""
     extra = has_seed(table)
+    points = extra and any(p is not None for row in table.rows for p in row.points())
     buffer = io.StringIO()
     writer = csv.writer(buffer)
     writer.writerow(["section", "label", *table.columns, *(f"seed {c}" for c in table.columns),
-                     *([f"tolerance % {c}" for c in table.columns] + ["note"] if extra else [])])
+                     *([f"tolerance % {c}" for c in table.columns] if extra else []),
+                     *([f"tolerance pts {c}" for c in table.columns] if points else []), *(["note"] if extra else [])])
     for row in table.rows:
-        tolerance = _blank(row.tolerances()) + [row.note or ""] if extra else []
+        tolerance = [*_blank(row.tolerances()), *(_blank(row.points()) if points else []), row.note or ""] \
+            if extra else []
         writer.writerow([row.section or "", row.label, *_blank(row.values), *_blank(row.seed), *tolerance])
     return buffer.getvalue()
 

@@ -148,7 +148,7 @@ def test_controlled_reductions_of_a1_a2_and_x_p(result):
     for name in ("a1", "a2"):
         k = column(name)
         assert abs(controlled.values[k] - controlled.seed[k]) <= POINTS, name
-        assert controlled.tolerances()[k] == pytest.approx(100 * POINTS / controlled.seed[k])
+        assert controlled.points()[k] == POINTS and controlled.tolerances()[k] is None  # points, not percent
     assert controlled.values[column("x_p")] > 90.0
 
 

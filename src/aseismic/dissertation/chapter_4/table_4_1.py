@@ -113,17 +113,16 @@ def _table(runs: dict[str, RigRun], notes: dict[str, str]) -> Table:
         reductions = [None if ours is None or unc is None or name == "f" else 100.0 * (1.0 - ours / unc)
                       for ours, unc, name in zip(values[label], values["Uncontrolled"], CHANNELS)]
         rows.append(Row(f"{label} (% reduction)", reductions, seed_reduction,
-                        tolerance=_reduction_tolerances(label) if label in SEED_REDUCTION else None,
+                        tolerance_points=_reduction_tolerances(label) if label in SEED_REDUCTION else None,
                         note=_reduction_note(label)))
     return Table("4.1", "RMS Responses of the Controlled System to Broadband Excitation (0–100 Hz)", COLUMNS, rows)
 
 
 def _reduction_tolerances(label: str) -> list[float | None]:
-    """±10 points on ẍa1–3 as a percentage of each seed value; for the controlled x_p, "above 90 %"."""
+    """In points: ±10 on ẍa1–3; for the controlled x_p, "above 90 %" (within the seed's distance above 90)."""
     seeds = SEED_REDUCTION[label]
-    accelerations = [100.0 * POINTS / seed for seed in seeds[1:4]]
-    x_p = 100.0 * (seeds[0] - 90.0) / seeds[0] if label == "Controlled" else None
-    return [x_p, *accelerations, None]
+    x_p = seeds[0] - 90.0 if label == "Controlled" else None
+    return [x_p, POINTS, POINTS, POINTS, None]
 
 
 def _reduction_note(label: str) -> str:

@@ -126,8 +126,7 @@ def _table(number: str, values: dict[str, list[float | None]], notes: dict[str, 
         seed_reduction = SEED_REDUCTION[number].get(label)
         rows.append(Row(f"{label} (% reduction)", reductions + [None] * 3,
                         (seed_reduction or [None] * 3) + [None] * 3,
-                        tolerance=None if seed_reduction is None else
-                        [100.0 * POINTS[number] / seed for seed in seed_reduction] + [None] * 3,
+                        tolerance_points=None if seed_reduction is None else [POINTS[number]] * 3 + [None] * 3,
                         note=f"predicted; ẍa1–3 within ±{POINTS[number]:g} points" if seed_reduction else
                         "from the uncontrolled row; the seed has no such design"))
     return Table(number, TITLES[number], COLUMNS, rows)
