@@ -347,8 +347,9 @@ def _note(found: Chapter9, number: str, name: str) -> str | None:
     if number == "9.5" and name == "x3":
         return "uncontrolled calibrated: the random spectrum's exponent (module docstring)"
     if number == "9.3" and name == "f":
-        short = "".join(f"; {name.removeprefix('Clipped-opt. ')} short of it at its most (r = 1e-9, the law "
-                        f"bang-bang): {force:.0f} N" for name, force in found.shortfalls.items())
+        names = " and ".join(name.removeprefix("Clipped-opt. ") for name in found.shortfalls)
+        forces = ", ".join(f"{force:.0f}" for force in found.shortfalls.values())
+        short = f"; {names} short of it at their most (r = 1e-9, the law bang-bang): {forces} N" if names else ""
         return f"clipped-optimal columns calibrated: each design's weight r, about the rest value{short}"
     return None
 
