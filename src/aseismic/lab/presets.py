@@ -264,10 +264,14 @@ SOURCES = {
                              "the damper reaches rheological equilibrium in < 6.5 ms (L2025)"),
         "driver.max_current": "printed: 0–1 A for a 0–3 V command (L2025)",
         "v_max": "printed: 2.25 V, where the MR effect saturates (L2063, L2655)",
-        "sensors.x_d": "assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025); noise 75 dB below",
+        "sensors.x_d": ("assumed: an LVDT spanning ±1 cm (the damper's stroke is ±2.5 cm, L2025), zeroed before each "
+                        "test (the tables and the DSP read it about the rest); noise 75 dB below"),
         "sensors.x_p": "as sensors.x_d, the damper's LVDT (x_d = x_1): the stroke of the actuator standing in the "
                        "damper's place",
-        "sensors.f": "assumed: a force ring spanning ±3000 N (the damper's capacity, L2025); noise 75 dB below",
+        "sensors.f": ("assumed: a piezoelectric force ring spanning ±3000 N (the damper's capacity, L2025), which "
+                      "reads no static preload: the tables and the DSP read the force about its rest value (the "
+                      "seed's passive-off peaks, 224 and 258 N, fit its rms forces, 85 and 112 N, only so); noise "
+                      "75 dB below"),
         "sensors": "assumed: the accelerometers and the table's accelerometer of chapter 4",
         **{f"design.{name}.control_weight": (
             f"calibrated: clipped-optimal {name}'s weight r ({weighted}), to its peak force about the rest value at "
