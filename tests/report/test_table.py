@@ -56,3 +56,12 @@ def test_points_judge_the_difference_in_points_not_in_percent_of_the_seed():
     cells = fidelity.cells(REDUCTION.to_json())
     assert [cell.status for cell in cells[2:]] == [fidelity.WITHIN, fidelity.UNSTATED]  # 10 points: 12.5 % of 80
     assert fidelity.status(69.0, 80.0, None, 10.0) == fidelity.OUTSIDE
+
+
+def test_the_pages_show_a_reduction_and_its_difference_in_points():
+    from aseismic.report import dashboard, fidelity, html
+
+    page = html.table_html(REDUCTION.to_json())
+    assert "-10.0 pts (±10 pts)" in page and "title=\"within; tolerance ±10 pts\"" in page
+    board = dashboard._cells_html([cell.to_json() for cell in fidelity.cells(REDUCTION.to_json(), "t")])
+    assert "<td class=\"num\">-10.0 pts</td><td class=\"num\">±10 pts</td>" in board

@@ -16,10 +16,10 @@ from aseismic.report.html import (
     PAGE,
     STATUS_CLASS,
     counts_html,
+    difference_text,
     legend,
     number,
     page,
-    percent,
     read_run,
     tolerance_text,
 )
@@ -65,7 +65,7 @@ def render_index(board: dict, out: Path) -> str:
     body = ["<h1>aseismic: the seed reproduced</h1>",
             "<p class=\"meta\">Every number of the seed's tables that the package reproduces, ours beside it, and "
             "whether the difference is within the tolerance stated for it. Tolerances are percent of the seed's "
-            f"value. The same data: <code>{DASHBOARD_JSON}</code>.</p>",
+            "value, a reduction's in points (pts). The same data: <code>{DASHBOARD_JSON}</code>.</p>",
             counts_html(board["counts"]), legend(), "<h2 id=\"targets\">Targets</h2>", _targets_html(board, out),
             "<h2 id=\"numbers\">Every seed number</h2>", _cells_html(board["cells"])]
     return page("aseismic: fidelity dashboard", "\n".join(body))
@@ -99,6 +99,7 @@ def _cells_html(cells: list[dict]) -> str:
             rows.append(f"<tr class=\"section\"><th colspan=\"10\">{escape(cell['target'] or '')}: Table "
                         f"{escape(cell['table'])}</th></tr>")
         row = cell["row"] if not cell["section"] else f"{cell['row']} — {cell['section']}"
+        shown = difference_text(cell["difference"], cell["ours"], cell["seed"], cell.get("points"))
         verdict = {fidelity.WITHIN: "yes", fidelity.OUTSIDE: "no"}.get(cell["status"], cell["status"])
         note = "" if cell["status"] in (fidelity.WITHIN, fidelity.OUTSIDE) else cell["note"] or ""
         key = (cell["target"], cell["table"], cell["section"], cell["row"])
@@ -111,7 +112,7 @@ def _cells_html(cells: list[dict]) -> str:
             f"<td class=\"key\">{escape(cell['table'])}</td><td>{escape(row)}</td>"
             f"<td class=\"key\">{escape(cell['column'])}</td>"
             f"<td class=\"num\">{number(cell['ours'])}</td><td class=\"num\">{number(cell['seed'])}</td>"
-            f"<td class=\"num\">{percent(cell['difference'])}</td>"
+            f"<td class=\"num\">{escape(shown)}</td>"
             f"<td class=\"num\">{escape(tolerance_text(cell['tolerance'], cell.get('points')))}</td>"
             f"<td class=\"{STATUS_CLASS[cell['status']]}\">{escape(verdict)}</td>"
             f"<td><span class=\"note\">{escape(note)}</span></td></tr>")

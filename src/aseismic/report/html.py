@@ -95,6 +95,14 @@ def percent(value: float | None) -> str:
     return "" if value is None else f"{value:+.1f}%"
 
 
+def difference_text(difference: float | None, ours: float | None, seed: float | None,
+                    points: float | None = None) -> str:
+    """The difference as its tolerance reads: in points where one is stated in points, else percent."""
+    if points is not None and ours is not None and seed is not None:
+        return f"{ours - seed:+.1f} pts"
+    return percent(difference)
+
+
 def tolerance_text(value: float | None, points: float | None = None) -> str:
     """``±10%`` (percent of the seed's value), ``±10 pts`` (points, a reduction's) or none stated."""
     if points is not None:
@@ -142,7 +150,8 @@ def _cell_html(cell: fidelity.Cell) -> str:
     if cell.difference is not None:
         stated = cell.tolerance is not None or cell.points is not None
         bound = f" ({tolerance_text(cell.tolerance, cell.points)})" if stated else ""
-        diff = f"<span class=\"diff\">{percent(cell.difference)}{escape(bound)}</span>"
+        shown = difference_text(cell.difference, cell.ours, cell.seed, cell.points)
+        diff = f"<span class=\"diff\">{escape(shown + bound)}</span>"
     elif cell.status == fidelity.MISSING:
         diff = "<span class=\"diff\">not reproduced</span>"
     return (f"<td class=\"num cell {klass}\" data-status=\"{escape(cell.status)}\" title=\"{escape(tip)}\">"
