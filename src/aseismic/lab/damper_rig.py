@@ -265,8 +265,9 @@ class _Dsp:
         floors = np.array([rig.rig.sensors[name].noise for name in names])
         noise = np.random.default_rng(seed).standard_normal((steps // ratio + 1, len(names))) * floors
         read, feed = np.asarray(plant.C, float)[rows], np.asarray(plant.D, float)[rows]
-        preload = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
-        noise -= np.r_[read @ rest - feed[:, 1] * preload, preload]  # the damper force at rest: k1 (x - x0)
+        # At rest the damper pushes k1 (x - x0): its reading, and each channel's, is taken off.
+        rest_force = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
+        noise -= np.r_[read @ rest - feed[:, 1] * rest_force, rest_force]
         law = law or ClippedOptimal(rig.v_max)
         return cls(ratio, np.ascontiguousarray(read), np.ascontiguousarray(feed), noise,
                    (control.A, control.B, control.C, control.D), law.kind, float(law.parameter))
