@@ -4,8 +4,8 @@ On the chapter 9 rig (:func:`~aseismic.lab.presets.notre_dame_damper`): the stru
 from its records (:func:`~aseismic.lab.damper_structure.identify_structure`, 6 states), the four
 clipped-optimal designs of Table 9.2 on it (:mod:`aseismic.lab.damper_design`; A weights x3,
 B–D ẍa3), each weight r calibrated to its peak force (about the rest value: the force ring reads no
-static preload) at 120 % El Centro (Table 9.3), run on the
-rig's compiled loop at the DSP's 1 kHz; El Centro at 5× speed at 80 % and 120 % (Tables 9.3–9.4)
+static preload) at 120 % El Centro (Table 9.3), run on the rig's compiled loop at the DSP's 1 kHz;
+El Centro at 5× speed at 80 % and 120 % (Tables 9.3–9.4)
 and broadband 0–20 Hz at 0.06, 0.13 and 0.20 g rms (Tables 9.5–9.7), against uncontrolled (the
 damper detached; run at 50 % and scaled ×2 as the seed did, and at 100 % beside), passive-off
 (0 V) and passive-on (2.25 V); and, beside the seed's columns, both passive cases with the seed's
@@ -19,9 +19,8 @@ shape small at floor 2), where a flat acceleration spectrum makes the first mode
 774 < 955 cm/s² here) — more energy near 20 Hz than near 6 Hz, not a wider band (a band beyond
 20 Hz would lower every floor alike). So the table's acceleration density rises as ``f^p`` over
 0–20 Hz, and ``p`` is the one calibrated number, pinned by Table 9.5's uncontrolled x3 (p ≈ 1.5,
-between flat acceleration and flat velocity; in the 200 s records it gives ẍa1 664 < ẍa3 785, ẍa2 562
-the lowest) and
-kept for every level and case.
+between flat acceleration and flat velocity; in the 200 s records it gives ẍa1 664 < ẍa3 785,
+ẍa2 562 the lowest) and kept for every level and case.
 """
 
 from __future__ import annotations
@@ -146,8 +145,8 @@ class Chapter9:
     one is beyond reach, :func:`~aseismic.lab.damper_experiment.calibrate_design`), the random
     spectrum's exponent, the integrated model's check against the rig
     (:func:`~aseismic.lab.damper_experiment.integrated_model_check`, Figs. 9.10–9.11), every case's
-    results by table (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled per group of tables
-    as they are asked for, :func:`results`) and timings (s)."""
+    results by table (with the uncontrolled run at 100 % under ``"Uncontrolled (100 %)"``; filled
+    per group of tables as they are asked for, :func:`results`) and timings (s)."""
 
     rig: object
     identification: object
