@@ -95,7 +95,18 @@ def percent(value: float | None) -> str:
     return "" if value is None else f"{value:+.1f}%"
 
 
-def tolerance_text(value: float | None) -> str:
+def difference_text(difference: float | None, ours: float | None, seed: float | None,
+                    points: float | None = None) -> str:
+    """The difference as its tolerance reads: in points where one is stated in points, else percent."""
+    if points is not None and ours is not None and seed is not None:
+        return f"{ours - seed:+.1f} pts"
+    return percent(difference)
+
+
+def tolerance_text(value: float | None, points: float | None = None) -> str:
+    """``±10%`` (percent of the seed's value), ``±10 pts`` (points, a reduction's) or none stated."""
+    if points is not None:
+        return f"±{points:g} pts"
     return "none stated" if value is None else f"±{value:g}%"
 
 
@@ -130,15 +141,17 @@ def table_html(table: dict, anchor: str | None = None) -> str:
 
 def _cell_html(cell: fidelity.Cell) -> str:
     klass = STATUS_CLASS[cell.status]
-    tip = f"{cell.status}; tolerance {tolerance_text(cell.tolerance)}"
+    tip = f"{cell.status}; tolerance {tolerance_text(cell.tolerance, cell.points)}"
     if cell.seed is None:
         seed = "<span class=\"seed\">seed –</span>"
     else:
         seed = f"<span class=\"seed\">seed {number(cell.seed)}</span>"
     diff = ""
     if cell.difference is not None:
-        bound = "" if cell.tolerance is None else f" (±{cell.tolerance:g}%)"
-        diff = f"<span class=\"diff\">{percent(cell.difference)}{escape(bound)}</span>"
+        stated = cell.tolerance is not None or cell.points is not None
+        bound = f" ({tolerance_text(cell.tolerance, cell.points)})" if stated else ""
+        shown = difference_text(cell.difference, cell.ours, cell.seed, cell.points)
+        diff = f"<span class=\"diff\">{escape(shown + bound)}</span>"
     elif cell.status == fidelity.MISSING:
         diff = "<span class=\"diff\">not reproduced</span>"
     return (f"<td class=\"num cell {klass}\" data-status=\"{escape(cell.status)}\" title=\"{escape(tip)}\">"
