@@ -9,7 +9,6 @@ from aseismic.design import CRITERIA, ResponseHistory, evaluation_criteria
 from aseismic.errors import InputError
 from aseismic.simulation.strategies import StrategyRunner
 from aseismic.workflows import ensemble as workflow
-
 from tests.workflows.test_ensemble import STUDY
 
 HEIGHTS = [0.5, 0.6, 0.7]  # m, unequal so that a story mix-up shows
