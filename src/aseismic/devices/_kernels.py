@@ -299,3 +299,112 @@ def run_prescribed(kind, p, q, time, x, v, command, h_max, forces, states, max_s
         for k in range(m):
             states[i + 1, k] = q[k]
     return -1, 0
+
+
+# Partial derivatives of the rates and the force, for the fit's forward sensitivities
+# (``identify._kernels.run_sensitivities``). Derivatives of |.| and sign(.) are taken away from
+# their kinks (sign(0) = 0), as a finite difference across no kink sees them.
+
+
+@njit(cache=True, inline="always")
+def _bouc_wen_partials(z, velocity, gamma, beta, a, n):
+    """Partials of ``_bouc_wen_rate`` with respect to z, the velocity, gamma, beta, A and n."""
+    z_n1 = _abs_pow(z, n - 1.0)
+    abs_z = abs(z)
+    d_z = -n * z_n1 * (gamma * abs(velocity) + beta * velocity * _sign(z))
+    d_velocity = -gamma * _sign(velocity) * z * z_n1 - beta * z_n1 * abs_z + a
+    d_gamma = -abs(velocity) * z * z_n1
+    d_beta = -velocity * z_n1 * abs_z
+    d_n = (gamma * d_gamma + beta * d_beta) * (np.log(abs_z) if abs_z > 0.0 else 0.0)
+    return d_z, d_velocity, d_gamma, d_beta, velocity, d_n
+
+
+@njit(cache=True, inline="always")
+def _coefficient_partials(jp, gp, r_w, c1, i_a, i_b, u, d):
+    """Entries of the coefficient ``c = p[i_a] + p[i_b] u`` (no ``i_b`` when -1), whose partial
+    of y' is ``d``: rows y' and z' of ``jp`` and the force's ``c1 d`` in ``gp``."""
+    jp[0, i_a] = d
+    jp[1, i_a] = -r_w * d
+    gp[i_a] = c1 * d
+    if i_b >= 0:
+        jp[0, i_b] = u * d
+        jp[1, i_b] = -r_w * u * d
+        gp[i_b] = c1 * u * d
+
+
+@njit(cache=True, inline="always")
+def _modified_linearization(kind, p, q, qo, x, v, command, jq, jp, gq, gp):
+    """``linearization`` of the modified Bouc-Wen and generalized models: the generalized one's
+    coefficients c = c_a + c_b u (eq. 7.17) have the partials 1 and u; the modified one has no
+    c_b (index -1) and no filter state."""
+    if kind == GENERALIZED:
+        i_c0, i_c0b, i_k0, i_c1, i_c1b, i_k1, i_x0, i_alpha, i_alpha_b, i_h = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
+        u = q[qo + 2]
+        alpha, c0, c1 = _generalized_coefficients(p, 0, u)
+    else:
+        i_c0, i_c0b, i_k0, i_c1, i_c1b, i_k1, i_x0, i_alpha, i_alpha_b, i_h = 0, -1, 1, 2, -1, 3, 4, 5, -1, 6
+        u = 0.0
+        alpha, c0, c1 = p[5], p[0], p[2]
+    k0, k1 = p[i_k0], p[i_k1]
+    inverse = 1.0 / (c0 + c1)
+    ydot = _modified_bouc_wen_ydot(alpha, c0, c1, k0, q[qo], q[qo + 1], x, v)
+    d_c0, d_c1, d_alpha = (v - ydot) * inverse, -ydot * inverse, q[qo + 1] * inverse
+    r_z, r_w, r_gamma, r_beta, r_a, r_n = _bouc_wen_partials(q[qo + 1], v - ydot, p[i_h], p[i_h + 1], p[i_h + 2],
+                                                             p[i_h + 3])
+    # rows y' and z' = R(z, v - y'), and the force c1 y' + k1 (x - x0)
+    y_y, y_z = -k0 * inverse, alpha * inverse
+    jq[0, 0], jq[0, 1] = y_y, y_z
+    jq[1, 0], jq[1, 1] = -r_w * y_y, r_z - r_w * y_z
+    gq[0], gq[1] = c1 * y_y, c1 * y_z
+    _coefficient_partials(jp, gp, r_w, c1, i_c0, i_c0b, u, d_c0)
+    _coefficient_partials(jp, gp, r_w, c1, i_k0, -1, u, (x - q[qo]) * inverse)
+    _coefficient_partials(jp, gp, r_w, c1, i_c1, i_c1b, u, d_c1)
+    _coefficient_partials(jp, gp, r_w, c1, i_alpha, i_alpha_b, u, d_alpha)
+    jp[1, i_h], jp[1, i_h + 1], jp[1, i_h + 2], jp[1, i_h + 3] = r_gamma, r_beta, r_a, r_n
+    gp[i_c1] += ydot
+    gp[i_k1] = x - p[i_x0]
+    gp[i_x0] = -k1
+    if kind == GENERALIZED:
+        y_u = d_c0 * p[i_c0b] + d_c1 * p[i_c1b] + d_alpha * p[i_alpha_b]
+        jq[0, 2], jq[1, 2], jq[2, 2] = y_u, -r_w * y_u, -p[13]
+        gq[2] = c1 * y_u + p[i_c1b] * ydot
+        gp[i_c1b] += u * ydot
+        jp[2, 13] = command - u
+
+
+@njit(cache=True, inline="always")
+def linearization(kind, p, q, qo, x, v, command, jq, jp, gq, gp):
+    """Partial derivatives at the state ``q[qo:qo + m]``: ``jq = d(q')/dq`` (m, m), ``jp = d(q')/dp`` (m, len(p)),
+    ``gq = dF/dq`` (m) and ``gp = dF/dp`` (len(p)) of ``derivatives`` and ``force``. Each model
+    writes the same entries at every call, those that can be non-zero; the others are left as the
+    caller set them (zeros, once per run)."""
+    if kind == BINGHAM:
+        gp[0], gp[1], gp[2] = _sign(v), v, 1.0
+    elif kind == GAMOTA_FILISKO:
+        f_f, c0, c1, k1, k2 = p[0], p[1], p[2], p[3], p[4]
+        stretch = x - q[qo + 1]
+        spring = k2 * stretch
+        if abs(spring) > f_f:  # the Coulomb element slides: x1' = (spring - f_f sign) / c0
+            slide = (spring - f_f * _sign(spring)) / c0
+            jq[0, 1] = -k2 / c0
+            jp[0, 0], jp[0, 1], jp[0, 4] = -_sign(spring) / c0, -slide / c0, stretch / c0
+        else:
+            jq[0, 1] = 0.0
+            jp[0, 0], jp[0, 1], jp[0, 4] = 0.0, 0.0, 0.0
+        inner = spring - k1 * (q[qo + 1] - q[qo])
+        jq[1, 0] = k1 / c1
+        jq[1, 1] = jq[0, 1] - (k2 + k1) / c1
+        jp[1, 0], jp[1, 1] = jp[0, 0], jp[0, 1]
+        jp[1, 2] = -inner / (c1 * c1)
+        jp[1, 3] = -(q[qo + 1] - q[qo]) / c1
+        jp[1, 4] = jp[0, 4] + stretch / c1
+        gq[1] = -k2
+        gp[4], gp[5] = stretch, 1.0
+    elif kind == BOUC_WEN:
+        r_z, _, r_gamma, r_beta, r_a, r_n = _bouc_wen_partials(q[qo], v, p[4], p[5], p[6], p[7])
+        jq[0, 0] = r_z
+        jp[0, 4], jp[0, 5], jp[0, 6], jp[0, 7] = r_gamma, r_beta, r_a, r_n
+        gq[0] = p[3]
+        gp[0], gp[1], gp[2], gp[3] = v, x - p[2], -p[1], q[qo]
+    else:
+        _modified_linearization(kind, p, q, qo, x, v, command, jq, jp, gq, gp)
