@@ -42,7 +42,6 @@ import dataclasses
 import time as clock
 from collections.abc import Callable
 
-import numba
 import numpy as np
 import scipy.optimize
 
@@ -438,7 +437,7 @@ def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | Non
     problem = _Problem(tests, start, _free(start, fixed), _bounds(start, bounds or {}), progress,
                        _validate.non_negative(prior, "prior"))
     began = clock.perf_counter()
-    with single_threaded_blas():  # the SVDs of a tall Jacobian: threads cost more than they give here
+    with single_threaded_blas():
         solution = scipy.optimize.least_squares(problem.residuals, problem.initial, jac=problem.jacobian,
                                                 bounds=problem.limits, method="trf", x_scale=1.0,
                                                 ftol=FTOL, xtol=1e-6, gtol=1e-8, max_nfev=max_evaluations)
@@ -507,8 +506,6 @@ class _Problem:
         self.sigma = [float(np.std(t.force)) for t in tests]
         self.weight = np.concatenate([np.full(t.time.size, 1.0 / (s * np.sqrt(t.time.size)))
                                       for t, s in zip(tests, self.sigma)])
-        names = list(self.values)
-        self.columns = np.array([names.index(n) for n in free], dtype=np.int64)
         self.evaluations = 0
         self._cache: tuple[bytes, np.ndarray, np.ndarray] | None = None
 
@@ -517,36 +514,20 @@ class _Problem:
         values.update(zip(self.free, np.asarray(theta) * self.scale))
         return type(self.start)(**values)
 
-    def _states(self, model: DamperModel) -> np.ndarray:
-        """The start state of ``model`` on each test, (tests, max(n_states, 1))."""
-        states = np.zeros((len(self.tests), max(self.start.n_states, 1)))
-        for k, test in enumerate(self.tests):
-            states[k, : model.n_states] = model.initial_state(test.displacement[0], test.command[0])
-        return states
-
     def _runs(self, theta_rows: np.ndarray, counts: np.ndarray) -> np.ndarray:
         """Forces of each parameter row on the concatenated tests, (rows, samples)."""
         models = [self.model(theta) for theta in theta_rows]
         params = np.array([m.to_array() for m in models])
-        states = np.array([self._states(m) for m in models])
+        width = max(self.start.n_states, 1)
+        states = np.zeros((len(models), len(self.tests), width))
+        for j, m in enumerate(models):
+            for k, test in enumerate(self.tests):
+                states[j, k, : m.n_states] = m.initial_state(test.displacement[0], test.command[0])
         forces = np.empty((len(models), self.time.size))
         _kernels.run_batch(self.start.kind, params, states, self.bounds, self.time, self.x, self.v, self.command,
                            counts, forces, max_substeps())
         self.evaluations += len(models)
         return forces
-
-    def _sensitivities(self, theta: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Forces on the concatenated tests (samples) and their derivatives with respect to theta
-        (samples, free parameters), in one run with forward sensitivities."""
-        model = self.model(theta)
-        forces = np.empty(self.time.size)
-        gradient = np.empty((self.time.size, self.columns.size))
-        groups = min(self.columns.size, -(-numba.get_num_threads() // len(self.tests)))
-        _kernels.run_sensitivities(self.start.kind, model.to_array(), self._states(model), self.bounds, self.time,
-                                   self.x, self.v, self.command, counts, self.columns, groups, forces, gradient,
-                                   max_substeps())
-        self.evaluations += 1
-        return forces, gradient * self.scale
 
     def _counts(self, theta) -> np.ndarray:
         model = self.model(theta)
@@ -587,20 +568,18 @@ class _Problem:
         return residual
 
     def jacobian(self, theta) -> np.ndarray:
-        """d(residuals)/d(theta) by forward sensitivities at the sub-steps of the last residuals
-        at ``theta``; rows of a diverged test are zero, as its residuals are a constant."""
         theta = np.asarray(theta, float)
         if self._cache is None or self._cache[0] != theta.tobytes():
             self.residuals(theta)
-        counts = self._cache[2]
-        forces, gradient = self._sensitivities(theta, counts)
-        columns = gradient * self.weight[:, None]
-        for k in range(len(self.tests)):
-            part = slice(self.bounds[k], self.bounds[k + 1])
-            if not np.all(np.isfinite(forces[part])):
-                columns[part] = 0.0
+        _, base, counts = self._cache
+        delta = 1e-6 * np.maximum(np.abs(theta), 1e-3)
+        upper = self.limits[1]
+        delta = np.where(theta + delta > upper, -delta, delta)  # stay inside the bounds
+        forces = self._runs(theta[None, :] + np.diag(delta), counts)
+        data = base[: self.time.size]
+        columns = np.column_stack([(self._data_residual(forces[k]) - data) / delta[k] for k in range(theta.size)])
         if not np.all(np.isfinite(columns)):
-            raise IdentificationError("the model diverged while differentiating; tighten the bounds", field="bounds")
+            raise IdentificationError("the model diverged while differencing; tighten the bounds", field="bounds")
         if self.prior > 0.0:
             prior = np.diag(self.prior * np.divide(1.0, theta, out=np.ones_like(theta), where=self.logarithmic))
             columns = np.vstack([columns, prior])

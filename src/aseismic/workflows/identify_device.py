@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +33,7 @@ from aseismic.workflows.identify import fault_report
 from aseismic.workflows.records import load_source
 from aseismic.workflows.sections import MODEL_TYPES
 
-__all__ = ["DeviceSetup", "load", "run", "write"]
+__all__ = ["DeviceSetup", "fit_case", "fit_models", "load", "run", "write"]
 
 DEFAULT_OUTPUT = "aseismic-out/identify-device"
 SIGNED_PARAMETERS = ("x0", "f0")  # offsets; every other damper parameter is a coefficient >= 0
@@ -191,8 +192,42 @@ def _strings(value, field: str) -> list[str]:
     return value
 
 
-def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyResult]:
-    """Fit every model; ``progress(model, evaluation, cost)`` reports the fits."""
+def fit_models(setup: DeviceSetup, progress=None) -> dict[str, DamperFit]:
+    """Fit every model of ``setup`` to its fitting tests (what :func:`run` does before it judges
+    the fits on the validation tests).
+
+    Parameters
+    ----------
+    setup : DeviceSetup
+        The resolved config (:func:`load`).
+    progress : callable, optional
+        ``progress(model, evaluation, cost)`` after each evaluation of a model's residuals.
+
+    Returns
+    -------
+    dict of str to DamperFit
+        By model name, in the config's order.
+
+    Raises
+    ------
+    InputError
+        On a fit setting, named as its config key (``fit.bounds.<model>.<name>``).
+    IdentificationError
+        When a model diverges during its fit or the fitted model gives non-finite error norms.
+
+    Examples
+    --------
+    >>> import numpy as np, aseismic as asc
+    >>> from pathlib import Path
+    >>> truth = asc.BinghamParameters(f_f=100.0, c0=50.0, f0=0.0)  # N, N·s/m, N
+    >>> motion = asc.sinusoid(1.0, 0.01, 2.0, 200.0)  # 1 Hz, 1 cm, 2 s at 200 Hz
+    >>> force = asc.simulate_prescribed(truth, motion.time, motion.displacement, velocity=motion.velocity).force
+    >>> test = asc.DamperTest("sine", motion.time, motion.displacement, motion.velocity, np.zeros(401), force)
+    >>> setup = DeviceSetup((test,), (), ("bingham",), {}, {}, {}, 60, Path("out"), {"bingham": 0.0})
+    >>> fits = fit_models(setup)
+    >>> fits["bingham"].converged, bool(fits["bingham"].norms["sine"].E_t < 1e-6)
+    (True, True)
+    """
     fits = {}
     for name in setup.models:
         def report(evaluation, cost, model=name):
@@ -209,6 +244,51 @@ def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyR
         if bad:
             raise IdentificationError(f"the fitted {name} model gives non-finite error norms on {bad} (it diverges); "
                                       "tighten the bounds", field=f"fit.bounds.{name}")
+    return fits
+
+
+def fit_case(path) -> Callable[[], dict[str, DamperFit]]:
+    """A timing case: the config at ``path`` read once (its tests loaded, split and screened), and
+    a callable that fits its models (:func:`fit_models`) at each call, the work of
+    ``aseismic identify-device`` less reading, judging and writing.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        An ``identify-device`` config (e.g. ``examples/identify-device/ranran.toml``: the generalized
+        model on 60 % of the measured test).
+
+    Returns
+    -------
+    callable
+        Without arguments; returns the fits by model name.
+
+    Raises
+    ------
+    InputError
+        As :func:`load`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from aseismic.devices import preset
+    >>> from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
+    >>> from aseismic.io import write_tests
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> data = write_tests(folder / "tests.h5", section_7_4_tests(preset("table-7.2"), duration=0.5))
+    >>> _ = (folder / "fit.toml").write_text(f'data = "{data.name}"\\nmodels = ["bingham"]\\n')
+    >>> case = fit_case(folder / "fit.toml")
+    >>> sorted(case())
+    ['bingham']
+    """
+    setup = load(path)
+    return lambda: fit_models(setup)
+
+
+def run(setup: DeviceSetup, progress=None) -> tuple[dict[str, DamperFit], StudyResult]:
+    """Fit every model (:func:`fit_models`); ``progress(model, evaluation, cost)`` reports the fits."""
+    fits = fit_models(setup, progress)
     validation = {name: {t.name: damper_norms(fit.model, t) for t in setup.validation_tests}
                   for name, fit in fits.items()}
     data = {
