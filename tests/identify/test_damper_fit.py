@@ -4,16 +4,23 @@ The ranking of Table 7.1 is in ``test_damper_ranking.py``, the measured prototyp
 ``test_damper_measured.py``.
 """
 
+import dataclasses
 import time
 
 import numpy as np
 import pytest
 
-from aseismic.devices import BinghamParameters, GeneralizedParameters, ModifiedBoucWenParameters, preset
+from aseismic.devices import (
+    BinghamParameters,
+    GeneralizedParameters,
+    ModifiedBoucWenParameters,
+    preset,
+    simulate_prescribed,
+)
 from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
 from aseismic.errors import InputError
 from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
-from aseismic.identify.damper import _bounds, _free, _Problem, substeps
+from aseismic.identify.damper import FORCE_ONLY, _bounds, _free, _Problem, default_start, substeps
 from aseismic.identify.error_norms import error_norms
 
 
@@ -95,3 +102,47 @@ def test_the_prior_holds_what_the_data_do_not_determine(simulated):
         alpha, c0, _ = fit.model.at_voltage(2.25)
         assert c0 == pytest.approx(truth.at_voltage(2.25)[1], rel=0.05)
         assert alpha * fit.model.z_max == pytest.approx(truth.at_voltage(2.25)[0] * truth.z_max, rel=0.05)
+
+
+MODEL_STARTS = ["table-7.2", "modified-bouc-wen-1.5v", "bouc-wen-1.5v", "gamota-filisko-1.5v", "bingham-1.5v"]
+
+
+def start_of(name):
+    model = preset(name)
+    return default_start(type(model)) if type(model).__name__ == "GamotaFiliskoParameters" else model
+
+
+@pytest.mark.parametrize("name", MODEL_STARTS)
+def test_force_only_parameters_are_those_the_state_equations_do_not_read(simulated, name):
+    """Moving a FORCE_ONLY parameter by 10 % leaves the states of a run bit for bit; moving any
+    other (A and n included) changes them. (The automatic step reads none of them either.)"""
+    model, test = start_of(name), simulated["random-motion-command"]
+
+    def states(m):
+        return simulate_prescribed(m, test.time, test.displacement, test.command, velocity=test.velocity).states
+
+    base = states(model)
+    for key, value in model.to_dict().items():
+        moved = states(dataclasses.replace(model, **{key: 1.1 * value if value else 1e-3}))
+        assert np.array_equal(moved, base) == (key in FORCE_ONLY[type(model).__name__]), key
+
+
+@pytest.mark.parametrize("name", MODEL_STARTS)
+def test_the_jacobian_is_the_forward_differences_of_full_runs(simulated, name):
+    """The columns of the force-only parameters come from the base run's states, not runs: the
+    Jacobian equals, bit for bit, forward differences with every perturbed set integrated."""
+    model = start_of(name)
+    tests = [simulated["step"].part(0.0, 0.5), simulated["random-motion-command"].part(0.0, 0.5)]
+    problem = _Problem(tests, model, _free(model, None), _bounds(model, {}), None, 0.01)
+    theta = 1.01 * problem.initial
+    residual = problem.residuals(theta)
+    counts = problem._cache[2]
+    delta = 1e-6 * np.maximum(np.abs(theta), 1e-3)
+    delta = np.where(theta + delta > problem.limits[1], -delta, delta)
+    runs_before = problem.evaluations
+    jacobian = problem.jacobian(theta)
+    assert problem.evaluations - runs_before == theta.size - problem.force_only.sum()
+    forces = problem._runs(theta[None, :] + np.diag(delta), counts)
+    data = residual[: problem.time.size]
+    differences = np.column_stack([(problem._data_residual(forces[k]) - data) / delta[k] for k in range(theta.size)])
+    np.testing.assert_array_equal(jacobian[: problem.time.size], differences)

@@ -11,7 +11,9 @@ concatenated, test ``k`` holding samples ``bounds[k]:bounds[k + 1]``. All rows u
 sub-step counts, so the columns of a finite-difference Jacobian see no change of step, and one
 residual evaluation of several tests uses every core. An interval with more than ``max_substeps``
 sub-steps (a parameter set too stiff to integrate) ends its test as a diverged run does: the
-forces from there on are nan. Both release the GIL.
+forces from there on are nan. ``forces_along`` evaluates the force of several parameter rows
+along one recorded trajectory: the Jacobian's columns of the parameters that enter the force alone
+(``identify.damper.FORCE_ONLY``). All release the GIL.
 """
 
 import numpy as np
@@ -35,9 +37,13 @@ def substeps(kind, p, time, v, offset, u_max, safety):
 
 
 @njit(cache=True, nogil=True)
-def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi, max_substeps):
-    """Samples ``lo:hi`` of the concatenated arrays (interval ``i`` uses ``counts[i]``)."""
+def _run(kind, p, q, time, x, v, command, counts, forces, trajectory, work, lo, hi, max_substeps):
+    """Samples ``lo:hi`` of the concatenated arrays (interval ``i`` uses ``counts[i]``); the state
+    at each sample into ``trajectory`` unless it has no rows."""
+    record = trajectory.shape[0] > 0
     forces[lo] = force(kind, p, q, x[lo], v[lo], command[lo])
+    if record:
+        trajectory[lo] = q
     for i in range(lo, hi - 1):
         if counts[i] > max_substeps:  # too stiff to integrate: as diverged
             forces[i + 1 : hi] = np.nan
@@ -45,18 +51,22 @@ def _run(kind, p, q, time, x, v, command, counts, forces, work, lo, hi, max_subs
         advance_interval(kind, p, q, x[i], v[i], x[i + 1], v[i + 1], command[i], command[i + 1],
                          time[i + 1] - time[i], counts[i], work)
         forces[i + 1] = force(kind, p, q, x[i + 1], v[i + 1], command[i + 1])
+        if record:
+            trajectory[i + 1] = q
         if not np.isfinite(forces[i + 1]):  # diverged: the rest of this test is meaningless
             forces[i + 1 : hi] = np.nan
             return
 
 
 @njit(parallel=True, cache=True, nogil=True)
-def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces, max_substeps=DEFAULT_MAX_SUBSTEPS):
+def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces, trajectories,
+              max_substeps=DEFAULT_MAX_SUBSTEPS):
     """Fill ``forces[j, bounds[k]:bounds[k+1]]`` with the force of parameter row ``params[j]`` on
     test ``k``, started from ``states[j, k]``, with ``counts[i]`` equal RK4 sub-steps in sample
     interval ``i`` (the command at each sub-step's midpoint, displacement and velocity linear in
     between, as ``devices._kernels.run_prescribed``). ``counts[bounds[k+1] - 1]`` (the gap between
-    two tests) is not used."""
+    two tests) is not used. ``trajectories[j]`` (samples, state width) receives row j's states,
+    unless it has no rows (shape (rows, 0, width))."""
     m = _N_STATES[kind]
     n_tests = bounds.shape[0] - 1
     for task in prange(params.shape[0] * n_tests):
@@ -64,5 +74,15 @@ def run_batch(kind, params, states, bounds, time, x, v, command, counts, forces,
         k = task % n_tests
         q = states[j, k].copy()
         work = np.zeros(5 * max(m, 1))
-        _run(kind, params[j], q, time, x, v, command, counts, forces[j], work, bounds[k], bounds[k + 1],
-             max_substeps)
+        _run(kind, params[j], q, time, x, v, command, counts, forces[j], trajectories[j], work, bounds[k],
+             bounds[k + 1], max_substeps)
+
+
+@njit(parallel=True, cache=True, nogil=True)
+def forces_along(kind, params, trajectory, x, v, command, forces):
+    """``forces[j, i]``: the force of parameter row ``params[j]`` at the recorded state
+    ``trajectory[i]`` and sample ``i`` of the motion: a run's force for parameters that enter the
+    force alone (the state equations do not read them), without integrating again."""
+    for task in prange(params.shape[0] * x.shape[0]):
+        j, i = task // x.shape[0], task % x.shape[0]
+        forces[j, i] = force(kind, params[j], trajectory[i], x[i], v[i], command[i])

@@ -9,7 +9,10 @@ forward differences, every (parameter set, test) pair integrated in parallel
 (``_kernels.run_batch``) with the same RK4 sub-steps, chosen for the current parameters by
 :func:`substeps` (the bound of :func:`aseismic.devices.stable_step` at each sample interval's own
 velocity: the step follows convergence, not a hand setting, and the differences see no change of
-step).
+step). The parameters of :data:`FORCE_ONLY` enter the force alone: their perturbed forces are the
+residual run's recorded states put through the force (``_kernels.forces_along``), the numbers a
+run would give, without one. The solver runs on one BLAS thread: its SVDs of the tall Jacobian are
+several times faster so on two cores than with OpenBLAS's threads beside the model runs.
 
 Bounds (:func:`default_bounds`) are physical where physics gives one: damping, stiffness and yield
 coefficients that may vanish have 0 as lower bound; those the equations divide by (c1, c1a, the
@@ -87,6 +90,16 @@ SPREAD = 20.0
 """Default bounds: at most a factor SPREAD from the start value (see :func:`default_bounds`)."""
 PRIOR = 0.01
 """Default weight of the pull toward the start (see the module docstring)."""
+FORCE_ONLY = {
+    "BinghamParameters": ("f_f", "c0", "f0"),
+    "GamotaFiliskoParameters": ("f0",),
+    "BoucWenParameters": ("c0", "k0", "x0", "alpha"),
+    "ModifiedBoucWenParameters": ("k1", "x0"),
+    "GeneralizedParameters": ("k1", "x0"),
+}
+"""By model, the parameters that enter the force alone, not the state equations: the Jacobian's
+columns for them are the base run's states put through the force with the parameter moved (the
+numbers a run would give), not runs."""
 _MAY_VANISH = {"f_f", "c0", "k0", "k1", "alpha", "c0a", "c0b", "c1b", "alpha_a", "alpha_b"}
 """Coefficients that are physically >= 0 and may be 0 (lower bound 0), except where a model divides
 by them (the Gamota-Filisko c0)."""
@@ -372,7 +385,8 @@ def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | Non
     ``start``: the start point (default: the seed's set, :func:`default_start`); ``bounds``: name →
     (low, high), merged over :func:`default_bounds`; ``fixed``: names held at their start value
     (default: ``n`` and ``A`` where the model has them);
-    ``max_evaluations``: of the residuals (each Jacobian adds one run per free parameter);
+    ``max_evaluations``: of the residuals (each Jacobian adds one run per free parameter not in
+    :data:`FORCE_ONLY`);
     ``progress(evaluation, cost)`` is called after each evaluation of the residuals (the cost
     includes the prior's rows);
     ``prior``: weight of the pull toward the start (module docstring; 0 for plain least squares).
@@ -507,15 +521,17 @@ class _Problem:
         self.weight = np.concatenate([np.full(t.time.size, 1.0 / (s * np.sqrt(t.time.size)))
                                       for t, s in zip(tests, self.sigma)])
         self.evaluations = 0
-        self._cache: tuple[bytes, np.ndarray, np.ndarray] | None = None
+        self.force_only = np.array([n in FORCE_ONLY[type(start).__name__] for n in free])
+        self._cache: tuple[bytes, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def model(self, theta) -> DamperModel:
         values = dict(self.values)
         values.update(zip(self.free, np.asarray(theta) * self.scale))
         return type(self.start)(**values)
 
-    def _runs(self, theta_rows: np.ndarray, counts: np.ndarray) -> np.ndarray:
-        """Forces of each parameter row on the concatenated tests, (rows, samples)."""
+    def _runs(self, theta_rows: np.ndarray, counts: np.ndarray, record: bool = False):
+        """Forces of each parameter row on the concatenated tests, (rows, samples); with
+        ``record``, also the states along the way, (rows, samples, state width)."""
         models = [self.model(theta) for theta in theta_rows]
         params = np.array([m.to_array() for m in models])
         width = max(self.start.n_states, 1)
@@ -524,9 +540,25 @@ class _Problem:
             for k, test in enumerate(self.tests):
                 states[j, k, : m.n_states] = m.initial_state(test.displacement[0], test.command[0])
         forces = np.empty((len(models), self.time.size))
+        trajectories = np.full((len(models), self.time.size if record else 0, width), np.nan)  # nan past a stop
         _kernels.run_batch(self.start.kind, params, states, self.bounds, self.time, self.x, self.v, self.command,
-                           counts, forces, max_substeps())
+                           counts, forces, trajectories, max_substeps())
         self.evaluations += len(models)
+        return (forces, trajectories) if record else forces
+
+    def _perturbed_forces(self, rows: np.ndarray, counts: np.ndarray, trajectory: np.ndarray) -> np.ndarray:
+        """Forces of the rows, each ``theta`` with one parameter moved: integrated where the moved
+        parameter enters the state equations, along the base ``trajectory`` where it enters the
+        force alone (the same numbers, without a run)."""
+        forces = np.empty((len(rows), self.time.size))
+        dynamic = ~self.force_only
+        if np.any(dynamic):
+            forces[dynamic] = self._runs(rows[dynamic], counts)
+        if np.any(self.force_only):
+            params = np.array([self.model(theta).to_array() for theta in rows[self.force_only]])
+            along = np.empty((len(params), self.time.size))
+            _kernels.forces_along(self.start.kind, params, trajectory, self.x, self.v, self.command, along)
+            forces[self.force_only] = along
         return forces
 
     def _counts(self, theta) -> np.ndarray:
@@ -560,9 +592,10 @@ class _Problem:
 
     def residuals(self, theta) -> np.ndarray:
         counts = self._counts(theta)
-        data = self._data_residual(self._runs(np.asarray(theta)[None, :], counts)[0])
+        forces, trajectories = self._runs(np.asarray(theta)[None, :], counts, record=True)
+        data = self._data_residual(forces[0])
         residual = np.concatenate([data, self._prior_residual(theta)])
-        self._cache = (np.asarray(theta).tobytes(), residual, counts)
+        self._cache = (np.asarray(theta).tobytes(), residual, counts, trajectories[0])
         if self.progress is not None:
             self.progress(self.evaluations, float(residual @ residual))
         return residual
@@ -571,11 +604,11 @@ class _Problem:
         theta = np.asarray(theta, float)
         if self._cache is None or self._cache[0] != theta.tobytes():
             self.residuals(theta)
-        _, base, counts = self._cache
+        _, base, counts, trajectory = self._cache
         delta = 1e-6 * np.maximum(np.abs(theta), 1e-3)
         upper = self.limits[1]
         delta = np.where(theta + delta > upper, -delta, delta)  # stay inside the bounds
-        forces = self._runs(theta[None, :] + np.diag(delta), counts)
+        forces = self._perturbed_forces(theta[None, :] + np.diag(delta), counts, trajectory)
         data = base[: self.time.size]
         columns = np.column_stack([(self._data_residual(forces[k]) - data) / delta[k] for k in range(theta.size)])
         if not np.all(np.isfinite(columns)):
