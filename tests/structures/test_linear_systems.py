@@ -45,20 +45,3 @@ def test_resolvent_response_equals_control_frequency_response(monkeypatch):
     np.testing.assert_allclose(states[:, :, 1], resolvent(a, b[:, 1], 1j * omega), rtol=1e-14)
     residual = (1j * omega[5] * np.eye(a.shape[0]) - a) @ states[5]
     np.testing.assert_allclose(residual, b, atol=1e-12 * np.abs(b).max())
-
-
-def test_the_state_recursion_is_dlsims():
-    import scipy.signal
-
-    from aseismic._kernels import state_recursion
-
-    rng = np.random.default_rng(4)
-    phi = rng.standard_normal((6, 6))
-    phi *= 0.97 / np.abs(np.linalg.eigvals(phi)).max()
-    gamma, c, d = rng.standard_normal(6), rng.standard_normal((2, 6)), rng.standard_normal(2)
-    w = rng.standard_normal(500)
-    out = np.empty((2, w.size))
-    state_recursion(phi, gamma, c, d, w, out)
-    _, expected, _ = scipy.signal.dlsim((phi, gamma[:, None], c, d[:, None], 1.0), w)
-    np.testing.assert_allclose(out, expected.T, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
-

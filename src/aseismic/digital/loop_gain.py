@@ -34,7 +34,6 @@ import scipy.linalg
 import scipy.signal
 
 from aseismic import _validate
-from aseismic._kernels import state_recursion
 from aseismic.design import LoopGain, loop_gain
 from aseismic.digital.controller import DigitalController
 from aseismic.errors import InputError, InputTypeError, SimulationError
@@ -119,7 +118,7 @@ def _loop_systems(plant: ct.StateSpace, controller: ct.StateSpace, command: str)
 def _simulate_fine(phi: np.ndarray, gamma: np.ndarray, c: np.ndarray, d: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Outputs (rows of ``c``) of x(k+1) = Φ x(k) + Γ w(k), y = C x + D w from rest, one input ``w``.
     Modal recursions (scipy.signal.lfilter, exact for a diagonalizable Φ) or, if Φ's eigenvectors are
-    ill-conditioned, the plain recursion (``aseismic._kernels.state_recursion``)."""
+    ill-conditioned, scipy.signal.dlsim."""
     if phi.shape[0] == 0:
         return np.outer(d, w)
     poles, vectors = scipy.linalg.eig(phi)
@@ -129,9 +128,8 @@ def _simulate_fine(phi: np.ndarray, gamma: np.ndarray, c: np.ndarray, d: np.ndar
         for k, (pole, gain) in enumerate(zip(poles, g)):
             modal[k] = scipy.signal.lfilter([0.0, gain], [1.0, -pole], w.astype(complex))
         return np.real((c @ vectors) @ modal) + np.outer(d, w)
-    out = np.empty((c.shape[0], w.size))
-    state_recursion(*(np.ascontiguousarray(m, dtype=float) for m in (phi, gamma, c, d, w)), out)
-    return out
+    _, y, _ = scipy.signal.dlsim((phi, gamma[:, None], c, d[:, None], 1.0), w)
+    return y.T
 
 
 def experimental_loop_gain(plant: ct.StateSpace, controller: DigitalController, *, rms: float, duration: float,
