@@ -8,6 +8,7 @@ import pytest
 
 from aseismic.devices import (
     MODEL_CLASSES,
+    BilinearParameters,
     BinghamParameters,
     BoucWenParameters,
     GamotaFiliskoParameters,
@@ -24,12 +25,13 @@ GOOD = {
     BoucWenParameters: dict(c0=5e3, k0=2.5e3, x0=0.038, alpha=8.8e4, gamma=1e6, beta=1e6, A=120.0, n=2.0),
     ModifiedBoucWenParameters: preset("modified-bouc-wen-1.5v").to_dict(),
     GeneralizedParameters: preset("table-7.2").to_dict(),
+    BilinearParameters: dict(alpha=1.8e6, z_max=1.5e-3),
 }
 
 
 def test_kinds_match_kernel_ids_and_state_counts():
-    assert [cls.kind for cls in MODEL_CLASSES] == list(range(5))
-    assert [cls(**GOOD[cls]).n_states for cls in MODEL_CLASSES] == [0, 2, 1, 2, 3]
+    assert [cls.kind for cls in MODEL_CLASSES] == list(range(6))
+    assert [cls(**GOOD[cls]).n_states for cls in MODEL_CLASSES] == [0, 2, 1, 2, 3, 1]
 
 
 @pytest.mark.parametrize("cls", MODEL_CLASSES)

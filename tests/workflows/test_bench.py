@@ -14,7 +14,19 @@ ISSUE_CASES = ["reference/plain-rk4-clipped", "table-8.1/uncontrolled", "table-8
 
 
 def test_every_case_of_the_speed_targets_is_benched():
-    assert set(ISSUE_CASES) <= set(benchmarks.cases())
+    assert set(ISSUE_CASES) <= set(bench.cases())
+
+
+def test_the_damper_fit_is_a_case_where_the_measured_test_is(monkeypatch, tmp_path):
+    from tests.conftest import shared_file
+
+    shared_file("mr-damper", "ranran_50.csv")
+    assert "identify-device/ranran-generalized" in bench.cases()
+    monkeypatch.setattr(bench, "RANRAN_CONFIG", tmp_path / "examples" / "identify-device" / "ranran.toml")
+    assert "identify-device/ranran-generalized" not in bench.cases()  # an installed package: no example
+    monkeypatch.setattr(bench, "cases", lambda: {"identify-device/x": lambda: None})
+    (line,) = bench.run(20)
+    assert line["runs"] == bench.SLOW_CASE_RUNS
 
 
 def test_a_line_holds_the_case_and_its_times(monkeypatch):

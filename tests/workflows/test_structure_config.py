@@ -214,11 +214,12 @@ def test_the_six_story_example_runs_every_law():
     assert criteria["bang-bang"]["controller_states"] == 1.0
 
 
-def test_yielding_stories_run_with_their_loops_and_energy(tmp_path):
-    """Two yielding first stories' worth of hysteresis: the loops as a figure, the energy balanced,
+@pytest.mark.parametrize("story_type", ["bouc-wen", "bilinear"])
+def test_yielding_stories_run_with_their_loops_and_energy(tmp_path, story_type):
+    """A yielding first story (Bouc–Wen or bilinear): the loops as a figure, the energy balanced,
     and the criteria normalized by the yielding structure without its damper."""
     config = tmp_path / "run.toml"
-    config.write_text(_three_named_dofs() + """
+    config.write_text(_three_named_dofs() + f"""
 d1 = [1, 0]
 [criteria]
 story_heights = [0.3]
@@ -227,6 +228,7 @@ record = "el-centro"
 time_scale = 5.0
 amplitude = 2.0
 [[story]]
+type = "{story_type}"
 between = [1, 0]
 stiffness = 5.16e5
 yield_drift = 1.5e-3
@@ -256,6 +258,10 @@ between = [2, 1]
     ('d1 = [1, 0]\n[[device]]\ntype = "mr-damper"\npreset = "table-7.2"\nbetween = [1, 0]\n'
      '[control]\nstrategies = ["modulated-friction"]\n', "control.friction_gain"),
     ('d1 = [1, 0]\n[control]\nstrategies = ["lyapunov"]\n', "control.strategies"),
+    ('d1 = [1, 0]\n[[story]]\ntype = "trilinear"\nbetween = [1, 0]\nstiffness = 5.0e5\nyield_drift = 1e-3\n',
+     "story[1].type"),
+    ('d1 = [1, 0]\n[[story]]\ntype = "bilinear"\nbetween = [1, 0]\nstiffness = 5.0e5\nyield_drift = 1e-3\nn = 3\n',
+     "story[1].n"),
 ])
 def test_bad_structure_keys_name_the_key(tmp_path, tail, field):
     """A story stiffer than its K, heights that do not match the drifts, a controlled strategy

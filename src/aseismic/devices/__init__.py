@@ -1,10 +1,12 @@
-"""MR damper models of the seed's chapter 7: parameter sets, presets, prescribed-motion runs.
+"""MR damper models of the seed's chapter 7 and the elastic–plastic spring of a bilinear story:
+parameter sets, presets, prescribed-motion runs.
 
 The compiled kernels are in ``_kernels`` (used also by the closed-loop simulator).
 """
 
 from aseismic.devices.models import (
     MODEL_CLASSES,
+    BilinearParameters,
     BinghamParameters,
     BoucWenParameters,
     DamperModel,
@@ -17,6 +19,7 @@ from aseismic.devices.presets import PRESET_SOURCES, PRESETS, preset
 
 __all__ = [
     "MODEL_CLASSES",
+    "BilinearParameters",
     "BinghamParameters",
     "BoucWenParameters",
     "DamperModel",

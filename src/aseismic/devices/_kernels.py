@@ -1,4 +1,4 @@
-"""Compiled kernels of the MR damper models (numba).
+"""Compiled kernels of the MR damper models and the elastic–perfectly-plastic spring (numba).
 
 One interface serves the prescribed-motion runner, identification and the closed-loop simulator:
 
@@ -33,8 +33,9 @@ GAMOTA_FILISKO = 1
 BOUC_WEN = 2
 MODIFIED_BOUC_WEN = 3
 GENERALIZED = 4
+BILINEAR = 5
 
-_N_STATES = np.array([0, 2, 1, 2, 3], dtype=np.int64)
+_N_STATES = np.array([0, 2, 1, 2, 3, 1], dtype=np.int64)
 
 # Work limit of the runners: RK4 sub-steps of one device in one plant step (simulator) or one sample
 # interval (prescribed motion, identification); a stiffer device stops the run with a status.
@@ -129,6 +130,10 @@ def _derivatives(kind, p, po, q, qo, x, v, command, dq, do):
         dq[do] = ydot
         dq[do + 1] = _bouc_wen_rate(q[qo + 1], v - ydot, p[po + 9], p[po + 10], p[po + 11], p[po + 12])
         dq[do + 2] = -p[po + 13] * (q[qo + 2] - command)
+    elif kind == BILINEAR:
+        # p = alpha, z_max ; q = z, the elastic part of x: it follows x until |z| reaches z_max
+        z, z_max = q[qo], p[po + 1]
+        dq[do] = v if abs(z) < z_max or z * v < 0.0 else 0.0
 
 
 @njit(cache=True, inline="always")
@@ -146,6 +151,8 @@ def _force(kind, p, po, q, qo, x, v, command):
     if kind == BOUC_WEN:
         # eq. 7.5
         return p[po] * v + p[po + 1] * (x - p[po + 2]) + p[po + 3] * q[qo]
+    if kind == BILINEAR:
+        return p[po] * q[qo]
     if kind == MODIFIED_BOUC_WEN:
         # eq. 7.11
         ydot = _modified_bouc_wen_ydot(p[po + 5], p[po], p[po + 2], p[po + 1], q[qo], q[qo + 1], x, v)
@@ -180,7 +187,7 @@ def rate_constants(kind, p, po):
 @njit(cache=True, inline="always")
 def _rate_bound(kind, p, po, constants, relative_velocity, command):
     """``rate_bound`` with its ``rate_constants`` given."""
-    if kind == BINGHAM:
+    if kind == BINGHAM or kind == BILINEAR:  # no stiff state: one sub-step
         return 0.0
     if kind == GAMOTA_FILISKO:
         return p[po + 4] / p[po + 1] + (2.0 * p[po + 3] + p[po + 4]) / p[po + 2]
@@ -217,6 +224,9 @@ def _sliding_velocity(kind, p, po, q, qo, x, v, command):
 
 @njit(cache=True, inline="always")
 def _advance(kind, p, po, q, qo, x0, v0, x1, v1, command, h, work):
+    if kind == BILINEAR:  # exact for a displacement linear over the step: z moves with it, clipped at ±z_max
+        q[qo] = min(max(q[qo] + x1 - x0, -p[po + 1]), p[po + 1])
+        return
     m = _N_STATES[kind]
     if m == 0:
         return

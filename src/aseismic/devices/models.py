@@ -1,4 +1,5 @@
-"""Parameter sets of the MR damper models of the seed's chapter 7 (eqs. 7.2-7.11, 7.17-7.18).
+"""Parameter sets of the MR damper models of the seed's chapter 7 (eqs. 7.2-7.11, 7.17-7.18), and
+of the elastic–perfectly-plastic spring of a bilinear yielding story.
 
 Each model is a frozen dataclass in SI units (m, m/s, N, N·s/m, N/m, 1/m^n, V). Its fields are in
 the order of the kernel's parameter vector (``to_array``), so ``_kernels.py`` and these classes
@@ -29,6 +30,7 @@ __all__ = [
     "BoucWenParameters",
     "ModifiedBoucWenParameters",
     "GeneralizedParameters",
+    "BilinearParameters",
     "DamperModel",
     "MODEL_CLASSES",
 ]
@@ -445,14 +447,58 @@ class GeneralizedParameters(_BoucWenFamily):
         return np.array([float(displacement), 0.0, max(float(voltage), 0.0)])
 
 
+@dataclasses.dataclass(frozen=True)
+class BilinearParameters(_Parameters):
+    """An elastic–perfectly-plastic spring: ``f = α z`` with ``z`` the elastic part of the
+    displacement ``x``, bounded by ``±z_max``:
+
+        ż = ẋ   while |z| < z_max, or the motion takes |z| back (z ẋ < 0);   ż = 0 otherwise.
+
+    Beside a linear spring ``a k`` this is the bilinear (kinematic hardening) story of
+    :class:`aseismic.structures.BilinearStory`: ``α = (1 − a) k``, ``z_max`` the yield drift. The
+    kernels advance ``z`` exactly for a displacement linear over a step (``z + Δx`` clipped at
+    ``±z_max``): there is no stiff state and one sub-step per plant step.
+
+    Parameters
+    ----------
+    alpha : float
+        The spring's stiffness (N/m), > 0.
+    z_max : float
+        The displacement at which it yields (m), > 0; ``α z_max`` is its yield force.
+
+    Raises
+    ------
+    InputError
+        On the field that is not finite and positive.
+
+    Examples
+    --------
+    >>> spring = BilinearParameters(alpha=2.0e6, z_max=0.01)
+    >>> spring.to_array().tolist(), spring.n_states, spring.yield_force
+    ([2000000.0, 0.01], 1, 20000.0)
+    """
+
+    alpha: float
+    z_max: float
+
+    kind: ClassVar[int] = _kernels.BILINEAR
+    _rules: ClassVar[dict] = {"alpha": _validate.positive, "z_max": _validate.positive}
+
+    @property
+    def yield_force(self) -> float:
+        """``α z_max`` (N)."""
+        return self.alpha * self.z_max
+
+
 DamperModel = Union[
     BinghamParameters,
     GamotaFiliskoParameters,
     BoucWenParameters,
     ModifiedBoucWenParameters,
     GeneralizedParameters,
+    BilinearParameters,
 ]
-"""Any of the MR damper parameter sets."""
+"""Any of the device parameter sets (the MR damper models and the elastic–plastic spring)."""
 
 MODEL_CLASSES: tuple[type, ...] = (
     BinghamParameters,
@@ -460,5 +506,6 @@ MODEL_CLASSES: tuple[type, ...] = (
     BoucWenParameters,
     ModifiedBoucWenParameters,
     GeneralizedParameters,
+    BilinearParameters,
 )
 """The parameter classes, indexed by their kernel id (``kind``)."""

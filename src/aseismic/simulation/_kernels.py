@@ -45,6 +45,7 @@ from numba import njit
 
 from aseismic._kernels import first_diverged, matvec_add
 from aseismic.devices._kernels import (
+    BILINEAR,
     BINGHAM,
     BOUC_WEN,
     GAMOTA_FILISKO,
@@ -64,8 +65,8 @@ DIVERGED_STATE, DIVERGED_INPUT = 0, 1  # status[2] of a diverged run: a plant st
 # One bit per device model kind (``kinds_mask``): module constants, so the loop's branch on
 # ``mask & BIT`` is pruned before typing.
 BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT = 1 << BINGHAM, 1 << GAMOTA_FILISKO, 1 << BOUC_WEN
-MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT = 1 << MODIFIED_BOUC_WEN, 1 << GENERALIZED
-_KIND_BITS = (BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT, MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT)
+MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT, BILINEAR_BIT = 1 << MODIFIED_BOUC_WEN, 1 << GENERALIZED, 1 << BILINEAR
+_KIND_BITS = (BINGHAM_BIT, GAMOTA_FILISKO_BIT, BOUC_WEN_BIT, MODIFIED_BOUC_WEN_BIT, GENERALIZED_BIT, BILINEAR_BIT)
 
 
 @njit(cache=True, inline="always")
@@ -110,6 +111,7 @@ _gamota_filisko_step = _device_step(GAMOTA_FILISKO)
 _bouc_wen_step = _device_step(BOUC_WEN)
 _modified_bouc_wen_step = _device_step(MODIFIED_BOUC_WEN)
 _generalized_step = _device_step(GENERALIZED)
+_bilinear_step = _device_step(BILINEAR)
 
 
 @njit(cache=True, inline="always")
@@ -239,6 +241,8 @@ def loop_kernel(mask: int):
                         u[1 + d] = _force(BOUC_WEN, p, po, q, qo, x, v, c)
                     elif mask & GAMOTA_FILISKO_BIT and kind == GAMOTA_FILISKO:
                         u[1 + d] = _force(GAMOTA_FILISKO, p, po, q, qo, x, v, c)
+                    elif mask & BILINEAR_BIT and kind == BILINEAR:
+                        u[1 + d] = _force(BILINEAR, p, po, q, qo, x, v, c)
                     elif mask & BINGHAM_BIT:
                         u[1 + d] = _force(BINGHAM, p, po, q, qo, x, v, c)
                 if to_sample == 0:
@@ -287,6 +291,8 @@ def loop_kernel(mask: int):
                     elif mask & GAMOTA_FILISKO_BIT and kind == GAMOTA_FILISKO:
                         over, u_next[1 + d] = _gamota_filisko_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0, r1,
                                                                    cap, work)
+                    elif mask & BILINEAR_BIT and kind == BILINEAR:
+                        over, u_next[1 + d] = _bilinear_step(p, po, q, qo, x0, v0, x1, v1, c, h, r0, r1, cap, work)
                     elif mask & BINGHAM_BIT:
                         u_next[1 + d] = _force(BINGHAM, p, po, q, qo, x1, v1, c)  # no states
                     if over > 0.0:

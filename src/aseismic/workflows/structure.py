@@ -63,7 +63,14 @@ from aseismic.semiactive import ClippedOptimal, ConstantVoltage, DissipativeSwit
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.simulation import PlacedDevice, modal_response, simulate
 from aseismic.simulation.energy import energy_balance
-from aseismic.structures import BoucWenStory, LinearStructure, RayleighDamping, ground_influence, hysteretic_energy
+from aseismic.structures import (
+    BilinearStory,
+    BoucWenStory,
+    LinearStructure,
+    RayleighDamping,
+    ground_influence,
+    hysteretic_energy,
+)
 from aseismic.units import G
 from aseismic.workflows.config import Section
 from aseismic.workflows.sections import DEFAULT_OUTPUT, CriteriaSettings, criteria_settings, damper_model, excitation
@@ -101,11 +108,12 @@ class MrDevice:
 
 @dataclass(frozen=True)
 class YieldingStory:
-    """A ``[[story]]`` entry: a Bouc–Wen story between two DOFs (its force channel ``f_NAME``)."""
+    """A ``[[story]]`` entry: a Bouc–Wen or bilinear story between two DOFs (its force channel
+    ``f_NAME``)."""
 
     name: str
     between: tuple
-    story: BoucWenStory
+    story: BoucWenStory | BilinearStory
 
 
 @dataclass(frozen=True)
@@ -244,23 +252,30 @@ def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice],
     return viscous, dampers, viscous_count
 
 
+STORY_TYPES = {"bouc-wen": (BoucWenStory, ("n", "beta_share")), "bilinear": (BilinearStory, ())}
+"""``[[story]]`` types: the class and its keys beyond ``stiffness``, ``yield_drift`` and ``post_yield_ratio``."""
+
+
 def _stories(entries, structure: LinearStructure) -> list[YieldingStory]:
-    """``[[story]]``: yielding stories, ``type = "bouc-wen"`` with ``between``, ``stiffness`` (N/m,
-    initial), ``yield_drift`` (m), ``post_yield_ratio``, ``n`` and ``beta_share``
-    (:class:`aseismic.structures.BoucWenStory`)."""
+    """``[[story]]``: yielding stories with ``between``, ``stiffness`` (N/m, initial),
+    ``yield_drift`` (m) and ``post_yield_ratio``; ``type = "bouc-wen"`` (the default, with ``n``
+    and ``beta_share``: :class:`aseismic.structures.BoucWenStory`) or ``"bilinear"``
+    (:class:`aseismic.structures.BilinearStory`)."""
     stories = []
     for number, entry in enumerate(entries or [], start=1):
         section = Section(entry, f"story[{number}]")
         kind = section.typed("type", str, "bouc-wen")
-        if kind != "bouc-wen":
-            raise InputError(f"unknown story type {kind!r}; only 'bouc-wen'", field=section.field("type"))
+        if kind not in STORY_TYPES:
+            raise InputError(f"unknown story type {kind!r}; one of {sorted(STORY_TYPES)}",
+                             field=section.field("type"))
+        story_class, extra = STORY_TYPES[kind]
         name = section.typed("name", str, f"story{number}")
         between = _pair(section.get("between", required=True), section.field("between"))
         structure.force_location(between, section.field("between"))
         values = {key: section.number(key, required=key in ("stiffness", "yield_drift"))
-                  for key in ("stiffness", "yield_drift", "post_yield_ratio", "n", "beta_share")}
+                  for key in ("stiffness", "yield_drift", "post_yield_ratio", *extra)}
         try:
-            story = BoucWenStory(**{key: value for key, value in values.items() if value is not None})
+            story = story_class(**{key: value for key, value in values.items() if value is not None})
         except InputError as exc:
             raise exc.within(section.name) from None
         section.done()
