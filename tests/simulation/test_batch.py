@@ -163,6 +163,7 @@ def test_the_prescribed_runner_and_the_fit_stop_at_the_substep_limit(runner, mon
     counts[500] = DEFAULT_MAX_SUBSTEPS + 1
     params = np.array([runner.setup.damper.to_array()])
     forces = np.zeros((1, t.size))
+    no_trajectories = np.zeros((1, 0, 3))
     fit_kernels.run_batch(stiff.kind, params, np.zeros((1, 1, 3)), np.array([0, t.size]), t, x, v,
-                          np.zeros(t.size), counts, forces, DEFAULT_MAX_SUBSTEPS)
+                          np.zeros(t.size), counts, forces, no_trajectories, DEFAULT_MAX_SUBSTEPS)
     assert np.all(np.isfinite(forces[0, :501])) and np.all(np.isnan(forces[0, 501:]))
