@@ -450,7 +450,7 @@ class GeneralizedParameters(_BoucWenFamily):
 @dataclasses.dataclass(frozen=True)
 class BilinearParameters(_Parameters):
     """An elastic–perfectly-plastic spring: ``f = α z`` with ``z`` the elastic part of the
-    displacement ``x``, bounded by ``±z_max``:
+    displacement ``x``, bounded by ``±z_max``::
 
         ż = ẋ   while |z| < z_max, or the motion takes |z| back (z ẋ < 0);   ż = 0 otherwise.
 
