@@ -141,7 +141,7 @@ def test_an_mr_damper_on_matrices_runs_as_on_the_shear_building(tmp_path):
 
 @pytest.mark.parametrize(("edit", "field"), [
     ('between = [{floor}, 0]', "device[1].between"),
-    ('type = "actuator"', "device[1].type"),
+    ('type = "tuned-mass"', "device[1].type"),
     ('coefficient = -1.0', "device[1].coefficient"),
 ])
 def test_bad_device_keys_name_the_key(frame_files, edit, field):
@@ -279,3 +279,54 @@ def test_a_bad_structure_config_is_one_line_and_exit_2(tmp_path):
     completed = subprocess.run([str(COMMAND), "simulate", str(config)], capture_output=True, text=True)
     assert completed.returncode == 2
     assert completed.stderr.count("\n") == 1 and "structure.drifts.d1" in completed.stderr
+
+
+def _actuated(tmp_path, r: float, strategies='["none", "active"]') -> Path:
+    config = tmp_path / f"actuated-{r:g}.toml"
+    config.write_text(_three_named_dofs() + f"""
+d1 = [1, 0]
+[criteria]
+story_heights = [0.3]
+[excitation]
+record = "el-centro"
+time_scale = 5.0
+[[device]]
+type = "actuator"
+name = "brace"
+between = [1, 0]
+[control]
+strategies = {strategies}
+measurements = ["a_1", "a_2", "a_3"]
+weights = {{ a_3 = 1.0 }}
+r = {r}
+""")
+    return config
+
+
+def test_an_actuator_driven_by_lqg_reduces_the_response_more_as_its_force_costs_less(tmp_path):
+    """An ideal actuator under the first story, H2/LQG from the three floor accelerations: idle under
+    "none" (the bare structure's response), and under "active" less drift the cheaper its force
+    (r), with the criteria counting it and its controller's inputs (three accelerations, the force)."""
+    runs = {r: workflow.run(*workflow.load(_actuated(tmp_path, r))[:2]).data for r in (1e-1, 1e-3)}
+    alone = tmp_path / "alone.toml"
+    alone.write_text(_actuated(tmp_path, 1.0).read_text().replace('type = "actuator"\nname = "brace"\n'
+                                                                  'between = [1, 0]\n', "").replace("[[device]]\n", "")
+                     .replace('strategies = ["none", "active"]', 'strategies = ["none"]'))
+    bare = workflow.run(*workflow.load(alone)[:2]).data["cases"]["none"]["peaks"]["x_3"]
+    assert runs[1e-1]["cases"]["none"]["peaks"]["x_3"] == pytest.approx(bare, rel=1e-9)
+    strong, light = runs[1e-3]["criteria"]["active"], runs[1e-1]["criteria"]["active"]
+    assert strong["peak_drift"] < light["peak_drift"] < 1.0
+    assert strong["peak_force"] > light["peak_force"] > 0.0
+    assert (strong["devices"], strong["sensors"]) == (1.0, 4.0)
+    assert runs[1e-3]["cases"]["active"]["peaks"]["f_brace"] > 0.0
+
+
+def test_active_needs_an_actuator_and_its_control_weight(tmp_path):
+    text = _actuated(tmp_path, 1.0).read_text()
+    for old, new, field in (('type = "actuator"', 'type = "viscous"\ncoefficient = 1.0', "control.strategies"),
+                            ("r = 1.0\n", "", "control.r")):
+        config = tmp_path / "bad.toml"
+        config.write_text(text.replace(old, new))
+        with pytest.raises(InputError) as error:
+            workflow.load(config)
+        assert error.value.field == field

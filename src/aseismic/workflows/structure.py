@@ -77,8 +77,9 @@ from aseismic.workflows.sections import DEFAULT_OUTPUT, CriteriaSettings, criter
 
 PASSIVE = ("none", "passive-off", "passive-on")
 CONTROLLED = ("clipped-optimal", "lyapunov", "maximum-energy", "bang-bang", "modulated-friction")
-STRATEGIES = PASSIVE + CONTROLLED
-DEVICE_TYPES = ("viscous", "mr-damper")
+ACTIVE = "active"  # the actuators driven by an H2/LQG controller, the MR dampers at 0 V
+STRATEGIES = (*PASSIVE, *CONTROLLED, ACTIVE)
+DEVICE_TYPES = ("viscous", "mr-damper", "actuator")
 STRUCTURE_KEYS = {"ground_dofs", "ground_influence", "dofs", "drifts", "rayleigh", "modal", "modes"}
 
 
@@ -104,6 +105,16 @@ class MrDevice:
     count: int
     voltage: float
     v_max: float
+
+
+@dataclass(frozen=True)
+class ActuatorEntry:
+    """An ``actuator`` entry: ``count`` identical ideal force actuators between two DOFs, each
+    exerting the force (N) its controller demands; idle (no force) but under ``"active"``."""
+
+    name: str
+    between: tuple
+    count: int
 
 
 @dataclass(frozen=True)
@@ -152,6 +163,7 @@ class StructureSetup:
     viscous_count: int = 0
     stories: tuple[YieldingStory, ...] = ()
     design_structure: LinearStructure | None = None
+    actuators: tuple[ActuatorEntry, ...] = ()
 
 
 def _matrix(section: Section, key: str, base: Path, required: bool = True):
@@ -220,12 +232,12 @@ def _within(exc: InputError, prefix: str) -> InputError:
     return exc if (exc.field or "").startswith(prefix) else exc.within(prefix)
 
 
-def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice], int]:
-    """The viscous dampers (name → (between, total coefficient)), the MR damper entries, and the
-    number of viscous dampers (their counts summed)."""
+def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice], list[ActuatorEntry], int]:
+    """The viscous dampers (name → (between, total coefficient)), the MR damper entries, the
+    actuator entries, and the number of viscous dampers (their counts summed)."""
     if isinstance(entries, dict):
         entries = [entries]
-    viscous, dampers, viscous_count = {}, [], 0
+    viscous, dampers, actuators, viscous_count = {}, [], [], 0
     for number, entry in enumerate(entries or [], start=1):
         section = Section(entry, f"device[{number}]")
         kind = section.typed("type", str, required=True)
@@ -238,18 +250,20 @@ def _devices(entries, structure: LinearStructure) -> tuple[dict, list[MrDevice],
         if count < 1:
             raise InputError(f"must be >= 1, got {count}", field=section.field("count"))
         name = section.typed("name", str, f"device{number}")
-        if name in viscous or name in {damper.name for damper in dampers}:
+        if name in viscous or name in {entry.name for entry in [*dampers, *actuators]}:
             raise InputError(f"names another device too: {name!r}", field=section.field("name"))
         if kind == "viscous":
             coefficient = non_negative(section.number("coefficient", required=True), section.field("coefficient"))
             viscous[name] = (between, count * coefficient)
             viscous_count += count
+        elif kind == "actuator":
+            actuators.append(ActuatorEntry(name, between, count))
         else:
             model = damper_model(section)
             dampers.append(MrDevice(name, model, between, count, section.number("voltage", 0.0),
                                     section.number("v_max", 2.25)))
         section.done()
-    return viscous, dampers, viscous_count
+    return viscous, dampers, actuators, viscous_count
 
 
 STORY_TYPES = {"bouc-wen": (BoucWenStory, ("n", "beta_share")), "bilinear": (BilinearStory, ())}
@@ -316,7 +330,7 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     structure, modes = _structure(root.section("structure"), base)
     bare = structure
     motion = excitation(root.section("excitation"), base)
-    viscous, dampers, viscous_count = _devices(root.get("device", []), structure)
+    viscous, dampers, actuators, viscous_count = _devices(root.get("device", []), structure)
     structure = structure.with_viscous_dampers(viscous)
     stories = _stories(root.get("story", []), structure)
     elastic, structure = structure, _yielding(structure, stories)
@@ -327,7 +341,7 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
         raise exc.within("structure") from None
     control = root.section("control", required=False)
     strategies = control.names("strategies", ["none"], choices=STRATEGIES)
-    settings = _control_settings(control, structure, strategies, dampers)
+    settings = _control_settings(control, structure, strategies, dampers, actuators)
     control.done()
     criteria = criteria_settings(root.section("criteria", required=False), len(structure.drifts),
                                  G * structure.ground_mass[GROUND_ACCELERATION], "named drift ([structure.drifts])")
@@ -336,21 +350,26 @@ def load(table: dict, base: Path) -> tuple[StructureSetup, list[str], Path]:
     output.done()
     root.done()
     setup = StructureSetup(structure, nonlinear, tuple(dampers), motion, tuple(strategies), settings, bare,
-                           criteria, viscous_count, tuple(stories), design)
+                           criteria, viscous_count, tuple(stories), design, tuple(actuators))
     return setup, list(strategies), directory
 
 
-def _control_settings(control: Section, structure: LinearStructure, strategies, dampers) -> ControlSettings:
+def _control_settings(control: Section, structure: LinearStructure, strategies, dampers,
+                      actuators) -> ControlSettings:
     controlled = [name for name in strategies if name in CONTROLLED]
     if controlled and not dampers:
         raise InputError(f"{controlled} need at least one mr-damper [[device]]", field=control.field("strategies"))
+    if ACTIVE in strategies and not actuators:
+        raise InputError(f"{ACTIVE!r} needs at least one actuator [[device]]", field=control.field("strategies"))
+    controlled += [ACTIVE] if ACTIVE in strategies else []
     dofs = list(structure.dofs)
     measurements = control.names("measurements", [f"a_{name}" for name in dofs])
     weights = control.table_of_numbers("weights", {f"a_{dofs[-1]}": 1.0} if dofs else None)
     r = control.number("r")
-    if "clipped-optimal" in strategies and r is None:
-        raise InputError("is required for clipped-optimal: the LQG control weight (its scale is the structure's)",
-                         field=control.field("r"))
+    for strategy in ("clipped-optimal", ACTIVE):
+        if strategy in strategies and r is None:
+            raise InputError(f"is required for {strategy}: the LQG control weight (its scale is the structure's)",
+                             field=control.field("r"))
     friction_gain = control.number("friction_gain")
     if "modulated-friction" in strategies and friction_gain is None:
         raise InputError("is required for modulated-friction: g_n, the friction force per metre of the last excursion "
@@ -406,19 +425,35 @@ def _demand_system(setup: StructureSetup, plant, forces: list[str], strategy: st
 def _run_one(setup: StructureSetup, strategy: str):
     """The response under ``strategy`` and its controller (None for a passive one). The
     controllers are designed on the elastic structure (the yielding stories' initial stiffness)."""
-    if not setup.dampers and not setup.stories:
+    if not setup.dampers and not setup.stories and not setup.actuators:
         return modal_response(setup.structure.state_space(), setup.excitation), None
     dampers = {f"f_{damper.name}": damper.between for damper in setup.dampers}
     stories = {f"f_{entry.name}": entry.between for entry in setup.stories}
-    counts = {f"f_{damper.name}": damper.count for damper in setup.dampers}
-    plant = _in_parallel(setup.nonlinear_structure.state_space({**dampers, **stories}), counts)
-    design_plant = _in_parallel(setup.design_structure.state_space(dampers), counts)
-    laws, controller = _laws(setup, design_plant, list(dampers), strategy)
+    actuators = {f"f_{entry.name}": entry.between for entry in setup.actuators}
+    counts = {f"f_{entry.name}": entry.count for entry in [*setup.dampers, *setup.actuators]}
+    plant = _in_parallel(setup.nonlinear_structure.state_space({**dampers, **stories, **actuators}), counts)
+    design_plant = _in_parallel(setup.design_structure.state_space({**dampers, **actuators}), counts)
+    if strategy == ACTIVE:
+        laws = [ConstantVoltage(0.0)] * len(dampers)
+        controller, direct = _active(setup, design_plant, list(actuators))
+    else:
+        (laws, controller), direct = _laws(setup, design_plant, list(dampers), strategy), {}
     models = [damper.model for damper in setup.dampers] + [entry.story.model() for entry in setup.stories]
     laws = laws + [ConstantVoltage(0.0)] * len(setup.stories)
     devices = [PlacedDevice(model, force_input=force, displacement=f"stroke_{force}", velocity=f"stroke_{force}_dot",
                             law=law) for model, force, law in zip(models, [*dampers, *stories], laws)]
-    return simulate(plant, setup.excitation, devices=devices, controller=controller), controller
+    return simulate(plant, setup.excitation, devices=devices, controller=controller, direct=direct), controller
+
+
+def _active(setup: StructureSetup, plant, forces: list[str]):
+    """The H2/LQG controller driving the actuators (one control input per ``actuator`` entry, from
+    ``[control]``'s measurements, weights and r) and its demand of each actuator force."""
+    settings = setup.control
+    design = lqg_controller(plant, measurements=list(settings.measurements), control=forces,
+                            disturbance=GROUND_ACCELERATION, weights=settings.weights, control_weight=settings.r,
+                            noise_ratio=settings.noise_ratio)
+    controller = DigitalController(design.controller, fs=settings.sample_rate, method="zoh")
+    return controller, dict(zip(forces, design.controller.output_labels))
 
 
 def _in_parallel(plant, counts: dict[str, int]):
@@ -526,15 +561,17 @@ def _loops(setup: StructureSetup, responses: dict) -> dict[str, FigureSpec]:
 def _strokes(setup: StructureSetup) -> dict[str, str]:
     """Each device's force channel → its stroke channel."""
     strokes = {f"f_{name}": f"stroke_{name}" for name in setup.structure.viscous_dampers}
-    strokes.update({f"f_{damper.name}": f"stroke_f_{damper.name}" for damper in setup.dampers})
+    strokes.update({f"f_{entry.name}": f"stroke_f_{entry.name}" for entry in [*setup.dampers, *setup.actuators]})
     return strokes
 
 
 def _history(setup: StructureSetup, response, strokes: dict[str, str]) -> ResponseHistory | None:
-    """The run's responses as the benchmark criteria read them (None without ``[criteria]``)."""
+    """The run's responses as the benchmark criteria read them (None without ``[criteria]``); an
+    idle actuator (no force channel: the run did not drive it) is left out of the devices' rows."""
     if setup.criteria is None:
         return None
     dofs = list(setup.structure.dofs)
+    strokes = {force: stroke for force, stroke in strokes.items() if force in response.channels}
 
     def rows(names):
         return np.array([response[name] for name in names]).reshape(len(names), len(response.time))
@@ -550,7 +587,7 @@ def _history(setup: StructureSetup, response, strokes: dict[str, str]) -> Respon
 
 
 def _criteria(setup: StructureSetup, history, uncontrolled, controller) -> dict[str, float]:
-    devices = setup.viscous_count + sum(damper.count for damper in setup.dampers)
+    devices = setup.viscous_count + sum(entry.count for entry in [*setup.dampers, *setup.actuators])
     sensors = 0 if controller is None else len(controller.inputs)
     states = 0 if controller is None else controller.A.shape[0]
     return evaluation_criteria([history], [uncontrolled], story_heights=setup.criteria.story_heights,
