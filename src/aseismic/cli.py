@@ -157,6 +157,7 @@ def _write_rig(rig, path: Path) -> None:
 
 
 def _experiment(args) -> None:
+    from aseismic.lab.damper_rig import DamperRig
     from aseismic.lab.experiment import progress_steps
     from aseismic.lab.rig import Rig
     from aseismic.lab.semiactive_experiment import SemiactiveSpec
@@ -165,8 +166,8 @@ def _experiment(args) -> None:
 
     setup = workflow.load(args.config)
     if args.write_rig is not None:
-        if not isinstance(setup.spec.rig, Rig):
-            raise InputError("the config has no rig file to write: it runs on a laboratory's records or a damper rig",
+        if not isinstance(setup.spec.rig, (Rig, DamperRig)):
+            raise InputError("the config has no rig file to write: it runs on a laboratory's records",
                              field="--write-rig")
         _write_rig(setup.spec.rig, args.write_rig)
         return

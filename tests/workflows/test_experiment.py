@@ -14,6 +14,9 @@ from aseismic.cli import main
 from aseismic.dissertation.chapter_5 import experiment as chapter_5
 from aseismic.errors import InputError
 from aseismic.io import read_drive
+from aseismic.lab.damper_rig import DamperRig
+from aseismic.lab.presets import notre_dame_damper
+from aseismic.lab.rig_file import read_rig, write_rig
 from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
 
@@ -384,6 +387,35 @@ def test_the_chapter_9_example_is_the_studys_procedure():
     assert spec.exponent_target == ("x3", pytest.approx(tables.UNCONTROLLED_X3, rel=1e-15),
                                     pytest.approx(tables.RANDOM["9.5"] * 9.80665, rel=1e-15))
     assert spec.random_levels == pytest.approx([level * 9.80665 for level in tables.RANDOM.values()])
+
+
+def test_the_chapter_9_rig_is_written_as_a_file_that_the_config_runs_on(tmp_path, capsys):
+    """``--write-rig`` on the chapter 9 config writes its damper rig (rig, damper, driver); a config
+    naming that file (``[rig] file``) loads the same procedure on the same rig."""
+    main(["experiment", str(CH9_EXAMPLE), "--write-rig", str(tmp_path / "damper-rig.toml")])
+    assert capsys.readouterr().err.startswith("wrote ")
+    written = read_rig(tmp_path / "damper-rig.toml")
+    assert written == notre_dame_damper() and isinstance(written, DamperRig)
+    config = tmp_path / "on-file.toml"
+    config.write_text(CH9_EXAMPLE.read_text().replace('preset = "notre-dame-damper"', 'file = "damper-rig.toml"'))
+    assert workflow.load(config).spec.rig == notre_dame_damper()
+    assert workflow.load(config).spec.designs == workflow.load(CH9_EXAMPLE).spec.designs
+
+
+@pytest.mark.parametrize("old, new, field", [
+    ("k1 = ", "k_one = ", "rig.damper.k_one"),
+    ("resistance = 4.0", "resistance = -4.0", "rig.driver.resistance"),
+    ("v_max = 2.25\n", "", "rig.v_max"),
+    ("masses = [", "masses = [-1.0, ", "rig.rig.frame.masses"),
+])
+def test_a_bad_damper_rig_file_names_the_key(tmp_path, old, new, field):
+    path = write_rig(tmp_path / "damper-rig.toml", notre_dame_damper())
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(InputError) as error:
+        read_rig(path)
+    assert error.value.field.startswith(field), error.value.field
 
 
 def test_a_short_chapter_9_experiment_writes_its_tables_and_controllers(tmp_path):

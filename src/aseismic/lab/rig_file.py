@@ -21,6 +21,16 @@ it (``rig.frame.masses``). A rig has as many floors as ``frame.masses`` holds (i
 ``sensor_shape`` one number per floor, its sensors ``a1``…``an``) and one actuator: several
 (``[[actuator]]``) are an error naming ``rig.actuator``.
 
+A damper rig (:class:`~aseismic.lab.damper_rig.DamperRig`: the frame with an MR damper in place
+of the bracing) is the same file with the rig under ``[rig]`` and the damper beside it::
+
+    name = "notre-dame-damper"
+    v_max = 2.25               # V, the largest command
+    [damper]                   # the generalized model's parameters (aseismic.devices)
+    [driver]                   # the current driver: resistance, inductance, loop_gain, max_current
+    [rig]                      # the rig as above, its parts as [rig.frame], [rig.sensors.a1], …
+    name = "notre-dame-damper-frame"
+
 >>> import pathlib, tempfile
 >>> from aseismic.lab.presets import notre_dame_bracing
 >>> path = write_rig(pathlib.Path(tempfile.mkdtemp()) / "rig.toml", notre_dame_bracing())
@@ -38,7 +48,9 @@ import typing
 from pathlib import Path
 
 from aseismic.atomic import write_text
+from aseismic.devices.models import GeneralizedParameters
 from aseismic.errors import InputError, InputTypeError
+from aseismic.lab.damper_rig import CurrentDriver, DamperRig
 from aseismic.lab.rig import Rig, Sensor
 
 __all__ = ["read_rig", "rig_from_table", "rig_to_toml", "write_rig"]
@@ -46,13 +58,14 @@ __all__ = ["read_rig", "rig_from_table", "rig_to_toml", "write_rig"]
 MAX_RIG_BYTES = 1 << 20
 
 
-def rig_to_toml(rig: Rig) -> str:
+def rig_to_toml(rig: Rig | DamperRig) -> str:
     """``rig`` as TOML text (see the module docstring).
 
     Parameters
     ----------
-    rig : Rig
-        Any rig (a preset, or one changed with :func:`~aseismic.lab.presets.with_parameters`).
+    rig : Rig or DamperRig
+        Any rig (a preset, or one changed with :func:`~aseismic.lab.presets.with_parameters`), or
+        a damper rig.
 
     Returns
     -------
@@ -61,19 +74,32 @@ def rig_to_toml(rig: Rig) -> str:
     Raises
     ------
     InputError
-        On ``rig`` for something that is not a Rig.
+        On ``rig`` for something that is neither.
     """
+    if isinstance(rig, DamperRig):
+        lines = [f"# the damper rig {rig.name!r}: every parameter in SI (aseismic.lab.damper_rig)",
+                 f"name = {json.dumps(rig.name)}", f"v_max = {_value(rig.v_max)}",
+                 "", "[damper]", *_assignments(rig.damper), "", "[driver]", *_assignments(rig.driver),
+                 "", "[rig]", f"name = {json.dumps(rig.rig.name)}", *_part_lines(rig.rig, "rig.")]
+        return "\n".join(lines) + "\n"
     if not isinstance(rig, Rig):
-        raise InputTypeError(f"must be a Rig, got {type(rig).__name__}", field="rig")
-    lines = [f"# the rig {rig.name!r}: every parameter in SI (aseismic.lab.rig)", f"name = {json.dumps(rig.name)}"]
+        raise InputTypeError(f"must be a Rig or a DamperRig, got {type(rig).__name__}", field="rig")
+    lines = [f"# the rig {rig.name!r}: every parameter in SI (aseismic.lab.rig)", f"name = {json.dumps(rig.name)}",
+             *_part_lines(rig, "")]
+    return "\n".join(lines) + "\n"
+
+
+def _part_lines(rig: Rig, prefix: str) -> list[str]:
+    """Each part of ``rig`` as a table, its name prefixed by ``prefix``."""
+    lines = []
     for field in dataclasses.fields(rig):
         value = getattr(rig, field.name)
         if field.name == "sensors":
             for channel, sensor in value.items():
-                lines += ["", f"[sensors.{channel}]", *_assignments(sensor)]
+                lines += ["", f"[{prefix}sensors.{channel}]", *_assignments(sensor)]
         elif dataclasses.is_dataclass(value):
-            lines += ["", f"[{field.name}]", *_assignments(value)]
-    return "\n".join(lines) + "\n"
+            lines += ["", f"[{prefix}{field.name}]", *_assignments(value)]
+    return lines
 
 
 def _assignments(part) -> list[str]:
@@ -88,8 +114,9 @@ def _value(value) -> str:
     return repr(float(value))
 
 
-def write_rig(path, rig: Rig) -> Path:
-    """Write ``rig`` as TOML to ``path`` (atomically); :func:`read_rig` reads it back equal.
+def write_rig(path, rig: Rig | DamperRig) -> Path:
+    """Write ``rig`` (a Rig or a DamperRig) as TOML to ``path`` (atomically); :func:`read_rig`
+    reads it back equal.
 
     Returns
     -------
@@ -98,13 +125,13 @@ def write_rig(path, rig: Rig) -> Path:
     Raises
     ------
     InputError
-        On ``rig`` for something that is not a Rig, on ``path`` for an unwritable path.
+        On ``rig`` for something that is neither, on ``path`` for an unwritable path.
     """
     return write_text(Path(path), rig_to_toml(rig), "path")
 
 
-def read_rig(path, field: str = "rig") -> Rig:
-    """The rig a TOML file describes (at most 1 MiB).
+def read_rig(path, field: str = "rig") -> Rig | DamperRig:
+    """The rig or damper rig a TOML file describes (at most 1 MiB).
 
     Parameters
     ----------
@@ -115,7 +142,8 @@ def read_rig(path, field: str = "rig") -> Rig:
 
     Returns
     -------
-    Rig
+    Rig or DamperRig
+        A damper rig where the file has a ``[damper]`` table.
 
     Raises
     ------
@@ -138,12 +166,14 @@ def read_rig(path, field: str = "rig") -> Rig:
         raise InputError(f"{exc.message} (in {path})", field=exc.field) from None
 
 
-def rig_from_table(table: dict, field: str = "rig") -> Rig:
+def rig_from_table(table: dict, field: str = "rig") -> Rig | DamperRig:
     """The rig of a TOML table (see the module docstring), each part built and validated by its
-    class; errors name the key under ``field``."""
-    hints = typing.get_type_hints(Rig)
+    class, or the damper rig of a table with a ``[damper]``; errors name the key under ``field``."""
     if not isinstance(table, dict):
         raise InputTypeError("must be a table", field=field)
+    if "damper" in table:
+        return _damper_rig(table, field)
+    hints = typing.get_type_hints(Rig)
     _known(table, [f.name for f in dataclasses.fields(Rig)], field)
     values = {}
     for part in dataclasses.fields(Rig):
@@ -171,6 +201,24 @@ def rig_from_table(table: dict, field: str = "rig") -> Rig:
     except InputError as exc:  # the rig's own fields are rig.<part> or <part>.<key>
         name = exc.field or ""
         raise exc.with_field(field + name[3:] if name.startswith("rig.") else f"{field}.{name}") from None
+
+
+def _damper_rig(table: dict, field: str) -> DamperRig:
+    _known(table, ["name", "v_max", "damper", "driver", "rig"], field)
+    for key in ("name", "v_max", "driver", "rig"):
+        if key not in table:
+            raise InputError("is required", field=f"{field}.{key}")
+    if not isinstance(table["name"], str):
+        raise InputTypeError(f"must be a string, got {table['name']!r}", field=f"{field}.name")
+    if not isinstance(table["rig"], dict) or "damper" in table["rig"]:
+        raise InputError("must be the frame's rig table ([rig], [rig.frame], …)", field=f"{field}.rig")
+    try:
+        return DamperRig(table["name"], rig_from_table(table["rig"], f"{field}.rig"),
+                         _part(GeneralizedParameters, table["damper"], f"{field}.damper"),
+                         _part(CurrentDriver, table["driver"], f"{field}.driver"),
+                         _converted(table["v_max"], f"{field}.v_max"))
+    except InputError as exc:
+        raise exc if (exc.field or "").startswith(field) else exc.with_field(f"{field}.{exc.field}") from None
 
 
 def _class(hint):

@@ -31,6 +31,7 @@ from aseismic import _validate
 from aseismic._validate import integer_in, non_negative, positive
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
+from aseismic.lab.damper_rig import DamperRig
 from aseismic.lab.experiment import (
     BroadbandTest,
     DesignSpec,
@@ -89,8 +90,9 @@ class ExperimentSetup:
 def load(path) -> ExperimentSetup:
     """The experiment a config file describes (errors name the offending key)."""
     root = Section(read_toml(Path(path)), "")
-    if isinstance(root.table.get("rig"), dict) and root.table["rig"].get("preset") in DAMPER_PRESETS:
-        return _semiactive(root, Path(path))
+    damper_rig = _damper_rig(root.table.get("rig"), Path(path).parent)
+    if damper_rig is not None:
+        return _semiactive(root, Path(path), damper_rig)
     if ("rig" in root.table) == ("records" in root.table):
         raise InputError("give one of [rig] (a rig to run on) and [records] (a laboratory's records)", field="rig")
     records, kind = None, None
@@ -139,12 +141,27 @@ def load(path) -> ExperimentSetup:
     return ExperimentSetup(spec, directory, drives, records)
 
 
-def _semiactive(root: Section, path: Path) -> ExperimentSetup:
-    """A damper rig's config (``examples/experiment/chapter-9.toml``): ``[rig] preset``,
-    ``[identification]`` (the damper's force as the second input), ``[dsp]``, ``[earthquake]``,
-    ``[random]``, ``[[design]]`` and ``[output]``."""
+def _damper_rig(table, base: Path) -> DamperRig | None:
+    """The damper rig a ``[rig]`` table names (a ``preset`` of ``DAMPER_PRESETS``, or a ``file``
+    holding a damper rig), None for any other rig."""
+    if not isinstance(table, dict):
+        return None
+    if table.get("preset") in DAMPER_PRESETS:
+        return DAMPER_PRESETS[table["preset"]]()
+    file = table.get("file")
+    if not isinstance(file, str):
+        return None
+    rig = read_rig(Path(file) if Path(file).is_absolute() else base / file, "rig.file")
+    return rig if isinstance(rig, DamperRig) else None
+
+
+def _semiactive(root: Section, path: Path, rig: DamperRig) -> ExperimentSetup:
+    """A damper rig's config (``examples/experiment/chapter-9.toml``): ``[rig] preset`` or
+    ``file``, ``[identification]`` (the damper's force as the second input), ``[dsp]``,
+    ``[earthquake]``, ``[random]``, ``[[design]]`` and ``[output]``."""
     rig_section = root.section("rig")
-    rig = DAMPER_PRESETS[rig_section.typed("preset", str)]()
+    rig_section.typed("preset", str)
+    rig_section.typed("file", str)
     rig_section.done()
     plan = _identification(root.section("identification", required=False), force_column=True)
     dsp = root.section("dsp", required=False)
