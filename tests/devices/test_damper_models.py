@@ -101,6 +101,21 @@ def test_from_dict_rejects_unknown_and_missing_keys():
         BinghamParameters.from_dict([1, 2, 3])
 
 
+def test_the_elastic_plastic_spring_follows_the_motion_until_it_yields():
+    """The bilinear spring's rate (the reference path's): ż = ẋ inside ±z_max or unloading, 0 when
+    loading beyond; its force α z; one exact clipped step in the kernels' advance."""
+    spring = BilinearParameters(**GOOD[BilinearParameters])
+    p, dq = spring.to_array(), np.zeros(1)
+    for z, v, rate in ((0.0, 0.2, 0.2), (spring.z_max, 0.2, 0.0), (spring.z_max, -0.2, -0.2),
+                       (-spring.z_max, -0.2, 0.0), (-spring.z_max, 0.2, 0.2)):
+        _kernels.derivatives(spring.kind, p, np.array([z]), 0.0, v, 0.0, dq)
+        assert dq[0] == rate, (z, v)
+    assert _kernels.force(spring.kind, p, np.array([1e-3]), 0.5, 9.0, 0.0) == pytest.approx(spring.alpha * 1e-3)
+    q = np.array([1e-3])
+    _kernels.advance(spring.kind, p, q, 0.0, 0.0, 2e-3, 0.0, 0.0, 1e-3, np.zeros(5))
+    assert q[0] == spring.z_max  # 1 mm + 2 mm, clipped at 1.5 mm
+
+
 def test_models_are_frozen_and_values_are_floats():
     model = BoucWenParameters(**{**GOOD[BoucWenParameters], "n": 2})
     assert isinstance(model.n, float)

@@ -6,6 +6,7 @@ shared data beside it, the generalized MR damper model's fit to the measured tes
 
 from __future__ import annotations
 
+import functools
 import statistics
 import time
 from collections.abc import Callable
@@ -27,16 +28,14 @@ def _identify_device_cases() -> dict[str, Callable[[], object]]:
     data = RANRAN_CONFIG.parents[3] / "shared" / "data" / "mr-damper" / "ranran_50.csv"
     if not (RANRAN_CONFIG.is_file() and data.is_file()):
         return {}
-    fit = []
 
-    def fit_ranran():
+    @functools.cache
+    def fitter():
         from aseismic.workflows.identify_device import fit_case
 
-        if not fit:
-            fit.append(fit_case(RANRAN_CONFIG))
-        return fit[0]()
+        return fit_case(RANRAN_CONFIG)
 
-    return {"identify-device/ranran-generalized": fit_ranran}
+    return {"identify-device/ranran-generalized": lambda: fitter()()}
 
 
 def cases() -> dict[str, Callable[[], object]]:
