@@ -8,6 +8,7 @@ import pytest
 from aseismic.design import CRITERIA, ResponseHistory, evaluation_criteria
 from aseismic.errors import InputError
 from aseismic.simulation.strategies import StrategyRunner
+from aseismic.units import G
 from aseismic.workflows import ensemble as workflow
 from tests.workflows.test_ensemble import STUDY
 
@@ -69,7 +70,8 @@ def test_ensemble_criteria_are_those_of_the_single_runs(tmp_path):
         else:
             response = runner.clipped_optimal().response
         histories.setdefault(spec.strategy, []).append(_history(setup, response, spec.strategy != "none"))
-    weight = 9.80665 * 3 * 98.3
+    weight = G * float(ensemble.setup.building.mass.sum())  # the default: g times the building's mass
+    # the clipped-optimal controller reads a1-a3, d1 and the damper force; it has the plant's 6 states
     for strategy, counts in (("passive-on", dict(devices=1)),
                              ("clipped-optimal", dict(devices=1, sensors=5, controller_states=6))):
         expected = evaluation_criteria(histories[strategy], histories["none"], story_heights=HEIGHTS,
