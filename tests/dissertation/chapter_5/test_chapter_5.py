@@ -18,6 +18,7 @@ import json
 
 import pytest
 
+from aseismic.dissertation.acceptance import reduction_band, unjudged_cells
 from aseismic.dissertation.chapter_5 import experiment as chapter_5_experiment
 from aseismic.dissertation.chapter_5 import tables as chapter_5
 from aseismic.dissertation.registry import reproducible
@@ -54,6 +55,18 @@ def test_tables_have_the_seeds_layout(result):
             (section, label) for section in ("Experimental", "Simulation") for label in chapter_5_rows()]
     assert table(result, "5.5").to_json()["columns"] == ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
     json.dumps(result.data)
+
+
+def test_every_seed_number_carries_a_stated_tolerance_but_the_suspect_cells(result):
+    """Issue 21: the tables judge what they print (the scheme of aseismic.dissertation.acceptance);
+    the two cells the seed's own trends put in doubt say so in their note instead."""
+    unjudged = {number: unjudged_cells(table(result, number)) for number in chapter_5.TABLES}
+    assert unjudged == {"5.2": [], "5.3": [("E", "f (lbf)"), ("E", "u_c (V)")], "5.4": [], "5.5": []}
+    assert "suspect" in row(result, "5.3", "E").note
+    a3 = column("a3")
+    design = row(result, "5.3", "A")
+    assert design.tolerances()[a3] == reduction_band(12.0, row(result, "5.3", "uncontrolled").seed[a3],
+                                                     design.seed[a3])
 
 
 def chapter_5_rows():

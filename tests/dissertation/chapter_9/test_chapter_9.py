@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 
 from aseismic.devices import preset
+from aseismic.dissertation.acceptance import reduction_band, unjudged_cells
 from aseismic.dissertation.chapter_9 import tables as chapter_9
 from aseismic.dissertation.registry import reproducible
 from aseismic.excitation import el_centro
@@ -113,6 +114,16 @@ def test_quoted_numbers_hold_their_measured_values(found, key):
         assert ours == pytest.approx(QUOTED[key], abs=1.5)
     else:
         assert ours == pytest.approx(QUOTED[key], rel=0.03)
+
+
+def test_every_seed_number_carries_a_stated_tolerance(result):
+    """Issue 21: the tables judge what they print (the scheme of aseismic.dissertation.acceptance)."""
+    for table in result.tables:
+        assert unjudged_cells(table) == []
+        x3 = next(row for row in table.rows if row.label == "x3 (cm)")
+        controlled = table.columns.index(A)
+        band = reduction_band(10.0, x3.seed[0], x3.seed[controlled])
+        assert x3.tolerances()[controlled] == band  # A's x3 judged by its reduction, on the seed's uncontrolled
 
 
 def test_tables_have_the_seeds_layout_with_the_printed_alternative_beside(result):

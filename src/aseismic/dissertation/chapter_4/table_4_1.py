@@ -119,9 +119,11 @@ def _table(runs: dict[str, RigRun], notes: dict[str, str]) -> Table:
 
 
 def _reduction_tolerances(label: str) -> list[float | None]:
-    """In points: ±10 on ẍa1–3; for the controlled x_p, "above 90 %" (within the seed's distance above 90)."""
+    """In points: ±10 on ẍa1–3; for the controlled x_p, "above 90 %" (within the seed's distance above 90);
+    the zeroed x_p, for which the acceptance states nothing, takes ẍa1–3's ±10 (the scheme of
+    :mod:`~aseismic.dissertation.acceptance`)."""
     seeds = SEED_REDUCTION[label]
-    x_p = seeds[0] - 90.0 if label == "Controlled" else None
+    x_p = seeds[0] - 90.0 if label == "Controlled" else POINTS
     return [x_p, POINTS, POINTS, POINTS, None]
 
 
@@ -129,7 +131,7 @@ def _reduction_note(label: str) -> str:
     if label == "Controlled":
         return "predicted; ẍa1–3 within ±10 points, x_p above 90 %"
     if label == "Zeroed-Control":
-        return "predicted; ẍa1–3 within ±10 points; x_p not stated"
+        return "predicted; ẍa1–3 within ±10 points; x_p too (the acceptance states none for it)"
     return "from the uncontrolled row; the seed has no such design"
 
 

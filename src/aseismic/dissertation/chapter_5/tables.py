@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aseismic.dissertation.acceptance import reduction_band
 from aseismic.dissertation.chapter_5 import experiment
 from aseismic.dissertation.chapter_5.seed import DAMPING, ROWS, SUSPECT
 from aseismic.dissertation.chapter_5.seed import TABLES as SEED
@@ -51,6 +52,12 @@ UNIT = {**dict.fromkeys(("a1", "a2", "a3", "x1", "x2", "x3", "d2", "d3", "x_a"),
 DAMPING_COLUMNS = ["Mode 1 (%)", "Mode 2 (%)", "Mode 3 (%)"]
 DESIGNS = ROWS[1:]
 CALIBRATED_UNCONTROLLED = ("a3", *PROFILE)
+REDUCED = CHANNELS[:9]
+"""The response columns whose reductions the acceptance judges (every one but x_a and u_c)."""
+REDUCTION_POINTS = {"5.2": 10.0, "5.3": 12.0, "5.4": 12.0}
+PREDICTED_PERCENT = 20.0
+DAMPING_POINTS = 3.0
+"""The acceptance's band for an uncontrolled peak, and for every predicted cell it names no band for."""
 DISCONNECTED = "E"  # the design whose channels the disconnected-sensor test zeroes in turn
 TITLES = {"5.2": "RMS Responses of Controlled System to Broadband Excitation (0–10 Hz)",
           "5.3": "Peak Responses of Controlled System for Quarter Scale El Centro Excitation",
@@ -220,11 +227,11 @@ def _response_table(number: str, runs: dict | None, statistic: str) -> Table:
     for label in ROWS:
         run = None if runs is None else runs.get(label)
         rows.append(Row(label, _values(run, statistic, label), SEED[(number, "Experimental")][label],
-                        section="Experimental", tolerance=_tolerance(number, label),
+                        section="Experimental", tolerance=_tolerance(number, "Experimental", label),
                         note=_note(number, label, runs)))
     for label in ROWS:
         rows.append(Row(label, [None] * len(CHANNELS), SEED[(number, "Simulation")][label], section="Simulation",
-                        note=_simulation_note(number, runs)))
+                        tolerance=_tolerance(number, "Simulation", label), note=_simulation_note(number, runs)))
     return Table(number, TITLES[number], COLUMNS, rows)
 
 
@@ -244,12 +251,31 @@ def _simulation_note(number: str, runs) -> str:
     return TAFT_NOT_RUN if runs is None else "not computed: the simulation halves are computed for Tables 5.2 and 5.3"
 
 
-def _tolerance(number: str, label: str) -> list[float | None] | None:
-    if number == "5.2" and label in DESIGNS:
-        return [None] * (len(CHANNELS) - 1) + [5.0]  # the authority, calibrated
-    if number == "5.2" and label == "uncontrolled":  # the test's level (ẍa3) and the building's shapes, calibrated
-        return [1.0 if name in CALIBRATED_UNCONTROLLED else None for name in CHANNELS]
-    return None
+def _tolerance(number: str, section: str, label: str) -> list[float | None]:
+    """Each column's stated tolerance for the row ``label`` of ``section`` (scheme of
+    :mod:`~aseismic.dissertation.acceptance`), from issue 10's acceptance: in Table 5.2's experimental
+    half the calibrated cells (the uncontrolled test's level and the building's shapes 1 %, each
+    design's u_c 5 %); the uncontrolled peaks within 20 %, taken for every uncontrolled cell; each
+    design's reduction of every response column within ±10 points in the broadband test and ±12 in
+    the earthquakes, read on the seed's uncontrolled value (the suspect cells none: their note); x_a
+    and u_c within 20 %, the widest the acceptance states. The simulation halves take the rules of
+    their experimental halves, but for the calibrations, which are the rig's."""
+    calibrated = number == "5.2" and section == "Experimental"
+    seed = SEED[(number, section)]
+    suspect = SUSPECT.get((number, section, label), ())
+    tolerances = []
+    for k, name in enumerate(CHANNELS):
+        if name in suspect:
+            tolerances.append(None)
+        elif label == "uncontrolled":
+            tolerances.append(1.0 if calibrated and name in CALIBRATED_UNCONTROLLED else PREDICTED_PERCENT)
+        elif name == "u" and calibrated:
+            tolerances.append(5.0)
+        elif name in REDUCED:
+            tolerances.append(reduction_band(REDUCTION_POINTS[number], seed["uncontrolled"][k], seed[label][k]))
+        else:
+            tolerances.append(PREDICTED_PERCENT)
+    return tolerances
 
 
 def _note(number: str, label: str, runs) -> str:
@@ -270,7 +296,9 @@ def _note(number: str, label: str, runs) -> str:
 
 
 def _damping_table(modes: dict) -> Table:
-    rows = [Row(label, [100.0 * z for _, z in modes[label]], DAMPING[label], note=(
+    """Each mode's damping in percent; every cell within ±3 points, the band the acceptance states for E's
+    first mode (the only one it states for a damping ratio)."""
+    rows = [Row(label, [100.0 * z for _, z in modes[label]], DAMPING[label], tolerance_points=DAMPING_POINTS, note=(
         "from the closed-loop transfer functions of the rig with the continuous controller (DSP delay left out)"
         if label != "uncontrolled" else "tendons in place, u = 0")) for label in ROWS if label in modes]
     return Table("5.5", TITLES["5.5"], DAMPING_COLUMNS, rows)

@@ -33,6 +33,8 @@ UNIT = {"a1": INCH, "a2": INCH, "a3": INCH, "x_a": INCH, "a_m": INCH, "u": 1.0}
 DESIGNS = ("Controller A", "Controller B")
 RULE_HZ = 35.0
 POINTS = {"6.2": 10.0, "6.3": 12.0}  # the acceptance of a reduction, ± percentage points
+PREDICTED_PERCENT = 20.0
+"""The acceptance's band for Table 6.3's uncontrolled peaks, and for every predicted cell it names no band for."""
 
 # The seed's tables (L1888–1893, L1987–1992), for comparison only.
 SEED = {
@@ -133,9 +135,12 @@ def _table(number: str, values: dict[str, list[float | None]], notes: dict[str, 
 
 
 def _uncontrolled_tolerance(number: str) -> list[float | None]:
+    """Issue 10's acceptance (scheme of :mod:`~aseismic.dissertation.acceptance`): Table 6.2's level ẍa3
+    calibrated (1 %); the other responses within 10 % (6.2) and 20 % (6.3); Table 6.3's ẍa3 is
+    calibrated to a value the seed does not print (its note), so it states none."""
     if number == "6.2":
         return [10.0, 10.0, 1.0, None, 10.0, None]
-    return [20.0, 20.0, None, None, None, None]
+    return [PREDICTED_PERCENT, PREDICTED_PERCENT, None, None, PREDICTED_PERCENT, None]
 
 
 def _uncontrolled_note(number: str) -> str:
@@ -147,15 +152,22 @@ def _uncontrolled_note(number: str) -> str:
 
 
 def _design_tolerance(number: str, label: str) -> list[float | None] | None:
-    if number == "6.2" and label in DESIGNS:
-        return [None, None, None, None, None, 5.0]
-    return None
+    """A design's ẍa1–3 are judged as their reductions (the next row, in points); x_a and ẍam within
+    20 %, the widest the acceptance states (B's x_a within 20 % of A's); u calibrated in Table 6.2
+    (5 %), 20 % in Table 6.3."""
+    if label not in DESIGNS:
+        return None
+    command = 5.0 if number == "6.2" else PREDICTED_PERCENT
+    return [None, None, None, PREDICTED_PERCENT, PREDICTED_PERCENT, command]
 
 
 def _design_note(number: str, label: str, note: str) -> str:
-    if number == "6.2" and label in DESIGNS:
-        return "u: the design's authority" + (f" — {note}" if note else "")
-    return "predicted; compared as reductions (next row)" if label in DESIGNS else ""
+    if label not in DESIGNS:
+        return ""
+    judged = "ẍa1–3 compared as reductions (next row); x_a, ẍam predicted"
+    if number == "6.2":
+        return f"u: the design's authority; {judged}" + (f" — {note}" if note else "")
+    return f"predicted; {judged}"
 
 
 def checks(result: ExperimentResult) -> dict:

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from aseismic import _validate
 from aseismic.devices.presets import preset as damper_preset
 from aseismic.digital import DigitalController
+from aseismic.dissertation.acceptance import reduction_band
 from aseismic.dissertation.chapter_9 import table_9_1
 from aseismic.dissertation.chapter_9.experiment import identification_plan
 from aseismic.dissertation.study import result_name, shared
@@ -82,6 +83,12 @@ RANDOM = {"9.5": 0.20, "9.6": 0.13, "9.7": 0.06}
 BAND = (0.0, 20.0)
 VALIDATION_S = 40.0
 """s of the integrated model's validation test (0.20 g rms, controller A; Figs. 9.10–9.11)."""
+REDUCED = ("x3", "d1", "d2", "d3")
+"""The rows whose reductions the acceptance judges: x3 and the largest drift (every story's drift, since
+which story drifts most can change between cases)."""
+REDUCTION_POINTS = 10.0
+PREDICTED_PERCENT = 25.0
+"""The acceptance's band for a passive peak, and for every predicted cell it names no band for."""
 UNCONTROLLED_X3 = 0.467 * CM  # Table 9.5, the one number the random tests' spectrum is calibrated to
 TITLES = {"9.3": "Peak Responses due to the 120% El Centro Earthquake",
           "9.4": "Peak Responses due to the 80% El Centro Earthquake",
@@ -326,20 +333,31 @@ def _table(found: Chapter9, number: str) -> Table:
     for i, (name, label) in enumerate(ROWS.items()):
         ours = [values(found, number, column)[i] for column in COLUMNS]
         printed = [seed[i][_seed_column(column)] for column in COLUMNS]
-        rows.append(Row(label, ours, printed, tolerance=_tolerance(number, name), note=_note(found, number, name)))
+        rows.append(Row(label, ours, printed, tolerance=_tolerance(number, name, printed),
+                        note=_note(found, number, name)))
     return Table(number, TITLES[number], COLUMNS, rows)
 
 
-def _tolerance(number: str, name: str) -> list[float | None] | None:
-    """Issue 11's acceptance where it states one: the uncontrolled El Centro peaks within 15 %, the
-    passive peaks of x3, the drifts and ẍa3 within 25 % (Tables 9.3-9.4), each design's peak force
-    at 120 % within 5 % (its calibration); the reductions' acceptance is in the checks."""
-    if number not in ("9.3", "9.4"):
-        return None
-    uncontrolled = 15.0 if name in ROWS and name not in ("x_d", "f") else None
-    passive = 25.0 if name in ("x3", "d1", "d2", "d3", "a3") else None
-    designs = 5.0 if number == "9.3" and name == "f" else None
-    return [uncontrolled, passive, passive, *[designs] * 4, passive, passive]
+def _tolerance(number: str, name: str, printed: list[float | None]) -> list[float | None]:
+    """Each column's stated tolerance for the row ``name`` (scheme of :mod:`~aseismic.dissertation.acceptance`),
+    from issue 11's acceptance: the uncontrolled peaks within 15 % (taken for the random tests' too;
+    Table 9.5's x3 is calibrated, 1 %); the passive peaks of x3, the drifts and ẍa3 within 25 %; the
+    controlled x3 and drift reductions within ±10 points (in the random tests every case's), read on
+    the seed's uncontrolled value (``printed[0]``); each design's peak force at 120 % within 5 % (its
+    calibration); every other predicted cell within 25 %, the widest the acceptance states."""
+    earthquake = number in EARTHQUAKES
+    tolerances = []
+    for column, seed in zip(COLUMNS, printed):
+        controlled = column.startswith("Clipped-opt.")
+        if column == "Uncontrolled":
+            tolerances.append(1.0 if (number, name) == ("9.5", "x3") else 15.0)
+        elif name in REDUCED and (controlled or not earthquake):
+            tolerances.append(reduction_band(REDUCTION_POINTS, printed[0], seed))
+        elif controlled and number == "9.3" and name == "f":
+            tolerances.append(5.0)
+        else:
+            tolerances.append(PREDICTED_PERCENT)
+    return tolerances
 
 
 def _note(found: Chapter9, number: str, name: str) -> str | None:
