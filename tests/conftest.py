@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 
+import aseismic.dissertation  # noqa: F401  (registers its presets, as its entry point does once installed)
+
 
 @pytest.fixture(scope="session", autouse=True)
 def compiled_kernels():
@@ -13,11 +15,11 @@ def compiled_kernels():
     its cache beside the sources, and a fresh checkout would otherwise have many subprocesses
     compile the same kernels (~10 s each) at once."""
     from aseismic.devices import preset, simulate_prescribed, sinusoid
+    from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     from aseismic.excitation import el_centro
     from aseismic.semiactive import ConstantVoltage
     from aseismic.simulation import PlacedDevice, simulate
     from aseismic.simulation.engine import simulate_many
-    from aseismic.structures import three_story_mr_benchmark
 
     plant = three_story_mr_benchmark().state_space({"f": 1})
     damper = preset("table-7.2").with_offset_removed()

@@ -16,7 +16,7 @@ LAYERS = [
     ["aseismic"],
     ["errors"],
     ["units", "signals", "measured", "_validate", "_blas", "_kernels", "provenance", "atomic", "linear_systems",
-     "results"],
+     "results", "presets"],
     ["io", "excitation", "structures", "devices"],
     ["actuators", "semiactive"],
     ["measure"],
@@ -133,15 +133,10 @@ def test_no_circle_between_packages():
     assert _cycle({u: {t for t in ts if t != "aseismic"} for u, ts in units.items()}) is None
 
 
-NUMBERED = re.compile(r"chapter_|table_\d|figure_\d|section_\d|seed_", re.IGNORECASE)
+# A chapter, a seed table, figure or section, the seed itself (``seed_…``, ``…_seed``, ``SEED_…``), or
+# one of its rigs (``nceer…``, ``notre_dame…``): names that belong in ``aseismic.dissertation``.
+NUMBERED = re.compile(r"chapter_\d|table_\d|figure_\d|section_\d|(^|_)seed(_|$)|nceer|notre_dame", re.IGNORECASE)
 DISSERTATION = ("aseismic.dissertation", "aseismic.cli")
-# The seed's DSP board, still named so where the files being rewritten for the one loop use it (the
-# laboratory's experiment builds its controllers on it); they move to the dissertation with that work.
-PENDING = {
-    "aseismic.digital": {"SEED_TOTAL_DELAY_S", "seed_converters", "seed_latency"},
-    "aseismic.digital.converters": {"SEED_TOTAL_DELAY_S", "seed_converters", "seed_latency"},
-    "aseismic.lab.experiment": {"seed_converters", "seed_latency"},
-}
 
 
 def _bound(target: ast.expr) -> set[str]:
@@ -176,11 +171,12 @@ def test_no_toolkit_module_is_named_for_the_dissertation():
 
 
 def test_no_toolkit_name_is_named_for_the_dissertation():
-    offending = {module: sorted(n for n in names - PENDING.get(module, set()) if NUMBERED.search(n))
-                 for module, names in TOOLKIT.items()}
+    offending = {module: sorted(n for n in names if NUMBERED.search(n)) for module, names in TOOLKIT.items()}
     assert not {m: n for m, n in offending.items() if n}
 
 
-def test_the_pending_names_are_still_there():
-    """A pending name that has moved comes off the list (it would hide one that came back)."""
-    assert {module: TOOLKIT.get(module, set()) & names for module, names in PENDING.items()} == PENDING
+def test_the_pattern_catches_what_it_names():
+    caught = ("chapter_5", "table_9_1", "figure_7_3", "section_7_4_tests", "seed_latency", "SEED_TOTAL_DELAY_S",
+              "has_seed", "nceer_tendon", "notre_dame_bracing")
+    assert all(NUMBERED.search(name) for name in caught)
+    assert not any(NUMBERED.search(name) for name in ("seeded", "PresetRegistry", "table", "DspBoard"))

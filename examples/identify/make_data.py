@@ -9,9 +9,9 @@ the true model (truth.h5), for comparison with what ``aseismic identify`` finds.
 import sys
 from pathlib import Path
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.io import write_model, write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.structures import three_story_mr_benchmark
 
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]
 

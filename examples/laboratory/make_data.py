@@ -14,10 +14,10 @@ and polarities of channels.toml; a folder index (index.csv); the analyzer's H1 e
 import sys
 from pathlib import Path
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.io import read_channel_map, write_frf_table, write_model, write_table
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
-from aseismic.structures import three_story_mr_benchmark
 
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]
 HERE = Path(__file__).resolve().parent

@@ -23,8 +23,9 @@ from aseismic.dissertation.chapter_3.actuators import (
     seed_mass_driver_building,
     seed_tendon,
 )
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
-from aseismic.structures import GROUND_INPUT, ShearBuilding, three_story_mr_benchmark
+from aseismic.structures import GROUND_INPUT, ShearBuilding
 
 
 @pytest.fixture(scope="module")

@@ -9,9 +9,9 @@ import pytest
 
 from aseismic.devices import preset
 from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.io import write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.structures import three_story_mr_benchmark
 
 COMMAND = Path(sys.executable).with_name("aseismic")
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"

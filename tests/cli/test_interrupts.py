@@ -78,8 +78,8 @@ def _damper_tests() -> list[TestRecord]:
 
 @pytest.fixture(scope="module")
 def configs(tmp_path_factory):
+    from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     from aseismic.lab import csi_bracing_plant, shake_table_test
-    from aseismic.structures import three_story_mr_benchmark
 
     root = tmp_path_factory.mktemp("interrupts")
     write_tests(root / "damper.h5", _damper_tests())

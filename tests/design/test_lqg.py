@@ -6,8 +6,8 @@ import pytest
 from scipy.linalg import solve_continuous_are
 
 from aseismic.design import lqg_controller
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import DesignError, InputError
-from aseismic.structures import three_story_mr_benchmark
 
 MEASURED = ["a1", "a2", "a3", "d1"]
 

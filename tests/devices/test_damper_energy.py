@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aseismic.devices import PRESETS, preset, simulate_prescribed, sinusoid
+from aseismic.devices import DAMPER_MODELS, preset, simulate_prescribed, sinusoid
 
 VOLTAGES = [0.0, 0.75, 1.5, 2.25]
 
@@ -17,7 +17,7 @@ def _spring_force(model, x):
     return np.zeros_like(x)
 
 
-@pytest.mark.parametrize("name", PRESETS)
+@pytest.mark.parametrize("name", DAMPER_MODELS.names())
 @pytest.mark.parametrize("voltage", VOLTAGES)
 @pytest.mark.parametrize("frequency, amplitude", [(2.5, 0.015), (1.0, 0.005)])
 def test_cycle_work_is_positive(name, voltage, frequency, amplitude):

@@ -3,7 +3,7 @@
 import pytest
 
 from aseismic.design import lqg_controller
-from aseismic.structures import three_story_mr_benchmark
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 
 
 @pytest.fixture(scope="module")

@@ -12,12 +12,12 @@ from aseismic.digital import (
     Converter,
     ConverterTable,
     DigitalController,
+    DspBoard,
     SupervisoryMonitor,
     convert_values,
     matrices_only,
-    seed_converters,
-    seed_latency,
 )
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.measure import AntiAliasFilter
@@ -61,22 +61,33 @@ def test_quantization_error_is_half_a_step():
 
 
 def test_seed_board():
-    adc, dac = seed_converters({"xp": 0.05, "a1": 20.0, "a2": 20.0, "a3": 20.0, "f": 2000.0}, {"u": 10.0})
+    adc, dac = SEED_BOARD.converters({"xp": 0.05, "a1": 20.0, "a2": 20.0, "a3": 20.0, "f": 2000.0}, {"u": 10.0})
     assert [c.bits for c in adc.values()] == [16, 16, 12, 12, 12]
     assert dac["u"].bits == 16 and adc["f"].span == 2000.0
     with pytest.raises(InputError) as error:
-        seed_converters({f"a{k}": 1.0 for k in range(7)}, {})
+        SEED_BOARD.converters({f"a{k}": 1.0 for k in range(7)}, {})
     assert error.value.field == "inputs"
     # the ZOH's T/2 and the latency add up to the seed's 700 μs at 1 kHz
-    assert seed_latency(1000.0) + 0.5e-3 == pytest.approx(700e-6)
-    assert seed_latency(500.0) == 0.0
+    assert SEED_BOARD.latency(1000.0) + 0.5e-3 == pytest.approx(700e-6)
+    assert SEED_BOARD.latency(500.0) == 0.0
+
+
+def test_a_board_without_bits_is_ideal_and_checks_its_bits():
+    adc, dac = DspBoard().converters({"a1": 2.0, "a2": 3.0}, {"u": 10.0})
+    assert all(c.bits is None for c in (*adc.values(), *dac.values())) and DspBoard().latency(1000.0) == 0.0
+    with pytest.raises(InputError) as error:
+        DspBoard(input_bits=(16, 1))
+    assert error.value.field == "input_bits[1]"
+    with pytest.raises(InputError) as error:
+        DspBoard(total_delay=-1.0)
+    assert error.value.field == "total_delay"
 
 
 def test_latency_splits_into_whole_samples_and_a_fraction():
     digital = controller(latency=2.3e-3)
     assert digital.delay_samples == 2 and digital.delay_fraction == pytest.approx(0.3)
-    assert controller(latency=seed_latency(FS)).delay_samples == 0
-    assert controller(latency=seed_latency(FS)).delay_fraction == pytest.approx(0.2)
+    assert controller(latency=SEED_BOARD.latency(FS)).delay_samples == 0
+    assert controller(latency=SEED_BOARD.latency(FS)).delay_fraction == pytest.approx(0.2)
 
 
 def test_whole_sample_latency_delays_the_commands():
@@ -229,7 +240,7 @@ def test_sampling_methods_are_validated(change, field):
 
 @pytest.mark.parametrize("hardware", [dict(latency=1e-4), dict(limits={"f": 10.0}),
                                       dict(antialias=AntiAliasFilter(100.0)),
-                                      dict(adc=seed_converters({"a1": 10.0}, {})[0])])
+                                      dict(adc=SEED_BOARD.converters({"a1": 10.0}, {})[0])])
 def test_a_loop_of_matrices_only_refuses_a_controller_with_hardware(hardware):
     assert not controller().has_hardware and matrices_only(controller()).fs == FS
     with pytest.raises(InputError) as error:

@@ -12,7 +12,8 @@ import pytest
 from c_export_harness import build, run_c
 
 from aseismic.cli import build_parser
-from aseismic.digital import Converter, DigitalController, export_c, seed_converters, seed_latency, tustin
+from aseismic.digital import Converter, DigitalController, export_c, tustin
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
 from aseismic.errors import AseismicError, InputError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.io import write_model
@@ -28,11 +29,11 @@ def broadband(spans, seconds=SECONDS, seed=11):
 
 def hardware(controller_system, limits=None):
     spans = {"a1": 8.0, "a2": 8.0, "a3": 8.0, "d1": 2e-3, "f": 800.0}
-    adc, _ = seed_converters(spans, {})
+    adc, _ = SEED_BOARD.converters(spans, {})
     probe = DigitalController(controller_system, fs=FS, adc=adc)
     peak = np.max(np.abs(probe.run(broadband(spans)).commands["fc"]))
-    _, dac = seed_converters({}, {"fc": 2.0 * peak})  # a span the 10 s run stays within
-    return spans, DigitalController(controller_system, fs=FS, adc=adc, dac=dac, latency=seed_latency(FS) + 1e-3,
+    _, dac = SEED_BOARD.converters({}, {"fc": 2.0 * peak})  # a span the 10 s run stays within
+    return spans, DigitalController(controller_system, fs=FS, adc=adc, dac=dac, latency=SEED_BOARD.latency(FS) + 1e-3,
                                     limits=limits)
 
 

@@ -5,11 +5,12 @@ import numpy as np
 import pytest
 
 from aseismic.design import lqg_controller
-from aseismic.digital import DigitalController, experimental_loop_gain, seed_converters, seed_latency
+from aseismic.digital import DigitalController, experimental_loop_gain
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError, SimulationError
 from aseismic.linear_systems import modal_properties
 from aseismic.measure import AntiAliasFilter
-from aseismic.structures import three_story_mr_benchmark
 
 FS = 1000.0
 MEASUREMENTS = ["a1", "a2", "a3", "d1"]
@@ -31,8 +32,8 @@ def design(plant, control_weight):
 
 @pytest.fixture(scope="module")
 def measured(plant):
-    adc, dac = seed_converters(SPANS, {"fc": 2.5e9})
-    controller = DigitalController(design(plant, 1e-17), fs=FS, adc=adc, dac=dac, latency=seed_latency(FS),
+    adc, dac = SEED_BOARD.converters(SPANS, {"fc": 2.5e9})
+    controller = DigitalController(design(plant, 1e-17), fs=FS, adc=adc, dac=dac, latency=SEED_BOARD.latency(FS),
                                    antialias=AntiAliasFilter(400.0))
     return experimental_loop_gain(plant, controller, command="f", rms=FORCE_RMS, duration=128.0,
                                   band_hz=(0.0, 200.0), averages=4, overlap=0.5, seed=5)
@@ -72,7 +73,7 @@ def test_the_five_db_criterion_reads_the_same(measured, plant):
     assert measured.analytical.last_frequency_above(-5.0) == measured.experimental.last_frequency_above(-5.0) == 200.0
     crossings = {}
     for prewarp in (None, 120.0):
-        controller = DigitalController(design(plant, 1e-7), fs=FS, latency=seed_latency(FS), prewarp_hz=prewarp)
+        controller = DigitalController(design(plant, 1e-7), fs=FS, latency=SEED_BOARD.latency(FS), prewarp_hz=prewarp)
         test = experimental_loop_gain(plant, controller, command="f", rms=FORCE_RMS, duration=32.0,
                                       band_hz=(0.0, 400.0), averages=4, overlap=0.5, seed=6)
         crossings[prewarp] = (test.analytical.last_frequency_above(-5.0), test.experimental.last_frequency_above(-5.0))
@@ -83,7 +84,7 @@ def test_the_five_db_criterion_reads_the_same(measured, plant):
 
 
 def test_a_shut_off_during_the_test_is_an_error(plant):
-    adc, dac = seed_converters(SPANS, {"fc": 1e6})  # far too small a D/A span
+    adc, dac = SEED_BOARD.converters(SPANS, {"fc": 1e6})  # far too small a D/A span
     controller = DigitalController(design(plant, 1e-17), fs=FS, adc=adc, dac=dac)
     with pytest.raises(SimulationError) as error:
         experimental_loop_gain(plant, controller, command="f", rms=FORCE_RMS, duration=4.0, averages=2)

@@ -5,9 +5,9 @@ import control as ct
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
 from aseismic.errors import InputError
 from aseismic.identify.displacements import relative_displacements
-from aseismic.lab.presets import notre_dame_bracing
 
 
 def test_the_rigs_floor_displacements_follow_from_its_accelerations():

@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 import scipy.signal
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.identify import CsiOption, identify_linear
 from aseismic.identify.linear import HOLD_EVIDENCE, _choose_holds
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
 from aseismic.measure.transfer import FrequencyResponse, hold_factor, without_hold
-from aseismic.structures import three_story_mr_benchmark
 
 FS = 1000.0
 

@@ -8,11 +8,12 @@ coherence exceeds 0.9, natural frequencies within 0.5 %, damping ratios within 2
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.identify import CsiOption, identify_linear, modal_properties, response_errors
 from aseismic.identify.refit import weighted_error
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
-from aseismic.structures import ShearBuilding, story_stiffness, three_story_mr_benchmark
+from aseismic.structures import ShearBuilding, story_stiffness
 
 FS = 256.0
 

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.identify import (
     balanced_reduction,
@@ -15,7 +16,6 @@ from aseismic.identify import (
 from aseismic.identify.refit import refit, refit_residues, weighted_error
 from aseismic.lab import csi_bracing_plant
 from aseismic.measure import FrequencyResponse
-from aseismic.structures import three_story_mr_benchmark
 
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]
 

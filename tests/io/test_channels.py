@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import scipy.io
 
+from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
 from aseismic.errors import InputError
 from aseismic.io import (
     Channel,
@@ -21,7 +22,6 @@ from aseismic.io import (
     write_table,
     write_tests,
 )
-from aseismic.lab.presets import notre_dame_bracing
 from aseismic.lab.records import identification_test
 from aseismic.measured import TestRecord
 from aseismic.units import INCH, LBF, UNITS, G

@@ -4,11 +4,11 @@ import h5py
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.io import read_damper_csv, read_model, read_tests, write_model, write_tests
 from aseismic.lab import csi_bracing_plant
 from aseismic.measured import TestRecord
-from aseismic.structures import three_story_mr_benchmark
 from aseismic.units import CM
 
 

@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 
 from aseismic.digital import DigitalController
+from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.lab.damper_rig import STEP, simulate
 from aseismic.lab.in_place import table_drive
-from aseismic.lab.presets import notre_dame_bracing, notre_dame_damper
 from aseismic.lab.rig import CompliantAttachment
 from aseismic.semiactive import ConstantVoltage
 

@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 import scipy.signal
 
-from aseismic.digital import DigitalController, seed_latency
+from aseismic.digital import DigitalController
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
+from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import band_limited_white_noise
 from aseismic.lab.calibrate import flat_drive_rms
 from aseismic.lab.closed_loop import rig_test
-from aseismic.lab.presets import notre_dame_bracing
 from aseismic.lab.rig import Sensor
 from aseismic.measure.acquisition import AntiAliasFilter
 
@@ -34,7 +35,7 @@ def drive_for(rig, period=2.0, rms=1.0, seed=5):
 def velocity_feedback(gain=-0.002):
     """u = gain · a1 (V per V), a static discrete controller with the seed's latency."""
     static = ct.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[gain]], 1 / FS, inputs=["a1"], outputs=["u"])
-    return DigitalController(static, latency=seed_latency(FS))
+    return DigitalController(static, latency=SEED_BOARD.latency(FS))
 
 
 def test_control_part_matches_a_fine_grid_simulation(quiet_rig):
@@ -119,7 +120,7 @@ def test_a_force_past_its_limit_on_the_rig_shuts_the_controller_off(quiet_rig):
                    inputs=["a1", "f"], outputs=["u"])
     unlimited = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=DigitalController(static), settle=0.5)
     limit_volts = 0.8 * np.max(np.abs(unlimited.measured["f"])) * rig.sensors["f"].gain  # reached, not at once
-    controller = DigitalController(static, latency=seed_latency(FS), limits={"f": limit_volts})
+    controller = DigitalController(static, latency=SEED_BOARD.latency(FS), limits={"f": limit_volts})
     run = rig_test(rig, drive, FINE, fs=FS, attached=True, controller=controller, settle=0.5)
     first = run.events[0]
     assert first.reason == "limit" and first.channel == "f" and abs(first.value) > limit_volts

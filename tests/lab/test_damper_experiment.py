@@ -7,6 +7,7 @@ import pytest
 
 from aseismic.digital import DigitalController
 from aseismic.dissertation.chapter_9.experiment import identification_plan
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
 from aseismic.lab.damper_design import clipped_optimal, design_model
@@ -20,7 +21,6 @@ from aseismic.lab.damper_experiment import (
 )
 from aseismic.lab.damper_rig import STEP, simulate
 from aseismic.lab.damper_structure import identify_structure
-from aseismic.lab.presets import notre_dame_damper
 from aseismic.semiactive import ConstantVoltage
 from aseismic.units import CM, G
 

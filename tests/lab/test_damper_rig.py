@@ -8,11 +8,11 @@ import pytest
 import scipy.integrate
 
 from aseismic.devices import _kernels as device_kernels
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError, SimulationError
 from aseismic.lab.calibrate import local_maxima
 from aseismic.lab.damper_rig import STEP, VOLTS_PER_AMP, CurrentDriver, simulate
 from aseismic.lab.in_place import table_drive
-from aseismic.lab.presets import notre_dame_damper
 
 
 @pytest.fixture(scope="module")

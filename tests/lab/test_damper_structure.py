@@ -15,10 +15,10 @@ import numpy as np
 import pytest
 
 from aseismic.dissertation.chapter_9.experiment import identification_plan
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.lab.damper_structure import identify_structure, structure_errors, structure_responses
 from aseismic.lab.experiment import IdentificationPlan
-from aseismic.lab.presets import notre_dame_damper
 from aseismic.lab.records import identification_test
 
 BAND = (0.5, 35.0)

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 import scipy.signal
 
+from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
 from aseismic.errors import InputError
 from aseismic.io import read_drive, write_drive
-from aseismic.lab.presets import notre_dame_bracing
 from aseismic.lab.records import identification_drive, identification_test
 from aseismic.measured import Drive
 

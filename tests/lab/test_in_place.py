@@ -4,11 +4,11 @@ the rig's damper, and bad input."""
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.identify.damper import DamperTest, damper_norms
 from aseismic.io import write_tests
 from aseismic.lab.in_place import in_place_test, step_command, table_drive, velocity_estimate
-from aseismic.lab.presets import notre_dame_damper
 from aseismic.workflows import identify_device
 
 

@@ -8,10 +8,13 @@ import numpy as np
 import pytest
 import scipy.linalg
 
+from aseismic.dissertation.chapter_4.rig import bracing_experiment, notre_dame_bracing
+from aseismic.dissertation.chapter_6.rig import notre_dame_amd
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import attached_peaks, calibrate_sensor_gain, calibrate_table, flat_drive_rms
 from aseismic.lab.experiment import calibrate_rig
-from aseismic.lab.presets import bracing_experiment, notre_dame_amd, notre_dame_bracing, notre_dame_damper, preset
+from aseismic.lab.presets import preset
 from aseismic.lab.records import identification_test
 from aseismic.lab.rig import Frame
 from aseismic.linear_systems import modal_properties

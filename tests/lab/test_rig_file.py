@@ -10,7 +10,7 @@ from test_rig import shear_building_rig
 
 from aseismic.cli import main
 from aseismic.errors import InputError
-from aseismic.lab.presets import PRESETS, with_parameters
+from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig_file import read_rig, write_rig
 from aseismic.workflows import experiment
 
@@ -25,11 +25,12 @@ name = "A"
 weights = {{ a3 = 1.0 }}
 control_weight = 1e6
 """
+RIG_PRESETS = ("nceer-tendon", "notre-dame-amd", "notre-dame-bracing")  # the registered rigs that are not damper rigs
 
 
-@pytest.mark.parametrize("name", sorted(PRESETS))
+@pytest.mark.parametrize("name", RIG_PRESETS)
 def test_every_preset_is_written_and_read_back_equal(tmp_path, name):
-    rig = PRESETS[name]()
+    rig = preset(name)
     back = read_rig(write_rig(tmp_path / "rig.toml", rig))
     assert back == rig
     np.testing.assert_array_equal(back.plant().A, rig.plant().A)
@@ -45,7 +46,7 @@ def test_a_five_floor_rig_is_written_and_read_back_equal(tmp_path):
 
 
 def test_a_changed_rig_is_written_as_changed(tmp_path):
-    rig = with_parameters(PRESETS["notre-dame-bracing"](), {"table.mass": 300.0, "sensors.a1.span": 10.0})
+    rig = with_parameters(preset("notre-dame-bracing"), {"table.mass": 300.0, "sensors.a1.span": 10.0})
     back = read_rig(write_rig(tmp_path / "rig.toml", rig))
     assert back.table.mass == 300.0 and back.sensors["a1"].gain == 1.0
 
@@ -61,7 +62,7 @@ def test_a_changed_rig_is_written_as_changed(tmp_path):
     ("sensor_shape = [0.03, 0.06, 0.1]", "sensor_shape = [0.03, 0.06]", "rig.torsion.sensor_shape"),
 ])
 def test_a_bad_rig_file_names_the_key(tmp_path, old, new, field):
-    text = write_rig(tmp_path / "rig.toml", PRESETS["notre-dame-bracing"]()).read_text()
+    text = write_rig(tmp_path / "rig.toml", preset("notre-dame-bracing")).read_text()
     assert old in text
     (tmp_path / "rig.toml").write_text(text.replace(old, new, 1))
     with pytest.raises(InputError) as error:
@@ -84,11 +85,11 @@ def test_an_experiment_runs_on_a_rig_file_and_writes_its_rig(tmp_path, capsys):
     assert error.value.field == "rig"
 
 
-@pytest.mark.parametrize("preset_name", sorted(PRESETS))
+@pytest.mark.parametrize("preset_name", RIG_PRESETS)
 def test_every_parameter_an_error_offers_can_be_set(preset_name):
-    """The list of known parameters in with_parameters' error holds only what it can set (the
-    identified actuator ratios in SOURCES are derived values, not fields)."""
-    rig = PRESETS[preset_name]()
+    """The list of known parameters in with_parameters' error holds only what it can set: the
+    fields of the rig's parts."""
+    rig = preset(preset_name)
     with pytest.raises(InputError) as error:
         with_parameters(rig, {"actuator.no_such_field": 1.0})
     known = re.search(r"known: (\[.*\])", str(error.value)).group(1)

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from aseismic.actuators import ClosedLoopActuator, HydraulicActuator, active_bracing, model_1
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.lab import csi_bracing_plant
-from aseismic.structures import ShearBuilding, three_story_mr_benchmark
+from aseismic.structures import ShearBuilding
 
 
 def hand_assembled(building, floor, stiffness, time_constant, damping):

@@ -7,12 +7,12 @@ import pytest
 
 from aseismic.devices import preset
 from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.io.records import read_tests, write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
 from aseismic.measure import estimate_transfer
 from aseismic.measure.faults import Screen, clean_spans, equal_lengths, fault_mask, find_faults
-from aseismic.structures import three_story_mr_benchmark
 
 RANRAN = Path(__file__).resolve().parents[3] / "shared" / "data" / "mr-damper" / "ranran_50.csv"
 OUTPUTS = ["x1", "a1", "a2", "a3", "f"]

@@ -8,13 +8,14 @@ from scipy.signal import lsim
 from aseismic.devices import preset
 from aseismic.digital import DigitalController
 from aseismic.dissertation.chapter_7_8 import table_8_1
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.semiactive import ClippedOptimal, ConstantVoltage
 from aseismic.simulation import DEFAULT_STEP, PlacedDevice, simulate
 from aseismic.simulation.reference import simulate_reference
 from aseismic.simulation.strategies import StrategyRunner
-from aseismic.structures import ShearBuilding, three_story_mr_benchmark
+from aseismic.structures import ShearBuilding
 
 SUMMARY = ["x1", "x2", "x3", "d1", "d2", "d3", "a1", "a2", "a3", "f"]
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from aseismic.devices import preset
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.excitation import el_centro
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation import PlacedDevice, simulate
-from aseismic.structures import three_story_mr_benchmark
 
 
 def observed_orders(errors) -> np.ndarray:

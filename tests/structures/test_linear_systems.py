@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from aseismic import linear_systems
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.linear_systems import modal_properties, resolvent, resolvent_response
-from aseismic.structures import three_story_mr_benchmark
 
 
 def test_modes_of_a_system_and_of_its_poles_agree():

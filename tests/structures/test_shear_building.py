@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
-from aseismic.structures import ShearBuilding, three_story_mr_benchmark
+from aseismic.structures import ShearBuilding
 
 
 @pytest.fixture

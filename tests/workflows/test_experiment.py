@@ -12,10 +12,10 @@ import pytest
 
 from aseismic.cli import main
 from aseismic.dissertation.chapter_5 import experiment as chapter_5
+from aseismic.dissertation.chapter_9.rig import notre_dame_damper
 from aseismic.errors import InputError
 from aseismic.io import read_drive
 from aseismic.lab.damper_rig import DamperRig
-from aseismic.lab.presets import notre_dame_damper
 from aseismic.lab.rig_file import read_rig, write_rig
 from aseismic.workflows import experiment as workflow
 from aseismic.workflows import identify
@@ -209,6 +209,9 @@ def test_identify_reads_the_records_as_a_real_laboratorys(written, tmp_path):
      "rig.parameters.sensors.a1.noise"),
     ({"rms = 0.922": "rms = -0.922"}, "", "test.rms"),
     ({"fs = 1000.0": "fs = 0.0"}, "", "dsp.fs"),
+    ({"output_bits = [16, 16, 12, 12]": "output_bits = [16, 1]"}, "", "dsp.output_bits[1]"),
+    ({"total_delay = 700e-6": "total_delay = -1e-3"}, "", "dsp.total_delay"),
+    ({"total_delay = 700e-6": 'total_delay = "0.7 ms"'}, "", "dsp.total_delay"),
     ({"above_hz = 50.0": "above_hz = -50.0"}, "", "loop_gain.above_hz"),
     ({"band = [0.0, 100.0]\nperiod": "band = [100.0, 0.0]\nperiod"}, "", "test.band"),
     ({"poles = { xg_dd = 10, u = 12 }": "poles = { xg_dd = 10 }"}, "", "identification.poles"),
@@ -316,7 +319,7 @@ def tendon_config(tmp_path, changes=TENDON_SHORT):
 
 def test_the_chapter_5_example_is_the_presets_experiment():
     loaded, preset = workflow.load(TENDON_EXAMPLE).spec, chapter_5.spec()
-    for name in ("rig", "identification", "designs", "dsp_fs", "rule", "uncontrolled", "drift",
+    for name in ("rig", "identification", "designs", "dsp_fs", "board", "rule", "uncontrolled", "drift",
                  "relative_displacements"):
         assert getattr(loaded, name) == getattr(preset, name), name
     assert loaded.test.rms == pytest.approx(preset.test.rms, rel=1e-12)  # 53.0 in/s² written in m/s²

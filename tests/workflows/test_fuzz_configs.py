@@ -145,9 +145,9 @@ def device_document(folder: Path) -> dict:
 
 
 def identify_document(folder: Path) -> dict:
+    from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     from aseismic.io import write_tests
     from aseismic.lab import csi_bracing_plant, shake_table_test
-    from aseismic.structures import three_story_mr_benchmark
 
     path = folder / "tests.h5"
     plant = csi_bracing_plant(three_story_mr_benchmark())

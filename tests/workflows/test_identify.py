@@ -7,10 +7,10 @@ import h5py
 import numpy as np
 import pytest
 
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.io import read_model, write_tests
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.structures import three_story_mr_benchmark
 from aseismic.workflows import identify as workflow
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "identify" / "identify.toml"

@@ -11,12 +11,12 @@ import pytest
 
 from aseismic.devices import preset
 from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
 from aseismic.identify import frequency_response
 from aseismic.io import ChannelMap, read_channel_map, read_tests, write_table, write_tests
 from aseismic.io.frf import read_frf_table, write_frf_table, write_frf_uff
 from aseismic.lab import csi_bracing_plant, shake_table_test
-from aseismic.structures import three_story_mr_benchmark
 from aseismic.units import unit_factor
 from aseismic.workflows import identify, identify_device
 

@@ -1,5 +1,5 @@
-"""MR damper models of the seed's chapter 7 and the elastic–plastic spring of a bilinear story:
-parameter sets, presets, prescribed-motion runs.
+"""MR damper models (Bingham, Gamota–Filisko, Bouc–Wen, modified Bouc–Wen, the generalized model) and
+the elastic–plastic spring of a bilinear story: parameter sets, presets by name, prescribed-motion runs.
 
 The compiled kernels are in ``_kernels`` (used also by the closed-loop simulator).
 """
@@ -15,9 +15,10 @@ from aseismic.devices.models import (
     ModifiedBoucWenParameters,
 )
 from aseismic.devices.prescribed import Motion, PrescribedResult, simulate_prescribed, sinusoid, stable_step
-from aseismic.devices.presets import PRESET_SOURCES, PRESETS, preset
+from aseismic.devices.presets import DAMPER_MODELS, preset
 
 __all__ = [
+    "DAMPER_MODELS",
     "MODEL_CLASSES",
     "BilinearParameters",
     "BinghamParameters",
@@ -27,8 +28,6 @@ __all__ = [
     "GeneralizedParameters",
     "ModifiedBoucWenParameters",
     "Motion",
-    "PRESETS",
-    "PRESET_SOURCES",
     "PrescribedResult",
     "preset",
     "simulate_prescribed",

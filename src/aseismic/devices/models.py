@@ -1,5 +1,6 @@
-"""Parameter sets of the MR damper models of the seed's chapter 7 (eqs. 7.2-7.11, 7.17-7.18), and
-of the elastic–perfectly-plastic spring of a bilinear yielding story.
+"""Parameter sets of the MR damper models (Bingham, Gamota–Filisko, Bouc–Wen, modified Bouc–Wen and
+the generalized model with its command filter), and of the elastic–perfectly-plastic spring of a
+bilinear yielding story.
 
 Each model is a frozen dataclass in SI units (m, m/s, N, N·s/m, N/m, 1/m^n, V). Its fields are in
 the order of the kernel's parameter vector (``to_array``), so ``_kernels.py`` and these classes
@@ -8,8 +9,8 @@ describe one layout. Values are checked when the object is made; a bad one raise
 
 Sign and unit conventions: ``x`` is the piston displacement, the force is positive when it resists a
 positive piston velocity. Bouc-Wen ``z`` has the unit of a length, so ``alpha`` is a stiffness (N/m)
-and ``gamma``, ``beta`` are in 1/m^n (1/m² for the seed's n = 2). Generalized-model coefficients
-``*_b`` are per volt of the filtered command ``u`` (eq. 7.17).
+and ``gamma``, ``beta`` are in 1/m^n (1/m² for n = 2). Generalized-model coefficients
+``*_b`` are per volt of the filtered command ``u``.
 """
 
 from __future__ import annotations

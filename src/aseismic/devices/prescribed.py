@@ -1,4 +1,4 @@
-"""MR damper force under a prescribed piston motion (the seed's load-frame tests, section 7.2).
+"""MR damper force under a prescribed piston motion (a load-frame test).
 
 Between samples the displacement, velocity and command are taken as linear in time, and the
 kernel's RK4 step is applied on equal sub-steps of each sample interval (``_kernels.advance_interval``,
@@ -11,25 +11,25 @@ rows, with the velocity and command ranges of the record) and take ``h = 1 / rho
 inside the stability limit, where RK4 also follows the fast decaying modes accurately
 (``R(-1) = 0.375`` against ``exp(-1) = 0.368``). The sub-step is never longer than the sample interval.
 
-- Bouc-Wen (eq. 7.6): ``|dz'/dz| <= n (gamma + |beta|) |v| z_max^(n-1)`` with
+- Bouc-Wen: ``|dz'/dz| <= n (gamma + |beta|) |v| z_max^(n-1)`` with
   ``z_max = (A / (gamma + beta))^(1/n)``: the hysteretic loop stiffens with velocity, so fast records
-  need short steps (Table 7.2 at 0.6 m/s: rho ~ 6e4 1/s, h ~ 16 us).
-- Modified / generalized (eqs. 7.8-7.9, 7.17-7.18): in (y, z) the rows give
+  need short steps (a small damper's generalized model at 0.6 m/s: rho ~ 6e4 1/s, h ~ 16 us).
+- Modified / generalized: in (y, z) the rows give
   ``(alpha + k0) / (c0 + c1)`` and ``n (gamma + |beta|) w_max z_max^(n-1) + g_max (alpha + k0) / (c0 + c1)``
   with ``w = v - y'`` the relative velocity, bounded by ``|v| + (alpha z_max + k0 ptp(x)) / (c0 + c1)``,
-  and ``g_max = A + |gamma - beta| z_max^n``; alpha and c at the largest command. The filter (7.18)
+  and ``g_max = A + |gamma - beta| z_max^n``; alpha and c at the largest command. The command filter
   adds ``eta``; it is driven by the command only, so the Jacobian is block-triangular.
-- Gamota-Filisko (eqs. 7.3-7.4): the states (x1, x2) obey a linear spring-dashpot network without
+- Gamota-Filisko: the states (x1, x2) obey a linear spring-dashpot network without
   mass, switching between a stuck (x1' = 0) and a yielded Bingham element. Its Jacobian,
   ``[[0, -k2/c0], [k1/c1, -(k2/c0 + (k1 + k2)/c1)]]`` yielded, ``[[0, 0], [k1/c1, -(k1 + k2)/c1]]``
   stuck, has real negative eigenvalues (a massless passive network), bounded by
   ``rho = k2/c0 + (2 k1 + k2)/c1``. The switch is written as ``x1' = (|s| - f_f)_+ sgn(s) / c0``
   with ``s = k2 (x - x2)``, which is continuous in the state (Lipschitz), so no event location is
   needed: RK4 with ``h = 1/rho`` is stable, and because the network is massless its fast modes are
-  relaxation to the quasi-static balance, which RK4 at ``h rho <= 1`` damps correctly. The seed's
-  printed parameters give rho ~ 2.0e3 1/s (h ~ 0.5 ms); with c0 = 50 N·s/cm, rho ~ 4.2e4 1/s
-  (h ~ 24 us). The seed reports needing ~1e-6 s; with the continuous switch and this bound, far
-  longer steps are stable, and the tests check convergence (halving h changes the force < 0.1 %)
+  relaxation to the quasi-static balance, which RK4 at ``h rho <= 1`` damps correctly. A 1.5 V fit
+  with c0 = 5000 N·s/cm gives rho ~ 2.0e3 1/s (h ~ 0.5 ms); with c0 = 50 N·s/cm, rho ~ 4.2e4 1/s
+  (h ~ 24 us). A switch with a discontinuity needs ~1e-6 s; with the continuous switch and this
+  bound, far longer steps are stable, and the tests check convergence (halving h changes the force < 0.1 %)
   and agreement with a scipy reference solution.
 """
 

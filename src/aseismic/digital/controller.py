@@ -1,4 +1,4 @@
-"""The controller as the DSP runs it (seed 2.4): eqs. 2.48–2.49 with the board around them.
+"""The controller as a DSP runs it: x ← A x + B y, v = C x + D y with the board around them.
 
 One sample k of :meth:`DigitalController.step`, in this order (the exported C does the same):
 
@@ -15,7 +15,7 @@ Latency: ``latency`` (s) = ``delay_samples`` whole periods + ``delay_fraction`` 
 periods are the pipe above; the fraction cannot be represented at the loop rate: the D/A updates
 ``delay_fraction · T`` after the sampling instant and holds (zero-order hold) until its next update.
 A closed-loop engine applies it by timing the hold (as :func:`experimental_loop_gain` does at its fine
-rate). The seed's board: ``seed_latency(fs)``.
+rate). A board's latency at a rate: :meth:`~aseismic.digital.converters.DspBoard.latency`.
 
 The anti-aliasing filters act on the analog signals, before sampling: :meth:`DigitalController.run`
 applies them when given the measurements at a fine ``analog_fs``; samples at the loop rate are taken as

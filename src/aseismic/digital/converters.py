@@ -1,4 +1,4 @@
-"""The DSP board's converters (seed 2.4.1) as small pure functions.
+"""The DSP board's converters as small pure functions, and a board as its channels and delay.
 
 A converter has a ``span`` (full scale ±span, in the physical units of its channel: the volts of the
 board times the sensor's or the actuator's gain) and ``bits``. It is a bipolar two's-complement
@@ -7,11 +7,8 @@ converter: codes −2^(b−1) … 2^(b−1) − 1, step q = 2 span / 2^b, value 
 (computed as ``floor(x · (1/q) + ½)``, the same operations as the exported C); a code outside the
 range *saturates*: the converter clips it. ``bits=None`` is an ideal converter that only clips at
 ±span. :func:`convert_values` is the one function the runtime, the C export and a compiled loop
-share (see ``docs/digital.md``).
-
-The seed's board: two 16-bit inputs and outputs on the main board, four 12-bit inputs and two
-12-bit outputs on the daughter board (L596–598); its spans are not given: :func:`seed_converters`
-takes them.
+share (see ``docs/digital.md``). A :class:`DspBoard` says which converter each channel gets and
+the board's delay.
 """
 
 from __future__ import annotations
@@ -24,15 +21,7 @@ import numpy as np
 from aseismic import _validate
 from aseismic.errors import InputError, InputTypeError
 
-__all__ = ["SEED_TOTAL_DELAY_S", "Converter", "ConverterTable", "convert_values", "seed_converters",
-           "seed_latency"]
-
-SEED_TOTAL_DELAY_S = 700e-6
-"""The seed's delay of latency plus zero-order hold, "on the order of 700 μsec" (L623)."""
-
-_MAIN_BITS, _DAUGHTER_BITS = 16, 12
-_MAIN_INPUTS, _DAUGHTER_INPUTS = 2, 4
-_MAIN_OUTPUTS, _DAUGHTER_OUTPUTS = 2, 2
+__all__ = ["Converter", "ConverterTable", "DspBoard", "convert_values"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -157,26 +146,107 @@ def convert_values(values, table: ConverterTable) -> tuple[np.ndarray, np.ndarra
     return out, saturated
 
 
-def seed_converters(inputs: dict[str, float], outputs: dict[str, float]) -> tuple[dict, dict]:
-    """Converters of the seed's board for ``inputs`` and ``outputs`` (name → span, in order): the
-    first two of each on the 16-bit main board, the next four inputs and two outputs on the 12-bit
-    daughter board. Returns (A/D converters, D/A converters), name → :class:`Converter`."""
-    def assign(spans, main, daughter, field):
-        if not isinstance(spans, dict):
-            raise InputError(f"must map channel names to spans, got {type(spans).__name__}", field=field)
-        if len(spans) > main + daughter:
-            raise InputError(f"the seed's board has {main + daughter} channels, got {len(spans)}", field=field)
-        return {name: Converter(_validate.positive(span, f"{field}.{name}"),
-                                _MAIN_BITS if k < main else _DAUGHTER_BITS)
-                for k, (name, span) in enumerate(spans.items())}
+@dataclasses.dataclass(frozen=True)
+class DspBoard:
+    """A DSP board: the bits of its A/D and D/A channels, in the order channels are assigned to
+    them, and its total delay from sampling to the held command's centre (computation latency plus
+    the zero-order hold's T/2).
 
-    return (assign(inputs, _MAIN_INPUTS, _DAUGHTER_INPUTS, "inputs"),
-            assign(outputs, _MAIN_OUTPUTS, _DAUGHTER_OUTPUTS, "outputs"))
+    ``input_bits``/``output_bits`` None: as many ideal converters (clipping only) as the channels;
+    a tuple: one converter per channel, in order (an entry None is ideal), and no more channels.
+
+    Parameters
+    ----------
+    input_bits, output_bits : tuple of (int or None), optional
+        The A/D and D/A converters' bits, channel by channel; None (default): ideal, any number.
+    total_delay : float, optional
+        s, the latency plus T/2 (default 0: no latency beyond the hold's).
+
+    Raises
+    ------
+    InputError
+        On a bits entry out of 2–32 or a negative ``total_delay``.
+
+    Examples
+    --------
+    >>> board = DspBoard(input_bits=(16, 12), output_bits=(16,), total_delay=700e-6)
+    >>> adc, dac = board.converters({"a1": 20.0, "a2": 20.0}, {"u": 10.0})
+    >>> adc["a2"], round(board.latency(1000.0), 9)
+    (Converter(span=20.0, bits=12), 0.0002)
+    """
+
+    input_bits: tuple[int | None, ...] | None = None
+    output_bits: tuple[int | None, ...] | None = None
+    total_delay: float = 0.0
+
+    def __post_init__(self):
+        for field in ("input_bits", "output_bits"):
+            if getattr(self, field) is None:
+                continue
+            bits = tuple(getattr(self, field))
+            object.__setattr__(self, field, bits)
+            for k, b in enumerate(bits):
+                if b is not None:
+                    _validate.integer_in(b, 2, 32, f"{field}[{k}]")
+        _validate.non_negative(self.total_delay, "total_delay")
+
+    def converters(self, inputs: dict[str, float], outputs: dict[str, float]) -> tuple[dict, dict]:
+        """Converters for ``inputs`` and ``outputs`` (name → span, channel units), assigned to the
+        board's channels in order.
+
+        Parameters
+        ----------
+        inputs, outputs : dict of str to float
+            The measured and the commanded channels' full scales, positive.
+
+        Returns
+        -------
+        adc, dac : dict of str to Converter
+            The A/D and the D/A converters by channel name.
+
+        Raises
+        ------
+        InputError
+            A span not positive (``inputs.<name>``), more channels than the board has, or not a dict.
+
+        Examples
+        --------
+        >>> DspBoard().converters({"a1": 20.0}, {})
+        ({'a1': Converter(span=20.0, bits=None)}, {})
+        """
+        return (_assign(inputs, self.input_bits, "inputs"), _assign(outputs, self.output_bits, "outputs"))
+
+    def latency(self, fs: float) -> float:
+        """The computation latency (s) that with the zero-order hold's T/2 at ``fs`` (Hz) makes the
+        board's total delay; 0 where T/2 alone exceeds it.
+
+        Parameters
+        ----------
+        fs : float
+            The loop rate, Hz.
+
+        Returns
+        -------
+        float
+            ``max(0, total_delay − 1/(2 fs))``, s.
+
+        Raises
+        ------
+        InputError
+            On ``fs`` not positive.
+
+        Examples
+        --------
+        >>> DspBoard(total_delay=700e-6).latency(500.0)
+        0.0
+        """
+        return max(0.0, self.total_delay - 0.5 / _validate.positive(fs, "fs"))
 
 
-def seed_latency(fs: float) -> float:
-    """The computation latency (s) that, with the zero-order hold's T/2, makes the seed's total
-    delay of about 700 μs at ``fs`` (an inference: the text does not split the 700 μs); 0 where T/2
-    alone exceeds it."""
-    rate = _validate.positive(fs, "fs")
-    return max(0.0, SEED_TOTAL_DELAY_S - 0.5 / rate)
+def _assign(spans, bits, field: str) -> dict:
+    if not isinstance(spans, dict):
+        raise InputError(f"must map channel names to spans, got {type(spans).__name__}", field=field)
+    if bits is not None and len(spans) > len(bits):
+        raise InputError(f"the board has {len(bits)} channels, got {len(spans)}", field=field)
+    return {name: Converter(_validate.positive(span, f"{field}.{name}"), None if bits is None else bits[k])
+            for k, (name, span) in enumerate(spans.items())}

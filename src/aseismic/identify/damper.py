@@ -1,9 +1,9 @@
-"""MR damper parameters from prescribed-motion tests (the seed's sections 7.3-7.4, 9.2.2).
+"""MR damper parameters from prescribed-motion tests (a load frame's, or a damper's in place).
 
 Output-error least squares: the model is driven by each test's measured displacement, velocity and
 command (clipped at 0 V, as the current driver does) and its force is compared with the measured
 force. The residual of test k is ``(f_model - f_measured) / (sigma_f sqrt(N))``, so the cost is
-the sum over tests of E_t^2 (eq. 7.12). The fit is scipy's bounded trust-region least squares
+the sum over tests of E_t^2. The fit is scipy's bounded trust-region least squares
 (``least_squares``, method "trf") on parameters scaled by their start values; the Jacobian is by
 forward differences, every (parameter set, test) pair integrated in parallel
 (``_kernels.run_batch``) with the same RK4 sub-steps, chosen for the current parameters by
@@ -31,12 +31,10 @@ about best fits.
 Redundancy: in the Bouc-Wen family, ``(alpha, A, gamma, beta)`` and ``(alpha l, A / l,
 gamma l^(n-1), beta l^(n-1))`` give the same force, so one direction is not identifiable: the
 default holds ``A`` at its start value, which removes that direction without losing any force
-history, and ``n`` at the seed's 2.
+history, and ``n`` at its start value.
 
-Start points (:func:`default_start`): the seed's fits (section 7.3, Table 7.2), except that the
-Gamota-Filisko start takes c0 = 50 N·s/cm (:data:`GAMOTA_FILISKO_C0`) instead of the printed
-5000 N·s/cm, which makes the Bingham element nearly rigid and gives ±57 kN on the 2.5 Hz, 1.5 cm
-test instead of the ±1.8 kN of the other 1.5 V fits (see ``aseismic.devices.presets``).
+Start points (:func:`default_start`): the damper start registered for the model's class
+(:data:`~aseismic.presets.DAMPER_STARTS`, filled as every preset registry is).
 """
 
 from __future__ import annotations
@@ -50,7 +48,7 @@ import scipy.optimize
 
 from aseismic import _validate
 from aseismic._blas import single_threaded_blas
-from aseismic.devices import MODEL_CLASSES, preset, simulate_prescribed
+from aseismic.devices import MODEL_CLASSES, simulate_prescribed
 from aseismic.devices._kernels import max_substeps
 from aseismic.devices.models import (
     DamperModel,
@@ -62,28 +60,13 @@ from aseismic.errors import IdentificationError, InputError
 from aseismic.identify import _kernels
 from aseismic.identify.error_norms import ErrorNorms, error_norms
 from aseismic.measured import TestRecord
-from aseismic.units import N_S_PER_CM
+from aseismic.presets import DAMPER_STARTS
 
 __all__ = ["DamperFit", "DamperTest", "damper_norms", "default_bounds", "default_start", "fit_damper", "predict",
            "substeps"]
 
-START_PRESETS = {
-    "BinghamParameters": "bingham-1.5v",
-    "GamotaFiliskoParameters": "gamota-filisko-1.5v",
-    "BoucWenParameters": "bouc-wen-1.5v",
-    "ModifiedBoucWenParameters": "modified-bouc-wen-1.5v",
-    "GeneralizedParameters": "table-7.2",
-}
-"""The seed's fits, used as start points (Gamota-Filisko with :data:`GAMOTA_FILISKO_C0`)."""
-
-GAMOTA_FILISKO_C0 = 50 * N_S_PER_CM
-"""c0 of the Gamota-Filisko start, N·s/m: the Bingham fit's own c0 at the same f_f = 670 N (the
-seed prints 5000 N·s/cm, which gives forces thirty times too large). With it the model gives
-±1.8 kN on the 2.5 Hz, 1.5 cm sinusoid at 1.5 V, like the seed's other 1.5 V fits (E_t 0.03
-against the proposed model's fit)."""
-
 DEFAULT_FIXED = ("n", "A")
-"""Held by default: the seed's exponent, and A, which the scaling redundancy makes free to fix."""
+"""Held by default: the exponent, and A, which the scaling redundancy makes free to fix."""
 FTOL = 1e-5
 """Stop when an iteration lowers the cost by less than this fraction."""
 SPREAD = 20.0
@@ -321,15 +304,10 @@ def damper_norms(model: DamperModel, test: DamperTest) -> ErrorNorms:
 
 
 def default_start(model_type) -> DamperModel:
-    """The seed's parameter set for ``model_type`` (a parameter class or its name); for
-    Gamota-Filisko with c0 = :data:`GAMOTA_FILISKO_C0`."""
+    """The start point registered for ``model_type`` (a parameter class or its name) in
+    :data:`~aseismic.presets.DAMPER_STARTS`; InputError (field ``model``) where none is."""
     name = model_type if isinstance(model_type, str) else getattr(model_type, "__name__", "")
-    if name not in START_PRESETS:
-        raise InputError(f"unknown damper model {name!r}", field="model")
-    start = preset(START_PRESETS[name])
-    if isinstance(start, GamotaFiliskoParameters):
-        start = dataclasses.replace(start, c0=GAMOTA_FILISKO_C0)
-    return start
+    return DAMPER_STARTS.get(name, field="model")
 
 
 def default_bounds(start: DamperModel) -> dict[str, tuple[float, float]]:
@@ -382,7 +360,7 @@ def fit_damper(tests, model_type=GeneralizedParameters, start: DamperModel | Non
                progress: Callable[[int, float], None] | None = None, prior: float = PRIOR) -> DamperFit:
     """Fit ``model_type`` (a parameter class) to ``tests`` (DamperTests) by bounded least squares.
 
-    ``start``: the start point (default: the seed's set, :func:`default_start`); ``bounds``: name →
+    ``start``: the start point (default: the registered one, :func:`default_start`); ``bounds``: name →
     (low, high), merged over :func:`default_bounds`; ``fixed``: names held at their start value
     (default: ``n`` and ``A`` where the model has them);
     ``max_evaluations``: of the residuals (each Jacobian adds one run per free parameter not in

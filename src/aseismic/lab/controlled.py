@@ -93,6 +93,6 @@ def disconnected_sensor_tests(rig: Rig, spec: ExperimentSpec, design: DesignOutc
     drive, analog_fs, _ = broadband_drive(rig, spec)
     runs = {}
     for channel in design.controller.input_labels:
-        digital = digital_controller(without_channel(design.controller, channel), spec.dsp_fs)
+        digital = digital_controller(without_channel(design.controller, channel), spec)
         runs[channel] = broadband_test(rig, drive, analog_fs, spec, attached=True, controller=digital)
     return runs

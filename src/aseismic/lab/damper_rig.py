@@ -194,7 +194,7 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     Examples
     --------
     >>> import numpy as np
-    >>> from aseismic.lab.presets import notre_dame_damper
+    >>> from aseismic.dissertation.chapter_9.rig import notre_dame_damper
     >>> run = simulate(notre_dame_damper(), np.zeros(200), command=1.0)
     >>> run.fs, round(float(run.channels["v"][0]), 3)
     (10000.0, 1.0)

@@ -1,6 +1,7 @@
-"""The seed's experimental procedure on a rig, end to end (seed 2.2–2.4, chapter 4).
+"""The experimental procedure on a rig, end to end: calibration, identification, design, loop gain,
+the digital controller and the closed-loop tests.
 
-1. **Calibrate** the rig where the seed leaves numbers out (:mod:`aseismic.lab.calibrate`).
+1. **Calibrate** the rig where its numbers are not known (:mod:`aseismic.lab.calibrate`).
 2. **Identification tests**, one per input (:func:`~aseismic.lab.records.identification_test`),
    H1 estimates with a Hanning window and M averages, column fits, stacking, balanced reduction
    and refit (:func:`~aseismic.identify.identify_linear`): the design model is made from the
@@ -16,12 +17,12 @@
 4. **Loop-gain check**: analytical (identified model) and experimental (the digital controller on
    the rig, :func:`~aseismic.digital.experimental_loop_gain`); a design that fails the rule is
    reported and not run.
-5. **Digital controller**: Tustin at the DSP's rate, the seed's converters and latency.
+5. **Digital controller**: Tustin at the DSP's rate, the board's converters and latency
+   (:class:`~aseismic.digital.DspBoard`, the spec's ``board``).
 6. **Closed-loop tests** on the rig (:func:`~aseismic.lab.closed_loop.rig_test`), softened by
-   ``drift`` since its identification (seed L1460): uncontrolled
-   (the actuator out, or in place with u = 0 where the seed's uncontrolled case is that: the mass
-   driver's), zeroed control (attached, u = 0) and each design, under one table drive whose level
-   is set by one measured rms of the uncontrolled test; optionally an earthquake test
+   ``drift`` since its identification: uncontrolled (the actuator out, or in place with u = 0, as
+   for a mass driver), zeroed control (attached, u = 0) and each design, under one table drive
+   whose level is set by one measured rms of the uncontrolled test; optionally an earthquake test
    (:class:`EarthquakeTest`), its amplitude set by one uncontrolled peak.
 """
 
@@ -38,7 +39,7 @@ from aseismic import _validate
 from aseismic.design.analysis import LoopGain, loop_gain
 from aseismic.design.authority import AuthorityMatch, match_authority
 from aseismic.design.h2 import H2Problem, h2_design
-from aseismic.digital import DigitalController, LoopGainTest, experimental_loop_gain, seed_converters, seed_latency
+from aseismic.digital import DigitalController, DspBoard, LoopGainTest, experimental_loop_gain
 from aseismic.errors import DesignError, InputError, InputTypeError, SimulationError
 from aseismic.excitation import GroundMotion, band_limited_white_noise, kanai_tajimi
 from aseismic.identify.displacements import relative_displacements
@@ -229,8 +230,11 @@ class ExperimentSpec:
     drift: float = 0.0
     relative_displacements: bool = False
     kind: str | None = None
+    board: DspBoard = DspBoard()
 
     def __post_init__(self):
+        if not isinstance(self.board, DspBoard):
+            raise InputTypeError(f"must be a DspBoard, got {type(self.board).__name__}", field="board")
         if not 0.0 <= _validate.finite_number(self.drift, "drift") < 0.5:
             raise InputError(f"must be in [0, 0.5), got {self.drift:g}", field="drift")
         if self.uncontrolled not in ("detached", "zeroed"):
@@ -618,11 +622,11 @@ def design_controller(model: ct.StateSpace, design: DesignSpec, control_weight: 
     return h2_design(problem).controller
 
 
-def digital_controller(controller: ct.StateSpace, fs: float) -> DigitalController:
-    """``controller`` as the seed's DSP runs it: Tustin at ``fs``, its A/D and D/A converters (±10 V),
-    the latency that makes its total delay ~700 μs."""
-    adc, dac = seed_converters(dict.fromkeys(controller.input_labels, FULL_SCALE_V), {"u": FULL_SCALE_V})
-    return DigitalController(controller, fs=fs, adc=adc, dac=dac, latency=seed_latency(fs))
+def digital_controller(controller: ct.StateSpace, spec: ExperimentSpec) -> DigitalController:
+    """``controller`` as the DSP of ``spec`` runs it: Tustin at ``spec.dsp_fs``, the board's A/D and
+    D/A converters (±10 V) and its latency at that rate."""
+    adc, dac = spec.board.converters(dict.fromkeys(controller.input_labels, FULL_SCALE_V), {"u": FULL_SCALE_V})
+    return DigitalController(controller, fs=spec.dsp_fs, adc=adc, dac=dac, latency=spec.board.latency(spec.dsp_fs))
 
 
 def _loop_grid(spec: ExperimentSpec) -> np.ndarray:
@@ -676,7 +680,7 @@ def _designed(model, design: DesignSpec, weight: float, spec: ExperimentSpec):
     controller = design_controller(model, design, weight)
     analytical = loop_gain(model, controller, _loop_grid(spec))
     passed = analytical.rolls_off(spec.rule.above_hz, spec.rule.limit_db)
-    return controller, digital_controller(controller, spec.dsp_fs), analytical, passed
+    return controller, digital_controller(controller, spec), analytical, passed
 
 
 def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
@@ -691,7 +695,7 @@ def _calibrate_authority(rig, model, design, spec, analog_fs, limit):
     def force(weight):
         try:
             run = broadband_test(rig, search_drive, analog_fs, short, attached=True,
-                       controller=digital_controller(design_controller(model, design, weight), spec.dsp_fs))
+                       controller=digital_controller(design_controller(model, design, weight), spec))
         except SimulationError:
             return None
         return None if run.events else run.rms[channel]

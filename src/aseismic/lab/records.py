@@ -109,7 +109,7 @@ def identification_drive(rig: Rig, excited: str, *, rms: float, band, duration: 
 
     Examples
     --------
-    >>> from aseismic.lab.presets import notre_dame_bracing
+    >>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
     >>> drive = identification_drive(notre_dame_bracing(), "u", rms=0.1, band=(0.0, 50.0), duration=2.0,
     ...                              fs=250.0, seed=3)
     >>> drive.fs, drive.unit, drive.values.size

@@ -476,7 +476,7 @@ class Rig:
 
         Examples
         --------
-        >>> from aseismic.lab.presets import notre_dame_bracing
+        >>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
         >>> notre_dame_bracing().calibration(["a1"])["a1"]["sensor_sensitivity"]
         0.5
         """

@@ -32,7 +32,7 @@ of the bracing) is the same file with the rig under ``[rig]`` and the damper bes
     name = "notre-dame-damper-frame"
 
 >>> import pathlib, tempfile
->>> from aseismic.lab.presets import notre_dame_bracing
+>>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
 >>> path = write_rig(pathlib.Path(tempfile.mkdtemp()) / "rig.toml", notre_dame_bracing())
 >>> read_rig(path) == notre_dame_bracing()
 True

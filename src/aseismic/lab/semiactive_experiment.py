@@ -1,4 +1,4 @@
-"""The semi-active experiment as a spec (seed ch. 9's procedure, 9.2–9.3) on an MR damper rig.
+"""The semi-active experiment as a spec on an MR damper rig.
 
 1. **Structure identification** with the damper's force as the second input
    (:func:`~aseismic.lab.damper_structure.identify_structure`, ``force_column``) and the design
@@ -14,10 +14,7 @@
    (:func:`~aseismic.lab.damper_experiment.run_case`).
 
 ``aseismic experiment`` runs it from a config (``examples/experiment/chapter-9.toml``) and reports
-one table per test (:func:`semiactive_tables`). The chapter 9 study
-(:mod:`aseismic.dissertation.chapter_9`) runs the same steps with the seed's numbers and reports
-them beside the seed's tables (it also runs the uncontrolled case at half amplitude, scaled ×2, as
-the seed did, and checks the integrated model).
+one table per test (:func:`semiactive_tables`).
 """
 
 from __future__ import annotations
@@ -43,14 +40,10 @@ from aseismic.lab.damper_experiment import (
 from aseismic.lab.damper_rig import DamperRig
 from aseismic.lab.damper_structure import identify_structure
 from aseismic.lab.experiment import IdentificationPlan
-from aseismic.lab.presets import notre_dame_damper
 from aseismic.results import Row, StudyResult, Table
 
-__all__ = ["DAMPER_PRESETS", "SemiactiveDesign", "SemiactiveResult", "SemiactiveSpec", "run_semiactive_experiment",
+__all__ = ["SemiactiveDesign", "SemiactiveResult", "SemiactiveSpec", "run_semiactive_experiment",
            "semiactive_tables"]
-
-DAMPER_PRESETS = {"notre-dame-damper": notre_dame_damper}
-"""The damper rigs an experiment's config names by ``[rig] preset``."""
 
 PASSIVE = ("Passive-off", "Passive-on")
 UNITS = {**{name: ("cm", 0.01) for name in ("x1", "x2", "x3", "d1", "d2", "d3", "x_d")},

@@ -41,7 +41,7 @@ def rig_kind(rig: Rig) -> str:
 
     Examples
     --------
-    >>> from aseismic.lab.presets import notre_dame_bracing
+    >>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing
     >>> rig_kind(notre_dame_bracing())
     'bracing'
     """

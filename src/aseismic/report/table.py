@@ -19,8 +19,8 @@ def to_json_text(table: Table) -> str:
     return json.dumps(table.to_json(), indent=2)
 
 
-def has_seed(table: Table) -> bool:
-    """Whether any row has a seed value to compare with."""
+def has_reference(table: Table) -> bool:
+    """Whether any row has a reference (printed) value to compare with."""
     return any(value is not None for row in table.rows for value in row.seed)
 
 
@@ -28,7 +28,7 @@ def to_markdown(table: Table, digits: int = 3, tolerances: bool = False) -> str:
     """Each cell as ``computed (seed, ±%)``; with ``tolerances``, where the table has a seed value,
     two more columns: each row's stated tolerance (percent of the seed's value, ``_tolerance_text``)
     and its note. (The terminal prints the table without them, the written files have them.)"""
-    extra = ["tolerance", "note"] if tolerances and has_seed(table) else []
+    extra = ["tolerance", "note"] if tolerances and has_reference(table) else []
     lines = [f"Table {table.name}: {table.title}", "",
              "| " + " | ".join(["response", *table.columns, *extra]) + " |",
              "|" + "---|" * (len(table.columns) + len(extra) + 1)]
@@ -55,7 +55,7 @@ def _tolerance_text(row) -> str:
 def to_csv(table: Table) -> str:
     """Values, then the seed's, then (where the table has a seed value) each column's stated
     tolerance in percent, in points where a row states one so, and the row's note."""
-    extra = has_seed(table)
+    extra = has_reference(table)
     points = extra and any(p is not None for row in table.rows for p in row.points())
     buffer = io.StringIO()
     writer = csv.writer(buffer)

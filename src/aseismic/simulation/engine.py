@@ -1,7 +1,7 @@
 """The closed-loop engine: a linear plant with named signals, nonlinear devices attached by signal
 name, a controller at its own rate, command laws between controller and devices, noisy sensors.
 
->>> from aseismic.structures import three_story_mr_benchmark
+>>> from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 >>> from aseismic.excitation import el_centro
 >>> plant = three_story_mr_benchmark().state_space()
 >>> response = simulate(plant, el_centro().time_compressed(5))
@@ -72,8 +72,8 @@ class PlacedDevice:
 
     Examples
     --------
-    >>> from aseismic.devices.presets import preset
-    >>> PlacedDevice(preset("table-7.2"), "f", "d1", "d1_dot").command_channel
+    >>> from aseismic.dissertation.chapter_7_8.dampers import DAMPERS
+    >>> PlacedDevice(DAMPERS["table-7.2"], "f", "d1", "d1_dot").command_channel
     'f_command'
     """
 
@@ -586,7 +586,7 @@ def simulate_batch(loops: list[LoopAssembly]) -> list[Response]:
     more sub-steps than the limit, a force or state that diverged) raises its :class:`SimulationError` after
     the batch has run; use :func:`simulate_many` for keyword descriptions of the runs.
 
-    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     >>> from aseismic.excitation import el_centro
     >>> plant = three_story_mr_benchmark().state_space()
     >>> record = el_centro().time_compressed(5)
@@ -660,7 +660,7 @@ def simulate_many(runs, **common) -> list[Response]:
     run's own mapping overrides. Returns the responses in order, each equal to ``simulate(**common,
     **run)``.
 
-    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     >>> from aseismic.excitation import el_centro
     >>> record = el_centro().time_compressed(5)
     >>> responses = simulate_many([dict(excitation=record.scaled(k)) for k in (0.5, 1.0, 2.0)],

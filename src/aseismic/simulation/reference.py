@@ -218,13 +218,13 @@ def simulate_plain_rk4(plant, excitation: GroundMotion, *, step: float = PLAIN_R
     --------
     The Table 7.2 damper at 2.25 V under the first floor of the seed's three-story model:
 
-    >>> from aseismic.devices import preset
+    >>> from aseismic.dissertation.chapter_7_8.dampers import DAMPERS
     >>> from aseismic.excitation import el_centro
     >>> from aseismic.semiactive import ConstantVoltage
     >>> from aseismic.simulation import PlacedDevice
-    >>> from aseismic.structures import three_story_mr_benchmark
+    >>> from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
     >>> plant = three_story_mr_benchmark().state_space({"f": 1})
-    >>> damper = PlacedDevice(preset("table-7.2").with_offset_removed(), "f", "d1", "d1_dot", ConstantVoltage(2.25))
+    >>> damper = PlacedDevice(DAMPERS["table-7.2"].with_offset_removed(), "f", "d1", "d1_dot", ConstantVoltage(2.25))
     >>> response = simulate_plain_rk4(plant, el_centro().time_compressed(5), devices=[damper], duration=2.0)
     >>> round(response.peaks(["x3"])["x3"] * 100, 3)  # cm
     0.257

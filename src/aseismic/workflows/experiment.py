@@ -1,4 +1,4 @@
-"""``aseismic experiment CONFIG.toml``: the seed's experimental procedure on a rig of the laboratory.
+"""``aseismic experiment CONFIG.toml``: the experimental procedure on a rig of the laboratory.
 
 The config names a rig preset or a rig's TOML file (:mod:`aseismic.lab.rig_file`; any preset is
 written as one with ``--write-rig``) and any parameters to change, what to calibrate, the
@@ -29,6 +29,7 @@ from pathlib import Path
 
 from aseismic import _validate
 from aseismic._validate import integer_in, non_negative, positive
+from aseismic.digital import DspBoard
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro, load_record
 from aseismic.lab.damper_rig import DamperRig
@@ -44,10 +45,9 @@ from aseismic.lab.experiment import (
     run_experiment,
     run_on_records,
 )
-from aseismic.lab.presets import preset, with_parameters
+from aseismic.lab.presets import RIGS, preset, with_parameters
 from aseismic.lab.rig_file import read_rig
 from aseismic.lab.semiactive_experiment import (
-    DAMPER_PRESETS,
     SemiactiveDesign,
     SemiactiveResult,
     SemiactiveSpec,
@@ -111,7 +111,7 @@ def load(path) -> ExperimentSetup:
     relative_displacements = identification_section.typed("relative_displacements", bool, False)
     identification = _identification(identification_section)
     dsp = root.section("dsp", required=False)
-    dsp_fs = positive(dsp.get("fs", 1000.0), "dsp.fs")
+    dsp_fs, board = positive(dsp.get("fs", 1000.0), "dsp.fs"), _board(dsp)
     dsp.done()
     rule = _rule(root.section("loop_gain", required=False))
     test_section = root.section("test", required=False)
@@ -131,7 +131,8 @@ def load(path) -> ExperimentSetup:
     output.done()
     root.done()
     try:
-        spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, rule=rule,
+        spec = ExperimentSpec(rig=rig, identification=identification, designs=designs, dsp_fs=dsp_fs, board=board,
+                              rule=rule,
                               test=test, sensor_gain=sensor_gain, table=table, earthquake=earthquake,
                               uncontrolled=uncontrolled, drift=drift, relative_displacements=relative_displacements,
                               kind=kind)
@@ -141,17 +142,28 @@ def load(path) -> ExperimentSetup:
     return ExperimentSetup(spec, directory, drives, records)
 
 
+def _board(dsp: Section) -> DspBoard:
+    """``[dsp]``'s board: ``input_bits`` and ``output_bits`` (the converters' bits, channel by
+    channel; absent: ideal converters) and ``total_delay`` (s, latency plus the hold's T/2; 0)."""
+    bits = {name: dsp.typed(name, list) for name in ("input_bits", "output_bits")}
+    try:
+        return DspBoard(**bits, total_delay=dsp.number("total_delay", 0.0))
+    except InputError as exc:
+        raise exc.within("dsp") from None
+
+
 def _damper_rig(table, base: Path) -> DamperRig | None:
-    """The damper rig a ``[rig]`` table names (a ``preset`` of ``DAMPER_PRESETS``, or a ``file``
-    holding a damper rig), None for any other rig."""
+    """The damper rig a ``[rig]`` table names (a ``preset`` of :data:`~aseismic.presets.RIGS` or a
+    ``file`` that is a damper rig), None for any other rig."""
     if not isinstance(table, dict):
         return None
-    if table.get("preset") in DAMPER_PRESETS:
-        return DAMPER_PRESETS[table["preset"]]()
     file = table.get("file")
-    if not isinstance(file, str):
+    if table.get("preset") in RIGS:
+        rig = preset(table["preset"])
+    elif isinstance(file, str):
+        rig = read_rig(Path(file) if Path(file).is_absolute() else base / file, "rig.file")
+    else:
         return None
-    rig = read_rig(Path(file) if Path(file).is_absolute() else base / file, "rig.file")
     return rig if isinstance(rig, DamperRig) else None
 
 

@@ -272,11 +272,11 @@ def fit_case(path) -> Callable[[], dict[str, DamperFit]]:
     --------
     >>> import tempfile
     >>> from pathlib import Path
-    >>> from aseismic.devices import preset
+    >>> from aseismic.dissertation.chapter_7_8.dampers import DAMPERS
     >>> from aseismic.dissertation.chapter_7_8.damper_tests import section_7_4_tests
     >>> from aseismic.io import write_tests
     >>> folder = Path(tempfile.mkdtemp())
-    >>> data = write_tests(folder / "tests.h5", section_7_4_tests(preset("table-7.2"), duration=0.5))
+    >>> data = write_tests(folder / "tests.h5", section_7_4_tests(DAMPERS["table-7.2"], duration=0.5))
     >>> _ = (folder / "fit.toml").write_text(f'data = "{data.name}"\\nmodels = ["bingham"]\\n')
     >>> case = fit_case(folder / "fit.toml")
     >>> sorted(case())

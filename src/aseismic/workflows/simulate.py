@@ -17,8 +17,7 @@ from aseismic.results import Curve, FigureSpec, Panel, StudyResult
 from aseismic.semiactive import ConstantVoltage
 from aseismic.simulation.engine import MIN_CONTROLLER_SAMPLES, assemble
 from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
-from aseismic.structures import PRESETS as STRUCTURE_PRESETS
-from aseismic.structures import ShearBuilding
+from aseismic.structures import STRUCTURES, ShearBuilding
 from aseismic.workflows import sections
 from aseismic.workflows import structure as structure_workflow
 from aseismic.workflows.config import Section, read_toml
@@ -27,11 +26,9 @@ from aseismic.workflows.config import Section, read_toml
 def _building(section: Section) -> ShearBuilding:
     name = section.typed("preset", str)
     if name is not None:
-        if name not in STRUCTURE_PRESETS:
-            raise InputError(f"unknown preset {name!r}; choose from {sorted(STRUCTURE_PRESETS)}",
-                             field=section.field("preset"))
+        building = STRUCTURES.get(name, field=section.field("preset"))
         section.done()
-        return STRUCTURE_PRESETS[name]()
+        return building
     matrices = {key: section.get(key, required=True) for key in ("mass", "stiffness", "damping")}
     section.done()
     try:

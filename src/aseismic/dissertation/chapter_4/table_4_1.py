@@ -1,6 +1,6 @@
 """Seed Table 4.1: rms responses of the active bracing experiment to broadband excitation (ch. 4).
 
-The whole procedure runs on the Notre Dame rig of :mod:`aseismic.lab.presets`
+The whole procedure runs on the Notre Dame rig of :mod:`aseismic.dissertation.chapter_4.rig`
 (:func:`~aseismic.dissertation.chapter_4.experiment.spec`): calibration, identification tests, the 14-state
 identified model, the H2/LQG design with equal weights on ẍa1–ẍa3, the loop-gain check, the digital
 controller, and the uncontrolled, zeroed-control and controlled tests at 92.2 cm/s² rms.
@@ -14,13 +14,13 @@ import control as ct
 import numpy as np
 
 from aseismic.dissertation.chapter_4 import experiment
+from aseismic.dissertation.chapter_4.rig import SOURCES
 from aseismic.dissertation.checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import frequency_response, modal_properties
 from aseismic.lab.calibrate import attached_peaks, local_maxima
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult
-from aseismic.lab.presets import SOURCES
 from aseismic.linear_systems import matrices
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
+from aseismic.dissertation.chapter_5.rig import TEST_BAND_HZ, TEST_DRIFT, TEST_PERIOD_S, nceer_tendon
 from aseismic.dissertation.study import shared_experiment
 from aseismic.excitation import el_centro
 from aseismic.lab.experiment import (
@@ -13,7 +15,6 @@ from aseismic.lab.experiment import (
     LoopGainRule,
     RollOff,
 )
-from aseismic.lab.nceer import TEST_BAND_HZ, TEST_DRIFT, TEST_PERIOD_S, nceer_tendon
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import INCH
 
@@ -30,7 +31,7 @@ the rule above 20 Hz stop A, B and D at about 0.10 V, short of their printed com
 
 
 def spec() -> ExperimentSpec:
-    """The chapter 5 experiment on :func:`~aseismic.lab.nceer.nceer_tendon` (seed 5.2–5.4, Tables 5.1–5.5): the 0–50 Hz
+    """The chapter 5 experiment on :func:`~.rig.nceer_tendon` (seed 5.2–5.4, Tables 5.1–5.5): the 0–50 Hz
     identification of both columns, 6 + 11 states reduced to 10; designs A–E of Table 5.1, each
     measuring x_a and ẍa1–ẍa3 (E also ẍg), a Kanai–Tajimi ground filter, each authority calibrated to
     its rms command of Table 5.2; A and B weight relative displacements derived from the model's
@@ -70,7 +71,7 @@ def spec() -> ExperimentSpec:
                                              period=TEST_PERIOD_S, settle=8.0,
                                              search_period=20.0, search_settle=8.0, search_tolerance=0.02),
                           earthquake=EarthquakeTest(el_centro(), "a3", None, speed=2.0, amplitude=0.25, period=50.0),
-                          uncontrolled="zeroed", drift=TEST_DRIFT, relative_displacements=True)
+                          uncontrolled="zeroed", drift=TEST_DRIFT, relative_displacements=True, board=SEED_BOARD)
 
 
 result = shared_experiment(spec)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.dissertation.chapter_5 import experiment
+from aseismic.dissertation.chapter_5.rig import PROFILE, SOURCES, tendon_poles
 from aseismic.dissertation.chapter_5.seed import DAMPING, ROWS, SUSPECT
 from aseismic.dissertation.chapter_5.seed import TABLES as SEED
 from aseismic.dissertation.checks import design_checks
@@ -34,8 +35,6 @@ from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.controlled import controlled_modes, disconnected_sensor_tests
 from aseismic.lab.experiment import EarthquakeTest, ExperimentResult, earthquake_tests
-from aseismic.lab.nceer import PROFILE, tendon_poles
-from aseismic.lab.presets import SOURCES
 from aseismic.lab.revised import measured_frequencies, model_test, revised_model
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
@@ -260,7 +259,7 @@ def _note(number: str, label: str, runs) -> str:
     suspect = SUSPECT.get((number, "Experimental", label))
     parts = []
     if number == "5.2":
-        parts.append("ẍa3 calibrated (the test's level); x1, x2, ẍa1 calibrated (the building's shapes, lab.nceer)"
+        parts.append("ẍa3 calibrated (the test's level); x1, x2, ẍa1 calibrated (the building's shapes, chapter_5.rig)"
                      if label == "uncontrolled" else "u_c calibrated (authority)")
     if number == "5.3" and label == "uncontrolled":
         parts.append("El Centro N-S at 1/4 intensity, 2x speed: not calibrated")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from aseismic.dissertation.chapter_2.board import SEED_BOARD
+from aseismic.dissertation.chapter_6.rig import notre_dame_amd
 from aseismic.dissertation.study import shared_experiment
 from aseismic.excitation import el_centro
 from aseismic.lab.experiment import (
@@ -13,7 +15,6 @@ from aseismic.lab.experiment import (
     LoopGainRule,
     RollOff,
 )
-from aseismic.lab.presets import notre_dame_amd
 from aseismic.signals import GROUND_ACCELERATION
 from aseismic.units import INCH
 
@@ -21,7 +22,7 @@ __all__ = ["result", "spec"]
 
 
 def spec() -> ExperimentSpec:
-    """The chapter 6 experiment on :func:`~aseismic.lab.presets.notre_dame_amd` (seed 6.2–6.4, Tables 6.2–6.3): the
+    """The chapter 6 experiment on :func:`~.rig.notre_dame_amd` (seed 6.2–6.4, Tables 6.2–6.3): the
     0–100 Hz identification, 10 + 14 states reduced to 14; controllers A and B, equal weights on ẍa2 and ẍa3,
     measurements ẍam and ẍa1–ẍa3, B with the control effort rolled off above 35 Hz, each authority calibrated to its
     rms command of Table 6.2; the −5 dB rule above 35 Hz; the 0–50 Hz broadband test at the level of Table 6.2's
@@ -44,7 +45,7 @@ def spec() -> ExperimentSpec:
                           rule=LoopGainRule(above_hz=35.0), test=BroadbandTest(rms=76.0 * INCH, band=(0.0, 50.0),
                                                                                channel="a3"),
                           earthquake=EarthquakeTest(el_centro(), "a3", 274.0 * INCH, speed=5.0),
-                          uncontrolled="zeroed")
+                          uncontrolled="zeroed", board=SEED_BOARD)
 
 
 result = shared_experiment(spec)

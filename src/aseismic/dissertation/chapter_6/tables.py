@@ -14,13 +14,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from aseismic.dissertation.chapter_6 import experiment
+from aseismic.dissertation.chapter_6.rig import SOURCES
 from aseismic.dissertation.checks import design_checks, identification_figures, loop_gain_figures, test_frf_figures
 from aseismic.dissertation.study import result_name
 from aseismic.identify.linear import response_errors
 from aseismic.identify.realize import modal_properties
 from aseismic.lab.closed_loop import RigRun
 from aseismic.lab.experiment import ExperimentResult
-from aseismic.lab.presets import SOURCES
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.units import INCH

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from aseismic.devices.presets import preset
+from aseismic.dissertation.chapter_7_8.dampers import DAMPERS
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.excitation import GroundMotion, el_centro
 from aseismic.provenance import provenance
 from aseismic.results import Curve, FigureSpec, Panel, Row, StudyResult, Table
 from aseismic.simulation import DEFAULT_STEP
 from aseismic.simulation.strategies import STRATEGIES, SemiActiveSetup, run_strategies, summarize
-from aseismic.structures import three_story_mr_benchmark
 from aseismic.units import CM
 
 COLUMNS = ["Uncontrolled", "Passive-Off", "Passive-On", "Clipped-Optimal", "Ideal Active"]
@@ -66,7 +66,7 @@ def setup(options: Options) -> SemiActiveSetup:
     return SemiActiveSetup(
         building=three_story_mr_benchmark(),
         excitation=record.time_compressed(options.time_scale),
-        damper=preset("table-7.2").with_offset_removed(),
+        damper=DAMPERS["table-7.2"].with_offset_removed(),
         floor=1, v_max=2.25, r=1e-17, noise_ratio=50.0, sample_rate=1000.0, step=options.step,
     )
 

@@ -9,7 +9,7 @@ __all__ = ["identification_plan"]
 
 
 def identification_plan() -> IdentificationPlan:
-    """The structure identification of seed 9.2 step 1 on :func:`~aseismic.lab.presets.notre_dame_damper`: 0–50 Hz
+    """The structure identification of seed 9.2 step 1 on :func:`~.rig.notre_dame_damper`: 0–50 Hz
     noise, 20 averages, each column 6 poles (three modes); the numerators' degrees follow the physics: the force
     column's accelerations 6 (a force on a floor accelerates it at once: biproper), the ground column's 5 (an
     absolute acceleration lags the table's through the frame's springs and dampers), x_d's 4 in both (a displacement

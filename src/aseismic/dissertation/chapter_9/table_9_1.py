@@ -1,6 +1,6 @@
 """Seed Table 9.1: the generalized model's parameters identified with the damper in place (ch. 9).
 
-On the chapter 9 rig (:func:`~aseismic.lab.presets.notre_dame_damper`, whose damper *is* Table 9.1
+On the chapter 9 rig (:func:`~aseismic.dissertation.chapter_9.rig.notre_dame_damper`, whose damper *is* Table 9.1
 with its current driver in front), the three in-place tests of seed 9.2.2 (0 V, 2.25 V, a step
 0 → 2.25 V, the table driven by 0–20 Hz noise) are recorded through the sensors and converters,
 and the package's device identification (:func:`~aseismic.identify.damper.fit_damper`, output
@@ -15,10 +15,9 @@ import functools
 from dataclasses import dataclass
 
 from aseismic import _validate
-from aseismic.devices.presets import preset
+from aseismic.dissertation.chapter_9.rig import SOURCES, TABLE_9_1, notre_dame_damper
 from aseismic.identify.damper import DamperTest, damper_norms, fit_damper
 from aseismic.lab.in_place import in_place_tests
-from aseismic.lab.presets import SOURCES, notre_dame_damper
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
 from aseismic.units import CM, N_PER_CM, N_S_PER_CM, PER_CM2, G
@@ -104,7 +103,7 @@ def run(options: Options = Options(), progress=None) -> StudyResult:
 
 
 def _table(model, held_out) -> Table:
-    seed, values = preset("table-9.1").to_dict(), model.to_dict()
+    seed, values = TABLE_9_1.to_dict(), model.to_dict()
     rows = []
     for name, (unit, label) in UNITS.items():
         tolerance = DETERMINED_TOLERANCE if name in DETERMINED else None

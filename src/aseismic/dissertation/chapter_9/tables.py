@@ -1,6 +1,6 @@
 """Seed Tables 9.3–9.7: the MR damper experiment on the virtual laboratory (ch. 9).
 
-On the chapter 9 rig (:func:`~aseismic.lab.presets.notre_dame_damper`): the structure identified
+On the chapter 9 rig (:func:`~aseismic.dissertation.chapter_9.rig.notre_dame_damper`): the structure identified
 from its records (:func:`~aseismic.lab.damper_structure.identify_structure`, 6 states), the four
 clipped-optimal designs of Table 9.2 on it (:mod:`aseismic.lab.damper_design`; A weights x3,
 B–D ẍa3), each weight r calibrated to its peak force (about the rest value: the force ring reads no
@@ -32,10 +32,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from aseismic import _validate
-from aseismic.devices.presets import preset as damper_preset
 from aseismic.digital import DigitalController
+from aseismic.dissertation.chapter_7_8.dampers import DAMPERS
 from aseismic.dissertation.chapter_9 import table_9_1
 from aseismic.dissertation.chapter_9.experiment import identification_plan
+from aseismic.dissertation.chapter_9.rig import SOURCES, notre_dame_damper
 from aseismic.dissertation.study import result_name, shared
 from aseismic.errors import InputError
 from aseismic.excitation import el_centro
@@ -51,7 +52,6 @@ from aseismic.lab.damper_experiment import (
     spectrum_exponent,
 )
 from aseismic.lab.damper_structure import identify_structure
-from aseismic.lab.presets import SOURCES, notre_dame_damper
 from aseismic.provenance import provenance
 from aseismic.results import Row, StudyResult, Table
 from aseismic.units import CM, G
@@ -223,7 +223,7 @@ def _designed(options: Options, progress: Callable | None = None) -> Chapter9:
     # accumulator offset (x0 = 0, chapter 8's translation of coordinates, L2432).
     device = dataclasses.replace(fit.model, x0=0.0)
     validation = integrated_model_check(rig, model, device, controllers["Clipped-opt. A"], drive)
-    alternative = dataclasses.replace(rig, damper=damper_preset(ALTERNATIVE_DAMPER))
+    alternative = dataclasses.replace(rig, damper=DAMPERS[ALTERNATIVE_DAMPER])
     return Chapter9(rig, found, model, weights, controllers, exponent, options, validation, alternative, shortfalls,
                     seconds={"identification_and_designs": time.perf_counter() - clock})
 

@@ -1,5 +1,6 @@
 """The chapter 5 rig: the NCEER 1:4 three-story building with active tendons (seed 5.1), calibrated
-where the seed is silent to what it prints.
+where the seed is silent to what it prints, and where each of its numbers comes from (``SOURCES``,
+tagged as :mod:`.chapter_4.rig`'s).
 
 The building is three 945 kg floors (6,250 lb, L1329) in modal form (Chung et al.'s model, chapter 3's
 Example 1, is not printed); the tendons are chapter 3's Example 2 (k_0 = 8496 lb/in, θ = 36°,
@@ -39,15 +40,16 @@ import scipy.optimize
 from aseismic import _validate
 from aseismic.actuators import HydraulicActuator
 from aseismic.actuators.hydraulic import MINERAL_OIL_BULK_MODULUS
+from aseismic.dissertation.chapter_4.rig import APPORTIONED_AREA, APPORTIONED_BULK_MODULUS
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import Calibration
 from aseismic.lab.rig import FULL_SCALE_V, LAB_PISTON_AREA, Frame, Rig, Sensor, ShakeTable, Tendons, TorsionalMode
 from aseismic.structures import story_stiffness
 from aseismic.units import INCH, LBF
 
-__all__ = ["BUILDING_POLES_HZ", "ACTUATOR_POLES_HZ", "FIXED", "PINNED", "REAL_POLE_HZ", "START", "STROKE_PER_FORCE",
-           "PROFILE", "UNCONTROLLED_DAMPING", "calibrate_tendon_rig", "nceer_tendon", "stiffness_frame",
-           "tendon_poles", "uncontrolled_profile"]
+__all__ = ["BUILDING_POLES_HZ", "ACTUATOR_POLES_HZ", "FIXED", "PINNED", "REAL_POLE_HZ", "SOURCES", "START",
+           "STROKE_PER_FORCE", "PROFILE", "UNCONTROLLED_DAMPING", "calibrate_tendon_rig", "nceer_tendon",
+           "stiffness_frame", "tendon_poles", "uncontrolled_profile"]
 
 G = 9.80665
 FLOOR_MASS = 6250.0 / 3 * LBF / G  # kg
@@ -289,3 +291,58 @@ def _calibrated() -> tuple[Rig, tuple[Calibration, ...]]:
 def nceer_tendon() -> Rig:
     """The chapter 5 rig, calibrated (computed once per process)."""
     return _calibrated()[0]
+
+
+_TENDON_SEARCH = (
+    "held at the global search's value (dissertation.chapter_5.rig.START), which the search set to the two light "
+    "actuator pairs, −2.01 ± 39.22j and −3.03 ± 43.26j Hz (L1396); the least-squares fit of the others leaves it there "
+    "(dissertation.chapter_5.rig.FIXED)")
+
+
+SOURCES = {
+    "nceer-tendon": {
+        "frame.masses": "printed: 6,250 lb distributed evenly among the three floors (L1329), 945 kg each",
+        "frame.shapes": f"calibrated: {PINNED['frame.shapes']}",
+        "frame.frequencies_hz": f"calibrated: {PINNED['frame.frequencies_hz']}",
+        "frame.damping": f"calibrated: {PINNED['frame.damping']}",
+        "frame": ("calibrated: the stiffness matrix (six entries) with the frequencies and the shapes (their targets "
+                  "above), from a shear "
+                  "building (Chung et al.'s model is one, Example 1, L894), which the poles alone fix but which puts "
+                  "a stiff top story on this building; Table 3.2's Example 1 stand-in (2.10/5.93/8.01 Hz bare) does "
+                  "not describe it"),
+        "torsion": "assumed: none (participation 0; the seed reports no torsional mode for this building)",
+        "tendons.stiffness": "printed: k_0 = 8496 lb/in, 4 × 2124 (Example 2, L981: the same tendons)",
+        "tendons.angle": "printed: 36° (Example 2, L981)",
+        "tendons.damping": "printed: c_0 = 0 (Example 2, L981)",
+        "tendons.frame_mass": (f"calibrated: {PINNED['actuator']} (Example 2's 0.417 lb·s²/in, 73 kg, "
+                               "gives no pair near 40 Hz with this stroke)"),
+        "actuator.force_gain": ("assumed: chapter 3's 12,500 lb/V (eq. 3.22), the identified servo-hydraulic "
+                                "actuator of the same kind; chapter 5 prints none"),
+        "actuator.position_feedback": ("calibrated: 1/g_x to controller A's rms x_a per rms u_c of Table 5.2, "
+                                       "0.008 in / 0.162 V (B–E: 0.048–0.050 in/V); A's x_a is therefore not a "
+                                       "prediction"),
+        "actuator.gain": f"calibrated: {PINNED['actuator']}",
+        "actuator.force_feedback": f"calibrated: {PINNED['actuator']}",
+        "actuator.valve_bandwidth_hz": f"calibrated: {PINNED['actuator']}",
+        "actuator.differentiator_hz": "calibrated: the real pole at −140 Hz (L1396)",
+        "actuator.time_constant": (f"calibrated: {FIXED['actuator.time_constant']} s, {_TENDON_SEARCH}"),
+        "actuator.area": APPORTIONED_AREA,
+        "actuator.bulk_modulus": APPORTIONED_BULK_MODULUS,
+        "actuator.area_over_flow_gain": (f"calibrated: {FIXED['actuator.area_over_flow_gain']:.4g} s "
+                                         f"(in the LVDT's volts), {_TENDON_SEARCH}"),
+        "actuator.velocity_feedback": (f"calibrated: η = {FIXED['actuator.velocity_feedback']:.4g} V·s/m, "
+                                       "held small so that the differentiator's pole is the seed's real pole at "
+                                       "−140 Hz (L1396); larger, it couples the two actuator pairs into one "
+                                       "frequency (see dissertation.chapter_5.rig.FIXED)"),
+        "actuator": ("calibrated: tendons.frame_mass, actuator.gain, .force_feedback and .valve_bandwidth_hz "
+                     f"together to {PINNED['actuator']}; the two actuator pairs decay at nearly one rate "
+                     "with one frame coordinate; the fit gives 40.1 and 42.3 Hz at −1.97 and −2.91 Hz (seed 39.22, "
+                     "43.26; −2.01, −3.03)"),
+        "table": ("assumed: the 12 × 12 ft NCEER simulator (L1327), 4500 kg, its displacement loop at 100 Hz, 0.7; "
+                  "at 40 Hz controller E, which measures ẍg, destabilizes the loop through the table (the actuator "
+                  "reacts on it) at 41 Hz, where the seed found all 21 designs stable (L1460)"),
+        "sensors": ("assumed: accelerometers ±20 m/s², the tendons' force sum ±20 kN, the LVDT its loop's ±10 V; "
+                    "noise 75 dB below span (L297)"),
+        "drift": "printed: about a 1 % decrease of the first three frequencies before the control tests (L1460)",
+    },
+}

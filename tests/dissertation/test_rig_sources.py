@@ -1,4 +1,4 @@
-"""The rigs' SOURCES tell where each number comes from (issue 21, the rule): a calibrated number names
+"""The dissertation's rigs' SOURCES tell where each number comes from (issue 21, the rule): a calibrated number names
 its printed target, an assumed one its physical basis, and a value a search or a fit set is tagged
 calibrated, never assumed or computed."""
 
@@ -6,15 +6,18 @@ import re
 
 import pytest
 
+from aseismic.dissertation.chapter_4.rig import SOURCES as CHAPTER_4
+from aseismic.dissertation.chapter_5 import rig as nceer
+from aseismic.dissertation.chapter_6.rig import SOURCES as CHAPTER_6
 from aseismic.dissertation.chapter_9 import tables as chapter_9
-from aseismic.lab import nceer
-from aseismic.lab.presets import SOURCES
+from aseismic.dissertation.chapter_9.rig import SOURCES as CHAPTER_9
 from aseismic.units import CM
 
 TAGS = ("printed", "computed", "assumed", "calibrated", "as", "unused")
 SEED_PLACE = re.compile(r"\b(L\d{3,4}|Table \d+\.\d+|eq\. \d|Example \d|Fig\. \d)")
 NUMBER = re.compile(r"\d")
 WORD = re.compile(r"[^\W\d_]{3,}")
+SOURCES = {**CHAPTER_4, **nceer.SOURCES, **CHAPTER_6, **CHAPTER_9}
 ENTRIES = [(rig, name, text) for rig, entries in SOURCES.items() for name, text in entries.items()]
 
 

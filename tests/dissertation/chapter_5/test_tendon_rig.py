@@ -1,5 +1,6 @@
-"""The chapter 5 rig: the tendons' kinematics and force, the actuator's stabilizing loop, the
-calibration to the printed poles, the CSI zeros of u → x_a, and what the tendons leave unchanged."""
+"""The chapter 5 rig (:mod:`aseismic.dissertation.chapter_5.rig`): the tendons' kinematics and
+force, the actuator's stabilizing loop, the calibration to the printed poles, the CSI zeros of
+u → x_a, and what the tendons leave unchanged."""
 
 import dataclasses
 import math
@@ -9,9 +10,11 @@ import pytest
 import scipy.linalg
 
 from aseismic.actuators import HydraulicActuator
+from aseismic.dissertation.chapter_5 import rig as nceer
+from aseismic.dissertation.chapter_5.rig import SOURCES
+from aseismic.dissertation.chapter_6.rig import notre_dame_amd
 from aseismic.errors import InputError
-from aseismic.lab import nceer
-from aseismic.lab.presets import SOURCES, notre_dame_amd, preset, with_parameters
+from aseismic.lab.presets import preset, with_parameters
 from aseismic.lab.rig import Tendons
 from aseismic.units import INCH, LBF
 

@@ -1,8 +1,9 @@
-"""The seed's parameter sets (section 7.3, Tables 7.2 and 9.1) in SI."""
+"""The seed's parameter sets (section 7.3, Tables 7.2 and 9.1) in SI, registered as damper presets."""
 
 import pytest
 
-from aseismic.devices import PRESET_SOURCES, PRESETS, preset
+from aseismic.devices import DAMPER_MODELS, preset
+from aseismic.dissertation.presets import DAMPER_SOURCES
 from aseismic.errors import InputError
 
 # (preset, field, value in SI) typed from the seed's text, converted by hand:
@@ -26,7 +27,8 @@ EXPECTED = {
 
 
 def test_every_preset_is_listed_and_sourced():
-    assert set(PRESETS) == set(EXPECTED) == set(PRESET_SOURCES)
+    assert set(DAMPER_MODELS.names()) == set(EXPECTED) == set(DAMPER_SOURCES)
+    assert all(DAMPER_MODELS.source(name) == source for name, (_, source) in DAMPER_SOURCES.items())
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
