@@ -32,8 +32,8 @@ from aseismic.devices import (
     preset,
     sinusoid,
 )
-from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.dissertation.chapter_7_8.dampers import GAMOTA_FILISKO_C0
+from aseismic.identify import DamperTest, damper_norms, default_bounds, fit_damper, predict
 from aseismic.identify.damper import default_start
 from aseismic.identify.error_norms import error_norms
 from aseismic.lab.damper_tests import damper_test
