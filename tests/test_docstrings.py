@@ -14,10 +14,9 @@ from numpydoc.docscrape import ClassDoc, FunctionDoc
 import aseismic as asc
 
 INDEX = Path(__file__).parents[1] / "docs" / "api" / "index.rst"
-# classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own; the
-# dissertation's names (``seed_*``) are not the toolkit's
-CALLABLES = sorted(name for name in asc.__all__ if not name.startswith("seed_")
-                   and (inspect.isclass(getattr(asc, name)) or inspect.isroutine(getattr(asc, name))))
+# classes and functions: a type alias (``DamperModel``, a Union) has no docstring of its own
+CALLABLES = sorted(name for name in asc.__all__
+                   if inspect.isclass(getattr(asc, name)) or inspect.isroutine(getattr(asc, name)))
 
 
 def _doc(obj):

@@ -40,7 +40,7 @@ _PUBLIC = {
                           "identify_linear", "predict", "refit", "response_errors", "stack", "structure_poles",
                           "weighted_error"],
     "aseismic.digital": ["ClosedLoopRun", "ControllerRun", "Converter", "ConverterTable", "DigitalController",
-                         "DiscretePlant", "Event", "LoopGainTest", "SupervisoryMonitor", "convert_values",
+                         "DiscretePlant", "DspBoard", "Event", "LoopGainTest", "SupervisoryMonitor", "convert_values",
                          "experimental_loop_gain", "export_c", "run_closed_loop", "tustin"],
     "aseismic.simulation": ["PlacedDevice", "Response", "energy_balance", "modal_response", "simulate",
                             "step_for_rate"],
@@ -52,6 +52,7 @@ _PUBLIC = {
                     "read_frf_table", "read_matrix", "read_model", "read_table", "read_test", "read_tests",
                     "write_drive",
                     "write_frf_table", "write_frf_uff", "write_model", "write_table", "write_tests"],
+    "aseismic.presets": ["LazyFactory", "PresetRegistry"],
     "aseismic.lab": ["csi_bracing_plant", "damper_test", "periodic_response", "random_command", "random_motion",
                      "scaled_motion", "shake_table_test", "triangle_motion"],
 }

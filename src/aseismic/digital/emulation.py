@@ -1,10 +1,10 @@
-"""Emulation (seed 2.4.2): a continuous controller approximated by a discrete one through the
+"""Emulation: a continuous controller approximated by a discrete one through the
 bilinear (Tustin) transform ``s = α (z − 1)/(z + 1)`` at the loop's sample period T, with
 ``α = 2/T``, or, pre-warped at ω₀, ``α = ω₀ / tan(ω₀ T/2)`` so that the discrete frequency
 response equals the continuous one exactly at ω₀.
 
 The realization is the one ``scipy.signal.cont2discrete(..., method="bilinear")`` gives (for
-α = 2/T), in the form of eqs. 2.48–2.49, x(k+1) = A x(k) + B y(k), u(k) = C x(k) + D y(k):
+α = 2/T), in the form x(k+1) = A x(k) + B y(k), u(k) = C x(k) + D y(k):
 with ``M = (I − A_c/α)⁻¹``, ``A = M (I + A_c/α)``, ``B = (2/α) M B_c``, ``C = C_c M``,
 ``D = D_c + C_c B/2``.
 """

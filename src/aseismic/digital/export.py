@@ -1,4 +1,4 @@
-"""C export (seed 2.4.4: the controllers were written in C, compiled on the PC and downloaded to the DSP).
+"""C export: the controller as C, to compile on the PC and download to the DSP.
 
 :func:`export_c` writes ``NAME.h`` and ``NAME.c``: dependency-free C99 (``<math.h>`` only) holding the
 matrices, the converter tables, the supervisory limits, a state struct and

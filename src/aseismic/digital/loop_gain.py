@@ -1,6 +1,6 @@
-"""The experimental loop gain (seed 2.4.5, Figs. 4.17, 5.18, 6.18) beside the analytical one (2.47).
+"""The experimental loop gain beside the analytical one.
 
-The seed's last check before a closed-loop test: the structure's measured outputs are wired to the
+The last check before a closed-loop test: the structure's measured outputs are wired to the
 DSP's inputs, the actuator command is driven with broadband noise, the controller's output is
 measured, and the transfer function from the command to the controller output is compared with the
 analytical loop gain ``K P_yu``. :func:`experimental_loop_gain` does this with a plant standing in for
@@ -20,7 +20,7 @@ the rig:
   if there is none) is the analytical one.
 
 The loop is open (broken at the command), so the run is a chain, not a feedback simulation. A
-controller input that names the command itself (the chapter-8 LQG reads the measured force ``f``
+controller input that names the command itself (an LQG that reads the measured force ``f``
 that it commands) is fed the command: an ideal force actuator.
 """
 

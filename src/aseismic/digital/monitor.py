@@ -1,11 +1,11 @@
-"""The supervisory functions the seed ran on the DSP beside the control law (2.4.4, L633–635).
+"""The supervisory functions a DSP runs beside the control law.
 
 At every sample the monitored measurements are compared with user maxima (``|y| > limit``); a breach,
 or a computed command that would saturate its D/A converter, turns the controller off: the command is
 set to zero and stays zero (latched) until the operator re-arms it. Each breach on the sample that
 trips the latch is recorded as an :class:`Event` (time, sample, channel, value, limit, reason); while
 latched nothing more is recorded. The running rms and standard deviation of every measurement are
-kept for display (the seed's "standard deviations of the measurements").
+kept for display.
 """
 
 from __future__ import annotations

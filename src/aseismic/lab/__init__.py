@@ -7,14 +7,19 @@ everything after it read lab records and real records through the same code.
 - :mod:`~aseismic.lab.testbed`: shake-table tests of a known linear plant (exact periodic response,
   sensor noise, the acquisition chain of :mod:`aseismic.measure`); the CSI bracing plant;
 - :mod:`~aseismic.lab.damper_tests`: prescribed-motion tests of an MR damper;
-- :mod:`~aseismic.lab.nceer`: the chapter 5 rig (tendons) and its calibration; :mod:`~aseismic.lab.controlled`:
-  the controlled structure's modes and the disconnected-sensor test; :mod:`~aseismic.lab.revised`: the
-  seed's revised model and its closed-loop simulation;
-- :mod:`~aseismic.lab.damper_rig`: the chapter 9 rig, the MR damper between the table and floor 1;
-  :mod:`~aseismic.lab.in_place`: its in-place device tests (seed 9.2.2);
-  :mod:`~aseismic.lab.damper_structure`: its structure identification (9.2 step 1);
+- :mod:`~aseismic.lab.rig`: rigs of any number of floors (frame, torsional mode, actuator, shake
+  table, sensors; bracing, mass driver or tendons), :mod:`~aseismic.lab.rig_file` as TOML files,
+  :mod:`~aseismic.lab.presets` by name; :mod:`~aseismic.lab.calibrate`: a rig's unknown numbers;
+- :mod:`~aseismic.lab.records`, :mod:`~aseismic.lab.closed_loop`, :mod:`~aseismic.lab.experiment`:
+  the identification tests, the closed-loop tests and the experimental procedure as a spec;
+  :mod:`~aseismic.lab.controlled`: the controlled structure's modes and the disconnected-sensor
+  test; :mod:`~aseismic.lab.revised`: a revised model and its closed-loop simulation;
+- :mod:`~aseismic.lab.damper_rig`: an MR damper between the table and floor 1;
+  :mod:`~aseismic.lab.in_place`: its in-place device tests;
+  :mod:`~aseismic.lab.damper_structure`: its structure identification;
   :mod:`~aseismic.lab.damper_design`: the design and integrated models and the clipped-optimal
-  designs on them; :mod:`~aseismic.lab.damper_experiment`: the controlled tests (9.3).
+  designs on them; :mod:`~aseismic.lab.damper_experiment`: the controlled tests;
+  :mod:`~aseismic.lab.semiactive_experiment`: that procedure as a spec.
 """
 
 from aseismic.lab.damper_tests import (

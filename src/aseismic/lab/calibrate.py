@@ -1,12 +1,12 @@
-"""Calibration of a rig where the seed leaves a number out: one number per unknown, each to one
-printed value, found by a bracketed root search and reported (:class:`Calibration`).
+"""Calibration of a rig where a number is not known: one number per unknown, each to one measured
+(or published) value, found by a bracketed root search and reported (:class:`Calibration`).
 
 - :func:`calibrate_sensor_gain`: the position-sensor gain g_x sets the actuator's loop stiffness and
   oil-column stiffness together; it is set so one attached peak of ẍg → ẍa1 (u = 0) falls at a
-  printed frequency.
+  given frequency.
 - :func:`calibrate_table`: the shake table's loop bandwidth sets how much the table's acceleration
   dips at the frame's resonances; it is set so one uncontrolled rms response to a flat (for the
-  bare table) drive of a given measured rms matches a printed value.
+  bare table) drive of a given measured rms matches a given value.
 
 Everything else the rig does is then a prediction.
 """

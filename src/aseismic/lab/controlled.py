@@ -1,10 +1,10 @@
 """What a controller does to the rig beyond one test: the damping of the controlled structure's
-modes (seed Table 5.5) and the disconnected-sensor test (seed L1615).
+modes and the disconnected-sensor test.
 
 - :func:`controlled_modes`: the closed loop of the rig and a continuous controller (in its sensors'
   volts) from the table's drive; for each structural mode, the closed-loop pole near it that
   dominates the floors' transfer functions (the largest peak, |residue| / |Re λ|), as the
-  closed-loop transfer functions show it. The DSP's sampling and 0.7 ms delay are left out.
+  closed-loop transfer functions show it. The DSP's sampling and delay are left out.
 - :func:`disconnected_sensor_tests`: the broadband test of a design with each of its feedback
   channels in turn reading zero (its column of the controller removed).
 """

@@ -1,14 +1,14 @@
-"""The clipped-optimal designs of the seed's chapter 9 (Table 9.2) on the identified structure.
+"""Clipped-optimal designs for an MR damper rig on its identified structure.
 
 :func:`design_model` turns the identified model (volts, inputs ``xg_dd`` and the force ring's
-``f``, outputs ``x_p``, ``a1..a3``) into the design model of eqs. 8.1–8.2 in SI: inputs the ground
+``f``, outputs ``x_p``, ``a1..a3``) into a design model in SI: inputs the ground
 acceleration and the damper force ``f`` (positive opposing floor 1, so the ring's force, which
 pushes floor 1, is −f), outputs ``x_d`` (= x_p, the LVDT), ``a1..a3``, and two the identified
 outputs imply: the damper's velocity ``v_d`` (ẋ_d = C A x, the displacement row having no
 feedthrough) and the floors' displacements relative to the ground ``x2``, ``x3`` (C A⁻² x of the
-relative accelerations ẍa − ẍg; controller A weights x3, seed §7.5). :func:`integrated_response`
-closes it with the identified device (seed Fig. 9.9). :func:`clipped_optimal`
-designs the H2/LQG controller of eqs. 8.8–8.13 on it (measurements ẍa1–3 and x_d, the measured
+relative accelerations ẍa − ẍg, for a design that weights a displacement).
+:func:`integrated_response` closes it with the identified device. :func:`clipped_optimal` designs
+the H2/LQG controller on it (measurements ẍa1–3 and x_d, the measured
 force fed to the estimator): its output is the desired force ``fc``.
 """
 

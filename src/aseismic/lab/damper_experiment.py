@@ -1,5 +1,5 @@
-"""The controlled tests of the seed's chapter 9 on the MR damper rig (9.3): the table drives, the
-cases (uncontrolled, passive, clipped-optimal) and what a table reports of each run.
+"""The controlled tests on an MR damper rig: the table drives, the cases (uncontrolled, passive,
+clipped-optimal) and what a table reports of each run.
 
 - **Drives** are the table's displacement command at the rig's integration rate, through the bare
   table's compensation (:meth:`~aseismic.lab.rig.Rig.drive`): :func:`earthquake_drive` plays a
@@ -12,11 +12,8 @@ cases (uncontrolled, passive, clipped-optimal) and what a table reports of each 
 - **What a run reports** (:class:`CaseResult`): the floors' displacements x1–x3 and drifts d1–d3
   relative to the ground, the absolute accelerations ẍa1–3, the damper's x_d and force f, each
   about its value at the rig's rest: the LVDTs are zeroed before the test (the accumulator's
-  preload deflects floor 1 at rest) and a piezoelectric force ring reads no static preload (the
-  seed's passive-off peaks, 224 and 258 N, are consistent with its rms forces, 85 and 112 N, only
-  about the rest value: with the 172 N preload inside, the dynamic peaks would be smaller than the
-  rms of tests with 3–7× smaller motion); as peaks, and as rms about the mean over the record
-  after its fade-in.
+  preload deflects floor 1 at rest) and a piezoelectric force ring reads no static preload; as
+  peaks, and as rms about the mean over the record after its fade-in.
 """
 
 from __future__ import annotations

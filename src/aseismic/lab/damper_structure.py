@@ -1,7 +1,7 @@
-"""The structure identification of the semi-active system (seed 2.2.2, 9.2 step 1) on the MR damper
-rig, and its check against the rig's own transfer functions.
+"""The structure identification of a semi-active system on an MR damper rig, and its check against
+the rig's own transfer functions.
 
-The configuration is the chapter 4 bracing rig with chapter 9's frame: the ground column with the
+The configuration is the bracing rig's: the ground column with the
 damper detached (f = 0), the force column with a hydraulic actuator in the damper's place, the
 table held, the force ring in series; both through :func:`~aseismic.lab.experiment.identification_records`
 with ``force_column`` and :func:`~aseismic.lab.experiment.identify_records`. The rig's truth for

@@ -1,6 +1,5 @@
 """Simulated prescribed-motion tests of an MR damper: triangular and random displacements, held,
-stepped or random commands (the seed's section 7.4 tests are
-:func:`aseismic.dissertation.chapter_7_8.damper_tests.section_7_4_tests`). A test is a
+stepped or random commands. A test is a
 :class:`~aseismic.measured.TestRecord` with channels ``x`` (m), ``xdot`` (m/s), ``v`` (V) and
 ``f`` (N): the model's force plus white measurement noise of ``noise`` times its rms.
 """

@@ -1,4 +1,4 @@
-"""In-place tests of the MR damper on its rig (seed 9.2.2): the table driven by band-limited noise
+"""In-place tests of the MR damper on its rig: the table driven by band-limited noise
 while the damper's command is held at 0 V, at V_max, stepped between them, or random.
 
 A test runs the rig (:func:`aseismic.lab.damper_rig.simulate`) from rest at its integration rate,

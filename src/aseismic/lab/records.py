@@ -1,21 +1,21 @@
-"""The identification tests of a rig (seed 2.2, 4.2): one test per input, recorded as a lab's data
+"""The identification tests of a rig: one test per input, recorded as a lab's data
 acquisition records them.
 
 - ``xg_dd``: the table is driven (through the bare table's compensation, :meth:`Rig.drive`) with
   band-limited white noise, the actuator attached with u = 0 (or, ``attached=False``, detached:
-  f = 0, the semi-active identification's ground test, seed 2.2.2); the excited channel is the *measured*
+  f = 0, the semi-active identification's ground test); the excited channel is the *measured*
   table acceleration, so its dips at the resonances are in the record, as in a real test;
-- ``u``: the actuator command is band-limited white noise, the table held fixed (L340). In the
+- ``u``: the actuator command is band-limited white noise, the table held fixed. In the
   closed-loop tests the table is driven, and the actuator's reaction on it is a loop the
   identified model does not have.
 
 Every channel is recorded in volts, as its conditioned sensor gives it (:attr:`Sensor.gain`; the
-command u is volts already), so the identified model is in volts, as the seed's were (eq. 3.21).
+command u is volts already), so the identified model is in volts, as a laboratory's are.
 The analog signals are the exact periodic response of the rig to the periodic noise at
 ``oversample · fs``; every sensor adds its noise floor, and the acquisition chain of
 :func:`aseismic.measure.acquire` filters, samples and quantizes them (auto-ranged, as the analyzer's
 input amplifiers are set to fill the converters), each channel through its own filter, matched
-to within 1° as the seed's were (:data:`CUTOFF_SPREAD`). The result is a :class:`~aseismic.measured.TestRecord`
+to within 1° (:data:`CUTOFF_SPREAD`). The result is a :class:`~aseismic.measured.TestRecord`
 that ``aseismic identify`` reads like a real one; its calibration (:meth:`Rig.calibration`) says that
 each channel holds volts, of which sensor, at which sensitivity and where, and is written beside each
 dataset.

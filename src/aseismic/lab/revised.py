@@ -1,4 +1,4 @@
-"""The seed's simulation half (L1475, L1511): the identified model "revised" to the frequencies the
+"""A test's simulation half: the identified model "revised" to the frequencies the
 structure had during the control tests, run in closed loop with each design's digital controller
 under the ground acceleration the tests measured.
 

@@ -1,41 +1,41 @@
 """A rig: the truth an experiment runs on, richer than any model identified from it.
 
-The rigs of the seed's chapters 4 and 6 (and the frame of chapter 9): a three-story frame on a
-shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (chapter 4), or
-driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`, chapter 6), or pulling pretensioned
-tendons to floor 1 through a stiff frame (:class:`Tendons`, chapter 5). A rig has as many floors
-as its frame has masses (the presets three; the channels ``a1``…``an``, ``x1``…, ``d1``…) and one
-actuator. Its linear physics:
+A frame on a shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (active
+bracing), or driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`), or
+pulling pretensioned tendons to floor 1 through a stiff frame (:class:`Tendons`). A rig has as many
+floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and one actuator.
+Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
-  give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``. The frame is not a shear
-  building (its f3/f1 is 4.96, a uniform shear building's 4.05), so K is not tridiagonal.
+  give a full symmetric K and C in modal form, ``K = M Φ Ω² Φ' M``; a frame need not be a shear
+  building, so K need not be tridiagonal.
 - **Torsional mode** (:class:`TorsionalMode`): a lightly damped mode the uniaxial table excites a
-  little (eccentricity) and the accelerometers see, but the centerline actuator does not
-  (seed L1269). It stays out of every design model.
+  little (eccentricity) and the accelerometers see, but the centerline actuator does not. It stays
+  out of every design model.
 - **Actuator** (:class:`~aseismic.actuators.HydraulicActuator`, the one servo-hydraulic model):
-  eqs. 3.5–3.13 with the servo valve's spool lag, ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve
+  with the servo valve's spool lag, ``τ ḟ + f = K_f c − C_a ẋ_s`` with the valve
   command ``c`` following ``γ (u − α x_s)`` through a first-order valve, the natural velocity
   feedback ``C_a = K_f (A/k_q) α`` and the position loop through the sensor gain ``α`` (V/m), on
   the stroke x_s: floor 1 relative to the table (``x_p``, the bracing), the moving mass relative to
   floor 3 (``x_a``, the mass driver) or the tendons' frame relative to the table (``x_a``, the
-  tendons). u (V) is the command into the servo amplifier. Optionally (eqs. 3.17–3.20) the valve
+  tendons). u (V) is the command into the servo amplifier. Optionally the valve
   command also subtracts the stroke's velocity, from the LVDT's signal through an analog
   differentiator (one more state), and the pressure across the piston (the force f).
-- **Tendons** (:class:`Tendons`, seed ch. 5 and Example 2): the actuator moves a frame of its own
+- **Tendons** (:class:`Tendons`): the actuator moves a frame of its own
   mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1, stretched by
-  ``x_a + cos θ · x_1`` (eq. 3.33's kinematics), so the reported ``f`` is their force above the
+  ``x_a + cos θ · x_1``, so the reported ``f`` is their force above the
   pretension.
 - **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
   servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
-  the frame's resonances (shake-table–structure interaction, the CSI of chapter 3 on the table);
+  the frame's resonances (shake-table–structure interaction: control–structure interaction on the
+  table);
   the lab drives it through the *bare* table's compensation (:meth:`Rig.drive`), so the
   acceleration would be flat without a specimen.
 - **Attachment** (:class:`CompliantAttachment`, optional): a compliant bracket between the device in the
   bracing's place and floor 1: its node ``x_n`` (relative to the table) carries ``mass`` (taken
   from floor 1's) and joins floor 1 through the spring ``stiffness``; the bracing's actuator and the
-  ``floor_force`` input act on the node, and the stroke ``x_p`` reads it (seed ch. 9's damper LVDT
-  reads less than floor 1 in every column of Tables 9.3–9.6).
+  ``floor_force`` input act on the node, and the stroke ``x_p`` reads it (a damper's LVDT that reads
+  less than floor 1 is one sign of such a bracket).
 
 :meth:`Rig.plant` is the continuous model: inputs ``drive`` (the table's displacement command, m)
 and ``u`` (V); outputs the table acceleration ``xg_dd`` (m/s²), the stroke (``x_p`` or ``x_a``,

@@ -2,8 +2,7 @@
 
 ``aseismic experiment`` runs any :class:`~aseismic.lab.experiment.ExperimentSpec`; what it reports
 depends on the rig: a tendon rig's tables are not a mass driver's or a bracing's. A package that
-defines such tables registers one function per kind of rig (:func:`register_tables`; importing
-:mod:`aseismic.dissertation.experiments` registers the seed's), and :func:`tabulate` looks it up.
+defines such tables registers one function per kind of rig (:func:`register_tables`), and :func:`tabulate` looks it up.
 An experiment on a laboratory's records (no rig) is tabulated by the kind its spec names, where
 the tables were registered as computable from the records alone (:func:`tables_need_rig`).
 """

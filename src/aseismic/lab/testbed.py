@@ -1,7 +1,7 @@
 """A virtual shake-table test: measured-looking records from a known linear model.
 
 :func:`shake_table_test` excites one input of a named ``StateSpace`` with band-limited white noise
-(the other inputs held at zero, as the seed's tests do), computes the exact steady-state response,
+(the other inputs held at zero), computes the exact steady-state response,
 adds sensor noise to every channel and passes the channels through the acquisition chain of
 :mod:`aseismic.measure.acquisition`. The response is periodic: the noise record is a finite
 Fourier series (see :func:`aseismic.excitation.band_limited_white_noise`), and the response of a
@@ -10,7 +10,7 @@ stable system to it is the same series with each line multiplied by G(j w)
 
 :func:`csi_bracing_plant` is the known model used by the identification examples and tests: a
 shear building with a servo-hydraulic actuator under one floor, with control-structure
-interaction (the seed's eqs. 3.23-3.27): Model 1 of :mod:`aseismic.actuators`.
+interaction: Model 1 of :mod:`aseismic.actuators`.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ halves (the revised model) within 10 % of the experimental ones (the seed's "exc
 L1530), the disconnected-sensor test (E with any one of its five channels reading zero still reduces every rms
 response, less than with all), E best of all designs in every rms response, the El Centro
 uncontrolled peaks within 20 % (the record as recorded: within 14 %). With the building's shapes set
-to Table 5.2's uncontrolled profile (lab.nceer) the rest of that row is predicted within 5 % (x3−x2
+to Table 5.2's uncontrolled profile (dissertation.chapter_5.rig) the rest of that row is predicted within 5 % (x3−x2
 −9 %). What misses is a strict xfail with its measured numbers; the common cause is the second
 mode, which no design damps much (0.8–3.1 % against the seed's 3.5–6.8 %): the displacement-weighted
 A and B hardly reduce the floor accelerations.

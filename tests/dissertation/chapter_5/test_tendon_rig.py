@@ -34,7 +34,7 @@ def test_building_poles_and_damping_are_the_printed_ones(rig):
 
 def test_actuator_poles_near_the_printed_ones(rig):
     """Frequencies within 2.5 %, decay rates within 5 %, the real pole at 140 Hz: the fit's compromise
-    (one frame coordinate couples the two pairs, see lab.nceer)."""
+    (one frame coordinate couples the two pairs, see dissertation.chapter_5.rig)."""
     poles = nceer.tendon_poles(rig)
     pairs = np.array(poles["actuator"])
     target = np.array(nceer.ACTUATOR_POLES_HZ)
