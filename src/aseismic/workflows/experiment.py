@@ -146,8 +146,9 @@ def _board(dsp: Section) -> DspBoard:
     """``[dsp]``'s board: ``input_bits`` and ``output_bits`` (the converters' bits, channel by
     channel; absent: ideal converters) and ``total_delay`` (s, latency plus the hold's T/2; 0)."""
     bits = {name: dsp.typed(name, list) for name in ("input_bits", "output_bits")}
+    total_delay = dsp.number("total_delay", 0.0)
     try:
-        return DspBoard(**bits, total_delay=dsp.number("total_delay", 0.0))
+        return DspBoard(**bits, total_delay=total_delay)
     except InputError as exc:
         raise exc.within("dsp") from None
 
