@@ -29,9 +29,9 @@ def preset(name: str) -> DamperModel:
 
     Examples
     --------
-    >>> from aseismic.devices import BinghamParameters
-    >>> DAMPER_MODELS.register("my-damper", lambda: BinghamParameters(f_f=670.0, c0=5000.0, f0=0.0), "my test")
-    >>> preset("My Damper").f_f
-    670.0
+    >>> preset("no-such-damper")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    aseismic.errors.InputError: preset: unknown damper model preset 'no-such-damper'; choose from [...]
     """
     return DAMPER_MODELS.get(name, field="preset")

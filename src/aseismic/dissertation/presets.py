@@ -63,8 +63,8 @@ def damper(module: str, name: str):
 
     Examples
     --------
-    >>> damper("chapter_9.rig", "table-9.1").x0
-    0.143
+    >>> damper("chapter_9.rig", "table-9.1").eta  # 1/s
+    190.0
     """
     return importlib.import_module(f"{_PACKAGE}.{module}").DAMPERS[name]
 
