@@ -334,7 +334,7 @@ def _reproduce(args) -> None:
         with _progress(5) as progress:
             result = _run_study(entry, options, progress)
     except AseismicError as exc:  # the record's length in time (samples times --dt) is what the run can't take
-        if args.record is not None and exc.field in ("duration", "sample_rate"):
+        if args.record is not None and exc.field in ("duration", "fs"):
             raise type(exc)(f"the record lasts {record.duration:.3g} s: {exc.message}",
                             field="--dt" if args.dt is not None else "--record") from None
         raise

@@ -48,7 +48,7 @@ measurements = ["a1", "a2", "a3", "d1"]
 weights = { a3 = 1.0 }
 r = 1e-17
 noise_ratio = 50.0
-sample_rate = 1000.0
+fs = 1000.0
 
 [output]
 directory = "out"
@@ -367,7 +367,7 @@ CASES = [
          id="id-csi-only-ground-input"),
     case("identify", edit(IDENTIFY, ('force = "f"', 'force = "f"\ninputs = []')), "csi.inputs",
          id="id-csi-inputs-empty"),
-    case("simulate", edit(SIMULATE, ("sample_rate = 1000.0", "sample_rate = 1e-3")), "control.sample_rate",
+    case("simulate", edit(SIMULATE, ("fs = 1000.0", "fs = 1e-3")), "control.fs",
          id="sim-sample-rate-tiny"),
     case("identify-device", edit(DEVICE, ("c0 = [100.0, 1e6]", "c0 = [-100.0, 1e6]")), "fit.bounds.bingham.c0",
          id="dev-bound-negative-damping"),
@@ -380,7 +380,7 @@ CASES = [
     case("simulate", edit(SIMULATE, ("v_max = 2.25", 'v_max = "2.25"')), "device.v_max", id="sim-v-max-text"),
     case("simulate", edit(SIMULATE, ("noise_ratio = 50.0", 'noise_ratio = "50"')), "control.noise_ratio",
          id="sim-noise-ratio-text"),
-    case("simulate", edit(SIMULATE, ("sample_rate = 1000.0", 'sample_rate = "1000"')), "control.sample_rate",
+    case("simulate", edit(SIMULATE, ("fs = 1000.0", 'fs = "1000"')), "control.fs",
          id="sim-sample-rate-text"),
     case("simulate", edit(SIMULATE, ("weights = { a3 = 1.0 }", 'weights = { a3 = "1" }')), "control.weights.a3",
          id="sim-weight-text"),

@@ -22,10 +22,10 @@ def _spring_force(model, x):
 @pytest.mark.parametrize("frequency, amplitude", [(2.5, 0.015), (1.0, 0.005)])
 def test_cycle_work_is_positive(name, voltage, frequency, amplitude):
     model = preset(name)
-    sample_rate = 1000.0
-    motion = sinusoid(frequency, amplitude, 3.0 / frequency, sample_rate)
+    fs = 1000.0
+    motion = sinusoid(frequency, amplitude, 3.0 / frequency, fs)
     result = simulate_prescribed(model, motion.time, motion.displacement, voltage, velocity=motion.velocity)
-    cycle = slice(result.time.size - int(sample_rate / frequency) - 1, None)
+    cycle = slice(result.time.size - int(fs / frequency) - 1, None)
     x, f = result.displacement[cycle], result.force[cycle]
     spring = _spring_force(model, x)
     assert abs(np.trapezoid(spring, x)) < 1e-6 * np.max(np.abs(f)) * amplitude

@@ -16,9 +16,9 @@ from aseismic.units import CM
 def record():
     # the header has a trailing comma
     table = np.genfromtxt(shared_file("mr-damper", "ranran_50.csv"), delimiter=",", names=True)
-    sample_rate = float(table["fs"][0])
+    fs = float(table["fs"][0])
     # the t column is rounded to 0.1 ms; the samples are uniform at fs
-    time = np.arange(table.size) / sample_rate
+    time = np.arange(table.size) / fs
     return dict(
         time=time,
         displacement=table["D"] * CM,

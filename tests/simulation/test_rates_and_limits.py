@@ -27,7 +27,7 @@ def clipped_peaks(setup):
 @pytest.mark.parametrize("rate", [500.0, 1000.0, 3000.0, 10000.0])
 def test_accepted_rates_match_a_converged_reference(table_setup, rate):
     """The step is chosen to divide the sample period; a step four times finer changes no peak by 1%."""
-    setup = dataclasses.replace(table_setup, sample_rate=rate, step=None)
+    setup = dataclasses.replace(table_setup, fs=rate, step=None)
     assert round(1.0 / (rate * setup.step), 9) == int(round(1.0 / (rate * setup.step)))
     peaks = clipped_peaks(setup)
     reference = clipped_peaks(dataclasses.replace(setup, step=setup.step / 4))
@@ -38,8 +38,8 @@ def test_accepted_rates_match_a_converged_reference(table_setup, rate):
 def test_a_rate_above_the_integration_rate_is_no_longer_slow_motion(table_setup):
     """10 kHz used to run the controller once per 5 kHz step, discretized at 10 kHz (x3 2.13 mm);
     run at its own rate it lands beside 5 kHz's 2.03 mm."""
-    at_10k = clipped_peaks(dataclasses.replace(table_setup, sample_rate=10000.0, step=None))["x3"]
-    at_5k = clipped_peaks(dataclasses.replace(table_setup, sample_rate=5000.0, step=None))["x3"]
+    at_10k = clipped_peaks(dataclasses.replace(table_setup, fs=10000.0, step=None))["x3"]
+    at_5k = clipped_peaks(dataclasses.replace(table_setup, fs=5000.0, step=None))["x3"]
     assert at_10k == pytest.approx(at_5k, rel=0.005)
 
 
@@ -70,8 +70,8 @@ def test_a_controller_that_would_never_sample_is_refused(loop, rate):
 @pytest.mark.parametrize("rate", [0.0, -5.0, float("nan"), "1000"])
 def test_unusable_rates_are_refused(table_setup, rate):
     with pytest.raises(InputError) as error:
-        dataclasses.replace(table_setup, sample_rate=rate, step=None)
-    assert error.value.field == "sample_rate"
+        dataclasses.replace(table_setup, fs=rate, step=None)
+    assert error.value.field == "fs"
 
 
 def test_a_record_stretched_past_the_step_limit_is_refused_at_once(table_setup):

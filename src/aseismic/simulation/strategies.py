@@ -56,7 +56,7 @@ class SemiActiveSetup:
     weights: dict[str, float] | None = None
     r: float = 1e-17
     noise_ratio: float = 50.0
-    sample_rate: float = 1000.0
+    fs: float = 1000.0
     ideal_active_weights: dict[str, float] | None = None
     sensor_noise: dict[str, float] = field(default_factory=dict)
     seed: int = 0
@@ -69,9 +69,9 @@ class SemiActiveSetup:
             raise InputError("must be a GroundMotion", field="excitation")
         integer_in(self.floor, 1, self.building.n, "floor")
         positive(self.v_max, "v_max")
-        positive(self.sample_rate, "sample_rate")
+        positive(self.fs, "fs")
         if self.step is None:
-            object.__setattr__(self, "step", step_for_rate(self.sample_rate))
+            object.__setattr__(self, "step", step_for_rate(self.fs))
         positive(self.step, "step")
         positive(self.r, "r")
         positive(self.noise_ratio, "noise_ratio")
@@ -133,7 +133,7 @@ class StrategyRunner:
         """Histories at 1 kHz where that is a whole number of steps, else at the controller's rate."""
         steps = 1.0 / (DEFAULT_OUTPUT_RATE * self.setup.step)
         whole = steps >= 1 and abs(steps - round(steps)) < 1e-9 * steps
-        return DEFAULT_OUTPUT_RATE if whole else self.setup.sample_rate
+        return DEFAULT_OUTPUT_RATE if whole else self.setup.fs
 
     def damper(self, law) -> PlacedDevice:
         floor = self.setup.floor
@@ -141,7 +141,7 @@ class StrategyRunner:
 
     def controller(self, design) -> DigitalController:
         """``design``'s continuous controller sampled by zero-order hold at the setup's rate."""
-        return DigitalController(design.controller, fs=self.setup.sample_rate, method="zoh")
+        return DigitalController(design.controller, fs=self.setup.fs, method="zoh")
 
     def design(self, weights: dict[str, float], r: float):
         s = self.setup

@@ -345,7 +345,7 @@ def study_digest(setup: SemiActiveSetup, design: str) -> str:
         "damping": building.damping.tolist(), "damper": type(setup.damper).__name__,
         "damper_parameters": setup.damper.to_dict(), "floor": setup.floor, "v_max": setup.v_max,
         "measurements": setup.measured(), "weights": setup.regulated(), "r": setup.r,
-        "noise_ratio": setup.noise_ratio, "sample_rate": setup.sample_rate,
+        "noise_ratio": setup.noise_ratio, "fs": setup.fs,
         "ideal_active_weights": setup.ideal_active_regulated(), "sensor_noise": dict(setup.sensor_noise),
         "seed": setup.seed, "step": setup.step, "design": design,
     })

@@ -54,7 +54,7 @@ def load(path) -> tuple[SemiActiveSetup, list[str], Path]:
     control = root.section("control")
     strategies = control.names("strategies", list(STRATEGIES), choices=STRATEGIES)
     settings = {"measurements": control.names("measurements"), "weights": control.table_of_numbers("weights"),
-                **{key: control.number(key) for key in ("r", "noise_ratio", "sample_rate")},
+                **{key: control.number(key) for key in ("r", "noise_ratio", "fs")},
                 "ideal_active_weights": control.table_of_numbers("ideal_active_weights")}
     control.done()
     output = root.section("output", required=False)
@@ -112,10 +112,10 @@ def _check_work(setup: SemiActiveSetup, device: Section, strategies, dt_given: b
         if exc.field == "duration":
             raise type(exc)(f"the record lasts {duration:.3g} s: {exc.message}", field="excitation") from None
         raise
-    samples = int(setup.excitation.duration * setup.sample_rate + 1e-9) + 1
+    samples = int(setup.excitation.duration * setup.fs + 1e-9) + 1
     if samples < MIN_CONTROLLER_SAMPLES:  # given for no controller strategy, it is still a mistake
         raise InputError(f"the controller would sample {samples} time(s) in the {setup.excitation.duration:g} s "
-                         f"record; it needs at least {MIN_CONTROLLER_SAMPLES}", field="control.sample_rate")
+                         f"record; it needs at least {MIN_CONTROLLER_SAMPLES}", field="control.fs")
 
 
 def run(setup: SemiActiveSetup, strategies: list[str], progress=None) -> StudyResult:

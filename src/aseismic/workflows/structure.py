@@ -134,7 +134,7 @@ class ControlSettings:
     ``measurements`` (default: every named DOF's absolute acceleration), ``weights`` on named
     outputs (default: the last named DOF's acceleration; Q of the clipped-optimal LQG design and of
     the Lyapunov law), ``r`` (the LQG control weight, required for clipped-optimal), ``noise_ratio``
-    (γ of the Kalman estimators), ``sample_rate`` (Hz, the controller's ZOH rate) and
+    (γ of the Kalman estimators), ``fs`` (Hz, the controller's ZOH rate) and
     ``friction_gain`` (``g_n``, N/m, required for modulated-friction).
     """
 
@@ -142,7 +142,7 @@ class ControlSettings:
     weights: dict
     r: float | None = None
     noise_ratio: float = 50.0
-    sample_rate: float = 1000.0
+    fs: float = 1000.0
     friction_gain: float | None = None
 
 
@@ -377,7 +377,7 @@ def _control_settings(control: Section, structure: LinearStructure, strategies, 
     if controlled and (not measurements or not weights):
         raise InputError("name DOFs ([structure.dofs]) or give measurements and weights", field=control.name)
     return ControlSettings(tuple(measurements), dict(weights or {}), r, control.number("noise_ratio", 50.0),
-                           control.number("sample_rate", 1000.0),
+                           control.number("fs", 1000.0),
                            None if friction_gain is None else positive(friction_gain, control.field("friction_gain")))
 
 
@@ -396,7 +396,7 @@ def _laws(setup: StructureSetup, plant, forces: list[str], strategy: str):
         return [ConstantVoltage(_voltage(damper, strategy)) for damper in setup.dampers], None
     system = _demand_system(setup, plant, forces, strategy)
     laws = [LAWS[strategy](damper.v_max, demand) for damper, demand in zip(setup.dampers, system.output_labels)]
-    return laws, DigitalController(system, fs=setup.control.sample_rate, method="zoh")
+    return laws, DigitalController(system, fs=setup.control.fs, method="zoh")
 
 
 def _demand_system(setup: StructureSetup, plant, forces: list[str], strategy: str):
@@ -452,7 +452,7 @@ def _active(setup: StructureSetup, plant, forces: list[str]):
     design = lqg_controller(plant, measurements=list(settings.measurements), control=forces,
                             disturbance=GROUND_ACCELERATION, weights=settings.weights, control_weight=settings.r,
                             noise_ratio=settings.noise_ratio)
-    controller = DigitalController(design.controller, fs=settings.sample_rate, method="zoh")
+    controller = DigitalController(design.controller, fs=settings.fs, method="zoh")
     return controller, dict(zip(forces, design.controller.output_labels))
 
 

@@ -67,7 +67,7 @@ def setup(options: Options) -> SemiActiveSetup:
         building=three_story_mr_benchmark(),
         excitation=record.time_compressed(options.time_scale),
         damper=DAMPERS["table-7.2"].with_offset_removed(),
-        floor=1, v_max=2.25, r=1e-17, noise_ratio=50.0, sample_rate=1000.0, step=options.step,
+        floor=1, v_max=2.25, r=1e-17, noise_ratio=50.0, fs=1000.0, step=options.step,
     )
 
 
