@@ -27,7 +27,7 @@ _PUBLIC = {
                          "PrescribedResult",
                          "simulate_prescribed", "sinusoid", "stable_step"],
     "aseismic.actuators": ["ClosedLoopActuator", "ForceLaw", "HydraulicActuator", "MassDriver", "Mechanism",
-                           "Tendon", "active_bracing", "building_alone", "csi_models", "dc_force_gain"],
+                           "Tendons", "active_bracing", "building_alone", "csi_models", "dc_force_gain"],
     "aseismic.semiactive": ["ClippedOptimal", "CommandLaw", "ConstantVoltage", "DissipativeSwitch",
                             "ModulatedFriction"],
     "aseismic.design": ["AuthorityMatch", "DesignPlant", "H2Design", "H2Problem", "LQGDesign", "LoopGain", "Modes",

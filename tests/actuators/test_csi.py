@@ -10,7 +10,7 @@ from aseismic.actuators import (
     COMMAND,
     FORCE,
     Mechanism,
-    Tendon,
+    Tendons,
     active_bracing,
     dc_force_gain,
     model_1,
@@ -21,7 +21,8 @@ from aseismic.dissertation.chapter_3.actuators import (
     seed_actuator,
     seed_mass_driver,
     seed_mass_driver_building,
-    seed_tendon,
+    seed_tendon_building,
+    seed_tendons,
 )
 from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
@@ -34,8 +35,12 @@ def actuator():
 
 
 def _mechanisms():
-    return {"bracing": active_bracing(three_story_mr_benchmark()), "tendon": seed_tendon().mechanism(),
+    return {"bracing": active_bracing(three_story_mr_benchmark()), "tendon": _tendon_mechanism(),
             "mass-driver": seed_mass_driver().mechanism(seed_mass_driver_building())}
+
+
+def _tendon_mechanism():
+    return seed_tendons().mechanism(seed_tendon_building())
 
 
 def _assert_same_roots(computed, expected, rtol):
@@ -52,9 +57,9 @@ def _actuator_terms(actuator):
 
 def test_tendon_model_1_is_eq_3_36_with_its_signs_restored(actuator):
     """z1 = [a ȧ x ẋ f]: eq. 3.36 printed every spring and damper term with a lost minus sign."""
-    t = seed_tendon()
-    m0, m, c, k, k0, c0, cos = t.frame_mass, t.mass, t.damping, t.stiffness, t.tendon_stiffness, t.tendon_damping, \
-        np.cos(t.angle)
+    t, building = seed_tendons(), seed_tendon_building()
+    (m,), (c,), (k,) = (np.ravel(x) for x in (building.mass, building.damping, building.stiffness))
+    m0, k0, c0, cos = t.frame_mass, t.stiffness, t.damping, np.cos(t.angle)
     command, position, velocity, leak = _actuator_terms(actuator)
     expected = np.array([
         [0, 1, 0, 0, 0],
@@ -62,7 +67,7 @@ def test_tendon_model_1_is_eq_3_36_with_its_signs_restored(actuator):
         [0, 0, 0, 1, 0],
         [-k0 * cos / m, -c0 * cos / m, -(k0 * cos**2 + k) / m, -(c0 * cos**2 + c) / m, 0],
         [-position, -velocity, 0, 0, -leak]])
-    system = model_1(t.mechanism(), actuator)
+    system = model_1(t.mechanism(building), actuator)
     order = [system.state_labels.index(s) for s in ("xp", "vp", "x1", "v1", "f")]
     np.testing.assert_allclose(np.asarray(system.A)[np.ix_(order, order)], expected, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(np.asarray(system.B)[order], [[0, 0], [-1, 0], [0, 0], [-1, 0], [0, command]],
@@ -141,7 +146,7 @@ def test_an_undamped_structure_takes_no_force_at_its_natural_frequencies(actuato
 def test_eq_3_17_with_position_velocity_and_force_feedback(actuator):
     """G_fu = γk_qG_h / (1 + sAG_hG_xf + δγk_qG_h + (α + ηs)γk_qG_hG_xf), G_xf of the mechanism."""
     looped = replace(actuator, position_feedback=20.0, velocity_feedback=0.4, force_feedback=3e-6)
-    mechanism = seed_tendon().mechanism()
+    mechanism = _tendon_mechanism()
     s = 2j * np.pi * np.array([0.3, 2.0, 4.4, 15.0, 60.0])
     g_xf = mechanism.state_space()["xp", FORCE].frequency_response(s.imag).complex
     kq_gh = looped.force_gain / (looped.time_constant * s + 1)
@@ -155,12 +160,12 @@ def test_eq_3_17_with_position_velocity_and_force_feedback(actuator):
 def test_tendon_actuator_pole_pair_near_90_hz_and_zeros_at_the_grounded_structure(actuator):
     """Fig. 3.11: a complex pole pair at about 90 Hz from the position loop; the poles of the
     structure with the tendons grounded are zeros of G_au."""
-    tendon = seed_tendon()
-    system = model_1(tendon.mechanism(), actuator)
+    tendons, building = seed_tendons(), seed_tendon_building()
+    system = model_1(tendons.mechanism(building), actuator)
     poles = np.linalg.eigvals(np.asarray(system.A))
     fastest = poles[np.argmax(np.abs(poles))]
     assert abs(fastest.imag) > 0 and 85 < abs(fastest) / (2 * np.pi) < 95
-    grounded = np.linalg.eigvals(np.asarray(tendon.grounded().state_space().A))
+    grounded = np.linalg.eigvals(np.asarray(tendons.grounded(building).state_space().A))
     zeros = system["xp", COMMAND].zeros()
     for pole in grounded:
         assert np.min(np.abs(zeros - pole)) < 1e-6 * abs(pole)
@@ -168,25 +173,25 @@ def test_tendon_actuator_pole_pair_near_90_hz_and_zeros_at_the_grounded_structur
 
 def test_tendon_force_and_actuator_force_are_out_of_phase_above_the_frame_mode(actuator):
     """Fig. 3.12: in phase at low frequency, 180° apart above about 23 Hz (the frame on its tendons)."""
-    system = model_1(seed_tendon().mechanism(), actuator)
+    system = model_1(_tendon_mechanism(), actuator)
     omega = 2 * np.pi * np.array([0.5, 30.0, 60.0])
     ratio = system["f0", COMMAND].frequency_response(omega).complex / system[FORCE, COMMAND].frequency_response(
         omega).complex
     assert abs(np.degrees(np.angle(ratio[0]))) < 1.0
     np.testing.assert_allclose(np.abs(np.degrees(np.angle(ratio[1:]))), 180.0, atol=1.0)
-    frame = np.sqrt(seed_tendon().tendon_stiffness / seed_tendon().frame_mass) / (2 * np.pi)
+    frame = np.sqrt(seed_tendons().stiffness / seed_tendons().frame_mass) / (2 * np.pi)
     assert 22.0 < frame < 24.0
 
 
 def test_model_3_is_a_constant_gain_equal_to_model_1s_static_gain(actuator):
     """K0 = DC G_fu; for the tendon it is the position loop's stiffness in series with the tendon's
     effective stiffness k0 k/(k + k0 cos²θ)."""
-    tendon = seed_tendon()
-    k0, k, cos2 = tendon.tendon_stiffness, tendon.stiffness, np.cos(tendon.angle) ** 2
+    tendons = seed_tendons()
+    k0, k, cos2 = tendons.stiffness, float(seed_tendon_building().stiffness[0, 0]), np.cos(tendons.angle) ** 2
     effective = k0 * k / (k + k0 * cos2)
     loop = actuator.gain * actuator.force_gain
     expected = loop * effective / (effective + loop * actuator.position_feedback)
-    system = model_3(tendon.mechanism(), actuator)
+    system = model_3(_tendon_mechanism(), actuator)
     assert dc_force_gain(system) == pytest.approx(expected, rel=1e-9)
     assert float(system.D[system.output_labels.index(FORCE), 1]) == pytest.approx(expected, rel=1e-9)
     assert system.input_labels == [GROUND_INPUT, COMMAND]
@@ -203,7 +208,14 @@ def test_mechanism_and_configuration_errors_are_named(actuator):
         Mechanism("m", ("x1",), [[1.0]], [[0.0]], [[1.0]], force=[1.0], stroke="xq", stroke_rate="v1")
     assert error.value.field == "stroke"
     with pytest.raises(InputError) as error:
-        replace(seed_tendon(), angle=2.0)
-    assert error.value.field == "angle"
-    with pytest.raises(InputError):
-        Tendon(1.0, 0.0, 1.0, 0.5, 1.0, 0.0, frame_mass=0.0)
+        replace(seed_tendons(), angle=2.0)
+    assert error.value.field == "tendons.angle"
+    with pytest.raises(InputError) as error:
+        Tendons(1.0, 0.5, frame_mass=0.0)
+    assert error.value.field == "tendons.frame_mass"
+    with pytest.raises(InputError) as error:
+        Tendons(1.0, 0.5, 1.0, damping=-1.0)
+    assert error.value.field == "tendons.damping"
+    with pytest.raises(InputError) as error:
+        seed_tendons().mechanism("not a building")
+    assert error.value.field == "building"

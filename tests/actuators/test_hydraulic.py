@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aseismic.actuators import HydraulicActuator, model_1, model_2
-from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon_building, seed_tendons
 from aseismic.errors import InputError
 from aseismic.units import INCH, LBF
 
@@ -51,14 +51,14 @@ def test_piston_area_and_bulk_modulus_do_not_change_the_model(actuator):
     other = HydraulicActuator.from_identified(
         force_gain=actuator.force_gain, time_constant=0.015, area_over_flow_gain=0.15,
         displacement_gain=actuator.position_feedback, gain=2.5, area=5 * actuator.area, bulk_modulus=7e8)
-    mechanism = seed_tendon().mechanism()
+    mechanism = seed_tendons().mechanism(seed_tendon_building())
     np.testing.assert_allclose(model_1(mechanism, other).A, model_1(mechanism, actuator).A, rtol=1e-12)
     np.testing.assert_allclose(model_1(mechanism, other).B, model_1(mechanism, actuator).B, rtol=1e-12)
 
 
 def test_model_2_is_model_1_with_an_incompressible_fluid(actuator):
     """With the fluid volume shrunk 10⁴ times (τ_h → 1.5 µs), Model 1 tends to Model 2."""
-    mechanism = seed_tendon().mechanism()
+    mechanism = seed_tendons().mechanism(seed_tendon_building())
     stiff = replace(actuator, volume=actuator.volume * 1e-4)
     omega = 2 * np.pi * np.array([0.5, 3.0, 4.5, 10.0, 50.0])
     full = model_1(mechanism, stiff).frequency_response(omega, squeeze=False).complex
@@ -88,7 +88,7 @@ def test_a_lagged_actuator_has_no_force_law(actuator, option):
 def test_a_fast_valve_and_differentiator_approach_the_ideal_model_1(actuator):
     """Model 1 with the spool lag and the analog differentiator tends to eq. 3.7's as their corners
     rise: the options add states, not other physics."""
-    mechanism = seed_tendon().mechanism()
+    mechanism = seed_tendons().mechanism(seed_tendon_building())
     ideal = replace(actuator, velocity_feedback=2.0)
     lagged = replace(ideal, valve_bandwidth_hz=1e6, differentiator_hz=1e6)
     system = model_1(mechanism, lagged)

@@ -17,7 +17,8 @@ from aseismic.dissertation.chapter_3.actuators import (
     seed_actuator,
     seed_mass_driver,
     seed_mass_driver_building,
-    seed_tendon,
+    seed_tendon_building,
+    seed_tendons,
 )
 from aseismic.errors import DesignError, InputError
 from aseismic.excitation.kanai_tajimi import kanai_tajimi, kanai_tajimi_spectrum
@@ -55,7 +56,7 @@ MASS_DRIVER_NOISE = {"f": (LBF / INCH) ** 2}
 
 
 def _problems():
-    tendon, actuator = seed_tendon().mechanism(), seed_actuator()
+    tendon, actuator = seed_tendons().mechanism(seed_tendon_building()), seed_actuator()
     driver = seed_mass_driver().mechanism(seed_mass_driver_building())
     return {
         "tendon model 1, displacement": H2Problem(model_1(tendon, actuator), "u", "xg_dd", ["xp", "a1"], {"x1": 1.0},
@@ -173,8 +174,8 @@ def test_riccati_failure_is_reported():
     (dict(disturbance_filter=ct.ss([[1.0]], [[1.0]], [[1.0]], [[0.0]])), "disturbance_filter"),
 ])
 def test_bad_problems_are_named(change, field):
-    base = dict(plant=model_1(seed_tendon().mechanism(), seed_actuator()), control="u", disturbance="xg_dd",
-                measurements=["xp", "a1"], regulated={"x1": 1.0}, control_weight=1.0)
+    base = dict(plant=model_1(seed_tendons().mechanism(seed_tendon_building()), seed_actuator()), control="u",
+                disturbance="xg_dd", measurements=["xp", "a1"], regulated={"x1": 1.0}, control_weight=1.0)
     with pytest.raises(InputError) as error:
         h2_design(H2Problem(**(base | change)))
     assert error.value.field == field
@@ -182,7 +183,7 @@ def test_bad_problems_are_named(change, field):
 
 def test_regulating_an_output_the_white_disturbance_reaches_is_refused():
     """Relative acceleration responds directly to white ẍg: its H2 norm would be infinite."""
-    plant = model_1(seed_tendon().mechanism(), seed_actuator())
+    plant = model_1(seed_tendons().mechanism(seed_tendon_building()), seed_actuator())
     relative = ct.ss(plant.A, plant.B, np.vstack([plant.C, plant.C[5]]),
                      np.vstack([plant.D, [[1.0, 0.0]]]), inputs=plant.input_labels,
                      outputs=plant.output_labels + ["relative_a1"])

@@ -4,8 +4,9 @@ equations of motion (the printed matrices of eqs. 3.26, 3.36 and 3.46 lost signs
 * Active bracing (eq. 3.23): the actuator, on a rigid brace from the ground, pushes floor 1; its
   stroke is x1. Under a higher floor i the brace stands on floor i − 1 and the stroke is the drift
   ``di = xi − x(i−1)``.
-* Active tendon (eqs. 3.33–3.34): the actuator moves a frame of mass m0 that pulls the first floor
-  through tendons at angle θ; the tendon stretch is ``xp + x1 cos θ``; the stroke is ``xp``.
+* Active tendons (eqs. 3.33–3.34, :class:`Tendons`): the actuator moves a frame of mass m0 that
+  pulls floor 1 through tendons at angle θ; the tendon stretch is ``xp + x1 cos θ``; the stroke is
+  ``xp``.
 * Active mass driver (eqs. 3.43–3.44): the actuator pushes the moving mass against the floor it
   rides on; the stroke is ``xp = x2 − x1``.
 """
@@ -20,6 +21,11 @@ from aseismic._validate import finite_number, non_negative, positive
 from aseismic.actuators.mechanism import Mechanism
 from aseismic.errors import InputError, InputTypeError
 from aseismic.structures import ShearBuilding
+
+
+def _shear_building(building) -> None:
+    if not isinstance(building, ShearBuilding):
+        raise InputTypeError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
 
 
 def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
@@ -61,8 +67,7 @@ def active_bracing(building: ShearBuilding, floor: int = 1) -> Mechanism:
     >>> braced.stroke, braced.force.tolist()  # the drift x2 − x1; f pushes floor 2 and floor 1 back
     ('d2', [-1.0, 1.0])
     """
-    if not isinstance(building, ShearBuilding):
-        raise InputTypeError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
+    _shear_building(building)
     coordinates = tuple(f"x{i}" for i in range(1, building.n + 1))
     force = -building.device_location(floor)  # +1 on the floor, −1 on the one below: also the drift
     if floor == 1:
@@ -109,93 +114,204 @@ def building_alone(building: ShearBuilding) -> Mechanism:
 
 
 @dataclass(frozen=True)
-class Tendon:
-    """Single-story building with an active tendon system (seed Fig. 3.10), SI units.
+class Tendons:
+    """Active tendons (seed Fig. 3.10, chs. 3 and 5): the actuator moves a frame that pulls floor 1
+    through pretensioned tendons; SI units.
 
-    ``mass`` m, ``damping`` c, ``stiffness`` k of the building; ``angle`` θ (rad) of the tendons;
-    ``tendon_stiffness`` k0 and ``tendon_damping`` c0 of all tendons together; ``frame_mass`` m0 of
-    the frame and the actuator's rod and piston. The tendons stretch by ``s = xp + x1 cos θ`` and
-    pull with ``f0 = k0 s + c0 ṡ``; :meth:`mechanism` gives eqs. 3.33–3.34,
+    The tendons, of axial ``stiffness`` k0 and ``damping`` c0 (all tendons together), run at
+    ``angle`` θ to the horizontal from the frame (``frame_mass`` m0, with the actuator's rod and
+    piston) to floor 1. With x_p the frame's and x1 floor 1's displacement (relative to the ground)
+    they stretch by, and pull with (their force above the pretension),
 
-        m0 ẍp + f0 = f − m0 ẍg,    m ẍ1 + c ẋ1 + k x1 + f0 cos θ = −m ẍg,
+        s = x_p + x1 cos θ,    f0 = k0 s + c0 ṡ.
 
-    the actuator's force f pushing the frame (stroke xp); :meth:`grounded` the building with the
-    tendons fixed to the ground, ``m ẍ1 + (c + c0 cos²θ) ẋ1 + (k + k0 cos²θ) x1 = −m ẍg``.
+    :meth:`mechanism` puts them under a shear building (eqs. 3.33–3.34), :meth:`grounded` holds
+    their frame; the lab's rigs (:class:`aseismic.lab.rig.Rig`) take the same tendons.
 
     Parameters
     ----------
-    mass : float
-        m (kg), positive.
-    damping : float
-        c (N·s/m), ≥ 0.
     stiffness : float
-        k (N/m), positive.
+        k0 (N/m) of all tendons along their axis, positive.
     angle : float
         θ (rad), 0 ≤ θ < π/2: the tendons' angle to the horizontal.
-    tendon_stiffness : float
-        k0 (N/m) of all tendons together, positive.
-    tendon_damping : float
-        c0 (N·s/m) of all tendons together, ≥ 0.
     frame_mass : float
         m0 (kg): the frame, the actuator's rod and piston, positive.
+    damping : float
+        c0 (N·s/m) of all tendons together, ≥ 0; default 0.
 
     Raises
     ------
     InputError
-        Naming the field: ``mass``, ``stiffness``, ``tendon_stiffness`` or ``frame_mass`` when not
-        positive, ``damping`` or ``tendon_damping`` when negative, ``angle`` when outside [0, π/2)
-        (an :class:`~aseismic.errors.InputTypeError` where a field is not a number).
+        Naming the field: ``tendons.stiffness`` or ``tendons.frame_mass`` when not positive,
+        ``tendons.damping`` when negative, ``tendons.angle`` when outside [0, π/2) (an
+        :class:`~aseismic.errors.InputTypeError` where a field is not a number).
 
     Examples
     --------
     >>> import numpy as np
-    >>> tendon = Tendon(mass=100.0, damping=50.0, stiffness=1e5, angle=np.radians(36.0),
-    ...                 tendon_stiffness=2e5, tendon_damping=0.0, frame_mass=5.0)
-    >>> tendon.mechanism().coordinates, tendon.mechanism().outputs["f0"][0].round(3).tolist()  # N/m per (xp, x1)
-    (('xp', 'x1'), [200000.0, 161803.399])
-    >>> round(float(tendon.grounded().stiffness[0, 0]))  # k + k0 cos²θ (N/m)
+    >>> from aseismic.structures import ShearBuilding
+    >>> tendons = Tendons(stiffness=2e5, angle=np.radians(36.0), frame_mass=5.0)
+    >>> building = ShearBuilding(mass=[[100.0]], damping=[[50.0]], stiffness=[[1e5]])
+    >>> tendons.mechanism(building).outputs["f0"][0].round(3).tolist()  # f0 per (xp, x1), N/m
+    [200000.0, 161803.399]
+    >>> round(float(tendons.grounded(building).stiffness[0, 0]))  # k + k0 cos²θ (N/m)
     230902
     """
 
-    mass: float
-    damping: float
     stiffness: float
     angle: float
-    tendon_stiffness: float
-    tendon_damping: float
     frame_mass: float
+    damping: float = 0.0
 
     def __post_init__(self):
-        for name in ("mass", "stiffness", "tendon_stiffness", "frame_mass"):
-            positive(getattr(self, name), name)
-        for name in ("damping", "tendon_damping"):
-            non_negative(getattr(self, name), name)
-        if not 0.0 <= finite_number(self.angle, "angle") < np.pi / 2:
-            raise InputError(f"must be in [0, π/2) rad, got {self.angle:g}", field="angle")
+        positive(self.stiffness, "tendons.stiffness")
+        positive(self.frame_mass, "tendons.frame_mass")
+        non_negative(self.damping, "tendons.damping")
+        if not 0.0 <= finite_number(self.angle, "tendons.angle") < np.pi / 2:
+            raise InputError(f"must be in [0, π/2) rad, got {self.angle:g}", field="tendons.angle")
 
-    def _pull(self) -> np.ndarray:
-        return np.array([1.0, np.cos(self.angle)])  # tendon stretch per (xp, x1)
+    def stretch(self, frame, floor) -> np.ndarray:
+        """The stretch ``s = x_p + x1 cos θ`` (m).
 
-    def mechanism(self) -> Mechanism:
-        """Coordinates (xp, x1): frame/piston and building (eqs. 3.33–3.34); extra output ``f0``, the
-        tendon force k0·stretch + c0·stretch rate (Fig. 3.12)."""
-        pull = self._pull()
-        ground = np.diag([0.0, 1.0])
+        Parameters
+        ----------
+        frame, floor : array_like of float
+            x_p and x1 (m), or their coefficients over some coordinates (unit vectors give the
+            stretch per coordinate), of one shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            s, of that shape.
+
+        Examples
+        --------
+        >>> Tendons(stiffness=1e6, angle=0.0, frame_mass=10.0).stretch([1.0, 0.0], [0.0, 1.0]).tolist()
+        [1.0, 1.0]
+        """
+        return np.asarray(frame, float) + np.cos(self.angle) * np.asarray(floor, float)
+
+    def force(self, frame, floor) -> tuple[np.ndarray, np.ndarray]:
+        """The force ``f0 = k0 s + c0 ṡ`` as its coefficients on displacements and on velocities.
+
+        Parameters
+        ----------
+        frame, floor : array_like of float
+            The coefficients of x_p and of x1 over the coordinates (unit vectors), of one shape.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(k0 s, c0 s)`` (N/m, N·s/m): f0 per coordinate and per coordinate rate.
+
+        Examples
+        --------
+        >>> Tendons(stiffness=1e6, angle=0.0, frame_mass=10.0, damping=5.0).force([1.0], [0.0])
+        (array([1000000.]), array([5.]))
+        """
+        s = self.stretch(frame, floor)
+        return self.stiffness * s, self.damping * s
+
+    def matrices(self, frame, floor) -> tuple[np.ndarray, np.ndarray]:
+        """The damping and stiffness the tendons add to the coordinates: ``c0 s s'`` and ``k0 s s'``.
+
+        Parameters
+        ----------
+        frame, floor : array_like of float, shape (n,)
+            The coefficients of x_p and of x1 over the n coordinates (unit vectors; a zero
+            ``frame`` holds the frame).
+
+        Returns
+        -------
+        tuple of numpy.ndarray, shape (n, n)
+            C0 (N·s/m) and K0 (N/m).
+
+        Examples
+        --------
+        >>> damping, stiffness = Tendons(stiffness=1e6, angle=0.0, frame_mass=10.0).matrices([1.0, 0.0], [0.0, 1.0])
+        >>> stiffness.tolist()
+        [[1000000.0, 1000000.0], [1000000.0, 1000000.0]]
+        """
+        s = self.stretch(frame, floor)
+        outer = np.outer(s, s)
+        return self.damping * outer, self.stiffness * outer
+
+    def mechanism(self, building: ShearBuilding) -> Mechanism:
+        """The tendons pulling floor 1 of ``building``, their frame pushed by the actuator
+        (eqs. 3.33–3.34 for one story):
+
+            m0 ẍp + f0 = f − m0 ẍg,    M ẍ + C ẋ + K x + f0 cos θ e1 = −M 1 ẍg.
+
+        Parameters
+        ----------
+        building : ShearBuilding
+            The n-story building (kg, N·s/m, N/m).
+
+        Returns
+        -------
+        Mechanism
+            Named ``<building.name>-active-tendon``, coordinates ``xp`` (the frame, the stroke,
+            rate ``vp``) and ``x1 … xn`` (m, relative to the ground); the force pushes the frame;
+            extra output ``f0`` (N), the tendons' force (Fig. 3.12).
+
+        Raises
+        ------
+        InputError
+            On ``building`` when it is not a :class:`~aseismic.structures.ShearBuilding`.
+
+        Examples
+        --------
+        >>> from aseismic.structures import ShearBuilding
+        >>> tendons = Tendons(stiffness=2e5, angle=0.6, frame_mass=5.0)
+        >>> tendons.mechanism(ShearBuilding([[100.0]], [[50.0]], [[1e5]])).coordinates
+        ('xp', 'x1')
+        """
+        _shear_building(building)
+        n = building.n
+        unit = np.eye(n + 1)
+        mass, damping, stiffness = (np.zeros((n + 1, n + 1)) for _ in range(3))
+        mass[0, 0] = self.frame_mass
+        mass[1:, 1:], damping[1:, 1:], stiffness[1:, 1:] = building.mass, building.damping, building.stiffness
+        added_damping, added_stiffness = self.matrices(unit[0], unit[1])
         return Mechanism(
-            "active-tendon", ("xp", "x1"), np.diag([self.frame_mass, self.mass]),
-            self.tendon_damping * np.outer(pull, pull) + self.damping * ground,
-            self.tendon_stiffness * np.outer(pull, pull) + self.stiffness * ground,
-            force=[1.0, 0.0], stroke="xp", stroke_rate="vp",
-            outputs={"f0": (self.tendon_stiffness * pull, self.tendon_damping * pull)},
+            f"{building.name}-active-tendon", ("xp", *(f"x{i}" for i in range(1, n + 1))), mass,
+            damping + added_damping, stiffness + added_stiffness, force=unit[0], stroke="xp", stroke_rate="vp",
+            outputs={"f0": self.force(unit[0], unit[1])},
         )
 
-    def grounded(self) -> Mechanism:
-        """The building with the tendons fixed to the ground (the seed's uncontrolled case)."""
-        cos2 = np.cos(self.angle) ** 2
-        return Mechanism("tendon-grounded", ("x1",), [[self.mass]],
-                         [[self.damping + self.tendon_damping * cos2]],
-                         [[self.stiffness + self.tendon_stiffness * cos2]],
-                         force=[0.0], stroke="x1", stroke_rate="v1")
+    def grounded(self, building: ShearBuilding) -> Mechanism:
+        """``building`` with the tendons' frame held (x_p = 0; the seed's uncontrolled case):
+        ``M ẍ + (C + c0 cos²θ e1 e1') ẋ + (K + k0 cos²θ e1 e1') x = −M 1 ẍg``.
+
+        Parameters
+        ----------
+        building : ShearBuilding
+            The n-story building (kg, N·s/m, N/m).
+
+        Returns
+        -------
+        Mechanism
+            Named ``<building.name>-tendons-grounded``, coordinates ``x1 … xn`` (m), stroke ``x1``
+            and rate ``v1``, force direction zero (nothing pushes).
+
+        Raises
+        ------
+        InputError
+            On ``building`` when it is not a :class:`~aseismic.structures.ShearBuilding`.
+
+        Examples
+        --------
+        >>> from aseismic.structures import ShearBuilding
+        >>> tendons = Tendons(stiffness=2e5, angle=0.0, frame_mass=5.0)
+        >>> tendons.grounded(ShearBuilding([[100.0]], [[50.0]], [[1e5]])).stiffness.tolist()  # N/m
+        [[300000.0]]
+        """
+        _shear_building(building)
+        n = building.n
+        added_damping, added_stiffness = self.matrices(np.zeros(n), np.eye(n)[0])
+        return Mechanism(f"{building.name}-tendons-grounded", tuple(f"x{i}" for i in range(1, n + 1)), building.mass,
+                         building.damping + added_damping, building.stiffness + added_stiffness,
+                         force=np.zeros(n), stroke="x1", stroke_rate="v1")
 
 
 @dataclass(frozen=True)
@@ -268,8 +384,7 @@ class MassDriver:
         >>> mechanism.stroke, mechanism.mass.diagonal().tolist()  # kg: the floor, the moving mass
         ('xp', [250.0, 5.0])
         """
-        if not isinstance(building, ShearBuilding):
-            raise InputTypeError(f"must be a ShearBuilding, got {type(building).__name__}", field="building")
+        _shear_building(building)
         n = building.n
         stroke = np.zeros(n + 1)
         stroke[n - 1], stroke[n] = -1.0, 1.0

@@ -2,7 +2,7 @@
 
 A frame on a shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (active
 bracing), or driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`), or
-pulling pretensioned tendons to floor 1 through a stiff frame (:class:`Tendons`). A rig has as many
+pulling pretensioned tendons to floor 1 through a stiff frame (:class:`~aseismic.actuators.Tendons`). A rig has as many
 floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and one actuator.
 Its linear physics:
 
@@ -21,9 +21,9 @@ Its linear physics:
   tendons). u (V) is the command into the servo amplifier. Optionally the valve
   command also subtracts the stroke's velocity, from the LVDT's signal through an analog
   differentiator (one more state), and the pressure across the piston (the force f).
-- **Tendons** (:class:`Tendons`): the actuator moves a frame of its own
-  mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1, stretched by
-  ``x_a + cos θ · x_1``, so the reported ``f`` is their force above the
+- **Tendons** (:class:`~aseismic.actuators.Tendons`, the one tendon model): the actuator moves a
+  frame of its own mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1,
+  stretched by ``x_a + cos θ · x_1``, so the reported ``f`` is their force above the
   pretension.
 - **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
   servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
@@ -54,13 +54,12 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
-from aseismic.actuators import HydraulicActuator, MassDriver
+from aseismic.actuators import HydraulicActuator, MassDriver, Tendons
 from aseismic.errors import InputError, InputTypeError
 from aseismic.linear_systems import resolvent_response
 from aseismic.signals import si_unit
 
-__all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "Tendons",
-           "TorsionalMode"]
+__all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "TorsionalMode"]
 
 FLOORS = 3
 """The floors of the seed's rigs (every preset); a rig itself has as many as its frame's masses
@@ -125,29 +124,6 @@ class TorsionalMode:
         _validate.positive(self.damping, "torsion.damping")
         _validate.non_negative(self.participation, "torsion.participation")
         _validate.finite_array(self.sensor_shape, "torsion.sensor_shape", ndim=1)
-
-
-@dataclasses.dataclass(frozen=True)
-class Tendons:
-    """The active tendons (seed ch. 5): ``stiffness`` k_0 (N/m, all tendons along their axis) and
-    ``damping`` c_0 (N·s/m) at ``angle`` θ (rad) from the frame to floor 1; the frame between the
-    actuator and the tendons has ``frame_mass`` (kg, with the piston and rod)."""
-
-    stiffness: float
-    angle: float
-    frame_mass: float
-    damping: float = 0.0
-
-    def __post_init__(self):
-        _validate.positive(self.stiffness, "tendons.stiffness")
-        _validate.positive(self.frame_mass, "tendons.frame_mass")
-        _validate.non_negative(self.damping, "tendons.damping")
-        if not 0.0 <= _validate.finite_number(self.angle, "tendons.angle") < np.pi / 2:
-            raise InputError(f"must be in [0, π/2) rad, got {self.angle:g}", field="tendons.angle")
-
-    def stretch(self, unit: dict) -> np.ndarray:
-        """The tendons' stretch per generalized coordinate (``unit``: name → unit vector)."""
-        return unit["x_a"] + np.cos(self.angle) * unit["x1"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -357,9 +333,9 @@ class Rig:
         damping, stiffness = np.zeros_like(mass), np.zeros_like(mass)
         damping[:n, :n], stiffness[:n, :n] = c, k
         if tendons is not None:
-            stretch = tendons.stretch(unit)
-            damping += tendons.damping * np.outer(stretch, stretch)
-            stiffness += tendons.stiffness * np.outer(stretch, stretch)
+            added_damping, added_stiffness = tendons.matrices(unit["x_a"], unit["x1"])
+            damping += added_damping
+            stiffness += added_stiffness
         if driver:  # the moving mass's suspension along its stroke
             damping += self.mass_driver.damping * np.outer(unit["x_a"], unit["x_a"])
             stiffness += self.mass_driver.stiffness * np.outer(unit["x_a"], unit["x_a"])
@@ -442,8 +418,7 @@ class Rig:
             return row
         dof = len(coordinates)
         unit = {name: np.eye(dof)[i] for i, name in enumerate(coordinates)}
-        stretch = self.tendons.stretch(unit)
-        row[:dof], row[dof:2 * dof] = self.tendons.stiffness * stretch, self.tendons.damping * stretch
+        row[:dof], row[dof:2 * dof] = self.tendons.force(unit["x_a"], unit["x1"])
         return row
 
     def softened(self, fraction: float) -> Rig:

@@ -9,13 +9,12 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from aseismic.actuators import HydraulicActuator
+from aseismic.actuators import HydraulicActuator, Tendons
 from aseismic.dissertation.chapter_5 import rig as nceer
 from aseismic.dissertation.chapter_5.rig import SOURCES
 from aseismic.dissertation.chapter_6.rig import notre_dame_amd
 from aseismic.errors import InputError
 from aseismic.lab.presets import preset, with_parameters
-from aseismic.lab.rig import Tendons
 from aseismic.units import INCH, LBF
 
 

@@ -21,13 +21,13 @@ from __future__ import annotations
 
 import math
 
-from aseismic.actuators.configurations import MassDriver, Tendon
+from aseismic.actuators.configurations import MassDriver, Tendons
 from aseismic.actuators.hydraulic import MINERAL_OIL_BULK_MODULUS, HydraulicActuator
 from aseismic.lab.rig import LAB_PISTON_AREA
 from aseismic.structures import ShearBuilding
 from aseismic.units import INCH, LBF
 
-__all__ = ["seed_actuator", "seed_mass_driver", "seed_mass_driver_building", "seed_tendon"]
+__all__ = ["seed_actuator", "seed_mass_driver", "seed_mass_driver_building", "seed_tendon_building", "seed_tendons"]
 
 LB_S2_PER_IN = LBF / INCH  # kg per lb·s²/in
 LB_PER_IN = LBF / INCH  # N/m per lb/in
@@ -50,11 +50,15 @@ def seed_actuator() -> HydraulicActuator:
         displacement_gain=DISPLACEMENT_SENSOR, gain=SERVO_GAIN, area=PISTON_AREA, bulk_modulus=BULK_MODULUS)
 
 
-def seed_tendon() -> Tendon:
-    """Example 2: the Chung et al. (1988) single-story structure with four tendons at 36°."""
-    return Tendon(mass=16.69 * LB_S2_PER_IN, damping=9.025 * LB_S_PER_IN, stiffness=7934 * LB_PER_IN,
-                  angle=math.radians(36.0), tendon_stiffness=8496 * LB_PER_IN, tendon_damping=0.0,
-                  frame_mass=0.417 * LB_S2_PER_IN)
+def seed_tendon_building() -> ShearBuilding:
+    """Example 2's building: the Chung et al. (1988) single-story structure (m, c, k)."""
+    return ShearBuilding(mass=[[16.69 * LB_S2_PER_IN]], damping=[[9.025 * LB_S_PER_IN]],
+                         stiffness=[[7934 * LB_PER_IN]], name="tendon-building")
+
+
+def seed_tendons() -> Tendons:
+    """Example 2's tendons: four at 36° (k0 = 8496 lb/in together, c0 = 0) and their frame."""
+    return Tendons(stiffness=8496 * LB_PER_IN, angle=math.radians(36.0), frame_mass=0.417 * LB_S2_PER_IN)
 
 
 def seed_mass_driver_building() -> ShearBuilding:

@@ -23,7 +23,12 @@ from scipy.optimize import least_squares
 
 from aseismic.actuators import Mechanism, active_bracing, building_alone
 from aseismic.design import rms_response
-from aseismic.dissertation.chapter_3.actuators import seed_mass_driver, seed_mass_driver_building, seed_tendon
+from aseismic.dissertation.chapter_3.actuators import (
+    seed_mass_driver,
+    seed_mass_driver_building,
+    seed_tendon_building,
+    seed_tendons,
+)
 from aseismic.dissertation.chapter_3.seed import BRACING_NOMINAL, SPECTRAL_DENSITY, UNCONTROLLED
 from aseismic.errors import DesignError
 from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness
@@ -93,8 +98,8 @@ def bracing() -> Example:
 
 
 def tendon() -> Example:
-    system = seed_tendon()
-    return Example("active-tendon", system.mechanism(), system.grounded(), measurements=("xp", "a1"),
+    building, tendons = seed_tendon_building(), seed_tendons()
+    return Example("active-tendon", tendons.mechanism(building), tendons.grounded(building), measurements=("xp", "a1"),
                    weights={"A": {"x1": 1.0}, "B": {"a1": 1.0}},
                    spectral_density=SPECTRAL_DENSITY["active-tendon"], forces=(575.4, 1829.0),
                    channels=("x1", "xp", "a1", "f"), columns=("σx (cm)", "σa (cm)", "σẍa (cm/s²)", "σf (N)"))

@@ -38,7 +38,7 @@ from aseismic.design import (
     modal_properties,
     rms_response,
 )
-from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon
+from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon_building, seed_tendons
 from aseismic.dissertation.chapter_3.examples import EXAMPLES, TABLE_EXAMPLES, Example
 from aseismic.dissertation.chapter_3.seed import SECTIONS, UNCONTROLLED, ZEROED
 from aseismic.dissertation.chapter_3.seed import TABLES as SEED
@@ -252,7 +252,7 @@ def _summary(run: ExampleRun) -> dict:
 def tendon_figures(frequency_hz=None) -> dict[str, FigureSpec]:
     """Figs. 3.11 and 3.12: the tendon system's G_au, and G_fu with G_f0u (Model 1), magnitude and phase."""
     frequency_hz = np.logspace(-1, np.log10(200.0), 600) if frequency_hz is None else np.asarray(frequency_hz)
-    response = model_1(seed_tendon().mechanism(), seed_actuator()).frequency_response(
+    response = model_1(seed_tendons().mechanism(seed_tendon_building()), seed_actuator()).frequency_response(
         2 * np.pi * frequency_hz, squeeze=False)
     outputs = list(response.output_labels)
 

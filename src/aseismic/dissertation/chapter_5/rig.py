@@ -38,12 +38,12 @@ import scipy.linalg
 import scipy.optimize
 
 from aseismic import _validate
-from aseismic.actuators import HydraulicActuator
+from aseismic.actuators import HydraulicActuator, Tendons
 from aseismic.actuators.hydraulic import MINERAL_OIL_BULK_MODULUS
 from aseismic.dissertation.chapter_4.rig import APPORTIONED_AREA, APPORTIONED_BULK_MODULUS
 from aseismic.errors import InputError
 from aseismic.lab.calibrate import Calibration
-from aseismic.lab.rig import FULL_SCALE_V, LAB_PISTON_AREA, Frame, Rig, Sensor, ShakeTable, Tendons, TorsionalMode
+from aseismic.lab.rig import FULL_SCALE_V, LAB_PISTON_AREA, Frame, Rig, Sensor, ShakeTable, TorsionalMode
 from aseismic.structures import story_stiffness
 from aseismic.units import INCH, LBF
 

@@ -17,7 +17,6 @@ acceleration the rig's uncontrolled tests measured; f from the printed tendons, 
 from __future__ import annotations
 
 import dataclasses
-import math
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -148,7 +147,7 @@ def _statistic(values: np.ndarray, statistic: str, last: int | None) -> float:
 def _with_derived(series: dict, rig) -> dict:
     """The interstory drifts and the tendons' force k_0 (x_a + cos θ x_1) from the model's outputs."""
     tendons = rig.tendons
-    force = tendons.stiffness * (series["x_a"] + math.cos(tendons.angle) * series["x1"])
+    force = tendons.stiffness * tendons.stretch(series["x_a"], series["x1"])
     return {**series, "d2": series["x2"] - series["x1"], "d3": series["x3"] - series["x2"], "f": force}
 
 
