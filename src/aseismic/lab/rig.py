@@ -213,7 +213,50 @@ class Sensor:
 class Rig:
     """The frame, its torsional mode, the actuator, the table, the sensors by channel name and what
     the actuator drives: the bracing (neither part), a mass driver or tendons; optionally the
-    ``attachment`` of the device in the bracing's place to floor 1 (default: rigid)."""
+    ``attachment`` of the device in the bracing's place to floor 1 (default: rigid). Its physics is
+    the module docstring's; :meth:`plant` is its continuous model.
+
+    Parameters
+    ----------
+    name : str
+        The rig's name (and its plant's).
+    frame : Frame
+        Floor masses (kg), bare modes (Hz, damping ratios) and shapes; n floors.
+    torsion : TorsionalMode
+        The torsional mode, its ``sensor_shape`` one number per floor.
+    actuator : HydraulicActuator
+        The one servo-hydraulic actuator (:class:`~aseismic.actuators.HydraulicActuator`).
+    table : ShakeTable
+        The slip table under displacement control.
+    sensors : dict of str to Sensor
+        Channel name → its sensor (span for ±10 V, noise floor; SI).
+    mass_driver : MassDriver, optional
+        The actuator drives this mass on floor n (:class:`~aseismic.actuators.MassDriver`).
+    tendons : Tendons, optional
+        The actuator pulls floor 1 through these tendons (:class:`~aseismic.actuators.Tendons`):
+        stretch ``x_a + x1 cos θ``, force ``f = k0 s + c0 ṡ`` above the pretension.
+    attachment : CompliantAttachment, optional
+        The bracing's device joined to floor 1 through a spring (default: rigid).
+
+    Raises
+    ------
+    InputError
+        On ``rig.tendons`` for a rig with both a mass driver and tendons; on
+        ``torsion.sensor_shape`` when it does not hold one number per floor; on ``rig.attachment``
+        for an attachment that is not a :class:`CompliantAttachment`; on ``attachment.mass`` when
+        it is not below floor 1's mass.
+
+    Examples
+    --------
+    >>> import dataclasses, math
+    >>> from aseismic.actuators import Tendons
+    >>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing  # a rig to change
+    >>> braced = notre_dame_bracing()
+    >>> pulled = dataclasses.replace(braced, tendons=Tendons(stiffness=1.5e6, angle=math.radians(36.0),
+    ...                                                      frame_mass=50.0))
+    >>> braced.stroke, pulled.stroke, pulled.channels
+    ('x_p', 'x_a', ('x_a', 'a1', 'a2', 'a3'))
+    """
 
     name: str
     frame: Frame
