@@ -26,7 +26,7 @@ from aseismic.dissertation.chapter_3.actuators import (
 )
 from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError
-from aseismic.structures import GROUND_INPUT, ShearBuilding
+from aseismic.structures import GROUND_INPUT, ShearBuilding, story_stiffness
 
 
 @pytest.fixture(scope="module")
@@ -141,6 +141,27 @@ def test_an_undamped_structure_takes_no_force_at_its_natural_frequencies(actuato
     at_resonance = np.abs(g_fu.frequency_response(omega).complex)
     beside = np.abs(g_fu.frequency_response(1.05 * omega).complex)
     assert np.all(at_resonance < 1e-6 * beside)
+
+
+def test_tendons_pull_floor_1_of_any_shear_building():
+    """Stretch s = xp + x1 cos θ: the tendons add c0 s s' and k0 s s' to the building below the frame's
+    row; f0 = k0 s + c0 ṡ; holding the frame (xp = 0) leaves the building block (the grounded case)."""
+    building = ShearBuilding(mass=[100.0, 80.0], damping=[[30.0, -10.0], [-10.0, 10.0]],
+                             stiffness=story_stiffness([2e5, 1e5]))
+    tendons = Tendons(stiffness=5e4, angle=0.5, frame_mass=4.0, damping=2.0)
+    mechanism = tendons.mechanism(building)
+    s = np.array([1.0, np.cos(0.5), 0.0])
+    below = ((1, 0), (1, 0))
+    assert mechanism.coordinates == ("xp", "x1", "x2") and mechanism.stroke == "xp"
+    np.testing.assert_allclose(mechanism.mass, np.diag([4.0, 100.0, 80.0]))
+    np.testing.assert_allclose(mechanism.stiffness, np.pad(building.stiffness, below) + 5e4 * np.outer(s, s))
+    np.testing.assert_allclose(mechanism.damping, np.pad(building.damping, below) + 2.0 * np.outer(s, s))
+    np.testing.assert_allclose(mechanism.force, [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(np.concatenate(mechanism.outputs["f0"]), np.concatenate([5e4 * s, 2.0 * s]))
+    grounded = tendons.grounded(building)
+    np.testing.assert_allclose(grounded.stiffness, mechanism.stiffness[1:, 1:])
+    np.testing.assert_allclose(grounded.damping, mechanism.damping[1:, 1:])
+    np.testing.assert_allclose(tendons.stretch([0.01, 0.0], [0.0, 0.02]), [0.01, 0.02 * np.cos(0.5)])
 
 
 def test_eq_3_17_with_position_velocity_and_force_feedback(actuator):

@@ -2,8 +2,9 @@
 
 A frame on a shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (active
 bracing), or driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`), or
-pulling pretensioned tendons to floor 1 through a stiff frame (:class:`~aseismic.actuators.Tendons`). A rig has as many
-floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and one actuator.
+pulling pretensioned tendons to floor 1 through a stiff frame (:class:`~aseismic.actuators.Tendons`).
+A rig has as many floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and
+one actuator.
 Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
