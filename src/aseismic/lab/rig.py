@@ -2,8 +2,9 @@
 
 A frame on a shake table, with a servo-hydraulic actuator under floor 1 on a chevron brace (active
 bracing), or driving a moving mass on the top floor (:class:`~aseismic.actuators.MassDriver`), or
-pulling pretensioned tendons to floor 1 through a stiff frame (:class:`Tendons`). A rig has as many
-floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and one actuator.
+pulling pretensioned tendons to floor 1 through a stiff frame (:class:`~aseismic.actuators.Tendons`).
+A rig has as many floors as its frame has masses (the channels ``a1``…``an``, ``x1``…, ``d1``…) and
+one actuator.
 Its linear physics:
 
 - **Frame** (:class:`Frame`): floor masses, the bare modes (frequencies, damping) and their shapes
@@ -21,9 +22,9 @@ Its linear physics:
   tendons). u (V) is the command into the servo amplifier. Optionally the valve
   command also subtracts the stroke's velocity, from the LVDT's signal through an analog
   differentiator (one more state), and the pressure across the piston (the force f).
-- **Tendons** (:class:`Tendons`): the actuator moves a frame of its own
-  mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1, stretched by
-  ``x_a + cos θ · x_1``, so the reported ``f`` is their force above the
+- **Tendons** (:class:`~aseismic.actuators.Tendons`, the one tendon model): the actuator moves a
+  frame of its own mass on the table; tendons of axial stiffness k_0 at θ join it to floor 1,
+  stretched by ``x_a + cos θ · x_1``, so the reported ``f`` is their force above the
   pretension.
 - **Shake table** (:class:`ShakeTable`): the slip table under displacement control, a mass on the
   servo's spring and damper. The frame's base shear loads it, so the table acceleration dips at
@@ -54,13 +55,12 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
-from aseismic.actuators import HydraulicActuator, MassDriver
+from aseismic.actuators import HydraulicActuator, MassDriver, Tendons
 from aseismic.errors import InputError, InputTypeError
 from aseismic.linear_systems import resolvent_response
 from aseismic.signals import si_unit
 
-__all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "Tendons",
-           "TorsionalMode"]
+__all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "TorsionalMode"]
 
 FLOORS = 3
 """The floors of the seed's rigs (every preset); a rig itself has as many as its frame's masses
@@ -125,29 +125,6 @@ class TorsionalMode:
         _validate.positive(self.damping, "torsion.damping")
         _validate.non_negative(self.participation, "torsion.participation")
         _validate.finite_array(self.sensor_shape, "torsion.sensor_shape", ndim=1)
-
-
-@dataclasses.dataclass(frozen=True)
-class Tendons:
-    """The active tendons (seed ch. 5): ``stiffness`` k_0 (N/m, all tendons along their axis) and
-    ``damping`` c_0 (N·s/m) at ``angle`` θ (rad) from the frame to floor 1; the frame between the
-    actuator and the tendons has ``frame_mass`` (kg, with the piston and rod)."""
-
-    stiffness: float
-    angle: float
-    frame_mass: float
-    damping: float = 0.0
-
-    def __post_init__(self):
-        _validate.positive(self.stiffness, "tendons.stiffness")
-        _validate.positive(self.frame_mass, "tendons.frame_mass")
-        _validate.non_negative(self.damping, "tendons.damping")
-        if not 0.0 <= _validate.finite_number(self.angle, "tendons.angle") < np.pi / 2:
-            raise InputError(f"must be in [0, π/2) rad, got {self.angle:g}", field="tendons.angle")
-
-    def stretch(self, unit: dict) -> np.ndarray:
-        """The tendons' stretch per generalized coordinate (``unit``: name → unit vector)."""
-        return unit["x_a"] + np.cos(self.angle) * unit["x1"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -237,7 +214,50 @@ class Sensor:
 class Rig:
     """The frame, its torsional mode, the actuator, the table, the sensors by channel name and what
     the actuator drives: the bracing (neither part), a mass driver or tendons; optionally the
-    ``attachment`` of the device in the bracing's place to floor 1 (default: rigid)."""
+    ``attachment`` of the device in the bracing's place to floor 1 (default: rigid). Its physics is
+    the module docstring's; :meth:`plant` is its continuous model.
+
+    Parameters
+    ----------
+    name : str
+        The rig's name (and its plant's).
+    frame : Frame
+        Floor masses (kg), bare modes (Hz, damping ratios) and shapes; n floors.
+    torsion : TorsionalMode
+        The torsional mode, its ``sensor_shape`` one number per floor.
+    actuator : HydraulicActuator
+        The one servo-hydraulic actuator (:class:`~aseismic.actuators.HydraulicActuator`).
+    table : ShakeTable
+        The slip table under displacement control.
+    sensors : dict of str to Sensor
+        Channel name → its sensor (span for ±10 V, noise floor; SI).
+    mass_driver : MassDriver, optional
+        The actuator drives this mass on floor n (:class:`~aseismic.actuators.MassDriver`).
+    tendons : Tendons, optional
+        The actuator pulls floor 1 through these tendons (:class:`~aseismic.actuators.Tendons`):
+        stretch ``x_a + x1 cos θ``, force ``f = k0 s + c0 ṡ`` above the pretension.
+    attachment : CompliantAttachment, optional
+        The bracing's device joined to floor 1 through a spring (default: rigid).
+
+    Raises
+    ------
+    InputError
+        On ``rig.tendons`` for a rig with both a mass driver and tendons; on
+        ``torsion.sensor_shape`` when it does not hold one number per floor; on ``rig.attachment``
+        for an attachment that is not a :class:`CompliantAttachment`; on ``attachment.mass`` when
+        it is not below floor 1's mass.
+
+    Examples
+    --------
+    >>> import dataclasses, math
+    >>> from aseismic.actuators import Tendons
+    >>> from aseismic.dissertation.chapter_4.rig import notre_dame_bracing  # a rig to change
+    >>> braced = notre_dame_bracing()
+    >>> pulled = dataclasses.replace(braced, tendons=Tendons(stiffness=1.5e6, angle=math.radians(36.0),
+    ...                                                      frame_mass=50.0))
+    >>> braced.stroke, pulled.stroke, pulled.channels
+    ('x_p', 'x_a', ('x_a', 'a1', 'a2', 'a3'))
+    """
 
     name: str
     frame: Frame
@@ -357,9 +377,9 @@ class Rig:
         damping, stiffness = np.zeros_like(mass), np.zeros_like(mass)
         damping[:n, :n], stiffness[:n, :n] = c, k
         if tendons is not None:
-            stretch = tendons.stretch(unit)
-            damping += tendons.damping * np.outer(stretch, stretch)
-            stiffness += tendons.stiffness * np.outer(stretch, stretch)
+            added_damping, added_stiffness = tendons.matrices(unit["x_a"], unit["x1"])
+            damping += added_damping
+            stiffness += added_stiffness
         if driver:  # the moving mass's suspension along its stroke
             damping += self.mass_driver.damping * np.outer(unit["x_a"], unit["x_a"])
             stiffness += self.mass_driver.stiffness * np.outer(unit["x_a"], unit["x_a"])
@@ -442,8 +462,7 @@ class Rig:
             return row
         dof = len(coordinates)
         unit = {name: np.eye(dof)[i] for i, name in enumerate(coordinates)}
-        stretch = self.tendons.stretch(unit)
-        row[:dof], row[dof:2 * dof] = self.tendons.stiffness * stretch, self.tendons.damping * stretch
+        row[:dof], row[dof:2 * dof] = self.tendons.force(unit["x_a"], unit["x1"])
         return row
 
     def softened(self, fraction: float) -> Rig:
