@@ -108,7 +108,7 @@ def test_a_run_too_stiff_is_refused_before_it_starts(rig, drive, monkeypatch):
     monkeypatch.setenv("ASEISMIC_MAX_TOTAL_SUBSTEPS", "1000")
     with pytest.raises(SimulationError) as error:
         simulate(rig, drive, 0.0)
-    assert error.value.field == "drive"
+    assert error.value.field == "devices"
 
 
 @pytest.mark.parametrize("call, field", [

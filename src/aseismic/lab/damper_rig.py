@@ -21,10 +21,13 @@ counterfactual: x_d = x_n, the attachment's node).
   ``k1 x0`` (172 N) acts on floor 1: the rig starts at rest in the static equilibrium it gives,
   and the LVDT and the force ring read it.
 
-:func:`simulate` integrates the coupled system with a fixed step (:data:`STEP`) in the compiled loop
-of ``_kernels.py``; the damper takes as many RK4 sub-steps of each step as its Bouc–Wen stiffness
-needs (the bound of :func:`aseismic.devices.stable_step`), and the run is refused before it starts
-when its estimated sub-steps exceed the package's limit (:func:`~aseismic.devices.prescribed.check_substeps`).
+:func:`simulate` runs the coupled system through the package's engine
+(:func:`aseismic.simulation.simulate`) with a fixed step (:data:`STEP`): the damper a placed device
+on the force input, its command a prescribed history or the DSP's clipped-optimal law, passing the
+current driver (a :class:`~aseismic.simulation.CommandDriver`); the damper takes as many RK4
+sub-steps of each step as its Bouc–Wen stiffness needs (the bound of
+:func:`aseismic.devices.stable_step`), and the run is refused before it starts when its estimated
+sub-steps exceed the package's limit (:func:`~aseismic.devices.prescribed.check_substeps`).
 """
 
 from __future__ import annotations
@@ -36,16 +39,15 @@ import control as ct
 import numpy as np
 
 from aseismic import _validate
-from aseismic.devices import _kernels as device_kernels
 from aseismic.devices.models import GeneralizedParameters
-from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
 from aseismic.digital.controller import DigitalController, matrices_only
-from aseismic.errors import InputError, InputTypeError, SimulationError
-from aseismic.lab import _kernels
+from aseismic.errors import InputError, InputTypeError
+from aseismic.excitation import GroundMotion
 from aseismic.lab.rig import FLOORS, Rig
-from aseismic.semiactive import ClippedOptimal, CommandLaw
+from aseismic.semiactive import ClippedOptimal, CommandLaw, PrescribedCommand
 from aseismic.signals import DESIRED_FORCE, FORCE
-from aseismic.simulation.discretize import first_order_hold
+from aseismic.simulation import CommandDriver, PlacedDevice
+from aseismic.simulation import simulate as simulate_loop
 
 __all__ = ["STEP", "CurrentDriver", "DamperRig", "DamperRun", "simulate"]
 
@@ -54,6 +56,7 @@ STEP = 1e-4
 of its rms, and the loop agrees with scipy's LSODA on the same equations to 3e-5
 (tests/lab/test_damper_rig.py)."""
 INPUTS = ("drive", "f1")
+DISPLACEMENT, VELOCITY = "x_d", "v_d"  # the damper's, the channels the engine attaches it by
 VOLTS_PER_AMP = 3.0
 """The driver makes 0–1 A for 0–3 V (L2025): the command's equivalent of the coil current."""
 
@@ -176,7 +179,7 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
         The sensor noise's draw.
     velocity_bound : float, optional
         The largest velocity of floor 1 relative to the table the run can reach (m/s), for the
-        work estimate (default: the bare frame's resonant bound, see ``_check_work``).
+        work estimate (default: the bare frame's resonant bound, see ``_resonant_bound``).
 
     Returns
     -------
@@ -187,9 +190,11 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     ------
     InputError
         Naming the argument (``control`` for a controller that reads what the rig does not measure,
-        has the wrong outputs or hardware, or a rate that does not divide the integration rate).
+        has the wrong outputs or hardware, ``control.fs`` for a rate that does not divide the
+        integration rate).
     SimulationError
-        When the damper diverges or needs more RK4 sub-steps than the package's limit.
+        When the damper diverges or needs more RK4 sub-steps than the package's limit (field
+        ``devices``, estimated before the run; ``devices[0]`` or ``devices[0].model`` during it).
 
     Examples
     --------
@@ -206,74 +211,60 @@ def simulate(rig: DamperRig, drive, command=0.0, step: float = STEP, control: Di
     h = _validate.positive(step, "step")
     table = np.ascontiguousarray(_validate.finite_array(drive, "drive", ndim=1, min_size=2))
     volts = _command(command if control is None else 0.0, table.size)
-    target = np.ascontiguousarray(rig.driver.commanded_current(volts))
     plant = rig.plant()
     s, q, current = rig.rest(float(volts[0]))
-    dsp = _Dsp.build(rig, plant, control, law, _validate.integer_in(seed, 0, 2**63 - 1, "seed"), h, table.size, s)
-    bound = None if velocity_bound is None else _validate.positive(velocity_bound, "velocity_bound")
-    _check_work(rig, table, volts if control is None else np.array([rig.v_max]), h, bound)
-    phi, gamma0, gamma1 = first_order_hold(np.asarray(plant.A, float), np.asarray(plant.B, float), h)
-    coordinate = rig.rig.device_coordinate  # the damper's end: floor 1 or the attachment's node
-    x_row, v_row = (np.eye(plant.nstates)[_state(plant, name)] for name in (coordinate, f"v_{coordinate}"))
-    n = table.size
-    states, force, amps, filtered = np.empty((n, plant.nstates)), np.empty(n), np.empty(n), np.empty(n)
-    demand = np.zeros(n)
-    status = np.zeros(3, dtype=np.int64)
-    cap = device_kernels.max_substeps()
-    _kernels.run_damper_rig(phi, gamma0, gamma1, table, target, math.exp(-h / rig.driver.time_constant),
-                            VOLTS_PER_AMP, x_row, v_row, rig.damper.to_array(), q, s, current, h, cap, states,
-                            force, amps, filtered, status, *dsp.arguments(), rig.driver.max_current, volts, demand)
-    if status[0] == _kernels.DIVERGED:
-        what = "the damper's force" if status[2] < 0 else f"the rig's state {list(plant.state_labels)[status[2]]!r}"
-        raise _validate.diverged(what, status[1] * h, "step", f"try a smaller step than {h:g} s")
-    if status[0] != _kernels.OK:
-        raise SimulationError(f"the damper needs {status[2]} RK4 sub-steps in the step at t = {status[1] * h:.6g} s, "
-                              f"above the limit {cap} per step; check its parameters", field="damper")
-    channels = _channels(plant, states, table, force, volts, amps, filtered, coordinate)
+    if control is None:
+        law, sensors = PrescribedCommand(volts, h), {}
+    else:
+        law, sensors = law or ClippedOptimal(rig.v_max), _dsp_sensors(rig, plant, control, h, s)
+    bound = _resonant_bound(rig, table, h) if velocity_bound is None else velocity_bound
+    driver = CommandDriver(rig.driver.time_constant, VOLTS_PER_AMP, rig.driver.max_current, current)
+    damper = PlacedDevice(rig.damper, FORCE, DISPLACEMENT, VELOCITY, law, driver, q)
+    run = simulate_loop(_loop_plant(rig, plant), GroundMotion(f"{rig.name} table drive", h, table),
+                         excitation_input=INPUTS[0], devices=[damper], controller=control,
+                         seed=_validate.integer_in(seed, 0, 2**63 - 1, "seed"), step=h, output_rate=1.0 / h,
+                         initial_state=s, velocity_bound=bound, record_device_states=True, **sensors)
+    names = ["xg_dd", *(f"{kind}{i}" for kind in "axd" for i in range(1, FLOORS + 1)), DISPLACEMENT, VELOCITY, FORCE]
+    channels = {name: run[name] for name in names}
+    channels.update(v=run[damper.command_channel], i=run[f"{FORCE}_driver"], u=run[f"{FORCE}_state2"])
     if control is not None:
-        channels[DESIRED_FORCE] = demand
+        channels[DESIRED_FORCE] = run[DESIRED_FORCE]
     return DamperRun(1.0 / h, channels)
 
 
-@dataclasses.dataclass(frozen=True)
-class _Dsp:
-    """The kernel's DSP arguments: steps per sample (0: none), measured rows, noise (less each
-    measurement's value at rest: the kernel adds it to the reading), the discrete controller, the law."""
+def _loop_plant(rig: DamperRig, plant) -> ct.StateSpace:
+    """``plant`` as the engine runs it: the damper's force ``f`` its input (``f1 = -f``, the column
+    negated), the frame's own output ``f`` left out (the DSP's ``f`` is the damper's), and the
+    damper's end's displacement and velocity as outputs ``x_d``, ``v_d``."""
+    coordinate, labels = rig.rig.device_coordinate, list(plant.output_labels)
+    kept = [i for i, name in enumerate(labels) if name != FORCE]
+    flip = np.array([1.0, -1.0])
+    c, d = np.asarray(plant.C, float), np.asarray(plant.D, float) * flip
+    velocity = np.eye(plant.nstates)[_state(plant, f"v_{coordinate}")]
+    row = labels.index(coordinate)
+    return ct.ss(plant.A, np.asarray(plant.B, float) * flip, np.vstack([c[kept], c[row], velocity]),
+                 np.vstack([d[kept], d[row], np.zeros(2)]), inputs=[INPUTS[0], FORCE],
+                 outputs=[labels[i] for i in kept] + [DISPLACEMENT, VELOCITY], states=plant.state_labels,
+                 name=rig.name)
 
-    ratio: int
-    read: np.ndarray
-    feed: np.ndarray
-    noise: np.ndarray
-    matrices: tuple
-    law: int
-    parameter: float
 
-    @classmethod
-    def build(cls, rig: DamperRig, plant, control: DigitalController | None, law: CommandLaw | None, seed: int,
-              step: float, steps: int, rest) -> "_Dsp":
-        if control is None:
-            empty = np.zeros((0, 0))
-            return cls(0, np.zeros((0, plant.nstates)), np.zeros((0, 2)), np.zeros((1, 1)),
-                       (empty, np.zeros((0, 1)), np.zeros((1, 0)), np.zeros((1, 1))), 0, 0.0)
-        names = _dsp_inputs(rig, matrices_only(control, "control"))
-        ratio = int(round(control.period / step))
-        if ratio < 1 or abs(ratio * step / control.period - 1.0) > 1e-9:
-            raise InputError(f"must divide the integration rate {1.0 / step:g} Hz by a whole number, got "
-                             f"{control.fs:g}", field="control.fs")
-        labels = list(plant.output_labels)
-        rows = [labels.index(rig.rig.device_coordinate if name == "x_d" else name) for name in names[:-1]]
-        floors = np.array([rig.rig.sensors[name].noise for name in names])
-        noise = np.random.default_rng(seed).standard_normal((steps // ratio + 1, len(names))) * floors
-        read, feed = np.asarray(plant.C, float)[rows], np.asarray(plant.D, float)[rows]
-        # At rest the damper pushes k1 (x - x0): its reading, and each channel's, is taken off.
-        rest_force = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
-        noise -= np.r_[read @ rest - feed[:, 1] * rest_force, rest_force]
-        law = law or ClippedOptimal(rig.v_max)
-        return cls(ratio, np.ascontiguousarray(read), np.ascontiguousarray(feed), noise,
-                   (control.A, control.B, control.C, control.D), law.kind, float(law.parameter))
-
-    def arguments(self) -> tuple:
-        return (self.ratio, self.read, self.feed, self.noise, *self.matrices, self.law, self.parameter)
+def _dsp_sensors(rig: DamperRig, plant, control: DigitalController, step: float, rest) -> dict:
+    """The engine's ``sensor_noise`` and ``sensor_offset`` for the DSP ``control`` (checked): each
+    input's noise floor, and its value at rest taken off (the LVDT zeroed, the piezoelectric force
+    ring reading no static preload)."""
+    names = _dsp_inputs(rig, matrices_only(control, "control"))
+    ratio = int(round(control.period / step))
+    if ratio < 1 or abs(ratio * step / control.period - 1.0) > 1e-9:
+        raise InputError(f"must divide the integration rate {1.0 / step:g} Hz by a whole number, got "
+                         f"{control.fs:g}", field="control.fs")
+    labels = list(plant.output_labels)
+    rows = [labels.index(rig.rig.device_coordinate if name == DISPLACEMENT else name) for name in names[:-1]]
+    read, feed = np.asarray(plant.C, float)[rows], np.asarray(plant.D, float)[rows]
+    # At rest the damper pushes k1 (x - x0).
+    rest_force = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
+    offsets = np.r_[read @ rest - feed[:, 1] * rest_force, rest_force]
+    return dict(sensor_noise={name: rig.rig.sensors[name].noise for name in names},
+                sensor_offset=dict(zip(names, offsets.tolist())))
 
 
 def _dsp_inputs(rig: DamperRig, control: DigitalController) -> list[str]:
@@ -303,28 +294,9 @@ def _command(command, n: int) -> np.ndarray:
     return values
 
 
-def _check_work(rig: DamperRig, drive: np.ndarray, command: np.ndarray, step: float, bound: float | None) -> None:
-    """Refuse a run whose damper would take more RK4 sub-steps than the package's limit, before
-    it starts. The damper slides at most at floor 1's velocity relative to the table plus the
-    offset of :func:`sliding_velocity_offset`; floor 1's is taken as 1/(2 zeta) times the table's
-    peak velocity, zeta the frame's lightest damping (217 for 0.23 %): a bare mode's resonant
-    amplification, an upper bound (the damper only lowers it), unless the caller gives a ``bound``
-    (the detached frame's own peak under the same drive, which the damper lowers as well)."""
-    if bound is None:
-        bound = float(np.max(np.abs(np.gradient(drive, step)))) / (2.0 * min(rig.rig.frame.damping))
-    u_max = float(np.max(rig.driver.commanded_current(command))) * VOLTS_PER_AMP
-    velocity = bound + sliding_velocity_offset(rig.damper, 0.0, u_max)
-    rate = float(device_kernels.rate_bound(rig.damper.kind, rig.damper.to_array(), velocity, u_max))
-    per_step = max(1.0, math.ceil(step * rate - 1e-9))
-    check_substeps((drive.size - 1) * per_step, step / per_step, f"the damper rig {rig.name!r}", "drive")
-
-
-def _channels(plant, states, drive, force, volts, amps, filtered, coordinate: str) -> dict[str, np.ndarray]:
-    inputs = np.column_stack([drive, -force])
-    outputs = states @ np.asarray(plant.C, float).T + inputs @ np.asarray(plant.D, float).T
-    labels = list(plant.output_labels)
-    channels = {name: outputs[:, labels.index(name)] for name in
-                ["xg_dd", *(f"{p}{i}" for p in "axd" for i in range(1, FLOORS + 1))]}
-    channels.update(x_d=outputs[:, labels.index(coordinate)], v_d=states[:, _state(plant, f"v_{coordinate}")], f=force,
-                    v=volts, i=amps, u=filtered)
-    return channels
+def _resonant_bound(rig: DamperRig, drive: np.ndarray, step: float) -> float:
+    """The velocity of floor 1 relative to the table the run cannot exceed (m/s), for the engine's
+    estimate of the damper's sub-steps: 1/(2 zeta) times the table's peak velocity, zeta the
+    frame's lightest damping (217 for 0.23 %), a bare mode's resonant amplification, an upper bound
+    (the damper only lowers it)."""
+    return float(np.max(np.abs(np.gradient(drive, step)))) / (2.0 * min(rig.rig.frame.damping))

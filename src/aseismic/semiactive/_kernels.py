@@ -6,6 +6,7 @@ CONSTANT = 0
 CLIPPED_OPTIMAL = 1
 DISSIPATIVE = 2
 MODULATED_FRICTION = 3
+PRESCRIBED = 4
 MEMORY_SIZE = 3
 """Numbers a law keeps between samples (per device): the modulated-friction law's last demand, the
 sign of its last change and its last extremum; the other laws keep none."""
@@ -23,7 +24,8 @@ def command(kind, parameter, demand, force, memory):
     MODULATED_FRICTION: v = V_max · H(|P[s]| − |f|), ``demand`` the signal s = g_n Δ (the device's
     deformation times the law's gain) and ``P[s]`` its most recent local extremum (zero before the
     first): the device is on while its force is below the friction force the last excursion asks
-    for (Inaudi 1997).
+    for (Inaudi 1997). PRESCRIBED: the command is ``demand``, the law's value at this sample (the
+    caller reads it from the law's history).
     """
     if kind == CLIPPED_OPTIMAL:
         if (demand - force) * force > 0.0:
@@ -42,4 +44,6 @@ def command(kind, parameter, demand, force, memory):
         if abs(memory[2]) > abs(force):
             return parameter
         return 0.0
+    if kind == PRESCRIBED:
+        return demand
     return parameter

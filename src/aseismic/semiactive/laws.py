@@ -11,7 +11,9 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 from typing import ClassVar
 
-from aseismic._validate import non_negative, positive
+import numpy as np
+
+from aseismic._validate import finite_array, non_negative, positive
 from aseismic.semiactive import _kernels
 from aseismic.signals import DESIRED_FORCE
 
@@ -193,3 +195,54 @@ class ModulatedFriction(_FullOrNothing):
     """
 
     kind = _kernels.MODULATED_FRICTION
+
+
+@dataclass(frozen=True, eq=False)
+class PrescribedCommand(CommandLaw):
+    """A command history given in advance (open loop): ``v(t) = values[⌊t / dt⌋]``, each value held
+    for ``dt``, the last one beyond the history's end.
+
+    The engine reads the history at each controller sample (at every integration step in a loop
+    without a controller), so a history sampled at that rate is passed on value for value.
+
+    Parameters
+    ----------
+    values : array_like of float, shape (n,)
+        The commands (V), finite; a device's driver (:class:`~aseismic.simulation.CommandDriver`)
+        clips them to its range, a device without one sees them as they are.
+    dt : float
+        How long each value is held (s), positive.
+
+    Raises
+    ------
+    InputError
+        On ``values`` when not a finite one-dimensional array, on ``dt`` when not positive.
+
+    Examples
+    --------
+    >>> law = PrescribedCommand([0.0, 2.25, 1.0], dt=0.01)
+    >>> law.at([0.0, 0.015, 0.5]).tolist(), law.parameter
+    ([0.0, 2.25, 1.0], 2.25)
+    """
+
+    values: np.ndarray
+    dt: float
+
+    kind = _kernels.PRESCRIBED
+    demand = None
+
+    def __post_init__(self):
+        values = finite_array(self.values, "values", ndim=1).copy()
+        values.setflags(write=False)
+        object.__setattr__(self, "values", values)
+        object.__setattr__(self, "dt", positive(self.dt, "dt"))
+
+    @property
+    def parameter(self) -> float:
+        """The largest command (V): what the engine's estimate of a device's sub-steps takes."""
+        return float(np.max(self.values))
+
+    def at(self, times) -> np.ndarray:
+        """The commands (V) held at ``times`` (s, an array)."""
+        steps = np.floor(finite_array(times, "times", min_size=0) / self.dt + 1e-9).astype(np.int64)
+        return self.values[np.clip(steps, 0, self.values.size - 1)]

@@ -10,6 +10,12 @@ Each sub-step is a predictor–corrector: the plant moves with the device forces
 advance along that predicted motion, and the plant step is redone with the forces varying
 linearly from their old to their new values (second order in the sub-step).
 
+A device's command is its law's, decided at controller samples (a prescribed history's value at
+the sample for a law that reads no demand), held to the next; or it passes a first-order driver
+first (``_step_command``: a coil's current behind a current driver), integrated exactly over each
+step with the law's command held, the device seeing the driver's output at the step's ends and
+its midpoint value over the step.
+
 The helpers are inlined and index into preallocated arrays instead of slicing them: every array
 view or non-inlined call with array arguments costs reference counting in the hot loop (the
 devices' parameters and states are one flat array each, read at per-device offsets; a view per
@@ -132,15 +138,41 @@ def _sample_controller(s, u, y, meas_c, meas_d, noise, k, xc, xc_next, ad, bd, c
 
 @njit(cache=True, inline="always")
 def _commands(commands, y, u, demands, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands,
-              n_dev, memory):
-    """The devices' commands from their laws at a controller sample; the direct inputs' demands into ``u``."""
+              n_dev, memory, histories, sample):
+    """The devices' commands from their laws at controller sample ``sample``; the direct inputs'
+    demands into ``u``. A law that reads no demand gets its history's value at the sample instead
+    (a prescribed command's; zeros for the others), the last one beyond its end (a loop with no
+    prescribed command has a history of one sample)."""
+    last = histories.shape[1] - 1
     for d in range(n_dev):
         channel = law_force_channels[d]
         measured = y[channel] if channel >= 0 else u[1 + d]
-        demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
+        demand = demands[law_demands[d]] if law_demands[d] >= 0 else histories[d, min(sample, last)]
         commands[d] = command(law_kinds[d], law_parameters[d], demand, measured, memory[d])
     for k in range(direct_demands.shape[0]):
         u[1 + n_dev + k] = demands[direct_demands[k]]
+
+
+@njit(cache=True, inline="always")
+def _start_command(commands, drivers, level, d):
+    """The command device ``d`` sees at a step's start: its law's, or with a driver (gain
+    ``drivers[d, 1]`` > 0) the driver's output ``level[d]`` times the gain."""
+    gain = drivers[d, 1]
+    return commands[d] if gain == 0.0 else gain * level[d]
+
+
+@njit(cache=True, inline="always")
+def _step_command(commands, drivers, level, following, d):
+    """The command device ``d`` sees over a step: its law's, held; or with a driver (``drivers[d]``
+    = decay ``exp(-step / tau)``, gain, limit) its output's midpoint value times the gain, the
+    output following ``clip(command / gain, 0, limit)`` exactly over the step with the command
+    held, its value at the step's end written into ``following[d]``."""
+    decay, gain, limit = drivers[d, 0], drivers[d, 1], drivers[d, 2]
+    if gain == 0.0:
+        return commands[d]
+    target = min(max(commands[d] / gain, 0.0), limit)
+    following[d] = target + (level[d] - target) * decay
+    return 0.5 * gain * (level[d] + following[d])
 
 
 @njit(cache=True, inline="always")
@@ -179,12 +211,17 @@ def loop_kernel(mask: int):
 
     ``kernel(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
     ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels,
-    direct_demands, n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out,
-    demands_out, status)`` runs many loops of one shape in one call: every argument but
-    ``max_substeps`` has a leading axis, one entry per run (``excitation`` and ``noise`` padded;
-    run ``r`` uses ``excitation[r, :n_steps[r] + 1]``); ``q0`` holds one row of internal states per
-    device (padded). The recorded plant states, plant inputs, device commands and controller demands
-    every ``record_every`` sub-steps, and the status (module docstring), are written into the
+    direct_demands, histories, drivers, n_sub, record_every, step, max_substeps, states_out, inputs_out,
+    commands_out, demands_out, drivers_out, device_states_out, status)`` runs many loops of one shape in
+    one call: every argument but ``max_substeps`` has a leading axis, one entry per run
+    (``excitation``, ``noise`` and ``histories`` padded; run ``r`` uses ``excitation[r, :n_steps[r] +
+    1]``); ``q0`` holds one row of internal states per device (padded); ``histories`` one row per
+    device of the command its law reads at each controller sample when it reads no demand
+    (``_commands``); ``drivers`` one row per device, ``(exp(-step / tau), gain, limit, initial
+    output)`` of its command's driver (``_step_command``), gain 0 for none. The recorded plant states,
+    plant inputs, device commands, controller demands, drivers' outputs and, where
+    ``device_states_out`` has rows, the devices' internal states (flat, ``n_q`` per device) every
+    ``record_every`` sub-steps, and the status (module docstring), are written into the
     preallocated ``*_out`` and ``status`` arrays (rows past a run's length are left alone). A
     device of a kind outside ``mask`` is not simulated: its force stays zero.
 
@@ -199,7 +236,8 @@ def loop_kernel(mask: int):
     @njit(cache=True, nogil=True, error_model="numpy")
     def kernel(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise, ad, bd, cc,
                dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels, direct_demands,
-               n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out, demands_out, status):
+               histories, drivers, n_sub, record_every, step, max_substeps, states_out, inputs_out, commands_out,
+               demands_out, drivers_out, device_states_out, status):
         # The device models are dispatched here, in the kernel's own code, on ``mask`` (a constant
         # of the closure): numba prunes the absent models' branches before it inlines the models.
         # One call per model kind, the kind a constant: with the kind read from ``kinds`` the model's
@@ -216,6 +254,9 @@ def loop_kernel(mask: int):
             y, demands = np.zeros(meas_c.shape[1]), np.zeros(cc.shape[1])
             xc, xc_next = np.zeros(ad.shape[1]), np.zeros(ad.shape[1])
             commands = np.zeros(n_dev)
+            drivers_r, histories_r = drivers[r], histories[r]
+            level = drivers_r[:, 3].copy()  # the drivers' outputs
+            following = level.copy()  # ... at the step's end
             memory = np.zeros((n_dev, MEMORY_SIZE))  # the laws' own states
             work = np.empty(5 * max(1, n_q))
 
@@ -226,13 +267,15 @@ def loop_kernel(mask: int):
             law_kinds_r, law_parameters_r, law_demands_r = law_kinds[r], law_parameters[r], law_demands[r]
             law_force_channels_r, direct_demands_r, kinds_r = law_force_channels[r], direct_demands[r], kinds[r]
             states_r, inputs_r, commands_r, demands_r = states_out[r], inputs_out[r], commands_out[r], demands_out[r]
+            drivers_out_r, device_states_r = drivers_out[r], device_states_out[r]
             u[0] = excitation_r[0]
             to_sample, to_record, sample, row = 0, 0, 0, 0  # steps until the next sample / record
             for j in range(n_steps[r] + 1):
                 # the devices' forces at the step's start
                 _attachment_motion(motion, attach_c_r, attach_d_r, s, u)
                 for d in range(n_dev):
-                    kind, po, qo, x, v, c = kinds_r[d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1], commands[d]
+                    kind, po, qo, x, v = kinds_r[d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1]
+                    c = _start_command(commands, drivers_r, level, d)
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
                         u[1 + d] = _force(GENERALIZED, p, po, q, qo, x, v, c)
                     elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
@@ -249,9 +292,9 @@ def loop_kernel(mask: int):
                     to_sample = n_sub[r]
                     _sample_controller(s, u, y, meas_c_r, meas_d_r, noise_r, sample, xc, xc_next, ad_r, bd_r, cc_r,
                                        dc_r, demands)
-                    sample += 1
                     _commands(commands, y, u, demands, law_kinds_r, law_parameters_r, law_demands_r,
-                              law_force_channels_r, direct_demands_r, n_dev, memory)
+                              law_force_channels_r, direct_demands_r, n_dev, memory, histories_r, sample)
+                    sample += 1
                 to_sample -= 1
                 if to_record == 0:
                     to_record = record_every[r]
@@ -259,6 +302,9 @@ def loop_kernel(mask: int):
                     _record(inputs_r, row, u)
                     _record(commands_r, row, commands)
                     _record(demands_r, row, demands)
+                    _record(drivers_out_r, row, level)
+                    if device_states_r.shape[0] > 0:
+                        _record(device_states_r, row, q)
                     row += 1
                 to_record -= 1
                 if j == n_steps[r]:
@@ -276,7 +322,8 @@ def loop_kernel(mask: int):
                 _attachment_motion(motion_next, attach_c_r, attach_d_r, s_next, u_next)
                 # the devices advance along the predicted motion; their forces at its end
                 for d in range(n_dev):
-                    kind, po, qo, c, r0, r1 = kinds_r[d], d * n_p, d * n_q, commands[d], rates[d, 0], rates[d, 1]
+                    kind, po, qo, r0, r1 = kinds_r[d], d * n_p, d * n_q, rates[d, 0], rates[d, 1]
+                    c = _step_command(commands, drivers_r, level, following, d)
                     x0, v0, x1, v1 = motion[2 * d], motion[2 * d + 1], motion_next[2 * d], motion_next[2 * d + 1]
                     over = 0.0
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
@@ -301,6 +348,8 @@ def loop_kernel(mask: int):
                         break
                 if status[r, 0] != OK:
                     break
+                for d in range(n_dev):
+                    level[d] = following[d]
                 # corrector: forces linear over the step
                 for i in range(nu):
                     du[i] = u_next[i] - u[i]

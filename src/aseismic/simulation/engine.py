@@ -23,12 +23,12 @@ import control as ct
 import numpy as np
 
 from aseismic._blas import single_threaded_blas
-from aseismic._validate import diverged, environment_limit, non_negative, positive
+from aseismic._validate import diverged, environment_limit, finite_array, finite_number, non_negative, positive
 from aseismic.devices._kernels import MAX_SUBSTEPS_VARIABLE, max_substeps
 from aseismic.digital.controller import DigitalController, matrices_only
 from aseismic.errors import InputError, InputTypeError, SimulationError
 from aseismic.excitation import GroundMotion
-from aseismic.semiactive.laws import CommandLaw, ConstantVoltage
+from aseismic.semiactive.laws import CommandLaw, ConstantVoltage, PrescribedCommand
 from aseismic.signals import GROUND_ACCELERATION, index, indices
 from aseismic.simulation import _kernels
 from aseismic.simulation.discretize import first_order_hold
@@ -47,12 +47,66 @@ VELOCITY_WINDOW_S = 1.0  # s; the ground velocity behind the device sub-step est
 
 
 @dataclass(frozen=True)
+class CommandDriver:
+    """A first-order stage between a device's command law and the device: the driver's output
+    ``i`` (its own unit, e.g. a coil's current in A) follows its target ``i* = clip(v / gain, 0,
+    limit)``, ``v`` the law's command, as ``di/dt = (i* − i) / time_constant``, and the device
+    sees ``gain · i``.
+
+    The loop integrates the lag exactly over each step with the command held; the device sees the
+    driver's output at the step's ends, and over the step its midpoint value ``gain (i(t) +
+    i(t + h)) / 2``, held. The driver's output is recorded as ``<input>_driver``.
+
+    Parameters
+    ----------
+    time_constant : float
+        The lag's time constant tau (s), positive.
+    gain : float
+        The device's command per unit of the driver's output (e.g. V/A), positive.
+    limit : float
+        The largest output (its unit), positive; default unbounded.
+    initial : float
+        The output at t = 0 (its unit), in [0, limit]; default 0.
+
+    Raises
+    ------
+    InputError
+        On ``time_constant``, ``gain``, ``limit`` or ``initial`` out of range.
+
+    Examples
+    --------
+    A coil's current 0–1 A for 0–3 V, with a 2 ms lag:
+
+    >>> driver = CommandDriver(2e-3, gain=3.0, limit=1.0)
+    >>> driver.target(4.5), driver.target(1.5)
+    (1.0, 0.5)
+    """
+
+    time_constant: float
+    gain: float
+    limit: float = math.inf
+    initial: float = 0.0
+
+    def __post_init__(self):
+        positive(self.time_constant, "driver.time_constant")
+        positive(self.gain, "driver.gain")
+        limit = math.inf if self.limit == math.inf else positive(self.limit, "driver.limit")
+        if not limit >= non_negative(self.initial, "driver.initial"):
+            raise InputError(f"must be at most the limit {limit:g}, got {self.initial:g}", field="driver.initial")
+
+    def target(self, command: float) -> float:
+        """The output (its unit) the driver settles at under ``command`` (the device's unit, e.g. V)."""
+        return min(max(float(command) / self.gain, 0.0), self.limit)
+
+
+@dataclass(frozen=True)
 class PlacedDevice:
     """A nonlinear device placed in a plant by signal names.
 
     The device sees the plant outputs ``displacement`` and ``velocity``, pushes the plant input
-    ``force_input`` with its force, and takes its voltage from ``law``: ``f = F(q, x, ẋ, v)``, its
-    states ``q̇`` by the model's equations (:mod:`aseismic.devices`).
+    ``force_input`` with its force, and takes its voltage from ``law``, directly or through a
+    ``driver``: ``f = F(q, x, ẋ, v)``, its states ``q̇`` by the model's equations
+    (:mod:`aseismic.devices`).
 
     Parameters
     ----------
@@ -64,11 +118,18 @@ class PlacedDevice:
         The plant outputs that are its displacement (m) and velocity (m/s).
     law : CommandLaw
         Its voltage (V) per sample; default 0 V.
+    driver : CommandDriver, optional
+        A first-order stage between the law and the device; default none (the device sees the
+        law's command).
+    initial_state : array_like of float, optional
+        The device's internal states at t = 0 (the model's units); default the model's
+        ``initial_state()``.
 
     Raises
     ------
     InputError
-        On ``model`` or ``law`` of the wrong kind.
+        On ``model``, ``law`` or ``driver`` of the wrong kind, or ``initial_state`` of the wrong
+        size or not finite.
 
     Examples
     --------
@@ -82,6 +143,8 @@ class PlacedDevice:
     displacement: str
     velocity: str
     law: CommandLaw = field(default_factory=lambda: ConstantVoltage(0.0))
+    driver: CommandDriver | None = None
+    initial_state: tuple | None = None
 
     def __post_init__(self):
         if not all(hasattr(self.model, name) for name in ("kind", "to_array", "n_states", "initial_state")):
@@ -90,6 +153,14 @@ class PlacedDevice:
         if not isinstance(self.law, CommandLaw):
             raise InputError(f"must be a command law (aseismic.semiactive), got {type(self.law).__name__}",
                              field="law")
+        if self.driver is not None and not isinstance(self.driver, CommandDriver):
+            raise InputError(f"must be a CommandDriver, got {type(self.driver).__name__}", field="driver")
+        if self.initial_state is not None:
+            values = finite_array(self.initial_state, "initial_state", ndim=1, min_size=0)
+            if values.size != self.model.n_states:
+                raise InputError(f"must hold the model's {self.model.n_states} states, got {values.size}",
+                                 field="initial_state")
+            object.__setattr__(self, "initial_state", tuple(values.tolist()))
 
     @property
     def command_channel(self) -> str:
@@ -188,14 +259,15 @@ def _check_work(n_steps: int, n_records: int, channels: int, step: float) -> Non
                               f"or raise the limit with {MAX_MEMORY_VARIABLE}", field="duration")
 
 
-def _check_device_work(devices: list[PlacedDevice], excitation: GroundMotion, n_steps: int, step: float) -> None:
+def _check_device_work(devices: list[PlacedDevice], excitation: GroundMotion, n_steps: int, step: float,
+                       velocity_bound: float | None) -> None:
     """Refuse a device whose RK4 sub-steps would explode (a stiff parameter set), before the loop.
 
     The loop takes ``ceil(step rho)`` sub-steps per step with ``rho`` the rate bound at the current
     sliding velocity (``devices._kernels.rate_bound``). Before the run that velocity is unknown; the
-    estimate takes the record's peak ground velocity (the integral of its acceleration, forgetting
-    with the time constant VELOCITY_WINDOW_S), the scale of a device's velocity in a building, and the
-    command law's largest voltage.
+    estimate takes ``velocity_bound`` or else the record's peak ground velocity (the integral of its
+    acceleration, forgetting with the time constant VELOCITY_WINDOW_S), the scale of a device's
+    velocity in a building, and the largest voltage the device sees (``_largest_command``).
     """
     from aseismic.devices import _kernels as device_kernels
     from aseismic.devices.prescribed import check_substeps, sliding_velocity_offset
@@ -203,18 +275,28 @@ def _check_device_work(devices: list[PlacedDevice], excitation: GroundMotion, n_
     stateful = [d for d in devices if d.model.n_states]
     if not stateful:
         return
-    from scipy.signal import lfilter
+    if velocity_bound is None:
+        from scipy.signal import lfilter
 
-    dt = excitation.dt  # a leaky integral: an uncorrected or noise record's velocity drifts, a building's doesn't
-    leak = math.exp(-dt / VELOCITY_WINDOW_S)
-    ground_velocity = float(np.max(np.abs(lfilter([dt], [1.0, -leak], excitation.acceleration))))
+        dt = excitation.dt  # a leaky integral: an uncorrected or noise record's velocity drifts, a building's doesn't
+        leak = math.exp(-dt / VELOCITY_WINDOW_S)
+        bound = float(np.max(np.abs(lfilter([dt], [1.0, -leak], excitation.acceleration))))
+        basis = f"the record's peak ground velocity {bound:.3g} m/s"
+    else:
+        bound, basis = velocity_bound, f"the velocity bound {velocity_bound:.3g} m/s"
     for device in stateful:
-        command = float(device.law.parameter)
-        velocity = ground_velocity + sliding_velocity_offset(device.model, 0.0, command)
+        command = _largest_command(device)
+        velocity = bound + sliding_velocity_offset(device.model, 0.0, command)
         rate = float(device_kernels.rate_bound(device.model.kind, device.model.to_array(), velocity, command))
         per_step = max(1.0, math.ceil(step * rate - 1e-9))
-        check_substeps(n_steps * per_step, step / per_step, f"the device {device.force_input!r} (estimated at "
-                       f"the record's peak ground velocity {ground_velocity:.3g} m/s)", "devices")
+        check_substeps(n_steps * per_step, step / per_step,
+                       f"the device {device.force_input!r} (estimated at {basis})", "devices")
+
+
+def _largest_command(device: PlacedDevice) -> float:
+    """The largest command ``device`` sees (V): its law's, through its driver where it has one."""
+    command = float(device.law.parameter)
+    return command if device.driver is None else device.driver.gain * device.driver.target(command)
 
 
 def _exact_stride(excitation: GroundMotion, step: float, n_steps: int, periods: list[int]) -> int:
@@ -261,22 +343,27 @@ def _discrete_controller(controller: DigitalController | None, step: float) -> D
                               list(controller.inputs), list(controller.outputs))
 
 
-def _sensor_noise(noise: dict[str, float], measured: list[str], n_samples: int, seed: int) -> np.ndarray:
-    unknown = sorted(set(noise) - set(measured))
-    if unknown:
-        raise InputError(f"noise on unmeasured signal(s) {unknown}; measured: {measured}", field="sensor_noise")
+def _sensor_noise(noise: dict[str, float], offset: dict[str, float], measured: list[str], n_samples: int,
+                  seed: int) -> np.ndarray:
+    """What each sample adds to the measured signals: the noise's draws less the sensors' offsets."""
+    for name, given in (("sensor_noise", noise), ("sensor_offset", offset)):
+        unknown = sorted(set(given) - set(measured))
+        if unknown:
+            raise InputError(f"{name} on unmeasured signal(s) {unknown}; measured: {measured}", field=name)
     rms = np.array([non_negative(noise.get(name, 0.0), f"sensor_noise.{name}") for name in measured])
+    zero = np.array([finite_number(offset.get(name, 0.0), f"sensor_offset.{name}") for name in measured])
     if not np.any(rms):  # no noise: the draws times zero, without drawing them
-        return np.zeros((n_samples, len(measured)))
-    return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms
+        return np.zeros((n_samples, len(measured))) - zero
+    return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms - zero
 
 
 @dataclass(frozen=True)
 class DeviceArrays:
     """The devices and their laws as the compiled loop takes them, one row or entry per device:
     model kinds, parameter vectors (padded), initial internal states (padded), law kinds and
-    parameters, the demand each law reads (-1: none) and the measured channel holding each
-    device's force (-1: the force itself, unmeasured)."""
+    parameters, the demand each law reads (-1: none), the measured channel holding each
+    device's force (-1: the force itself, unmeasured), each law's prescribed command at each
+    controller sample (zeros for the other laws) and each device's driver (``_kernels.loop_kernel``)."""
 
     kinds: np.ndarray
     parameters: np.ndarray
@@ -285,9 +372,12 @@ class DeviceArrays:
     law_parameters: np.ndarray
     law_demands: np.ndarray
     force_channels: np.ndarray
+    histories: np.ndarray
+    drivers: np.ndarray
 
 
-def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: list[str]) -> DeviceArrays:
+def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: list[str], step: float,
+                   sample_times: np.ndarray) -> DeviceArrays:
     kinds = np.array([d.model.kind for d in devices], dtype=np.int64)
     vectors = [d.model.to_array() for d in devices]
     params = np.zeros((len(devices), max([len(v) for v in vectors], default=1)))
@@ -295,7 +385,17 @@ def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: li
         row[: len(vector)] = vector
     q0 = np.zeros((len(devices), max([d.model.n_states for d in devices], default=1)))
     for row, device in zip(q0, devices):
-        row[: device.model.n_states] = device.model.initial_state()
+        row[: device.model.n_states] = device.model.initial_state() if device.initial_state is None \
+            else device.initial_state
+    prescribed = [isinstance(d.law, PrescribedCommand) for d in devices]
+    histories = np.zeros((len(devices), sample_times.size if any(prescribed) else 1))
+    drivers = np.zeros((len(devices), 4))
+    for k, device in enumerate(devices):
+        if prescribed[k]:
+            histories[k] = device.law.at(sample_times)
+        if device.driver is not None:
+            d = device.driver
+            drivers[k] = math.exp(-step / d.time_constant), d.gain, d.limit, d.initial
     return DeviceArrays(
         kinds=kinds, parameters=params, initial_states=q0,
         law_kinds=np.array([d.law.kind for d in devices], dtype=np.int64),
@@ -303,7 +403,8 @@ def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: li
         law_demands=np.array([index(d.law.demand, demands, "law.demand") if d.law.demand else -1
                               for d in devices], dtype=np.int64),
         force_channels=np.array([measured.index(d.force_input) if d.force_input in measured else -1
-                                 for d in devices], dtype=np.int64))
+                                 for d in devices], dtype=np.int64),
+        histories=histories, drivers=drivers)
 
 
 @dataclass(frozen=True)
@@ -331,7 +432,9 @@ class LoopAssembly:
     device_arrays: DeviceArrays
     direct_demands: np.ndarray
     excitation: np.ndarray  # at every step
+    initial_state: np.ndarray  # the plant's, at t = 0
     record_every: int
+    record_device_states: bool
     step: float
     provenance: dict
 
@@ -340,7 +443,8 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
              devices: list[PlacedDevice] = (), controller: DigitalController | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
-             duration: float | None = None) -> LoopAssembly:
+             duration: float | None = None, initial_state=None, sensor_offset: dict[str, float] | None = None,
+             velocity_bound: float | None = None, record_device_states: bool = False) -> LoopAssembly:
     """Check a closed loop's description and lay it out for an integrator; arguments as :func:`simulate`."""
     if not isinstance(plant, ct.StateSpace) or plant.isdtime(strict=True):
         raise InputError("must be a continuous-time control.StateSpace", field="plant")
@@ -363,7 +467,8 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     n_records = n_steps // record_every + 1
     _check_work(n_steps, n_records, plant.nstates + plant.ninputs + plant.noutputs + len(devices) + len(demands),
                 step)
-    _check_device_work(devices, excitation, n_steps, step)
+    _check_device_work(devices, excitation, n_steps, step,
+                       None if velocity_bound is None else non_negative(velocity_bound, "velocity_bound"))
     if controller is not None and n_steps // n_sub + 1 < MIN_CONTROLLER_SAMPLES:
         raise InputError(f"the controller would sample {n_steps // n_sub + 1} time(s) in the {duration:g} s run; "
                          f"it needs at least {MIN_CONTROLLER_SAMPLES}", field="controller.fs")
@@ -378,25 +483,40 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         raise InputError("a device's displacement or velocity may not depend directly on plant inputs",
                          field="devices")
     meas_c, meas_d = _rows(plant, measured, layout, "controller inputs")
+    n_samples = n_steps // n_sub + 1
+    if not isinstance(record_device_states, bool):
+        raise InputTypeError(f"must be True or False, got {record_device_states!r}", field="record_device_states")
     return LoopAssembly(
         plant=plant, layout=layout, devices=devices, measured=measured, demands=demands,
         a=np.asarray(plant.A, dtype=float),
         b=np.ascontiguousarray(np.asarray(plant.B, dtype=float)[:, layout.input_columns]),
         attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
-        noise=_sensor_noise(dict(sensor_noise or {}), measured, n_steps // n_sub + 1, seed),
-        controller=discrete, device_arrays=_device_arrays(devices, demands, measured),
+        noise=_sensor_noise(dict(sensor_noise or {}), dict(sensor_offset or {}), measured, n_samples, seed),
+        controller=discrete,
+        device_arrays=_device_arrays(devices, demands, measured, step, np.arange(n_samples) * (n_sub * step)),
         direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
         excitation=excitation.at(np.arange(n_exact + 1) * exact_step),
-        record_every=record_every // stride,
+        initial_state=_initial_state(initial_state, plant.nstates),
+        record_every=record_every // stride, record_device_states=record_device_states,
         step=exact_step, provenance=dict(excitation=excitation.name, step=step, seed=seed, controller_steps=n_sub),
     )
+
+
+def _initial_state(values, n_states: int) -> np.ndarray:
+    if values is None:
+        return np.zeros(n_states)
+    state = np.ascontiguousarray(finite_array(values, "initial_state", ndim=1, min_size=0))
+    if state.size != n_states:
+        raise InputError(f"must hold the plant's {n_states} states, got {state.size}", field="initial_state")
+    return state
 
 
 def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input: str = GROUND_ACCELERATION,
              devices: list[PlacedDevice] = (), controller: DigitalController | None = None,
              direct: dict[str, str] | None = None, sensor_noise: dict[str, float] | None = None,
              seed: int = 0, step: float = DEFAULT_STEP, output_rate: float = DEFAULT_OUTPUT_RATE,
-             duration: float | None = None) -> Response:
+             duration: float | None = None, initial_state=None, sensor_offset: dict[str, float] | None = None,
+             velocity_bound: float | None = None, record_device_states: bool = False) -> Response:
     """Simulate the closed loop of ``plant`` under ``excitation``.
 
     ``excitation_input``: the plant input the record drives; ``devices``: the attached
@@ -405,7 +525,8 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     controller output that drives it without a device (an ideal actuator); ``sensor_noise``: rms of
     white noise added to each measured signal at the controller's samples, drawn with ``seed``;
     ``step``: integration step (s); ``output_rate``: Hz at which histories are recorded (a whole
-    number of steps); ``duration``: s, default the record's.
+    number of steps); ``duration``: s, default the record's. The loop starts from the plant state
+    ``initial_state`` (default rest at zero) and each device's own initial state.
 
     Returns every plant output, each device's force and command, and the controller's demands.
 
@@ -446,13 +567,26 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         The rate the histories are recorded at (Hz, a whole number of steps per record); default 1000.
     duration : float, optional
         The run's length (s); default the record's.
+    initial_state : array_like of float, optional
+        The plant's state at t = 0 (its units), one value per state; default zeros.
+    sensor_offset : dict of str to float, optional
+        Controller input → a constant taken off it at each sample (its unit): a sensor zeroed at
+        the structure's initial state (an LVDT zeroed, a piezoelectric force ring reading no
+        static load).
+    velocity_bound : float, optional
+        The largest velocity across the devices (m/s) for the estimate of their sub-steps before
+        the run; default the record's peak ground velocity (the record an acceleration).
+    record_device_states : bool
+        Also record the devices' internal states, ``<input>_state<k>`` (the model's units); default
+        False.
 
     Returns
     -------
     Response
         At ``output_rate`` from t = 0: every plant output, each device's force (its plant input's
-        name, N) and command (``<input>_command``, V), each direct input and the controller's
-        demands; the provenance holds the record's name, the step, the seed and the steps per
+        name, N), command (``<input>_command``, V) and its driver's output (``<input>_driver``,
+        the driver's unit) where it has one, each direct input and the controller's demands; the
+        provenance holds the record's name, the step, the seed and the steps per
         controller sample.
 
     Raises
@@ -464,7 +598,8 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         ``controller inputs`` (an unknown signal), ``controller`` (not a matrices-only
         ``DigitalController``), ``controller.fs`` (a period that is not a whole number of steps, or
         fewer than 2 samples in the run), ``direct``, ``law.demand`` (an unknown demand),
-        ``sensor_noise``, ``step``, ``output_rate`` and ``duration`` (out of range).
+        ``sensor_noise``, ``sensor_offset``, ``initial_state``, ``velocity_bound``, ``step``,
+        ``output_rate`` and ``duration`` (out of range), ``record_device_states`` (not a bool).
     SimulationError
         On ``duration`` for a run beyond the step or memory limit (``ASEISMIC_MAX_STEPS``,
         ``ASEISMIC_MAX_MEMORY_GB``); on ``devices`` (estimated before the run, beyond
@@ -490,7 +625,9 @@ def simulate(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
     with single_threaded_blas():  # OpenBLAS workers left spinning would slow the integrator below
         loop = assemble(plant, excitation, excitation_input=excitation_input, devices=devices,
                         controller=controller, direct=direct, sensor_noise=sensor_noise, seed=seed, step=step,
-                        output_rate=output_rate, duration=duration)
+                        output_rate=output_rate, duration=duration, initial_state=initial_state,
+                        sensor_offset=sensor_offset, velocity_bound=velocity_bound,
+                        record_device_states=record_device_states)
         hold = _hold(loop)
     cap = max_substeps()
     (outcome,) = _run_group([(0, loop, hold)], cap)  # the batched kernel, one run: one compiled loop
@@ -517,7 +654,8 @@ def _hold(loop: LoopAssembly) -> tuple:
     return hold
 
 
-def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status, cap: int) -> Response:
+def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, driver_values, device_states, status,
+            cap: int) -> Response:
     """The response of a finished kernel run, or the SimulationError its status or states call for."""
     if status[0] == _kernels.TOO_MANY_SUBSTEPS:
         step_index, needed, device = int(status[1]), int(status[2]), int(status[3])
@@ -530,7 +668,7 @@ def _finish(loop: LoopAssembly, states, inputs, commands, demand_values, status,
             f"{MAX_SUBSTEPS_VARIABLE}", field=f"devices[{device}].model")
     if status[0] == _kernels.DIVERGED:
         raise _divergence(loop, int(status[1]), int(status[2]), int(status[3]))
-    return response(loop, states, inputs, commands, demand_values)
+    return response(loop, states, inputs, commands, demand_values, driver_values, device_states)
 
 
 def _divergence(loop: LoopAssembly, step_index: int, what: int, position: int) -> SimulationError:
@@ -556,8 +694,9 @@ def _shape(loop: LoopAssembly, phi) -> tuple:
     """What must agree for loops to share one batched kernel call."""
     c, d = loop.controller, loop.device_arrays
     arrays = (phi, loop.attach_c, loop.attach_d, loop.meas_c, loop.meas_d, c.a, c.b, c.c, c.d, d.parameters,
-              d.initial_states, loop.direct_demands)
-    return tuple(a.shape for a in arrays) + (loop.noise.shape[1], _kernels.kinds_mask(d.kinds))
+              d.initial_states, loop.direct_demands, d.drivers)
+    return tuple(a.shape for a in arrays) + (loop.noise.shape[1], _kernels.kinds_mask(d.kinds),
+                                             loop.record_device_states)
 
 
 def _stack(arrays, dtype=float) -> np.ndarray:
@@ -566,8 +705,10 @@ def _stack(arrays, dtype=float) -> np.ndarray:
     return np.ascontiguousarray(np.stack(arrays), dtype=dtype)
 
 
-def _padded(arrays) -> np.ndarray:
-    """Arrays of equal trailing shape, zero-padded along the first axis to the longest."""
+def _padded(arrays, axis: int = 0) -> np.ndarray:
+    """Arrays of equal shape but along ``axis`` (0 or the last), zero-padded along it to the longest."""
+    if axis:
+        return np.moveaxis(_padded([np.moveaxis(a, -1, 0) for a in arrays]), 1, -1).copy()
     out = np.zeros((len(arrays), max(a.shape[0] for a in arrays)) + arrays[0].shape[1:])
     for row, a in zip(out, arrays):
         row[: a.shape[0]] = a
@@ -621,7 +762,8 @@ def _batch(loops: list[LoopAssembly]) -> list[Response]:
 
 
 def _run_group(members, cap: int) -> list[tuple]:
-    """One batched kernel call for loops of one shape; per loop (states, inputs, commands, demands, status)."""
+    """One batched kernel call for loops of one shape; per loop (states, inputs, commands, demands,
+    drivers' outputs, devices' states, status)."""
     loops = [loop for _, loop, _ in members]
     cs, ds = [loop.controller for loop in loops], [loop.device_arrays for loop in loops]
     n_steps = np.array([loop.excitation.shape[0] - 1 for loop in loops], dtype=np.int64)
@@ -633,23 +775,27 @@ def _run_group(members, cap: int) -> list[tuple]:
     inputs = np.zeros((runs, rows, nu))
     commands = np.zeros((runs, rows, ds[0].kinds.shape[0]))
     demands = np.zeros((runs, rows, cs[0].c.shape[0]))
+    drivers = np.zeros((runs, rows, ds[0].kinds.shape[0]))
+    device_states = np.zeros((runs, rows if loops[0].record_device_states else 0, ds[0].initial_states.size))
     status = np.zeros((runs, _kernels.STATUS_SIZE), dtype=np.int64)
     kernel = _kernels.loop_kernel(_kernels.kinds_mask(np.concatenate([d.kinds for d in ds])))
     kernel(
         _stack([h[0] for _, _, h in members]), _stack([h[1] for _, _, h in members]),
         _stack([h[2] for _, _, h in members]), _padded([loop.excitation for loop in loops]), n_steps,
-        np.zeros((runs, ns)), _stack([lp.attach_c for lp in loops]), _stack([lp.attach_d for lp in loops]),
+        _stack([lp.initial_state for lp in loops]), _stack([lp.attach_c for lp in loops]),
+        _stack([lp.attach_d for lp in loops]),
         _stack([lp.meas_c for lp in loops]), _stack([lp.meas_d for lp in loops]),
         _padded([lp.noise for lp in loops]), _stack([c.a for c in cs]), _stack([c.b for c in cs]),
         _stack([c.c for c in cs]), _stack([c.d for c in cs]), _stack([d.kinds for d in ds], np.int64),
         _stack([d.parameters for d in ds]), _stack([d.initial_states for d in ds]),
         _stack([d.law_kinds for d in ds], np.int64), _stack([d.law_parameters for d in ds]),
         _stack([d.law_demands for d in ds], np.int64), _stack([d.force_channels for d in ds], np.int64),
-        _stack([lp.direct_demands for lp in loops], np.int64),
-        np.array([c.steps_per_sample for c in cs], dtype=np.int64), record_every,
-        np.array([lp.step for lp in loops], dtype=float), cap, states, inputs, commands, demands, status)
-    return [(states[r, : n_rec[r]], inputs[r, : n_rec[r]], commands[r, : n_rec[r]], demands[r, : n_rec[r]], status[r])
-            for r in range(runs)]
+        _stack([lp.direct_demands for lp in loops], np.int64), _padded([d.histories for d in ds], axis=-1),
+        _stack([d.drivers for d in ds]), np.array([c.steps_per_sample for c in cs], dtype=np.int64), record_every,
+        np.array([lp.step for lp in loops], dtype=float), cap, states, inputs, commands, demands, drivers,
+        device_states, status)
+    return [(states[r, : n_rec[r]], inputs[r, : n_rec[r]], commands[r, : n_rec[r]], demands[r, : n_rec[r]],
+             drivers[r, : n_rec[r]], device_states[r, : n_rec[r]], status[r]) for r in range(runs)]
 
 
 def simulate_many(runs, **common) -> list[Response]:
@@ -696,16 +842,23 @@ def simulate_many(runs, **common) -> list[Response]:
     return [response for chunk in results for response in chunk]
 
 
-def response(loop: LoopAssembly, states, inputs, commands, demand_values) -> Response:
-    """Named channels from recorded plant states and inputs, device commands, controller demands."""
+def response(loop: LoopAssembly, states, inputs, commands, demand_values, driver_values, device_states) -> Response:
+    """Named channels from recorded plant states and inputs, device commands, controller demands,
+    drivers' outputs and (where recorded) devices' internal states."""
     plant = loop.plant
     outputs = _kernels.outputs(states, inputs, np.ascontiguousarray(plant.C, dtype=float),
                                np.ascontiguousarray(np.asarray(plant.D, dtype=float)[:, loop.layout.input_columns]))
     channels = {name: outputs[:, i] for i, name in enumerate(plant.output_labels)}
     for k, name in enumerate(loop.layout.input_names[1:], start=1):
         channels[name] = inputs[:, k]
+    n_q = loop.device_arrays.initial_states.shape[1]
     for k, device in enumerate(loop.devices):
         channels[device.command_channel] = commands[:, k]
+        if device.driver is not None:
+            channels[f"{device.force_input}_driver"] = driver_values[:, k]
+        if loop.record_device_states:
+            for i in range(device.model.n_states):
+                channels[f"{device.force_input}_state{i}"] = device_states[:, k * n_q + i]
     for k, name in enumerate(loop.demands):
         channels[name] = demand_values[:, k]
     time = np.arange(states.shape[0]) * (loop.record_every * loop.step)

@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 
 from aseismic._validate import DIVERGENCE_LIMIT, diverged
 from aseismic.devices import _kernels as device_kernels
-from aseismic.errors import SimulationError
+from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import GroundMotion
 from aseismic.semiactive import _kernels as law_kernels
 from aseismic.simulation.engine import LoopAssembly, assemble, response
@@ -65,11 +65,11 @@ class _Plant:
 def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, atol: float = 1e-12,
                        method: str = "LSODA", **options) -> Response:
     """Simulate like :func:`aseismic.simulation.simulate` with ``solve_ivp`` (slow; for checks)."""
-    loop = assemble(plant, excitation, **options)
+    loop = _assemble(plant, excitation, options)
     rhs = _Plant(loop, excitation)
     controller, devices = loop.controller, loop.device_arrays
     n_sub = controller.steps_per_sample
-    z = np.concatenate([np.zeros(rhs.ns)] + [devices.initial_states[d, :size] for d, size in enumerate(rhs.sizes)])
+    z = np.concatenate([loop.initial_state] + [devices.initial_states[d, :size] for d, size in enumerate(rhs.sizes)])
     xc = np.zeros(controller.a.shape[0])
     memory = np.zeros((len(rhs.kinds), law_kernels.MEMORY_SIZE))  # the laws' own states
     n_steps = loop.excitation.shape[0] - 1
@@ -84,7 +84,8 @@ def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, a
         for d in range(len(rhs.kinds)):
             channel, demand_index = devices.force_channels[d], devices.law_demands[d]
             measured = y[channel] if channel >= 0 else u[1 + d]
-            demand = demands[demand_index] if demand_index >= 0 else 0.0
+            history = devices.histories[d]
+            demand = demands[demand_index] if demand_index >= 0 else history[min(start // n_sub, history.size - 1)]
             rhs.commands[d] = law_kernels.command(devices.law_kinds[d], devices.law_parameters[d], demand, measured,
                                                   memory[d])
         for k, index in enumerate(loop.direct_demands):
@@ -93,7 +94,22 @@ def simulate_reference(plant, excitation: GroundMotion, *, rtol: float = 1e-9, a
         inside = record_steps[(record_steps >= start) & (record_steps < stop + (stop == n_steps))]
         z = _integrate(rhs, z, t0, stop * loop.step, inside * loop.step, rows, demands, rtol, atol, method)
     stacked = {key: np.array(value) for key, value in rows.items()}
-    return response(loop, stacked["states"], stacked["inputs"], stacked["commands"], stacked["demands"])
+    return response(loop, stacked["states"], stacked["inputs"], stacked["commands"], stacked["demands"],
+                    *_unrecorded(loop, len(rows["states"])))
+
+
+def _assemble(plant, excitation: GroundMotion, options: dict) -> LoopAssembly:
+    """The engine's loop, refused where it has what the reference paths do not integrate."""
+    loop = assemble(plant, excitation, **options)
+    if any(device.driver is not None for device in loop.devices) or loop.record_device_states:
+        raise InputError("the reference paths integrate no command driver and record no device states",
+                         field="devices")
+    return loop
+
+
+def _unrecorded(loop: LoopAssembly, rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """The drivers' outputs and devices' states the reference paths do not record (``_assemble``)."""
+    return np.zeros((rows, len(loop.devices))), np.zeros((rows, 0))
 
 
 def _integrate(rhs, z, t0, t1, record_times, rows, demands, rtol, atol, method):
@@ -142,14 +158,15 @@ def _plain_rates(s, q, xg, u, a, b, attach_c, kinds, params, n_q, commands):
 
 
 @njit(cache=True)
-def _plain_rk4_loop(a, b, excitation, attach_c, meas_c, meas_d, noise, ad, bd, cc, dc, kinds, params, q0, law_kinds,
-                    law_parameters, law_demands, force_channels, direct_demands, n_sub, record_every, h):
+def _plain_rk4_loop(a, b, excitation, s0, attach_c, meas_c, meas_d, noise, ad, bd, cc, dc, kinds, params, q0,
+                    law_kinds, law_parameters, law_demands, force_channels, direct_demands, histories, n_sub,
+                    record_every, h):
     ns, n_dev, n_q = a.shape[0], kinds.shape[0], q0.shape[1]
     n_steps = excitation.shape[0] - 1
     rows = n_steps // record_every + 1
     states, inputs = np.zeros((rows, ns)), np.zeros((rows, b.shape[1]))
     commands_out, demands_out = np.zeros((rows, n_dev)), np.zeros((rows, cc.shape[0]))
-    s, q, xc = np.zeros(ns), q0.copy().reshape(-1), np.zeros(ad.shape[0])
+    s, q, xc = s0.copy(), q0.copy().reshape(-1), np.zeros(ad.shape[0])
     u, commands, demands = np.zeros(b.shape[1]), np.zeros(n_dev), np.zeros(cc.shape[0])
     memory = np.zeros((n_dev, law_kernels.MEMORY_SIZE))
     for j in range(n_steps + 1):
@@ -160,7 +177,8 @@ def _plain_rk4_loop(a, b, excitation, attach_c, meas_c, meas_d, noise, ad, bd, c
             xc = ad @ xc + bd @ y
             for d in range(n_dev):
                 measured = y[force_channels[d]] if force_channels[d] >= 0 else u[1 + d]
-                demand = demands[law_demands[d]] if law_demands[d] >= 0 else 0.0
+                sample = min(j // n_sub, histories.shape[1] - 1)
+                demand = demands[law_demands[d]] if law_demands[d] >= 0 else histories[d, sample]
                 commands[d] = law_kernels.command(law_kinds[d], law_parameters[d], demand, measured, memory[d])
             for k in range(direct_demands.shape[0]):
                 u[1 + n_dev + k] = demands[direct_demands[k]]
@@ -229,14 +247,14 @@ def simulate_plain_rk4(plant, excitation: GroundMotion, *, step: float = PLAIN_R
     >>> round(response.peaks(["x3"])["x3"] * 100, 3)  # cm
     0.257
     """
-    loop = assemble(plant, excitation, step=step, **options)
+    loop = _assemble(plant, excitation, dict(options, step=step))
     c, d = loop.controller, loop.device_arrays
-    recorded = _plain_rk4_loop(loop.a, loop.b, loop.excitation, loop.attach_c, loop.meas_c, loop.meas_d, loop.noise,
-                               c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states, d.law_kinds,
-                               d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
-                               c.steps_per_sample, loop.record_every, loop.step)
+    recorded = _plain_rk4_loop(loop.a, loop.b, loop.excitation, loop.initial_state, loop.attach_c, loop.meas_c,
+                               loop.meas_d, loop.noise, c.a, c.b, c.c, c.d, d.kinds, d.parameters, d.initial_states,
+                               d.law_kinds, d.law_parameters, d.law_demands, d.force_channels, loop.direct_demands,
+                               d.histories, c.steps_per_sample, loop.record_every, loop.step)
     bad = np.flatnonzero(~np.all(np.isfinite(recorded[0]) & (np.abs(recorded[0]) <= DIVERGENCE_LIMIT), axis=1))
     if bad.size:
         raise diverged("the plant states", bad[0] * loop.record_every * loop.step, "step",
                        f"the fixed step {loop.step:g} s is too long for the devices' stiffness; try a shorter one")
-    return response(loop, *recorded)
+    return response(loop, *recorded, *_unrecorded(loop, recorded[0].shape[0]))
