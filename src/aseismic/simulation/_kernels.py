@@ -205,9 +205,11 @@ def kinds_mask(kinds) -> int:
 
 
 @functools.cache
-def loop_kernel(mask: int):
+def loop_kernel(mask: int, driven: bool = False):
     """The compiled loop for devices of the kinds in ``mask`` (``kinds_mask``; module docstring),
-    compiled at its first call and cached on disk per mask.
+    with command drivers where ``driven`` (else every driver is ignored: the drivers' branches,
+    a tenth of a one-device run, are pruned like the absent models), compiled at its first call
+    and cached on disk per mask and ``driven``.
 
     ``kernel(phi, gamma0, gamma1, excitation, n_steps, s0, attach_c, attach_d, meas_c, meas_d, noise,
     ad, bd, cc, dc, kinds, params, q0, law_kinds, law_parameters, law_demands, law_force_channels,
@@ -275,7 +277,7 @@ def loop_kernel(mask: int):
                 _attachment_motion(motion, attach_c_r, attach_d_r, s, u)
                 for d in range(n_dev):
                     kind, po, qo, x, v = kinds_r[d], d * n_p, d * n_q, motion[2 * d], motion[2 * d + 1]
-                    c = _start_command(commands, drivers_r, level, d)
+                    c = _start_command(commands, drivers_r, level, d) if driven else commands[d]
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
                         u[1 + d] = _force(GENERALIZED, p, po, q, qo, x, v, c)
                     elif mask & MODIFIED_BOUC_WEN_BIT and kind == MODIFIED_BOUC_WEN:
@@ -302,7 +304,8 @@ def loop_kernel(mask: int):
                     _record(inputs_r, row, u)
                     _record(commands_r, row, commands)
                     _record(demands_r, row, demands)
-                    _record(drivers_out_r, row, level)
+                    if driven:
+                        _record(drivers_out_r, row, level)
                     if device_states_r.shape[0] > 0:
                         _record(device_states_r, row, q)
                     row += 1
@@ -323,7 +326,7 @@ def loop_kernel(mask: int):
                 # the devices advance along the predicted motion; their forces at its end
                 for d in range(n_dev):
                     kind, po, qo, r0, r1 = kinds_r[d], d * n_p, d * n_q, rates[d, 0], rates[d, 1]
-                    c = _step_command(commands, drivers_r, level, following, d)
+                    c = _step_command(commands, drivers_r, level, following, d) if driven else commands[d]
                     x0, v0, x1, v1 = motion[2 * d], motion[2 * d + 1], motion_next[2 * d], motion_next[2 * d + 1]
                     over = 0.0
                     if mask & GENERALIZED_BIT and kind == GENERALIZED:
@@ -348,8 +351,9 @@ def loop_kernel(mask: int):
                         break
                 if status[r, 0] != OK:
                     break
-                for d in range(n_dev):
-                    level[d] = following[d]
+                if driven:
+                    for d in range(n_dev):
+                        level[d] = following[d]
                 # corrector: forces linear over the step
                 for i in range(nu):
                     du[i] = u_next[i] - u[i]

@@ -353,8 +353,10 @@ def _sensor_noise(noise: dict[str, float], offset: dict[str, float], measured: l
     rms = np.array([non_negative(noise.get(name, 0.0), f"sensor_noise.{name}") for name in measured])
     zero = np.array([finite_number(offset.get(name, 0.0), f"sensor_offset.{name}") for name in measured])
     if not np.any(rms):  # no noise: the draws times zero, without drawing them
-        return np.zeros((n_samples, len(measured))) - zero
-    return np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms - zero
+        draws = np.zeros((n_samples, len(measured)))
+    else:
+        draws = np.random.default_rng(seed).standard_normal((n_samples, len(measured))) * rms
+    return draws - zero if np.any(zero) else draws
 
 
 @dataclass(frozen=True)
@@ -377,7 +379,7 @@ class DeviceArrays:
 
 
 def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: list[str], step: float,
-                   sample_times: np.ndarray) -> DeviceArrays:
+                   n_samples: int, sample_period: float) -> DeviceArrays:
     kinds = np.array([d.model.kind for d in devices], dtype=np.int64)
     vectors = [d.model.to_array() for d in devices]
     params = np.zeros((len(devices), max([len(v) for v in vectors], default=1)))
@@ -388,11 +390,11 @@ def _device_arrays(devices: list[PlacedDevice], demands: list[str], measured: li
         row[: device.model.n_states] = device.model.initial_state() if device.initial_state is None \
             else device.initial_state
     prescribed = [isinstance(d.law, PrescribedCommand) for d in devices]
-    histories = np.zeros((len(devices), sample_times.size if any(prescribed) else 1))
+    histories = np.zeros((len(devices), n_samples if any(prescribed) else 1))
     drivers = np.zeros((len(devices), 4))
     for k, device in enumerate(devices):
         if prescribed[k]:
-            histories[k] = device.law.at(sample_times)
+            histories[k] = device.law.at(np.arange(n_samples) * sample_period)
         if device.driver is not None:
             d = device.driver
             drivers[k] = math.exp(-step / d.time_constant), d.gain, d.limit, d.initial
@@ -493,7 +495,7 @@ def assemble(plant: ct.StateSpace, excitation: GroundMotion, *, excitation_input
         attach_c=attach_c, attach_d=attach_d, meas_c=meas_c, meas_d=meas_d,
         noise=_sensor_noise(dict(sensor_noise or {}), dict(sensor_offset or {}), measured, n_samples, seed),
         controller=discrete,
-        device_arrays=_device_arrays(devices, demands, measured, step, np.arange(n_samples) * (n_sub * step)),
+        device_arrays=_device_arrays(devices, demands, measured, step, n_samples, n_sub * step),
         direct_demands=np.array(indices(list(direct.values()), demands, "direct"), dtype=np.int64),
         excitation=excitation.at(np.arange(n_exact + 1) * exact_step),
         initial_state=_initial_state(initial_state, plant.nstates),
@@ -707,6 +709,8 @@ def _stack(arrays, dtype=float) -> np.ndarray:
 
 def _padded(arrays, axis: int = 0) -> np.ndarray:
     """Arrays of equal shape but along ``axis`` (0 or the last), zero-padded along it to the longest."""
+    if axis and len(arrays) == 1:
+        return _stack(arrays)
     if axis:
         return np.moveaxis(_padded([np.moveaxis(a, -1, 0) for a in arrays]), 1, -1).copy()
     out = np.zeros((len(arrays), max(a.shape[0] for a in arrays)) + arrays[0].shape[1:])
@@ -775,10 +779,11 @@ def _run_group(members, cap: int) -> list[tuple]:
     inputs = np.zeros((runs, rows, nu))
     commands = np.zeros((runs, rows, ds[0].kinds.shape[0]))
     demands = np.zeros((runs, rows, cs[0].c.shape[0]))
-    drivers = np.zeros((runs, rows, ds[0].kinds.shape[0]))
+    driven = any(device.driver is not None for loop in loops for device in loop.devices)
+    drivers = np.zeros((runs, rows if driven else 0, ds[0].kinds.shape[0]))  # recorded where driven
     device_states = np.zeros((runs, rows if loops[0].record_device_states else 0, ds[0].initial_states.size))
     status = np.zeros((runs, _kernels.STATUS_SIZE), dtype=np.int64)
-    kernel = _kernels.loop_kernel(_kernels.kinds_mask(np.concatenate([d.kinds for d in ds])))
+    kernel = _kernels.loop_kernel(_kernels.kinds_mask(np.concatenate([d.kinds for d in ds])), driven)
     kernel(
         _stack([h[0] for _, _, h in members]), _stack([h[1] for _, _, h in members]),
         _stack([h[2] for _, _, h in members]), _padded([loop.excitation for loop in loops]), n_steps,
