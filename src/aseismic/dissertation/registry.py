@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 
-from aseismic.dissertation.study import Study
+from aseismic.dissertation.study import Study, one_blas_thread
 from aseismic.errors import InputError
 
 __all__ = ["ALL", "KINDS", "REPRODUCIBLE", "Reproducible", "everything", "register", "reproducible"]
@@ -47,11 +47,13 @@ class Reproducible:
         return self.study().Options(**values)
 
     def run(self, options, progress=None):
-        """The StudyResult of the study (of its one table, for a table entry)."""
+        """The StudyResult of the study (of its one table, for a table entry), on one BLAS thread
+        (:func:`~aseismic.dissertation.study.one_blas_thread`)."""
         study = self.study()
-        if self.table is None:
-            return study.run(options, progress)
-        return study.run_tables((self.table,), options, progress)
+        with one_blas_thread():
+            if self.table is None:
+                return study.run(options, progress)
+            return study.run_tables((self.table,), options, progress)
 
 
 _REGISTERED: list[Reproducible] = []

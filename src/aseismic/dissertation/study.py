@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 if TYPE_CHECKING:
     from aseismic.results import StudyResult
 
-__all__ = ["Study", "TableStudy", "result_name", "shared", "shared_experiment"]
+__all__ = ["Study", "TableStudy", "one_blas_thread", "result_name", "shared", "shared_experiment"]
 
 
 @runtime_checkable
@@ -72,6 +72,33 @@ def result_name(chapter: str, names: Sequence[str]) -> str:
     return f"table-{names[0]}" if len(names) == 1 else f"chapter-{chapter}"
 
 
+def one_blas_thread():
+    """A context in which BLAS runs on one thread, so that a study's numbers are the same at every run.
+
+    OpenBLAS on several threads sums in an order that depends on how its threads are scheduled: the
+    same identification gave a realization differing in its third digit (one element of its A
+    matrix, −0.12147 against −0.12167) from one run to the next, and chapter 6's authority search,
+    at the loop-gain rule's knife edge, carried that into its controlled rows' fourth digit. On one
+    thread every run is bit for bit the same, and on two cores no slower (the problems are small).
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        :func:`aseismic._blas.single_threaded_blas`, imported here so that importing this module
+        (and listing the studies) loads no scipy.
+
+    Examples
+    --------
+    >>> from threadpoolctl import threadpool_info
+    >>> with one_blas_thread():
+    ...     {info["num_threads"] for info in threadpool_info() if info["user_api"] == "blas"}
+    {1}
+    """
+    from aseismic._blas import single_threaded_blas
+
+    return single_threaded_blas()
+
+
 def shared(compute: Callable) -> Callable:
     """``compute(*key, progress=None)``, run once per process and ``key``: an experiment that several
     tables (and the tests) share.
@@ -102,7 +129,8 @@ def shared(compute: Callable) -> Callable:
     @functools.wraps(compute)
     def once(*key, progress: Callable[[str], None] | None = None):
         if key not in results:
-            results[key] = compute(*key, progress=progress)
+            with one_blas_thread():
+                results[key] = compute(*key, progress=progress)
         return results[key]
 
     once.cache_clear = results.clear
