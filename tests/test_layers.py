@@ -180,3 +180,17 @@ def test_the_pattern_catches_what_it_names():
               "has_seed", "nceer_tendon", "notre_dame_bracing")
     assert all(NUMBERED.search(name) for name in caught)
     assert not any(NUMBERED.search(name) for name in ("seeded", "PresetRegistry", "table", "DspBoard"))
+
+
+def _public_classes(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return {node.name for node in tree.body if isinstance(node, ast.ClassDef) and not node.name.startswith("_")}
+
+
+def test_no_two_public_classes_of_the_toolkit_share_a_name():
+    defined: dict[str, list[str]] = {}
+    for path in sorted(SOURCE.rglob("*.py")):
+        if not _module_name(path).startswith(DISSERTATION):
+            for name in _public_classes(path):
+                defined.setdefault(name, []).append(_module_name(path))
+    assert {name: modules for name, modules in defined.items() if len(modules) > 1} == {}

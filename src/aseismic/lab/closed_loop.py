@@ -40,6 +40,7 @@ from aseismic.digital import DigitalController, DiscretePlant, run_closed_loop
 from aseismic.errors import InputError, InputTypeError
 from aseismic.lab.rig import Rig
 from aseismic.lab.testbed import periodic_response, with_sensor_noise
+from aseismic.linear_systems import matrices
 from aseismic.measure.acquisition import AntiAliasFilter
 from aseismic.measured import TestRecord
 
@@ -245,7 +246,7 @@ def _filtered_fine_system(column, rows, filt, fine):
     """One fine step of the rig's command column (zero-order hold) with the anti-aliasing filter of
     each measured output ``rows``: z ← step z + step_in u, on z = [x; filter states by channel], and
     what a sampling instant reads, ``read z + read_u u`` (SI)."""
-    a, b, c, d = (np.asarray(m, float) for m in (column.A, column.B, column.C, column.D))
+    a, b, c, d = matrices(column)
     phi, gamma = _zero_order_hold(a, b[:, 0], 1.0 / fine)
     a_f, b_f, c_f, d_f = filt.state_space(fine)
     n, order = phi.shape[0], a_f.shape[0]

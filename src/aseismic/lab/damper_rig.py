@@ -45,7 +45,7 @@ from aseismic.errors import InputError, InputTypeError
 from aseismic.excitation import GroundMotion
 from aseismic.lab.rig import FLOORS, Rig
 from aseismic.semiactive import ClippedOptimal, CommandLaw, PrescribedCommand
-from aseismic.signals import DESIRED_FORCE, FORCE
+from aseismic.signals import DESIRED_FORCE, FORCE, index, indices
 from aseismic.simulation import CommandDriver, PlacedDevice
 from aseismic.simulation import simulate as simulate_loop
 
@@ -120,7 +120,7 @@ class DamperRig:
         """The linear rig with the damper removed: inputs ``drive`` (m) and ``f1`` (N, on floor 1 or the
         attachment's node)."""
         plant = self.rig.plant(attached=False, floor_force=True)
-        columns = [list(plant.input_labels).index(name) for name in INPUTS]
+        columns = indices(INPUTS, plant.input_labels, "rig.plant")
         return ct.ss(plant.A, np.asarray(plant.B)[:, columns], plant.C, np.asarray(plant.D)[:, columns],
                      inputs=list(INPUTS), outputs=plant.output_labels, states=plant.state_labels, name=self.name)
 
@@ -241,7 +241,7 @@ def _loop_plant(rig: DamperRig, plant) -> ct.StateSpace:
     flip = np.array([1.0, -1.0])
     c, d = np.asarray(plant.C, float), np.asarray(plant.D, float) * flip
     velocity = np.eye(plant.nstates)[_state(plant, f"v_{coordinate}")]
-    row = labels.index(coordinate)
+    row = index(coordinate, labels, "rig.device_coordinate")
     return ct.ss(plant.A, np.asarray(plant.B, float) * flip, np.vstack([c[kept], c[row], velocity]),
                  np.vstack([d[kept], d[row], np.zeros(2)]), inputs=[INPUTS[0], FORCE],
                  outputs=[labels[i] for i in kept] + [DISPLACEMENT, VELOCITY], states=plant.state_labels,
@@ -258,7 +258,8 @@ def _dsp_sensors(rig: DamperRig, plant, control: DigitalController, step: float,
         raise InputError(f"must divide the integration rate {1.0 / step:g} Hz by a whole number, got "
                          f"{control.fs:g}", field="control.fs")
     labels = list(plant.output_labels)
-    rows = [labels.index(rig.rig.device_coordinate if name == DISPLACEMENT else name) for name in names[:-1]]
+    rows = indices([rig.rig.device_coordinate if name == DISPLACEMENT else name for name in names[:-1]], labels,
+                   "control.input_labels")
     read, feed = np.asarray(plant.C, float)[rows], np.asarray(plant.D, float)[rows]
     # At rest the damper pushes k1 (x - x0).
     rest_force = rig.damper.k1 * (float(rest[_state(plant, rig.rig.device_coordinate)]) - rig.damper.x0)
@@ -282,7 +283,7 @@ def _dsp_inputs(rig: DamperRig, control: DigitalController) -> list[str]:
 
 
 def _state(plant, name: str) -> int:
-    return list(plant.state_labels).index(name)
+    return index(name, plant.state_labels, "rig.plant")
 
 
 def _command(command, n: int) -> np.ndarray:

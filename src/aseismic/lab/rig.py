@@ -57,8 +57,8 @@ import numpy as np
 from aseismic import _validate
 from aseismic.actuators import HydraulicActuator, MassDriver, Tendons
 from aseismic.errors import InputError, InputTypeError
-from aseismic.linear_systems import resolvent_response
-from aseismic.signals import si_unit
+from aseismic.linear_systems import matrices, resolvent_response
+from aseismic.signals import index, indices, si_unit
 
 __all__ = ["FLOORS", "FULL_SCALE_V", "CompliantAttachment", "Frame", "Rig", "Sensor", "ShakeTable", "TorsionalMode"]
 
@@ -529,10 +529,10 @@ class Rig:
         """The complex response of each of ``outputs`` (a list of names) to ``input`` at
         ``frequency_hz`` (outputs x frequencies), from one plant and one resolvent."""
         plant = self.plant(attached)
-        rows = [list(plant.output_labels).index(name) for name in outputs]
-        column = list(plant.input_labels).index(input)
+        rows = indices(outputs, plant.output_labels, "outputs")
+        column = index(input, plant.input_labels, "input")
         s = 2j * np.pi * np.asarray(frequency_hz, float)
-        a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
+        a, b, c, d = matrices(plant)
         return resolvent_response(a, b[:, column], c[rows], d[rows, column], s)
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from aseismic._validate import integer_in, positive
 
-__all__ = ["Frame", "plane_frame"]
+__all__ = ["PlaneFrame", "plane_frame"]
 
 STEEL_E = 200e9  # Pa
 COLUMN_AREA, BEAM_AREA = 0.03, 0.015  # m²
@@ -19,7 +19,7 @@ MAX_STORIES = MAX_BAYS = 200
 
 
 @dataclass(frozen=True)
-class Frame:
+class PlaneFrame:
     """A frame's matrices and where its DOFs are: ``mass``, ``stiffness`` (kg, N/m over the
     nodes' u, v, θ), ``horizontal`` (the u DOF of every node, floor by floor), ``roof`` (the u DOF
     of the roof's first node) and ``floors`` (the u DOF of each floor's first node, upwards)."""
@@ -44,7 +44,7 @@ def _element(ea: float, ei: float, length: float, angle: float) -> np.ndarray:
 
 
 def plane_frame(stories: int = 20, bays: int = 4, height: float = 3.6, width: float = 6.0,
-                floor_mass: float = 4.0e5) -> Frame:
+                floor_mass: float = 4.0e5) -> PlaneFrame:
     """A ``stories`` × ``bays`` steel moment frame: a node at every floor and column line, 3 DOFs each.
 
     Columns (E = 200 GPa, A = 0.03 m², I = 4e-3 m⁴ in the lower half, 2.5e-3 m⁴ above) and beams
@@ -62,7 +62,7 @@ def plane_frame(stories: int = 20, bays: int = 4, height: float = 3.6, width: fl
 
     Returns
     -------
-    Frame
+    PlaneFrame
         Its matrices (``3 · stories · (bays + 1)`` DOFs) and DOF indices.
 
     Raises
@@ -110,4 +110,4 @@ def plane_frame(stories: int = 20, bays: int = 4, height: float = 3.6, width: fl
         mass[3 * node, 3 * node] = mass[3 * node + 1, 3 * node + 1] = floor_mass / columns
     horizontal = [3 * node for node in range(n_nodes)]
     floors = [3 * (story - 1) * columns for story in range(1, stories + 1)]
-    return Frame(mass, stiffness, horizontal, floors[-1], floors)
+    return PlaneFrame(mass, stiffness, horizontal, floors[-1], floors)
