@@ -9,12 +9,12 @@ import pytest
 
 from aseismic.devices import preset
 from aseismic.digital import DigitalController
+from aseismic.dissertation.chapter_7_8.structure import three_story_mr_benchmark
 from aseismic.errors import InputError, SimulationError
 from aseismic.excitation import el_centro
 from aseismic.semiactive import ConstantVoltage, PrescribedCommand
 from aseismic.simulation import CommandDriver, PlacedDevice, simulate
 from aseismic.simulation.reference import simulate_reference
-from aseismic.structures import three_story_mr_benchmark
 
 STEP = 2e-4
 
