@@ -14,7 +14,9 @@ Examples
 5.033
 """
 
-from importlib import import_module
+# Nothing is imported here: the ``aseismic`` command installs its interrupt handler in aseismic.cli,
+# after this module has run, and an import here (importlib alone is ~10 imports) was a window in
+# which Ctrl-C left a traceback through this file.
 
 _PUBLIC = {
     "aseismic.errors": ["AseismicError", "InputError", "InputTypeError", "DesignError", "IdentificationError",
@@ -69,6 +71,8 @@ def __getattr__(name: str):
     if name == "__version__":
         value = _version()
     elif name in _HOME:
+        from importlib import import_module
+
         value = getattr(import_module(_HOME[name]), name)
     else:
         raise AttributeError(f"module 'aseismic' has no attribute {name!r}")
