@@ -8,6 +8,7 @@ import pytest
 from aseismic.actuators import HydraulicActuator, model_1, model_2
 from aseismic.dissertation.chapter_3.actuators import seed_actuator, seed_tendon_building, seed_tendons
 from aseismic.errors import InputError
+from aseismic.identify import frequency_response
 from aseismic.units import INCH, LBF
 
 
@@ -93,9 +94,12 @@ def test_a_fast_valve_and_differentiator_approach_the_ideal_model_1(actuator):
     lagged = replace(ideal, valve_bandwidth_hz=1e6, differentiator_hz=1e6)
     system = model_1(mechanism, lagged)
     assert system.state_labels[-3:] == ["spool", "f", "z"]
-    omega = 2 * np.pi * np.array([1.0, 5.0, 20.0, 80.0])
-    np.testing.assert_allclose(system.frequency_response(omega, squeeze=False).complex,
-                               model_1(mechanism, ideal).frequency_response(omega, squeeze=False).complex, rtol=1e-3)
+    hz = [1.0, 5.0, 20.0, 80.0]
+    # the package's resolvent: python-control 0.10.2's own evaluation of this stiff system (poles near
+    # 6e6 rad/s beside 10 rad/s) errs by 0.7 % in its smallest responses
+    for name in system.input_labels:
+        np.testing.assert_allclose(frequency_response(system, name, hz),
+                                   frequency_response(model_1(mechanism, ideal), name, hz), rtol=1e-3)
 
 
 def test_a_recalibrated_sensor_keeps_the_identified_ratios(actuator):

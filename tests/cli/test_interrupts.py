@@ -7,7 +7,9 @@ a staging directory ``.NAME.incomplete-PID`` is removed or, if left, has no mani
 
 from __future__ import annotations
 
+import importlib.util
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -21,6 +23,11 @@ from aseismic.io import write_tests
 from aseismic.measured import TestRecord
 
 COMMAND = Path(sys.executable).with_name("aseismic")
+CLI = Path(importlib.util.find_spec("aseismic.cli").origin)
+HANDLER_LINE = CLI.read_text().splitlines().index("    _catch_interrupts()  # the command's start-up (the imports "
+                                                  "below, the parser) ends on Ctrl-C like its run") + 1
+"""The line of ``aseismic.cli`` that installs the command's SIGINT handler: a signal that arrives before
+it has run meets Python's own handler, as in any Python program."""
 SEED = 13
 
 SIMULATE = """[structure]
@@ -227,8 +234,9 @@ def test_sigint_right_after_the_command_starts_exits_130():
 
 def test_sigint_during_start_up_never_leaves_a_traceback_of_aseismic(tmp_path):
     """Signals at moments through the start-up (interpreter, imports, parser, config) and into the
-    run: exit 130 with one line; only one sent while the interpreter itself starts (before any code
-    of aseismic runs) may kill it, and then no frame of aseismic's modules is on its traceback."""
+    run: exit 130 with one line. Only one sent before the command's handler is installed may kill it
+    (the interpreter's start-up, ``import aseismic``, ``aseismic.cli``'s first lines: a window no
+    Python program can close), and then its traceback holds no frame of aseismic after that point."""
     config = simulate_config(1500)
     for k, delay in enumerate(np.linspace(0.0, 0.4, 21)):
         process = _start("simulate", config, tmp_path / f"run-{k}")
@@ -238,5 +246,12 @@ def test_sigint_during_start_up_never_leaves_a_traceback_of_aseismic(tmp_path):
         if process.returncode == 130:
             assert stderr.strip().splitlines()[-1] == "aseismic: interrupted", stderr
         else:
-            assert process.returncode in (-signal.SIGINT, 1) and "aseismic/" not in stderr.replace(
-                str(COMMAND), ""), (delay, process.returncode, stderr)
+            assert process.returncode in (-signal.SIGINT, 1), (delay, process.returncode, stderr)
+            assert all(before_the_handler(path, int(line)) for path, line in
+                       re.findall(r'File "([^"]*aseismic/[^"]*)", line (\d+)', stderr)), (delay, stderr)
+
+
+def before_the_handler(path: str, line: int) -> bool:
+    """Whether a traceback's frame of aseismic ran before the command's SIGINT handler was installed:
+    the package's ``__init__`` (imported first) or ``aseismic.cli`` up to :data:`HANDLER_LINE`."""
+    return path.endswith("aseismic/__init__.py") or (path.endswith("aseismic/cli.py") and line <= HANDLER_LINE)
