@@ -17,6 +17,7 @@ A and B hardly reduce the floor accelerations.
 import json
 
 import pytest
+from quoted_numbers import assert_holds, written
 
 from aseismic.dissertation.acceptance import reduction_band, unjudged_cells
 from aseismic.dissertation.chapter_5 import experiment as chapter_5_experiment
@@ -73,6 +74,56 @@ def chapter_5_rows():
     return ["uncontrolled", "A", "B", "C", "D", "E"]
 
 
+def shortfall(result, number, label, channel):
+    """How many points ``label``'s reduction of ``channel`` in Table ``number`` falls short of the seed's."""
+    k = chapter_5.CHANNELS.index(channel)
+    return (result.data["seed_reductions_percent"][number][label][k]
+            - result.data["reductions_percent"][number][label][k])
+
+
+def largest_miss(result, number, label):
+    """``label``'s largest miss in points of the seed's reductions in Table ``number`` (Table 5.3's
+    suspect force cell of E left out)."""
+    channels = [c for c in chapter_5.REDUCED if not (number == "5.3" and label == "E" and c == "f")]
+    return max(abs(shortfall(result, number, label, channel)) for channel in channels)
+
+
+def measured(result, number, label, quantity):
+    """In Table ``number``'s row ``label``: ``mode N %`` its damping ratio (Table 5.5), ``ẍa1 %`` its
+    reduction of a channel, ``short ẍa1 %`` how far that falls short of the seed's, ``miss %`` its
+    largest miss in points."""
+    if number == "5.5":
+        return result.data["damping_percent"][label][int(quantity[5]) - 1]
+    if quantity == "miss %":
+        return largest_miss(result, number, label)
+    channel = {"ẍa1": "a1", "ẍa2": "a2", "ẍa3": "a3"}[quantity.split()[-2]]
+    if quantity.startswith("short"):
+        return shortfall(result, number, label, channel)
+    return result.data["reductions_percent"][number][label][chapter_5.CHANNELS.index(channel)]
+
+
+QUOTED = {
+    ("5.5", "A", "mode 1 %"): 5.30, ("5.5", "B", "mode 1 %"): 3.81, ("5.5", "C", "mode 1 %"): 5.16,
+    ("5.5", "D", "mode 1 %"): 6.98, ("5.5", "E", "mode 1 %"): 7.85, ("5.5", "C", "mode 2 %"): 2.97,
+    **{("5.2", label, "ẍa1 %"): value for label, value in zip("ABCDE", (7.26, 14.7, 50.9, 49.9, 53.1))},
+    ("5.2", "E", "miss %"): 9.49,
+    ("5.3", "A", "short ẍa1 %"): 15.9, ("5.3", "A", "short ẍa2 %"): 31.5, ("5.3", "D", "short ẍa2 %"): 12.6,
+    ("5.3", "B", "miss %"): 28.6, ("5.3", "C", "miss %"): 9.77, ("5.3", "E", "miss %"): 11.0,
+}
+"""What the strict xfails' reasons quote, measured on this module's run, held by
+:mod:`quoted_numbers`'s bands."""
+
+
+def q(number, label, quantity):
+    """A quoted number as a reason writes it."""
+    return written(QUOTED[number, label, quantity])
+
+
+@pytest.mark.parametrize("key", list(QUOTED), ids=[" ".join(key) for key in QUOTED])
+def test_quoted_numbers_hold_their_measured_values(result, key):
+    assert_holds(measured(result, *key), QUOTED[key], key)
+
+
 def test_registered_for_reproduce_and_sharing_one_experiment(experiment):
     for name in ("table-5.2", "table-5.3", "table-5.4", "table-5.5", "chapter-5"):
         assert reproducible(name).module == "chapter_5.tables"
@@ -108,15 +159,19 @@ def test_every_design_is_stable_on_the_drifted_rig(result):
         assert design["events"] == [], label
 
 
-@pytest.mark.xfail(strict=True, reason="mode 1 damping: C 5.2 % is below A's 5.3 % (D 7.0 %, E 7.9 % are above A and "
-                                       "B's 3.8 %); at the printed commands C spends its effort on mode 2 (3.0 %)")
+@pytest.mark.xfail(strict=True, reason=(
+    f"mode 1 damping: C {q('5.5', 'C', 'mode 1 %')} % is below A's {q('5.5', 'A', 'mode 1 %')} % (D "
+    f"{q('5.5', 'D', 'mode 1 %')} %, E {q('5.5', 'E', 'mode 1 %')} % are above A and B's "
+    f"{q('5.5', 'B', 'mode 1 %')} %); "
+    f"at the printed commands C spends its effort on mode 2 ({q('5.5', 'C', 'mode 2 %')} %)"))
 def test_acceleration_weighted_designs_damp_mode_1_more_than_displacement_weighted(result):
     damping = result.data["damping_percent"]
     assert min(damping[k][0] for k in "CDE") > max(damping[k][0] for k in "AB")
 
 
-@pytest.mark.xfail(strict=True, reason="E's first-mode damping is 7.9 % against 11.1 % (±3 points, 3.2 short): at "
-                                       "0.22 V rms the rig's tendons add less damping than the seed's")
+@pytest.mark.xfail(strict=True, reason=(
+    f"E's first-mode damping is {q('5.5', 'E', 'mode 1 %')} % against 11.1 % (±3 points): at its printed 0.22 V rms "
+    "the rig's tendons add less damping than the seed's"))
 def test_e_first_mode_damping_within_3_points_of_11_1(result):
     assert abs(result.data["damping_percent"]["E"][0] - 11.1) <= 3.0
 
@@ -162,9 +217,9 @@ def test_displacement_weighted_designs_leave_the_second_mode_as_it_was(result):
         assert second[label] < 0.55 * second["uncontrolled"], label
 
 
-@pytest.mark.xfail(strict=True, reason="ẍa1 reduced 7.3/15/51/50/53 % (A-E) against 43/51/61/62/63; A's and B's ẍa2, "
-                                       "ẍa3 and x3-x2 12-20 points short, B's x1 11.7; E within 10 points in every "
-                                       "column, C and D in all but ẍa1 (10.02, 12.1 short)")
+@pytest.mark.xfail(strict=True, reason=(
+    f"ẍa1 reduced {'/'.join(q('5.2', label, 'ẍa1 %') for label in 'ABCDE')} % (A-E) against 43/51/61/62/63; A's "
+    f"and B's other floors short by more than 10 points too; E's largest miss {q('5.2', 'E', 'miss %')} points"))
 def test_rms_reductions_within_10_points(result):
     found, seed = result.data["reductions_percent"]["5.2"], result.data["seed_reductions_percent"]["5.2"]
     misses = {label: [round(f - s, 1) for f, s in zip(found[label], seed[label])] for label in chapter_5.DESIGNS}
@@ -178,9 +233,10 @@ def test_el_centro_uncontrolled_peaks_within_20_percent(result):
             assert found.values[k] == pytest.approx(found.seed[k], rel=0.20), chapter_5.COLUMNS[k]
 
 
-@pytest.mark.xfail(strict=True, reason="A's ẍa1 and ẍa2 16 and 32 points short, B's ẍa1, ẍa2, ẍa3 and x3-x2 12-29, "
-                                       "D's ẍa2 12.6; C and E within 12 points in every column (E's suspect force "
-                                       "cell, 19.8 %, left out)")
+@pytest.mark.xfail(strict=True, reason=(
+    f"A's ẍa1 and ẍa2 {q('5.3', 'A', 'short ẍa1 %')} and {q('5.3', 'A', 'short ẍa2 %')} points short, B's largest "
+    f"miss {q('5.3', 'B', 'miss %')}, D's ẍa2 {q('5.3', 'D', 'short ẍa2 %')} short; C's and E's largest misses "
+    f"{q('5.3', 'C', 'miss %')} and {q('5.3', 'E', 'miss %')} points (E's suspect force cell, 19.8 %, left out)"))
 def test_el_centro_peak_reductions_within_12_points(result):
     found, seed = result.data["reductions_percent"]["5.3"], result.data["seed_reductions_percent"]["5.3"]
     misses = {}

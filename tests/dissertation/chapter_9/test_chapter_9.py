@@ -23,6 +23,7 @@ import json
 
 import numpy as np
 import pytest
+from quoted_numbers import assert_holds, written
 
 from aseismic.devices import preset
 from aseismic.dissertation.acceptance import reduction_band, unjudged_cells
@@ -82,15 +83,15 @@ def measured(found, number, column, quantity):
 
 
 QUOTED = {
-    ("9.3", "Uncontrolled", "x1"): 0.500, ("9.3", "Uncontrolled", "x3"): 0.969,
+    ("9.3", "Uncontrolled", "x1"): 0.502, ("9.3", "Uncontrolled", "x3"): 0.975,
     ("9.3", "Uncontrolled", "a1"): 677.0, ("9.3", "Uncontrolled", "a3"): 1447.0,
     ("9.3", "Passive-off", "x3"): 0.580, ("9.3", "Passive-off", "d"): 0.277,
     ("9.3", "Passive-on", "x3"): 0.271, ("9.3", "Passive-on", "d"): 0.132, ("9.3", "Passive-on", "x1"): 0.0749,
     ("9.4", "Passive-off", "x3"): 0.336, ("9.4", "Passive-off", "d"): 0.157,
     ("9.4", "Passive-on", "x3"): 0.180, ("9.4", "Passive-on", "d"): 0.0928,
     ("9.3", ON_7_2, "x3"): 0.267,
-    ("9.3", "Passive-on", "f"): 752.0, ("9.3", C, "f"): 671.0, ("9.3", D, "f"): 671.0,
-    ("9.3", B, "x3"): 0.301, ("9.3", C, "x3"): 0.285, ("9.3", D, "x3"): 0.285, ("9.3", B, "d"): 0.134,
+    ("9.3", "Passive-on", "f"): 752.0, ("9.3", C, "f"): 658.0, ("9.3", D, "f"): 658.0,
+    ("9.3", B, "x3"): 0.301, ("9.3", C, "x3"): 0.302, ("9.3", D, "x3"): 0.302, ("9.3", B, "d"): 0.134,
     ("9.3", "Passive-off", "x3 %"): 40.2, ("9.4", "Passive-off", "x3 %"): 48.0,
     ("9.5", "Passive-off", "x3 %"): 51.3, ("9.6", "Passive-off", "x3 %"): 57.4,
     ("9.5", B, "d %"): 74.3, ("9.5", C, "d %"): 74.0, ("9.5", D, "d %"): 74.0,
@@ -98,22 +99,17 @@ QUOTED = {
     ("9.7", B, "a"): 80.7, ("9.7", C, "a"): 81.2, ("9.7", D, "a"): 81.2,
 }
 """What the strict xfails' reasons quote, measured on this module's run (El Centro, and the random
-tests' 20 s records): values within 3 %, reductions within 1.5 points."""
+tests' 20 s records), held by :mod:`quoted_numbers`'s bands."""
 
 
 def q(number, column, quantity):
     """A quoted number as a reason writes it."""
-    value = QUOTED[number, column, quantity]
-    return f"{value:.0f}" if value >= 100 else f"{value:#.3g}"
+    return written(QUOTED[number, column, quantity])
 
 
 @pytest.mark.parametrize("key", list(QUOTED), ids=[" ".join(key) for key in QUOTED])
 def test_quoted_numbers_hold_their_measured_values(found, key):
-    ours = measured(found, *key)
-    if key[2].endswith(" %"):
-        assert ours == pytest.approx(QUOTED[key], abs=1.5)
-    else:
-        assert ours == pytest.approx(QUOTED[key], rel=0.03)
+    assert_holds(measured(found, *key), QUOTED[key], key)
 
 
 def test_every_seed_number_carries_a_stated_tolerance(result):
