@@ -3,16 +3,17 @@ the ground column, an actuator in its place and the force ring for the force col
 states, checked against the rig's own transfer functions where the measured coherence > 0.9 below
 35 Hz.
 
-What misses is a strict xfail with its cause: the ground column's ẍa2 and ẍa3 near 35 Hz, where
-the torsional mode (47.8 Hz, which the accelerometers see and no 6-state model of the frame holds)
-shapes ẍa3's antiresonance (−50 dB at 34.9 Hz, −34 dB without the torsion); with the torsion's
-participation at zero every column holds within 0.13 dB / 1.4°.
+What misses is a strict xfail whose reason quotes this module's run (:data:`QUOTED`, held in a band):
+the ground column's ẍa3 near 35 Hz, where the torsional mode (47.8 Hz, which the accelerometers see
+and no 6-state model of the frame holds) shapes ẍa3's antiresonance; with the torsion's participation
+at zero every column holds.
 """
 
 import dataclasses
 
 import numpy as np
 import pytest
+from quoted_numbers import assert_holds, written
 
 from aseismic.dissertation.chapter_9.experiment import identification_plan
 from aseismic.dissertation.chapter_9.rig import notre_dame_damper
@@ -52,20 +53,29 @@ def test_force_column_within_1_db_and_10_degrees_below_35_hz(errors):
         assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, (output, error)
 
 
-def test_ground_column_x_d_and_a1_within_1_db_and_10_degrees_below_35_hz(errors):
-    for output in ("x_p", "a1"):
+def test_ground_column_x_d_a1_and_a2_within_1_db_and_10_degrees_below_35_hz(errors):
+    for output in ("x_p", "a1", "a2"):
         error = errors["xg_dd"][output]
         assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, (output, error)
+
+
+QUOTED = {("a3", "max_magnitude_db"): 6.30, ("a3", "at_hz"): 35.0}
+"""What the strict xfail's reason quotes: the ground column's ẍa3 error and where it is largest."""
+
+
+@pytest.mark.parametrize("key", list(QUOTED), ids=[" ".join(key) for key in QUOTED])
+def test_quoted_numbers_hold_their_measured_values(errors, key):
+    output, quantity = key
+    assert_holds(errors["xg_dd"][output][quantity], QUOTED[key], key)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "ground column ẍa2 1.48 dB at 35.0 Hz and ẍa3 16.7 dB / 22° at 34.9 Hz: the torsional mode (47.8 Hz) makes "
-    "ẍa3's antiresonance −50 dB there (−34 dB without it), which a 6-state model of the three lateral modes cannot "
-    "hold; with the torsion's participation at zero every column is within 0.13 dB / 1.4°"))
-def test_ground_column_a2_a3_within_1_db_and_10_degrees_below_35_hz(errors):
-    for output in ("a2", "a3"):
-        error = errors["xg_dd"][output]
-        assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0, (output, error)
+    f"ground column ẍa3 {written(QUOTED['a3', 'max_magnitude_db'])} dB at {written(QUOTED['a3', 'at_hz'])} Hz: "
+    "the torsional mode (47.8 Hz) deepens ẍa3's antiresonance there, which a 6-state model of the three lateral "
+    "modes cannot hold (with the torsion's participation at zero every column holds: the test below)"))
+def test_ground_column_a3_within_1_db_and_10_degrees_below_35_hz(errors):
+    error = errors["xg_dd"]["a3"]
+    assert error["max_magnitude_db"] <= 1.0 and error["max_phase_deg"] <= 10.0
 
 
 def test_without_the_torsional_mode_every_column_holds(rig):

@@ -2,23 +2,23 @@
 ``reproduce``'s cache), and the acceptance of issue 10's chapter 6 part checked on it.
 
 What holds: the uncontrolled rows (ẍa3 calibrated; ẍa1, ẍa2, ẍam predicted), the 24 → 14 state
-model and its modes, B's authority, both loop-gain rules for B, stability on the rig. What misses is
-a strict xfail with its cause:
+model and its modes, both authorities (A's at the torsional participation calibrated to it: chapter
+4's rig), both loop-gain rules, stability on the rig, and A better than B in every floor's rms
+reduction. What misses is a strict xfail whose reason quotes this module's own run (:data:`QUOTED`,
+held in a band by ``test_quoted_numbers_hold_their_measured_values``):
 
-- controller A cannot reach its rms command (0.057 V) within the −5 dB rule above 35 Hz: the
-  identified model's torsional mode (47.8 Hz: the accelerometers see it, the command cannot move it)
-  makes A's observer resonate there, a narrow loop-gain peak at −5 dB while the rest above 35 Hz is
-  below −14 dB; A runs at the rule's limit (0.036 V), so B's effort is not half of A's;
+- B's rms ẍam is not half of A's: both run at about the same stroke and command;
 - the rms reductions (Table 6.2) and the earthquake peak reductions of ẍa3 (Table 6.3) fall short:
-  the chapter 4 table's interaction damps the uncontrolled first mode to about 1.2 % as seen from the
-  table's command, where the seed's 80 % reductions need the frame's own 0.3 % (with a table that
-  follows its command, 300 Hz, B gives 83/80/81 % against 73/77/80 %: docs/laboratory.md).
+  the chapter 4 table's interaction damps the uncontrolled first mode as seen from the table's
+  command, where the seed's 80 % reductions need the frame's own 0.3 % (with a table that follows
+  its command, 300 Hz, B gives 83/80/81 % against 73/77/80 %: docs/laboratory.md).
 """
 
 import json
 
 import numpy as np
 import pytest
+from quoted_numbers import assert_holds, written
 
 from aseismic.dissertation.chapter_6 import experiment as chapter_6_experiment
 from aseismic.dissertation.chapter_6 import tables as chapter_6
@@ -117,37 +117,76 @@ def test_both_controllers_reduce_every_floor(result):
             assert all(value > 10.0 for value in reductions), (number, name, reductions)
 
 
-@pytest.mark.xfail(strict=True, reason="A runs at the rule's limit (0.036 V): its observer resonates at the "
-                                       "identified torsional mode, 47.8 Hz, a narrow loop-gain peak at -5 dB (with "
-                                       "the assumed participation 0.3 kg^½; at 0.17 A reaches 0.056 V: "
-                                       "docs/laboratory.md section 9)")
+def measured(result, number, label, quantity):
+    """``quantity`` of ``label``'s row of Table ``number``: a channel (``u``), or ``ẍaN %``, the
+    row's reduction of floor N's acceleration; Table ``"B/A"`` holds B's rms over A's (``a_m``, ``x_a``)."""
+    if number == "B/A":
+        return result.data["b_over_a"][f"rms_{quantity}"]
+    if quantity.endswith(" %"):
+        return row(result, number, f"{label} (% reduction)").values[int(quantity.split()[0][-1]) - 1]
+    return row(result, number, label).values[column(quantity)]
+
+
+A, B = "Controller A", "Controller B"
+QUOTED = {
+    ("B/A", "", "a_m"): 0.857, ("B/A", "", "x_a"): 0.965,
+    ("6.2", A, "ẍa1 %"): 60.7, ("6.2", A, "ẍa2 %"): 58.9, ("6.2", A, "ẍa3 %"): 58.0,
+    ("6.2", B, "ẍa1 %"): 59.0, ("6.2", B, "ẍa2 %"): 57.7, ("6.2", B, "ẍa3 %"): 56.8,
+    ("6.3", A, "ẍa3 %"): 30.6, ("6.3", B, "ẍa3 %"): 28.9,
+}
+"""What the strict xfails' reasons quote, measured on this module's run, held by
+:mod:`quoted_numbers`'s bands."""
+
+
+def q(number, label, quantity):
+    """A quoted number as a reason writes it."""
+    return written(QUOTED[number, label, quantity])
+
+
+def reductions(number, label):
+    return "/".join(q(number, label, f"ẍa{k} %") for k in (1, 2, 3))
+
+
+@pytest.mark.parametrize("key", list(QUOTED), ids=[" ".join(key) for key in QUOTED])
+def test_quoted_numbers_hold_their_measured_values(result, key):
+    assert_holds(measured(result, *key), QUOTED[key], key)
+
+
 def test_controller_a_calibrated_to_its_rms_command(result):
-    assert row(result, "6.2", "Controller A").values[column("u")] == pytest.approx(0.057, rel=0.05)
+    assert row(result, "6.2", A).values[column("u")] == pytest.approx(0.057, rel=0.05)
+    assert result.data["designs"][A]["passed_rule"]
 
 
-@pytest.mark.xfail(strict=True, reason="with A capped by the rule, B's rms ẍam is 86 % of A's (seed 50 %) at 1.5× A's "
-                                       "stroke")
+def test_a_reduces_every_floors_rms_acceleration_more_than_b(result):
+    """The seed's "A is moderately better than B" (L1886, Table 6.2)."""
+    a, b = (row(result, "6.2", f"{name} (% reduction)").values[:3] for name in (A, B))
+    assert all(x > y for x, y in zip(a, b)), (a, b)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    f"B's rms ẍam is {q('B/A', '', 'a_m')} of A's (seed 0.5) at {q('B/A', '', 'x_a')}× A's stroke"))
 def test_b_needs_half_the_actuator_acceleration_at_about_the_same_stroke(result):
     ratios = result.data["b_over_a"]
     assert 0.35 <= ratios["rms_a_m"] <= 0.65 and abs(ratios["rms_x_a"] - 1.0) <= 0.20
 
 
-@pytest.mark.xfail(strict=True, reason="the chapter 4 table's interaction damps the uncontrolled first mode (about "
-                                       "1.2 % seen from the table's command against the frame's 0.3 %): reductions "
-                                       "52/47/47 % (A) and 59/57/56 % (B) against 77/80/83 and 73/77/80")
+@pytest.mark.xfail(strict=True, reason=(
+    "the chapter 4 table's interaction damps the uncontrolled first mode as seen from the table's command: "
+    f"reductions {reductions('6.2', A)} % (A) and {reductions('6.2', B)} % (B) against 77/80/83 and 73/77/80"))
 def test_rms_reductions_within_10_points(result):
     for name in chapter_6.DESIGNS:
-        reductions = row(result, "6.2", f"{name} (% reduction)")
+        found = row(result, "6.2", f"{name} (% reduction)")
         for k in range(3):
-            assert abs(reductions.values[k] - reductions.seed[k]) <= RMS_POINTS, (name, k)
+            assert abs(found.values[k] - found.seed[k]) <= RMS_POINTS, (name, k)
 
 
-@pytest.mark.xfail(strict=True, reason="the same cause as the rms reductions, and A's authority: peak ẍa3 reduced "
-                                       "14 % (A) and 29 % (B) against 65.0 and 55.2")
+@pytest.mark.xfail(strict=True, reason=(
+    f"the same cause as the rms reductions: peak ẍa3 reduced {q('6.3', A, 'ẍa3 %')} % (A) and "
+    f"{q('6.3', B, 'ẍa3 %')} % (B) against 65.0 and 55.2"))
 def test_earthquake_peak_a3_reductions_within_12_points(result):
     for name in chapter_6.DESIGNS:
-        reductions = row(result, "6.3", f"{name} (% reduction)")
-        assert abs(reductions.values[2] - reductions.seed[2]) <= PEAK_POINTS, name
+        found = row(result, "6.3", f"{name} (% reduction)")
+        assert abs(found.values[2] - found.seed[2]) <= PEAK_POINTS, name
 
 
 def test_earthquake_runs_start_from_rest(experiment):

@@ -44,8 +44,9 @@ def notre_dame_frame() -> Frame:
 
 
 def notre_dame_torsion() -> TorsionalMode:
-    """The frame's torsional mode (47.8 Hz, L1168)."""
-    return TorsionalMode(frequency_hz=47.8, damping=0.003, participation=0.3, sensor_shape=(0.03, 0.06, 0.1))
+    """The frame's torsional mode (47.8 Hz, L1168), its participation calibrated to chapter 6's controller A
+    (``SOURCES["notre-dame-bracing"]["torsion.participation"]``)."""
+    return TorsionalMode(frequency_hz=47.8, damping=0.003, participation=0.17, sensor_shape=(0.03, 0.06, 0.1))
 
 
 def notre_dame_bracing() -> Rig:
@@ -97,10 +98,12 @@ def bracing_experiment(designs: tuple[DesignSpec, ...] = ()) -> ExperimentSpec:
 
 
 TORSION_PARTICIPATION = (
-    "assumed: 0.3 kg^½ (an effective mass of 0.09 kg), bounded by the seed: the torsional mode, which no "
-    "controller moves (L1269, L1897), must carry less of ẍa3 than the controlled totals, 90.4 cm/s² (Table 4.1) "
-    "and 13.2 in/s² (Table 6.2, A); it carries 30 cm/s² and 9.9 in/s² of the uncontrolled ẍa3 (at 1.5 kg^½, 93 cm/s² "
-    "and 28 in/s²)")
+    "calibrated: 0.17 kg^½ (an effective mass of 0.029 kg), the largest participation at which chapter 6's "
+    "controller A reaches its printed rms command, 0.057 V (Table 6.2), within the −5 dB rule above 35 Hz: both "
+    "controllers were implemented (L1857), so both met the rule. The seed bounds the mode twice, and the tighter "
+    "bound is taken: the controlled totals of ẍa3, 90.4 cm/s² (Table 4.1) and 13.2 in/s² (Table 6.2, A), which the "
+    "mode no controller moves (L1269, L1897) cannot exceed, allow up to about 1.5 kg^½; A's rule, 0.17 (issue 21, "
+    "finding 5: at the 0.3 kg^½ held before, the rule capped A at 0.036 V)")
 
 CHAPTER_4_TABLE = ("as notre-dame-bracing, the same table, its bandwidth set by Table 4.1's uncontrolled rms ẍa3, "
                    "232.0 cm/s²")
