@@ -26,8 +26,9 @@ stroke against one per metre of floor displacement (not printed: assumed)."""
 TENDON_ROLLOFF = RollOff(15.0, 30.0)
 """Every chapter 5 design rolls its effort off toward 20 Hz, where the model stops (L1392–1394: "the
 techniques used to roll-off the control effort were discussed in Chapter 2"); the filter is not
-printed: the effort costs 1 + 30² times more above 15 Hz (assumed; chapter 6's B's 35 Hz, 10 lets
-the rule above 20 Hz stop A, B and D at about 0.10 V, short of their printed commands)."""
+printed: the effort costs 1 + 30² times more above 15 Hz (assumed; the form of chapter 6's B at the
+stated 20 Hz, ×10, lets the rule stop A–D at 0.071–0.100 V, short of their printed commands, and
+leaves E at its printed command unstable on the rig: docs/laboratory.md section 9)."""
 
 
 def spec() -> ExperimentSpec:
