@@ -242,3 +242,22 @@ def test_a_torsion_of_another_number_of_floors_names_the_key():
     with pytest.raises(InputError) as error:
         dataclasses.replace(rig, torsion=notre_dame_bracing().torsion)
     assert error.value.field == "torsion.sensor_shape"
+
+
+def test_a_ground_test_from_rest_starts_at_rest_and_settles_to_the_periodic_one(rig):
+    """``periodic=False``: the same noise faded in, the rig at rest when it starts; the start-up
+    transient is in the record, and once it has decayed the two records are the same (the same
+    sensor noise, the same converters)."""
+    common = dict(rms=1.0, band=(1.0, 50.0), duration=64.0, fs=128.0, seed=4)
+    periodic = identification_test(rig, "xg_dd", **common)
+    from_rest = identification_test(rig, "xg_dd", periodic=False, **common)
+    a1, start = periodic["a1"], from_rest["a1"]
+    assert np.std(start[:32] - a1[:32]) > 0.5 * np.std(a1)  # the first 1/4 s: fading in from rest
+    tail = slice(-1024, None)  # the last 8 s, after 56 s (the slowest mode decays as exp(-0.1 t))
+    assert np.max(np.abs(start[tail] - a1[tail])) < 0.02 * np.std(a1)
+    with pytest.raises(InputError) as error:
+        identification_test(rig, "xg_dd", periodic="no", **common)
+    assert error.value.field == "periodic"
+    with pytest.raises(InputError) as error:  # a 0 Hz noise's displacement command cannot start from rest
+        identification_test(rig, "xg_dd", periodic=False, **(common | {"band": (0.0, 50.0)}))
+    assert error.value.field == "band"

@@ -99,3 +99,30 @@ def test_closed_loop_actuator_is_a_hydraulic_one_under_position_control():
     for name in "ABCD":
         np.testing.assert_allclose(getattr(model_1(mechanism, closed), name),
                                    getattr(model_1(mechanism, hydraulic), name), rtol=1e-12, atol=0)
+
+
+def test_a_response_from_rest_is_the_oscillators_step_response():
+    """A unit step into ẍ + 2ζω ẋ + ω² x = u from rest: x = (1 − e^{−ζωt}(cos ω_d t + ζ/√(1−ζ²) sin ω_d t))/ω²,
+    exact (a constant's band-limited interpolation is the constant)."""
+    from aseismic.lab.testbed import response_from_rest
+
+    omega, zeta, fs = 2 * np.pi * 5.0, 0.02, 1000.0
+    oscillator = ct.ss([[0.0, 1.0], [-omega**2, -2 * zeta * omega]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
+    t = np.arange(4000) / fs
+    damped = omega * np.sqrt(1 - zeta**2)
+    exact = (1 - np.exp(-zeta * omega * t) * (np.cos(damped * t) + zeta / np.sqrt(1 - zeta**2)
+                                                * np.sin(damped * t))) / omega**2
+    np.testing.assert_allclose(response_from_rest(oscillator, np.ones(t.size), fs)[0], exact, atol=1e-12 / omega**2)
+
+
+def test_a_response_from_rest_settles_to_the_periodic_response():
+    from aseismic.lab.testbed import periodic_response, response_from_rest
+
+    lag = ct.ss([[-20.0]], [[20.0]], [[1.0]], [[0.0]])
+    u = np.random.default_rng(1).standard_normal(2000)
+    rest, steady = response_from_rest(lag, u, 100.0)[0], periodic_response(lag, u, 100.0)[0]
+    assert abs(rest[0]) < 1e-12 < abs(steady[0])
+    np.testing.assert_allclose(rest[500:], steady[500:], atol=1e-12)  # 5 s: e^{-100} of the start's state
+    with pytest.raises(InputError) as error:
+        response_from_rest(ct.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]]), u, 100.0)
+    assert error.value.field == "system"

@@ -230,6 +230,21 @@ def test_bad_configs_name_the_key(tmp_path, changes, extra, field):
     assert error.value.field == field
 
 
+def test_identification_from_rest_is_a_config_key(tmp_path):
+    """``periodic = false``: each identification test starts with the rig at rest (a ground test then
+    needs a band that starts above 0 Hz, refused otherwise by name)."""
+    key = {"csi = true": "csi = true\nperiodic = false"}
+    band = {"band = [0.0, 100.0]\nground_rms": "band = [1.0, 100.0]\nground_rms"}
+    assert workflow.load(config(tmp_path, {**key, **band})).spec.identification.periodic is False
+    assert workflow.load(config(tmp_path)).spec.identification.periodic is True
+    with pytest.raises(InputError) as error:
+        workflow.load(config(tmp_path, {"csi = true": 'csi = true\nperiodic = "no"'}))
+    assert error.value.field == "identification.periodic"
+    with pytest.raises(InputError) as error:
+        workflow.load(config(tmp_path, key))
+    assert error.value.field == "identification.band"
+
+
 def test_a_bad_config_is_one_line_and_exit_2(tmp_path, capsys):
     path = config(tmp_path, {"rms = 0.922": "rms = -0.922"})
     with pytest.raises(SystemExit) as exit_:

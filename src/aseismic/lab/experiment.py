@@ -76,7 +76,9 @@ class IdentificationPlan:
     detached (f = 0) and the second column measured from the force ring, f → outputs (the command
     only drives the actuator standing in the device's place; no CSI constraint applies); ``refit``:
     the final nonlinear refit of the reduced model to the measured responses (False: the balanced
-    reduction as it is, a quicker and rougher model)."""
+    reduction as it is, a quicker and rougher model); ``periodic``: the records are the rig's
+    steady-state periodic responses (False: each test starts with the rig at rest, its start-up
+    transient in the record, as on a real rig)."""
 
     fs: float = 512.0
     duration: float = 200.0
@@ -92,11 +94,18 @@ class IdentificationPlan:
     force_column: bool = False
     zeros: int | dict | None = None
     refit: bool = True
+    periodic: bool = True
 
     def __post_init__(self):
         if self.csi and self.force_column:
             raise InputError("must be False with force_column: f → outputs has no command → force zeros",
                              field="identification.csi")
+        if not isinstance(self.periodic, bool):
+            raise InputError(f"must be true or false, got {self.periodic!r}", field="identification.periodic")
+        if not self.periodic and self.band[0] <= 0:
+            raise InputError(f"must start above 0 Hz for tests from rest (periodic = false), got {list(self.band)}: "
+                             "a table's displacement command of a noise reaching 0 Hz wanders without bound",
+                             field="identification.band")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -540,7 +549,7 @@ def calibrate_rig(spec: ExperimentSpec, progress: Callable[[str], None] | None =
 def identification_records(rig: Rig, plan: IdentificationPlan) -> dict[str, TestRecord]:
     """Step 2: one identification test per input, by input name (``xg_dd`` and ``u``, or with
     ``plan.force_column`` ``xg_dd`` and ``f``)."""
-    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
+    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs, periodic=plan.periodic)
     command = identification_test(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)
     if not plan.force_column:
         return {GROUND_ACCELERATION: identification_test(rig, GROUND_ACCELERATION, rms=plan.ground_rms,
@@ -555,7 +564,7 @@ def identification_drives(rig: Rig, plan: IdentificationPlan) -> dict[str, Drive
     """What the identification tests of :func:`identification_records` play, by test name: the
     table's displacement command of the ground test and the actuator's command of the command test
     (:func:`~aseismic.lab.records.identification_drive`)."""
-    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs)
+    common = dict(band=plan.band, duration=plan.duration, fs=plan.fs, periodic=plan.periodic)
     drives = [identification_drive(rig, GROUND_ACCELERATION, rms=plan.ground_rms, seed=plan.seed, **common),
               identification_drive(rig, "u", rms=plan.command_rms, seed=plan.seed + 1, **common)]
     return {drive.test: drive for drive in drives}

@@ -19,19 +19,21 @@ from dataclasses import replace
 
 import control as ct
 import numpy as np
+import scipy.linalg
 import scipy.signal
 
 from aseismic import _validate
 from aseismic.actuators import FORCE, ClosedLoopActuator, Mechanism, active_bracing, model_1
 from aseismic.errors import InputError
 from aseismic.excitation import band_limited_white_noise
-from aseismic.linear_systems import matrices, resolvent_response
+from aseismic.linear_systems import CHUNK, matrices, resolvent, resolvent_response
 from aseismic.measure.acquisition import AntiAliasFilter, acquire
 from aseismic.measure.transfer import HOLDS
 from aseismic.measured import TestRecord
 from aseismic.structures import ShearBuilding
 
-__all__ = ["csi_bracing_plant", "held_response", "periodic_response", "shake_table_test", "with_sensor_noise"]
+__all__ = ["csi_bracing_plant", "held_response", "periodic_response", "response_from_rest", "shake_table_test",
+           "with_sensor_noise"]
 
 
 def csi_bracing_plant(building: ShearBuilding, floor: int = 1, stiffness: float = 1.0e5,
@@ -152,6 +154,84 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     out = np.zeros((c.shape[0], spectrum.size), complex)
     out[:, lines] = resolvent_response(a, b[:, 0], c, d[:, 0], 1j * omega[lines]) * spectrum[lines]
     return np.fft.irfft(out, u.size, axis=1)
+
+
+FREE_DECAY_BLOCK = 4096
+"""Samples per block of :func:`response_from_rest`'s free decay: ``C A_dʲ`` is tabulated for one block."""
+
+
+def response_from_rest(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
+    """Response, at the samples, of the single-input ``system`` starting from rest when the
+    ``signal`` sampled at ``fs`` is switched on: a test that starts with the system at rest, its
+    start-up transient in the record (which is then not periodic).
+
+    ``y_k = y_p,k − C A_dᵏ x_p(0)``, ``A_d = exp(A/fs)``: the :func:`periodic_response` ``y_p`` less
+    the free decay of the periodic steady state's initial state
+    ``x_p(0) = (1/N) Σ_k (jω_k I − A)⁻¹ B U_k``. The input is the same band-limited interpolation of
+    the samples.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        A continuous, asymptotically stable system with one input.
+    signal : array_like of float, shape (N,)
+        The input (its unit), at least two samples.
+    fs : float
+        The sampling rate (Hz), positive.
+
+    Returns
+    -------
+    numpy.ndarray, shape (outputs, N)
+        Each output (its unit) at the signal's samples.
+
+    Raises
+    ------
+    InputError
+        As :func:`periodic_response`.
+
+    Examples
+    --------
+    A unit step into the lag 10/(s + 10) from rest: ``1 − exp(−10 t)``, 0.632 at t = 0.1 s.
+
+    >>> lag = ct.ss([[-10.0]], [[10.0]], [[1.0]], [[0.0]])
+    >>> y = response_from_rest(lag, np.ones(1000), 1000.0)
+    >>> round(float(y[0, 0]), 12), round(float(y[0, 100]), 6), round(float(1 - np.exp(-1.0)), 6)
+    (0.0, 0.632121, 0.632121)
+    """
+    response = periodic_response(system, signal, fs)
+    u = np.asarray(signal, float)
+    a, b, c, _ = matrices(system)
+    start = _periodic_initial_state(a, b[:, 0], u, fs)
+    step = scipy.linalg.expm(a / fs)
+    block = min(u.size, FREE_DECAY_BLOCK)
+    observed = np.empty((block, *c.shape))  # C A_d^j, j < block
+    observed[0] = c
+    for j in range(1, block):
+        observed[j] = observed[j - 1] @ step
+    jump = np.linalg.matrix_power(step, block)
+    state = start
+    for first in range(0, u.size, block):
+        count = min(block, u.size - first)
+        response[:, first:first + count] -= (observed[:count] @ state).T
+        state = jump @ state
+    return response
+
+
+def _periodic_initial_state(a, b, signal, fs: float) -> np.ndarray:
+    """``x_p(0)``: the state at the period's start of the steady-state periodic response to ``signal``,
+    the inverse real FFT at sample 0 of ``(jω_k I − A)⁻¹ b U_k``."""
+    spectrum = np.fft.rfft(signal)
+    omega = 2.0 * np.pi * np.fft.rfftfreq(signal.size, 1.0 / fs)
+    weight = np.full(spectrum.size, 2.0)  # each line and its conjugate, but DC and an even N's Nyquist
+    weight[0] = 1.0
+    if signal.size % 2 == 0:
+        weight[-1] = 1.0
+    total = np.zeros(a.shape[0])
+    for first in range(0, spectrum.size, CHUNK):
+        part = slice(first, first + CHUNK)
+        lines = resolvent(a, b, 1j * omega[part]) * (spectrum[part] * weight[part])[:, None]
+        total += lines.real.sum(axis=0)
+    return total / signal.size
 
 
 def held_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:

@@ -359,6 +359,7 @@ def _identification(section: Section, force_column: bool = False) -> Identificat
         order=integer_in(section.get("order", base.order), 1, 200, "identification.order"),
         csi=section.typed("csi", bool, base.csi),
         refit=section.typed("refit", bool, base.refit),
+        periodic=section.typed("periodic", bool, base.periodic),
         seed=integer_in(section.get("seed", base.seed), 0, 2**62, "identification.seed"),
         force_column=force_column,
         zeros=None if zeros is None else _zeros(zeros),
