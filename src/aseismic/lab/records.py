@@ -14,8 +14,9 @@ command u is volts already), so the identified model is in volts, as a laborator
 The analog signals are the exact periodic response of the rig to the periodic noise at
 ``oversample · fs`` (or, ``periodic=False``, its exact response from rest to the drive faded in over
 :data:`FADE_IN_S`, as a real test that starts with the rig at rest records it); every sensor adds
-its noise floor, and the acquisition chain of :func:`aseismic.measure.acquire` filters, samples and quantizes them (auto-ranged, as the analyzer's
-input amplifiers are set to fill the converters), each channel through its own filter, matched
+its noise floor, and the acquisition chain of :func:`aseismic.measure.acquire` filters, samples and
+quantizes them (auto-ranged, as the analyzer's input amplifiers are set to fill the converters),
+each channel through its own filter, matched
 to within 1° (:data:`CUTOFF_SPREAD`). The result is a :class:`~aseismic.measured.TestRecord`
 that ``aseismic identify`` reads like a real one; its calibration (:meth:`Rig.calibration`) says that
 each channel holds volts, of which sensor, at which sensitivity and where, and is written beside each
