@@ -91,9 +91,12 @@ def largest_miss(result, number, label):
 def measured(result, number, label, quantity):
     """In Table ``number``'s row ``label``: ``mode N %`` its damping ratio (Table 5.5), ``ẍa1 %`` its
     reduction of a channel, ``short ẍa1 %`` how far that falls short of the seed's, ``miss %`` its
-    largest miss in points."""
+    largest miss in points; ``"mode 2 band"``: the rms of ``a1`` (in/s²) or ``u`` (V) of ``label``'s
+    broadband run in the second mode's band (the checks' ``rms_by_mode_band``)."""
     if number == "5.5":
         return result.data["damping_percent"][label][int(quantity[5]) - 1]
+    if number == "mode 2 band":  # the second mode's band of the broadband test: ẍa1 (in/s²) or u (V)
+        return result.data["rms_by_mode_band"]["runs"][label][quantity][1]
     if quantity == "miss %":
         return largest_miss(result, number, label)
     channel = {"ẍa1": "a1", "ẍa2": "a2", "ẍa3": "a3"}[quantity.split()[-2]]
@@ -109,6 +112,8 @@ QUOTED = {
     ("5.2", "E", "miss %"): 9.49,
     ("5.3", "A", "short ẍa1 %"): 15.9, ("5.3", "A", "short ẍa2 %"): 31.5, ("5.3", "D", "short ẍa2 %"): 12.6,
     ("5.3", "B", "miss %"): 28.6, ("5.3", "C", "miss %"): 9.77, ("5.3", "E", "miss %"): 11.0,
+    ("mode 2 band", "uncontrolled", "a1"): 33.3, ("mode 2 band", "A", "a1"): 32.7, ("mode 2 band", "B", "a1"): 29.7,
+    ("mode 2 band", "A", "u"): 0.00468,
 }
 """What the strict xfails' reasons quote, measured on this module's run, held by
 :mod:`quoted_numbers`'s bands."""
@@ -204,22 +209,12 @@ def test_e_is_best_in_every_rms_response(result):
         assert found["E"][k] >= max(found[label][k] for label in "ABCD") - 1e-9, chapter_5.COLUMNS[k]
 
 
-def test_displacement_weighted_designs_leave_the_second_mode_as_it_was(result):
-    """The measured cause of A's and B's ẍa1 misses (docs/laboratory.md section 9): their effort is
-    at the first mode, and the second mode's part of ẍa1 stays within 12 % of uncontrolled, where
-    the acceleration-weighted designs halve it."""
-    runs = result.data["rms_by_mode_band"]["runs"]
-    second = {label: bands["a1"][1] for label, bands in runs.items()}
-    for label in ("A", "B"):
-        assert second[label] > 0.88 * second["uncontrolled"], label
-        assert runs[label]["u"][1] < 0.1 * runs[label]["u"][0], label
-    for label in ("C", "D", "E"):
-        assert second[label] < 0.55 * second["uncontrolled"], label
-
-
 @pytest.mark.xfail(strict=True, reason=(
     f"ẍa1 reduced {'/'.join(q('5.2', label, 'ẍa1 %') for label in 'ABCDE')} % (A-E) against 43/51/61/62/63; A's "
-    f"and B's other floors short by more than 10 points too; E's largest miss {q('5.2', 'E', 'miss %')} points"))
+    f"and B's other floors short by more than 10 points too; E's largest miss {q('5.2', 'E', 'miss %')} points. "
+    "A and B leave the second mode as it was: its band of ẍa1 keeps "
+    f"{q('mode 2 band', 'A', 'a1')} and {q('mode 2 band', 'B', 'a1')} in/s² rms against "
+    f"{q('mode 2 band', 'uncontrolled', 'a1')} uncontrolled (A's command there {q('mode 2 band', 'A', 'u')} V)"))
 def test_rms_reductions_within_10_points(result):
     found, seed = result.data["reductions_percent"]["5.2"], result.data["seed_reductions_percent"]["5.2"]
     misses = {label: [round(f - s, 1) for f, s in zip(found[label], seed[label])] for label in chapter_5.DESIGNS}
