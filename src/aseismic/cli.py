@@ -15,8 +15,12 @@ def _exit_interrupted(signum, frame) -> None:
     """SIGINT: end at once with 130. A KeyboardInterrupt raised where the handler happens to run can
     be inside numba's return path from a compiled loop (its ``_numba_unpickle`` callback), which then
     crashes (SIGSEGV) instead of unwinding; ending here is safe, and leaves at most a staging
-    directory without a manifest, which is the marker of an incomplete run."""
+    directory without a manifest, which is the marker of an incomplete run. Worker processes
+    (``reproduce all``) are ended first, so that none outlives the command."""
     print("aseismic: interrupted", file=sys.stderr, flush=True)
+    processes = sys.modules.get("multiprocessing")
+    for child in processes.active_children() if processes is not None else ():
+        child.kill()
     os._exit(130)
 
 
@@ -353,7 +357,8 @@ def _reproduce(args) -> None:
 
 def _reproduce_all(args, out: Path) -> None:
     """Every target once (:func:`aseismic.dissertation.registry.everything`), each into OUT/TARGET/, then
-    OUT/index.html and OUT/fidelity.json: the fidelity dashboard."""
+    OUT/index.html and OUT/fidelity.json: the fidelity dashboard. The targets run in ``--workers``
+    processes (default: one per core), each study on one BLAS thread as when run alone."""
     from aseismic.atomic import check_writable_file
     from aseismic.dissertation.registry import everything
 
@@ -364,25 +369,18 @@ def _reproduce_all(args, out: Path) -> None:
     if out.exists() and not out.is_dir():
         raise InputError(f"{out} exists and is not a directory", field="--out")
     entries = everything()
+    workers = _reproduce_workers(args.workers, len(entries))
     directories = {entry.name: _output_directory(out / entry.name, None) for entry in entries}
     json_path = check_writable_file(args.json, "--json") if args.json is not None else None
-    from aseismic.report import write_result
     from aseismic.report.dashboard import write_index
-    from aseismic.report.html import write_html
 
     seconds = {}
     started = time.perf_counter()
-    for entry in entries:
-        start = time.perf_counter()
-        with _progress(None, lambda *what, name=entry.name: " ".join([name, *map(str, what)])) as progress:
-            result = _run_study(entry, entry.options(), progress)
-        write_result(result, directories[entry.name], data_name="summary.json")
-        if args.html:
-            write_html(directories[entry.name], field="--out")
-        seconds[entry.name] = time.perf_counter() - start
-        print(f"{entry.name}: {len(result.tables)} tables, {len(result.figures)} figures, "
-              f"{seconds[entry.name]:.1f} s", file=sys.stderr)
-    index, board = write_index(out, directories, seconds, json_path)
+    for name, tables, figures, took in _run_targets([entry.name for entry in entries], directories, bool(args.html),
+                                                    workers):
+        seconds[name] = took
+        print(f"{name}: {tables} tables, {figures} figures, {took:.1f} s", file=sys.stderr)
+    index, board = write_index(out, {entry.name: directories[entry.name] for entry in entries}, seconds, json_path)
     print("| target | seed numbers | within | outside | no stated tolerance | not reproduced | s |\n"
           "| --- | --- | --- | --- | --- | --- | --- |")
     for target in [*board["targets"], {"target": "all", "counts": board["counts"],
@@ -391,6 +389,49 @@ def _reproduce_all(args, out: Path) -> None:
         print(f"| {target['target']} | {counts['seed numbers']} | {counts['within']} | {counts['outside']} | "
               f"{counts['no stated tolerance']} | {counts['not reproduced']} | {target['seconds']:.1f} |")
     print(f"fidelity dashboard: {index}", file=sys.stderr)
+
+
+def _reproduce_workers(workers, targets: int) -> int:
+    """``--workers``: at least 1; by default one per core this process may use, at most one per target."""
+    if workers is None:
+        return max(1, min(len(os.sched_getaffinity(0)), targets))
+    if workers < 1:
+        raise InputError(f"must be at least 1, got {workers}", field="--workers")
+    return min(workers, targets)
+
+
+def _run_targets(names: list[str], directories: dict, html: bool, workers: int):
+    """Each target's (name, tables, figures, seconds) as it finishes: in this process with one worker,
+    else in ``workers`` forked processes (each study computes its own shared experiments)."""
+    if workers == 1:  # one progress bar at a time: the target's own
+        for name in names:
+            with _progress(None, lambda *what, name=name: " ".join([name, *map(str, what)])) as progress:
+                done = _reproduce_target(name, directories[name], html, progress)
+            yield done
+        return
+    import concurrent.futures
+    import multiprocessing
+
+    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        futures = [pool.submit(_reproduce_target, name, directories[name], html) for name in names]
+        for future in concurrent.futures.as_completed(futures):
+            yield future.result()
+
+
+def _reproduce_target(name: str, directory: Path, html: bool, progress=None) -> tuple[str, int, int, float]:
+    """One target of ``reproduce all``: its study run (``progress`` told its steps), its outputs (and
+    with ``html`` its page) written."""
+    from aseismic.dissertation.registry import reproducible
+    from aseismic.report import write_result
+    from aseismic.report.html import write_html
+
+    entry = reproducible(name)
+    start = time.perf_counter()
+    result = _run_study(entry, entry.options(), progress)
+    write_result(result, directory, data_name="summary.json")
+    if html:
+        write_html(directory, field="--out")
+    return name, len(result.tables), len(result.figures), time.perf_counter() - start
 
 
 def _report(args) -> None:
@@ -534,6 +575,8 @@ def build_parser() -> argparse.ArgumentParser:
     reproduce.add_argument("--out", type=_path, help=f"figures and tables go to OUT/TARGET/ (default {DEFAULT_OUT})")
     reproduce.add_argument("--html", nargs="?", const=True, default=False, type=_path, metavar="DIR",
                            help="also write each run's page, OUT/TARGET/report.html; DIR, if given, is OUT")
+    reproduce.add_argument("--workers", type=int, help="for all: targets run at once, in processes (default: one "
+                           "per core)")
 
     report = command("report", _report, "Write DIR/report.html: a finished run's tables (beside the seed's, "
                      "against the stated tolerances), figures, provenance and warnings, in one self-contained page.")

@@ -178,3 +178,25 @@ def test_simulate_html(tmp_path, capsys):
     assert f"page: {tmp_path / 'out' / PAGE}" in capsys.readouterr().err
     words = " ".join(parse((tmp_path / "out" / PAGE).read_text()).text)
     assert "summary.json" in words and "cases.none.peaks.x3" in words
+
+
+def test_reproduce_all_targets_in_worker_processes_write_what_one_process_writes(tmp_path):
+    """``reproduce all --workers N``: each target in a forked process writes the same tables as in this one."""
+    from aseismic.cli import _run_targets
+
+    names = ["figure-2.2", "table-8.1"]
+    written = {}
+    for workers in (1, 2):
+        directories = {name: tmp_path / f"w{workers}" / name for name in names}
+        runs = _run_targets(names, directories, False, workers)
+        done = {name: (tables, figures) for name, tables, figures, _ in runs}
+        assert done == {"figure-2.2": (0, 1), "table-8.1": (1, 2)}
+        written[workers] = (directories["table-8.1"] / "table-8.1.csv").read_text()
+    assert written[1] == written[2]
+
+
+def test_reproduce_all_needs_a_worker(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["reproduce", "all", "--workers", "0", "--out", str(tmp_path / "out")])
+    assert exit_.value.code == 2
+    assert "aseismic: error: --workers: must be at least 1, got 0" in capsys.readouterr().err
