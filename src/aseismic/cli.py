@@ -380,7 +380,7 @@ def _reproduce_all(args, out: Path) -> None:
                                                     workers):
         seconds[name] = took
         print(f"{name}: {tables} tables, {figures} figures, {took:.1f} s", file=sys.stderr)
-    index, board = write_index(out, {entry.name: directories[entry.name] for entry in entries}, seconds, json_path)
+    index, board = write_index(out, directories, seconds, json_path)
     print("| target | seed numbers | within | outside | no stated tolerance | not reproduced | s |\n"
           "| --- | --- | --- | --- | --- | --- | --- |")
     for target in [*board["targets"], {"target": "all", "counts": board["counts"],

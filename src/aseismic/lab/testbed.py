@@ -141,19 +141,25 @@ def periodic_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     >>> y.shape, round(float(np.abs(y).max()), 3)
     ((1, 100), 0.847)
     """
+    u, spectrum, omega, lines, (a, b, c, d) = _signal_lines(system, signal, fs)
+    out = np.zeros((c.shape[0], spectrum.size), complex)
+    out[:, lines] = resolvent_response(a, b[:, 0], c, d[:, 0], 1j * omega[lines]) * spectrum[lines]
+    return np.fft.irfft(out, u.size, axis=1)
+
+
+def _signal_lines(system: ct.StateSpace, signal, fs: float):
+    """The checks of :func:`periodic_response`, then the signal, its real FFT, the lines' ω (rad/s),
+    the indices of its nonzero lines and the system's (A, B, C, D)."""
     if system.ninputs != 1:
         raise InputError(f"must have one input, has {system.ninputs}", field="system")
     rate = _validate.positive(fs, "fs")
     u = _validate.finite_array(signal, "signal", ndim=1, min_size=2)
     spectrum = np.fft.rfft(u)
     omega = 2.0 * np.pi * np.fft.rfftfreq(u.size, 1.0 / rate)
-    lines = np.flatnonzero(spectrum != 0)
     a, b, c, d = matrices(system)
     if np.max(np.linalg.eigvals(a).real, initial=-np.inf) >= 0:
         raise InputError("must be asymptotically stable for a steady-state response", field="system")
-    out = np.zeros((c.shape[0], spectrum.size), complex)
-    out[:, lines] = resolvent_response(a, b[:, 0], c, d[:, 0], 1j * omega[lines]) * spectrum[lines]
-    return np.fft.irfft(out, u.size, axis=1)
+    return u, spectrum, omega, np.flatnonzero(spectrum != 0), (a, b, c, d)
 
 
 FREE_DECAY_BLOCK = 4096
@@ -198,10 +204,16 @@ def response_from_rest(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     >>> round(float(y[0, 0]), 12), round(float(y[0, 100]), 6), round(float(1 - np.exp(-1.0)), 6)
     (0.0, 0.632121, 0.632121)
     """
-    response = periodic_response(system, signal, fs)
-    u = np.asarray(signal, float)
-    a, b, c, _ = matrices(system)
-    start = _periodic_initial_state(a, b[:, 0], u, fs)
+    u, spectrum, omega, lines, (a, b, c, d) = _signal_lines(system, signal, fs)
+    weight = np.where((lines == 0) | (2 * lines == u.size), 1.0, 2.0)  # a line and its conjugate, but DC, Nyquist
+    out = np.zeros((c.shape[0], spectrum.size), complex)
+    start = np.zeros(a.shape[0])  # x_p(0): the inverse real FFT at sample 0 of the lines' states
+    for first in range(0, lines.size, CHUNK):  # one solve per line serves the outputs and x_p(0)
+        part = lines[first:first + CHUNK]
+        states = resolvent(a, b[:, 0], 1j * omega[part]) * spectrum[part, None]
+        out[:, part] = c @ states.T + d[:, :1] * spectrum[part]
+        start += (states.real * weight[first:first + CHUNK, None]).sum(axis=0)
+    response = np.fft.irfft(out, u.size, axis=1)
     step = scipy.linalg.expm(a / fs)
     block = min(u.size, FREE_DECAY_BLOCK)
     observed = np.empty((block, *c.shape))  # C A_d^j, j < block
@@ -209,29 +221,12 @@ def response_from_rest(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
     for j in range(1, block):
         observed[j] = observed[j - 1] @ step
     jump = np.linalg.matrix_power(step, block)
-    state = start
+    state = start / u.size
     for first in range(0, u.size, block):
         count = min(block, u.size - first)
         response[:, first:first + count] -= (observed[:count] @ state).T
         state = jump @ state
     return response
-
-
-def _periodic_initial_state(a, b, signal, fs: float) -> np.ndarray:
-    """``x_p(0)``: the state at the period's start of the steady-state periodic response to ``signal``,
-    the inverse real FFT at sample 0 of ``(jω_k I − A)⁻¹ b U_k``."""
-    spectrum = np.fft.rfft(signal)
-    omega = 2.0 * np.pi * np.fft.rfftfreq(signal.size, 1.0 / fs)
-    weight = np.full(spectrum.size, 2.0)  # each line and its conjugate, but DC and an even N's Nyquist
-    weight[0] = 1.0
-    if signal.size % 2 == 0:
-        weight[-1] = 1.0
-    total = np.zeros(a.shape[0])
-    for first in range(0, spectrum.size, CHUNK):
-        part = slice(first, first + CHUNK)
-        lines = resolvent(a, b, 1j * omega[part]) * (spectrum[part] * weight[part])[:, None]
-        total += lines.real.sum(axis=0)
-    return total / signal.size
 
 
 def held_response(system: ct.StateSpace, signal, fs: float) -> np.ndarray:
