@@ -13,7 +13,7 @@ from aseismic.identify import (
     modal_properties,
     stack,
 )
-from aseismic.identify.refit import refit, refit_residues, weighted_error
+from aseismic.identify.refit import refine_modes, refit, refit_residues, reseat_unresolved_modes, weighted_error
 from aseismic.lab import csi_bracing_plant
 from aseismic.measure import FrequencyResponse
 
@@ -159,3 +159,52 @@ def test_refit_errors_name_the_argument(plant):
     with pytest.raises(InputError) as error:
         refit_residues(truth, [exact(plant, "u", f)], band=(50.0, 60.0))
     assert error.value.field == "band"
+
+
+def with_third_mode_a_copy_of_the_first(plant):
+    """``plant``'s modal form with its highest complex pair replaced by the first pair, moved by
+    0.02 Hz (closer than the lines' 0.1 Hz spacing): the stack duplicate a truncation can keep."""
+    import control as ct
+
+    modal, _ = ct.canonical_form(plant[OUTPUTS, :], "modal")
+    a = np.asarray(modal.A).copy()
+    pairs = [i for i in range(a.shape[0] - 1) if abs(a[i, i + 1]) > 1e-9 * np.abs(a).max()]
+    by_frequency = sorted(pairs, key=lambda i: abs(a[i + 1, i]))
+    first, last = by_frequency[0], by_frequency[-1]
+    block = a[first:first + 2, first:first + 2].copy()
+    omega = np.sqrt(-block[0, 1] * block[1, 0])
+    block[[0, 1], [1, 0]] *= 1 + 2 * np.pi * 0.02 / omega  # Im p = sqrt(-a01 a10) up by 0.02 Hz
+    a[last:last + 2, last:last + 2] = block
+    return ct.ss(a, modal.B, modal.C, modal.D, inputs=list(modal.input_labels), outputs=OUTPUTS)
+
+
+def test_reseat_merges_an_unresolved_duplicate_and_seats_the_missing_mode(plant):
+    f = np.linspace(0.2, 40.0, 399)  # Hz, 0.1 Hz apart
+    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
+    doubled = with_third_mode_a_copy_of_the_first(plant)
+    truth = modal_properties(plant)[0]
+    assert np.sum(np.abs(modal_properties(doubled)[0] / truth[0] - 1) < 0.01) == 2
+    reseated = reseat_unresolved_modes(doubled, measured, plant)
+    assert reseated.nstates == doubled.nstates
+    np.testing.assert_allclose(np.sort(modal_properties(reseated)[0]), np.sort(truth), rtol=0.01)
+    held_error = weighted_error(refit_residues(doubled, measured), measured)
+    assert weighted_error(refit_residues(reseated, measured), measured) < 1e-4 * held_error
+    found = refit(doubled, measured, candidates=plant)
+    np.testing.assert_allclose(modal_properties(found)[0], truth, rtol=1e-6)
+
+
+def test_reseat_keeps_a_model_whose_modes_are_resolved(plant):
+    f = np.linspace(0.2, 40.0, 399)
+    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
+    truth = plant[OUTPUTS, :]
+    assert reseat_unresolved_modes(truth, measured, plant) is truth
+
+
+def test_refine_keeps_an_unstable_start(plant):
+    import control as ct
+
+    f = np.linspace(0.2, 40.0, 100)
+    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
+    truth = plant[OUTPUTS, :]
+    unstable = ct.ss(-np.asarray(truth.A), truth.B, truth.C, truth.D, inputs=["xg_dd", "u"], outputs=OUTPUTS)
+    assert refine_modes(unstable, measured) is unstable

@@ -251,10 +251,10 @@ def _identify(measured, n_poles, order, zeros, weights, band, csi, refit, hold) 
     # weights are unequal, the truncation with equal weights is refitted too, and the model that
     # fits the measurements better is kept (unequal weights can make the truncation keep a
     # compromise of the stacked duplicates, or a spurious mode, that the refit cannot move back).
-    reduced = refit_reduced(truncated, responses, first.band)
+    reduced = refit_reduced(truncated, responses, first.band, candidates=full)
     if weights and any(float(w) != 1.0 for w in weights.values()):
         plain = balanced_reduction(full, order)
-        other = refit_reduced(plain, responses, first.band)
+        other = refit_reduced(plain, responses, first.band, candidates=full)
         if weighted_error(other, responses, first.band) < weighted_error(reduced, responses, first.band):
             truncated, reduced = plain, other
     return LinearIdentification(responses, fits, full, reduced, fixed, first.band, truncated, True, holds)

@@ -24,7 +24,11 @@ deviation of the H1 estimate, on the lines of the band), in two stages:
    an estimate reads of it (:mod:`~aseismic.identify.leakage`): a mode narrower than the lines
    keeps its damping instead of taking on the window's.
 
-:func:`refit` runs both; :func:`weighted_error` is their objective. Stage 2's model comes in real
+Neither stage changes the number of modes, so a truncation that kept two copies of one mode and
+left another out cannot be repaired by them: :func:`reseat_unresolved_modes` merges the modes the
+lines cannot tell apart and gives the freed pairs to modes of the stack the model lacks.
+:func:`refit` runs both stages, and with ``candidates`` runs them from the re-seated start too and
+keeps the better model; :func:`weighted_error` is their objective. Stage 2's model comes in real
 modal form: one 2x2 block ``[[sigma, -omega], [omega, sigma]]`` per complex pair and one state per
 real pole, ordered by the poles' magnitude (where stage 2 is not kept, stage 1's model keeps the
 coordinates of its start).
@@ -47,7 +51,7 @@ from aseismic.linear_systems import matrices, resolvent
 from aseismic.measure.transfer import FrequencyResponse
 from aseismic.signals import index, indices
 
-__all__ = ["refine_modes", "refit", "refit_residues", "weighted_error"]
+__all__ = ["refine_modes", "refit", "refit_residues", "reseat_unresolved_modes", "weighted_error"]
 
 MAX_EIGENVECTOR_CONDITION = 1e8
 """Above this condition number of A's eigenvectors, :func:`refine_modes` keeps its input: the
@@ -292,6 +296,35 @@ class _Modal:
                       (x[at["bp_re"]] + 1j * x[at["bp_im"]]).reshape(pairs, inputs),
                       x[at["real"]].copy(), x[at["cr"]].reshape(outputs, reals), x[at["br"]].reshape(reals, inputs), d)
 
+    def groups_within(self, distance: float) -> list[list[int]]:
+        """The complex poles in chains closer than ``distance`` (rad/s), by increasing Im: lists
+        of indices into ``pair_poles``."""
+        groups: list[list[int]] = []
+        for k in np.argsort(self.pair_poles.imag):
+            if groups and abs(self.pair_poles[k] - self.pair_poles[groups[-1][-1]]) < distance:
+                groups[-1].append(int(k))
+            else:
+                groups.append([int(k)])
+        return groups
+
+    def merged(self, groups: list[list[int]], keep: list[int]) -> "_Modal":
+        """One pair per group: the pole ``keep[g]`` with the rank-one part (SVD) of the group's
+        summed residues ``Σ c_k b_kᵀ``, split evenly between c and b."""
+        poles, cp, bp = [], [], []
+        for group, kept in zip(groups, keep):
+            u, sv, vh = np.linalg.svd(sum(np.outer(self.cp[:, k], self.bp[k]) for k in group))
+            poles.append(self.pair_poles[kept])
+            cp.append(u[:, 0] * np.sqrt(sv[0]))
+            bp.append(vh[0] * np.sqrt(sv[0]))
+        return dataclasses.replace(self, pair_poles=np.array(poles), cp=np.array(cp).T, bp=np.array(bp))
+
+    def with_pair(self, pole: complex) -> "_Modal":
+        """The model with one more complex pair at ``pole`` (Im > 0), its b ones and its c zero."""
+        outputs, inputs = self.d.shape
+        return dataclasses.replace(self, pair_poles=np.append(self.pair_poles, pole),
+                                   cp=np.hstack([self.cp, np.zeros((outputs, 1), complex)]),
+                                   bp=np.vstack([self.bp, np.ones((1, inputs), complex)]))
+
     def stable(self) -> bool:
         return bool(np.all(self.pair_poles.real < 0) and np.all(self.real_poles < 0))
 
@@ -378,7 +411,7 @@ def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | Non
     free = _feedthrough(system, feedthrough)
     evaluations = _validate.integer_in(max_evaluations, 1, 10**5, "max_evaluations")
     start = _Modal.of(system)
-    if start is None:
+    if start is None or not start.stable():
         return system
     x0 = start.vector(free)
     if 2 * sum(line.response.size for line in lines) < x0.size:
@@ -394,9 +427,103 @@ def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | Non
     return found.state_space(system.input_labels, system.output_labels)
 
 
+def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.StateSpace, band=None,
+                            weights: dict | None = None, coherence_weighting: bool = True) -> ct.StateSpace:
+    """``system`` with each group of complex modes the measured lines cannot tell apart merged into
+    one, and each pair so freed given to a mode of ``candidates`` that it lacks.
+
+    A stack of column fits carries one copy of every mode per input column; where the copies differ
+    the balanced truncation can keep two copies of one mode and leave out a mode that only one
+    column saw clearly. Two poles closer than the frequency resolution of the lines,
+    ``|p_1 - p_2| < 2π Δf`` (Δf the coarsest line spacing), are one mode to these data: each group
+    is replaced by one of its poles with the rank-one part (SVD) of the group's summed residues
+    ``Σ c_k b_kᵀ``. Each freed pair then goes, one at a time, to the pole of ``candidates`` (the
+    stack) farther than 2π Δf from the model's poles that, with B and C from :func:`refit_residues`,
+    leaves the least :func:`weighted_error`; a group keeps the member that does. The order is
+    unchanged.
+
+    Parameters
+    ----------
+    system : control.StateSpace
+        The model (the balanced truncation), stable.
+    measured : list or dict of FrequencyResponse
+        One response per excited input, on outputs of the model.
+    candidates : control.StateSpace
+        The model whose poles may take the freed pairs (the stacked column fits).
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` (Hz) of the lines (default: all but 0 Hz).
+    weights : dict of str to float, optional
+        Input → factor on its residuals, positive.
+    coherence_weighting : bool, optional
+        Weight each line by its coherence.
+
+    Returns
+    -------
+    control.StateSpace
+        ``system`` itself where no two poles are within 2π Δf of each other (or its modal
+        coordinates are ill defined); otherwise the re-seated model after :func:`refit_residues`.
+
+    Raises
+    ------
+    InputError
+        As :func:`weighted_error`.
+
+    Examples
+    --------
+    A model holding the first mode of a two-story building twice, and the building's poles to
+    choose from:
+
+    >>> import control as ct, numpy as np, aseismic as asc
+    >>> stiffness = asc.story_stiffness([100.0, 100.0])  # N/m; modes 0.984 and 2.575 Hz
+    >>> plant = asc.ShearBuilding([1.0, 1.0], 0.004 * stiffness, stiffness).state_space()
+    >>> f = np.linspace(0.2, 5.0, 97)  # Hz, 0.05 Hz apart
+    >>> h = asc.frequency_response(plant, "xg_dd", f)[[0, 1]]
+    >>> measured = asc.FrequencyResponse("xg_dd", ("x1", "x2"), f, h, np.ones(h.shape))
+    >>> poles = np.linalg.eigvals(plant.A)
+    >>> first = poles[poles.imag > 0][np.argmin(np.abs(poles[poles.imag > 0]))]
+    >>> block = [[first.real, -first.imag], [first.imag, first.real]]
+    >>> twice = ct.ss(np.kron(np.eye(2), block), np.ones((4, 1)), np.ones((2, 4)), np.zeros((2, 1)),
+    ...                inputs=["xg_dd"], outputs=["x1", "x2"])
+    >>> from aseismic.identify.refit import reseat_unresolved_modes
+    >>> reseated = reseat_unresolved_modes(twice, [measured], plant)
+    >>> asc.modal_properties(reseated).frequency_hz.round(3).tolist()  # Hz: the building's two modes
+    [0.984, 2.575]
+    """
+    lines = _lines(system, measured, band, weights, coherence_weighting)
+    distance = 2 * np.pi * max(float(np.min(np.diff(line.s.imag))) for line in lines if line.s.size > 1)
+    modal = _Modal.of(system)
+    if modal is None:
+        return system
+    groups = modal.groups_within(distance)
+    if len(groups) == modal.pair_poles.size:
+        return system
+    inputs, outputs = system.input_labels, system.output_labels
+
+    def fitted(model: _Modal) -> tuple[float, ct.StateSpace]:
+        held = refit_residues(model.state_space(inputs, outputs), measured, band, weights, None, coherence_weighting)
+        return weighted_error(held, measured, band, weights, coherence_weighting), held
+
+    keep = [group[0] for group in groups]
+    for g, group in enumerate(groups):
+        if len(group) > 1:
+            keep[g] = min(group, key=lambda k: fitted(modal.merged(groups, keep[:g] + [k] + keep[g + 1:]))[0])
+    model = modal.merged(groups, keep)
+    pool = np.linalg.eigvals(matrices(candidates)[0])
+    pool = pool[pool.imag > 0]
+    best = fitted(model)
+    for _ in range(modal.pair_poles.size - len(groups)):
+        free = [p for p in pool if np.min(np.abs(p - model.pair_poles)) >= distance]
+        if not free:
+            break
+        best = min((fitted(model.with_pair(p)) for p in free), key=lambda trial: trial[0])
+        model = _Modal.of(best[1])
+    return best[1]
+
+
 def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
-          coherence_weighting: bool = True) -> ct.StateSpace:
-    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result.
+          coherence_weighting: bool = True, candidates: ct.StateSpace | None = None) -> ct.StateSpace:
+    """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result
+    (and, with ``candidates``, the same from the re-seated start of :func:`reseat_unresolved_modes`).
 
     Parameters
     ----------
@@ -412,6 +539,10 @@ def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = Non
         The (outputs × inputs) entries of D refitted (default: the nonzero ones).
     coherence_weighting : bool, optional
         Weight each line by its coherence.
+    candidates : control.StateSpace, optional
+        The model whose poles may replace modes the lines cannot resolve (the stacked column
+        fits): ``system`` is then also refitted from :func:`reseat_unresolved_modes`'s start, and
+        the one of the two refitted models with the smaller :func:`weighted_error` is returned.
 
     Returns
     -------
@@ -435,5 +566,15 @@ def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = Non
     >>> refitted.nstates, asc.weighted_error(refitted, [measured]) < 1e-12
     (2, True)
     """
-    held = refit_residues(system, measured, band, weights, feedthrough, coherence_weighting)
-    return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)
+    def refitted(start: ct.StateSpace) -> ct.StateSpace:
+        held = refit_residues(start, measured, band, weights, feedthrough, coherence_weighting)
+        return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)
+
+    plain = refitted(system)
+    if candidates is None:
+        return plain
+    reseated = reseat_unresolved_modes(system, measured, candidates, band, weights, coherence_weighting)
+    if reseated is system:
+        return plain
+    return min((plain, refitted(reseated)),
+               key=lambda model: weighted_error(model, measured, band, weights, coherence_weighting))
