@@ -129,10 +129,10 @@ def measured(result, number, label, quantity):
 
 A, B = "Controller A", "Controller B"
 QUOTED = {
-    ("B/A", "", "a_m"): 0.857, ("B/A", "", "x_a"): 0.965,
-    ("6.2", A, "ẍa1 %"): 60.7, ("6.2", A, "ẍa2 %"): 58.9, ("6.2", A, "ẍa3 %"): 58.0,
-    ("6.2", B, "ẍa1 %"): 59.0, ("6.2", B, "ẍa2 %"): 57.7, ("6.2", B, "ẍa3 %"): 56.8,
-    ("6.3", A, "ẍa3 %"): 30.6, ("6.3", B, "ẍa3 %"): 28.9,
+    ("B/A", "", "a_m"): 0.863, ("B/A", "", "x_a"): 0.975,
+    ("6.2", A, "ẍa1 %"): 60.6, ("6.2", A, "ẍa2 %"): 58.7, ("6.2", A, "ẍa3 %"): 57.7,
+    ("6.2", B, "ẍa1 %"): 59.1, ("6.2", B, "ẍa2 %"): 57.7, ("6.2", B, "ẍa3 %"): 56.8,
+    ("6.3", A, "ẍa3 %"): 30.1, ("6.3", B, "ẍa3 %"): 29.2,
 }
 """What the strict xfails' reasons quote, measured on this module's run, held by
 :mod:`quoted_numbers`'s bands."""
