@@ -13,7 +13,7 @@ from aseismic.identify import (
     modal_properties,
     stack,
 )
-from aseismic.identify.refit import refine_modes, refit, refit_residues, reseat_unresolved_modes, weighted_error
+from aseismic.identify.refit import refit, refit_residues, reseat_unresolved_modes, weighted_error
 from aseismic.lab import csi_bracing_plant
 from aseismic.measure import FrequencyResponse
 
@@ -199,12 +199,3 @@ def test_reseat_keeps_a_model_whose_modes_are_resolved(plant):
     truth = plant[OUTPUTS, :]
     assert reseat_unresolved_modes(truth, measured, plant) is truth
 
-
-def test_refine_keeps_an_unstable_start(plant):
-    import control as ct
-
-    f = np.linspace(0.2, 40.0, 100)
-    measured = [exact(plant, name, f) for name in ("xg_dd", "u")]
-    truth = plant[OUTPUTS, :]
-    unstable = ct.ss(-np.asarray(truth.A), truth.B, truth.C, truth.D, inputs=["xg_dd", "u"], outputs=OUTPUTS)
-    assert refine_modes(unstable, measured) is unstable

@@ -27,8 +27,8 @@ deviation of the H1 estimate, on the lines of the band), in two stages:
 Neither stage changes the number of modes, so a truncation that kept two copies of one mode and
 left another out cannot be repaired by them: :func:`reseat_unresolved_modes` merges the modes the
 lines cannot tell apart and gives the freed pairs to modes of the stack the model lacks.
-:func:`refit` runs both stages, and with ``candidates`` runs them from the re-seated start too and
-keeps the better model; :func:`weighted_error` is their objective. Stage 2's model comes in real
+:func:`refit` runs both stages, and with ``candidates`` gives stage 2 the better of the two
+starts; :func:`weighted_error` is their objective. Stage 2's model comes in real
 modal form: one 2x2 block ``[[sigma, -omega], [omega, sigma]]`` per complex pair and one state per
 real pole, ordered by the poles' magnitude (where stage 2 is not kept, stage 1's model keeps the
 coordinates of its start).
@@ -411,7 +411,7 @@ def refine_modes(system: ct.StateSpace, measured, band=None, weights: dict | Non
     free = _feedthrough(system, feedthrough)
     evaluations = _validate.integer_in(max_evaluations, 1, 10**5, "max_evaluations")
     start = _Modal.of(system)
-    if start is None or not start.stable():
+    if start is None:
         return system
     x0 = start.vector(free)
     if 2 * sum(line.response.size for line in lines) < x0.size:
@@ -523,7 +523,8 @@ def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.Stat
 def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = None, feedthrough=None,
           coherence_weighting: bool = True, candidates: ct.StateSpace | None = None) -> ct.StateSpace:
     """Both stages of the module: :func:`refit_residues`, then :func:`refine_modes` from its result
-    (and, with ``candidates``, the same from the re-seated start of :func:`reseat_unresolved_modes`).
+    (with ``candidates``, from the better of that and the re-seated start of
+    :func:`reseat_unresolved_modes`).
 
     Parameters
     ----------
@@ -541,8 +542,8 @@ def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = Non
         Weight each line by its coherence.
     candidates : control.StateSpace, optional
         The model whose poles may replace modes the lines cannot resolve (the stacked column
-        fits): ``system`` is then also refitted from :func:`reseat_unresolved_modes`'s start, and
-        the one of the two refitted models with the smaller :func:`weighted_error` is returned.
+        fits): stage 2 then starts from whichever of stage 1's result and
+        :func:`reseat_unresolved_modes`'s (after stage 1) has the smaller :func:`weighted_error`.
 
     Returns
     -------
@@ -566,15 +567,11 @@ def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = Non
     >>> refitted.nstates, asc.weighted_error(refitted, [measured]) < 1e-12
     (2, True)
     """
-    def refitted(start: ct.StateSpace) -> ct.StateSpace:
-        held = refit_residues(start, measured, band, weights, feedthrough, coherence_weighting)
-        return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)
-
-    plain = refitted(system)
-    if candidates is None:
-        return plain
-    reseated = reseat_unresolved_modes(system, measured, candidates, band, weights, coherence_weighting)
-    if reseated is system:
-        return plain
-    return min((plain, refitted(reseated)),
-               key=lambda model: weighted_error(model, measured, band, weights, coherence_weighting))
+    held = refit_residues(system, measured, band, weights, feedthrough, coherence_weighting)
+    if candidates is not None:
+        reseated = reseat_unresolved_modes(system, measured, candidates, band, weights, coherence_weighting)
+        if reseated is not system:
+            reseated = refit_residues(reseated, measured, band, weights, feedthrough, coherence_weighting)
+            held = min((held, reseated),
+                       key=lambda model: weighted_error(model, measured, band, weights, coherence_weighting))
+    return refine_modes(held, measured, band, weights, feedthrough, coherence_weighting)

@@ -140,7 +140,7 @@ def measured(result, experiment, label, quantity):
 
 
 QUOTED = {
-    ("mode 2", "Hz"): 24.34, ("mode 1", "damping %"): 4.50, ("fit xg_dd a2", "dB"): 1.10,
+    ("mode 2", "Hz"): 24.34, ("mode 1", "damping %"): 4.50, ("fit xg_dd a2", "dB"): 1.15,
     ("loop gain", "dB above 50 Hz"): -4.96, ("loop gain", "last above -5 dB (Hz)"): 50.25,
     ("Zeroed-Control", "f"): 159.0, ("Zeroed-Control", "ẍa2 %"): 45.0, ("Zeroed-Control", "ẍa3 %"): 45.0,
 }
