@@ -102,3 +102,20 @@ def test_inputs_are_validated(plant):
     with pytest.raises(InputError) as error:
         experimental_loop_gain(plant, "controller", rms=1.0, duration=4.0)
     assert error.value.field == "controller"
+
+
+def test_a_nearly_defective_plant_is_simulated_as_the_plain_recursion_would():
+    """Where Φ's eigenvectors are too ill-conditioned for the modal recursions, the fine-grid
+    simulation convolves with the impulse response; it must give dlsim's state recursion."""
+    import scipy.signal
+
+    from aseismic.digital.loop_gain import _MODAL_CONDITION, _simulate_fine
+
+    rotation = 0.999 * np.array([[np.cos(0.01), -np.sin(0.01)], [np.sin(0.01), np.cos(0.01)]])
+    phi = np.block([[rotation, 1e-3 * np.eye(2)], [np.zeros((2, 2)), rotation + 1e-11 * np.eye(2)]])
+    assert np.linalg.cond(np.linalg.eig(phi)[1]) > _MODAL_CONDITION
+    gamma, c, d = np.array([0.0, 0.0, 0.0, 1.0]), np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]]), np.zeros(2)
+    w = np.random.default_rng(4).standard_normal(5000)
+    _, expected, _ = scipy.signal.dlsim((phi, gamma[:, None], c, d[:, None], 1.0), w)
+    found = _simulate_fine(phi, gamma, c, d, w)
+    np.testing.assert_allclose(found, expected.T, atol=1e-11 * np.max(np.abs(expected)))
