@@ -110,36 +110,58 @@ def resolvent(a, b, s) -> np.ndarray:
 
     ``b``: one column (n,), giving (frequencies, n), or a matrix (n, m), giving (frequencies, n, m).
     A is balanced (``D⁻¹ A D``, D diagonal) and brought to complex Schur form ``T = Zᴴ (D⁻¹ A D) Z``
-    once; each line is then one triangular back-substitution ``(s_k I − T) y = Zᴴ D⁻¹ B``,
-    ``x = D Z y``: O(n²) a line, where a solve of ``s_k I − A`` is O(n³) (on chapter 5's 15-state
-    rig 12× faster than batched LU, within 2.4e-12 of its largest entry; both backward stable). A
-    line at an eigenvalue of A raises ``numpy.linalg.LinAlgError``, as a singular solve does.
+    once; each line is then a triangular back-substitution ``(s_k I − T) y = Zᴴ D⁻¹ B``,
+    ``x = D Z y``, O(n²) a line where a solve of ``s_k I − A`` is O(n³), and one step of iterative
+    refinement on the residual ``B − (s_k I − A) x``. Without the refinement the outputs of chapter
+    3's mass-driver plant, which cancel a large feedthrough, were 300× less accurate than a general
+    solve's (2.8e-7 against 9.2e-10 of |H| at worst, against an extended-precision reference); with
+    it they are as accurate (9.2e-10; its bracing plant 1.7e-13 against 2.8e-10), and on chapter 5's
+    15-state rig it is 6× faster. A line at an eigenvalue of T (computed) raises
+    ``numpy.linalg.LinAlgError``.
     """
     a = np.asarray(a, float)
     b = np.asarray(b)
     s = np.asarray(s, complex).reshape(-1)
     column = b.ndim == 1
     rhs = b[:, None] if column else b
-    n = a.shape[0]
-    if n == 0:
-        out = np.zeros((s.size, 0, rhs.shape[1]), complex)
-        return out[..., 0] if column else out
-    balanced, (scale, _) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
-    triangle, vectors = scipy.linalg.schur(balanced, output="complex")
-    projected = vectors.conj().T @ (rhs / scale[:, None])
-    out = np.empty((s.size, n, rhs.shape[1]), complex)
-    for start in range(0, s.size, CHUNK):
-        part = s[start:start + CHUNK]
-        shifts = part[:, None] - np.diag(triangle)[None, :]
+    out = np.empty((s.size, a.shape[0], rhs.shape[1]), complex)
+    if a.shape[0]:
+        schur = _BalancedSchur(a)
+        for start in range(0, s.size, CHUNK):
+            part = s[start:start + CHUNK]
+            x = schur.solve(part, rhs)
+            residual = rhs - (part[:, None, None] * x - _times(a, x))
+            out[start:start + CHUNK] = x + schur.solve(part, residual)
+    return out[..., 0] if column else out
+
+
+class _BalancedSchur:
+    """``A = D Z T Zᴴ D⁻¹``: D diagonal (balancing), Z unitary, T upper triangular."""
+
+    def __init__(self, a: np.ndarray):
+        balanced, (self.scale, _) = scipy.linalg.matrix_balance(a, permute=False, separate=True)
+        self.triangle, self.vectors = scipy.linalg.schur(balanced, output="complex")
+
+    def solve(self, s: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+        """``(s_k I − A)⁻¹ rhs_k`` for lines ``s`` (L,) and right-hand sides ``rhs``: (L, n, m), or
+        (n, m) for one right-hand side on every line."""
+        shifts = s[:, None] - np.diag(self.triangle)[None, :]
         if np.any(shifts == 0):
             raise np.linalg.LinAlgError("Singular matrix: a frequency is an eigenvalue of A")
-        y = np.empty((part.size, n, rhs.shape[1]), complex)
-        y[:, n - 1] = projected[n - 1] / shifts[:, n - 1, None]
-        for k in range(n - 2, -1, -1):
-            coupled = np.tensordot(y[:, k + 1:], triangle[k, k + 1:], axes=([1], [0]))
-            y[:, k] = (projected[k] + coupled) / shifts[:, k, None]
-        out[start:start + CHUNK] = scale[:, None] * np.matmul(vectors, y)
-    return out[..., 0] if column else out
+        unscaled = rhs / self.scale[:, None]
+        back = self.vectors.conj().T
+        projected = (back @ unscaled)[None] if rhs.ndim == 2 else _times(back, unscaled)
+        n = self.triangle.shape[0]
+        y = np.empty((s.size, n, rhs.shape[-1]), complex)
+        for k in range(n - 1, -1, -1):
+            coupled = np.tensordot(y[:, k + 1:], self.triangle[k, k + 1:], axes=([1], [0]))
+            y[:, k] = (projected[:, k] + coupled) / shifts[:, k, None]
+        return self.scale[:, None] * _times(self.vectors, y)
+
+
+def _times(matrix: np.ndarray, stacked: np.ndarray) -> np.ndarray:
+    """``matrix @ stacked[k]`` for each k of ``stacked`` (L, n, m), as one matrix product."""
+    return np.tensordot(stacked, matrix, axes=([1], [1])).transpose(0, 2, 1)
 
 
 def resolvent_response(a, b, c, d, s) -> np.ndarray:

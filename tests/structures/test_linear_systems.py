@@ -45,3 +45,35 @@ def test_resolvent_response_equals_control_frequency_response(monkeypatch):
     np.testing.assert_allclose(states[:, :, 1], resolvent(a, b[:, 1], 1j * omega), rtol=1e-14)
     residual = (1j * omega[5] * np.eye(a.shape[0]) - a) @ states[5]
     np.testing.assert_allclose(residual, b, atol=1e-12 * np.abs(b).max())
+
+
+def extended_precision_resolvent(a, b, s):
+    """``(s_k I − A)⁻¹ b`` by LU, refined three times on residuals in extended precision."""
+    def solve(rhs):
+        return np.linalg.solve(s[:, None, None] * np.eye(a.shape[0]) - a, rhs[..., None])[..., 0]
+
+    x = solve(np.broadcast_to(b, (s.size, b.size))).astype(np.clongdouble)
+    for _ in range(3):
+        residual = b.astype(np.longdouble) - (s.astype(np.clongdouble)[:, None] * x - x @ a.astype(np.longdouble).T)
+        x = x + solve(residual.astype(complex)).astype(np.clongdouble)
+    return x
+
+
+@pytest.mark.parametrize("example", ["active-bracing", "active-tendon", "active-mass-driver"])
+def test_resolvent_outputs_as_accurate_as_a_general_solve(example):
+    """Chapter 3's plants, whose outputs cancel large feedthroughs, each transfer function within
+    1e-8 of |H| on every line against an extended-precision reference (a general complex solve:
+    9.2e-10 at worst, on the mass driver; the Schur solve without its refinement step 2.8e-7)."""
+    from aseismic.dissertation.chapter_3 import examples
+
+    a, b, c, d = linear_systems.matrices(examples.EXAMPLES[example]().mechanism.state_space())
+    s = 2j * np.pi * np.linspace(0.1, 100.0, 1500)
+    for j in range(b.shape[1]):
+        exact = c.astype(np.longdouble) @ extended_precision_resolvent(a, b[:, j], s).T + d[:, j, None]
+        found = c @ resolvent(a, b[:, j], s).T + d[:, j, None]
+        assert np.max(np.abs(found - exact) / np.abs(exact)) < 1e-8, j
+
+
+def test_resolvent_at_an_eigenvalue_is_singular():
+    with pytest.raises(np.linalg.LinAlgError):
+        resolvent(np.diag([-1.0, -2.0]), np.array([1.0, 1.0]), np.array([-2.0 + 0j]))
