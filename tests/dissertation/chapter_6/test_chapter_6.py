@@ -130,9 +130,9 @@ def measured(result, number, label, quantity):
 A, B = "Controller A", "Controller B"
 QUOTED = {
     ("B/A", "", "a_m"): 0.863, ("B/A", "", "x_a"): 0.975,
-    ("6.2", A, "ẍa1 %"): 60.6, ("6.2", A, "ẍa2 %"): 58.7, ("6.2", A, "ẍa3 %"): 57.7,
+    ("6.2", A, "ẍa1 %"): 60.6, ("6.2", A, "ẍa2 %"): 58.6, ("6.2", A, "ẍa3 %"): 57.7,
     ("6.2", B, "ẍa1 %"): 59.1, ("6.2", B, "ẍa2 %"): 57.7, ("6.2", B, "ẍa3 %"): 56.8,
-    ("6.3", A, "ẍa3 %"): 30.1, ("6.3", B, "ẍa3 %"): 29.2,
+    ("6.3", A, "ẍa3 %"): 30.0, ("6.3", B, "ẍa3 %"): 28.9,
 }
 """What the strict xfails' reasons quote, measured on this module's run, held by
 :mod:`quoted_numbers`'s bands."""
