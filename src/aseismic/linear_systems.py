@@ -112,12 +112,12 @@ def resolvent(a, b, s) -> np.ndarray:
     A is balanced (``D⁻¹ A D``, D diagonal) and brought to complex Schur form ``T = Zᴴ (D⁻¹ A D) Z``
     once; each line is then a triangular back-substitution ``(s_k I − T) y = Zᴴ D⁻¹ B``,
     ``x = D Z y``, O(n²) a line where a solve of ``s_k I − A`` is O(n³), and one step of iterative
-    refinement on the residual ``B − (s_k I − A) x``. Without the refinement the outputs of chapter
-    3's mass-driver plant, which cancel a large feedthrough, were 300× less accurate than a general
-    solve's (2.8e-7 against 9.2e-10 of |H| at worst, against an extended-precision reference); with
-    it they are as accurate (9.2e-10; its bracing plant 1.7e-13 against 2.8e-10), and on chapter 5's
-    15-state rig it is 6× faster. A line at an eigenvalue of T (computed) raises
-    ``numpy.linalg.LinAlgError``.
+    refinement on the residual ``B − (s_k I − A) x``. Without the refinement, outputs that cancel a
+    large feedthrough (a 4-state mass-driver plant) were 300× less accurate than a general solve's
+    (2.8e-7 against 9.2e-10 of |H| at worst, against an extended-precision reference); with it they
+    are as accurate (9.2e-10; a 6-state bracing plant 4.1e-13 against 2.8e-10), and on a 15-state
+    rig with one column it is 3–5× faster (``docs/performance.md``). A line at an eigenvalue of T
+    (computed) raises ``numpy.linalg.LinAlgError``.
     """
     a = np.asarray(a, float)
     b = np.asarray(b)

@@ -199,3 +199,10 @@ def test_reseat_keeps_a_model_whose_modes_are_resolved(plant):
     truth = plant[OUTPUTS, :]
     assert reseat_unresolved_modes(truth, measured, plant) is truth
 
+
+def test_reseat_candidates_must_be_a_state_space(plant):
+    f = np.linspace(0.2, 40.0, 100)
+    with pytest.raises(InputError) as error:
+        reseat_unresolved_modes(plant[OUTPUTS, :], [exact(plant, "u", f)], np.eye(2))
+    assert error.value.field == "candidates"
+

@@ -137,8 +137,8 @@ def _simulate_fine(phi: np.ndarray, gamma: np.ndarray, c: np.ndarray, d: np.ndar
 
 def _convolved(phi: np.ndarray, gamma: np.ndarray, c: np.ndarray, w: np.ndarray) -> np.ndarray:
     """``y(k) = Σ_j h(j) w(k − j)`` with the impulse response ``h(j) = C Φ^(j−1) Γ`` (h(0) = 0), by
-    FFT: the state sequence of dlsim's loop without the loop (on chapter 5's 13-state plant and
-    320,000 fine samples 0.26 s against 2.2 s, within 8e-14 of the largest output). The columns
+    FFT: the state sequence of dlsim's loop without the loop (on a 13-state plant and 320,000 fine
+    samples 0.26 s against 2.2 s, within 8e-14 of the largest output). The columns
     ``Φ^j Γ`` are built by doubling, ``[K, Φ^m K]`` with Φ^m squared each time."""
     samples = w.size
     columns, power = gamma[:, None], phi

@@ -440,7 +440,8 @@ def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.Stat
     ``Σ c_k b_kᵀ``. Each freed pair then goes, one at a time, to the pole of ``candidates`` (the
     stack) farther than 2π Δf from the model's poles that, with B and C from :func:`refit_residues`,
     leaves the least :func:`weighted_error`; a group keeps the member that does. The order is
-    unchanged.
+    unchanged unless ``candidates`` runs out of such poles (or the model's modal coordinates become
+    ill defined), when the pairs still free are left out.
 
     Parameters
     ----------
@@ -466,7 +467,7 @@ def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.Stat
     Raises
     ------
     InputError
-        As :func:`weighted_error`.
+        As :func:`weighted_error`; on ``candidates`` when not a ``control.StateSpace``.
 
     Examples
     --------
@@ -489,8 +490,11 @@ def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.Stat
     >>> asc.modal_properties(reseated).frequency_hz.round(3).tolist()  # Hz: the building's two modes
     [0.984, 2.575]
     """
+    if not isinstance(candidates, ct.StateSpace):
+        raise InputError(f"must be a control.StateSpace, got {type(candidates).__name__}", field="candidates")
     lines = _lines(system, measured, band, weights, coherence_weighting)
-    distance = 2 * np.pi * max(float(np.min(np.diff(line.s.imag))) for line in lines if line.s.size > 1)
+    distance = 2 * np.pi * max((float(np.min(np.diff(line.s.imag))) for line in lines if line.s.size > 1),
+                               default=0.0)
     modal = _Modal.of(system)
     if modal is None:
         return system
@@ -517,6 +521,8 @@ def reseat_unresolved_modes(system: ct.StateSpace, measured, candidates: ct.Stat
             break
         best = min((fitted(model.with_pair(p)) for p in free), key=lambda trial: trial[0])
         model = _Modal.of(best[1])
+        if model is None:
+            break
     return best[1]
 
 
@@ -553,7 +559,8 @@ def refit(system: ct.StateSpace, measured, band=None, weights: dict | None = Non
     Raises
     ------
     InputError
-        As :func:`weighted_error`; on ``feedthrough`` when not of D's shape.
+        As :func:`weighted_error`; on ``feedthrough`` when not of D's shape; on ``candidates`` when
+        not a ``control.StateSpace``.
 
     Examples
     --------
